@@ -1,0 +1,66 @@
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from toolkit import panda, world as W
+
+
+def test_fk_matches_placo():
+    robot = panda.placo_robot()
+    w = W.build_world(W.SceneSpec([], np.zeros((0, 4))))
+    lim = panda.joint_limits()
+    rng = np.random.default_rng(0)
+    sid = w.model.site("panda/hand").id
+    for _ in range(20):
+        q = rng.uniform(lim[:, 0], lim[:, 1])
+        for n, v in zip(panda.ARM_JOINTS, q):
+            robot.set_joint(n, v)
+        robot.update_kinematics()
+        T = robot.get_T_world_frame("panda_hand")
+        W.set_robot(w, q)
+        assert np.linalg.norm(T[:3, 3] - w.data.site_xpos[sid]) < 1e-3
+        assert np.abs(T[:3, :3] - w.data.site_xmat[sid].reshape(3, 3)).max() < 1e-3
+
+
+def test_home_pose_within_limits_and_tracked():
+    from toolkit import config as C
+    lim = panda.joint_limits()
+    for q in (C.PANDA_HOME, C.PANDA_OBSERVE):
+        assert np.all(np.array(q) > lim[:, 0]) and np.all(np.array(q) < lim[:, 1])
+    w = W.build_world(W.SceneSpec([], np.zeros((0, 4))))
+    W.set_robot(w, C.PANDA_HOME)
+    target = np.array(C.PANDA_HOME) + 0.2
+    w.data.ctrl[:7] = target
+    W.step(w, 1000)
+    assert np.abs(w.data.qpos[w.arm_qpos] - target).max() < 0.02
+
+
+def test_settled_scene_stays_put():
+    w = W.random_world(11)
+    before = np.array([w.object_pose(k)[0] for k in range(1, w.n_objects + 1)])
+    W.step(w, 500)
+    after = np.array([w.object_pose(k)[0] for k in range(1, w.n_objects + 1)])
+    assert np.linalg.norm(after - before, axis=1).max() < 0.005
+
+
+def test_same_seed_same_scene():
+    a, b = W.random_world(21), W.random_world(21)
+    assert [o.family for o in a.spec.objects] == [o.family for o in b.spec.objects]
+    assert np.array_equal(a.data.qpos, b.data.qpos)
+    c = W.random_world(22)
+    assert not (a.data.qpos.shape == c.data.qpos.shape and np.allclose(a.data.qpos, c.data.qpos))
+
+
+def test_kitchen_parts_and_drawer():
+    w = W.random_world(3, drawer_open=True, big_box=True)
+    from toolkit.kitchen import STATIC_PARTS
+    parts = {STATIC_PARTS[p] for p in w.geom_part if p >= 0}
+    assert {"counter", "cabinet", "drawer", "big_box"} <= parts
+    assert np.all(w.geom_label[w.geom_part >= 0] == 0)
+
+
+def test_unknown_family_is_a_clear_error():
+    with pytest.raises(ValueError, match="unknown object family"):
+        W.sample_spec(np.random.default_rng(0), families=("teapot",))

@@ -1,0 +1,96 @@
+"""Every value the paper does not give lives here, with a comment saying why.
+
+The paper fixes: near = 5 cm, scene radius r = 0.5 m, batch size B = 100,
+negatives shifted 2-15 cm, release 2 cm above the placement, 500 settle steps
+for evaluation, stable = moved less than 5 cm, baseline thresholds
+(centered 2 mm, touching 2.5 mm, near 5 cm).  Everything else is our choice.
+"""
+import os
+
+QUICK = os.environ.get("TOOLKIT_QUICK", "") not in ("", "0")  # shrink sizes for tests
+
+# ---------------------------------------------------------------- world
+TIMESTEP = 0.002            # our choice: MuJoCo step (s), stable for stacked light objects
+COUNTER_TOP_Z = 0.0         # our choice: the counter top is level with the Panda base
+COUNTER_X = (0.25, 0.85)    # our choice: counter extent in front of the robot (m)
+COUNTER_Y = (-0.6, 0.6)
+COUNTER_THICK = 0.04
+CABINET_HEIGHT = 0.8        # cabinet under the counter
+DRAWER_Y = (-0.55, -0.22)   # our choice: top drawer sits to the robot's right
+DRAWER_OPEN_X = (0.02, 0.40)  # open drawer pulled toward the robot (x range of its box)
+DRAWER_CLOSED_X = (0.27, 0.65)
+DRAWER_DEPTH = 0.11         # interior depth of the drawer (m)
+DRAWER_TOP_Z = -0.06        # top rim of the drawer, below the counter top
+BIG_BOX_SIZE = (0.22, 0.30, 0.20)  # Table 3's "large box" (m), our choice of size
+BIG_BOX_XY = (0.62, 0.0)
+
+PANDA_HOME = (0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785)      # standard Franka ready pose
+PANDA_OBSERVE = (2.8, 0.3, 0.0, -1.6, 0.0, 1.8, 0.785)        # our choice: arm folded behind the base, out of the camera view
+PANDA_KP = (4500, 4500, 3500, 3500, 2000, 2000, 2000)  # our choice: position gains (N m / rad)
+PANDA_KV = (450, 450, 350, 350, 200, 200, 200)          # our choice: damping gains
+FINGER_KP = 300.0           # our choice: finger position gain (N / m), squeeze force ~ 12 N when closed on 4 cm
+ARMATURE = 0.1              # our choice: joint armature for stable tracking
+
+# ---------------------------------------------------------------- camera
+IMAGE_W, IMAGE_H = 320, 240  # our choice: render size (design: 5-20 ms depth renders)
+CAMERA_POS = (-0.05, 0.0, 1.15)   # our choice: above the robot base, looking down at the counter
+CAMERA_TARGET = (0.47, -0.1, -0.05)
+CAMERA_FOVY = 54.0
+DEPTH_NOISE_BASE = 0.001    # our choice: sensor model sigma(z) = base + k z^2 (Kinect-like)
+DEPTH_NOISE_QUAD = 0.0025
+EDGE_DROP_JUMP = 0.02       # our choice: drop pixels whose 3x3 depth range exceeds 2 cm
+EDGE_DROP_PROB = 0.5
+RANDOM_DROP_PROB = 0.01
+MAX_RANGE = 2.5
+
+# ---------------------------------------------------------------- scenes
+MIN_OBJECTS, MAX_OBJECTS = 3, 7   # paper: 3 to 7 objects
+P_DRAWER_OPEN = 0.5          # our choice: how often the top drawer is open
+P_IN_DRAWER = 0.25           # our choice: chance an object goes in an open drawer
+P_STACK = 0.2                # our choice: chance an object is stacked on a flat-topped one
+P_STACK_CENTERED = 0.5       # our choice: chance a stack is exactly centred
+SETTLE_MAX_STEPS = 1500      # our choice: settle for up to 3 s
+SETTLE_VEL = 0.005           # our choice: settled when all objects move slower than 5 mm/s
+PLACE_REGION_X = (0.32, 0.78)  # our choice: where objects are dropped on the counter
+PLACE_REGION_Y = (-0.45, 0.45)
+
+# ---------------------------------------------------------------- predicates (ground truth)
+PREDICATES = ("left_of", "right_of", "in_front_of", "behind", "above",
+              "below", "near", "touching", "centered", "aligned")
+NEAR_DIST = 0.05            # paper: near is 5 cm
+TOUCH_DIST = 0.002          # our choice: touching is a surface gap under 2 mm (exact meshes)
+CENTERED_DIST = 0.01        # our choice: centred when centres are within 1 cm in xy
+ALIGNED_DIST = 0.01         # our choice: aligned when centres line up within 1 cm along x or y
+ALIGNED_RANGE = 0.35        # ... and lie within 35 cm of each other
+DIRECTION_RANGE = 0.5       # our choice: directional relations only within 50 cm (xy centre distance)
+ABOVE_TOL = 0.01            # our choice: i above j if i's bottom is within 1 cm of j's top or higher, xy overlapping
+SAME_LEVEL_TOL = 0.03       # our choice: directional relations need bottoms within 3 cm (same surface)
+
+# ---------------------------------------------------------------- rule baseline (paper section 3.2)
+BASE_CENTERED = 0.002       # paper: 2 mm
+BASE_TOUCH = 0.0025         # paper: 2.5 mm
+BASE_NEAR = 0.05            # paper: 5 cm
+
+# ---------------------------------------------------------------- dataset
+SCENE_POINTS = 6000         # our choice: points kept of each scene cloud
+SHARD_SCENES = 4 if QUICK else 25  # our choice: scenes per shard file
+
+# ---------------------------------------------------------------- models
+OBJ_POINTS = 128            # our choice: points per object cloud fed to the encoder
+SCENE_POINTS_MODEL = 384    # our choice: points of the 0.5 m region fed to scene encoders
+SCENE_RADIUS = 0.5          # paper: r = 0.5 m
+EMBED = 128                 # our choice: embedding size of e(x)
+MDN_K = 6                   # our choice: number of mixture components
+NEG_SHIFT = (0.02, 0.15)    # paper: negatives moved 2-15 cm
+# ---------------------------------------------------------------- planner (Algorithm 1)
+BATCH = 100                 # paper: B = 100
+N_ELITE = 10                # our choice
+N_ITERS = 3                 # our choice
+EPS_F = 0.5                 # our choice: realism threshold
+EPS_RHO = 0.5               # our choice: predicate threshold
+LAMBDA_RHO = 1.0            # our choice (paper varies lambda_f in {0, 1, 100})
+TIME_BUDGET = 5.0           # our choice: seconds per plan
+MAX_DRAWS = 20              # our choice: rejection-sampling rounds per iteration
+EVAL_SETTLE_STEPS = 500     # paper: 500 physics steps
+STABLE_DIST = 0.05          # paper: stable when moved < 5 cm
+MIN_VISIBLE_POINTS = 40     # our choice: an object is "visible" with at least 40 cloud points
