@@ -1,0 +1,145 @@
+"""Evaluations: `python -m toolkit eval table2|table1|fig4|table3 [--json]`.
+
+table2: per-predicate F1 of the learned p_rho and of the rule baseline on held-out
+scenes (3,000 ordered pairs), the %True/%False rows, the share of examples with
+every predicate right, and the discriminator's ROC AUC (real vs shifted).
+"""
+import json
+import os
+import sys
+
+import numpy as np
+import torch
+
+from . import config as C
+from . import dataset, predicates
+from . import examples as X
+
+PAPER_T2 = {"learned": dict(zip(C.PREDICATES[:9], (0.92, 0.93, 0.74, 0.65, 0.90, 0.92, 0.88, 0.90, 0.70))),
+            "baseline": dict(zip(C.PREDICATES[:9], (0.95, 0.95, 0.67, 0.87, 0.91, 0.94, 0.90, 0.31, 0.01))),
+            "all_correct": {"learned": 0.694, "baseline": 0.585}}
+
+
+def add_arguments(p):
+    p.add_argument("what", choices=["table1", "table2", "table3", "fig4"])
+    p.add_argument("--json", action="store_true")
+    p.add_argument("--data", default="data/test", help="held-out scenes (table2); generated with seed 2 if missing")
+    p.add_argument("--checkpoints", default="checkpoints")
+    p.add_argument("--examples", type=int, default=3000)
+    p.add_argument("--scenes", type=int, default=None, help="scenes for table1 / fig4")
+    p.add_argument("--preset", default=None, help="table1: only this preset")
+    p.add_argument("--out", default="out/eval")
+    p.add_argument("--seed", type=int, default=0)
+
+
+def f1(pred, true):
+    tp = np.sum(pred & true)
+    denom = 2 * tp + np.sum(pred & ~true) + np.sum(~pred & true)
+    return float(2 * tp / denom) if denom else float("nan")
+
+
+def ensure_test_data(folder, scenes=200):
+    if not os.path.isdir(folder) or not any(n.startswith("shard_") for n in os.listdir(folder)):
+        print(f"generating held-out test scenes in {folder} (seed 2)", file=sys.stderr)
+        dataset.generate(folder, scenes, seed=2, workers=os.cpu_count() or 1)
+    return folder
+
+
+@torch.no_grad()
+def relation_scores(model, test_dir, n_examples=3000, seed=0):
+    recs = dataset.load(test_dir)
+    scenes = [X.to_scene(r) for r in recs]
+    gen = torch.Generator().manual_seed(seed)
+    index = X.pair_index(scenes)[:n_examples]
+    truth, learned, base = [], [], []
+    for s0 in range(0, len(index), 128):
+        chunk = index[s0:s0 + 128]
+        xi, xj, *_ , rho, _ = X.relation_batch(scenes, chunk, gen)
+        learned.append((model.relations(xi, xj) > 0).numpy())
+        truth.append(rho.numpy() > 0.5)
+    for s, r in index:
+        sc = scenes[s]
+        i, j = sc.pairs[r]
+        base.append(predicates.baseline({i: sc.objects[i].numpy(), j: sc.objects[j].numpy()}, [(i, j)])[0])
+    truth, learned, base = np.concatenate(truth), np.concatenate(learned), np.array(base)
+    out = {"examples": int(len(truth)), "f1": {"learned": {}, "baseline": {}},
+           "true": {}, "false": {}}
+    for k, p in enumerate(C.PREDICATES):
+        out["f1"]["learned"][p] = f1(learned[:, k], truth[:, k])
+        out["f1"]["baseline"][p] = f1(base[:, k], truth[:, k]) if p != "aligned" else None
+        out["true"][p] = float(truth[:, k].mean())
+        out["false"][p] = 1 - out["true"][p]
+    nine = slice(0, 9)   # the baseline has no rule for "aligned": all-correct counts the paper's nine
+    out["all_correct"] = {"learned": float((learned[:, nine] == truth[:, nine]).all(1).mean()),
+                          "baseline": float((base[:, nine] == truth[:, nine]).all(1).mean()),
+                          "learned_with_aligned": float((learned == truth).all(1).mean())}
+    return out
+
+
+@torch.no_grad()
+def discriminator_auc(model, test_dir, n=1000, seed=0):
+    from .metrics import roc_auc
+    scenes = [X.to_scene(r) for r in dataset.load(test_dir)]
+    gen = torch.Generator().manual_seed(seed)
+    idx = X.object_index(scenes)
+    pick = torch.randint(len(idx), (n,), generator=gen)
+    neg = torch.rand(n, generator=gen) < 0.5
+    scores = []
+    for s0 in range(0, n, 100):
+        q, reg = X.discriminator_batch(scenes, [idx[i] for i in pick[s0:s0 + 100]], gen, neg[s0:s0 + 100])
+        scores.append(torch.sigmoid(model(q, reg)).numpy())
+    scores = np.concatenate(scores)
+    return {"auc": roc_auc(scores, ~neg.numpy()), "examples": n,
+            "accuracy": float(((scores > C.EPS_F) == ~neg.numpy()).mean())}
+
+
+def model_metrics(name, model, test_dir):
+    if name == "relation":
+        r = relation_scores(model, test_dir)
+        return {"examples": r["examples"], "f1": r["f1"]["learned"], "all_correct": r["all_correct"]["learned"]}
+    return discriminator_auc(model, test_dir)
+
+
+def load_models(folder="checkpoints"):
+    from . import checkpoint
+    from .models import Discriminator, RelationPrior
+    rel, rel_meta = checkpoint.load(os.path.join(folder, "relation.pt"), RelationPrior())
+    disc, disc_meta = checkpoint.load(os.path.join(folder, "discriminator.pt"), Discriminator())
+    return rel, disc
+
+
+def table2(a):
+    from . import checkpoint
+    from .models import Discriminator, RelationPrior
+    torch.set_num_threads(2)
+    test = ensure_test_data(a.data)
+    rel, _ = checkpoint.load(os.path.join(a.checkpoints, "relation.pt"), RelationPrior())
+    disc, _ = checkpoint.load(os.path.join(a.checkpoints, "discriminator.pt"), Discriminator())
+    out = relation_scores(rel, test, a.examples, a.seed)
+    out["discriminator"] = discriminator_auc(disc, test, seed=a.seed)
+    out["paper"] = PAPER_T2
+    if a.json:
+        print(json.dumps(out))
+        return
+    print(f"Table 2 on {out['examples']} held-out ordered pairs ({test}); paper in brackets")
+    print(f"{'':10s}" + "".join(f"{p[:9]:>10s}" for p in C.PREDICATES))
+    for who in ("learned", "baseline"):
+        row = []
+        for p in C.PREDICATES:
+            v, ref = out["f1"][who][p], PAPER_T2[who].get(p)
+            row.append(f"{'-' if v is None else f'{v:.2f}':>5s}" + (f"[{ref:.2f}]" if ref is not None else "     "))
+        print(f"{who:10s}" + "".join(f"{r:>10s}" for r in row))
+    for row in ("true", "false"):
+        print(f"%{row:9s}" + "".join(f"{100 * out[row][p]:>9.1f}%" for p in C.PREDICATES))
+    ac = out["all_correct"]
+    print(f"all predicates correct: learned {100 * ac['learned']:.1f}% [69.4], baseline {100 * ac['baseline']:.1f}% [58.5]"
+          f" (learned incl. aligned {100 * ac['learned_with_aligned']:.1f}%)")
+    d = out["discriminator"]
+    print(f"discriminator ROC AUC {d['auc']:.3f} on {d['examples']} real vs 2-15 cm shifted placements")
+
+
+def main(a):
+    if a.what == "table2":
+        return table2(a)
+    from . import eval_planner
+    return getattr(eval_planner, a.what)(a)

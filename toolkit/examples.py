@@ -1,0 +1,88 @@
+"""Training and evaluation examples built from dataset scenes (world-frame clouds -> model frames)."""
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+
+from . import config as C
+from .models import local_region, resample
+
+
+SCENE_KEEP = 3000   # our choice: scene points used by the models (of the 6000 stored)
+
+
+@dataclass
+class Scene:
+    points: torch.Tensor     # (S, 3) scene cloud
+    labels: torch.Tensor     # (S,)
+    objects: dict            # id -> (M, 3) object cloud
+    pairs: np.ndarray        # (P, 2)
+    predicates: np.ndarray   # (P, 10) bool
+
+
+def to_scene(rec):
+    objs = {}
+    for k in np.unique(rec["obj_labels"]):
+        x = rec["obj_points"][rec["obj_labels"] == k]
+        if len(x) >= C.MIN_VISIBLE_POINTS:
+            objs[int(k)] = torch.from_numpy(np.ascontiguousarray(x, np.float32))
+    keep = np.random.default_rng(0).permutation(len(rec["points"]))[:SCENE_KEEP]   # fewer points: faster regions
+    return Scene(torch.from_numpy(rec["points"][keep]), torch.from_numpy(rec["labels"][keep].astype(np.int64)), objs,
+                 rec["pairs"].astype(int), rec["predicates"].astype(bool))
+
+
+def rotz(theta):
+    c, s = torch.cos(theta), torch.sin(theta)
+    z, o = torch.zeros_like(c), torch.ones_like(c)
+    return torch.stack([torch.stack([c, -s, z], -1), torch.stack([s, c, z], -1), torch.stack([z, z, o], -1)], -2)
+
+
+def relation_batch(scenes, index, gen):
+    """index: list of (scene, pair row). Returns the inputs and targets of p_rho and pi."""
+    xi, xj, xi_own, xz, rho_in, rho, delta = [], [], [], [], [], [], []
+    for s, r in index:
+        sc = scenes[s]
+        i, j = sc.pairs[r]
+        ci, cj = sc.objects[i], sc.objects[j]
+        oi, oj = ci.mean(0), cj.mean(0)
+        a, b = resample(ci, C.OBJ_POINTS, gen), resample(cj, C.OBJ_POINTS, gen)
+        theta = (torch.rand(1, generator=gen) * 2 - 1) * np.pi
+        xi.append(a - oj)
+        xj.append(b - oj)
+        xi_own.append((a - oi) @ rotz(-theta)[0].T)
+        rest = sc.points[sc.labels != i]
+        xz.append(local_region(rest, oj[None], C.SCENE_POINTS_MODEL, gen)[0])
+        truth = torch.from_numpy(sc.predicates[r].astype(np.float32))
+        rho.append(truth)
+        rho_in.append(truth * (torch.rand(truth.shape, generator=gen) < 0.5))
+        delta.append(torch.cat([oi - oj, theta]))
+    st = torch.stack
+    return st(xi), st(xj), st(xi_own), st(xz), st(rho_in), st(rho), st(delta)
+
+
+def discriminator_batch(scenes, index, gen, negative):
+    """index: list of (scene, object id); negative: (B,) bool, shift those by 2-15 cm in a random direction."""
+    q, reg = [], []
+    for (s, k), neg in zip(index, negative):
+        sc = scenes[s]
+        x = resample(sc.objects[k], C.OBJ_POINTS, gen)
+        shift = torch.zeros(3)
+        if neg:
+            u = torch.randn(3, generator=gen)
+            lo, hi = C.NEG_SHIFT
+            shift = u / u.norm() * (lo + (hi - lo) * torch.rand(1, generator=gen))
+        x = x + shift
+        c = x.mean(0)
+        rest = sc.points[sc.labels != k]
+        q.append(x - c)
+        reg.append(local_region(rest, c[None], C.SCENE_POINTS_MODEL, gen)[0])
+    return torch.stack(q), torch.stack(reg)
+
+
+def pair_index(scenes):
+    return [(s, r) for s, sc in enumerate(scenes) for r, (i, j) in enumerate(sc.pairs)
+            if i in sc.objects and j in sc.objects]
+
+
+def object_index(scenes):
+    return [(s, k) for s, sc in enumerate(scenes) for k in sc.objects]

@@ -1,0 +1,109 @@
+"""A tiny PointNet++ (Qi et al. 2017) in plain torch, batched over candidates.
+
+    SA(x) : c = FPS(x, M);  N(c) = ballquery(c, r, S);  h_c = max_{p in N(c)} MLP([p - c, f_p])
+    global: h = max_p MLP([p, f_p])
+
+Every function takes a batch (B, N, 3): the planner scores B = 100 candidate
+poses in one call.
+"""
+import torch
+from torch import nn
+
+
+def farthest_point_sample(xyz, m):
+    """(B, N, 3) -> (B, m) indices: each new point is the one farthest from those chosen."""
+    b, n, _ = xyz.shape
+    idx = torch.zeros(b, m, dtype=torch.long, device=xyz.device)
+    dist = torch.full((b, n), float("inf"), device=xyz.device)
+    far = torch.zeros(b, dtype=torch.long, device=xyz.device)     # start at point 0 (deterministic)
+    rows = torch.arange(b, device=xyz.device)
+    for i in range(m):
+        idx[:, i] = far
+        d = ((xyz - xyz[rows, far].unsqueeze(1)) ** 2).sum(-1)
+        dist = torch.minimum(dist, d)
+        far = dist.argmax(-1)
+    return idx
+
+
+def ball_query(xyz, centers, radius, s):
+    """Indices (B, M, s) of up to s points within radius of each centre (the first found, padded)."""
+    n = xyz.shape[1]
+    d2 = torch.cdist(centers, xyz).pow_(2)                        # (B, M, N)
+    key = torch.where(d2 <= radius * radius, torch.arange(n, device=xyz.device), n)
+    idx = key.topk(s, dim=-1, largest=False, sorted=True).values  # the s lowest indices inside the ball
+    first = idx[..., :1]
+    return torch.where(idx == n, first, idx)
+
+
+def gather(x, idx):
+    """x (B, N, C), idx (B, ...) -> (B, ..., C)."""
+    b = x.shape[0]
+    flat = idx.reshape(b, -1)
+    out = torch.gather(x, 1, flat.unsqueeze(-1).expand(-1, -1, x.shape[-1]))
+    return out.reshape(*idx.shape, x.shape[-1])
+
+
+def mlp(sizes, norm=False):
+    """Shared MLP: Linear + ReLU layers (LayerNorm only in the small heads: it is slow on many rows)."""
+    layers = []
+    for a, b in zip(sizes[:-1], sizes[1:]):
+        layers += [nn.Linear(a, b)] + ([nn.LayerNorm(b)] if norm else []) + [nn.ReLU(inplace=True)]
+    return nn.Sequential(*layers)
+
+
+class SetAbstraction(nn.Module):
+    """One SA layer: FPS centres, ball neighbourhoods, shared MLP, max-pool."""
+
+    def __init__(self, m, radius, s, c_in, widths):
+        super().__init__()
+        self.m, self.radius, self.s = m, radius, s
+        self.mlp = mlp([c_in + 3, *widths])
+
+    def forward(self, xyz, feat=None):
+        centers = gather(xyz, farthest_point_sample(xyz, self.m))            # (B, M, 3)
+        nbr = ball_query(xyz, centers, self.radius, self.s)                 # (B, M, S)
+        local = gather(xyz, nbr) - centers.unsqueeze(2)                      # (B, M, S, 3)
+        if feat is not None:
+            local = torch.cat([local, gather(feat, nbr)], -1)
+        return centers, self.mlp(local).max(2).values
+
+
+class PointNet2(nn.Module):
+    """Two SA layers and a global SA layer: (B, N, 3) [+ (B, N, C)] -> (B, out)."""
+
+    def __init__(self, c_in=0, out=128, m=(32, 8), radius=(0.04, 0.1), s=16, widths=((32, 64), (64, 128))):
+        super().__init__()
+        self.sa1 = SetAbstraction(m[0], radius[0], s, c_in, widths[0])
+        self.sa2 = SetAbstraction(m[1], radius[1], s, widths[0][-1], widths[1])
+        self.sa3 = mlp([widths[1][-1] + 3, 128, out])
+
+    def forward(self, xyz, feat=None):
+        c1, f1 = self.sa1(xyz, feat)
+        c2, f2 = self.sa2(c1, f1)
+        return self.sa3(torch.cat([c2, f2], -1)).max(1).values
+
+
+# ------------------------------------------------------------------ the naive reference (benchmark only)
+def naive_farthest_point_sample(xyz, m):
+    """The common public formulation: a Python loop over the batch and over the samples."""
+    out = []
+    for x in xyz:
+        chosen, dist = [0], ((x - x[0]) ** 2).sum(-1)
+        for _ in range(m - 1):
+            nxt = int(dist.argmax())
+            chosen.append(nxt)
+            dist = torch.minimum(dist, ((x - x[nxt]) ** 2).sum(-1))
+        out.append(torch.tensor(chosen))
+    return torch.stack(out)
+
+
+def naive_ball_query(xyz, centers, radius, s):
+    """Full squared-distance matrix, then a full sort of every row."""
+    b, n, _ = xyz.shape
+    d2 = ((centers.unsqueeze(2) - xyz.unsqueeze(1)) ** 2).sum(-1)
+    idx = torch.arange(n).expand(b, centers.shape[1], n).clone()
+    idx[d2 > radius * radius] = n
+    idx = idx.sort(dim=-1).values[..., :s]
+    first = idx[..., :1].expand_as(idx)
+    idx[idx == n] = first[idx == n]
+    return idx

@@ -1,0 +1,165 @@
+"""Training: `python -m toolkit train relation|discriminator|all`.
+
+relation      e, e_Z, p_rho and pi jointly (BCE on predicates + MDN NLL on delta), as the paper
+discriminator f, with negatives made online by shifting the query 2-15 cm
+all           both; with --generate N it first makes fresh train/test datasets
+Progress bars, a fixed seed, resumable state every 200 steps, a training-curve PNG,
+and a checkpoint with metadata (config, data, code version, metrics).
+"""
+import json
+import os
+import sys
+import time
+
+import numpy as np
+import torch
+from torch.nn import functional as F
+
+from . import __version__, checkpoint, dataset
+from . import config as C
+from . import examples as X
+from .models import Discriminator, RelationPrior, mdn_log_prob
+
+DEFAULT_STEPS = {"relation": 1500, "discriminator": 2000}   # our choice: the shipped runs, ~40 min on 2 cores
+BATCH = 64        # our choice
+LR = 1e-3         # our choice (AdamW, cosine decay)
+
+
+def add_arguments(p):
+    p.add_argument("model", choices=["relation", "discriminator", "all"])
+    p.add_argument("--data", default="data/train")
+    p.add_argument("--test", default="data/test", help="held-out scenes for the metrics in the checkpoint")
+    p.add_argument("--out", default="checkpoints")
+    p.add_argument("--steps", type=int, default=None)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--threads", type=int, default=2)
+    p.add_argument("--generate", type=int, default=0, help="first generate this many fresh training scenes")
+    p.add_argument("--no-resume", action="store_true")
+
+
+def _pos_weight(scenes):
+    y = np.concatenate([s.predicates for s in scenes]).astype(float)
+    p = y.mean(0).clip(1e-3, 1)
+    return torch.tensor(np.sqrt((1 - p) / p).clip(1, 5), dtype=torch.float32)   # our choice: sqrt balancing
+
+
+def relation_loss(model, batch, pos_weight):
+    xi, xj, xi_own, xz, rho_in, rho, delta = batch
+    b = xi.shape[0]
+    h = model.e(torch.cat([xi, xj, xi_own]))          # one encoder call for the three object clouds
+    hi, hj, hi_own = h[:b], h[b:2 * b], h[2 * b:]
+    logits = model.p_rho(torch.cat([hi, hj], -1))
+    bce = F.binary_cross_entropy_with_logits(logits, rho, pos_weight=pos_weight)
+    nll = -mdn_log_prob(*model.prior_from_embeddings(hi_own, hj, model.e_z(xz), rho_in), delta).mean()
+    return bce + 0.05 * nll, {"bce": bce.item(), "nll": nll.item()}
+
+
+def discriminator_loss(model, batch):
+    q, reg, y = batch
+    logits = model(q, reg)
+    loss = F.binary_cross_entropy_with_logits(logits, y)
+    return loss, {"bce": loss.item(), "acc": ((logits > 0).float() == y).float().mean().item()}
+
+
+def _batches(name, scenes, gen):
+    if name == "relation":
+        idx = X.pair_index(scenes)
+        while True:
+            pick = torch.randint(len(idx), (BATCH,), generator=gen)
+            yield X.relation_batch(scenes, [idx[i] for i in pick], gen)
+    else:
+        idx = X.object_index(scenes)
+        while True:
+            pick = torch.randint(len(idx), (BATCH,), generator=gen)
+            neg = torch.rand(BATCH, generator=gen) < 0.5
+            q, reg = X.discriminator_batch(scenes, [idx[i] for i in pick], gen, neg)
+            yield q, reg, neg.float()
+
+
+def plot_curve(history, path, title):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    steps = [h["step"] for h in history]
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    for key in history[0]:
+        if key != "step":
+            ax.plot(steps, [h[key] for h in history], label=key)
+    ax.set_xlabel("step"), ax.set_title(title), ax.legend(), ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
+def train_one(name, a):
+    from tqdm import tqdm
+    torch.manual_seed(a.seed)
+    torch.set_num_threads(a.threads)
+    t0 = time.time()
+    recs = dataset.load(a.data)
+    if not recs:
+        raise ValueError(f"{a.data!r} holds no scenes")
+    scenes = [X.to_scene(r) for r in recs]
+    meta_data = json.load(open(os.path.join(a.data, "meta.json")))
+    steps = a.steps or DEFAULT_STEPS[name]
+    model = RelationPrior() if name == "relation" else Discriminator()
+    opt = torch.optim.AdamW(model.parameters(), lr=LR, weight_decay=1e-4)
+    sched = torch.optim.lr_scheduler.OneCycleLR(opt, max_lr=LR, total_steps=steps, pct_start=0.05)
+    gen = torch.Generator().manual_seed(a.seed)
+    os.makedirs(a.out, exist_ok=True)
+    state_path = os.path.join(a.out, f".{name}.state.pt")
+    start, history = 0, []
+    if os.path.exists(state_path) and not a.no_resume:
+        st = torch.load(state_path, weights_only=True)
+        if st["steps"] == steps:
+            model.load_state_dict(st["model"]), opt.load_state_dict(st["opt"]), sched.load_state_dict(st["sched"])
+            gen.set_state(st["gen"])
+            start, history = st["step"], json.loads(st["history"])
+            print(f"resuming {name} at step {start}", file=sys.stderr)
+    pw = _pos_weight(scenes)
+    batches = _batches(name, scenes, gen)
+    model.train()
+    bar = tqdm(range(start, steps), initial=start, total=steps, desc=f"train {name}", file=sys.stderr)
+    running = {}
+    for step in bar:
+        batch = next(batches)
+        loss, logs = relation_loss(model, batch, pw) if name == "relation" else discriminator_loss(model, batch)
+        opt.zero_grad()
+        loss.backward()
+        torch.nn.utils.clip_grad_norm_(model.parameters(), 5.0)
+        opt.step()
+        sched.step()
+        for k, v in logs.items():
+            running[k] = 0.95 * running.get(k, v) + 0.05 * v
+        bar.set_postfix({k: f"{v:.3f}" for k, v in running.items()})
+        if (step + 1) % 25 == 0:
+            history.append({"step": step + 1, **running})
+        if (step + 1) % 200 == 0 or step + 1 == steps:
+            torch.save({"model": model.state_dict(), "opt": opt.state_dict(), "sched": sched.state_dict(),
+                        "gen": gen.get_state(), "step": step + 1, "steps": steps,
+                        "history": json.dumps(history)}, state_path)
+    bar.close()
+    model.eval()
+    metrics = {}
+    meta = {"model": name, "steps": steps, "batch": BATCH, "lr": LR, "seed": a.seed,
+            "data": {"dir": a.data, "scenes": len(scenes), **meta_data}, "train_seconds": round(time.time() - t0, 1),
+            "code_version": __version__, "metrics": metrics,
+            "config": {k: getattr(C, k) for k in ("OBJ_POINTS", "SCENE_POINTS_MODEL", "SCENE_RADIUS", "EMBED", "MDN_K")}}
+    path = os.path.join(a.out, f"{name}.pt")
+    checkpoint.save(path, model, meta)          # saved before the metrics: nothing lost if they fail
+    if a.test and os.path.isdir(a.test):
+        from . import evaluate
+        meta["metrics"] = metrics = evaluate.model_metrics(name, model, a.test)
+        checkpoint.save(path, model, meta)
+    if history:
+        plot_curve(history, os.path.join(a.out, f"{name}_curve.png"), f"{name} training")
+    print(json.dumps({"checkpoint": path, "metrics": metrics, "train_seconds": meta["train_seconds"]}))
+    return path
+
+
+def main(a):
+    if a.generate:
+        dataset.generate(a.data, a.generate, seed=1, workers=os.cpu_count() or 1)
+        dataset.generate(a.test, max(50, a.generate // 12), seed=2, workers=os.cpu_count() or 1)
+    for name in (["relation", "discriminator"] if a.model == "all" else [a.model]):
+        train_one(name, a)
