@@ -32,6 +32,7 @@ def build_kitchen(drawer_open=False, big_box=False):
     root.option.timestep = C.TIMESTEP
     root.option.cone = "elliptic"
     root.option.integrator = "implicitfast"   # stable with stiff position servos
+    root.option.flag.multiccd = "enable"   # several contacts between convex meshes: stable stacks
     root.option.impratio = 10   # our choice: stiffer friction cones so grasps hold
     root.visual.headlight.ambient = (0.45, 0.45, 0.45)
     root.visual.headlight.diffuse = (0.5, 0.5, 0.5)

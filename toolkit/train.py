@@ -20,7 +20,7 @@ from . import config as C
 from . import examples as X
 from .models import Discriminator, RelationPrior, mdn_log_prob
 
-DEFAULT_STEPS = {"relation": 5000, "discriminator": 5000}   # our choice: the shipped runs (about 45 min on 2 cores)
+DEFAULT_STEPS = {"relation": 3000, "discriminator": 3000}   # our choice: the shipped runs (about 35 min on 2 cores)
 BATCH = 64        # our choice
 LR = 1e-3         # our choice (AdamW, cosine decay)
 

@@ -141,11 +141,14 @@ def step(world, n=1):
     mujoco.mj_forward(world.model, world.data)
 
 
-def settle(world, max_steps=C.SETTLE_MAX_STEPS, min_steps=150):
-    """Run physics until every object is slower than SETTLE_VEL; True if it settled."""
+def settle(world, max_steps=C.SETTLE_MAX_STEPS, min_steps=200, calm_checks=3):
+    """Run physics until every object stays slower than SETTLE_VEL for `calm_checks` checks
+    50 steps apart (a momentary stop, e.g. balanced on an edge, does not count); True if it settled."""
+    calm = 0
     for i in range(0, max_steps, 50):
         step(world, 50)
-        if i + 50 >= min_steps and world.object_speeds().max(initial=0) < C.SETTLE_VEL:
+        calm = calm + 1 if world.object_speeds().max(initial=0) < C.SETTLE_VEL else 0
+        if i + 50 >= min_steps and calm >= calm_checks:
             return True
     return False
 
@@ -173,7 +176,7 @@ def sample_spec(rng, n_objects=None, families=objects.FAMILIES, held_out=(), dra
         r, yaw = _footprint_radius(obj), rng.uniform(-np.pi, np.pi)
         for _ in range(40):
             u = rng.random()
-            flats = [p for p in placed if p[5] and p[2] > 0.6 * r]
+            flats = [p for p in placed if p[5] and p[7] > 0.8 * r]     # a support wide enough for this object
             if drawer_open and u < C.P_IN_DRAWER:
                 (x0, x1), (y0, y1), (zf, _) = kitchen.drawer_box(True)
                 x0, x1 = x0, min(x1, C.COUNTER_X[0] - 0.01)        # the visible part of the drawer
@@ -201,7 +204,8 @@ def sample_spec(rng, n_objects=None, families=objects.FAMILIES, held_out=(), dra
                 continue
             if z != C.COUNTER_TOP_Z and z < C.COUNTER_TOP_Z and obj.height > C.DRAWER_DEPTH + 0.15:
                 continue
-            placed.append((x, y, r, z, z + obj.height, obj.family in objects.FLAT_TOPPED, k))
+            half_min = 0.5 * float(min(obj.extents[:2]))
+            placed.append((x, y, r, z, z + obj.height, obj.family in objects.FLAT_TOPPED, k, half_min))
             objs.append(obj)
             poses.append((x, y, z + 0.002, yaw))
             break
@@ -213,11 +217,18 @@ def _valid(world):
     for k in range(1, world.n_objects + 1):
         p, R = world.object_pose(k)
         p0 = world.spec.poses[k - 1]
-        if p[2] < C.COUNTER_TOP_Z - C.DRAWER_DEPTH - 0.1 or np.hypot(*(p[:2] - p0[:2])) > 0.06:
-            return False
+        if np.hypot(*(p[:2] - p0[:2])) > 0.06 or abs(p[2] - p0[2]) > 0.01:
+            return False   # slid away, fell, or sank into its support: not the configuration we built
         if R[2, 2] < 0.95:     # tipped over: not the stable configuration we asked for
             return False
     return True
+
+
+def _stays_put(world, steps=250, tol=0.002):
+    """No object moves more than 2 mm in 250 further steps (then the state is kept)."""
+    before = world.data.xpos[world.body_ids].copy()
+    step(world, steps)
+    return float(np.linalg.norm(world.data.xpos[world.body_ids] - before, axis=1).max(initial=0)) < tol
 
 
 def random_world(seed, max_tries=20, **kw):
@@ -228,6 +239,6 @@ def random_world(seed, max_tries=20, **kw):
         if spec.poses.shape[0] < 2:
             continue
         world = build_world(spec)
-        if settle(world) and _valid(world):
+        if settle(world) and _valid(world) and _stays_put(world):
             return world
     raise RuntimeError(f"scene seed {seed}: no stable scene in {max_tries} draws")
