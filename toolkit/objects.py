@@ -60,6 +60,20 @@ def _cup(r, h, wall=0.006, base=0.008):
     return _revolve([(0, 0), (r, 0), (r, h), (r - wall, h), (r - wall, base), (0, base)])
 
 
+def _cup_walls(r, h, wall=0.006, base=0.008, n=12):
+    """An open cup as convex pieces (a base disk and n wall slabs), so a finger fits inside it
+    in MuJoCo, which collides with each piece's convex hull.  Used by the held-out mug and pitcher."""
+    parts = [_cylinder(r, base)]
+    chord = 2 * r * np.tan(np.pi / n) * 1.02
+    for k in range(n):
+        a = 2 * np.pi * k / n
+        slab = trimesh.creation.box((wall, chord, h - base))
+        slab.apply_transform(trimesh.transformations.rotation_matrix(a, (0, 0, 1)))
+        slab.apply_translation(((r - wall / 2) * np.cos(a), (r - wall / 2) * np.sin(a), base + (h - base) / 2))
+        parts.append(slab)
+    return parts
+
+
 def _handle(r, h, thick=0.012):
     """A mug handle: a loop of four boxes on the +x side (ring of small convex parts)."""
     width, reach = 0.018, 0.028 + 0.1 * r
@@ -118,7 +132,7 @@ def make_held_out(name):
     elif name == "cookie_box":
         parts, rgba, mass = [_box(0.16, 0.06, 0.21)], (0.85, 0.7, 0.3, 1), 0.4
     elif name == "red_mug":
-        parts, rgba, mass = [_cup(0.04, 0.08)] + _handle(0.04, 0.08), (0.8, 0.1, 0.1, 1), 0.25
+        parts, rgba, mass = _cup_walls(0.04, 0.08) + _handle(0.04, 0.08), (0.8, 0.1, 0.1, 1), 0.25
     elif name == "juice_carton":
         parts, rgba, mass = [_box(0.07, 0.07, 0.2)], (0.3, 0.7, 0.3, 1), 0.45
     elif name == "macaroni_box":
@@ -130,7 +144,7 @@ def make_held_out(name):
         m.apply_scale((1.0, 0.65, 1.0))
         parts, rgba, mass = [m], (0.95, 0.85, 0.1, 1), 0.4
     elif name == "large_pitcher":
-        parts, rgba, mass = [_cup(0.07, 0.24)] + _handle(0.07, 0.24, 0.014), (0.2, 0.5, 0.9, 1), 0.5
+        parts, rgba, mass = _cup_walls(0.07, 0.24, 0.007, 0.01, 16) + _handle(0.07, 0.24, 0.014), (0.2, 0.5, 0.9, 1), 0.5
     else:
         raise ValueError(f"unknown held-out object {name!r}; choose from {', '.join(HELD_OUT)}")
     return ObjectSpec(name, name, parts, rgba, mass)

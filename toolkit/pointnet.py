@@ -11,17 +11,19 @@ from torch import nn
 
 
 def farthest_point_sample(xyz, m):
-    """(B, N, 3) -> (B, m) indices: each new point is the one farthest from those chosen."""
+    """(B, N, 3) -> (B, m) indices: each new point is the one farthest from those chosen.
+    Coordinates are kept as three (B, N) planes: a reduction over a last axis of size 3 is slow."""
     b, n, _ = xyz.shape
-    idx = torch.zeros(b, m, dtype=torch.long, device=xyz.device)
+    planes = xyz.permute(2, 0, 1).contiguous()                      # (3, B, N)
+    idx = torch.empty(b, m, dtype=torch.long, device=xyz.device)
     dist = torch.full((b, n), float("inf"), device=xyz.device)
-    far = torch.zeros(b, dtype=torch.long, device=xyz.device)     # start at point 0 (deterministic)
-    rows = torch.arange(b, device=xyz.device)
+    far = torch.zeros(b, 1, dtype=torch.long, device=xyz.device)    # start at point 0 (deterministic)
+    x, y, z = planes
     for i in range(m):
-        idx[:, i] = far
-        d = ((xyz - xyz[rows, far].unsqueeze(1)) ** 2).sum(-1)
-        dist = torch.minimum(dist, d)
-        far = dist.argmax(-1)
+        idx[:, i:i + 1] = far
+        d = (x - x.gather(1, far)).square_() + (y - y.gather(1, far)).square_() + (z - z.gather(1, far)).square_()
+        torch.minimum(dist, d, out=dist)
+        far = dist.argmax(1, keepdim=True)
     return idx
 
 

@@ -1,0 +1,81 @@
+import base64
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+import urllib.request
+
+import numpy as np
+import pytest
+import umsgpack
+
+from toolkit import sensing, viewer, world as W
+
+CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
+
+
+def page_commands(html):
+    blobs = re.search(r"var commands = (\[.*?\]);", html, re.S).group(1)
+    return [umsgpack.unpackb(base64.b64decode(b)) for b in re.findall(r"'([A-Za-z0-9+/=]+)'", blobs)]
+
+
+def recorded_page(path, steps=3):
+    w = W.random_world(2)
+    with sensing.Sensor(w) as s:
+        obs = s.observe()
+    v = viewer.Viewer(title="test")
+    v.look_at()
+    v.world(w)
+    keep = obs.points[:, 2] > -0.3
+    for n in range(steps):
+        v.step(f"step {n}")
+        v.cloud(f"cloud/{n}", obs.points[keep], obs.labels[keep], size=0.012)
+    v.save_html(str(path))
+    return v, obs
+
+
+def test_recorded_page_has_one_frame_per_step(tmp_path):
+    v, _ = recorded_page(tmp_path / "p.html", steps=4)
+    html = open(tmp_path / "p.html").read()
+    assert "MeshCat.Viewer" in html and "<script src" not in html     # self-contained
+    anim = [c for c in page_commands(html) if c["type"] == "set_animation"]
+    assert len(anim) == 1
+    times = {k["time"] for clip in anim[0]["animations"] for t in clip["clip"]["tracks"] for k in t["keys"]}
+    assert max(times) + 1 == 4 == v.n_frames
+
+
+@pytest.mark.skipif(CHROMIUM is None, reason="chromium is not installed (.ci/run installs it)")
+def test_browser_shows_the_scene(tmp_path):
+    recorded_page(tmp_path / "p.html", steps=1)
+    shot = tmp_path / "shot.png"
+    subprocess.run([CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
+                    "--no-first-run", "--disable-component-update", "--disable-sync", "--enable-unsafe-swiftshader",
+                    "--use-angle=swiftshader", f"--user-data-dir={tmp_path / 'profile'}", "--window-size=800,600",
+                    "--virtual-time-budget=8000", f"--screenshot={shot}", f"file://{tmp_path / 'p.html'}"],
+                   capture_output=True, timeout=120)
+    import cv2
+    img = cv2.imread(str(shot))[..., ::-1].astype(int)
+    assert img.std() > 10                                   # not blank
+    found = 0
+    for rgb in (255 * viewer.PALETTE[1:6]).astype(int):
+        found += (np.abs(img - rgb).max(-1) < 40).sum() > 20
+    assert found >= 2, "segment colours missing from the screenshot"
+
+
+def test_live_server_starts_on_loopback_and_stops(tmp_path):
+    v = viewer.Viewer(live=True, port=7311)
+    pid = v.proc.pid
+    port = int(re.search(r":(\d+)/", v.url).group(1))
+    assert v.url.startswith("http://127.0.0.1:")
+    assert urllib.request.urlopen(v.url, timeout=10).status == 200
+    listen = [l.split() for l in open("/proc/net/tcp").read().splitlines()[1:]]
+    local = [l[1] for l in listen if l[3] == "0A" and int(l[1].split(":")[1], 16) == port]
+    assert local and all(a.split(":")[0] == "0100007F" for a in local)      # 127.0.0.1 only
+    v.points("p", np.zeros((3, 3)), np.ones((3, 3)))
+    v.close()
+    time.sleep(0.2)
+    assert not os.path.exists(f"/proc/{pid}") or open(f"/proc/{pid}/stat").read().split()[2] == "Z"
+    with pytest.raises(Exception):
+        urllib.request.urlopen(v.url, timeout=2)

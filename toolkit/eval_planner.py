@@ -1,0 +1,160 @@
+"""Table 1 and Figure 4 in simulation.
+
+Scenes: random kitchens with held-out objects on the counter or in the open top drawer,
+a random query/anchor pair and a random goal from in_front_of, behind, left_of, right_of.
+A plan is executed by moving the query to the planned pose in MuJoCo and running 500
+physics steps; the ground-truth rules then judge the goal, and the centre's motion stability.
+"""
+import json
+import os
+import sys
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+
+from . import config as C
+from . import objects, parts, predicates as P, sensing, world as W
+from .placement import teleport_and_settle
+from .planner import Problem, find_placement
+
+GOALS = ("in_front_of", "behind", "left_of", "right_of")
+
+
+@dataclass
+class EvalScene:
+    world: object
+    obs: object
+    query: int
+    anchor: int
+    goal: tuple
+    seed: int
+
+    @property
+    def problem(self):
+        return Problem(self.obs.points, self.obs.labels, self.query, self.anchor, self.goal, self.obs.camera)
+
+
+def eval_scene(seed, big_box=False):
+    """A held-out-object kitchen scene with a query, an anchor and a goal (same seed, same scene)."""
+    rng = np.random.default_rng([seed, 77])
+    n = int(rng.integers(C.MIN_OBJECTS, C.MAX_OBJECTS + 1))
+    names = tuple(rng.choice(objects.HELD_OUT, n, replace=False))
+    world = W.random_world(10_000 + seed, held_out=names, big_box=big_box, n_objects=n)
+    with sensing.Sensor(world) as s:
+        obs = s.observe(noise=True, rng=np.random.default_rng([seed, 1]))
+    pairs = P.visible_pairs(obs.labels, world.n_objects)
+    gt = P.ground_truth(world, pairs)
+    supports = {j for (i, j), row in zip(pairs, gt) if row[P.INDEX["above"]]}
+    carried = {i for (i, j), row in zip(pairs, gt) if row[P.INDEX["above"]]}
+    cands = [(i, j) for i, j in pairs if i not in supports and j not in carried]
+    if not cands:
+        cands = pairs
+    if not cands:
+        raise RuntimeError(f"eval scene {seed}: fewer than two visible objects")
+    i, j = cands[rng.integers(len(cands))]
+    goal = (GOALS[rng.integers(len(GOALS))],)
+    return EvalScene(world, obs, int(i), int(j), goal, seed)
+
+
+def judge(scene, result, rel_model, disc):
+    """The four columns of Table 1 for one plan."""
+    if not result.found:
+        return {"found_predicates": False, "found_realistic": False, "successful": False, "stable": False,
+                "moved": None, "realism": None}
+    ctx_parts = parts.preset("full_lf100", rel_model, disc)
+    from .planner import make_context, score
+    ctx = make_context(scene.problem, seed=scene.seed)
+    delta = torch.as_tensor(result.delta, dtype=torch.float32)[None]
+    _, f, gp, _, _ = score(ctx, ctx_parts, delta, scene.obs.camera)
+    out = teleport_and_settle(scene.world, scene.query, scene.anchor, scene.goal, result.delta, result.o_j,
+                              result.query_centroid)
+    return {"found_predicates": bool(gp[0] > C.EPS_RHO), "found_realistic": bool(f[0] > C.EPS_F),
+            "successful": out.goal_holds and out.stable, "stable": out.stable, "moved": out.moved,
+            "realism": float(f[0])}
+
+
+def table1(a):
+    from tqdm import tqdm
+    from .evaluate import load_models
+    torch.set_num_threads(2)
+    n = a.scenes or (5 if C.QUICK else 100)
+    rel, disc = load_models(a.checkpoints)
+    names = [a.preset] if a.preset else list(parts.PRESETS)
+    rows = {p: [] for p in names}
+    times = {p: [] for p in names}
+    for s in tqdm(range(n), desc="table1 scenes", file=sys.stderr):
+        scene = eval_scene(a.seed * 100_000 + s)
+        for p in names:
+            res = find_placement(scene.problem, parts.preset(p, rel, disc), seed=s)
+            rows[p].append(judge(scene, res, rel, disc))
+            times[p].append(res.seconds)
+    keys = ("found_predicates", "found_realistic", "successful", "stable")
+    out = {"scenes": n, "variants": {p: {k: float(np.mean([r[k] for r in rows[p]])) for k in keys} for p in names},
+           "plan_seconds_median": {p: float(np.median(times[p])) for p in names},
+           "paper": {p: dict(zip(keys, [v / 100 for v in parts.PAPER_T1[p]])) for p in names}}
+    os.makedirs(a.out, exist_ok=True)
+    json.dump({**out, "rows": rows}, open(os.path.join(a.out, "table1.json"), "w"), indent=1)
+    if a.json:
+        print(json.dumps(out))
+        return
+    print(f"Table 1 on {n} scenes (ours [paper], % of scenes)")
+    print(f"{'variant':18s}" + "".join(f"{k:>22s}" for k in keys))
+    for p in names:
+        print(f"{p:18s}" + "".join(f"{100 * out['variants'][p][k]:>15.0f} [{parts.PAPER_T1[p][i]:>3d}]"
+                                   for i, k in enumerate(keys)))
+
+
+def fig4(a):
+    from scipy.stats import pearsonr
+    from tqdm import tqdm
+    from .evaluate import load_models
+    torch.set_num_threads(2)
+    n = a.scenes or (5 if C.QUICK else 100)
+    rel, disc = load_models(a.checkpoints)
+    full = parts.preset("full_lf100", rel, disc)
+    samples, planned = [], []
+    found_stable = found_both = 0
+    from .planner import make_context, score
+    for s in tqdm(range(n), desc="fig4 scenes", file=sys.stderr):
+        scene = eval_scene(a.seed * 100_000 + 50_000 + s)
+        ctx = make_context(scene.problem, seed=s)
+        delta = full.sampler.sample(ctx, 1)                      # one random prior sample
+        _, f, _, _, _ = score(ctx, full, delta, scene.obs.camera)
+        o = teleport_and_settle(scene.world, scene.query, scene.anchor, scene.goal, delta[0].numpy(),
+                                ctx.o_j.numpy(), ctx.query.mean(0).numpy())
+        samples.append((o.moved, float(f[0])))
+        res = find_placement(scene.problem, full, seed=s)
+        if res.found:
+            o = teleport_and_settle(scene.world, scene.query, scene.anchor, scene.goal, res.delta, res.o_j,
+                                    res.query_centroid)
+            planned.append((o.moved, res.realism))
+            found_stable += o.stable
+            found_both += o.stable and o.goal_holds
+    S, Pl = np.array(samples), np.array(planned).reshape(-1, 2)
+    S, Pl = S[S[:, 0] < 0.5], Pl[Pl[:, 0] < 0.5]          # the paper drops outliers moved >= 0.5 m
+    rs, ps = pearsonr(S[:, 0], S[:, 1]) if len(S) > 2 and S[:, 1].std() > 0 else (float("nan"), float("nan"))
+    rp, pp = pearsonr(Pl[:, 0], Pl[:, 1]) if len(Pl) > 2 and Pl[:, 1].std() > 0 else (float("nan"), float("nan"))
+    os.makedirs(a.out, exist_ok=True)
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.scatter(S[:, 0], S[:, 1], s=12, c="tab:blue", label=f"random prior samples (r={rs:.3f})")
+    ax.scatter(Pl[:, 0], Pl[:, 1], s=40, c="tab:red", marker="*", label=f"planned (r={rp:.3f})")
+    ax.set_xlabel("distance moved after placement (m)"), ax.set_ylabel("discriminator score f")
+    ax.legend(), ax.grid(alpha=0.3), fig.tight_layout()
+    png = os.path.join(a.out, "fig4.png")
+    fig.savefig(png, dpi=100)
+    plt.close(fig)
+    out = {"scenes": n, "r_samples": float(rs), "p_samples": float(ps), "r_planned": float(rp), "p_planned": float(pp),
+           "stable_found": found_stable / n, "stable_and_predicates": found_both / n, "plot": png,
+           "paper": {"r_samples": -0.147, "p_samples": 0.161, "r_planned": -0.278, "p_planned": 0.006,
+                     "stable_found": 0.95, "stable_and_predicates": 0.90}}
+    if a.json:
+        print(json.dumps(out))
+        return
+    print(f"Figure 4 on {n} scenes: r_samples {rs:.3f} (p {ps:.3g}) [paper -0.147, p 0.161]; "
+          f"r_planned {rp:.3f} (p {pp:.3g}) [paper -0.278, p 0.006]")
+    print(f"stable pose found in {100 * found_stable / n:.0f}% [95], and predicates too in {100 * found_both / n:.0f}% [90]")
+    print(f"scatter plot: {png}")

@@ -1,0 +1,132 @@
+"""Pick and place executed by the Panda in MuJoCo: the actuators track ruckig trajectories
+between placo IK waypoints; the fingers close on the object and hold it by friction alone;
+the object is released 2 cm above its planned pose and left to settle.  Outcomes are measured.
+
+waypoints: observe -> home -> pregrasp -> grasp | close | lift -> standoff (10 cm above the
+placement) -> release (2 cm above, paper) | open | retreat -> home
+"""
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+
+from . import config as C
+from . import grasp as G
+from . import predicates as P
+from .trajectory import chain
+from .transform import body_pose_after
+
+LIFT = 0.10        # our choice: lift 10 cm after grasping
+STANDOFF = 0.10    # issue 6: a standoff 10 cm above the planned placement
+RELEASE = 0.02     # paper: release 2 cm above the predicted pose
+FRAME_EVERY = 25   # record a viewer frame every 25 physics steps (20 frames per simulated second)
+
+
+@dataclass
+class Execution:
+    planned: bool = True
+    grasped: bool = False
+    placed: bool = False
+    reason: str = ""
+    grasp: object = None
+    waypoints: dict = field(default_factory=dict)
+    frames: list = field(default_factory=list)      # qpos snapshots for the viewer
+    moved: float = float("nan")                      # distance of the settled object from its planned pose
+    goal_holds: bool = False
+
+
+def placement_motion(delta, o_i, o_j):
+    """The rigid motion M(delta) as a 4x4: p -> R_z(dyaw)(p - o_i) + o_j + delta_xyz."""
+    c, s = np.cos(delta[3]), np.sin(delta[3])
+    R = np.array([[c, -s, 0], [s, c, 0], [0, 0, 1.0]])
+    M = np.eye(4)
+    M[:3, :3] = R
+    M[:3, 3] = np.asarray(o_j) + np.asarray(delta[:3]) - R @ np.asarray(o_i)
+    return M
+
+
+def _run(world, q_traj, finger, ex, record=True):
+    for n, q in enumerate(q_traj):
+        world.data.ctrl[:7] = q
+        world.data.ctrl[7:9] = finger
+        mujoco.mj_step(world.model, world.data)
+        if record and n % FRAME_EVERY == 0:
+            ex.frames.append(world.data.qpos.copy())
+
+
+def _hold(world, finger, seconds, ex):
+    q = world.data.ctrl[:7].copy()
+    _run(world, np.repeat(q[None], int(seconds / C.TIMESTEP), 0), finger, ex)
+
+
+def pick_and_place(world, problem, result, ik, goal=None):
+    """Execute a planned placement (planner result) of problem.query; measure grasp and placement."""
+    ex = Execution()
+    goal = goal or problem.goal
+    lab = problem.labels
+    cloud = problem.points[lab == problem.query]
+    scene = problem.points[lab != problem.query]
+    q_obs = world.data.qpos[world.arm_qpos].copy()
+    q_home = np.array(C.PANDA_HOME)
+    support = cloud[:, 2].min()
+    grasps = G.plan_grasps(cloud, scene, ik, q_home, support_z=support)
+    if not grasps:
+        ex.planned, ex.reason = False, "no collision-free reachable grasp"
+        return ex
+    M = placement_motion(result.delta, cloud.mean(0), result.o_j)
+    chosen = None
+    for g, q_pre, q_grasp in grasps:
+        T_lift = g.T.copy()
+        T_lift[2, 3] += LIFT
+        T_place = M @ g.T
+        T_release, T_standoff = T_place.copy(), T_place.copy()
+        T_release[2, 3] += RELEASE
+        T_standoff[2, 3] += STANDOFF
+        T_retreat = T_release.copy()
+        T_retreat[:3, 3] -= PREGRASP_BACK * T_release[:3, 2]
+        sol = {}
+        seed = q_grasp
+        for name, T in (("lift", T_lift), ("standoff", T_standoff), ("release", T_release), ("retreat", T_retreat)):
+            r = ik.solve(T, seed)
+            if not r.ok:
+                break
+            sol[name], seed = r.q, r.q
+        if len(sol) == 4:
+            chosen = (g, q_pre, q_grasp, sol)
+            break
+    if chosen is None:
+        ex.planned, ex.reason = False, "placement pose unreachable for every grasp"
+        return ex
+    g, q_pre, q_grasp, sol = chosen
+    ex.grasp = g
+    ex.waypoints = {"observe": q_obs, "home": q_home, "pregrasp": q_pre, "grasp": q_grasp, **sol}
+    b = world.body_ids[problem.query - 1]
+    com0 = world.data.xipos[b].copy()
+    z0 = com0[2]
+    # --- pick
+    _run(world, chain([q_obs, q_home, q_pre, q_grasp]).q, 0.04, ex)
+    _hold(world, 0.0, 0.6, ex)                                   # close the fingers
+    _run(world, chain([q_grasp, sol["lift"]]).q, 0.0, ex)
+    tcp = world.data.site_xpos[world.model.site("panda/tcp").id]
+    ex.grasped = bool(world.data.xipos[b, 2] - z0 > 0.5 * LIFT and np.linalg.norm(world.data.xipos[b] - tcp) < 0.1)
+    if not ex.grasped:
+        ex.reason = "the object was not lifted with the hand"
+        _run(world, chain([sol["lift"], q_home]).q, 0.04, ex)
+        return ex
+    # --- place
+    _run(world, chain([sol["lift"], sol["standoff"], sol["release"]]).q, 0.0, ex)
+    _hold(world, 0.04, 0.5, ex)                                  # open: release 2 cm above the pose
+    _run(world, chain([sol["release"], sol["retreat"], q_home]).q, 0.04, ex)
+    _hold(world, 0.04, C.EVAL_SETTLE_STEPS * C.TIMESTEP, ex)     # let it settle
+    mujoco.mj_forward(world.model, world.data)
+    truth = P.ground_truth(world, [(problem.query, problem.anchor)])[0]
+    ex.goal_holds = bool(all(truth[P.INDEX[p]] for p in goal))
+    target = M[:3, :3] @ com0 + M[:3, 3]            # where the planned motion puts the centre of mass
+    ex.moved = float(np.linalg.norm(world.data.xipos[b] - target))
+    ex.placed = ex.goal_holds and ex.moved < C.STABLE_DIST
+    ex.reason = "ok" if ex.placed else ("goal does not hold after settling" if not ex.goal_holds else
+                                       "the object ended more than 5 cm from its planned pose")
+    return ex
+
+
+PREGRASP_BACK = G.PREGRASP

@@ -1,0 +1,150 @@
+"""Algorithm 1: placement planning by CEM with rejection sampling.
+
+    minimise  c(delta) = lambda_f ||1 - f(x_i (+) delta, Z')|| + lambda_rho ||p_rho(x_i (+) delta, x_j) - rho_ij||   (Eq. 1)
+    s.t.      Z' = T(Z, x_i (+) delta)        (Eq. 2, by construction)
+              f > eps_f                        (Eq. 3)
+              p_rho[rho_ij] > eps_rho          (Eq. 4)
+              Pi(x_i (+) delta) = 1            (Eq. 5, the placed object is in the camera's view)
+
+Iteration 0 samples delta from the prior pi, later ones from the Gaussian N(mu', Sigma')
+fitted to the previous iteration's N_elite lowest-cost feasible samples.  Every candidate
+of a batch is scored in one batched call.  Every iteration is kept for the viewer.
+"""
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+import torch
+
+from . import config as C
+from . import predicates as P
+from .models import resample
+from .parts import Context
+from .transform import place
+
+
+@dataclass
+class Problem:
+    points: np.ndarray        # (N, 3) segmented scene cloud Z
+    labels: np.ndarray        # (N,)
+    query: int                # segment id of x_i
+    anchor: int               # segment id of x_j
+    goal: tuple               # predicate names that must hold, e.g. ("right_of",)
+    camera: object            # sensing.Camera, for Pi
+
+
+@dataclass
+class Iteration:
+    samples: np.ndarray       # (M, 4) every delta drawn this iteration
+    feasible: np.ndarray      # (M,) bool: passed Eqs. 3-5
+    realism: np.ndarray       # (M,) f
+    goal_prob: np.ndarray     # (M,) min over goal predicates of p_rho
+    cost: np.ndarray          # (M,) Eq. 1 (inf where infeasible)
+    elites: np.ndarray        # indices into samples
+    mean: np.ndarray          # (4,) fitted surrogate
+    std: np.ndarray           # (4,)
+
+
+@dataclass
+class PlanResult:
+    delta: np.ndarray | None  # best feasible delta, or None
+    reason: str               # "ok", "no feasible sample", "time budget spent"
+    cost: float
+    realism: float
+    goal_prob: float
+    placed: np.ndarray | None # (Nq, 3) x_i (+) delta
+    iterations: list = field(default_factory=list)
+    seconds: float = 0.0
+    o_j: np.ndarray = None
+    query_centroid: np.ndarray = None
+
+    @property
+    def found(self):
+        return self.delta is not None
+
+
+def make_context(problem, seed=0):
+    gen = torch.Generator().manual_seed(seed)
+    pts = torch.as_tensor(problem.points, dtype=torch.float32)
+    lab = torch.as_tensor(problem.labels)
+    q, a = pts[lab == problem.query], pts[lab == problem.anchor]
+    if len(q) < C.MIN_VISIBLE_POINTS or len(a) < C.MIN_VISIBLE_POINTS:
+        raise ValueError(f"query {problem.query} or anchor {problem.anchor} is not visible in the cloud")
+    for g in problem.goal:
+        if g not in P.INDEX:
+            raise ValueError(f"unknown predicate {g!r}; choose from {', '.join(P.PREDICATES)}")
+    goal = torch.zeros(len(P.PREDICATES))
+    idx = torch.tensor([P.INDEX[g] for g in problem.goal], dtype=torch.long)
+    goal[idx] = 1
+    rest = pts[lab != problem.query]
+    rest = rest[torch.randperm(len(rest), generator=gen)[:3000]]     # our choice: 3000 scene points suffice
+    return Context(resample(q, C.OBJ_POINTS, gen), resample(a, C.OBJ_POINTS, gen), a.mean(0), rest, goal, idx, gen)
+
+
+def score(ctx, parts, delta, camera):
+    """Eqs. 1, 3-5 for a batch of deltas, in one batched call of each model."""
+    moved = place(ctx.query, ctx.o_j, delta)                           # (B, N, 3)
+    f = parts.realism(ctx, moved, delta)
+    rho = parts.predicates(ctx, moved)                                 # (B, 10)
+    goal_p = rho[:, ctx.goal_idx].min(1).values
+    in_view = torch.as_tensor(camera.in_view(moved.reshape(-1, 3).numpy()).reshape(moved.shape[:2]).all(1))
+    eps_f = -1.0 if getattr(parts.realism, "disabled", False) else C.EPS_F
+    feasible = (f > eps_f) & (goal_p > C.EPS_RHO) & in_view
+    cost = parts.lambda_f * (1 - f).abs() + parts.lambda_rho * (rho[:, ctx.goal_idx] - 1).norm(dim=1)
+    return moved, f, goal_p, feasible, cost
+
+
+def fit_gaussian(elites):
+    """Mean and std of the elite deltas (circular mean for yaw), with a floor on the spread."""
+    mu = elites.mean(0)
+    mu[3] = torch.atan2(torch.sin(elites[:, 3]).mean(), torch.cos(elites[:, 3]).mean())
+    r = elites - mu
+    r[:, 3] = torch.atan2(torch.sin(r[:, 3]), torch.cos(r[:, 3]))
+    std = r.pow(2).mean(0).sqrt().clamp(min=torch.tensor([0.005, 0.005, 0.003, 0.05]))   # our choice of floors
+    return mu, std
+
+
+def find_placement(problem, parts, seed=0, iters=C.N_ITERS, batch=C.BATCH, n_elite=C.N_ELITE,
+                   budget=C.TIME_BUDGET, max_draws=C.MAX_DRAWS):
+    """FINDPLACEMENT of Algorithm 1. Returns the lowest-cost feasible delta seen, or None with the reason."""
+    t0 = time.perf_counter()
+    ctx = make_context(problem, seed)
+    best, history, reason = None, [], "no feasible sample"
+    mu = std = None
+    draws = 0
+    for s in range(iters):
+        rows = []
+        n_ok = 0
+        while n_ok < batch and draws < max_draws:
+            if time.perf_counter() - t0 > budget:
+                reason = "time budget spent" if best is None else reason
+                break
+            draws += 1
+            if s == 0 or mu is None:
+                delta = parts.sampler.sample(ctx, batch)                    # line 6: delta ~ pi
+            else:
+                delta = mu + std * torch.randn(batch, 4, generator=ctx.gen)  # line 8: delta ~ N(mu', Sigma')
+                delta[:, 3] = torch.atan2(torch.sin(delta[:, 3]), torch.cos(delta[:, 3]))
+            moved, f, gp, ok, cost = score(ctx, parts, delta, problem.camera)
+            rows.append((delta, f, gp, ok, cost, moved))
+            n_ok += int(ok.sum())
+        if not rows:
+            break
+        delta, f, gp, ok, cost = (torch.cat([r[k] for r in rows]) for k in range(5))
+        moved = torch.cat([r[5] for r in rows])
+        cost = torch.where(ok, cost, torch.full_like(cost, float("inf")))
+        if ok.any():
+            order = torch.argsort(cost)[: min(n_elite, int(ok.sum()))]    # lines 15-16
+            mu, std = fit_gaussian(delta[order])                          # line 17
+            i = int(order[0])
+            if best is None or cost[i] < best[0]:
+                best = (float(cost[i]), delta[i].clone(), float(f[i]), float(gp[i]), moved[i].clone())
+        else:
+            order = torch.zeros(0, dtype=torch.long)
+        history.append(Iteration(delta.numpy(), ok.numpy(), f.numpy(), gp.numpy(), cost.numpy(), order.numpy(),
+                                 None if mu is None else mu.numpy().copy(), None if std is None else std.numpy().copy()))
+    seconds = time.perf_counter() - t0
+    common = dict(iterations=history, seconds=seconds, o_j=ctx.o_j.numpy(), query_centroid=ctx.query.mean(0).numpy())
+    if best is None:
+        return PlanResult(None, reason, float("inf"), 0.0, 0.0, None, **common)
+    return PlanResult(best[1].numpy(), "ok", best[0], best[2], best[3], best[4].numpy(), **common)
