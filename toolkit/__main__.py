@@ -66,6 +66,8 @@ def main(argv=None):
     d.add_argument("--seed", type=int, default=0)
     d.add_argument("--port", type=int, default=7000)
     d.add_argument("--json", action="store_true")
+    d.add_argument("--goal", default=None, help="comma-separated goal predicates (default: a random direction)")
+    d.add_argument("--checkpoints", default="checkpoints")
     d.set_defaults(fn=_lazy("demo", "main"))
 
     for name, module, fn, helptext in _extra_commands():

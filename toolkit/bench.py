@@ -7,7 +7,8 @@ import time
 def bench_datagen(a):
     """Scenes per second for 1 and 2 workers (fresh folders, same seed)."""
     from . import dataset
-    n = a.scenes or 40
+    from . import config
+    n = a.scenes or (4 if config.QUICK else 40)
     out = {}
     for w in (1, 2):
         with tempfile.TemporaryDirectory() as d:

@@ -35,12 +35,18 @@ class EvalScene:
         return Problem(self.obs.points, self.obs.labels, self.query, self.anchor, self.goal, self.obs.camera)
 
 
-def eval_scene(seed, big_box=False):
-    """A held-out-object kitchen scene with a query, an anchor and a goal (same seed, same scene)."""
+def eval_scene(seed, big_box=False, query_name=None, drawer_open=None):
+    """A held-out-object kitchen scene with a query, an anchor and a goal (same seed, same scene).
+    With query_name, that object is the query (Table 3) and the drawer is closed unless asked."""
     rng = np.random.default_rng([seed, 77])
     n = int(rng.integers(C.MIN_OBJECTS, C.MAX_OBJECTS + 1))
     names = tuple(rng.choice(objects.HELD_OUT, n, replace=False))
-    world = W.random_world(10_000 + seed, held_out=names, big_box=big_box, n_objects=n)
+    if query_name:
+        others = [x for x in objects.HELD_OUT if x != query_name]
+        names = (query_name,) + tuple(rng.choice(others, min(n, 4) - 1, replace=False))
+        drawer_open = False if drawer_open is None else drawer_open
+    world = W.random_world(10_000 + seed, held_out=names, big_box=big_box, n_objects=len(names),
+                           drawer_open=drawer_open)
     with sensing.Sensor(world) as s:
         obs = s.observe(noise=True, rng=np.random.default_rng([seed, 1]))
     pairs = P.visible_pairs(obs.labels, world.n_objects)
@@ -52,6 +58,11 @@ def eval_scene(seed, big_box=False):
         cands = pairs
     if not cands:
         raise RuntimeError(f"eval scene {seed}: fewer than two visible objects")
+    if query_name:
+        cands = [(i, j) for i, j in cands if world.spec.objects[i - 1].name == query_name] or \
+            [(i, j) for i, j in pairs if world.spec.objects[i - 1].name == query_name]
+        if not cands:
+            raise RuntimeError(f"eval scene {seed}: the {query_name} is not visible")
     i, j = cands[rng.integers(len(cands))]
     goal = (GOALS[rng.integers(len(GOALS))],)
     return EvalScene(world, obs, int(i), int(j), goal, seed)
@@ -158,3 +169,57 @@ def fig4(a):
           f"r_planned {rp:.3f} (p {pp:.3g}) [paper -0.278, p 0.006]")
     print(f"stable pose found in {100 * found_stable / n:.0f}% [95], and predicates too in {100 * found_both / n:.0f}% [90]")
     print(f"scatter plot: {png}")
+
+
+PAPER_T3 = {"table": {"plan": 0.95, "grasp": 0.75, "placement": 1.00},
+            "table_with_box": {"plan": 0.75, "grasp": 0.56, "placement": 0.60}}
+
+
+def table3(a):
+    """Table 3 in simulation: each held-out object as the query, three trials, two settings."""
+    from tqdm import tqdm
+    from .evaluate import load_models
+    from .ik import IK
+    from .pipeline import run
+    torch.set_num_threads(2)
+    rel, disc = load_models(a.checkpoints)
+    ik = IK()
+    trials = 1 if C.QUICK else 3
+    names = objects.HELD_OUT[:2] if C.QUICK else objects.HELD_OUT
+    out = {"settings": {}, "per_object": {}, "failures": {}}
+    for setting, box in (("table", False), ("table_with_box", True)):
+        rows = []
+        for name in tqdm(names, desc=f"table3 {setting}", file=sys.stderr):
+            for t in range(trials):
+                seed = a.seed * 100_000 + 70_000 + 100 * objects.HELD_OUT.index(name) + t + (50 if box else 0)
+                try:
+                    scene = eval_scene(seed, big_box=box, query_name=name)
+                except RuntimeError as e:
+                    rows.append((name, False, False, False, str(e)))
+                    continue
+                o = run(scene, rel, disc, ik, seed=seed)
+                rows.append((name, o.planned, o.grasped, o.placed, o.reason))
+        plan = np.mean([r[1] for r in rows])
+        grasped = [r for r in rows if r[2]]
+        out["settings"][setting] = {"plan": float(plan), "grasp": float(np.mean([r[2] for r in rows])),
+                                    "placement": float(np.mean([r[3] for r in grasped])) if grasped else float("nan"),
+                                    "trials": len(rows)}
+        out["per_object"][setting] = {n: [list(r[1:4]) for r in rows if r[0] == n] for n in names}
+        reasons = {}
+        for r in rows:
+            if not r[3]:
+                reasons[r[4]] = reasons.get(r[4], 0) + 1
+        out["failures"][setting] = reasons
+    out["paper"] = PAPER_T3
+    os.makedirs(a.out, exist_ok=True)
+    json.dump(out, open(os.path.join(a.out, "table3.json"), "w"), indent=1)
+    if a.json:
+        print(json.dumps(out))
+        return
+    print("Table 3 in simulation (ours [paper]); placement is conditioned on a successful grasp")
+    for setting, v in out["settings"].items():
+        ref = PAPER_T3[setting]
+        print(f"  {setting:15s} plan {100 * v['plan']:5.1f}% [{100 * ref['plan']:.0f}]  grasp {100 * v['grasp']:5.1f}% "
+              f"[{100 * ref['grasp']:.0f}]  placement {100 * v['placement']:5.1f}% [{100 * ref['placement']:.0f}]"
+              f"  ({v['trials']} trials)")
+        print(f"    failures: {out['failures'][setting]}")

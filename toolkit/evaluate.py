@@ -38,7 +38,7 @@ def f1(pred, true):
     return float(2 * tp / denom) if denom else float("nan")
 
 
-def ensure_test_data(folder, scenes=200):
+def ensure_test_data(folder, scenes=6 if C.QUICK else 200):
     if not os.path.isdir(folder) or not any(n.startswith("shard_") for n in os.listdir(folder)):
         print(f"generating held-out test scenes in {folder} (seed 2)", file=sys.stderr)
         dataset.generate(folder, scenes, seed=2, workers=os.cpu_count() or 1)
@@ -100,8 +100,10 @@ def model_metrics(name, model, test_dir):
     return discriminator_auc(model, test_dir)
 
 
-def load_models(folder="checkpoints"):
+def load_models(folder=None):
+    """The shipped relation/prior and discriminator (folder: $TOOLKIT_CHECKPOINTS or checkpoints/)."""
     from . import checkpoint
+    folder = folder or os.environ.get("TOOLKIT_CHECKPOINTS", "checkpoints")
     from .models import Discriminator, RelationPrior
     rel, rel_meta = checkpoint.load(os.path.join(folder, "relation.pt"), RelationPrior())
     disc, disc_meta = checkpoint.load(os.path.join(folder, "discriminator.pt"), Discriminator())

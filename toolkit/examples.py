@@ -5,7 +5,7 @@ import numpy as np
 import torch
 
 from . import config as C
-from .models import local_region, resample
+from .models import contact_region, local_region, resample
 
 
 SCENE_KEEP = 3000   # our choice: scene points used by the models (of the 6000 stored)
@@ -75,7 +75,7 @@ def discriminator_batch(scenes, index, gen, negative):
         c = x.mean(0)
         rest = sc.points[sc.labels != k]
         q.append(x - c)
-        reg.append(local_region(rest, c[None], C.SCENE_POINTS_MODEL, gen)[0])
+        reg.append(contact_region(rest, c[None], C.SCENE_POINTS_MODEL, gen)[0])
     return torch.stack(q), torch.stack(reg)
 
 

@@ -46,6 +46,18 @@ def local_region(scene, centers, n, gen=None):
     return pts
 
 
+def contact_region(scene, centers, n=C.SCENE_POINTS_MODEL, gen=None):
+    """The discriminator's view of Z': half of the n points are the scene points nearest the
+    candidate centroid (where contact happens), half random within SCENE_RADIUS; relative to the centre."""
+    near = n // 2
+    d2 = torch.cdist(centers.unsqueeze(0), scene.unsqueeze(0))[0].pow_(2)          # (B, S)
+    idx_near = d2.topk(min(near, scene.shape[0]), dim=1, largest=False).indices
+    pts = scene[idx_near] - centers.unsqueeze(1)
+    if pts.shape[1] < near:
+        pts = torch.cat([pts, pts[:, : near - pts.shape[1]]], 1)
+    return torch.cat([pts, local_region(scene, centers, n - near, gen)], 1)
+
+
 # ------------------------------------------------------------------ relation predictor and prior (trained jointly)
 class RelationPrior(nn.Module):
     """e, e_Z, p_rho and pi of the paper, trained jointly (BCE + MDN negative log-likelihood)."""

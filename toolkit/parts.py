@@ -12,7 +12,7 @@ import torch
 
 from . import config as C
 from . import predicates as P
-from .models import local_region, mdn_log_prob, mdn_sample, resample
+from .models import contact_region, local_region, mdn_log_prob, mdn_sample, resample
 from .transform import place
 
 
@@ -74,7 +74,7 @@ class DiscriminatorScore:
     def __call__(self, ctx, moved, delta):
         with torch.no_grad():
             c = moved.mean(1)
-            region = local_region(ctx.scene_rest, c, C.SCENE_POINTS_MODEL, ctx.gen)
+            region = contact_region(ctx.scene_rest, c, C.SCENE_POINTS_MODEL, ctx.gen)
             return torch.sigmoid(self.model(moved - c.unsqueeze(1), region))
 
 

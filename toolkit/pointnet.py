@@ -17,7 +17,7 @@ def farthest_point_sample(xyz, m):
     planes = xyz.permute(2, 0, 1).contiguous()                      # (3, B, N)
     idx = torch.empty(b, m, dtype=torch.long, device=xyz.device)
     dist = torch.full((b, n), float("inf"), device=xyz.device)
-    far = torch.zeros(b, 1, dtype=torch.long, device=xyz.device)    # start at point 0 (deterministic)
+    far = (xyz - xyz.mean(1, keepdim=True)).square().sum(-1).argmax(1, keepdim=True)  # start: farthest from the mean
     x, y, z = planes
     for i in range(m):
         idx[:, i:i + 1] = far
@@ -28,13 +28,11 @@ def farthest_point_sample(xyz, m):
 
 
 def ball_query(xyz, centers, radius, s):
-    """Indices (B, M, s) of up to s points within radius of each centre (the first found, padded)."""
-    n = xyz.shape[1]
+    """Indices (B, M, s) of the s nearest points within radius of each centre, padded with the nearest.
+    (Nearest rather than first-found: the result does not depend on the order of the points.)"""
     d2 = torch.cdist(centers, xyz).pow_(2)                        # (B, M, N)
-    key = torch.where(d2 <= radius * radius, torch.arange(n, device=xyz.device), n)
-    idx = key.topk(s, dim=-1, largest=False, sorted=True).values  # the s lowest indices inside the ball
-    first = idx[..., :1]
-    return torch.where(idx == n, first, idx)
+    d2, idx = d2.topk(s, dim=-1, largest=False, sorted=True)
+    return torch.where(d2 <= radius * radius, idx, idx[..., :1])
 
 
 def gather(x, idx):
@@ -90,7 +88,8 @@ def naive_farthest_point_sample(xyz, m):
     """The common public formulation: a Python loop over the batch and over the samples."""
     out = []
     for x in xyz:
-        chosen, dist = [0], ((x - x[0]) ** 2).sum(-1)
+        start = int(((x - x.mean(0)) ** 2).sum(-1).argmax())
+        chosen, dist = [start], ((x - x[start]) ** 2).sum(-1)
         for _ in range(m - 1):
             nxt = int(dist.argmax())
             chosen.append(nxt)
@@ -101,11 +100,8 @@ def naive_farthest_point_sample(xyz, m):
 
 def naive_ball_query(xyz, centers, radius, s):
     """Full squared-distance matrix, then a full sort of every row."""
-    b, n, _ = xyz.shape
     d2 = ((centers.unsqueeze(2) - xyz.unsqueeze(1)) ** 2).sum(-1)
-    idx = torch.arange(n).expand(b, centers.shape[1], n).clone()
-    idx[d2 > radius * radius] = n
-    idx = idx.sort(dim=-1).values[..., :s]
+    d2, idx = d2.sort(dim=-1)
+    d2, idx = d2[..., :s], idx[..., :s]
     first = idx[..., :1].expand_as(idx)
-    idx[idx == n] = first[idx == n]
-    return idx
+    return torch.where(d2 <= radius * radius, idx, first)

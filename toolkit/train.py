@@ -101,7 +101,7 @@ def train_one(name, a):
         raise ValueError(f"{a.data!r} holds no scenes")
     scenes = [X.to_scene(r) for r in recs]
     meta_data = json.load(open(os.path.join(a.data, "meta.json")))
-    steps = a.steps or DEFAULT_STEPS[name]
+    steps = a.steps or (5 if C.QUICK else DEFAULT_STEPS[name])
     model = RelationPrior() if name == "relation" else Discriminator()
     opt = torch.optim.AdamW(model.parameters(), lr=LR, weight_decay=1e-4)
     sched = torch.optim.lr_scheduler.OneCycleLR(opt, max_lr=LR, total_steps=steps, pct_start=0.05)

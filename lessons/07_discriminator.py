@@ -1,0 +1,55 @@
+"""Lesson 07: the scene discriminator f(x_i (+) delta, Z').
+
+f looks at the 0.5 m region around a candidate centroid, with the query's points flagged,
+and says how realistic (stable) the placement looks.  We score a grid of placements of
+the query around the anchor (a realism map) and show what the shifted negatives of its
+training look like.
+"""
+# %% setup
+import numpy as np
+import torch
+
+from toolkit import config as C, eval_planner as E, evaluate, parts
+from toolkit.lesson import Lesson
+from toolkit.planner import make_context
+from toolkit.transform import place
+from toolkit.viewer import score_colors
+
+with Lesson("07_discriminator", __doc__) as L:
+    rel, disc = evaluate.load_models()
+    scene = E.eval_scene(L.args.seed)
+    L.viewer.world(scene.world)
+    ctx = make_context(scene.problem, seed=0)
+    f = parts.DiscriminatorScore(disc)
+
+    # %% a grid of placements around the anchor, at the query's current height
+    n = 9 if L.quick else 21
+    g = np.linspace(-0.3, 0.3, n)
+    dz = float(ctx.query.mean(0)[2] - ctx.o_j[2])
+    deltas = torch.tensor([[x, y, dz, 0.0] for x in g for y in g], dtype=torch.float32)
+    scores = torch.cat([f(ctx, place(ctx.query, ctx.o_j, deltas[k:k + 100]), deltas[k:k + 100])
+                        for k in range(0, len(deltas), 100)]).numpy()
+    L.viewer.step(f"realism map: {len(deltas)} placements of the query around the anchor")
+    L.viewer.points("realism/map", (ctx.o_j + deltas[:, :3]).numpy(), score_colors(scores), 0.02)
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(4.5, 4))
+    im = ax.imshow(scores.reshape(n, n).T, origin="lower", extent=(-0.3, 0.3, -0.3, 0.3), vmin=0, vmax=1, cmap="RdYlGn")
+    ax.set_xlabel("dx (m, away from the robot)"), ax.set_ylabel("dy (m, robot's left)"), fig.colorbar(im, label="f")
+    fig.tight_layout(), fig.savefig(L.path("realism_map.png"), dpi=90), plt.close(fig)
+
+    # %% the real placement against shifted negatives (2-15 cm in random directions)
+    real = torch.tensor([[*(ctx.query.mean(0) - ctx.o_j).tolist(), 0.0]])
+    u = torch.randn(8, 3, generator=ctx.gen)
+    shift = u / u.norm(dim=1, keepdim=True) * torch.linspace(*C.NEG_SHIFT, 8)[:, None]
+    neg = torch.cat([real[:, :3] + shift, torch.zeros(8, 1)], 1)
+    both = torch.cat([real, neg])
+    s_both = f(ctx, place(ctx.query, ctx.o_j, both), both).numpy()
+    L.viewer.step("the real placement (first) and eight shifted negatives")
+    moved = place(ctx.query, ctx.o_j, both).numpy()
+    for k in range(len(both)):
+        L.viewer.points(f"realism/negatives/{k}", moved[k], np.tile(score_colors(s_both[k:k + 1]), (moved.shape[1], 1)), 0.008)
+    L.say("scores: real " + f"{s_both[0]:.2f}; shifted " + ", ".join(f"{v:.2f}" for v in s_both[1:]))
+    L.figure("f at the real placement", float(s_both[0]))
+    L.figure("mean f of the shifted negatives", float(s_both[1:].mean()))

@@ -1,0 +1,35 @@
+"""Lesson 09: ablations (Table 1's rows) side by side.
+
+The same scenes under each preset: the full model (lambda_f = 100 and 1), no
+discriminator, the prior's mean only, and the MDN density as the realism score.
+Without the discriminator the planner still finds poses the relational classifier
+likes, but they are not physically realistic: look at where they land.
+"""
+# %% setup
+import numpy as np
+
+from toolkit import eval_planner as E, evaluate, parts
+from toolkit.lesson import Lesson
+from toolkit.planner import find_placement
+
+with Lesson("09_ablations", __doc__) as L:
+    rel, disc = evaluate.load_models()
+    n = 2 if L.quick else 10
+    rows = {p: [] for p in parts.PRESETS}
+    for s in range(n):
+        scene = E.eval_scene(20_000 + L.args.seed * 100 + s)
+        if s == 0:
+            L.viewer.world(scene.world)
+        for p in parts.PRESETS:
+            res = find_placement(scene.problem, parts.preset(p, rel, disc), seed=s)
+            j = E.judge(scene, res, rel, disc)
+            rows[p].append(j)
+            if s == 0 and res.found:
+                # %% where each preset puts the object in the first scene
+                L.viewer.step(f"{p}: f {j['realism']:.2f}, moved {100 * j['moved']:.1f} cm, success {j['successful']}")
+                L.viewer.points(f"ablation/{p}", res.placed, np.tile([1.0, 0.8, 0.0], (len(res.placed), 1)), 0.012)
+    L.say(f"{'preset':18s} found_pred  realistic  success  stable   (of {n} scenes)")
+    for p in parts.PRESETS:
+        m = {k: np.mean([r[k] for r in rows[p]]) for k in ("found_predicates", "found_realistic", "successful", "stable")}
+        L.say(f"{p:18s} {m['found_predicates']:9.2f} {m['found_realistic']:10.2f} {m['successful']:8.2f} {m['stable']:7.2f}")
+        L.figure(f"{p} success", float(m["successful"]))

@@ -1,0 +1,45 @@
+"""Lesson 10: pick and place with the Panda.
+
+Antipodal grasp candidates on the query's cloud (top, side and rim approaches) are
+filtered by the gripper's opening, collisions with the scene's points and placo
+reachability; placo solves whole-arm IK for pregrasp, grasp, lift, standoff and release
+(2 cm above the planned pose); ruckig times jerk-limited segments between them; MuJoCo's
+position servos track them, the fingers hold the object by friction.
+"""
+# %% setup
+import numpy as np
+
+from toolkit import eval_planner as E, evaluate, grasp as G, parts
+from toolkit.execute import pick_and_place
+from toolkit.ik import IK
+from toolkit.lesson import Lesson
+from toolkit.planner import find_placement
+
+with Lesson("10_pick_and_place", __doc__) as L:
+    rel, disc = evaluate.load_models()
+    scene = E.eval_scene(L.args.seed, query_name="sauce_bottle")
+    L.viewer.world(scene.world)
+    ik = IK()
+    prob = scene.problem
+    cloud = prob.points[prob.labels == prob.query]
+
+    # %% grasp candidates, drawn as their finger boxes' corners
+    cands = G.candidates(cloud, cloud[:, 2].min())
+    L.viewer.step(f"{len(cands)} grasp candidates on the query's cloud")
+    for k, g in enumerate(cands):
+        pts = np.concatenate([np.stack(np.meshgrid(*zip(lo, hi)), -1).reshape(-1, 3) for lo, hi in G.gripper_boxes(g.width)])
+        L.viewer.points(f"grasps/{k}", pts @ g.T[:3, :3].T + g.T[:3, 3], np.tile([0.1, 0.6, 1.0], (len(pts), 1)), 0.008)
+
+    # %% plan the placement, then the motion, then run it in MuJoCo
+    result = find_placement(prob, parts.preset("full_lf100", rel, disc), seed=L.args.seed)
+    L.say(f"placement: {result.reason}")
+    if result.found:
+        ex = pick_and_place(scene.world, prob, result, ik)
+        L.say(f"motion: {ex.reason}; grasp {ex.grasp.kind if ex.grasp else None}")
+        for name, q in ex.waypoints.items():
+            L.say(f"  waypoint {name:9s} q = {np.round(q, 2).tolist()}")
+        if ex.frames:
+            L.viewer.step("the execution, replayed")
+            L.viewer.animate_world(scene.world, ex.frames)
+        L.figure("grasped", ex.grasped)
+        L.figure("placed (goal holds, within 5 cm of the plan)", ex.placed)

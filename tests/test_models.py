@@ -1,0 +1,91 @@
+import os
+
+import numpy as np
+import pytest
+import torch
+
+from toolkit import checkpoint, dataset, examples as X, train
+from toolkit.models import Discriminator, RelationPrior, mdn_log_prob, mdn_sample
+from toolkit.pointnet import PointNet2, ball_query, farthest_point_sample
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def test_shapes_and_permutation_invariance():
+    torch.manual_seed(0)
+    x = torch.rand(3, 128, 3) * 0.1
+    net = PointNet2(out=64).eval()
+    h = net(x)
+    assert h.shape == (3, 64)
+    perm = torch.randperm(128)
+    assert torch.allclose(net(x[:, perm]), h, atol=1e-5)
+    disc = Discriminator().eval()
+    assert disc(x, torch.rand(3, 384, 3)).shape == (3,)
+    rel = RelationPrior().eval()
+    assert rel.relations(x, x).shape == (3, 10)
+    la, mu, ls = rel.prior(x, x, torch.rand(3, 384, 3), torch.zeros(3, 10))
+    assert la.shape == (3, 6) and mu.shape == (3, 6, 4) and ls.shape == (3, 6, 4)
+    d = mdn_sample(la[0], mu[0], ls[0], 50)
+    assert d.shape == (50, 4) and torch.all(d[:, 3].abs() <= np.pi)
+    assert torch.isfinite(mdn_log_prob(la[:1].expand(50, -1), mu[:1].expand(50, -1, -1), ls[:1].expand(50, -1, -1), d)).all()
+
+
+def test_fps_distinct_and_spread_wider_than_random():
+    g = torch.Generator().manual_seed(1)
+    x = torch.rand(1, 500, 3, generator=g)
+    idx = farthest_point_sample(x, 32)[0]
+    assert len(set(idx.tolist())) == 32
+    def spacing(p):
+        return (torch.cdist(p, p) + 10 * torch.eye(len(p))).min()
+    rand = x[0, torch.randperm(500, generator=g)[:32]]
+    assert spacing(x[0, idx]) > spacing(rand)
+    nbr = ball_query(x, x[:, idx], 0.2, 8)[0]
+    d = (x[0, nbr] - x[0, idx].unsqueeze(1)).norm(dim=-1)
+    assert torch.all(d <= 0.2 + 1e-6)
+
+
+@pytest.fixture(scope="module")
+def tiny_data(tmp_path_factory):
+    out = tmp_path_factory.mktemp("tiny")
+    dataset.generate(str(out), 4, seed=3, progress=False)
+    return [X.to_scene(r) for r in dataset.load(str(out))]
+
+
+@pytest.mark.parametrize("name", ["relation", "discriminator"])
+def test_training_step_reduces_loss(tiny_data, name):
+    torch.manual_seed(0)
+    gen = torch.Generator().manual_seed(0)
+    batch = next(train._batches(name, tiny_data, gen))
+    model = RelationPrior() if name == "relation" else Discriminator()
+    opt = torch.optim.Adam(model.parameters(), lr=2e-3)
+    pw = train._pos_weight(tiny_data)
+    losses = []
+    steps, factor = (30, 0.9) if name == "relation" else (40, 0.97)   # f starts on a plateau near log 2
+    for _ in range(steps):
+        loss, _ = train.relation_loss(model, batch, pw) if name == "relation" else train.discriminator_loss(model, batch)
+        opt.zero_grad()
+        loss.backward()
+        opt.step()
+        losses.append(loss.item())
+    assert min(losses[-5:]) < factor * losses[0]
+
+
+def test_checkpoint_round_trip_and_bad_files(tmp_path):
+    m = Discriminator()
+    p = str(tmp_path / "d.pt")
+    checkpoint.save(p, m, {"hello": 1})
+    m2, meta = checkpoint.load(p, Discriminator())
+    assert meta == {"hello": 1}
+    assert all(torch.equal(a, b) for a, b in zip(m.state_dict().values(), m2.state_dict().values()))
+    with pytest.raises(FileNotFoundError, match="not found"):
+        checkpoint.load(str(tmp_path / "missing.pt"), Discriminator())
+    bad = tmp_path / "bad.pt"
+    bad.write_bytes(b"not a checkpoint at all")
+    with pytest.raises(ValueError, match="corrupt"):
+        checkpoint.load(str(bad), Discriminator())
+    old = tmp_path / "old.pt"
+    torch.save({"format": 0, "state_dict": {}}, old)
+    with pytest.raises(ValueError, match="format"):
+        checkpoint.load(str(old), Discriminator())
+    with pytest.raises(ValueError, match="does not fit"):
+        checkpoint.load(p, RelationPrior())

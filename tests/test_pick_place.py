@@ -1,0 +1,76 @@
+import numpy as np
+import pytest
+
+from toolkit import config as C, ik as IKm, panda, trajectory
+from toolkit.execute import pick_and_place
+from toolkit.planner import PlanResult, Problem
+
+
+@pytest.fixture(scope="module")
+def ik():
+    return IKm.IK()
+
+
+def test_ik_reaches_targets_within_5mm_3deg(ik):
+    rng = np.random.default_rng(0)
+    lim = panda.joint_limits()
+    hits = 0
+    for _ in range(10):
+        q_true = rng.uniform(lim[:, 0] * 0.6, lim[:, 1] * 0.6)
+        q_true[3] = rng.uniform(-2.5, -0.5)
+        T = ik.fk(q_true)
+        r = ik.solve(T, np.array(C.PANDA_HOME))
+        if r.ok:
+            hits += 1
+            T2 = ik.fk(r.q)
+            assert np.linalg.norm(T2[:3, 3] - T[:3, 3]) < 0.005
+            ang = np.arccos(np.clip((np.trace(T2[:3, :3].T @ T[:3, :3]) - 1) / 2, -1, 1))
+            assert ang < np.deg2rad(3)
+            assert np.all(r.q >= lim[:, 0] - 1e-6) and np.all(r.q <= lim[:, 1] + 1e-6)
+    assert hits >= 7
+
+
+def test_unreachable_target_is_reported(ik):
+    T = np.eye(4)
+    T[:3, 3] = (1.6, 0.0, 0.3)
+    r = ik.solve(T, np.array(C.PANDA_HOME))
+    assert not r.ok and r.q is None and r.pos_err > 0.1
+
+
+def test_ruckig_respects_limits_and_reaches_target():
+    goal = np.array(C.PANDA_HOME) + np.array([0.4, -0.3, 0.2, 0.3, -0.5, 0.2, 0.6])
+    tr = trajectory.chain([np.array(C.PANDA_OBSERVE), np.array(C.PANDA_HOME), goal])
+    v, a, j = tr.limits
+    assert np.all(np.abs(tr.qd) <= v + 1e-6) and np.all(np.abs(tr.qdd) <= a + 1e-6)
+    jerk = np.diff(tr.qdd, axis=0) / np.diff(tr.t)[:, None]
+    assert np.all(np.abs(jerk) <= j * 1.05 + 1e-3)
+    assert np.abs(tr.q[-1] - goal).max() < 1e-6
+    assert np.abs(tr.qd[-1]).max() < 1e-6
+
+
+def _box_problem():
+    from helpers import two_box_world
+    from toolkit import sensing
+    w = two_box_world((0.5, 0.1, 0.0), (0.55, -0.15, 0.0), s1=(0.05, 0.05, 0.1))
+    with sensing.Sensor(w) as s:
+        obs = s.observe()
+    return w, Problem(obs.points, obs.labels, 1, 2, ("left_of",), obs.camera)
+
+
+def test_executed_grasp_lifts_a_box(ik):
+    w, prob = _box_problem()
+    cloud = prob.points[prob.labels == 1]
+    o_j = prob.points[prob.labels == 2].mean(0)
+    delta = np.r_[cloud.mean(0) - o_j + np.array([0.0, 0.05, 0.0]), 0.0]   # 5 cm further left
+    ex = pick_and_place(w, prob, PlanResult(delta, "ok", 0, 1, 1, None, o_j=o_j, query_centroid=cloud.mean(0)), ik)
+    assert ex.planned and ex.grasped, ex.reason
+    assert ex.placed, ex.reason
+
+
+def test_unreachable_placement_is_reported(ik):
+    w, prob = _box_problem()
+    cloud = prob.points[prob.labels == 1]
+    o_j = prob.points[prob.labels == 2].mean(0)
+    delta = np.array([1.5, 0.0, 0.0, 0.0])                      # 1.5 m beyond the anchor
+    ex = pick_and_place(w, prob, PlanResult(delta, "ok", 0, 1, 1, None, o_j=o_j, query_centroid=cloud.mean(0)), ik)
+    assert not ex.planned and "unreachable" in ex.reason

@@ -1,0 +1,95 @@
+import numpy as np
+import pytest
+import torch
+
+from toolkit import eval_planner as E, evaluate, parts
+from toolkit.planner import find_placement
+from toolkit.transform import place, transform_scene
+
+
+@pytest.fixture(scope="module")
+def models():
+    return evaluate.load_models()
+
+
+@pytest.fixture(scope="module")
+def scene():
+    return E.eval_scene(4)
+
+
+def test_transform_moves_only_the_query_exactly():
+    rng = np.random.default_rng(0)
+    pts = rng.random((200, 3)).astype(np.float32)
+    lab = np.repeat([0, 1, 2, 3], 50)
+    q = pts[lab == 2]
+    delta = np.array([[0.1, -0.2, 0.05, 0.7]], np.float32)
+    anchor_c = pts[lab == 3].mean(0)
+    moved = place(q, anchor_c, delta)[0].numpy()
+    np.testing.assert_allclose(moved.mean(0), anchor_c + delta[0, :3], atol=1e-5)
+    d0 = np.linalg.norm(q[:, None] - q[None], axis=-1)
+    d1 = np.linalg.norm(moved[:, None] - moved[None], axis=-1)
+    np.testing.assert_allclose(d0, d1, atol=1e-5)                  # rigid
+    np.testing.assert_allclose(moved[:, 2] - moved[:, 2].mean(), q[:, 2] - q[:, 2].mean(), atol=1e-5)  # yaw only
+    new_pts, new_lab = transform_scene(pts, lab, 2, moved)
+    assert np.array_equal(new_pts[new_lab != 2], pts[lab != 2])     # the rest unchanged
+    assert np.allclose(new_pts[new_lab == 2], moved)
+
+
+class FarAway:
+    """A sampler whose poses are all 10 m away: out of the camera's view."""
+
+    def sample(self, ctx, n):
+        return torch.tensor([[10.0, 0.0, 0.0, 0.0]]).repeat(n, 1)
+
+
+def test_out_of_view_goal_returns_none_with_reason(models, scene):
+    rel, disc = models
+    p = parts.preset("no_discriminator", rel, disc)
+    p.sampler = FarAway()
+    res = find_placement(scene.problem, p, seed=0)
+    assert res.delta is None and res.reason == "no feasible sample"
+    assert res.iterations and not res.iterations[0].feasible.any()
+
+
+def test_unknown_predicate_is_a_clear_error(models, scene):
+    scene.problem
+    prob = scene.problem
+    prob.goal = ("next_to",)
+    with pytest.raises(ValueError, match="unknown predicate"):
+        find_placement(prob, parts.preset("full_lf100", *models))
+
+
+def test_same_seed_same_plan(models, scene):
+    a = find_placement(scene.problem, parts.preset("full_lf100", *models), seed=3)
+    b = find_placement(scene.problem, parts.preset("full_lf100", *models), seed=3)
+    assert a.reason == b.reason
+    if a.found:
+        assert np.array_equal(a.delta, b.delta)
+    assert all(np.array_equal(x.samples, y.samples) for x, y in zip(a.iterations, b.iterations))
+
+
+@pytest.mark.parametrize("name", parts.PRESETS + ("rules",))
+def test_each_preset_runs(models, scene, name):
+    res = find_placement(scene.problem, parts.preset(name, *models), seed=0, iters=2, max_draws=3)
+    assert res.iterations and res.reason in ("ok", "no feasible sample", "time budget spent")
+    if res.found:
+        assert res.placed.shape == (128, 3)
+
+
+def test_plan_on_simple_scene_holds_after_physics(models):
+    """Two boxes on the counter; put one to the right of the other; check with physics + ground truth."""
+    from helpers import two_box_world
+    from toolkit import sensing
+    from toolkit.placement import teleport_and_settle
+    from toolkit.planner import Problem
+    w = two_box_world((0.5, 0.15, 0.0), (0.55, -0.05, 0.0), s1=(0.06, 0.06, 0.08), s2=(0.08, 0.08, 0.06))
+    with sensing.Sensor(w) as s:
+        obs = s.observe(noise=True, rng=np.random.default_rng(0))
+    ok = 0
+    for goal in ("right_of", "in_front_of"):
+        prob = Problem(obs.points, obs.labels, 1, 2, (goal,), obs.camera)
+        res = find_placement(prob, parts.preset("full_lf100", *models), seed=0)
+        assert res.found, res.reason
+        out = teleport_and_settle(w, 1, 2, (goal,), res.delta, res.o_j, res.query_centroid)
+        ok += out.goal_holds and out.stable
+    assert ok >= 1

@@ -1,0 +1,36 @@
+"""Every `python -m toolkit ...` command in README.md runs (quick mode, small sizes, in a scratch folder)."""
+import os
+import pathlib
+import re
+import shlex
+import shutil
+import subprocess
+import sys
+
+import pytest
+
+ROOT = pathlib.Path(__file__).parent.parent
+COMMANDS = [l.strip() for l in (ROOT / "README.md").read_text().splitlines()
+            if l.strip().startswith("python -m toolkit")]
+
+
+@pytest.fixture(scope="module")
+def scratch(tmp_path_factory):
+    d = tmp_path_factory.mktemp("readme")
+    shutil.copytree(ROOT / "checkpoints", d / "checkpoints")
+    return d
+
+
+def test_readme_has_the_commands():
+    kinds = {" ".join(c.split()[3:5]) for c in COMMANDS}
+    assert {"demo --out", "eval table2", "eval table1", "eval fig4", "eval table3", "bench datagen",
+            "bench pointnet", "bench plan"} <= kinds | {" ".join(c.split()[3:4]) for c in COMMANDS}
+
+
+@pytest.mark.parametrize("cmd", COMMANDS)
+def test_readme_command_runs(cmd, scratch):
+    args = shlex.split(re.sub(r"--scenes \d+", "--scenes 3", cmd))
+    env = dict(os.environ, TOOLKIT_QUICK="1")
+    r = subprocess.run([sys.executable] + args[1:], cwd=scratch, env=env, capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stdout[-1500:] + r.stderr[-1500:]
+    assert r.stdout.strip(), "a command should print its result"

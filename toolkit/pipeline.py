@@ -1,0 +1,47 @@
+"""The whole pipeline on one kitchen scene: sense -> plan -> grasp -> move -> place -> measure.
+
+Used by `python -m toolkit demo`, lesson 11 and Table 3.
+"""
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import parts
+from .planner import find_placement
+
+
+@dataclass
+class Outcome:
+    planned: bool
+    grasped: bool
+    placed: bool
+    reason: str
+    seconds: float
+    plan: object = None
+    execution: object = None
+
+
+def run(scene, rel, disc, ik, viewer=None, preset="full_lf100", seed=0):
+    """Plan and execute scene.goal for scene.query relative to scene.anchor; show each stage if a viewer is given."""
+    from .execute import pick_and_place
+    from .plan_cli import show_plan
+    t0 = time.perf_counter()
+    problem = scene.problem
+    world = scene.world
+    if viewer is not None:
+        keep = problem.points[:, 2] > -0.3
+        viewer.step(f"sensed: segmented cloud; goal {', '.join(problem.goal)}(query {problem.query}, anchor {problem.anchor})")
+        viewer.cloud("pipeline/cloud", problem.points[keep], problem.labels[keep], 0.005)
+    result = find_placement(problem, parts.preset(preset, rel, disc), seed=seed)
+    if viewer is not None:
+        show_plan(viewer, problem, result, name="pipeline/plan")
+    if not result.found:
+        return Outcome(False, False, False, f"planner: {result.reason}", time.perf_counter() - t0, result)
+    ex = pick_and_place(world, problem, result, ik)
+    if viewer is not None and ex.frames:
+        viewer.step(f"pick and place ({ex.grasp.kind} grasp): {ex.reason}")
+        viewer.animate_world(world, ex.frames)
+    ok = ex.planned
+    return Outcome(ok, ex.grasped, ex.placed, ex.reason if ok else f"motion: {ex.reason}", time.perf_counter() - t0,
+                   result, ex)
