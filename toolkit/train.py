@@ -20,7 +20,7 @@ from . import config as C
 from . import examples as X
 from .models import Discriminator, RelationPrior, mdn_log_prob
 
-DEFAULT_STEPS = {"relation": 3000, "discriminator": 3000}   # our choice: the shipped runs (about 35 min on 2 cores)
+DEFAULT_STEPS = {"relation": 3000, "discriminator": 12000}   # our choice: the shipped runs (about 40 min on 2 cores)
 BATCH = 64        # our choice
 LR = 1e-3         # our choice (AdamW, cosine decay)
 
@@ -73,7 +73,7 @@ def _batches(name, scenes, gen):
             pick = torch.randint(len(idx), (BATCH,), generator=gen)
             neg = torch.rand(BATCH, generator=gen) < 0.5
             q, reg = X.discriminator_batch(scenes, [idx[i] for i in pick], gen, neg)
-            yield q, reg, neg.float()
+            yield q, reg, (~neg).float()          # 1 = a real placement, 0 = shifted
 
 
 def plot_curve(history, path, title):
