@@ -73,7 +73,7 @@ def main(a):
         scene.query, scene.anchor, scene.goal = problem.query, problem.anchor, problem.goal
     if a.save:
         c = problem.camera
-        np.savez(a.save, points=problem.points, labels=problem.labels, query=problem.query, anchor=problem.anchor,
+        np.savez_compressed(a.save, points=problem.points, labels=problem.labels, query=problem.query, anchor=problem.anchor,
                  goal=",".join(problem.goal), cam_K=c.K, cam_pos=c.pos, cam_R=c.R, width=c.width, height=c.height)
     result = find_placement(problem, parts.preset(a.preset, rel, disc), seed=a.seed)
     out = {"found": result.found, "reason": result.reason, "query": problem.query, "anchor": problem.anchor,

@@ -228,7 +228,7 @@ class Viewer:
             if self.wait_steps:
                 input(f"[step {len(self.steps)}: {self.steps[-1][0]}] press Enter for the next step ")
         self.steps.append((title, self.frame, 1))
-        print(f"step {len(self.steps)}: {title}", flush=True)
+        print(f"step {len(self.steps)}: {title}", file=sys.stderr, flush=True)
 
     def _visibility_animation(self):
         for name, s in self.layers.items():
