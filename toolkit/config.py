@@ -87,7 +87,7 @@ BATCH = 100                 # paper: B = 100
 N_ELITE = 10                # our choice
 N_ITERS = 3                 # our choice
 EPS_F = 0.5                 # our choice: realism threshold
-EPS_RHO = 0.5               # our choice: predicate threshold
+EPS_RHO = 0.8               # our choice: predicate threshold (0.8 beat 0.5 on 40 validation scenes, eval seed 1)
 LAMBDA_RHO = 1.0            # our choice (paper varies lambda_f in {0, 1, 100})
 TIME_BUDGET = 2.0 if QUICK else 5.0   # our choice: seconds per plan (shorter in quick mode)
 MAX_DRAWS = 20              # our choice: rejection-sampling rounds per iteration
