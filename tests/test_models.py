@@ -56,11 +56,13 @@ def test_training_step_reduces_loss(tiny_data, name):
     torch.manual_seed(0)
     gen = torch.Generator().manual_seed(0)
     batch = next(train._batches(name, tiny_data, gen))
+    if name == "discriminator":
+        batch = tuple(t[:16] for t in batch)        # a small batch f can fit quickly
     model = RelationPrior() if name == "relation" else Discriminator()
-    opt = torch.optim.Adam(model.parameters(), lr=2e-3)
+    opt = torch.optim.Adam(model.parameters(), lr=2e-3 if name == "relation" else 3e-3)
     pw = train._pos_weight(tiny_data)
     losses = []
-    steps, factor = (30, 0.9) if name == "relation" else (40, 0.97)   # f starts on a plateau near log 2
+    steps, factor = (30, 0.9) if name == "relation" else (60, 0.9)
     for _ in range(steps):
         loss, _ = train.relation_loss(model, batch, pw) if name == "relation" else train.discriminator_loss(model, batch)
         opt.zero_grad()

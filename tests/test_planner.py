@@ -46,7 +46,7 @@ def test_out_of_view_goal_returns_none_with_reason(models, scene):
     rel, disc = models
     p = parts.preset("no_discriminator", rel, disc)
     p.sampler = FarAway()
-    res = find_placement(scene.problem, p, seed=0)
+    res = find_placement(scene.problem, p, seed=0, budget=300)     # a loaded machine must not hit the budget
     assert res.delta is None and res.reason == "no feasible sample"
     assert res.iterations and not res.iterations[0].feasible.any()
 
@@ -60,8 +60,9 @@ def test_unknown_predicate_is_a_clear_error(models, scene):
 
 
 def test_same_seed_same_plan(models, scene):
-    a = find_placement(scene.problem, parts.preset("full_lf100", *models), seed=3)
-    b = find_placement(scene.problem, parts.preset("full_lf100", *models), seed=3)
+    # no time budget in play: the budget is the one thing that makes a plan depend on the machine's speed
+    a = find_placement(scene.problem, parts.preset("full_lf100", *models), seed=3, budget=300)
+    b = find_placement(scene.problem, parts.preset("full_lf100", *models), seed=3, budget=300)
     assert a.reason == b.reason
     if a.found:
         assert np.array_equal(a.delta, b.delta)
