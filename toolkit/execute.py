@@ -14,7 +14,6 @@ from . import config as C
 from . import grasp as G
 from . import predicates as P
 from .trajectory import chain
-from .transform import body_pose_after
 
 LIFT = 0.10        # our choice: lift 10 cm after grasping
 STANDOFF = 0.10    # issue 6: a standoff 10 cm above the planned placement
@@ -83,7 +82,7 @@ def pick_and_place(world, problem, result, ik, goal=None):
         T_release[2, 3] += RELEASE
         T_standoff[2, 3] += STANDOFF
         T_retreat = T_release.copy()
-        T_retreat[:3, 3] -= PREGRASP_BACK * T_release[:3, 2]
+        T_retreat[:3, 3] -= G.PREGRASP * T_release[:3, 2]     # back out along the approach
         sol = {}
         seed = q_grasp
         for name, T in (("lift", T_lift), ("standoff", T_standoff), ("release", T_release), ("retreat", T_retreat)):
@@ -128,5 +127,3 @@ def pick_and_place(world, problem, result, ik, goal=None):
                                        "the object ended more than 5 cm from its planned pose")
     return ex
 
-
-PREGRASP_BACK = G.PREGRASP

@@ -49,22 +49,13 @@ def bench_pointnet(a):
         weights = "random init"
     q, r = _inputs(C.BATCH)
     fast = _rate(model, q, r, repeats=3 if C.QUICK else 20)
+    with torch.no_grad():
+        fast_scores = model(q, r)
     with naive_ops():
         naive = _rate(model, q, r, repeats=1 if C.QUICK else 3)
-        same = torch.allclose(model(q, r), _fast_out(model, q, r), atol=1e-5)
+        with torch.no_grad():
+            same = torch.allclose(model(q, r), fast_scores, atol=1e-5)
     return {"poses_per_s": fast, "naive_poses_per_s": naive, "ratio": fast / naive, "batch": C.BATCH,
             "points_per_pose": C.OBJ_POINTS + C.SCENE_POINTS_MODEL, "threads": 2, "weights": weights,
             "naive_gives_same_scores": bool(same)}
 
-
-def _fast_out(model, q, r):
-    fast = pointnet.farthest_point_sample, pointnet.ball_query
-    saved = pointnet.farthest_point_sample, pointnet.ball_query
-    try:
-        pointnet.farthest_point_sample, pointnet.ball_query = _FAST
-        return model(q, r)
-    finally:
-        pointnet.farthest_point_sample, pointnet.ball_query = saved
-
-
-_FAST = (pointnet.farthest_point_sample, pointnet.ball_query)

@@ -12,8 +12,7 @@ import torch
 
 from . import config as C
 from . import predicates as P
-from .models import contact_region, local_region, mdn_log_prob, mdn_sample, resample
-from .transform import place
+from .models import contact_region, local_region, mdn_log_prob, mdn_sample
 
 
 @dataclass

@@ -101,24 +101,17 @@ def build_world(spec):
     model = mujoco.MjModel.from_xml_string(root.to_xml_string(), assets=root.get_assets())
     data = mujoco.MjData(model)
     body_ids = np.array([model.body(f"obj{k}").id for k in range(1, len(spec.objects) + 1)], int)
-    geom_label = np.zeros(model.ngeom, int)
+    geom_label = np.zeros(model.ngeom, int)      # 0 static, k for object k, -1 robot
     geom_part = -np.ones(model.ngeom, int)
     for g in range(model.ngeom):
-        name = model.geom(g).name
         b = model.geom_bodyid[g]
         if b in body_ids:
             geom_label[g] = int(np.where(body_ids == b)[0][0]) + 1
-        elif name.startswith("panda/") or model.body(b).name.startswith("panda/"):
-            geom_label[g] = -1
+        elif b != 0 or model.geom_type[g] == mujoco.mjtGeom.mjGEOM_MESH:
+            geom_label[g] = -1                    # Panda links (link0 is a mesh fixed in the world body)
         else:
-            part = name.rsplit("_", 1)[0]
+            part = model.geom(g).name.rsplit("_", 1)[0]
             geom_part[g] = kitchen.STATIC_PARTS.index(part) if part in kitchen.STATIC_PARTS else 0
-            if b != 0:   # unnamed robot base geom etc.
-                geom_label[g] = -1
-    # the robot's link0 geom sits in the world body without a name prefix we can rely on
-    for g in range(model.ngeom):
-        if model.geom_bodyid[g] == 0 and model.geom_type[g] == mujoco.mjtGeom.mjGEOM_MESH:
-            geom_label[g], geom_part[g] = -1, -1
     arm = np.array([model.jnt_qposadr[model.joint(f"panda/{n}").id] for n in panda.ARM_JOINTS])
     fing = np.array([model.jnt_qposadr[model.joint(f"panda/{n}").id] for n in panda.FINGER_JOINTS])
     world = World(spec, model, data, body_ids, geom_label, geom_part, arm, fing)
