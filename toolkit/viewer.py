@@ -140,7 +140,7 @@ class Viewer:
         self._send(Delete(self._path(name)))
         self.layers.pop(name, None)
 
-    def look_at(self, eye=(-0.45, 0.0, 1.05), target=(0.5, 0.0, 0.0)):
+    def look_at(self, eye=(0.05, -1.0, 1.25), target=(0.5, 0.0, 0.0)):
         """Place meshcat's camera (world frame, z up) and hide the grid."""
         T = tf.translation_matrix(target)
         self._send(SetTransform(T, Path(("Cameras", "default"))))
@@ -256,6 +256,9 @@ class Viewer:
         """The recorded session as one self-contained HTML page."""
         from meshcat.servers.zmqserver import VIEWER_ROOT
         self._visibility_animation()
+        for name, st in self.layers.items():          # open the page on frame 0: later steps start hidden
+            if st is not None and self.steps[st][1] > 0:
+                self._send(SetProperty("visible", False, self._path(name)))
         if self.anim.clips:
             self._send(SetAnimation(self.anim, play=False, repetitions=1))
         cmds = []
