@@ -105,18 +105,15 @@ def load_models(folder=None):
     from . import checkpoint
     folder = folder or os.environ.get("TOOLKIT_CHECKPOINTS", "checkpoints")
     from .models import Discriminator, RelationPrior
-    rel, rel_meta = checkpoint.load(os.path.join(folder, "relation.pt"), RelationPrior())
-    disc, disc_meta = checkpoint.load(os.path.join(folder, "discriminator.pt"), Discriminator())
+    rel, _ = checkpoint.load(os.path.join(folder, "relation.pt"), RelationPrior())
+    disc, _ = checkpoint.load(os.path.join(folder, "discriminator.pt"), Discriminator())
     return rel, disc
 
 
 def table2(a):
-    from . import checkpoint
-    from .models import Discriminator, RelationPrior
     torch.set_num_threads(2)
     test = ensure_test_data(a.data)
-    rel, _ = checkpoint.load(os.path.join(a.checkpoints, "relation.pt"), RelationPrior())
-    disc, _ = checkpoint.load(os.path.join(a.checkpoints, "discriminator.pt"), Discriminator())
+    rel, disc = load_models(a.checkpoints)
     out = relation_scores(rel, test, a.examples, a.seed)
     out["discriminator"] = discriminator_auc(disc, test, seed=a.seed)
     out["paper"] = PAPER_T2

@@ -6,6 +6,7 @@ import torch
 
 from . import config as C
 from .models import contact_region, local_region, resample
+from .transform import rotz
 
 
 SCENE_KEEP = 3000   # our choice: scene points used by the models (of the 6000 stored)
@@ -29,12 +30,6 @@ def to_scene(rec):
     keep = np.random.default_rng(0).permutation(len(rec["points"]))[:SCENE_KEEP]   # fewer points: faster regions
     return Scene(torch.from_numpy(rec["points"][keep]), torch.from_numpy(rec["labels"][keep].astype(np.int64)), objs,
                  rec["pairs"].astype(int), rec["predicates"].astype(bool))
-
-
-def rotz(theta):
-    c, s = torch.cos(theta), torch.sin(theta)
-    z, o = torch.zeros_like(c), torch.ones_like(c)
-    return torch.stack([torch.stack([c, -s, z], -1), torch.stack([s, c, z], -1), torch.stack([z, z, o], -1)], -2)
 
 
 def relation_batch(scenes, index, gen):

@@ -191,12 +191,6 @@ class Viewer:
         T[:3, 3] = world.data.geom_xpos[gi]
         return T
 
-    def robot_pose(self, world, name="world"):
-        """Move the drawn Panda links to the world's current configuration."""
-        for gi in np.nonzero(world.geom_label < 0)[0]:
-            if world.model.geom_type[gi] in (6, 7):   # box, mesh
-                self.set_transform(f"{name}/robot/g{gi}", self._geom_pose(world, gi))
-
     def animate_world(self, world, qpos_frames, name="world"):
         """Play a recorded sequence of qpos (robot and objects) as animation frames of the current step."""
         import mujoco

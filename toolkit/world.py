@@ -53,15 +53,6 @@ class World:
         j = self.model.body_jntadr[self.body_ids[k - 1]]
         return self.model.jnt_qposadr[j]
 
-    def set_object_pose(self, k, pos, yaw):
-        """Teleport object k's body origin (base centre) to pos with yaw, zero velocity."""
-        a = self.object_qpos_adr(k)
-        self.data.qpos[a:a + 3] = pos
-        self.data.qpos[a + 3:a + 7] = (np.cos(yaw / 2), 0, 0, np.sin(yaw / 2))
-        dof = self.model.jnt_dofadr[self.model.body_jntadr[self.body_ids[k - 1]]]
-        self.data.qvel[dof:dof + 6] = 0
-        mujoco.mj_forward(self.model, self.data)
-
     def object_speeds(self):
         out = []
         for b in self.body_ids:
