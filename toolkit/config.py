@@ -28,7 +28,10 @@ PANDA_HOME = (0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785)      # standard Frank
 PANDA_OBSERVE = (2.8, 0.3, 0.0, -1.6, 0.0, 1.8, 0.785)        # our choice: arm folded behind the base, out of the camera view
 PANDA_KP = (4500, 4500, 3500, 3500, 2000, 2000, 2000)  # our choice: position gains (N m / rad)
 PANDA_KV = (450, 450, 350, 350, 200, 200, 200)          # our choice: damping gains
-FINGER_KP = 300.0           # our choice: finger position gain (N / m), squeeze force ~ 12 N when closed on 4 cm
+FINGER_KP = 1500.0          # our choice: finger position gain (N / m)
+GRIP_SQUEEZE = 0.02         # our choice: closing aims 2 cm past contact, so each finger pushes ~ KP x 2 cm ...
+GRIP_FORCE = 35.0           # ... capped at 35 N a finger (Franka Hand: 70 N continuous grasp force)
+FINGER_SPEED = 0.05         # our choice: finger speed limit (m/s), as the Franka Hand's
 ARMATURE = 0.1              # our choice: joint armature for stable tracking
 
 # ---------------------------------------------------------------- camera

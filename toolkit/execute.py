@@ -19,6 +19,9 @@ LIFT = 0.10        # our choice: lift 10 cm after grasping
 STANDOFF = 0.10    # issue 6: a standoff 10 cm above the planned placement
 RELEASE = 0.02     # paper: release 2 cm above the predicted pose
 FRAME_EVERY = 25   # record a viewer frame every 25 physics steps (20 frames per simulated second)
+OPEN, CLOSED = 0.04, -C.GRIP_SQUEEZE   # finger targets: fully open; past contact, so the grip force is ~ constant
+LINE_STEP = 0.025  # our choice: straight-line moves are IK-solved every 2.5 cm
+CLOSE_TIME = 1.5   # our choice: seconds to close (fingers move at FINGER_SPEED, then the force builds)
 
 
 @dataclass
@@ -44,13 +47,38 @@ def placement_motion(delta, o_i, o_j):
     return M
 
 
+def straight_line(ik, q0, T0, T1, step=LINE_STEP):
+    """Joint waypoints that move the TCP from T0 (at q0) to T1 along a straight line (orientation
+    interpolated), ending at T1; None when a point on the line cannot be reached."""
+    from scipy.spatial.transform import Rotation, Slerp
+    n = max(1, int(np.ceil(np.linalg.norm(T1[:3, 3] - T0[:3, 3]) / step)))
+    slerp = Slerp([0, 1], Rotation.from_matrix([T0[:3, :3], T1[:3, :3]]))
+    out, q = [], q0
+    for s in np.linspace(0, 1, n + 1)[1:]:
+        T = np.eye(4)
+        T[:3, :3] = slerp(s).as_matrix()
+        T[:3, 3] = (1 - s) * T0[:3, 3] + s * T1[:3, 3]
+        r = ik.solve(T, q)
+        if not r.ok:
+            return None
+        out.append(r.q)
+        q = r.q
+    return out
+
+
 def _run(world, q_traj, finger, ex, record=True):
+    """Track a joint trajectory; the finger command moves toward `finger` at FINGER_SPEED."""
+    step = C.FINGER_SPEED * C.TIMESTEP
     for n, q in enumerate(q_traj):
         world.data.ctrl[:7] = q
-        world.data.ctrl[7:9] = finger
+        world.data.ctrl[7:9] += np.clip(finger - world.data.ctrl[7:9], -step, step)
         mujoco.mj_step(world.model, world.data)
         if record and n % FRAME_EVERY == 0:
             ex.frames.append(world.data.qpos.copy())
+
+
+def _tcp(world):
+    return world.data.site_xpos[world.model.site("panda/tcp").id].copy()
 
 
 def _hold(world, finger, seconds, ex):
@@ -90,33 +118,43 @@ def pick_and_place(world, problem, result, ik, goal=None):
             if not r.ok:
                 break
             sol[name], seed = r.q, r.q
-        if len(sol) == 4:
-            chosen = (g, q_pre, q_grasp, sol)
+        if len(sol) < 4:
+            continue
+        # the moves near the object follow straight lines of the TCP, not joint-space arcs
+        lines = {"approach": straight_line(ik, q_pre, g.pregrasp(), g.T),
+                 "lift": straight_line(ik, q_grasp, g.T, T_lift),
+                 "descend": straight_line(ik, sol["standoff"], T_standoff, T_release),
+                 "retreat": straight_line(ik, sol["release"], T_release, T_retreat)}
+        if all(v is not None for v in lines.values()):
+            chosen = (g, q_pre, q_grasp, sol, lines)
             break
     if chosen is None:
         ex.planned, ex.reason = False, "placement pose unreachable for every grasp"
         return ex
-    g, q_pre, q_grasp, sol = chosen
+    g, q_pre, q_grasp, sol, lines = chosen
     ex.grasp = g
     ex.waypoints = {"observe": q_obs, "home": q_home, "pregrasp": q_pre, "grasp": q_grasp, **sol}
     b = world.body_ids[problem.query - 1]
     com0 = world.data.xipos[b].copy()
     z0 = com0[2]
     # --- pick
-    _run(world, chain([q_obs, q_home, q_pre, q_grasp]).q, 0.04, ex)
-    _hold(world, 0.0, 0.6, ex)                                   # close the fingers
-    _run(world, chain([q_grasp, sol["lift"]]).q, 0.0, ex)
-    tcp = world.data.site_xpos[world.model.site("panda/tcp").id]
-    ex.grasped = bool(world.data.xipos[b, 2] - z0 > 0.5 * LIFT and np.linalg.norm(world.data.xipos[b] - tcp) < 0.1)
+    world.data.ctrl[7:9] = OPEN
+    _run(world, chain([q_obs, q_home, q_pre] + lines["approach"]).q, OPEN, ex)
+    _hold(world, CLOSED, CLOSE_TIME, ex)                         # close the fingers
+    tcp0 = _tcp(world)
+    _run(world, chain([q_grasp] + lines["lift"]).q, CLOSED, ex)
+    tcp1, com1 = _tcp(world), world.data.xipos[b].copy()
+    # lifted with the hand: it rose, and it moved as the hand did (within 3 cm)
+    ex.grasped = bool(com1[2] - z0 > 0.5 * LIFT and np.linalg.norm((com1 - com0) - (tcp1 - tcp0)) < 0.03)
     if not ex.grasped:
         ex.reason = "the object was not lifted with the hand"
-        _run(world, chain([sol["lift"], q_home]).q, 0.04, ex)
+        _run(world, chain([sol["lift"], q_home]).q, OPEN, ex)
         return ex
     # --- place
-    _run(world, chain([sol["lift"], sol["standoff"], sol["release"]]).q, 0.0, ex)
-    _hold(world, 0.04, 0.5, ex)                                  # open: release 2 cm above the pose
-    _run(world, chain([sol["release"], sol["retreat"], q_home]).q, 0.04, ex)
-    _hold(world, 0.04, C.EVAL_SETTLE_STEPS * C.TIMESTEP, ex)     # let it settle
+    _run(world, chain([sol["lift"], sol["standoff"]] + lines["descend"]).q, CLOSED, ex)
+    _hold(world, OPEN, 0.8, ex)                                  # open: release 2 cm above the pose
+    _run(world, chain([sol["release"]] + lines["retreat"] + [q_home]).q, OPEN, ex)
+    _hold(world, OPEN, C.EVAL_SETTLE_STEPS * C.TIMESTEP, ex)     # let it settle
     mujoco.mj_forward(world.model, world.data)
     truth = P.ground_truth(world, [(problem.query, problem.anchor)])[0]
     ex.goal_holds = bool(all(truth[P.INDEX[p]] for p in goal))

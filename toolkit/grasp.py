@@ -11,7 +11,8 @@ from dataclasses import dataclass
 import numpy as np
 
 MAX_OPENING = 0.08        # Panda: 2 x 4 cm finger travel
-WIDTH_MARGIN = 0.007      # our choice: clearance left on each side of the object
+WIDTH_MARGIN = 0.007      # our choice: clearance left on each side of the object ...
+MIN_MARGIN = 0.004        # ... or at least this much when the object nearly fills the opening
 PREGRASP = 0.10           # our choice: pregrasp 10 cm back along the approach
 TOP_DEPTH = 0.03          # our choice: fingertips 3 cm below the object's top
 
@@ -42,7 +43,7 @@ def _frame(approach, closing, center):
 
 def gripper_boxes(width):
     """Boxes (lo, hi) in the TCP frame: two fingers and the hand (our simplified Panda gripper)."""
-    half = min(width / 2 + WIDTH_MARGIN, MAX_OPENING / 2)
+    half = min(width / 2 + WIDTH_MARGIN, MAX_OPENING / 2)      # fully open when the margin does not fit
     return [(np.array([-0.011, half, -0.045]), np.array([0.011, half + 0.02, 0.01])),
             (np.array([-0.011, -half - 0.02, -0.045]), np.array([0.011, -half, 0.01])),
             (np.array([-0.03, -0.105, -0.12]), np.array([0.03, 0.105, -0.045]))]
@@ -53,58 +54,84 @@ def count_collisions(T, width, scene_points):
     return int(sum(np.all((local >= lo) & (local <= hi), axis=1).sum() for lo, hi in gripper_boxes(width)))
 
 
+PAD = (-0.009, 0.0095)    # Panda finger pad along the approach axis, in the TCP frame (from the URDF's boxes)
+FINGER_BACK = -0.045      # where the fingers meet the hand, in the TCP frame
+DEPTHS = (0.015, 0.03, 0.045)  # our choice: pad centre this far below the top for top grasps
+SIDE_ANGLES = np.deg2rad((-45, -20, 0, 20, 45))  # our choice: side approaches around the radial direction
+MAX_TAPER = 0.004         # our choice: the object may widen by 4 mm at the fingertips ...
+TIP = 0.008               # ... over their last 8 mm
+
+
+def _half(y):
+    """The farther side's distance from the closing line's centre, ignoring the two farthest
+    points (the sensor's outliers) but not the few points a thin rim leaves."""
+    a = np.sort(np.abs(y))
+    return float(a[-min(3, len(a))])
+
+
 def _width(cloud, T):
-    """Extent along the closing axis of the points the fingers pass on their way in (a 3 cm wide
-    band across the closing line, from 10 cm before the TCP to 1.5 cm past it), and the midpoint."""
+    """Width the open fingers must straddle, centred on the TCP (points across the closing line,
+    from the hand's side down to the fingertips), and whether the grip is sound: the object does
+    not widen at the fingertips (a shoulder there would take the squeeze on a slope).  A single view
+    misses the far faces, so the width is twice the farther visible side (objects are near symmetric
+    about their top face's centre)."""
     local = (cloud - T[:3, 3]) @ T[:3, :3]
-    slab = (local[:, 2] > -0.10) & (local[:, 2] < 0.015) & (np.abs(local[:, 0]) < 0.015)
-    if slab.sum() < 5:
-        return None, None
-    y = local[slab, 1]
-    return float(y.max() - y.min()), float((y.max() + y.min()) / 2)
+    band = local[(np.abs(local[:, 0]) < 0.02) & (local[:, 2] > -0.10) & (local[:, 2] < PAD[1])]
+    if len(band) < 5:
+        return None, False
+    w = 2 * _half(band[:, 1])
+    above = band[band[:, 2] < PAD[1] - TIP, 1]
+    sound = len(above) < 3 or w - 2 * _half(above) < MAX_TAPER
+    return w, sound
 
 
 def candidates(cloud, support_z=None):
-    """Top and side grasp candidates for an object cloud (N, 3)."""
-    c = cloud.mean(0)
+    """Top, side and rim grasp candidates for an object cloud (N, 3)."""
     top = np.percentile(cloud[:, 2], 98)
+    # the centre of the top face (seen whole from above), not the cloud's mean, which a single
+    # view biases toward the faces it sees
+    lid = cloud[cloud[:, 2] > top - 0.015]
+    c = np.array([*(np.percentile(lid[:, :2], 97, 0) + np.percentile(lid[:, :2], 3, 0)) / 2, cloud[:, 2].mean()])
     bottom = support_z if support_z is not None else cloud[:, 2].min()
     height = top - bottom
     out = []
-    for k in range(12):
-        th = np.pi * k / 12
-        closing = np.array([np.cos(th), np.sin(th), 0.0])
-        z = max(top - TOP_DEPTH, bottom + 0.5 * height)
-        out.append(("top", _frame(np.array([0, 0, -1.0]), closing, np.array([c[0], c[1], z]))))
+    for depth in DEPTHS:
+        z = max(top - depth, bottom + 0.5 * height)
+        for k in range(12):
+            th = np.pi * k / 12
+            closing = np.array([np.cos(th), np.sin(th), 0.0])
+            out.append(("top", _frame(np.array([0, 0, -1.0]), closing, np.array([c[0], c[1], z]))))
     radial = np.array([c[0], c[1], 0.0])
     radial /= max(np.linalg.norm(radial), 1e-9)
-    for tilt in (0.0, 0.35):                          # horizontal and slightly downward
-        approach = radial * np.cos(tilt) + np.array([0, 0, -np.sin(tilt)])
-        closing = np.cross([0, 0, 1.0], radial)
-        z = max(bottom + 0.5 * height, bottom + 0.03)
-        out.append(("side", _frame(approach, closing, np.array([c[0], c[1], z]))))
-    grasps = _rim_grasps(cloud, c, top)
+    for a in SIDE_ANGLES:
+        r = np.array([np.cos(a) * radial[0] - np.sin(a) * radial[1], np.sin(a) * radial[0] + np.cos(a) * radial[1], 0])
+        for tilt in (0.0, 0.35):                      # horizontal and slightly downward
+            approach = r * np.cos(tilt) + np.array([0, 0, -np.sin(tilt)])
+            z = max(bottom + 0.5 * height, bottom + 0.03)
+            out.append(("side", _frame(approach, np.cross([0, 0, 1.0], r), np.array([c[0], c[1], z]))))
+    grasps, ring_r = _rim_grasps(cloud, c, top)
     for kind, T in out:
-        w, mid = _width(cloud, T)
-        if w is None or not (0.005 < w < MAX_OPENING - 2 * WIDTH_MARGIN):
+        w, sound = _width(cloud, T)
+        if w is not None and grasps:
+            w = max(w, 2 * ring_r)                    # a container is straddled across its whole rim
+        if w is None or not sound or not (0.005 < w < MAX_OPENING - 2 * MIN_MARGIN):
             continue
-        T[:3, 3] += mid * T[:3, 1]                    # centre the fingers on the object
-        score = (1.0 if kind == "top" else 0.6) - 2.0 * w
+        # prefer top grasps, narrow grips, and a pad close to the centroid's height (less torque)
+        score = (1.0 if kind == "top" else 0.9) - 2.0 * w - 3.0 * abs(T[2, 3] - c[2])
         grasps.append(Grasp(T, w, kind, score))
     return grasps
 
 
 def _rim_grasps(cloud, c, top):
-    """Open containers (mugs, pitchers, bowls): top grasps that straddle the rim's wall.
-    A container shows a ring of points near its top with no points near the axis."""
+    """Open containers (mugs, pitchers, bowls): top grasps that straddle the rim's wall, and the
+    rim's radius.  A container shows a ring of points near its top with no points near the axis."""
     ring = cloud[cloud[:, 2] > top - 0.012]
     r = np.linalg.norm(ring[:, :2] - c[:2], axis=1)
     if len(ring) < 20 or r.max() < 0.03 or (r < 0.4 * r.max()).mean() > 0.05:
-        return []
+        return [], 0.0
     out = []
     for k in range(8):
         u = np.array([np.cos(np.pi * k / 4), np.sin(np.pi * k / 4), 0.0])
-        along = (ring[:, :2] - c[:2]) @ u[:2]
         near = ring[np.abs((ring[:, :2] - c[:2]) @ np.array([-u[1], u[0]])) < 0.01]
         if len(near) < 3:
             continue
@@ -112,8 +139,8 @@ def _rim_grasps(cloud, c, top):
         if reach < 0.6 * r.max():
             continue
         center = np.array([*(c[:2] + (reach - 0.004) * u[:2]), top - 0.02])
-        out.append(Grasp(_frame(np.array([0, 0, -1.0]), u, center), 0.012, "rim", 0.8))
-    return out
+        out.append(Grasp(_frame(np.array([0, 0, -1.0]), u, center), 0.012, "rim", 0.6))
+    return out, float(r.max())
 
 
 def plan_grasps(cloud, scene_points, ik, q_seed, support_z=None, max_keep=5):

@@ -101,16 +101,14 @@ def panda_mjcf_xml():
     for j in world.iter("joint"):
         j.set("armature", str(config.ARMATURE))
         j.set("damping", "1.0" if "finger" not in j.get("name") else "5.0")
-    # the two fingers: one actuator each (the URDF's coupling becomes two position servos)
-    eq = root.find("equality")
-    if eq is not None:
-        root.remove(eq)
+    # the two fingers: the URDF's mimic joint is an equality constraint (kept: the Franka Hand's
+    # fingers are mechanically coupled, so the grip centres the object), each finger a servo
     act = ET.SubElement(root, "actuator")
     for name, kp, kv in zip(ARM_JOINTS, config.PANDA_KP, config.PANDA_KV):
         ET.SubElement(act, "position", name=name, joint=name, kp=str(kp), kv=str(kv))
     for name in FINGER_JOINTS:
         ET.SubElement(act, "position", name=name, joint=name, kp=str(config.FINGER_KP), kv="10",
-                      ctrlrange="0 0.04", forcerange="-20 20")
+                      ctrlrange=f"{-config.GRIP_SQUEEZE} 0.04", forcerange=f"{-config.GRIP_FORCE} {config.GRIP_FORCE}")
     for g in world.iter("geom"):
         g.set("rgba", "0.92 0.92 0.95 1")
     # meshes: keep absolute file paths
