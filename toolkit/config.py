@@ -94,6 +94,8 @@ EPS_RHO = 0.8               # our choice: predicate threshold (0.8 beat 0.5 on 4
 LAMBDA_RHO = 1.0            # our choice (paper varies lambda_f in {0, 1, 100})
 TIME_BUDGET = 2.0 if QUICK else 5.0   # our choice: seconds per plan (shorter in quick mode)
 MAX_DRAWS = 20              # our choice: rejection-sampling rounds per iteration
+REACH = 0.72                # our choice: pick and place plans placements within 72 cm (xy) of the Panda's base,
+                            # where top-down hand poses are reachable (the Panda reaches 85 cm fully stretched)
 EVAL_SETTLE_STEPS = 500     # paper: 500 physics steps
 STABLE_DIST = 0.05          # paper: stable when moved < 5 cm
 MIN_VISIBLE_POINTS = 40     # our choice: an object is "visible" with at least 40 cloud points

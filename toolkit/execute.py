@@ -2,8 +2,9 @@
 between placo IK waypoints; the fingers close on the object and hold it by friction alone;
 the object is released 2 cm above its planned pose and left to settle.  Outcomes are measured.
 
-waypoints: observe -> home -> pregrasp -> grasp | close | lift -> standoff (10 cm above the
-placement) -> release (2 cm above, paper) | open | retreat -> home
+waypoints: observe -> home -> pregrasp -> grasp | close | lift -> carry (above the placement, clear
+of the scene) -> standoff (10 cm above the placement) -> release (2 cm above, paper) | open |
+retreat -> home.  From pregrasp to retreat the TCP moves along straight lines.
 """
 from dataclasses import dataclass, field
 
@@ -15,11 +16,13 @@ from . import grasp as G
 from . import predicates as P
 from .trajectory import chain
 
-LIFT = 0.10        # our choice: lift 10 cm after grasping
+LIFT = 0.10        # our choice: lift at least 10 cm after grasping ...
+CARRY_CLEARANCE = 0.05  # ... and carry the object 5 cm above the highest point in view
 STANDOFF = 0.10    # issue 6: a standoff 10 cm above the planned placement
 RELEASE = 0.02     # paper: release 2 cm above the predicted pose
 FRAME_EVERY = 25   # record a viewer frame every 25 physics steps (20 frames per simulated second)
 OPEN, CLOSED = 0.04, -C.GRIP_SQUEEZE   # finger targets: fully open; past contact, so the grip force is ~ constant
+PLACE_TRIES = 5    # our choice: when the arm cannot reach the best placement, try the next best (up to 5)
 LINE_STEP = 0.025  # our choice: straight-line moves are IK-solved every 2.5 cm
 CLOSE_TIME = 1.5   # our choice: seconds to close (fingers move at FINGER_SPEED, then the force builds)
 
@@ -31,6 +34,7 @@ class Execution:
     placed: bool = False
     reason: str = ""
     grasp: object = None
+    delta: object = None                             # the placement executed (the plan's best, or the next reachable)
     waypoints: dict = field(default_factory=dict)
     frames: list = field(default_factory=list)      # qpos snapshots for the viewer
     moved: float = float("nan")                      # distance of the settled object from its planned pose
@@ -64,6 +68,35 @@ def straight_line(ik, q0, T0, T1, step=LINE_STEP):
         out.append(r.q)
         q = r.q
     return out
+
+
+def _motion(ik, g, q_pre, q_grasp, M, carry_z):
+    """IK waypoints and straight-line moves for grasp g and placement motion M, or None when any
+    of them is out of reach.  The object is carried at height carry_z (TCP), clear of the scene."""
+    def at(T, z=None, dz=0.0):
+        T = T.copy()
+        T[2, 3] = (T[2, 3] if z is None else z) + dz
+        return T
+    T_place = M @ g.T
+    T_lift, T_carry = at(g.T, max(carry_z, g.T[2, 3] + LIFT)), at(T_place, max(carry_z, T_place[2, 3] + STANDOFF))
+    T_standoff, T_release = at(T_place, dz=STANDOFF), at(T_place, dz=RELEASE)
+    T_retreat = T_release.copy()
+    T_retreat[:3, 3] -= G.PREGRASP * T_release[:3, 2]     # back out along the approach
+    sol, seed = {}, q_grasp
+    for name, T in (("lift", T_lift), ("carry", T_carry), ("standoff", T_standoff), ("release", T_release),
+                    ("retreat", T_retreat)):
+        r = ik.solve(T, seed)
+        if not r.ok:
+            return None
+        sol[name], seed = r.q, r.q
+    # every move near the scene follows a straight line of the TCP, not a joint-space arc
+    lines = {"approach": straight_line(ik, q_pre, g.pregrasp(), g.T),
+             "lift": straight_line(ik, q_grasp, g.T, T_lift),
+             "carry": straight_line(ik, sol["lift"], T_lift, T_carry),
+             "descend": straight_line(ik, sol["carry"], T_carry, T_standoff),
+             "release": straight_line(ik, sol["standoff"], T_standoff, T_release),
+             "retreat": straight_line(ik, sol["release"], T_release, T_retreat)}
+    return None if any(v is None for v in lines.values()) else (sol, lines)
 
 
 def _run(world, q_traj, finger, ex, record=True):
@@ -100,38 +133,22 @@ def pick_and_place(world, problem, result, ik, goal=None):
     if not grasps:
         ex.planned, ex.reason = False, "no collision-free reachable grasp"
         return ex
-    M = placement_motion(result.delta, cloud.mean(0), result.o_j)
+    # carry the object with its bottom CARRY_CLEARANCE above the highest thing in view
+    carry_z = np.percentile(scene[:, 2], 99.9) + CARRY_CLEARANCE
     chosen = None
-    for g, q_pre, q_grasp in grasps:
-        T_lift = g.T.copy()
-        T_lift[2, 3] += LIFT
-        T_place = M @ g.T
-        T_release, T_standoff = T_place.copy(), T_place.copy()
-        T_release[2, 3] += RELEASE
-        T_standoff[2, 3] += STANDOFF
-        T_retreat = T_release.copy()
-        T_retreat[:3, 3] -= G.PREGRASP * T_release[:3, 2]     # back out along the approach
-        sol = {}
-        seed = q_grasp
-        for name, T in (("lift", T_lift), ("standoff", T_standoff), ("release", T_release), ("retreat", T_retreat)):
-            r = ik.solve(T, seed)
-            if not r.ok:
+    for delta in result.ranked(PLACE_TRIES):          # the best placement first, then the next best
+        M = placement_motion(delta, cloud.mean(0), result.o_j)
+        for g, q_pre, q_grasp in grasps:
+            motion = _motion(ik, g, q_pre, q_grasp, M, carry_z + g.T[2, 3] - support)
+            if motion is not None:
+                chosen = (delta, M, g, q_pre, q_grasp, *motion)
                 break
-            sol[name], seed = r.q, r.q
-        if len(sol) < 4:
-            continue
-        # the moves near the object follow straight lines of the TCP, not joint-space arcs
-        lines = {"approach": straight_line(ik, q_pre, g.pregrasp(), g.T),
-                 "lift": straight_line(ik, q_grasp, g.T, T_lift),
-                 "descend": straight_line(ik, sol["standoff"], T_standoff, T_release),
-                 "retreat": straight_line(ik, sol["release"], T_release, T_retreat)}
-        if all(v is not None for v in lines.values()):
-            chosen = (g, q_pre, q_grasp, sol, lines)
+        if chosen is not None:
             break
     if chosen is None:
         ex.planned, ex.reason = False, "placement pose unreachable for every grasp"
         return ex
-    g, q_pre, q_grasp, sol, lines = chosen
+    ex.delta, M, g, q_pre, q_grasp, sol, lines = chosen
     ex.grasp = g
     ex.waypoints = {"observe": q_obs, "home": q_home, "pregrasp": q_pre, "grasp": q_grasp, **sol}
     b = world.body_ids[problem.query - 1]
@@ -151,7 +168,7 @@ def pick_and_place(world, problem, result, ik, goal=None):
         _run(world, chain([sol["lift"], q_home]).q, OPEN, ex)
         return ex
     # --- place
-    _run(world, chain([sol["lift"], sol["standoff"]] + lines["descend"]).q, CLOSED, ex)
+    _run(world, chain([sol["lift"]] + lines["carry"] + lines["descend"] + lines["release"]).q, CLOSED, ex)
     _hold(world, OPEN, 0.8, ex)                                  # open: release 2 cm above the pose
     _run(world, chain([sol["release"]] + lines["retreat"] + [q_home]).q, OPEN, ex)
     _hold(world, OPEN, C.EVAL_SETTLE_STEPS * C.TIMESTEP, ex)     # let it settle

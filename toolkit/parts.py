@@ -25,6 +25,7 @@ class Context:
     goal: torch.Tensor         # (10,) desired predicates (1 = must hold)
     goal_idx: torch.Tensor     # indices of the goal predicates
     gen: torch.Generator
+    reach: float | None = None # placements must lie this close (xy) to the robot's base (None: anywhere)
 
 
 # ------------------------------------------------------------------ samplers

@@ -2,11 +2,13 @@
 
 Used by `python -m toolkit demo`, lesson 11 and Table 3.
 """
+import dataclasses
 import time
 from dataclasses import dataclass
 
 import numpy as np
 
+from . import config as C
 from . import parts
 from .planner import find_placement
 
@@ -33,6 +35,7 @@ def run(scene, rel, disc, ik, viewer=None, preset="full_lf100", seed=0):
         keep = problem.points[:, 2] > -0.3
         viewer.step(f"sensed: segmented cloud; goal {', '.join(problem.goal)}(query {problem.query}, anchor {problem.anchor})")
         viewer.cloud("pipeline/cloud", problem.points[keep], problem.labels[keep], 0.005)
+    problem = dataclasses.replace(problem, reach=C.REACH)       # the arm must reach the placement
     result = find_placement(problem, parts.preset(preset, rel, disc), seed=seed)
     if viewer is not None:
         show_plan(viewer, problem, result, name="pipeline/plan")

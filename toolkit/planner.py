@@ -31,6 +31,7 @@ class Problem:
     anchor: int               # segment id of x_j
     goal: tuple               # predicate names that must hold, e.g. ("right_of",)
     camera: object            # sensing.Camera, for Pi
+    reach: float | None = None  # if set, the placed centroid must lie this close (xy) to the robot's base
 
 
 @dataclass
@@ -62,6 +63,12 @@ class PlanResult:
     def found(self):
         return self.delta is not None
 
+    def ranked(self, k=5):
+        """Up to k feasible deltas of every iteration, lowest cost first (the best is self.delta);
+        execution falls back on them when the arm cannot reach the best."""
+        rows = [(c, tuple(d)) for it in self.iterations for d, c, ok in zip(it.samples, it.cost, it.feasible) if ok]
+        return [np.array(d) for _, d in sorted(rows)[:k]]
+
 
 def make_context(problem, seed=0):
     gen = torch.Generator().manual_seed(seed)
@@ -78,7 +85,8 @@ def make_context(problem, seed=0):
     goal[idx] = 1
     rest = pts[lab != problem.query]
     rest = rest[torch.randperm(len(rest), generator=gen)[:3000]]     # our choice: 3000 scene points suffice
-    return Context(resample(q, C.OBJ_POINTS, gen), resample(a, C.OBJ_POINTS, gen), a.mean(0), rest, goal, idx, gen)
+    return Context(resample(q, C.OBJ_POINTS, gen), resample(a, C.OBJ_POINTS, gen), a.mean(0), rest, goal, idx, gen,
+                   problem.reach)
 
 
 def score(ctx, parts, delta, camera):
@@ -90,6 +98,8 @@ def score(ctx, parts, delta, camera):
     in_view = torch.as_tensor(camera.in_view(moved.reshape(-1, 3).numpy()).reshape(moved.shape[:2]).all(1))
     eps_f = -1.0 if getattr(parts.realism, "disabled", False) else C.EPS_F
     feasible = (f > eps_f) & (goal_p > C.EPS_RHO) & in_view
+    if ctx.reach is not None:                                          # for execution: within the arm's reach
+        feasible &= moved.mean(1)[:, :2].norm(dim=1) < ctx.reach
     cost = parts.lambda_f * (1 - f).abs() + parts.lambda_rho * (rho[:, ctx.goal_idx] - 1).norm(dim=1)
     return moved, f, goal_p, feasible, cost
 
