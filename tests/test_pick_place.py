@@ -74,3 +74,18 @@ def test_unreachable_placement_is_reported(ik):
     delta = np.array([1.5, 0.0, 0.0, 0.0])                      # 1.5 m beyond the anchor
     ex = pick_and_place(w, prob, PlanResult(delta, "ok", 0, 1, 1, None, o_j=o_j, query_centroid=cloud.mean(0)), ik)
     assert not ex.planned and "unreachable" in ex.reason
+
+
+def test_top_grasps_on_a_bottle_hold_the_neck_not_the_shoulder():
+    """The pads may not close on the widening shoulder: every top grasp on a bottle, seen from
+    above like the camera sees it, has its fingertips within the neck."""
+    from toolkit import grasp as G, objects
+    bottle = objects.make_held_out("sauce_bottle").mesh
+    pts, faces = bottle.sample(6000, return_index=True)
+    seen = pts[bottle.face_normals[faces][:, 2] > -0.2] + np.array([0.5, 0.0, 0.0])   # faces a top camera sees
+    top_grasps = [g for g in G.candidates(seen, 0.0) if g.kind == "top"]
+    assert top_grasps
+    neck_bottom = 0.82 * bottle.bounds[1, 2]            # objects._bottle: the neck starts at 82% of the height
+    for g in top_grasps:
+        assert g.T[2, 3] + G.PAD[1] > neck_bottom - 0.002 and g.width < 0.04
+        assert np.allclose(g.T[:2, 3], [0.5, 0.0], atol=0.004)   # centred on the top face, not the cloud's mean

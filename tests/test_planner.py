@@ -94,3 +94,22 @@ def test_plan_on_simple_scene_holds_after_physics(models):
         out = teleport_and_settle(w, 1, 2, (goal,), res.delta, res.o_j, res.query_centroid)
         ok += out.goal_holds and out.stable
     assert ok >= 1
+
+
+def test_ranked_placements_start_with_the_best_and_are_feasible(models, scene):
+    res = find_placement(scene.problem, parts.preset("full_lf100", *models), seed=1, budget=300)
+    assert res.found
+    ranked = res.ranked(5)
+    assert np.array_equal(ranked[0], res.delta) and 1 <= len(ranked) <= 5
+    cost = {tuple(d): c for it in res.iterations for d, c, ok in zip(it.samples, it.cost, it.feasible) if ok}
+    costs = [cost[tuple(d)] for d in ranked]
+    assert costs == sorted(costs)
+
+
+def test_reach_keeps_placements_near_the_robot(models, scene):
+    import dataclasses
+    prob = dataclasses.replace(scene.problem, reach=0.65)
+    res = find_placement(prob, parts.preset("full_lf100", *models), seed=1, budget=300)
+    assert any(it.feasible.any() for it in res.iterations)
+    for it in res.iterations:                       # the placed centroid is o_j + delta_xyz
+        assert np.all(np.linalg.norm((res.o_j + it.samples[it.feasible, :3])[:, :2], axis=1) < 0.65 + 1e-4)

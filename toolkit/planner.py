@@ -66,8 +66,11 @@ class PlanResult:
     def ranked(self, k=5):
         """Up to k feasible deltas of every iteration, lowest cost first (the best is self.delta);
         execution falls back on them when the arm cannot reach the best."""
+        if not self.found:
+            return []
         rows = [(c, tuple(d)) for it in self.iterations for d, c, ok in zip(it.samples, it.cost, it.feasible) if ok]
-        return [np.array(d) for _, d in sorted(rows)[:k]]
+        rest = [np.array(d) for _, d in sorted(rows) if not np.allclose(d, self.delta)]
+        return [np.asarray(self.delta)] + rest[:k - 1]
 
 
 def make_context(problem, seed=0):
