@@ -1,15 +1,20 @@
 """Lesson 10: pick and place with the Panda.
 
 Antipodal grasp candidates on the query's cloud (top, side and rim approaches) are
-filtered by the gripper's opening, collisions with the scene's points and placo
-reachability; placo solves whole-arm IK for pregrasp, grasp, lift, standoff and release
-(2 cm above the planned pose); ruckig times jerk-limited segments between them; MuJoCo's
-position servos track them, the fingers hold the object by friction.
+filtered by the gripper's opening, the shape under the finger pads, collisions with the
+scene's points and placo reachability; placo solves whole-arm IK for pregrasp, grasp, lift,
+carry (above everything in view), standoff and release (2 cm above the planned pose), and
+for straight TCP lines between them near the scene; ruckig times jerk-limited segments
+between the waypoints; MuJoCo's position servos track them, and the coupled fingers squeeze
+the object with a limited force and hold it by friction alone.  The planner is asked for
+placements within the arm's reach; if the best is still out of reach, the next best is used.
 """
 # %% setup
+import dataclasses
+
 import numpy as np
 
-from toolkit import eval_planner as E, evaluate, grasp as G, parts
+from toolkit import config as C, eval_planner as E, evaluate, grasp as G, parts
 from toolkit.execute import pick_and_place
 from toolkit.ik import IK
 from toolkit.lesson import Lesson
@@ -20,7 +25,7 @@ with Lesson("10_pick_and_place", __doc__) as L:
     scene = E.eval_scene(L.args.seed, query_name="sauce_bottle")
     L.viewer.world(scene.world)
     ik = IK()
-    prob = scene.problem
+    prob = dataclasses.replace(scene.problem, reach=C.REACH)    # placements the arm can reach
     cloud = prob.points[prob.labels == prob.query]
 
     # %% grasp candidates, drawn as their finger boxes' corners
@@ -36,6 +41,8 @@ with Lesson("10_pick_and_place", __doc__) as L:
     if result.found:
         ex = pick_and_place(scene.world, prob, result, ik)
         L.say(f"motion: {ex.reason}; grasp {ex.grasp.kind if ex.grasp else None}")
+        if ex.delta is not None and not np.allclose(ex.delta, result.delta):
+            L.say("  (the best placement was out of reach: the next best reachable one was used)")
         for name, q in ex.waypoints.items():
             L.say(f"  waypoint {name:9s} q = {np.round(q, 2).tolist()}")
         if ex.frames:

@@ -87,5 +87,5 @@ def test_top_grasps_on_a_bottle_hold_the_neck_not_the_shoulder():
     assert top_grasps
     neck_bottom = 0.82 * bottle.bounds[1, 2]            # objects._bottle: the neck starts at 82% of the height
     for g in top_grasps:
-        assert g.T[2, 3] + G.PAD[1] > neck_bottom - 0.002 and g.width < 0.04
+        assert g.T[2, 3] + C.FINGER_PAD[1] > neck_bottom - 0.002 and g.width < 0.04
         assert np.allclose(g.T[:2, 3], [0.5, 0.0], atol=0.004)   # centred on the top face, not the cloud's mean

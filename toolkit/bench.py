@@ -1,5 +1,4 @@
 """Benchmarks that print their figures: datagen, pointnet, plan."""
-import os
 import tempfile
 import time
 

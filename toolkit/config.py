@@ -99,3 +99,32 @@ REACH = 0.72                # our choice: pick and place plans placements within
 EVAL_SETTLE_STEPS = 500     # paper: 500 physics steps
 STABLE_DIST = 0.05          # paper: stable when moved < 5 cm
 MIN_VISIBLE_POINTS = 40     # our choice: an object is "visible" with at least 40 cloud points
+
+# ---------------------------------------------------------------- grasps (Panda hand geometry from the URDF)
+MAX_OPENING = 0.08        # Panda: 2 x 4 cm finger travel
+WIDTH_MARGIN = 0.007      # our choice: clearance left on each side of the object ...
+MIN_MARGIN = 0.004        # ... or at least this much when the object nearly fills the opening
+PREGRASP = 0.10           # our choice: pregrasp 10 cm back along the approach
+FINGER_PAD = (-0.009, 0.0095)    # Panda finger pad along the approach axis, in the TCP frame (from the URDF's boxes)
+FINGER_BACK = -0.045      # where the fingers meet the hand, in the TCP frame
+TOP_DEPTHS = (0.015, 0.03, 0.045)  # our choice: pad centre this far below the top for top grasps
+SIDE_ANGLES = (-45, -20, 0, 20, 45)  # our choice: side approaches (degrees) around the direction from the robot
+MAX_TAPER = 0.004         # our choice: the object may widen by 4 mm at the fingertips ...
+FINGERTIP = 0.008         # ... over their last 8 mm
+# ---------------------------------------------------------------- pick and place execution
+LIFT = 0.10        # our choice: lift at least 10 cm after grasping ...
+CARRY_CLEARANCE = 0.05  # ... and carry the object 5 cm above the highest point in view
+STANDOFF = 0.10    # issue 6: a standoff 10 cm above the planned placement
+RELEASE = 0.02     # paper: release 2 cm above the predicted pose
+FRAME_EVERY = 25   # record a viewer frame every 25 physics steps (20 frames per simulated second)
+PLACE_TRIES = 5    # our choice: when the arm cannot reach the best placement, try the next best (up to 5)
+LINE_STEP = 0.025  # our choice: straight-line moves are IK-solved every 2.5 cm
+CLOSE_TIME = 1.5   # our choice: seconds to close (fingers move at FINGER_SPEED, then the force builds)
+# ---------------------------------------------------------------- dataset and training
+OBJ_CLOUD_MAX = 512   # our choice: points kept of each object's own cloud
+SCENE_KEEP = 3000   # our choice: scene points used by the models (of the 6000 stored)
+MESH_SECTIONS = 24  # our choice: facets around a solid of revolution
+TRAIN_STEPS = {"relation": 3000, "discriminator": 12000}   # our choice: the shipped runs (about 40 min on 2 cores)
+TRAIN_BATCH = 64        # our choice
+TRAIN_LR = 1e-3         # our choice (AdamW, cosine decay)
+TRAJ_SCALE = (0.35, 0.2, 0.02)   # our choice: fraction of the velocity, acceleration and jerk limits

@@ -15,7 +15,6 @@ import numpy as np
 from . import __version__
 from . import config as C
 
-OBJ_CLOUD_MAX = 512   # our choice: points kept of each object's own cloud
 
 
 def scene_record(world, obs, rng):
@@ -26,8 +25,8 @@ def scene_record(world, obs, rng):
     obj_pts, obj_lab = [], []
     for k in range(1, world.n_objects + 1):
         x = obs.object_cloud(k)
-        if len(x) > OBJ_CLOUD_MAX:
-            x = x[np.sort(rng.choice(len(x), OBJ_CLOUD_MAX, replace=False))]
+        if len(x) > C.OBJ_CLOUD_MAX:
+            x = x[np.sort(rng.choice(len(x), C.OBJ_CLOUD_MAX, replace=False))]
         obj_pts.append(x)
         obj_lab.append(np.full(len(x), k, np.int16))
     pairs = P.visible_pairs(obs.labels, world.n_objects)
@@ -46,7 +45,7 @@ def scene_record(world, obs, rng):
 
 def make_scene(seed, index, noise=True, families=None):
     """Build, settle, sense and label scene `index` of dataset `seed`."""
-    from . import objects, sensing, world as W
+    from . import sensing, world as W
     scene_seed = int(np.random.default_rng([seed, index]).integers(2 ** 31))
     kw = {"families": tuple(families)} if families else {}
     world = W.random_world(scene_seed, **kw)

@@ -15,7 +15,6 @@ import torch
 def main(a):
     from . import eval_planner as E, evaluate
     from .ik import IK
-    from .lesson import save_png
     from .pipeline import run
     from .viewer import Viewer
     torch.set_num_threads(2)

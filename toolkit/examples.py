@@ -9,7 +9,6 @@ from .models import contact_region, local_region, resample
 from .transform import rotz
 
 
-SCENE_KEEP = 3000   # our choice: scene points used by the models (of the 6000 stored)
 
 
 @dataclass
@@ -27,7 +26,7 @@ def to_scene(rec):
         x = rec["obj_points"][rec["obj_labels"] == k]
         if len(x) >= C.MIN_VISIBLE_POINTS:
             objs[int(k)] = torch.from_numpy(np.ascontiguousarray(x, np.float32))
-    keep = np.random.default_rng(0).permutation(len(rec["points"]))[:SCENE_KEEP]   # fewer points: faster regions
+    keep = np.random.default_rng(0).permutation(len(rec["points"]))[:C.SCENE_KEEP]   # fewer points: faster regions
     return Scene(torch.from_numpy(rec["points"][keep]), torch.from_numpy(rec["labels"][keep].astype(np.int64)), objs,
                  rec["pairs"].astype(int), rec["predicates"].astype(bool))
 

@@ -16,15 +16,7 @@ from . import grasp as G
 from . import predicates as P
 from .trajectory import chain
 
-LIFT = 0.10        # our choice: lift at least 10 cm after grasping ...
-CARRY_CLEARANCE = 0.05  # ... and carry the object 5 cm above the highest point in view
-STANDOFF = 0.10    # issue 6: a standoff 10 cm above the planned placement
-RELEASE = 0.02     # paper: release 2 cm above the predicted pose
-FRAME_EVERY = 25   # record a viewer frame every 25 physics steps (20 frames per simulated second)
 OPEN, CLOSED = 0.04, -C.GRIP_SQUEEZE   # finger targets: fully open; past contact, so the grip force is ~ constant
-PLACE_TRIES = 5    # our choice: when the arm cannot reach the best placement, try the next best (up to 5)
-LINE_STEP = 0.025  # our choice: straight-line moves are IK-solved every 2.5 cm
-CLOSE_TIME = 1.5   # our choice: seconds to close (fingers move at FINGER_SPEED, then the force builds)
 
 
 @dataclass
@@ -51,7 +43,7 @@ def placement_motion(delta, o_i, o_j):
     return M
 
 
-def straight_line(ik, q0, T0, T1, step=LINE_STEP):
+def straight_line(ik, q0, T0, T1, step=C.LINE_STEP):
     """Joint waypoints that move the TCP from T0 (at q0) to T1 along a straight line (orientation
     interpolated), ending at T1; None when a point on the line cannot be reached."""
     from scipy.spatial.transform import Rotation, Slerp
@@ -78,10 +70,10 @@ def _motion(ik, g, q_pre, q_grasp, M, carry_z):
         T[2, 3] = (T[2, 3] if z is None else z) + dz
         return T
     T_place = M @ g.T
-    T_lift, T_carry = at(g.T, max(carry_z, g.T[2, 3] + LIFT)), at(T_place, max(carry_z, T_place[2, 3] + STANDOFF))
-    T_standoff, T_release = at(T_place, dz=STANDOFF), at(T_place, dz=RELEASE)
+    T_lift, T_carry = at(g.T, max(carry_z, g.T[2, 3] + C.LIFT)), at(T_place, max(carry_z, T_place[2, 3] + C.STANDOFF))
+    T_standoff, T_release = at(T_place, dz=C.STANDOFF), at(T_place, dz=C.RELEASE)
     T_retreat = T_release.copy()
-    T_retreat[:3, 3] -= G.PREGRASP * T_release[:3, 2]     # back out along the approach
+    T_retreat[:3, 3] -= C.PREGRASP * T_release[:3, 2]     # back out along the approach
     sol, seed = {}, q_grasp
     for name, T in (("lift", T_lift), ("carry", T_carry), ("standoff", T_standoff), ("release", T_release),
                     ("retreat", T_retreat)):
@@ -106,7 +98,7 @@ def _run(world, q_traj, finger, ex, record=True):
         world.data.ctrl[:7] = q
         world.data.ctrl[7:9] += np.clip(finger - world.data.ctrl[7:9], -step, step)
         mujoco.mj_step(world.model, world.data)
-        if record and n % FRAME_EVERY == 0:
+        if record and n % C.FRAME_EVERY == 0:
             ex.frames.append(world.data.qpos.copy())
 
 
@@ -133,10 +125,10 @@ def pick_and_place(world, problem, result, ik, goal=None):
     if not grasps:
         ex.planned, ex.reason = False, "no collision-free reachable grasp"
         return ex
-    # carry the object with its bottom CARRY_CLEARANCE above the highest thing in view
-    carry_z = np.percentile(scene[:, 2], 99.9) + CARRY_CLEARANCE
+    # carry the object with its bottom C.CARRY_CLEARANCE above the highest thing in view
+    carry_z = np.percentile(scene[:, 2], 99.9) + C.CARRY_CLEARANCE
     chosen = None
-    for delta in result.ranked(PLACE_TRIES):          # the best placement first, then the next best
+    for delta in result.ranked(C.PLACE_TRIES):          # the best placement first, then the next best
         M = placement_motion(delta, cloud.mean(0), result.o_j)
         for g, q_pre, q_grasp in grasps:
             motion = _motion(ik, g, q_pre, q_grasp, M, carry_z + g.T[2, 3] - support)
@@ -157,12 +149,12 @@ def pick_and_place(world, problem, result, ik, goal=None):
     # --- pick
     world.data.ctrl[7:9] = OPEN
     _run(world, chain([q_obs, q_home, q_pre] + lines["approach"]).q, OPEN, ex)
-    _hold(world, CLOSED, CLOSE_TIME, ex)                         # close the fingers
+    _hold(world, CLOSED, C.CLOSE_TIME, ex)                         # close the fingers
     tcp0 = _tcp(world)
     _run(world, chain([q_grasp] + lines["lift"]).q, CLOSED, ex)
     tcp1, com1 = _tcp(world), world.data.xipos[b].copy()
     # lifted with the hand: it rose, and it moved as the hand did (within 3 cm)
-    ex.grasped = bool(com1[2] - z0 > 0.5 * LIFT and np.linalg.norm((com1 - com0) - (tcp1 - tcp0)) < 0.03)
+    ex.grasped = bool(com1[2] - z0 > 0.5 * C.LIFT and np.linalg.norm((com1 - com0) - (tcp1 - tcp0)) < 0.03)
     if not ex.grasped:
         ex.reason = "the object was not lifted with the hand"
         _run(world, chain([sol["lift"], q_home]).q, OPEN, ex)

@@ -1,20 +1,20 @@
 """Antipodal grasps for the Panda's parallel gripper on a segmented object cloud.
 
-Candidates come from top approaches (closing direction at 12 angles in the horizontal
-plane) and side approaches (horizontal, from the robot's side); each is kept if the
-cloud's width across the fingers fits the opening, the gripper's boxes hold no scene
-points, and placo reaches both the pregrasp and the grasp.  The TCP frame: z = approach,
-y = closing direction (the fingers slide along the hand's y), x = y cross z.
+Candidates come from top approaches (closing direction at 12 angles in the horizontal plane,
+pads at three depths below the top), side approaches (horizontal or tilted, around the
+direction from the robot) and, for open containers, rim grasps across the wall.  All are
+centred on the top face's centre (a single view sees the top whole but not the far faces).
+Each is kept if the width across the fingers fits the opening, the object does not widen at
+the fingertips, the gripper's boxes hold no scene points, and placo reaches both the
+pregrasp and the grasp.  Ranked: top before side, narrow grips, pads near the centroid's
+height.  The TCP frame: z = approach, y = closing direction (the fingers slide along the
+hand's y), x = y cross z.
 """
 from dataclasses import dataclass
 
 import numpy as np
 
-MAX_OPENING = 0.08        # Panda: 2 x 4 cm finger travel
-WIDTH_MARGIN = 0.007      # our choice: clearance left on each side of the object ...
-MIN_MARGIN = 0.004        # ... or at least this much when the object nearly fills the opening
-PREGRASP = 0.10           # our choice: pregrasp 10 cm back along the approach
-TOP_DEPTH = 0.03          # our choice: fingertips 3 cm below the object's top
+from . import config as C
 
 
 @dataclass
@@ -27,7 +27,7 @@ class Grasp:
 
     def pregrasp(self):
         T = self.T.copy()
-        T[:3, 3] -= PREGRASP * T[:3, 2]
+        T[:3, 3] -= C.PREGRASP * T[:3, 2]
         return T
 
 
@@ -43,7 +43,7 @@ def _frame(approach, closing, center):
 
 def gripper_boxes(width):
     """Boxes (lo, hi) in the TCP frame: two fingers and the hand (our simplified Panda gripper)."""
-    half = min(width / 2 + WIDTH_MARGIN, MAX_OPENING / 2)      # fully open when the margin does not fit
+    half = min(width / 2 + C.WIDTH_MARGIN, C.MAX_OPENING / 2)      # fully open when the margin does not fit
     return [(np.array([-0.011, half, -0.045]), np.array([0.011, half + 0.02, 0.01])),
             (np.array([-0.011, -half - 0.02, -0.045]), np.array([0.011, -half, 0.01])),
             (np.array([-0.03, -0.105, -0.12]), np.array([0.03, 0.105, -0.045]))]
@@ -54,12 +54,6 @@ def count_collisions(T, width, scene_points):
     return int(sum(np.all((local >= lo) & (local <= hi), axis=1).sum() for lo, hi in gripper_boxes(width)))
 
 
-PAD = (-0.009, 0.0095)    # Panda finger pad along the approach axis, in the TCP frame (from the URDF's boxes)
-FINGER_BACK = -0.045      # where the fingers meet the hand, in the TCP frame
-DEPTHS = (0.015, 0.03, 0.045)  # our choice: pad centre this far below the top for top grasps
-SIDE_ANGLES = np.deg2rad((-45, -20, 0, 20, 45))  # our choice: side approaches around the radial direction
-MAX_TAPER = 0.004         # our choice: the object may widen by 4 mm at the fingertips ...
-TIP = 0.008               # ... over their last 8 mm
 
 
 def _half(y):
@@ -76,12 +70,12 @@ def _width(cloud, T):
     misses the far faces, so the width is twice the farther visible side (objects are near symmetric
     about their top face's centre)."""
     local = (cloud - T[:3, 3]) @ T[:3, :3]
-    band = local[(np.abs(local[:, 0]) < 0.02) & (local[:, 2] > -0.10) & (local[:, 2] < PAD[1])]
+    band = local[(np.abs(local[:, 0]) < 0.02) & (local[:, 2] > -0.10) & (local[:, 2] < C.FINGER_PAD[1])]
     if len(band) < 5:
         return None, False
     w = 2 * _half(band[:, 1])
-    above = band[band[:, 2] < PAD[1] - TIP, 1]
-    sound = len(above) < 3 or w - 2 * _half(above) < MAX_TAPER
+    above = band[band[:, 2] < C.FINGER_PAD[1] - C.FINGERTIP, 1]
+    sound = len(above) < 3 or w - 2 * _half(above) < C.MAX_TAPER
     return w, sound
 
 
@@ -95,7 +89,7 @@ def candidates(cloud, support_z=None):
     bottom = support_z if support_z is not None else cloud[:, 2].min()
     height = top - bottom
     out = []
-    for depth in DEPTHS:
+    for depth in C.TOP_DEPTHS:
         z = max(top - depth, bottom + 0.5 * height)
         for k in range(12):
             th = np.pi * k / 12
@@ -103,7 +97,7 @@ def candidates(cloud, support_z=None):
             out.append(("top", _frame(np.array([0, 0, -1.0]), closing, np.array([c[0], c[1], z]))))
     radial = np.array([c[0], c[1], 0.0])
     radial /= max(np.linalg.norm(radial), 1e-9)
-    for a in SIDE_ANGLES:
+    for a in np.deg2rad(C.SIDE_ANGLES):
         r = np.array([np.cos(a) * radial[0] - np.sin(a) * radial[1], np.sin(a) * radial[0] + np.cos(a) * radial[1], 0])
         for tilt in (0.0, 0.35):                      # horizontal and slightly downward
             approach = r * np.cos(tilt) + np.array([0, 0, -np.sin(tilt)])
@@ -114,7 +108,7 @@ def candidates(cloud, support_z=None):
         w, sound = _width(cloud, T)
         if w is not None and grasps:
             w = max(w, 2 * ring_r)                    # a container is straddled across its whole rim
-        if w is None or not sound or not (0.005 < w < MAX_OPENING - 2 * MIN_MARGIN):
+        if w is None or not sound or not (0.005 < w < C.MAX_OPENING - 2 * C.MIN_MARGIN):
             continue
         # prefer top grasps, narrow grips, and a pad close to the centroid's height (less torque)
         score = (1.0 if kind == "top" else 0.9) - 2.0 * w - 3.0 * abs(T[2, 3] - c[2])
@@ -143,15 +137,15 @@ def _rim_grasps(cloud, c, top):
     return out, float(r.max())
 
 
-def plan_grasps(cloud, scene_points, ik, q_seed, support_z=None, max_keep=5):
+def plan_grasps(cloud, scene_points, ik, q_seed, support_z=None, max_keep=8):
     """Collision-free, reachable grasps ranked by score: [(grasp, q_pregrasp, q_grasp)]."""
     ranked = []
     for g in sorted(candidates(cloud, support_z), key=lambda g: -g.score):
         g.collisions = count_collisions(g.T, g.width, scene_points) + count_collisions(g.pregrasp(), g.width, scene_points)
         if g.collisions > 3:                          # our choice: tolerate a few noisy points
             continue
-        for flip in (False, True):                    # a parallel gripper is symmetric about its approach
-            T = g.T.copy()
+        for flip in (False, True):                    # a parallel gripper is symmetric about its approach:
+            T = g.T.copy()                            # both hand turns are kept (the placement may reach only one)
             if flip:
                 T[:3, :2] *= -1
             gg = Grasp(T, g.width, g.kind, g.score, g.collisions)
@@ -161,7 +155,6 @@ def plan_grasps(cloud, scene_points, ik, q_seed, support_z=None, max_keep=5):
             at = ik.solve(gg.T, pre.q)
             if at.ok:
                 ranked.append((gg, pre.q, at.q))
-                break
         if len(ranked) >= max_keep:
             break
     return ranked

@@ -4,7 +4,6 @@ matrix and sort for the ball query), measured in the same run on the same inputs
 import contextlib
 import time
 
-import numpy as np
 import torch
 
 from . import config as C

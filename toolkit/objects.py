@@ -9,11 +9,12 @@ from dataclasses import dataclass
 import numpy as np
 import trimesh
 
+from . import config as C
+
 FAMILIES = ("mug", "bowl", "bottle", "box", "cylinder", "can")
 HELD_OUT = ("sauce_bottle", "cookie_box", "red_mug", "juice_carton",
             "macaroni_box", "parmesan_can", "mustard_bottle", "large_pitcher")
 FLAT_TOPPED = ("box", "cylinder", "can")   # families other objects may be stacked on
-SECTIONS = 24  # our choice: facets around a solid of revolution
 
 
 @dataclass
@@ -42,7 +43,7 @@ class ObjectSpec:
 
 def _revolve(profile):
     """Solid of revolution of a (r, z) profile, closed at the axis."""
-    return trimesh.creation.revolve(np.asarray(profile, float), sections=SECTIONS)
+    return trimesh.creation.revolve(np.asarray(profile, float), sections=C.MESH_SECTIONS)
 
 
 def _box(sx, sy, sz):

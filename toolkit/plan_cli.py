@@ -6,7 +6,6 @@ import os
 import numpy as np
 import torch
 
-from . import config as C
 
 
 def add_arguments(p):

@@ -20,9 +20,6 @@ from . import config as C
 from . import examples as X
 from .models import Discriminator, RelationPrior, mdn_log_prob
 
-DEFAULT_STEPS = {"relation": 3000, "discriminator": 12000}   # our choice: the shipped runs (about 40 min on 2 cores)
-BATCH = 64        # our choice
-LR = 1e-3         # our choice (AdamW, cosine decay)
 
 
 def add_arguments(p):
@@ -65,13 +62,13 @@ def _batches(name, scenes, gen):
     if name == "relation":
         idx = X.pair_index(scenes)
         while True:
-            pick = torch.randint(len(idx), (BATCH,), generator=gen)
+            pick = torch.randint(len(idx), (C.TRAIN_BATCH,), generator=gen)
             yield X.relation_batch(scenes, [idx[i] for i in pick], gen)
     else:
         idx = X.object_index(scenes)
         while True:
-            pick = torch.randint(len(idx), (BATCH,), generator=gen)
-            neg = torch.rand(BATCH, generator=gen) < 0.5
+            pick = torch.randint(len(idx), (C.TRAIN_BATCH,), generator=gen)
+            neg = torch.rand(C.TRAIN_BATCH, generator=gen) < 0.5
             q, reg = X.discriminator_batch(scenes, [idx[i] for i in pick], gen, neg)
             yield q, reg, (~neg).float()          # 1 = a real placement, 0 = shifted
 
@@ -101,10 +98,10 @@ def train_one(name, a):
         raise ValueError(f"{a.data!r} holds no scenes")
     scenes = [X.to_scene(r) for r in recs]
     meta_data = json.load(open(os.path.join(a.data, "meta.json")))
-    steps = a.steps or (5 if C.QUICK else DEFAULT_STEPS[name])
+    steps = a.steps or (5 if C.QUICK else C.TRAIN_STEPS[name])
     model = RelationPrior() if name == "relation" else Discriminator()
-    opt = torch.optim.AdamW(model.parameters(), lr=LR, weight_decay=1e-4)
-    sched = torch.optim.lr_scheduler.OneCycleLR(opt, max_lr=LR, total_steps=steps, pct_start=0.05)
+    opt = torch.optim.AdamW(model.parameters(), lr=C.TRAIN_LR, weight_decay=1e-4)
+    sched = torch.optim.lr_scheduler.OneCycleLR(opt, max_lr=C.TRAIN_LR, total_steps=steps, pct_start=0.05)
     gen = torch.Generator().manual_seed(a.seed)
     os.makedirs(a.out, exist_ok=True)
     state_path = os.path.join(a.out, f".{name}.state.pt")
@@ -141,7 +138,7 @@ def train_one(name, a):
     bar.close()
     model.eval()
     metrics = {}
-    meta = {"model": name, "steps": steps, "batch": BATCH, "lr": LR, "seed": a.seed,
+    meta = {"model": name, "steps": steps, "batch": C.TRAIN_BATCH, "lr": C.TRAIN_LR, "seed": a.seed,
             "data": {"dir": a.data, "scenes": len(scenes), **meta_data}, "train_seconds": round(time.time() - t0, 1),
             "code_version": __version__, "metrics": metrics,
             "config": {k: getattr(C, k) for k in ("OBJ_POINTS", "SCENE_POINTS_MODEL", "SCENE_RADIUS", "EMBED", "MDN_K")}}

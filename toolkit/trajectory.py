@@ -8,12 +8,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import panda
+from . import config as C
 
 # Franka Panda limits (datasheet), scaled down for a calm, well-tracked classroom motion (our choice)
 VEL_LIMIT = panda.velocity_limits()
 ACC_LIMIT = np.array([15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0])
 JERK_LIMIT = np.array([7500.0, 3750.0, 5000.0, 6250.0, 7500.0, 10000.0, 10000.0])
-SCALE = (0.35, 0.2, 0.02)   # our choice: fraction of the velocity, acceleration and jerk limits
 
 
 @dataclass
@@ -29,11 +29,11 @@ class Trajectory:
         return float(self.t[-1]) if len(self.t) else 0.0
 
 
-def limits(scale=SCALE):
+def limits(scale=C.TRAJ_SCALE):
     return VEL_LIMIT * scale[0], ACC_LIMIT * scale[1], JERK_LIMIT * scale[2]
 
 
-def segment(q0, q1, dt=0.002, scale=SCALE):
+def segment(q0, q1, dt=0.002, scale=C.TRAJ_SCALE):
     """One ruckig segment from rest at q0 to rest at q1, sampled every dt."""
     import ruckig
     v, a, j = limits(scale)
@@ -52,7 +52,7 @@ def segment(q0, q1, dt=0.002, scale=SCALE):
     return ts, np.array([s[0] for s in samples]), np.array([s[1] for s in samples]), np.array([s[2] for s in samples])
 
 
-def chain(waypoints, dt=0.002, scale=SCALE):
+def chain(waypoints, dt=0.002, scale=C.TRAJ_SCALE):
     """Segments between consecutive waypoints, joined end to start."""
     t, q, qd, qdd, offset = [], [], [], [], 0.0
     for q0, q1 in zip(waypoints[:-1], waypoints[1:]):

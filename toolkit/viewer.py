@@ -14,7 +14,6 @@ import signal
 import socket
 import subprocess
 import sys
-import time
 
 import numpy as np
 import umsgpack
@@ -164,7 +163,7 @@ class Viewer:
     def world(self, world, name="world", keep=True):
         """Every MuJoCo geom of a World at its current pose: kitchen, objects, Panda links."""
         import mujoco
-        m, d = world.model, world.data
+        m = world.model
         for gi in range(m.ngeom):
             kind, lab = m.geom_type[gi], world.geom_label[gi]
             group = "robot" if lab < 0 else ("objects" if lab > 0 else "kitchen")
