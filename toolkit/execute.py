@@ -62,9 +62,10 @@ def straight_line(ik, q0, T0, T1, step=C.LINE_STEP):
     return out
 
 
-def _motion(ik, g, q_pre, q_grasp, M, carry_z):
-    """IK waypoints and straight-line moves for grasp g and placement motion M, or None when any
-    of them is out of reach.  The object is carried at height carry_z (TCP), clear of the scene."""
+def _motion(ik, g, q_pre, M, carry_z):
+    """Waypoints (grasp, lift, carry, standoff, release, retreat) and the straight-line moves that
+    end at them, for grasp g and placement motion M, or None when any of them is out of reach.
+    The object is carried with the TCP at height carry_z, clear of the scene."""
     def at(T, z=None, dz=0.0):
         T = T.copy()
         T[2, 3] = (T[2, 3] if z is None else z) + dz
@@ -74,21 +75,20 @@ def _motion(ik, g, q_pre, q_grasp, M, carry_z):
     T_standoff, T_release = at(T_place, dz=C.STANDOFF), at(T_place, dz=C.RELEASE)
     T_retreat = T_release.copy()
     T_retreat[:3, 3] -= C.PREGRASP * T_release[:3, 2]     # back out along the approach
-    sol, seed = {}, q_grasp
-    for name, T in (("lift", T_lift), ("carry", T_carry), ("standoff", T_standoff), ("release", T_release),
-                    ("retreat", T_retreat)):
-        r = ik.solve(T, seed)
-        if not r.ok:
+    # every move near the scene follows a straight line of the TCP, not a joint-space arc;
+    # each line starts where the previous one ended, and its last point is the waypoint
+    lines = {"approach": straight_line(ik, q_pre, g.pregrasp(), g.T)}
+    if lines["approach"] is None:
+        return None
+    q = lines["approach"][-1]
+    for name, T0, T1 in (("lift", g.T, T_lift), ("carry", T_lift, T_carry), ("standoff", T_carry, T_standoff),
+                         ("release", T_standoff, T_release), ("retreat", T_release, T_retreat)):
+        lines[name] = straight_line(ik, q, T0, T1)
+        if lines[name] is None:
             return None
-        sol[name], seed = r.q, r.q
-    # every move near the scene follows a straight line of the TCP, not a joint-space arc
-    lines = {"approach": straight_line(ik, q_pre, g.pregrasp(), g.T),
-             "lift": straight_line(ik, q_grasp, g.T, T_lift),
-             "carry": straight_line(ik, sol["lift"], T_lift, T_carry),
-             "descend": straight_line(ik, sol["carry"], T_carry, T_standoff),
-             "release": straight_line(ik, sol["standoff"], T_standoff, T_release),
-             "retreat": straight_line(ik, sol["release"], T_release, T_retreat)}
-    return None if any(v is None for v in lines.values()) else (sol, lines)
+        q = lines[name][-1]
+    waypoints = {("grasp" if name == "approach" else name): line[-1] for name, line in lines.items()}
+    return waypoints, lines
 
 
 def _run(world, q_traj, finger, ex, record=True):
@@ -130,19 +130,19 @@ def pick_and_place(world, problem, result, ik, goal=None):
     chosen = None
     for delta in result.ranked(C.PLACE_TRIES):          # the best placement first, then the next best
         M = placement_motion(delta, cloud.mean(0), result.o_j)
-        for g, q_pre, q_grasp in grasps:
-            motion = _motion(ik, g, q_pre, q_grasp, M, carry_z + g.T[2, 3] - support)
+        for g, q_pre, _ in grasps:
+            motion = _motion(ik, g, q_pre, M, carry_z + g.T[2, 3] - support)
             if motion is not None:
-                chosen = (delta, M, g, q_pre, q_grasp, *motion)
+                chosen = (delta, M, g, q_pre, *motion)
                 break
         if chosen is not None:
             break
     if chosen is None:
         ex.planned, ex.reason = False, "placement pose unreachable for every grasp"
         return ex
-    ex.delta, M, g, q_pre, q_grasp, sol, lines = chosen
+    ex.delta, M, g, q_pre, sol, lines = chosen
     ex.grasp = g
-    ex.waypoints = {"observe": q_obs, "home": q_home, "pregrasp": q_pre, "grasp": q_grasp, **sol}
+    ex.waypoints = {"observe": q_obs, "home": q_home, "pregrasp": q_pre, **sol}
     b = world.body_ids[problem.query - 1]
     com0 = world.data.xipos[b].copy()
     z0 = com0[2]
@@ -151,7 +151,7 @@ def pick_and_place(world, problem, result, ik, goal=None):
     _run(world, chain([q_obs, q_home, q_pre] + lines["approach"]).q, OPEN, ex)
     _hold(world, CLOSED, C.CLOSE_TIME, ex)                         # close the fingers
     tcp0 = _tcp(world)
-    _run(world, chain([q_grasp] + lines["lift"]).q, CLOSED, ex)
+    _run(world, chain([sol["grasp"]] + lines["lift"]).q, CLOSED, ex)
     tcp1, com1 = _tcp(world), world.data.xipos[b].copy()
     # lifted with the hand: it rose, and it moved as the hand did (within 3 cm)
     ex.grasped = bool(com1[2] - z0 > 0.5 * C.LIFT and np.linalg.norm((com1 - com0) - (tcp1 - tcp0)) < 0.03)
@@ -160,7 +160,7 @@ def pick_and_place(world, problem, result, ik, goal=None):
         _run(world, chain([sol["lift"], q_home]).q, OPEN, ex)
         return ex
     # --- place
-    _run(world, chain([sol["lift"]] + lines["carry"] + lines["descend"] + lines["release"]).q, CLOSED, ex)
+    _run(world, chain([sol["lift"]] + lines["carry"] + lines["standoff"] + lines["release"]).q, CLOSED, ex)
     _hold(world, OPEN, 0.8, ex)                                  # open: release 2 cm above the pose
     _run(world, chain([sol["release"]] + lines["retreat"] + [q_home]).q, OPEN, ex)
     _hold(world, OPEN, C.EVAL_SETTLE_STEPS * C.TIMESTEP, ex)     # let it settle
