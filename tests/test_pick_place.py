@@ -89,3 +89,21 @@ def test_top_grasps_on_a_bottle_hold_the_neck_not_the_shoulder():
     for g in top_grasps:
         assert g.T[2, 3] + C.FINGER_PAD[1] > neck_bottom - 0.002 and g.width < 0.04
         assert np.allclose(g.T[:2, 3], [0.5, 0.0], atol=0.004)   # centred on the top face, not the cloud's mean
+
+
+def test_straight_line_keeps_the_tcp_on_the_segment(ik):
+    from toolkit.execute import straight_line
+    T0 = ik.fk(np.array(C.PANDA_HOME))
+    T1 = T0.copy()
+    T1[:3, 3] += (0.15, -0.10, -0.20)                      # 27 cm down and across, same orientation
+    line = straight_line(ik, np.array(C.PANDA_HOME), T0, T1)
+    assert line is not None and len(line) >= 10
+    a, b = T0[:3, 3], T1[:3, 3]
+    for q in line:
+        p = ik.fk(q)[:3, 3]
+        s = np.clip((p - a) @ (b - a) / ((b - a) @ (b - a)), 0, 1)
+        assert np.linalg.norm(p - (a + s * (b - a))) < 0.005  # on the segment
+    assert np.linalg.norm(ik.fk(line[-1])[:3, 3] - b) < 0.005  # and ends at T1
+    far = T0.copy()
+    far[:3, 3] = (1.6, 0.0, 0.3)
+    assert straight_line(ik, np.array(C.PANDA_HOME), T0, far) is None   # out of reach on the way: None
