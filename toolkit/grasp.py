@@ -54,8 +54,6 @@ def count_collisions(T, width, scene_points):
     return int(sum(np.all((local >= lo) & (local <= hi), axis=1).sum() for lo, hi in gripper_boxes(width)))
 
 
-
-
 def _half(y):
     """The farther side's distance from the closing line's centre, ignoring the two farthest
     points (the sensor's outliers) but not the few points a thin rim leaves."""
@@ -106,7 +104,7 @@ def candidates(cloud, support_z=None):
     grasps, ring_r = _rim_grasps(cloud, c, top)
     for kind, T in out:
         w, sound = _width(cloud, T)
-        if w is not None and grasps:
+        if w is not None and ring_r > 0:
             w = max(w, 2 * ring_r)                    # a container is straddled across its whole rim
         if w is None or not sound or not (0.005 < w < C.MAX_OPENING - 2 * C.MIN_MARGIN):
             continue
