@@ -16,7 +16,6 @@ from . import __version__
 from . import config as C
 
 
-
 def scene_record(world, obs, rng):
     """One scene as a dict of arrays."""
     from . import predicates as P

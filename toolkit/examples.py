@@ -9,8 +9,6 @@ from .models import contact_region, local_region, resample
 from .transform import rotz
 
 
-
-
 @dataclass
 class Scene:
     points: torch.Tensor     # (S, 3) scene cloud

@@ -7,7 +7,6 @@ import numpy as np
 import torch
 
 
-
 def add_arguments(p):
     p.add_argument("--seed", type=int, default=0, help="scene seed (an evaluation scene with held-out objects)")
     p.add_argument("--scene", default=None, help="a saved scene .npz (from --save) instead of --seed")

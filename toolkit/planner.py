@@ -87,7 +87,7 @@ def make_context(problem, seed=0):
     idx = torch.tensor([P.INDEX[g] for g in problem.goal], dtype=torch.long)
     goal[idx] = 1
     rest = pts[lab != problem.query]
-    rest = rest[torch.randperm(len(rest), generator=gen)[:3000]]     # our choice: 3000 scene points suffice
+    rest = rest[torch.randperm(len(rest), generator=gen)[:C.SCENE_KEEP]]   # as many scene points as in training
     return Context(resample(q, C.OBJ_POINTS, gen), resample(a, C.OBJ_POINTS, gen), a.mean(0), rest, goal, idx, gen,
                    problem.reach)
 

@@ -21,7 +21,6 @@ from . import examples as X
 from .models import Discriminator, RelationPrior, mdn_log_prob
 
 
-
 def add_arguments(p):
     p.add_argument("model", choices=["relation", "discriminator", "all"])
     p.add_argument("--data", default="data/train")
