@@ -96,6 +96,8 @@ TIME_BUDGET = 2.0 if QUICK else 5.0   # our choice: seconds per plan (shorter in
 MAX_DRAWS = 20              # our choice: rejection-sampling rounds per iteration
 REACH = 0.72                # our choice: pick and place plans placements within 72 cm (xy) of the Panda's base,
                             # where top-down hand poses are reachable (the Panda reaches 85 cm fully stretched)
+GOAL_SPOT = 0.15            # our choice: Table 3 asks only for directions whose spot 15 cm from the anchor
+                            # is on the counter and within REACH (the paper's operator chose commands by prompt)
 EVAL_SETTLE_STEPS = 500     # paper: 500 physics steps
 STABLE_DIST = 0.05          # paper: stable when moved < 5 cm
 MIN_VISIBLE_POINTS = 40     # our choice: an object is "visible" with at least 40 cloud points

@@ -21,7 +21,7 @@ def main(a):
     t0 = time.time()
     os.makedirs(a.out, exist_ok=True)
     rel, disc = evaluate.load_models(getattr(a, "checkpoints", "checkpoints"))
-    scene = E.eval_scene(a.seed)
+    scene = E.eval_scene(a.seed, reachable=not getattr(a, "goal", None))
     if getattr(a, "goal", None):
         scene.goal = tuple(a.goal.split(","))
     with Viewer(live=not a.headless, port=a.port, step=a.step, title="semantic placement demo") as v:

@@ -35,9 +35,22 @@ class EvalScene:
         return Problem(self.obs.points, self.obs.labels, self.query, self.anchor, self.goal, self.obs.camera)
 
 
-def eval_scene(seed, big_box=False, query_name=None, drawer_open=None):
+def reachable_goals(anchor_centroid):
+    """The directions whose target spot (GOAL_SPOT from the anchor's centroid) lies on the counter
+    and within the arm's reach, as an operator watching the scene would only ask for those."""
+    out = []
+    for name, step in zip(GOALS, ((-1, 0), (1, 0), (0, 1), (0, -1))):
+        x, y = anchor_centroid[0] + C.GOAL_SPOT * step[0], anchor_centroid[1] + C.GOAL_SPOT * step[1]
+        on_counter = C.COUNTER_X[0] < x < C.COUNTER_X[1] and C.COUNTER_Y[0] < y < C.COUNTER_Y[1]
+        if on_counter and np.hypot(x, y) < C.REACH:
+            out.append(name)
+    return tuple(out) or GOALS
+
+
+def eval_scene(seed, big_box=False, query_name=None, drawer_open=None, reachable=False):
     """A held-out-object kitchen scene with a query, an anchor and a goal (same seed, same scene).
-    With query_name, that object is the query (Table 3) and the drawer is closed unless asked."""
+    With query_name, that object is the query (Table 3) and the drawer is closed unless asked.
+    With reachable, the goal is drawn only among the directions the arm can reach (Table 3)."""
     rng = np.random.default_rng([seed, 77])
     n = int(rng.integers(C.MIN_OBJECTS, C.MAX_OBJECTS + 1))
     names = tuple(rng.choice(objects.HELD_OUT, n, replace=False))
@@ -64,7 +77,8 @@ def eval_scene(seed, big_box=False, query_name=None, drawer_open=None):
         if not cands:
             raise RuntimeError(f"eval scene {seed}: the {query_name} is not visible")
     i, j = cands[rng.integers(len(cands))]
-    goal = (GOALS[rng.integers(len(GOALS))],)
+    goals = reachable_goals(obs.points[obs.labels == j].mean(0)) if reachable else GOALS
+    goal = (goals[rng.integers(len(goals))],)
     return EvalScene(world, obs, int(i), int(j), goal, seed)
 
 
@@ -193,7 +207,7 @@ def table3(a):
             for t in range(trials):
                 seed = a.seed * 100_000 + 70_000 + 100 * objects.HELD_OUT.index(name) + t + (50 if box else 0)
                 try:
-                    scene = eval_scene(seed, big_box=box, query_name=name)
+                    scene = eval_scene(seed, big_box=box, query_name=name, reachable=True)
                 except RuntimeError as e:
                     rows.append((name, False, False, False, str(e)))
                     continue
