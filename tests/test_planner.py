@@ -113,3 +113,11 @@ def test_reach_keeps_placements_near_the_robot(models, scene):
     assert any(it.feasible.any() for it in res.iterations)
     for it in res.iterations:                       # the placed centroid is o_j + delta_xyz
         assert np.all(np.linalg.norm((res.o_j + it.samples[it.feasible, :3])[:, :2], axis=1) < 0.65 + 1e-4)
+
+
+def test_reachable_goals_leave_out_spots_off_the_counter_or_out_of_reach():
+    assert E.reachable_goals(np.array([0.45, 0.0, 0.05])) == E.GOALS          # mid-counter: all four
+    back = E.reachable_goals(np.array([0.70, 0.0, 0.05]))                      # at the back of the counter
+    assert "behind" not in back and "in_front_of" in back
+    edge = E.reachable_goals(np.array([0.45, 0.52, 0.05]))                     # at the counter's left edge
+    assert "left_of" not in edge and "right_of" in edge

@@ -7,7 +7,7 @@ import torch
 
 from . import __version__
 
-FORMAT = 1   # bump when model shapes change incompatibly
+FORMAT = 2   # bump when model shapes or input units change incompatibly (2: offsets in radii)
 
 
 def save(path, model, meta):

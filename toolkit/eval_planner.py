@@ -3,7 +3,9 @@
 Scenes: random kitchens with held-out objects on the counter or in the open top drawer,
 a random query/anchor pair and a random goal from in_front_of, behind, left_of, right_of.
 A plan is executed by moving the query to the planned pose in MuJoCo and running 500
-physics steps; the ground-truth rules then judge the goal, and the centre's motion stability.
+physics steps; the ground-truth rules then judge the goal ("successful", as the issue and the
+paper count it: the paper's full model is successful in 84 scenes but stable in 71), and the
+centre's motion stability; "successful_and_stable" (ours) asks for both.
 """
 import json
 import os
@@ -86,7 +88,7 @@ def judge(scene, result, rel_model, disc):
     """The four columns of Table 1 for one plan."""
     if not result.found:
         return {"found_predicates": False, "found_realistic": False, "successful": False, "stable": False,
-                "moved": None, "realism": None}
+                "successful_and_stable": False, "moved": None, "realism": None}
     ctx_parts = parts.preset("full_lf100", rel_model, disc)
     from .planner import make_context, score
     ctx = make_context(scene.problem, seed=scene.seed)
@@ -95,7 +97,8 @@ def judge(scene, result, rel_model, disc):
     out = teleport_and_settle(scene.world, scene.query, scene.anchor, scene.goal, result.delta, result.o_j,
                               result.query_centroid)
     return {"found_predicates": bool(gp[0] > C.EPS_RHO), "found_realistic": bool(f[0] > C.EPS_F),
-            "successful": out.goal_holds and out.stable, "stable": out.stable, "moved": out.moved,
+            "successful": out.goal_holds, "stable": out.stable, "successful_and_stable": out.goal_holds and out.stable,
+            "moved": out.moved,
             "realism": float(f[0])}
 
 
@@ -114,8 +117,10 @@ def table1(a):
             res = find_placement(scene.problem, parts.preset(p, rel, disc), seed=s)
             rows[p].append(judge(scene, res, rel, disc))
             times[p].append(res.seconds)
-    keys = ("found_predicates", "found_realistic", "successful", "stable")
-    out = {"scenes": n, "variants": {p: {k: float(np.mean([r[k] for r in rows[p]])) for k in keys} for p in names},
+    keys = ("found_predicates", "found_realistic", "successful", "stable")     # the paper's four columns
+    extra = ("successful_and_stable",)                                          # ours: both at once
+    out = {"scenes": n, "variants": {p: {k: float(np.mean([r[k] for r in rows[p]])) for k in keys + extra}
+                                     for p in names},
            "plan_seconds_median": {p: float(np.median(times[p])) for p in names},
            "paper": {p: dict(zip(keys, [v / 100 for v in parts.PAPER_T1[p]])) for p in names}}
     os.makedirs(a.out, exist_ok=True)
@@ -124,10 +129,10 @@ def table1(a):
         print(json.dumps(out))
         return
     print(f"Table 1 on {n} scenes (ours [paper], % of scenes)")
-    print(f"{'variant':18s}" + "".join(f"{k:>22s}" for k in keys))
+    print(f"{'variant':18s}" + "".join(f"{k:>22s}" for k in keys + extra))
     for p in names:
         print(f"{p:18s}" + "".join(f"{100 * out['variants'][p][k]:>15.0f} [{parts.PAPER_T1[p][i]:>3d}]"
-                                   for i, k in enumerate(keys)))
+                                   for i, k in enumerate(keys)) + f"{100 * out['variants'][p][extra[0]]:>22.0f}")
 
 
 def fig4(a):

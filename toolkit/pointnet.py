@@ -1,7 +1,10 @@
 """A tiny PointNet++ (Qi et al. 2017) in plain torch, batched over candidates.
 
-    SA(x) : c = FPS(x, M);  N(c) = ballquery(c, r, S);  h_c = max_{p in N(c)} MLP([p - c, f_p])
-    global: h = max_p MLP([p, f_p])
+    SA(x) : c = FPS(x, M);  N(c) = ballquery(c, r, S);  h_c = max_{p in N(c)} MLP([(p - c) / r, f_p])
+    global: h = max_p MLP([p / r_2, f_p])
+
+Offsets enter each MLP in units of that layer's radius: in metres they would be ~0.01, too
+small beside the biases for the network to resolve the millimetres a contact is made of.
 
 Every function takes a batch (B, N, 3): the planner scores B = 100 candidate
 poses in one call.
@@ -62,7 +65,7 @@ class SetAbstraction(nn.Module):
     def forward(self, xyz, feat=None):
         centers = gather(xyz, farthest_point_sample(xyz, self.m))            # (B, M, 3)
         nbr = ball_query(xyz, centers, self.radius, self.s)                 # (B, M, S)
-        local = gather(xyz, nbr) - centers.unsqueeze(2)                      # (B, M, S, 3)
+        local = (gather(xyz, nbr) - centers.unsqueeze(2)) / self.radius     # (B, M, S, 3), in radii
         if feat is not None:
             local = torch.cat([local, gather(feat, nbr)], -1)
         return centers, self.mlp(local).max(2).values
@@ -80,7 +83,7 @@ class PointNet2(nn.Module):
     def forward(self, xyz, feat=None):
         c1, f1 = self.sa1(xyz, feat)
         c2, f2 = self.sa2(c1, f1)
-        return self.sa3(torch.cat([c2, f2], -1)).max(1).values
+        return self.sa3(torch.cat([c2 / self.sa2.radius, f2], -1)).max(1).values
 
 
 # ------------------------------------------------------------------ the naive reference (benchmark only)
