@@ -94,6 +94,8 @@ EPS_RHO = 0.8               # our choice: predicate threshold (0.8 beat 0.5 on 4
 LAMBDA_RHO = 1.0            # our choice (paper varies lambda_f in {0, 1, 100})
 TIME_BUDGET = 2.0 if QUICK else 5.0   # our choice: seconds per plan (shorter in quick mode)
 MAX_DRAWS = 20              # our choice: rejection-sampling rounds per iteration
+RESCORE_DRAWS = 8           # our choice: the N_elite best are scored again in 8 fresh contexts, best mean wins
+JUDGE_DRAWS = 8             # our choice: evaluations judge realism by f's mean over 8 fresh contexts
 REACH = 0.72                # our choice: pick and place plans placements within 72 cm (xy) of the Panda's base,
                             # where top-down hand poses are reachable (the Panda reaches 85 cm fully stretched)
 GOAL_SPOT = 0.15            # our choice: Table 3 asks only for directions whose spot 15 cm from the anchor

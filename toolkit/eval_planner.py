@@ -90,10 +90,10 @@ def judge(scene, result, rel_model, disc):
         return {"found_predicates": False, "found_realistic": False, "successful": False, "stable": False,
                 "successful_and_stable": False, "moved": None, "realism": None}
     ctx_parts = parts.preset("full_lf100", rel_model, disc)
-    from .planner import make_context, score
-    ctx = make_context(scene.problem, seed=scene.seed)
+    from .planner import rescore
     delta = torch.as_tensor(result.delta, dtype=torch.float32)[None]
-    _, f, gp, _, _ = score(ctx, ctx_parts, delta, scene.obs.camera)
+    seeds = [scene.seed * 31 + 100_003 + k for k in range(C.JUDGE_DRAWS)]    # not the planner's seeds
+    _, f, gp, _ = rescore(scene.problem, ctx_parts, delta, seeds)            # f: a mean, less noisy
     out = teleport_and_settle(scene.world, scene.query, scene.anchor, scene.goal, result.delta, result.o_j,
                               result.query_centroid)
     return {"found_predicates": bool(gp[0] > C.EPS_RHO), "found_realistic": bool(f[0] > C.EPS_F),

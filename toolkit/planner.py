@@ -9,6 +9,11 @@
 Iteration 0 samples delta from the prior pi, later ones from the Gaussian N(mu', Sigma')
 fitted to the previous iteration's N_elite lowest-cost feasible samples.  Every candidate
 of a batch is scored in one batched call.  Every iteration is kept for the viewer.
+
+f is scored on random subsamples of the query and of the scene region, so one score is noisy,
+and the lowest cost of hundreds of noisy scores is biased toward lucky draws.  At the end the
+N_elite best feasible candidates are therefore scored again in RESCORE_DRAWS fresh contexts
+(new subsamples), and the best mean cost wins (our choice; the paper keeps the lowest single cost).
 """
 import time
 from dataclasses import dataclass, field
@@ -58,6 +63,7 @@ class PlanResult:
     seconds: float = 0.0
     o_j: np.ndarray = None
     query_centroid: np.ndarray = None
+    rescored: np.ndarray = None   # (R, 4) the best candidates, in the order of their re-scored mean cost
 
     @property
     def found(self):
@@ -68,9 +74,10 @@ class PlanResult:
         execution falls back on them when the arm cannot reach the best."""
         if not self.found:
             return []
+        first = [np.asarray(d) for d in (self.rescored if self.rescored is not None else [self.delta])]
         rows = [(c, tuple(d)) for it in self.iterations for d, c, ok in zip(it.samples, it.cost, it.feasible) if ok]
-        rest = [np.array(d) for _, d in sorted(rows) if not np.allclose(d, self.delta)]
-        return [np.asarray(self.delta)] + rest[:k - 1]
+        rest = [np.array(d) for _, d in sorted(rows) if not any(np.allclose(d, x) for x in first)]
+        return (first + rest)[:k]
 
 
 def make_context(problem, seed=0):
@@ -117,6 +124,16 @@ def fit_gaussian(elites):
     return mu, std
 
 
+def rescore(problem, parts, deltas, seeds):
+    """Mean f and mean Eq. 1 cost of each delta over fresh contexts (query and scene subsamples, region
+    draws), one per seed. As f <= 1 and only f depends on the draw, the mean cost is Eq. 1 at the mean f."""
+    f, cost = [], []
+    for s in seeds:
+        moved, fs, gp, _, cs = score(make_context(problem, s), parts, deltas, problem.camera)
+        f.append(fs), cost.append(cs)
+    return moved, torch.stack(f).mean(0), gp, torch.stack(cost).mean(0)
+
+
 def find_placement(problem, parts, seed=0, iters=C.N_ITERS, batch=C.BATCH, n_elite=C.N_ELITE,
                    budget=C.TIME_BUDGET, max_draws=C.MAX_DRAWS):
     """FINDPLACEMENT of Algorithm 1. Returns the lowest-cost feasible delta seen, or None with the reason."""
@@ -160,4 +177,11 @@ def find_placement(problem, parts, seed=0, iters=C.N_ITERS, batch=C.BATCH, n_eli
     common = dict(iterations=history, seconds=seconds, o_j=ctx.o_j.numpy(), query_centroid=ctx.query.mean(0).numpy())
     if best is None:
         return PlanResult(None, reason, float("inf"), 0.0, 0.0, None, **common)
-    return PlanResult(best[1].numpy(), "ok", best[0], best[2], best[3], best[4].numpy(), **common)
+    top = sorted((c, k, i) for k, it in enumerate(history) for i, c in enumerate(it.cost) if it.feasible[i])[:n_elite]
+    cand = torch.as_tensor(np.stack([history[k].samples[i] for _, k, i in top]))
+    seeds = [(seed + 1) * 7919 + k for k in range(C.RESCORE_DRAWS)]     # our choice of distinct seeds
+    moved, f, gp, cost = rescore(problem, parts, cand, seeds)
+    order = torch.argsort(cost)
+    b = int(order[0])
+    common.update(seconds=time.perf_counter() - t0, rescored=cand[order].numpy())
+    return PlanResult(cand[b].numpy(), "ok", float(cost[b]), float(f[b]), float(gp[b]), moved[b].numpy(), **common)
