@@ -101,18 +101,19 @@ def test_ranked_placements_start_with_the_best_and_are_feasible(models, scene):
     assert res.found
     ranked = res.ranked(5)
     assert np.array_equal(ranked[0], res.delta) and 1 <= len(ranked) <= 5
-    cost = {tuple(d): c for it in res.iterations for d, c, ok in zip(it.samples, it.cost, it.feasible) if ok}
-    costs = [cost[tuple(d)] for d in ranked]
-    assert costs == sorted(costs)
+    assert np.array_equal(np.stack(ranked), res.rescored[:len(ranked)])     # in the order of the re-scored mean cost
+    feasible = {tuple(d) for it in res.iterations for d, ok in zip(it.samples, it.feasible) if ok}
+    assert all(tuple(d) in feasible for d in ranked)
 
 
 def test_reach_keeps_placements_near_the_robot(models, scene):
     import dataclasses
-    prob = dataclasses.replace(scene.problem, reach=0.65)
+    reach = 0.72        # this scene's goal is "behind" an anchor 57 cm out: its unconstrained best lies at 73 cm
+    prob = dataclasses.replace(scene.problem, reach=reach)
     res = find_placement(prob, parts.preset("full_lf100", *models), seed=1, budget=300)
     assert any(it.feasible.any() for it in res.iterations)
     for it in res.iterations:                       # the placed centroid is o_j + delta_xyz
-        assert np.all(np.linalg.norm((res.o_j + it.samples[it.feasible, :3])[:, :2], axis=1) < 0.65 + 1e-4)
+        assert np.all(np.linalg.norm((res.o_j + it.samples[it.feasible, :3])[:, :2], axis=1) < reach + 1e-4)
 
 
 def test_reachable_goals_leave_out_spots_off_the_counter_or_out_of_reach():
