@@ -91,3 +91,13 @@ def test_checkpoint_round_trip_and_bad_files(tmp_path):
         checkpoint.load(str(old), Discriminator())
     with pytest.raises(ValueError, match="does not fit"):
         checkpoint.load(p, RelationPrior())
+
+
+def test_resumed_training_counts_the_earlier_seconds(tmp_path):
+    import argparse
+    dataset.generate(str(tmp_path / "data"), 3, seed=4, progress=False)
+    a = argparse.Namespace(data=str(tmp_path / "data"), test="", out=str(tmp_path / "ck"), steps=3, seed=0,
+                           threads=1, no_resume=False)
+    first = checkpoint.read(train.train_one("discriminator", a))["meta"]["train_seconds"]
+    again = checkpoint.read(train.train_one("discriminator", a))["meta"]     # resumes at step 3 of 3
+    assert again["steps"] == 3 and again["train_seconds"] >= first > 0

@@ -104,13 +104,13 @@ def train_one(name, a):
     gen = torch.Generator().manual_seed(a.seed)
     os.makedirs(a.out, exist_ok=True)
     state_path = os.path.join(a.out, f".{name}.state.pt")
-    start, history = 0, []
+    start, history, before = 0, [], 0.0       # before: seconds spent by earlier parts of a resumed run
     if os.path.exists(state_path) and not a.no_resume:
         st = torch.load(state_path, weights_only=True)
         if st["steps"] == steps:
             model.load_state_dict(st["model"]), opt.load_state_dict(st["opt"]), sched.load_state_dict(st["sched"])
             gen.set_state(st["gen"])
-            start, history = st["step"], json.loads(st["history"])
+            start, history, before = st["step"], json.loads(st["history"]), float(st.get("seconds", 0.0))
             print(f"resuming {name} at step {start}", file=sys.stderr)
     pw = _pos_weight(scenes)
     batches = _batches(name, scenes, gen)
@@ -133,12 +133,12 @@ def train_one(name, a):
         if (step + 1) % 200 == 0 or step + 1 == steps:
             torch.save({"model": model.state_dict(), "opt": opt.state_dict(), "sched": sched.state_dict(),
                         "gen": gen.get_state(), "step": step + 1, "steps": steps,
-                        "history": json.dumps(history)}, state_path)
+                        "history": json.dumps(history), "seconds": before + time.time() - t0}, state_path)
     bar.close()
     model.eval()
     metrics = {}
     meta = {"model": name, "steps": steps, "batch": C.TRAIN_BATCH, "lr": C.TRAIN_LR, "seed": a.seed,
-            "data": {"dir": a.data, "scenes": len(scenes), **meta_data}, "train_seconds": round(time.time() - t0, 1),
+            "data": {"dir": a.data, "scenes": len(scenes), **meta_data}, "train_seconds": round(before + time.time() - t0, 1),
             "code_version": __version__, "metrics": metrics,
             "config": {k: getattr(C, k) for k in ("OBJ_POINTS", "SCENE_POINTS_MODEL", "SCENE_RADIUS", "EMBED", "MDN_K")}}
     path = os.path.join(a.out, f"{name}.pt")
