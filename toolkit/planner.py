@@ -70,8 +70,8 @@ class PlanResult:
         return self.delta is not None
 
     def ranked(self, k=5):
-        """Up to k feasible deltas of every iteration, lowest cost first (the best is self.delta);
-        execution falls back on them when the arm cannot reach the best."""
+        """Up to k feasible deltas: the re-scored candidates in order (the first is self.delta), then the
+        other feasible ones, lowest cost first; execution falls back on them when the arm cannot reach the best."""
         if not self.found:
             return []
         first = [np.asarray(d) for d in (self.rescored if self.rescored is not None else [self.delta])]
@@ -126,7 +126,7 @@ def fit_gaussian(elites):
 
 def rescore(problem, parts, deltas, seeds):
     """Mean f and mean Eq. 1 cost of each delta over fresh contexts (query and scene subsamples, region
-    draws), one per seed. As f <= 1 and only f depends on the draw, the mean cost is Eq. 1 at the mean f."""
+    draws), one per seed; the placed points and goal probability returned are those of the last context."""
     f, cost = [], []
     for s in seeds:
         moved, fs, gp, _, cs = score(make_context(problem, s), parts, deltas, problem.camera)
@@ -136,10 +136,11 @@ def rescore(problem, parts, deltas, seeds):
 
 def find_placement(problem, parts, seed=0, iters=C.N_ITERS, batch=C.BATCH, n_elite=C.N_ELITE,
                    budget=C.TIME_BUDGET, max_draws=C.MAX_DRAWS):
-    """FINDPLACEMENT of Algorithm 1. Returns the lowest-cost feasible delta seen, or None with the reason."""
+    """FINDPLACEMENT of Algorithm 1. Returns, of the N_elite lowest-cost feasible deltas seen, the one
+    with the lowest re-scored mean cost, or None with the reason."""
     t0 = time.perf_counter()
     ctx = make_context(problem, seed)
-    best, history, reason = None, [], "no feasible sample"
+    found, history, reason = False, [], "no feasible sample"
     mu = std = None
     draws = 0
     for s in range(iters):
@@ -147,7 +148,7 @@ def find_placement(problem, parts, seed=0, iters=C.N_ITERS, batch=C.BATCH, n_eli
         n_ok = 0
         while n_ok < batch and draws < max_draws:
             if time.perf_counter() - t0 > budget:
-                reason = "time budget spent" if best is None else reason
+                reason = reason if found else "time budget spent"
                 break
             draws += 1
             if s == 0 or mu is None:
@@ -155,27 +156,24 @@ def find_placement(problem, parts, seed=0, iters=C.N_ITERS, batch=C.BATCH, n_eli
             else:
                 delta = mu + std * torch.randn(batch, 4, generator=ctx.gen)  # line 8: delta ~ N(mu', Sigma')
                 delta[:, 3] = torch.atan2(torch.sin(delta[:, 3]), torch.cos(delta[:, 3]))
-            moved, f, gp, ok, cost = score(ctx, parts, delta, problem.camera)
-            rows.append((delta, f, gp, ok, cost, moved))
+            _, f, gp, ok, cost = score(ctx, parts, delta, problem.camera)
+            rows.append((delta, f, gp, ok, cost))
             n_ok += int(ok.sum())
         if not rows:
             break
         delta, f, gp, ok, cost = (torch.cat([r[k] for r in rows]) for k in range(5))
-        moved = torch.cat([r[5] for r in rows])
         cost = torch.where(ok, cost, torch.full_like(cost, float("inf")))
         if ok.any():
             order = torch.argsort(cost)[: min(n_elite, int(ok.sum()))]    # lines 15-16
             mu, std = fit_gaussian(delta[order])                          # line 17
-            i = int(order[0])
-            if best is None or cost[i] < best[0]:
-                best = (float(cost[i]), delta[i].clone(), float(f[i]), float(gp[i]), moved[i].clone())
+            found = True
         else:
             order = torch.zeros(0, dtype=torch.long)
         history.append(Iteration(delta.numpy(), ok.numpy(), f.numpy(), gp.numpy(), cost.numpy(), order.numpy(),
                                  None if mu is None else mu.numpy().copy(), None if std is None else std.numpy().copy()))
     seconds = time.perf_counter() - t0
     common = dict(iterations=history, seconds=seconds, o_j=ctx.o_j.numpy(), query_centroid=ctx.query.mean(0).numpy())
-    if best is None:
+    if not found:
         return PlanResult(None, reason, float("inf"), 0.0, 0.0, None, **common)
     top = sorted((c, k, i) for k, it in enumerate(history) for i, c in enumerate(it.cost) if it.feasible[i])[:n_elite]
     cand = torch.as_tensor(np.stack([history[k].samples[i] for _, k, i in top]))
