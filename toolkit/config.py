@@ -131,4 +131,6 @@ MESH_SECTIONS = 24  # our choice: facets around a solid of revolution
 TRAIN_STEPS = {"relation": 6000, "discriminator": 24000}   # our choice: the shipped runs (about 95 min on this machine)
 TRAIN_BATCH = 64        # our choice
 TRAIN_LR = 1e-3         # our choice (AdamW, cosine decay)
+CLOSE_PAIR_DIST = 0.25  # our choice: pairs whose centroids are within 25 cm (18% of pairs, every near one) ...
+CLOSE_PAIR_SHARE = 0.5  # ... make half of each relation batch (the prior's NLL is importance-weighted back)
 TRAJ_SCALE = (0.35, 0.2, 0.02)   # our choice: fraction of the velocity, acceleration and jerk limits

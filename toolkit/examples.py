@@ -76,5 +76,11 @@ def pair_index(scenes):
             if i in sc.objects and j in sc.objects]
 
 
+def pair_distance(scenes, index):
+    """Centroid distance (m) of each indexed pair's two object clouds."""
+    return np.array([float((scenes[s].objects[i].mean(0) - scenes[s].objects[j].mean(0)).norm())
+                     for s, r in index for i, j in [scenes[s].pairs[r]]])
+
+
 def object_index(scenes):
     return [(s, k) for s, sc in enumerate(scenes) for k in sc.objects]

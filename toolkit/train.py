@@ -40,13 +40,15 @@ def _pos_weight(scenes):
 
 
 def relation_loss(model, batch, pos_weight):
-    xi, xj, xi_own, xz, rho_in, rho, delta = batch
+    """BCE on the predicates of every pair; the prior's NLL weighted so that the close pairs drawn
+    more often (see _batches) count as often as in the data."""
+    xi, xj, xi_own, xz, rho_in, rho, delta, w = batch
     b = xi.shape[0]
     h = model.e(torch.cat([xi, xj, xi_own]))          # one encoder call for the three object clouds
     hi, hj, hi_own = h[:b], h[b:2 * b], h[2 * b:]
     logits = model.p_rho(torch.cat([hi, hj], -1))
     bce = F.binary_cross_entropy_with_logits(logits, rho, pos_weight=pos_weight)
-    nll = -mdn_log_prob(*model.prior_from_embeddings(hi_own, hj, model.e_z(xz), rho_in), delta).mean()
+    nll = -(w * mdn_log_prob(*model.prior_from_embeddings(hi_own, hj, model.e_z(xz), rho_in), delta)).mean()
     return bce + 0.05 * nll, {"bce": bce.item(), "nll": nll.item()}
 
 
@@ -59,10 +61,17 @@ def discriminator_loss(model, batch):
 
 def _batches(name, scenes, gen):
     if name == "relation":
+        # a share of each batch comes from the close pairs, where near, touching and centered are
+        # decided; w = p_data / p_drawn is the importance weight that keeps the prior's NLL unbiased
         idx = X.pair_index(scenes)
+        close = torch.nonzero(torch.from_numpy(X.pair_distance(scenes, idx) < C.CLOSE_PAIR_DIST))[:, 0]
+        n_close = int(C.TRAIN_BATCH * C.CLOSE_PAIR_SHARE) if len(close) else 0
+        share = n_close / C.TRAIN_BATCH
+        p_drawn = (1 - share) + share * len(idx) / max(len(close), 1) * torch.isin(torch.arange(len(idx)), close)
         while True:
-            pick = torch.randint(len(idx), (C.TRAIN_BATCH,), generator=gen)
-            yield X.relation_batch(scenes, [idx[i] for i in pick], gen)
+            pick = torch.cat([torch.randint(len(idx), (C.TRAIN_BATCH - n_close,), generator=gen),
+                              close[torch.randint(len(close), (n_close,), generator=gen)]])
+            yield (*X.relation_batch(scenes, [idx[i] for i in pick], gen), 1.0 / p_drawn[pick])
     else:
         idx = X.object_index(scenes)
         while True:
