@@ -6,7 +6,8 @@ import torch
 
 from toolkit import checkpoint, dataset, examples as X, train
 from toolkit.models import Discriminator, RelationPrior, mdn_log_prob, mdn_sample
-from toolkit.pointnet import PointNet2, ball_query, farthest_point_sample
+from toolkit import pointnet
+from toolkit.pointnet import PointNet2, ball_pairs, ball_query, farthest_point_sample
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -42,6 +43,36 @@ def test_fps_distinct_and_spread_wider_than_random():
     nbr = ball_query(x, x[:, idx], 0.2, 8)[0]
     d = (x[0, nbr] - x[0, idx].unsqueeze(1)).norm(dim=-1)
     assert torch.all(d <= 0.2 + 1e-6)
+
+
+def test_sparse_neighbourhoods_match_the_padded_ones():
+    """ball_pairs holds the same neighbours as ball_query's padded rows (crowded and sparse balls),
+    and the pair-list pooling gives the naive reference's features, gradients included."""
+    g = torch.Generator().manual_seed(2)
+    x = torch.cat([torch.randn(2, 100, 3, generator=g) * 0.02, torch.rand(2, 200, 3, generator=g) - 0.5], 1)
+    centres = x[:, farthest_point_sample(x, 24)[0]]
+    padded = ball_query(x, centres, 0.05, 8)
+    row, col = ball_pairs(x, centres, 0.05, 8)
+    counts = torch.bincount(row, minlength=48)
+    assert counts.max() == 8 and counts.min() >= 1           # some balls crowded, every centre in its own
+    for r in range(48):
+        b, c = divmod(r, 24)
+        assert set((col[row == r] - b * 300).tolist()) == set(padded[b, c].tolist())
+    net = PointNet2(c_in=1, out=32)
+    flag = torch.rand(2, 300, 1, generator=g)
+    fast = net(x, flag)
+    fast.sum().backward()
+    grad = net.sa1.mlp[0].weight.grad.clone()
+    net.zero_grad()
+    orig = pointnet.group_and_pool
+    pointnet.group_and_pool = pointnet.naive_group_and_pool
+    try:
+        ref = net(x, flag)
+        ref.sum().backward()
+    finally:
+        pointnet.group_and_pool = orig
+    assert torch.allclose(fast, ref, atol=1e-6)
+    assert torch.allclose(net.sa1.mlp[0].weight.grad, grad, atol=1e-5)
 
 
 @pytest.fixture(scope="module")

@@ -122,6 +122,8 @@ STANDOFF = 0.10    # issue 6: a standoff 10 cm above the planned placement
 RELEASE = 0.02     # paper: release 2 cm above the predicted pose
 FRAME_EVERY = 25   # record a viewer frame every 25 physics steps (20 frames per simulated second)
 PLACE_TRIES = 5    # our choice: when the arm cannot reach the best placement, try the next best (up to 5)
+HEIGHT_STEP = 0.05  # our choice: where the carry height is out of reach, try 5 cm lower each time
+LIFT_MIN = 0.05     # our choice: far from the base, where the arm cannot lift 10 cm straight up, lift 5 cm
 LINE_STEP = 0.025  # our choice: straight-line moves are IK-solved every 2.5 cm
 CLOSE_TIME = 1.5   # our choice: seconds to close (fingers move at FINGER_SPEED, then the force builds)
 # ---------------------------------------------------------------- dataset and training

@@ -62,16 +62,23 @@ def straight_line(ik, q0, T0, T1, step=C.LINE_STEP):
     return out
 
 
+def _heights(top, bottom, step=C.HEIGHT_STEP):
+    """Heights from top down to bottom (both included), step apart: the fallbacks for a high waypoint."""
+    return [top] if top <= bottom else list(np.arange(top, bottom, -step)) + [bottom]
+
+
 def _motion(ik, g, q_pre, M, carry_z):
     """Waypoints (grasp, lift, carry, standoff, release, retreat) and the straight-line moves that
     end at them, for grasp g and placement motion M, or None when any of them is out of reach.
-    The object is carried with the TCP at height carry_z, clear of the scene."""
+    The object is carried with the TCP at height carry_z, clear of the scene; where the arm cannot
+    lift (or carry) that high at the object's spot (far from the base), the highest height it
+    reaches is used, down to LIFT_MIN above the grasp (STANDOFF above the placement); the carry
+    line then climbs on its way."""
     def at(T, z=None, dz=0.0):
         T = T.copy()
         T[2, 3] = (T[2, 3] if z is None else z) + dz
         return T
     T_place = M @ g.T
-    T_lift, T_carry = at(g.T, max(carry_z, g.T[2, 3] + C.LIFT)), at(T_place, max(carry_z, T_place[2, 3] + C.STANDOFF))
     T_standoff, T_release = at(T_place, dz=C.STANDOFF), at(T_place, dz=C.RELEASE)
     T_retreat = T_release.copy()
     T_retreat[:3, 3] -= C.PREGRASP * T_release[:3, 2]     # back out along the approach
@@ -81,12 +88,18 @@ def _motion(ik, g, q_pre, M, carry_z):
     if lines["approach"] is None:
         return None
     q = lines["approach"][-1]
-    for name, T0, T1 in (("lift", g.T, T_lift), ("carry", T_lift, T_carry), ("standoff", T_carry, T_standoff),
-                         ("release", T_standoff, T_release), ("retreat", T_release, T_retreat)):
-        lines[name] = straight_line(ik, q, T0, T1)
+    lifts = [at(g.T, z) for z in _heights(max(carry_z, g.T[2, 3] + C.LIFT), g.T[2, 3] + C.LIFT_MIN)]
+    carries = [at(T_place, z) for z in _heights(max(carry_z, T_place[2, 3] + C.STANDOFF), T_place[2, 3] + C.STANDOFF)]
+    T0 = g.T
+    for name, targets in (("lift", lifts), ("carry", carries), ("standoff", [T_standoff]),
+                          ("release", [T_release]), ("retreat", [T_retreat])):
+        for T1 in targets:
+            lines[name] = straight_line(ik, q, T0, T1)
+            if lines[name] is not None:
+                break
         if lines[name] is None:
             return None
-        q = lines[name][-1]
+        q, T0 = lines[name][-1], T1
     waypoints = {("grasp" if name == "approach" else name): line[-1] for name, line in lines.items()}
     return waypoints, lines
 
@@ -153,8 +166,9 @@ def pick_and_place(world, problem, result, ik, goal=None):
     tcp0 = _tcp(world)
     _run(world, chain([sol["grasp"]] + lines["lift"]).q, CLOSED, ex)
     tcp1, com1 = _tcp(world), world.data.xipos[b].copy()
-    # lifted with the hand: it rose, and it moved as the hand did (within 3 cm)
-    ex.grasped = bool(com1[2] - z0 > 0.5 * C.LIFT and np.linalg.norm((com1 - com0) - (tcp1 - tcp0)) < 0.03)
+    lift = ik.fk(sol["lift"])[2, 3] - ik.fk(sol["grasp"])[2, 3]        # the planned lift, LIFT_MIN or more
+    # lifted with the hand: it rose at least half the lift, and it moved as the hand did (within 3 cm)
+    ex.grasped = bool(com1[2] - z0 > 0.5 * lift and np.linalg.norm((com1 - com0) - (tcp1 - tcp0)) < 0.03)
     if not ex.grasped:
         ex.reason = "the object was not lifted with the hand"
         _run(world, chain([sol["lift"], q_home]).q, OPEN, ex)

@@ -1,6 +1,6 @@
 """`python -m toolkit bench pointnet`: discriminator scores per second for a batch of 100 candidate
 poses, beside a naive reference of the same network and weights (Python-loop FPS, full distance
-matrix and sort for the ball query), measured in the same run on the same inputs."""
+matrix and sort for the ball query, padded neighbourhoods), measured in the same run on the same inputs."""
 import contextlib
 import time
 
@@ -12,12 +12,12 @@ from . import pointnet
 
 @contextlib.contextmanager
 def naive_ops():
-    fast = pointnet.farthest_point_sample, pointnet.ball_query
-    pointnet.farthest_point_sample, pointnet.ball_query = pointnet.naive_farthest_point_sample, pointnet.naive_ball_query
+    fast = pointnet.farthest_point_sample, pointnet.group_and_pool
+    pointnet.farthest_point_sample, pointnet.group_and_pool = pointnet.naive_farthest_point_sample, pointnet.naive_group_and_pool
     try:
         yield
     finally:
-        pointnet.farthest_point_sample, pointnet.ball_query = fast
+        pointnet.farthest_point_sample, pointnet.group_and_pool = fast
 
 
 def _inputs(batch, seed=0):

@@ -7,7 +7,10 @@ Offsets enter each MLP in units of that layer's radius: in metres they would be 
 small beside the biases for the network to resolve the millimetres a contact is made of.
 
 Every function takes a batch (B, N, 3): the planner scores B = 100 candidate
-poses in one call.
+poses in one call.  Speed: a ball of the scene region holds ~3 points on average, not S = 16,
+so neighbourhoods are kept as a list of (centre, point) pairs (`ball_pairs`), the MLP runs on
+those pairs only and a scatter-max pools them; the padded (B, M, S) form (`ball_query`) gives
+the same result, with the padding's duplicates run through the MLP.
 """
 import torch
 from torch import nn
@@ -38,6 +41,20 @@ def ball_query(xyz, centers, radius, s):
     return torch.where(d2 <= radius * radius, idx, idx[..., :1])
 
 
+def ball_pairs(xyz, centers, radius, s):
+    """The same neighbourhoods as ball_query, without padding: flat indices (row into the B*M
+    centres, col into the B*N points) of each centre's in-ball points, the s nearest where more."""
+    b, m, n = centers.shape[0], centers.shape[1], xyz.shape[1]
+    d2 = torch.cdist(centers, xyz).pow_(2).view(b * m, n)
+    inside = d2 <= radius * radius
+    big = torch.nonzero(inside.sum(1) > s)[:, 0]
+    if len(big):                                        # crowded balls: only the s nearest (non-negative
+        near = d2[big].view(torch.int32).topk(s, dim=1, largest=False, sorted=False).indices   # floats sort as ints)
+        inside[big] = torch.zeros_like(inside[big]).scatter_(1, near, True)
+    row, col = inside.nonzero(as_tuple=True)
+    return row, col + (row // m) * n
+
+
 def gather(x, idx):
     """x (B, N, C), idx (B, ...) -> (B, ..., C)."""
     b = x.shape[0]
@@ -64,11 +81,19 @@ class SetAbstraction(nn.Module):
 
     def forward(self, xyz, feat=None):
         centers = gather(xyz, farthest_point_sample(xyz, self.m))            # (B, M, 3)
-        nbr = ball_query(xyz, centers, self.radius, self.s)                 # (B, M, S)
-        local = (gather(xyz, nbr) - centers.unsqueeze(2)) / self.radius     # (B, M, S, 3), in radii
-        if feat is not None:
-            local = torch.cat([local, gather(feat, nbr)], -1)
-        return centers, self.mlp(local).max(2).values
+        return centers, group_and_pool(self, xyz, feat, centers)
+
+
+def group_and_pool(sa, xyz, feat, centers):
+    """h_c = max over c's ball of MLP([(p - c) / r, f_p]), on the (centre, point) pairs: (B, M, C)."""
+    b, m = centers.shape[:2]
+    row, col = ball_pairs(xyz, centers, sa.radius, sa.s)
+    local = (xyz.reshape(-1, 3)[col] - centers.reshape(-1, 3)[row]) / sa.radius     # (P, 3), in radii
+    if feat is not None:
+        local = torch.cat([local, feat.reshape(-1, feat.shape[-1])[col]], -1)
+    h = sa.mlp(local)                                   # (P, C), >= 0 after the last ReLU
+    out = h.new_zeros(b * m, h.shape[1]).scatter_reduce(0, row[:, None].expand_as(h), h, "amax")
+    return out.view(b, m, -1)
 
 
 class PointNet2(nn.Module):
@@ -83,10 +108,18 @@ class PointNet2(nn.Module):
     def forward(self, xyz, feat=None):
         c1, f1 = self.sa1(xyz, feat)
         c2, f2 = self.sa2(c1, f1)
-        return self.sa3(torch.cat([c2 / self.sa2.radius, f2], -1)).max(1).values
+        return self.sa3(torch.cat([c2 / self.sa2.radius, f2], -1)).amax(1)
 
 
 # ------------------------------------------------------------------ the naive reference (benchmark only)
+def naive_group_and_pool(sa, xyz, feat, centers):
+    """The common public formulation: the padded (B, M, S) neighbourhoods, all of them through the MLP."""
+    nbr = naive_ball_query(xyz, centers, sa.radius, sa.s)                # (B, M, S)
+    local = (gather(xyz, nbr) - centers.unsqueeze(2)) / sa.radius
+    if feat is not None:
+        local = torch.cat([local, gather(feat, nbr)], -1)
+    return sa.mlp(local).amax(2)
+
 def naive_farthest_point_sample(xyz, m):
     """The common public formulation: a Python loop over the batch and over the samples."""
     out = []
