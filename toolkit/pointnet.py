@@ -45,7 +45,8 @@ def ball_pairs(xyz, centers, radius, s):
     """The same neighbourhoods as ball_query, without padding: flat indices (row into the B*M
     centres, col into the B*N points) of each centre's in-ball points, the s nearest where more."""
     b, m, n = centers.shape[0], centers.shape[1], xyz.shape[1]
-    d2 = torch.cdist(centers, xyz).pow_(2).view(b * m, n)
+    d2 = torch.baddbmm(xyz.square().sum(-1).unsqueeze(1), centers, xyz.transpose(1, 2), alpha=-2)
+    d2 = d2.add_(centers.square().sum(-1, keepdim=True)).clamp_min_(0).view(b * m, n)   # |c|^2 - 2 c.p + |p|^2
     inside = d2 <= radius * radius
     big = torch.nonzero(inside.sum(1) > s)[:, 0]
     if len(big):                                        # crowded balls: only the s nearest (non-negative
