@@ -132,3 +132,11 @@ def test_resumed_training_counts_the_earlier_seconds(tmp_path):
     first = checkpoint.read(train.train_one("discriminator", a))["meta"]["train_seconds"]
     again = checkpoint.read(train.train_one("discriminator", a))["meta"]     # resumes at step 3 of 3
     assert again["steps"] == 3 and again["train_seconds"] >= first > 0
+
+
+def test_bench_pointnet_fast_path_scores_as_the_naive_reference():
+    """The benchmark's two formulations give the same scores on the planner's real inputs and on synthetic ones."""
+    from toolkit.models_bench import bench_pointnet
+    out = bench_pointnet(None)
+    assert out["naive_gives_same_scores"] and out["synthetic"]["naive_gives_same_scores"]
+    assert out["poses_per_s"] > 0 and out["naive_poses_per_s"] > 0

@@ -1,6 +1,11 @@
 """`python -m toolkit bench pointnet`: discriminator scores per second for a batch of 100 candidate
 poses, beside a naive reference of the same network and weights (Python-loop FPS, full distance
-matrix and sort for the ball query, padded neighbourhoods), measured in the same run on the same inputs."""
+matrix and sort for the ball query, padded neighbourhoods), measured in the same run on the same inputs.
+
+Two kinds of input: the headline uses the planner's own inputs (100 poses drawn from the prior on a
+held-out kitchen scene, each with its contact region); "synthetic" uses random clouds (a 3 cm
+Gaussian query in a 0.8 m cube of scene points), which hold fewer points per ball.
+"""
 import contextlib
 import time
 
@@ -20,11 +25,26 @@ def naive_ops():
         pointnet.farthest_point_sample, pointnet.group_and_pool = fast
 
 
-def _inputs(batch, seed=0):
+def synthetic_inputs(batch, seed=0):
     g = torch.Generator().manual_seed(seed)
     q = torch.randn(batch, C.OBJ_POINTS, 3, generator=g) * 0.03
     r = (torch.rand(batch, C.SCENE_POINTS_MODEL, 3, generator=g) * 2 - 1) * 0.4
     return q, r
+
+
+def scene_inputs(batch, rel, seed=0):
+    """The discriminator's inputs for `batch` prior samples on eval scene `seed` (as the planner builds them)."""
+    from .eval_planner import eval_scene
+    from .models import contact_region
+    from .parts import MDNSampler, UniformSampler
+    from .planner import make_context
+    from .transform import place
+    sc = eval_scene(seed)
+    ctx = make_context(sc.problem, seed)
+    delta = (MDNSampler(rel) if rel is not None else UniformSampler()).sample(ctx, batch)
+    moved = place(ctx.query, ctx.o_j, delta)
+    c = moved.mean(1)
+    return moved - c.unsqueeze(1), contact_region(ctx.scene_rest, c, C.SCENE_POINTS_MODEL, ctx.gen)
 
 
 def _rate(model, q, r, repeats):
@@ -36,17 +56,8 @@ def _rate(model, q, r, repeats):
         return repeats * len(q) / (time.perf_counter() - t)
 
 
-def bench_pointnet(a):
-    from .models import Discriminator
-    torch.set_num_threads(2)
-    model = Discriminator().eval()
-    try:
-        from . import checkpoint
-        checkpoint.load("checkpoints/discriminator.pt", model)
-        weights = "checkpoints/discriminator.pt"
-    except (FileNotFoundError, ValueError):
-        weights = "random init"
-    q, r = _inputs(C.BATCH)
+def compare(model, q, r):
+    """Fast and naive rates on the same inputs, and whether they give the same scores."""
     fast = _rate(model, q, r, repeats=3 if C.QUICK else 20)
     with torch.no_grad():
         fast_scores = model(q, r)
@@ -54,7 +65,22 @@ def bench_pointnet(a):
         naive = _rate(model, q, r, repeats=1 if C.QUICK else 3)
         with torch.no_grad():
             same = torch.allclose(model(q, r), fast_scores, atol=1e-5)
-    return {"poses_per_s": fast, "naive_poses_per_s": naive, "ratio": fast / naive, "batch": C.BATCH,
-            "points_per_pose": C.OBJ_POINTS + C.SCENE_POINTS_MODEL, "threads": 2, "weights": weights,
-            "naive_gives_same_scores": bool(same)}
+    return {"poses_per_s": fast, "naive_poses_per_s": naive, "ratio": fast / naive, "naive_gives_same_scores": bool(same)}
 
+
+def bench_pointnet(a):
+    from .models import Discriminator
+    torch.set_num_threads(2)
+    model = Discriminator().eval()
+    try:
+        from .evaluate import load_models
+        rel, model = load_models()
+        model.eval()
+        weights = "checkpoints/"
+    except (FileNotFoundError, ValueError):
+        rel, weights = None, "random init (prior: uniform samples)"
+    out = compare(model, *scene_inputs(C.BATCH, rel))
+    out.update(batch=C.BATCH, points_per_pose=C.OBJ_POINTS + C.SCENE_POINTS_MODEL, threads=2, weights=weights,
+               inputs="100 prior samples on eval scene 0 with their contact regions")
+    out["synthetic"] = compare(model, *synthetic_inputs(C.BATCH))
+    return out

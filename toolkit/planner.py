@@ -125,13 +125,13 @@ def fit_gaussian(elites):
 
 
 def rescore(problem, parts, deltas, seeds):
-    """Mean f and mean Eq. 1 cost of each delta over fresh contexts (query and scene subsamples, region
-    draws), one per seed; the placed points and goal probability returned are those of the last context."""
-    f, cost = [], []
+    """Mean f, mean goal probability and mean Eq. 1 cost of each delta over fresh contexts (query and
+    scene subsamples, region draws), one per seed; the placed points returned are the last context's."""
+    f, gp, cost = [], [], []
     for s in seeds:
-        moved, fs, gp, _, cs = score(make_context(problem, s), parts, deltas, problem.camera)
-        f.append(fs), cost.append(cs)
-    return moved, torch.stack(f).mean(0), gp, torch.stack(cost).mean(0)
+        moved, fs, gs, _, cs = score(make_context(problem, s), parts, deltas, problem.camera)
+        f.append(fs), gp.append(gs), cost.append(cs)
+    return moved, torch.stack(f).mean(0), torch.stack(gp).mean(0), torch.stack(cost).mean(0)
 
 
 def find_placement(problem, parts, seed=0, iters=C.N_ITERS, batch=C.BATCH, n_elite=C.N_ELITE,
