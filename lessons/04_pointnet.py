@@ -3,7 +3,9 @@
 A set abstraction layer picks centres by farthest point sampling (FPS), gathers each
 centre's ball neighbourhood, and max-pools a shared MLP over it.  We draw the FPS
 centres and their neighbourhoods on a segmented object cloud from a rendered scene,
-and compare FPS's spread with random sampling.
+and compare FPS's spread with random sampling.  Last, why the toolkit's version is fast: it
+runs the MLP on each ball's real points only, and in the discriminator's sparse scene region
+about half of the padded form's 16 slots per ball are padding.
 """
 # %% setup
 import numpy as np
@@ -11,7 +13,7 @@ import torch
 
 from toolkit import sensing, world as W
 from toolkit.lesson import Lesson
-from toolkit.pointnet import ball_query, farthest_point_sample
+from toolkit.pointnet import ball_pairs, ball_query, farthest_point_sample
 from toolkit.viewer import PALETTE
 
 with Lesson("04_pointnet", __doc__) as L:
@@ -45,3 +47,16 @@ with Lesson("04_pointnet", __doc__) as L:
     rand = cloud[0, torch.randperm(cloud.shape[1], generator=torch.Generator().manual_seed(0))[:m]]
     L.figure("smallest spacing of FPS centres (mm)", 1000 * min_spacing(centres))
     L.figure("smallest spacing of random centres (mm)", 1000 * min_spacing(rand))
+
+    # %% the fast path: the MLP runs on the real (centre, point) pairs, not on 16 padded slots per ball
+    def saved(xyz, m, r):
+        c = xyz[:, farthest_point_sample(xyz, m)[0]]
+        row, _ = ball_pairs(xyz, c, r, 16)
+        return 100 * (1 - len(row) / (16 * m))
+    from toolkit.models import local_region, resample
+    obj = resample(cloud[0], 128)
+    rest = torch.as_tensor(obs.points[obs.labels != k])
+    region = local_region(rest, obj.mean(0)[None], 384)[0] + obj.mean(0)
+    L.say("share of the padded form's MLP rows that are padding, skipped by the pair list:")
+    L.figure("object cloud alone, r = 4 cm (%)", saved(cloud, m, 0.04))
+    L.figure("discriminator input (object + 0.5 m scene region), r = 6 cm (%)", saved(torch.cat([obj, region])[None], 48, 0.06))
