@@ -69,7 +69,7 @@ def test_same_seed_same_plan(models, scene):
     assert all(np.array_equal(x.samples, y.samples) for x, y in zip(a.iterations, b.iterations))
 
 
-@pytest.mark.parametrize("name", parts.PRESETS + ("rules",))
+@pytest.mark.parametrize("name", parts.PRESETS + parts.EXTRA_PRESETS)
 def test_each_preset_runs(models, scene, name):
     res = find_placement(scene.problem, parts.preset(name, *models), seed=0, iters=2, max_draws=3)
     assert res.iterations and res.reason in ("ok", "no feasible sample", "time budget spent")

@@ -108,7 +108,7 @@ def table1(a):
     torch.set_num_threads(2)
     n = a.scenes or (5 if C.QUICK else 100)
     rel, disc = load_models(a.checkpoints)
-    names = [a.preset] if a.preset else list(parts.PRESETS)
+    names = [a.preset] if a.preset else list(parts.PRESETS) + ["uniform", "uniform_no_discriminator"]
     rows = {p: [] for p in names}
     times = {p: [] for p in names}
     for s in tqdm(range(n), desc="table1 scenes", file=sys.stderr):
@@ -122,7 +122,7 @@ def table1(a):
     out = {"scenes": n, "variants": {p: {k: float(np.mean([r[k] for r in rows[p]])) for k in keys + extra}
                                      for p in names},
            "plan_seconds_median": {p: float(np.median(times[p])) for p in names},
-           "paper": {p: dict(zip(keys, [v / 100 for v in parts.PAPER_T1[p]])) for p in names}}
+           "paper": {p: dict(zip(keys, [v / 100 for v in parts.PAPER_T1[p]])) for p in names if p in parts.PAPER_T1}}
     os.makedirs(a.out, exist_ok=True)
     json.dump({**out, "rows": rows}, open(os.path.join(a.out, "table1.json"), "w"), indent=1)
     if a.json:
@@ -131,8 +131,10 @@ def table1(a):
     print(f"Table 1 on {n} scenes (ours [paper], % of scenes)")
     print(f"{'variant':18s}" + "".join(f"{k:>22s}" for k in keys + extra))
     for p in names:
-        print(f"{p:18s}" + "".join(f"{100 * out['variants'][p][k]:>15.0f} [{parts.PAPER_T1[p][i]:>3d}]"
+        ref = [f"{v:>3d}" for v in parts.PAPER_T1[p]] if p in parts.PAPER_T1 else ["  -"] * 4
+        print(f"{p:18s}" + "".join(f"{100 * out['variants'][p][k]:>15.0f} [{ref[i]}]"
                                    for i, k in enumerate(keys)) + f"{100 * out['variants'][p][extra[0]]:>22.0f}")
+    print("(uniform and uniform_no_discriminator are ours: a uniform sampler in place of the prior)")
 
 
 def fig4(a):

@@ -129,6 +129,7 @@ class Preset:
 
 
 PRESETS = ("full_lf100", "full_lf1", "no_discriminator", "mean_only", "mdn_prior")
+EXTRA_PRESETS = ("uniform", "uniform_no_discriminator", "rules")   # ours, beyond the paper's rows
 PAPER_T1 = {"full_lf100": (93, 87, 84, 71), "full_lf1": (94, 81, 78, 67), "no_discriminator": (100, 3, 3, 25),
             "mean_only": (96, 27, 27, 39), "mdn_prior": (99, 6, 6, 42)}
 
@@ -145,6 +146,10 @@ def preset(name, relation_model, discriminator):
         return Preset(name, MeanSampler(relation_model), NoRealism(), rel, 0.0)
     if name == "mdn_prior":
         return Preset(name, MDNSampler(relation_model), MDNDensityScore(relation_model), rel, 1.0)
+    if name == "uniform":            # ours: no prior, the discriminator alone judges realism
+        return Preset(name, UniformSampler(), DiscriminatorScore(discriminator), rel, 100.0)
+    if name == "uniform_no_discriminator":   # ours: neither prior nor discriminator
+        return Preset(name, UniformSampler(), NoRealism(), rel, 0.0)
     if name == "rules":
         return Preset(name, MDNSampler(relation_model), DiscriminatorScore(discriminator), RulePredicates(), 100.0)
-    raise ValueError(f"unknown preset {name!r}; choose from {', '.join(PRESETS + ('rules',))}")
+    raise ValueError(f"unknown preset {name!r}; choose from {', '.join(PRESETS + EXTRA_PRESETS)}")
