@@ -140,3 +140,24 @@ def test_bench_pointnet_fast_path_scores_as_the_naive_reference():
     out = bench_pointnet(None)
     assert out["naive_gives_same_scores"] and out["synthetic"]["naive_gives_same_scores"]
     assert out["poses_per_s"] > 0 and out["naive_poses_per_s"] > 0
+
+
+@pytest.fixture(scope="module")
+def held_out(tmp_path_factory):
+    """A small fixed held-out set: 8 scenes with the test seed (2), none of them trained on."""
+    out = tmp_path_factory.mktemp("held_out")
+    dataset.generate(str(out), 8, seed=2, progress=False)
+    return str(out)
+
+
+def test_shipped_checkpoints_reach_their_targets_on_a_small_held_out_set(held_out):
+    from toolkit import evaluate
+    from toolkit.evaluate import PAPER_T2
+    rel, disc = evaluate.load_models(os.path.join(ROOT, "checkpoints"))
+    r = evaluate.relation_scores(rel, held_out, n_examples=3000)
+    assert r["examples"] > 100
+    assert r["all_correct"]["learned"] >= PAPER_T2["all_correct"]["learned"]
+    for p in ("left_of", "right_of", "in_front_of", "behind"):        # the predicates with enough positives here
+        assert r["f1"]["learned"][p] >= PAPER_T2["learned"][p], (p, r["f1"]["learned"][p])
+    d = evaluate.discriminator_auc(disc, held_out, n=400)
+    assert d["auc"] >= 0.95, d
