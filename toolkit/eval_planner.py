@@ -108,7 +108,7 @@ def table1(a):
     torch.set_num_threads(2)
     n = a.scenes or (5 if C.QUICK else 100)
     rel, disc = load_models(a.checkpoints)
-    names = [a.preset] if a.preset else list(parts.PRESETS) + ["uniform", "uniform_no_discriminator"]
+    names = a.preset.split(",") if a.preset else list(parts.PRESETS)     # the paper's rows unless asked
     rows = {p: [] for p in names}
     times = {p: [] for p in names}
     for s in tqdm(range(n), desc="table1 scenes", file=sys.stderr):
@@ -134,7 +134,8 @@ def table1(a):
         ref = [f"{v:>3d}" for v in parts.PAPER_T1[p]] if p in parts.PAPER_T1 else ["  -"] * 4
         print(f"{p:18s}" + "".join(f"{100 * out['variants'][p][k]:>15.0f} [{ref[i]}]"
                                    for i, k in enumerate(keys)) + f"{100 * out['variants'][p][extra[0]]:>22.0f}")
-    print("(uniform and uniform_no_discriminator are ours: a uniform sampler in place of the prior)")
+    if any(p not in parts.PAPER_T1 for p in names):
+        print("(rows without paper figures are ours, e.g. uniform: a uniform sampler in place of the prior)")
 
 
 def fig4(a):

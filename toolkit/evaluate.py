@@ -27,7 +27,7 @@ def add_arguments(p):
     p.add_argument("--checkpoints", default="checkpoints")
     p.add_argument("--examples", type=int, default=3000)
     p.add_argument("--scenes", type=int, default=None, help="scenes for table1 / fig4")
-    p.add_argument("--preset", default=None, help="table1: only this preset")
+    p.add_argument("--preset", default=None, help="table1: these presets (comma-separated) instead of the paper's five")
     p.add_argument("--out", default="out/eval")
     p.add_argument("--seed", type=int, default=0)
 
