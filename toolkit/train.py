@@ -69,8 +69,9 @@ def _batches(name, scenes, gen):
         share = n_close / C.TRAIN_BATCH
         p_drawn = (1 - share) + share * len(idx) / max(len(close), 1) * torch.isin(torch.arange(len(idx)), close)
         while True:
-            pick = torch.cat([torch.randint(len(idx), (C.TRAIN_BATCH - n_close,), generator=gen),
-                              close[torch.randint(len(close), (n_close,), generator=gen)]])
+            pick = torch.randint(len(idx), (C.TRAIN_BATCH - n_close,), generator=gen)
+            if n_close:
+                pick = torch.cat([pick, close[torch.randint(len(close), (n_close,), generator=gen)]])
             yield (*X.relation_batch(scenes, [idx[i] for i in pick], gen), 1.0 / p_drawn[pick])
     else:
         idx = X.object_index(scenes)
