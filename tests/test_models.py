@@ -161,3 +161,19 @@ def test_shipped_checkpoints_reach_their_targets_on_a_small_held_out_set(held_ou
         assert r["f1"]["learned"][p] >= PAPER_T2["learned"][p], (p, r["f1"]["learned"][p])
     d = evaluate.discriminator_auc(disc, held_out, n=400)
     assert d["auc"] >= 0.95, d
+
+
+def test_thresholds_are_the_best_on_their_own_scenes_and_table2_uses_them(held_out, tmp_path):
+    from toolkit import config as C
+    from toolkit import evaluate, thresholds
+    rel, _ = evaluate.load_models(os.path.join(ROOT, "checkpoints"))
+    t = thresholds.tune(rel, held_out)
+    assert set(t) == set(C.PREDICATES) and all(np.isclose(thresholds.GRID, v).any() for v in t.values())
+    thresholds.save(str(tmp_path), t, held_out, 3000)
+    r = evaluate.relation_scores(rel, held_out, tuned=thresholds.load(str(tmp_path)))
+    for p in C.PREDICATES:                       # 0.5 is on the grid, so tuning cannot do worse there
+        if r["true"][p] > 0:
+            assert r["f1"]["learned_tuned"][p] >= r["f1"]["learned"][p] - 1e-9, p
+    assert thresholds.load(str(tmp_path / "nowhere")) is None
+    shipped = thresholds.load(os.path.join(ROOT, "checkpoints"))
+    assert shipped is not None and shipped.shape == (len(C.PREDICATES),)

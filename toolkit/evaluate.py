@@ -45,34 +45,34 @@ def ensure_test_data(folder, scenes=6 if C.QUICK else 200):
     return folder
 
 
-@torch.no_grad()
-def relation_scores(model, test_dir, n_examples=3000, seed=0):
+def relation_scores(model, test_dir, n_examples=3000, seed=0, tuned=None):
+    """Table 2: F1 of p_rho at 0.5 ("learned") and, given tuned thresholds (10,), at those
+    ("learned_tuned"), and of the rule baseline, on the first n_examples ordered held-out pairs."""
+    from .thresholds import probabilities
     recs = dataset.load(test_dir)
     scenes = [X.to_scene(r) for r in recs]
-    gen = torch.Generator().manual_seed(seed)
     index = X.pair_index(scenes)[:n_examples]
-    truth, learned, base = [], [], []
-    for s0 in range(0, len(index), 128):
-        chunk = index[s0:s0 + 128]
-        xi, xj, *_ , rho, _ = X.relation_batch(scenes, chunk, gen)
-        learned.append((model.relations(xi, xj) > 0).numpy())
-        truth.append(rho.numpy() > 0.5)
+    prob, truth = probabilities(model, test_dir, n_examples, seed)
+    base = []
     for s, r in index:
         sc = scenes[s]
         i, j = sc.pairs[r]
         base.append(predicates.baseline({i: sc.objects[i].numpy(), j: sc.objects[j].numpy()}, [(i, j)])[0])
-    truth, learned, base = np.concatenate(truth), np.concatenate(learned), np.array(base)
-    out = {"examples": int(len(truth)), "f1": {"learned": {}, "baseline": {}},
-           "true": {}, "false": {}}
+    base = np.array(base)
+    preds = {"learned": prob > 0.5, "baseline": base}
+    if tuned is not None:
+        preds["learned_tuned"] = prob > tuned
+    out = {"examples": int(len(truth)), "f1": {who: {} for who in preds}, "true": {}, "false": {}}
     for k, p in enumerate(C.PREDICATES):
-        out["f1"]["learned"][p] = f1(learned[:, k], truth[:, k])
-        out["f1"]["baseline"][p] = f1(base[:, k], truth[:, k]) if p != "aligned" else None
+        for who, pr in preds.items():
+            out["f1"][who][p] = f1(pr[:, k], truth[:, k]) if (who != "baseline" or p != "aligned") else None
         out["true"][p] = float(truth[:, k].mean())
         out["false"][p] = 1 - out["true"][p]
     nine = slice(0, 9)   # the baseline has no rule for "aligned": all-correct counts the paper's nine
-    out["all_correct"] = {"learned": float((learned[:, nine] == truth[:, nine]).all(1).mean()),
-                          "baseline": float((base[:, nine] == truth[:, nine]).all(1).mean()),
-                          "learned_with_aligned": float((learned == truth).all(1).mean())}
+    out["all_correct"] = {who: float((pr[:, nine] == truth[:, nine]).all(1).mean()) for who, pr in preds.items()}
+    out["all_correct"]["learned_with_aligned"] = float((preds["learned"] == truth).all(1).mean())
+    if tuned is not None:
+        out["thresholds"] = dict(zip(C.PREDICATES, map(float, tuned)))
     return out
 
 
@@ -114,7 +114,8 @@ def table2(a):
     torch.set_num_threads(2)
     test = ensure_test_data(a.data)
     rel, disc = load_models(a.checkpoints)
-    out = relation_scores(rel, test, a.examples, a.seed)
+    from .thresholds import load as load_thresholds
+    out = relation_scores(rel, test, a.examples, a.seed, tuned=load_thresholds(a.checkpoints))
     out["discriminator"] = discriminator_auc(disc, test, seed=a.seed)
     out["paper"] = PAPER_T2
     if a.json:
@@ -122,17 +123,20 @@ def table2(a):
         return
     print(f"Table 2 on {out['examples']} held-out ordered pairs ({test}); paper in brackets")
     print(f"{'':10s}" + "".join(f"{p[:9]:>10s}" for p in C.PREDICATES))
-    for who in ("learned", "baseline"):
+    for who in [w for w in ("learned", "learned_tuned", "baseline") if w in out["f1"]]:
         row = []
         for p in C.PREDICATES:
-            v, ref = out["f1"][who][p], PAPER_T2[who].get(p)
+            v, ref = out["f1"][who][p], PAPER_T2["learned" if who == "learned_tuned" else who].get(p)
             row.append(f"{'-' if v is None else f'{v:.2f}':>5s}" + (f"[{ref:.2f}]" if ref is not None else "     "))
-        print(f"{who:10s}" + "".join(f"{r:>10s}" for r in row))
+        print(f"{who[:10]:10s}" + "".join(f"{r:>10s}" for r in row))
     for row in ("true", "false"):
         print(f"%{row:9s}" + "".join(f"{100 * out[row][p]:>9.1f}%" for p in C.PREDICATES))
     ac = out["all_correct"]
     print(f"all predicates correct: learned {100 * ac['learned']:.1f}% [69.4], baseline {100 * ac['baseline']:.1f}% [58.5]"
           f" (learned incl. aligned {100 * ac['learned_with_aligned']:.1f}%)")
+    if "thresholds" in out:
+        print(f"learned_tuned: p_rho at the thresholds tuned on validation scenes ({', '.join(f'{p} {t:.2f}' for p, t in out['thresholds'].items())});"
+              f" all correct {100 * ac['learned_tuned']:.1f}%")
     d = out["discriminator"]
     print(f"discriminator ROC AUC {d['auc']:.3f} on {d['examples']} real vs 2-15 cm shifted placements")
 

@@ -1,8 +1,9 @@
-"""Training: `python -m toolkit train relation|discriminator|all`.
+"""Training: `python -m toolkit train relation|discriminator|thresholds|all`.
 
 relation      e, e_Z, p_rho and pi jointly (BCE on predicates + MDN NLL on delta), as the paper
 discriminator f, with negatives made online by shifting the query 2-15 cm
-all           both; with --generate N it first makes fresh train/test datasets
+thresholds    p_rho's per-predicate decision thresholds, tuned on the validation scenes (--val)
+all           all three; with --generate N it first makes fresh train/test/validation datasets
 Progress bars, a fixed seed, resumable state every 200 steps, a training-curve PNG,
 and a checkpoint with metadata (config, data, code version, metrics).
 """
@@ -22,9 +23,10 @@ from .models import Discriminator, RelationPrior, mdn_log_prob
 
 
 def add_arguments(p):
-    p.add_argument("model", choices=["relation", "discriminator", "all"])
+    p.add_argument("model", choices=["relation", "discriminator", "thresholds", "all"])
     p.add_argument("--data", default="data/train")
     p.add_argument("--test", default="data/test", help="held-out scenes for the metrics in the checkpoint")
+    p.add_argument("--val", default="data/val", help="validation scenes for the thresholds (seed 3)")
     p.add_argument("--out", default="checkpoints")
     p.add_argument("--steps", type=int, default=None)
     p.add_argument("--seed", type=int, default=0)
@@ -163,9 +165,23 @@ def train_one(name, a):
     return path
 
 
+def train_thresholds(a):
+    from . import evaluate, thresholds
+    torch.set_num_threads(a.threads)
+    if not os.path.isdir(a.val) or not any(n.startswith("shard_") for n in os.listdir(a.val)):
+        print(f"generating validation scenes in {a.val} (seed 3)", file=sys.stderr)
+        dataset.generate(a.val, 6 if C.QUICK else 200, seed=3, workers=os.cpu_count() or 1)
+    rel, _ = evaluate.load_models(a.out)
+    t = thresholds.tune(rel, a.val)
+    path = thresholds.save(a.out, t, a.val, 3000)
+    print(json.dumps({"thresholds": t, "file": path}))
+    return path
+
+
 def main(a):
     if a.generate:
         dataset.generate(a.data, a.generate, seed=1, workers=os.cpu_count() or 1)
         dataset.generate(a.test, max(50, a.generate // 12), seed=2, workers=os.cpu_count() or 1)
-    for name in (["relation", "discriminator"] if a.model == "all" else [a.model]):
-        train_one(name, a)
+        dataset.generate(a.val, max(50, a.generate // 12), seed=3, workers=os.cpu_count() or 1)
+    for name in (["relation", "discriminator", "thresholds"] if a.model == "all" else [a.model]):
+        train_thresholds(a) if name == "thresholds" else train_one(name, a)
