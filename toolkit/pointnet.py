@@ -12,25 +12,33 @@ poses in one call.  Speed: on the planner's inputs a ball holds ~9 points on ave
 those pairs only and a scatter-max pools them; the padded (B, M, S) form (`ball_query`) gives
 the same result, with the padding's duplicates run through the MLP.
 """
+import numpy as np
 import torch
 from torch import nn
 
 
 def farthest_point_sample(xyz, m):
     """(B, N, 3) -> (B, m) indices: each new point is the one farthest from those chosen.
-    Coordinates are kept as three (B, N) planes: a reduction over a last axis of size 3 is slow."""
-    b, n, _ = xyz.shape
-    planes = xyz.permute(2, 0, 1).contiguous()                      # (3, B, N)
-    idx = torch.empty(b, m, dtype=torch.long, device=xyz.device)
-    dist = torch.full((b, n), float("inf"), device=xyz.device)
-    far = (xyz - xyz.mean(1, keepdim=True)).square().sum(-1).argmax(1, keepdim=True)  # start: farthest from the mean
-    x, y, z = planes
+    A loop of m small steps: it runs in NumPy, whose overhead per operation on arrays this small
+    is a fraction of torch's, on three (B, N) coordinate planes (a sum over an axis of size 3 is slow)."""
+    x = xyz.detach().cpu().numpy()
+    b, n, _ = x.shape
+    planes = [np.ascontiguousarray(x[..., k]) for k in range(3)]
+    idx = np.empty((b, m), np.int64)
+    dist = np.full((b, n), np.inf, np.float32)
+    d, tmp = np.empty((b, n), np.float32), np.empty((b, n), np.float32)
+    far = ((x - x.mean(1, keepdims=True)) ** 2).sum(-1).argmax(1)       # start: farthest from the mean
+    rows = np.arange(b)
     for i in range(m):
-        idx[:, i:i + 1] = far
-        d = (x - x.gather(1, far)).square_() + (y - y.gather(1, far)).square_() + (z - z.gather(1, far)).square_()
-        torch.minimum(dist, d, out=dist)
-        far = dist.argmax(1, keepdim=True)
-    return idx
+        idx[:, i] = far
+        np.subtract(planes[0], planes[0][rows, far][:, None], out=d)
+        np.multiply(d, d, out=d)
+        for p in planes[1:]:
+            np.subtract(p, p[rows, far][:, None], out=tmp)
+            d += np.multiply(tmp, tmp, out=tmp)
+        np.minimum(dist, d, out=dist)
+        far = dist.argmax(1)
+    return torch.from_numpy(idx).to(xyz.device)
 
 
 def ball_query(xyz, centers, radius, s):
