@@ -1,6 +1,7 @@
 """`python -m toolkit bench pointnet`: discriminator scores per second for a batch of 100 candidate
 poses, beside a naive reference of the same network and weights (Python-loop FPS, full distance
-matrix and sort for the ball query, padded neighbourhoods), measured in the same run on the same inputs.
+matrix and sort for the ball query, padded neighbourhoods), measured in the same run on the same inputs,
+in alternating rounds (median round reported).
 
 Two kinds of input: the headline uses the planner's own inputs (100 poses drawn from the prior on a
 held-out kitchen scene, each with its contact region); "synthetic" uses random clouds (a 3 cm
@@ -9,6 +10,7 @@ Gaussian query in a 0.8 m cube of scene points), which hold fewer points per bal
 import contextlib
 import time
 
+import numpy as np
 import torch
 
 from . import config as C
@@ -49,23 +51,28 @@ def scene_inputs(batch, rel, seed=0):
 
 def _rate(model, q, r, repeats):
     with torch.no_grad():
-        model(q, r)                      # warm-up
         t = time.perf_counter()
         for _ in range(repeats):
             model(q, r)
         return repeats * len(q) / (time.perf_counter() - t)
 
 
-def compare(model, q, r):
-    """Fast and naive rates on the same inputs, and whether they give the same scores."""
-    fast = _rate(model, q, r, repeats=3 if C.QUICK else 20)
+def compare(model, q, r, rounds=2 if C.QUICK else 7):
+    """Fast and naive rates on the same inputs, measured in alternating rounds (so that a slow
+    spell of the machine hits both) and reported as the median round; and whether they score alike."""
+    fast, naive = [], []
     with torch.no_grad():
+        model(q, r)                                                 # warm-up
         fast_scores = model(q, r)
-    with naive_ops():
-        naive = _rate(model, q, r, repeats=1 if C.QUICK else 3)
-        with torch.no_grad():
+        with naive_ops():
             same = torch.allclose(model(q, r), fast_scores, atol=1e-5)
-    return {"poses_per_s": fast, "naive_poses_per_s": naive, "ratio": fast / naive, "naive_gives_same_scores": bool(same)}
+    for _ in range(rounds):
+        fast.append(_rate(model, q, r, repeats=10))
+        with naive_ops():
+            naive.append(_rate(model, q, r, repeats=1))
+    f, n = float(np.median(fast)), float(np.median(naive))
+    return {"poses_per_s": f, "naive_poses_per_s": n, "ratio": f / n, "rounds": rounds,
+            "ratio_range": [min(fast) / max(naive), max(fast) / min(naive)], "naive_gives_same_scores": bool(same)}
 
 
 def bench_pointnet(a):

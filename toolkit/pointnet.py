@@ -56,11 +56,11 @@ def ball_pairs(xyz, centers, radius, s):
     d2 = torch.baddbmm(xyz.square().sum(-1).unsqueeze(1), centers, xyz.transpose(1, 2), alpha=-2)
     d2 = d2.add_(centers.square().sum(-1, keepdim=True)).clamp_min_(0).view(b * m, n)   # |c|^2 - 2 c.p + |p|^2
     inside = d2 <= radius * radius
-    big = torch.nonzero(inside.sum(1) > s)[:, 0]
+    big = torch.nonzero(torch.count_nonzero(inside, dim=1) > s)[:, 0]
+    row, col = inside.index_put_((big,), torch.tensor(False)).nonzero(as_tuple=True)
     if len(big):                                        # crowded balls: only the s nearest (non-negative
         near = d2[big].view(torch.int32).topk(s, dim=1, largest=False, sorted=False).indices   # floats sort as ints)
-        inside[big] = torch.zeros_like(inside[big]).scatter_(1, near, True)
-    row, col = inside.nonzero(as_tuple=True)
+        row, col = torch.cat([row, big.repeat_interleave(s)]), torch.cat([col, near.reshape(-1)])
     return row, col + (row // m) * n
 
 
