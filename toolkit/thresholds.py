@@ -19,12 +19,16 @@ GRID = np.round(np.arange(0.05, 0.96, 0.05), 2)   # our choice: thresholds tried
 FILE = "relation_thresholds.json"
 
 
-@torch.no_grad()
-def probabilities(model, folder, n_examples=3000, seed=0):
-    """p_rho and the truth on the first n_examples ordered pairs of the scenes in folder."""
+def load_scenes(folder):
     from . import dataset
     from . import examples as X
-    scenes = [X.to_scene(r) for r in dataset.load(folder)]
+    return [X.to_scene(r) for r in dataset.load(folder)]
+
+
+@torch.no_grad()
+def probabilities(model, scenes, n_examples=3000, seed=0):
+    """p_rho and the truth on the first n_examples ordered pairs of the scenes (examples.Scene)."""
+    from . import examples as X
     index = X.pair_index(scenes)[:n_examples]
     gen = torch.Generator().manual_seed(seed)
     prob, truth = [], []
@@ -38,7 +42,7 @@ def probabilities(model, folder, n_examples=3000, seed=0):
 def tune(model, val_dir):
     """{predicate: threshold} with the best validation F1 (0.5 where a predicate has no positives)."""
     from .evaluate import f1
-    prob, truth = probabilities(model, val_dir)
+    prob, truth = probabilities(model, load_scenes(val_dir))
     out = {}
     for k, p in enumerate(C.PREDICATES):
         scores = [f1(prob[:, k] > t, truth[:, k]) for t in GRID] if truth[:, k].any() else []
