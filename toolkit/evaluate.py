@@ -48,8 +48,8 @@ def ensure_test_data(folder, scenes=6 if C.QUICK else 200):
 def relation_scores(model, test_dir, n_examples=3000, seed=0, tuned=None):
     """Table 2: F1 of p_rho at 0.5 ("learned") and, given tuned thresholds (10,), at those
     ("learned_tuned"), and of the rule baseline, on the first n_examples ordered held-out pairs."""
-    from .thresholds import load_scenes, probabilities
-    scenes = load_scenes(test_dir)
+    from .thresholds import probabilities
+    scenes = X.load_scenes(test_dir)
     index = X.pair_index(scenes)[:n_examples]
     prob, truth = probabilities(model, scenes, n_examples, seed)
     base = []
@@ -78,7 +78,7 @@ def relation_scores(model, test_dir, n_examples=3000, seed=0, tuned=None):
 @torch.no_grad()
 def discriminator_auc(model, test_dir, n=1000, seed=0):
     from .metrics import roc_auc
-    scenes = [X.to_scene(r) for r in dataset.load(test_dir)]
+    scenes = X.load_scenes(test_dir)
     gen = torch.Generator().manual_seed(seed)
     idx = X.object_index(scenes)
     pick = torch.randint(len(idx), (n,), generator=gen)

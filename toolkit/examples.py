@@ -5,6 +5,7 @@ import numpy as np
 import torch
 
 from . import config as C
+from . import dataset
 from .models import contact_region, local_region, resample
 from .transform import rotz
 
@@ -69,6 +70,11 @@ def discriminator_batch(scenes, index, gen, negative):
         q.append(x - c)
         reg.append(contact_region(rest, c[None], C.SCENE_POINTS_MODEL, gen)[0])
     return torch.stack(q), torch.stack(reg)
+
+
+def load_scenes(folder):
+    """Every scene of a dataset folder as a Scene."""
+    return [to_scene(r) for r in dataset.load(folder)]
 
 
 def pair_index(scenes):

@@ -76,16 +76,14 @@ def compare(model, q, r, rounds=2 if C.QUICK else 7):
 
 
 def bench_pointnet(a):
+    from .evaluate import load_models
     from .models import Discriminator
     torch.set_num_threads(2)
-    model = Discriminator().eval()
     try:
-        from .evaluate import load_models
         rel, model = load_models()
-        model.eval()
         weights = "checkpoints/"
     except (FileNotFoundError, ValueError):
-        rel, weights = None, "random init (prior: uniform samples)"
+        rel, model, weights = None, Discriminator().eval(), "random init (prior: uniform samples)"
     out = compare(model, *scene_inputs(C.BATCH, rel))
     out.update(batch=C.BATCH, points_per_pose=C.OBJ_POINTS + C.SCENE_POINTS_MODEL, threads=2, weights=weights,
                inputs="100 prior samples on eval scene 0 with their contact regions")

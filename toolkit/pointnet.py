@@ -7,10 +7,11 @@ Offsets enter each MLP in units of that layer's radius: in metres they would be 
 small beside the biases for the network to resolve the millimetres a contact is made of.
 
 Every function takes a batch (B, N, 3): the planner scores B = 100 candidate
-poses in one call.  Speed: on the planner's inputs a ball holds ~9 points on average, not S = 16
-(the scene region is sparse), so neighbourhoods are kept as a list of (centre, point) pairs (`ball_pairs`), the MLP runs on
-those pairs only and a scatter-max pools them; the padded (B, M, S) form (`ball_query`) gives
-the same result, with the padding's duplicates run through the MLP.
+poses in one call.  Speed: on the planner's inputs a ball holds ~9 points on average, not
+S = 16 (the scene region is sparse), so neighbourhoods are kept as a list of (centre, point)
+pairs (`ball_pairs`), the MLP runs on those pairs only and a scatter-max pools them; the padded
+(B, M, S) form (`ball_query`) gives the same result, with the padding's duplicates run through
+the MLP.
 """
 import numpy as np
 import torch

@@ -19,12 +19,6 @@ GRID = np.round(np.arange(0.05, 0.96, 0.05), 2)   # our choice: thresholds tried
 FILE = "relation_thresholds.json"
 
 
-def load_scenes(folder):
-    from . import dataset
-    from . import examples as X
-    return [X.to_scene(r) for r in dataset.load(folder)]
-
-
 @torch.no_grad()
 def probabilities(model, scenes, n_examples=3000, seed=0):
     """p_rho and the truth on the first n_examples ordered pairs of the scenes (examples.Scene)."""
@@ -42,6 +36,7 @@ def probabilities(model, scenes, n_examples=3000, seed=0):
 def tune(model, val_dir):
     """{predicate: threshold} with the best validation F1 (0.5 where a predicate has no positives)."""
     from .evaluate import f1
+    from .examples import load_scenes
     prob, truth = probabilities(model, load_scenes(val_dir))
     out = {}
     for k, p in enumerate(C.PREDICATES):
