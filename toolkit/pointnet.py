@@ -21,22 +21,23 @@ from torch import nn
 def farthest_point_sample(xyz, m):
     """(B, N, 3) -> (B, m) indices: each new point is the one farthest from those chosen.
     A loop of m small steps: it runs in NumPy, whose overhead per operation on arrays this small
-    is a fraction of torch's, on three (B, N) coordinate planes (a sum over an axis of size 3 is slow)."""
+    is a fraction of torch's; each step's squared distances are |p|^2 - 2 p.c + |c|^2, one batched
+    (N, 3) x (3, 1) product (fewer passes over the points than three coordinate differences)."""
     x = xyz.detach().cpu().numpy()
     b, n, _ = x.shape
-    planes = [np.ascontiguousarray(x[..., k]) for k in range(3)]
+    sq = (x * x).sum(-1)                                                # |p|^2, (B, N)
     idx = np.empty((b, m), np.int64)
     dist = np.full((b, n), np.inf, np.float32)
-    d, tmp = np.empty((b, n), np.float32), np.empty((b, n), np.float32)
+    dot = np.empty((b, n, 1), np.float32)
+    d = dot[..., 0]                                                     # a view: (B, N)
     far = ((x - x.mean(1, keepdims=True)) ** 2).sum(-1).argmax(1)       # start: farthest from the mean
     rows = np.arange(b)
     for i in range(m):
         idx[:, i] = far
-        np.subtract(planes[0], planes[0][rows, far][:, None], out=d)
-        np.multiply(d, d, out=d)
-        for p in planes[1:]:
-            np.subtract(p, p[rows, far][:, None], out=tmp)
-            d += np.multiply(tmp, tmp, out=tmp)
+        np.matmul(x, x[rows, far][:, :, None], out=dot)                 # p.c
+        d *= -2
+        d += sq
+        d += sq[rows, far][:, None]
         np.minimum(dist, d, out=dist)
         far = dist.argmax(1)
     return torch.from_numpy(idx).to(xyz.device)
@@ -55,13 +56,14 @@ def ball_pairs(xyz, centers, radius, s):
     centres, col into the B*N points) of each centre's in-ball points, the s nearest where more."""
     b, m, n = centers.shape[0], centers.shape[1], xyz.shape[1]
     d2 = torch.baddbmm(xyz.square().sum(-1).unsqueeze(1), centers, xyz.transpose(1, 2), alpha=-2)
-    d2 = d2.add_(centers.square().sum(-1, keepdim=True)).clamp_min_(0).view(b * m, n)   # |c|^2 - 2 c.p + |p|^2
-    inside = d2 <= radius * radius
-    big = torch.nonzero(torch.count_nonzero(inside, dim=1) > s)[:, 0]
-    row, col = inside.index_put_((big,), torch.tensor(False)).nonzero(as_tuple=True)
+    d2 = d2.add_(centers.square().sum(-1, keepdim=True)).view(b * m, n)    # |c|^2 - 2 c.p + |p|^2
+    row, col = (d2 <= radius * radius).nonzero(as_tuple=True)
+    crowded = torch.bincount(row, minlength=b * m) > s
+    big = crowded.nonzero()[:, 0]
     if len(big):                                        # crowded balls: only the s nearest (non-negative
-        near = d2[big].view(torch.int32).topk(s, dim=1, largest=False, sorted=False).indices   # floats sort as ints)
-        row, col = torch.cat([row, big.repeat_interleave(s)]), torch.cat([col, near.reshape(-1)])
+        near = d2[big].clamp_min_(0).view(torch.int32).topk(s, dim=1, largest=False, sorted=False).indices
+        keep = ~crowded[row]                            # floats sort as their int32 bits)
+        row, col = torch.cat([row[keep], big.repeat_interleave(s)]), torch.cat([col[keep], near.reshape(-1)])
     return row, col + (row // m) * n
 
 
