@@ -4,7 +4,8 @@ the object is released 2 cm above its planned pose and left to settle.  Outcomes
 
 waypoints: observe -> home -> pregrasp -> grasp | close | lift -> carry (above the placement, clear
 of the scene) -> standoff (10 cm above the placement) -> release (2 cm above, paper) | open |
-retreat -> home.  From pregrasp to retreat the TCP moves along straight lines.
+retreat -> home.  From pregrasp to retreat the TCP moves along straight lines.  A grasp is used
+for a placement only if the hand, at the standoff and release poses, clears the scene's points.
 """
 from dataclasses import dataclass, field
 
@@ -104,6 +105,17 @@ def _motion(ik, g, q_pre, M, carry_z):
     return waypoints, lines
 
 
+def hand_clear(T_place, width, scene):
+    """The gripper (fingers, hand, wrist) at the standoff and release poses above a placement holds
+    no scene points, a few for sensor noise: the hand must not come down on the anchor or a neighbour."""
+    for dz in (C.STANDOFF, C.RELEASE):
+        T = T_place.copy()
+        T[2, 3] += dz
+        if G.count_collisions(T, width, scene) > C.PLACE_CLEAR:
+            return False
+    return True
+
+
 def _run(world, q_traj, finger, ex, record=True):
     """Track a joint trajectory; the finger command moves toward `finger` at FINGER_SPEED."""
     step = C.FINGER_SPEED * C.TIMESTEP
@@ -140,10 +152,13 @@ def pick_and_place(world, problem, result, ik, goal=None):
         return ex
     # carry the object with its bottom C.CARRY_CLEARANCE above the highest thing in view
     carry_z = np.percentile(scene[:, 2], 99.9) + C.CARRY_CLEARANCE
-    chosen = None
+    chosen, blocked = None, 0
     for delta in result.ranked(C.PLACE_TRIES):          # the best placement first, then the next best
         M = placement_motion(delta, cloud.mean(0), result.o_j)
         for g, q_pre, _ in grasps:
+            if not hand_clear(M @ g.T, g.width, scene):
+                blocked += 1
+                continue
             motion = _motion(ik, g, q_pre, M, carry_z + g.T[2, 3] - support)
             if motion is not None:
                 chosen = (delta, M, g, q_pre, *motion)
@@ -151,7 +166,9 @@ def pick_and_place(world, problem, result, ik, goal=None):
         if chosen is not None:
             break
     if chosen is None:
-        ex.planned, ex.reason = False, "placement pose unreachable for every grasp"
+        ex.planned = False
+        ex.reason = "placement pose unreachable for every grasp" + (
+            f" (the hand would hit the scene for {blocked} grasp-placement pairs)" if blocked else "")
         return ex
     ex.delta, M, g, q_pre, sol, lines = chosen
     ex.grasp = g
@@ -175,7 +192,8 @@ def pick_and_place(world, problem, result, ik, goal=None):
         return ex
     # --- place
     _run(world, chain([sol["lift"]] + lines["carry"] + lines["standoff"] + lines["release"]).q, CLOSED, ex)
-    _hold(world, OPEN, 0.8, ex)                                  # open: release 2 cm above the pose
+    world.data.ctrl[7:9] = world.data.qpos[world.finger_qpos]     # release the squeeze at once (a gripper's
+    _hold(world, OPEN, 0.8, ex)                                  # stop), then open: 2 cm above the pose
     _run(world, chain([sol["release"]] + lines["retreat"] + [q_home]).q, OPEN, ex)
     _hold(world, OPEN, C.EVAL_SETTLE_STEPS * C.TIMESTEP, ex)     # let it settle
     mujoco.mj_forward(world.model, world.data)

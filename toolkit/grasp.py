@@ -42,11 +42,12 @@ def _frame(approach, closing, center):
 
 
 def gripper_boxes(width):
-    """Boxes (lo, hi) in the TCP frame: two fingers and the hand (our simplified Panda gripper)."""
+    """Boxes (lo, hi) in the TCP frame: the two fingers, the hand and the wrist (link7), whose
+    bounds come from the URDF's collision meshes (`config.HAND_BOX`, `WRIST_BOX`)."""
     half = min(width / 2 + C.WIDTH_MARGIN, C.MAX_OPENING / 2)      # fully open when the margin does not fit
-    return [(np.array([-0.011, half, -0.045]), np.array([0.011, half + 0.02, 0.01])),
-            (np.array([-0.011, -half - 0.02, -0.045]), np.array([0.011, -half, 0.01])),
-            (np.array([-0.03, -0.105, -0.12]), np.array([0.03, 0.105, -0.045]))]
+    return [(np.array([-0.011, half, C.FINGER_BACK]), np.array([0.011, half + 0.02, 0.01])),
+            (np.array([-0.011, -half - 0.02, C.FINGER_BACK]), np.array([0.011, -half, 0.01])),
+            *((np.array(lo), np.array(hi)) for lo, hi in (C.HAND_BOX, C.WRIST_BOX))]
 
 
 def count_collisions(T, width, scene_points):
