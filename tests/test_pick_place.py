@@ -107,3 +107,22 @@ def test_straight_line_keeps_the_tcp_on_the_segment(ik):
     far = T0.copy()
     far[:3, 3] = (1.6, 0.0, 0.3)
     assert straight_line(ik, np.array(C.PANDA_HOME), T0, far) is None   # out of reach on the way: None
+
+
+def test_the_hand_must_clear_the_scene_above_a_placement():
+    """hand_clear: a top grasp 8 cm from a tall box's face passes with the hand's long side (its
+    closing direction) along the face, and fails with it pointing at the face (the hand is 21 cm long)."""
+    from toolkit.execute import hand_clear
+    from toolkit.grasp import _frame
+    g = np.random.default_rng(0)
+    wall = np.c_[g.uniform(0.58, 0.62, 3000), g.uniform(-0.1, 0.1, 3000), g.uniform(0.0, 0.3, 3000)]
+    counter = np.c_[g.uniform(0.3, 0.7, 3000), g.uniform(-0.3, 0.3, 3000), np.zeros(3000)]
+    scene = np.concatenate([wall, counter])
+    down = np.array([0, 0, -1.0])
+    along = _frame(down, np.array([0, 1.0, 0]), np.array([0.5, 0.0, 0.05]))     # closing along the face
+    toward = _frame(down, np.array([1.0, 0, 0]), np.array([0.5, 0.0, 0.05]))    # closing toward the face
+    assert hand_clear(along, 0.04, scene)
+    assert not hand_clear(toward, 0.04, scene)
+    far = toward.copy()
+    far[0, 3] = 0.4                                                         # 18 cm from the face: clear
+    assert hand_clear(far, 0.04, scene)
