@@ -36,6 +36,8 @@ def test_fps_distinct_and_spread_wider_than_random():
     x = torch.rand(1, 500, 3, generator=g)
     idx = farthest_point_sample(x, 32)[0]
     assert len(set(idx.tolist())) == 32
+    batch = torch.rand(4, 300, 3, generator=g)                  # the same points as the naive loop picks
+    assert torch.equal(farthest_point_sample(batch, 24), pointnet.naive_farthest_point_sample(batch, 24))
     def spacing(p):
         return (torch.cdist(p, p) + 10 * torch.eye(len(p))).min()
     rand = x[0, torch.randperm(500, generator=g)[:32]]

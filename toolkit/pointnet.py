@@ -25,12 +25,14 @@ def farthest_point_sample(xyz, m):
     (N, 3) x (3, 1) product (fewer passes over the points than three coordinate differences)."""
     x = xyz.detach().cpu().numpy()
     b, n, _ = x.shape
-    sq = (x * x).sum(-1)                                                # |p|^2, (B, N)
+    ones = np.ones(3, np.float32)                       # sums over the axis of 3 as products: NumPy's
+    sq = (x * x) @ ones                                 # .sum(-1) and .mean(1) are 20x slower here; |p|^2, (B, N)
     idx = np.empty((b, m), np.int64)
     dist = np.full((b, n), np.inf, np.float32)
     dot = np.empty((b, n, 1), np.float32)
     d = dot[..., 0]                                                     # a view: (B, N)
-    far = ((x - x.mean(1, keepdims=True)) ** 2).sum(-1).argmax(1)       # start: farthest from the mean
+    mean = np.ones((1, n), np.float32) @ x / n                         # (B, 1, 3)
+    far = (((x - mean) ** 2) @ ones).argmax(1)                          # start: farthest from the mean
     rows = np.arange(b)
     for i in range(m):
         idx[:, i] = far
@@ -51,12 +53,17 @@ def ball_query(xyz, centers, radius, s):
     return torch.where(d2 <= radius * radius, idx, idx[..., :1])
 
 
+def sq_norm(x):
+    """|x|^2 over the last axis (of 3), as a product: a sum over so short an axis is 2x slower."""
+    return (x * x) @ x.new_ones(3)
+
+
 def ball_pairs(xyz, centers, radius, s):
     """The same neighbourhoods as ball_query, without padding: flat indices (row into the B*M
     centres, col into the B*N points) of each centre's in-ball points, the s nearest where more."""
     b, m, n = centers.shape[0], centers.shape[1], xyz.shape[1]
-    d2 = torch.baddbmm(xyz.square().sum(-1).unsqueeze(1), centers, xyz.transpose(1, 2), alpha=-2)
-    d2 = d2.add_(centers.square().sum(-1, keepdim=True)).view(b * m, n)    # |c|^2 - 2 c.p + |p|^2
+    d2 = torch.baddbmm(sq_norm(xyz).unsqueeze(1), centers, xyz.transpose(1, 2), alpha=-2)
+    d2 = d2.add_(sq_norm(centers).unsqueeze(-1)).view(b * m, n)            # |c|^2 - 2 c.p + |p|^2
     row, col = (d2 <= radius * radius).nonzero(as_tuple=True)
     crowded = torch.bincount(row, minlength=b * m) > s
     big = crowded.nonzero()[:, 0]
