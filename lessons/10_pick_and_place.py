@@ -6,8 +6,11 @@ scene's points and placo reachability; placo solves whole-arm IK for pregrasp, g
 carry (above everything in view), standoff and release (2 cm above the planned pose), and
 for straight TCP lines between them near the scene; ruckig times jerk-limited segments
 between the waypoints; MuJoCo's position servos track them, and the coupled fingers squeeze
-the object with a limited force and hold it by friction alone.  The planner is asked for
-placements within the arm's reach; if the best is still out of reach, the next best is used.
+the object with a limited force and hold it by friction alone.  A grasp is used for a
+placement only if the hand (fingers, hand, wrist) clears the scene's points at the standoff and
+release poses; at the release the squeeze drops at once and the fingers open.  The planner is
+asked for placements within the arm's reach; if the best is still out of reach (or the hand
+would hit the scene there), the next best is used.
 """
 # %% setup
 import dataclasses
@@ -28,7 +31,7 @@ with Lesson("10_pick_and_place", __doc__) as L:
     prob = dataclasses.replace(scene.problem, reach=C.REACH)    # placements the arm can reach
     cloud = prob.points[prob.labels == prob.query]
 
-    # %% grasp candidates, drawn as their finger boxes' corners
+    # %% grasp candidates, drawn as the corners of their gripper boxes (fingers, hand, wrist)
     cands = G.candidates(cloud, cloud[:, 2].min())
     L.viewer.step(f"{len(cands)} grasp candidates on the query's cloud")
     for k, g in enumerate(cands):
@@ -42,7 +45,7 @@ with Lesson("10_pick_and_place", __doc__) as L:
         ex = pick_and_place(scene.world, prob, result, ik)
         L.say(f"motion: {ex.reason}; grasp {ex.grasp.kind if ex.grasp else None}")
         if ex.delta is not None and not np.allclose(ex.delta, result.delta):
-            L.say("  (the best placement was out of reach: the next best reachable one was used)")
+            L.say("  (the best placement was out of reach or blocked for the hand: the next best was used)")
         for name, q in ex.waypoints.items():
             L.say(f"  waypoint {name:9s} q = {np.round(q, 2).tolist()}")
         if ex.frames:
