@@ -43,7 +43,8 @@ def run(scene, rel, disc, ik, viewer=None, preset="full_lf100", seed=0):
         return Outcome(False, False, False, f"planner: {result.reason}", time.perf_counter() - t0, result)
     ex = pick_and_place(world, problem, result, ik)
     if viewer is not None and ex.frames:
-        fallback = "" if np.allclose(ex.delta, result.delta) else "; the best placement was out of reach or blocked for the hand, the next best used"
+        fallback = "" if np.allclose(ex.delta, result.delta) else \
+            "; the best placement was out of reach or blocked for the hand, the next best used"
         viewer.step(f"pick and place ({ex.grasp.kind} grasp): {ex.reason}{fallback}")
         viewer.animate_world(world, ex.frames)
     ok = ex.planned
