@@ -3,9 +3,11 @@
 Scenes: random kitchens with held-out objects on the counter or in the open top drawer,
 a random query/anchor pair and a random goal from in_front_of, behind, left_of, right_of.
 A plan is executed by moving the query to the planned pose in MuJoCo and running 500
-physics steps; the ground-truth rules then judge the goal ("successful", as the issue and the
-paper count it: the paper's full model is successful in 84 scenes but stable in 71), and the
-centre's motion stability; "successful_and_stable" (ours) asks for both.
+physics steps; the ground-truth rules then judge the goal ("successful", as the issue counts it;
+the paper's full model is successful in 84 scenes but stable in 71, so it does not ask for
+stability), and the centre's motion stability.  Ours: "successful_and_stable" asks for both;
+"successful_and_realistic" asks for "found realistic" too, which is how the paper seems to count
+(in each of its ablation rows, successful equals found realistic).
 """
 import json
 import os
@@ -88,7 +90,7 @@ def judge(scene, result, rel_model, disc):
     """The four columns of Table 1 for one plan."""
     if not result.found:
         return {"found_predicates": False, "found_realistic": False, "successful": False, "stable": False,
-                "successful_and_stable": False, "moved": None, "realism": None}
+                "successful_and_stable": False, "successful_and_realistic": False, "moved": None, "realism": None}
     ctx_parts = parts.preset("full_lf100", rel_model, disc)
     from .planner import rescore
     delta = torch.as_tensor(result.delta, dtype=torch.float32)[None]
@@ -98,7 +100,7 @@ def judge(scene, result, rel_model, disc):
                               result.query_centroid)
     return {"found_predicates": bool(gp[0] > C.EPS_RHO), "found_realistic": bool(f[0] > C.EPS_F),
             "successful": out.goal_holds, "stable": out.stable, "successful_and_stable": out.goal_holds and out.stable,
-            "moved": out.moved,
+            "successful_and_realistic": out.goal_holds and bool(f[0] > C.EPS_F), "moved": out.moved,
             "realism": float(f[0])}
 
 
@@ -118,7 +120,9 @@ def table1(a):
             rows[p].append(judge(scene, res, rel, disc))
             times[p].append(res.seconds)
     keys = ("found_predicates", "found_realistic", "successful", "stable")     # the paper's four columns
-    extra = ("successful_and_stable",)                                          # ours: both at once
+    # ours: success with stability too, and success with "found realistic" too (the paper's Table 1
+    # has successful = found realistic in every ablation row, so it seems to count only realistic plans)
+    extra = ("successful_and_stable", "successful_and_realistic")
     out = {"scenes": n, "variants": {p: {k: float(np.mean([r[k] for r in rows[p]])) for k in keys + extra}
                                      for p in names},
            "plan_seconds_median": {p: float(np.median(times[p])) for p in names},
@@ -129,11 +133,11 @@ def table1(a):
         print(json.dumps(out))
         return
     print(f"Table 1 on {n} scenes (ours [paper], % of scenes)")
-    print(f"{'variant':18s}" + "".join(f"{k:>22s}" for k in keys + extra))
+    print(f"{'variant':18s}" + "".join(f"{k:>26s}" for k in keys + extra))
     for p in names:
         ref = [f"{v:>3d}" for v in parts.PAPER_T1[p]] if p in parts.PAPER_T1 else ["  -"] * 4
-        print(f"{p:18s}" + "".join(f"{100 * out['variants'][p][k]:>15.0f} [{ref[i]}]"
-                                   for i, k in enumerate(keys)) + f"{100 * out['variants'][p][extra[0]]:>22.0f}")
+        print(f"{p:18s}" + "".join(f"{100 * out['variants'][p][k]:>19.0f} [{ref[i]}]" for i, k in enumerate(keys))
+              + "".join(f"{100 * out['variants'][p][k]:>26.0f}" for k in extra))
     if any(p not in parts.PAPER_T1 for p in names):
         print("(rows without paper figures are ours, e.g. uniform: a uniform sampler in place of the prior)")
 
