@@ -1,7 +1,8 @@
 """Lesson 05: the relation predictor p_rho(x_i, x_j).
 
 Both object clouds go through the shared PointNet++ encoder e (in the anchor's frame);
-an MLP on [h_i, h_j] gives ten predicate probabilities.  We compare its predictions
+an MLP on [h_i, h_j, gap] gives ten predicate probabilities, where gap is the clouds' closest
+distance (our addition: two global embeddings resolve a 5 cm gap poorly).  We compare its predictions
 with the ground truth on a held-out scene, then swap in the rule baseline.
 """
 # %% setup

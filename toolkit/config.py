@@ -83,6 +83,7 @@ OBJ_POINTS = 128            # our choice: points per object cloud fed to the enc
 SCENE_POINTS_MODEL = 384    # our choice: points of the 0.5 m region fed to scene encoders
 SCENE_RADIUS = 0.5          # paper: r = 0.5 m
 EMBED = 128                 # our choice: embedding size of e(x)
+GAP_CAP = 4.0               # our choice: p_rho's gap input (in units of NEAR_DIST) is capped at 4 (20 cm)
 MDN_K = 6                   # our choice: number of mixture components
 NEG_SHIFT = (0.02, 0.15)    # paper: negatives moved 2-15 cm
 # ---------------------------------------------------------------- planner (Algorithm 1)

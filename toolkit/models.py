@@ -2,7 +2,7 @@
 
   e(x) -> h                       object encoder (shared by p_rho and pi)
   e_Z(x_Z) -> h_Z                 scene encoder, points within r of the anchor centroid o_j
-  p_rho(x_i, x_j) -> rho_hat      relation predictor, 10 sigmoid outputs
+  p_rho(x_i, x_j) -> rho_hat      relation predictor, 10 sigmoid outputs (from e(x_i), e(x_j) and the clouds' gap)
   pi(x_i, x_j, Z, rho) -> GMM     MDN pose prior over delta = (dx, dy, dz, dyaw)
   f(x_i (+) delta, Z') -> [0, 1]  scene discriminator on the region around the new centroid
 
@@ -59,6 +59,14 @@ def contact_region(scene, centers, n=C.SCENE_POINTS_MODEL, gen=None):
 
 
 # ------------------------------------------------------------------ relation predictor and prior (trained jointly)
+def cloud_gap(xi, xj):
+    """(B, 1): the two clouds' closest distance, in units of NEAR_DIST and capped at GAP_CAP.  Our
+    addition to p_rho's input (the paper feeds it the two embeddings only): two global embeddings
+    resolve a 5 cm gap poorly, and near and touching are judged by the gap."""
+    d = torch.cdist(xi, xj.expand(xi.shape[0], -1, -1)).amin((1, 2))
+    return (d / C.NEAR_DIST).clamp(max=C.GAP_CAP).unsqueeze(-1)
+
+
 class RelationPrior(nn.Module):
     """e, e_Z, p_rho and pi of the paper, trained jointly (BCE + MDN negative log-likelihood)."""
 
@@ -67,13 +75,16 @@ class RelationPrior(nn.Module):
         self.k = k
         self.e = PointNet2(out=embed)
         self.e_z = PointNet2(out=embed, m=(48, 12), radius=(0.08, 0.2))
-        self.p_rho = head([2 * embed, 256, 128, n_pred])
+        self.p_rho = head([2 * embed + 1, 256, 128, n_pred])     # + the clouds' gap (see cloud_gap)
         self.pi = head([3 * embed + n_pred, 256, 256, k * 9])
 
     def relations(self, xi, xj, hj=None):
         """Predicate logits. xi, xj: (B, N, 3) in the anchor frame (minus o_j). hj: cached e(xj)."""
         hj = self.e(xj) if hj is None else hj
-        return self.p_rho(torch.cat([self.e(xi), hj.expand(xi.shape[0], -1)], -1))
+        return self.relations_from_embeddings(self.e(xi), hj.expand(xi.shape[0], -1), xi, xj)
+
+    def relations_from_embeddings(self, hi, hj, xi, xj):
+        return self.p_rho(torch.cat([hi, hj, cloud_gap(xi, xj)], -1))
 
     def prior(self, xi_own, xj, xz, rho, hj=None):
         """MDN parameters (log alpha (B,K), mu (B,K,4), log sigma (B,K,4)).

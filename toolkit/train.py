@@ -48,7 +48,7 @@ def relation_loss(model, batch, pos_weight):
     b = xi.shape[0]
     h = model.e(torch.cat([xi, xj, xi_own]))          # one encoder call for the three object clouds
     hi, hj, hi_own = h[:b], h[b:2 * b], h[2 * b:]
-    logits = model.p_rho(torch.cat([hi, hj], -1))
+    logits = model.relations_from_embeddings(hi, hj, xi, xj)
     bce = F.binary_cross_entropy_with_logits(logits, rho, pos_weight=pos_weight)
     nll = -(w * mdn_log_prob(*model.prior_from_embeddings(hi_own, hj, model.e_z(xz), rho_in), delta)).mean()
     return bce + 0.05 * nll, {"bce": bce.item(), "nll": nll.item()}
