@@ -98,9 +98,10 @@ def judge(scene, result, rel_model, disc):
     _, f, gp, _ = rescore(scene.problem, ctx_parts, delta, seeds)            # f: a mean, less noisy
     out = teleport_and_settle(scene.world, scene.query, scene.anchor, scene.goal, result.delta, result.o_j,
                               result.query_centroid)
-    return {"found_predicates": bool(gp[0] > C.EPS_RHO), "found_realistic": bool(f[0] > C.EPS_F),
+    realistic = bool(f[0] > C.EPS_F)
+    return {"found_predicates": bool(gp[0] > C.EPS_RHO), "found_realistic": realistic,
             "successful": out.goal_holds, "stable": out.stable, "successful_and_stable": out.goal_holds and out.stable,
-            "successful_and_realistic": out.goal_holds and bool(f[0] > C.EPS_F), "moved": out.moved,
+            "successful_and_realistic": out.goal_holds and realistic, "moved": out.moved,
             "realism": float(f[0])}
 
 

@@ -84,6 +84,7 @@ class RelationPrior(nn.Module):
         return self.relations_from_embeddings(self.e(xi), hj.expand(xi.shape[0], -1), xi, xj)
 
     def relations_from_embeddings(self, hi, hj, xi, xj):
+        """Predicate logits from e(x_i), e(x_j) (B, EMBED) and the clouds themselves (for the gap)."""
         return self.p_rho(torch.cat([hi, hj, cloud_gap(xi, xj)], -1))
 
     def prior(self, xi_own, xj, xz, rho, hj=None):
