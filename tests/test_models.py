@@ -156,12 +156,13 @@ def test_shipped_checkpoints_reach_their_targets_on_a_small_held_out_set(held_ou
     from toolkit import evaluate
     from toolkit.evaluate import PAPER_T2
     rel, disc = evaluate.load_models(os.path.join(ROOT, "checkpoints"))
-    r = evaluate.relation_scores(rel, held_out, n_examples=3000)
+    scenes = X.load_scenes(held_out)
+    r = evaluate.relation_scores(rel, scenes, n_examples=3000)
     assert r["examples"] > 100
     assert r["all_correct"]["learned"] >= PAPER_T2["all_correct"]["learned"]
     for p in ("left_of", "right_of", "in_front_of", "behind"):        # the predicates with enough positives here
         assert r["f1"]["learned"][p] >= PAPER_T2["learned"][p], (p, r["f1"]["learned"][p])
-    d = evaluate.discriminator_auc(disc, held_out, n=400)
+    d = evaluate.discriminator_auc(disc, scenes, n=400)
     assert d["auc"] >= 0.95, d
 
 
@@ -172,7 +173,7 @@ def test_thresholds_are_the_best_on_their_own_scenes_and_table2_uses_them(held_o
     t = thresholds.tune(rel, held_out)
     assert set(t) == set(C.PREDICATES) and all(np.isclose(thresholds.GRID, v).any() for v in t.values())
     thresholds.save(str(tmp_path), t, held_out, 3000)
-    r = evaluate.relation_scores(rel, held_out, tuned=thresholds.load(str(tmp_path)))
+    r = evaluate.relation_scores(rel, X.load_scenes(held_out), tuned=thresholds.load(str(tmp_path)))
     for p in C.PREDICATES:                       # 0.5 is on the grid, so tuning cannot do worse there
         if r["true"][p] > 0:
             assert r["f1"]["learned_tuned"][p] >= r["f1"]["learned"][p] - 1e-9, p

@@ -45,11 +45,11 @@ def ensure_test_data(folder, scenes=6 if C.QUICK else 200):
     return folder
 
 
-def relation_scores(model, test_dir, n_examples=3000, seed=0, tuned=None):
+def relation_scores(model, scenes, n_examples=3000, seed=0, tuned=None):
     """Table 2: F1 of p_rho at 0.5 ("learned") and, given tuned thresholds (10,), at those
-    ("learned_tuned"), and of the rule baseline, on the first n_examples ordered held-out pairs."""
+    ("learned_tuned"), and of the rule baseline, on the first n_examples ordered pairs of the
+    held-out scenes (examples.load_scenes)."""
     from .thresholds import probabilities
-    scenes = X.load_scenes(test_dir)
     index = X.pair_index(scenes)[:n_examples]
     prob, truth = probabilities(model, scenes, n_examples, seed)
     base = []
@@ -76,9 +76,9 @@ def relation_scores(model, test_dir, n_examples=3000, seed=0, tuned=None):
 
 
 @torch.no_grad()
-def discriminator_auc(model, test_dir, n=1000, seed=0):
+def discriminator_auc(model, scenes, n=1000, seed=0):
+    """ROC AUC of f on n real placements of the held-out scenes against 2-15 cm shifted ones."""
     from .metrics import roc_auc
-    scenes = X.load_scenes(test_dir)
     gen = torch.Generator().manual_seed(seed)
     idx = X.object_index(scenes)
     pick = torch.randint(len(idx), (n,), generator=gen)
@@ -93,10 +93,11 @@ def discriminator_auc(model, test_dir, n=1000, seed=0):
 
 
 def model_metrics(name, model, test_dir):
+    scenes = X.load_scenes(test_dir)
     if name == "relation":
-        r = relation_scores(model, test_dir)
+        r = relation_scores(model, scenes)
         return {"examples": r["examples"], "f1": r["f1"]["learned"], "all_correct": r["all_correct"]["learned"]}
-    return discriminator_auc(model, test_dir)
+    return discriminator_auc(model, scenes)
 
 
 def load_models(folder=None):
@@ -114,8 +115,9 @@ def table2(a):
     test = ensure_test_data(a.data)
     rel, disc = load_models(a.checkpoints)
     from .thresholds import load as load_thresholds
-    out = relation_scores(rel, test, a.examples, a.seed, tuned=load_thresholds(a.checkpoints))
-    out["discriminator"] = discriminator_auc(disc, test, seed=a.seed)
+    scenes = X.load_scenes(test)                                   # loaded once for both parts
+    out = relation_scores(rel, scenes, a.examples, a.seed, tuned=load_thresholds(a.checkpoints))
+    out["discriminator"] = discriminator_auc(disc, scenes, seed=a.seed)
     out["paper"] = PAPER_T2
     if a.json:
         print(json.dumps(out))

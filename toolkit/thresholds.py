@@ -2,7 +2,7 @@
 
 p_rho is trained with positives up-weighted and close pairs over-drawn (train.py), so 0.5 is not
 where its F1 peaks for the rare predicates (near, centered).  `python -m toolkit train thresholds
---data data/val` picks, for each predicate, the threshold with the best F1 on validation scenes
+--val data/val` picks, for each predicate, the threshold with the best F1 on validation scenes
 (generated with their own seed, neither trained on nor used by `eval table2`) and writes them to
 checkpoints/relation_thresholds.json.  Table 2 reports the learned predictor both at 0.5 and at
 these thresholds; the planner keeps its own goal threshold (config.EPS_RHO).
