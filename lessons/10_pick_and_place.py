@@ -8,9 +8,11 @@ for straight TCP lines between them near the scene; ruckig times jerk-limited se
 between the waypoints; MuJoCo's position servos track them, and the coupled fingers squeeze
 the object with a limited force and hold it by friction alone.  A grasp is used for a
 placement only if the hand (fingers, hand, wrist) clears the scene's points at the standoff and
-release poses; at the release the squeeze drops at once and the fingers open.  The planner is
-asked for placements within the arm's reach; if the best is still out of reach (or the hand
-would hit the scene there), the next best is used.
+release poses, and the forearm (links 2-6, their meshes' convex hulls) clears them all the way
+down; at the release the squeeze drops at once and the fingers open.  The planner is asked for
+placements within the arm's reach; those 1 cm or more from the other objects are tried first
+(the object shifts in the hand as the fingers close); if the best is still out of reach (or
+the hand or arm would hit the scene there), the next best is used.
 """
 # %% setup
 import dataclasses

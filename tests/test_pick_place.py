@@ -126,3 +126,41 @@ def test_the_hand_must_clear_the_scene_above_a_placement():
     far = toward.copy()
     far[0, 3] = 0.4                                                         # 18 cm from the face: clear
     assert hand_clear(far, 0.04, scene)
+
+
+def test_placements_clear_of_the_other_objects_are_tried_first():
+    """by_margin: a placement touching the anchor goes after one 3 cm from it, and a goal asking for
+    contact keeps the planner's order."""
+    from toolkit.execute import by_margin, clearance
+    g = np.random.default_rng(1)
+    cloud = g.uniform(-0.02, 0.02, (200, 3)) + [0.5, 0.3, 0.05]          # a 4 cm cube, centre o_i
+    anchor = g.uniform(-0.03, 0.03, (300, 3)) + [0.5, 0.0, 0.05]         # a 6 cm cube at the origin of delta
+    o_j = anchor.mean(0)
+    touching = np.array([0.0, 0.05, 0.0, 0.0])     # faces 0 cm apart
+    spaced = np.array([0.0, 0.08, 0.0, 0.0])       # faces 3 cm apart
+    moved = cloud - cloud.mean(0) + o_j + touching[:3]
+    assert clearance(moved, anchor) < C.PLACE_MARGIN
+    assert [tuple(d) for d in by_margin([touching, spaced], cloud, anchor, o_j, ["left_of"])] == \
+        [tuple(spaced), tuple(touching)]
+    assert [tuple(d) for d in by_margin([touching, spaced], cloud, anchor, o_j, ["touching"])] == \
+        [tuple(touching), tuple(spaced)]
+
+
+def test_arm_check_counts_scene_points_inside_the_forearm():
+    """ArmChecker: points at link5's centre are inside it; the same points moved 40 cm above the arm
+    are not; and a different configuration moves the link away from them."""
+    from helpers import two_box_world
+    from toolkit.arm_check import ArmChecker
+    w = two_box_world((0.5, 0.1, 0.0), (0.55, -0.15, 0.0))
+    arm = ArmChecker(w)
+    home = np.array(C.PANDA_HOME)
+    arm.hits(home, np.zeros((1, 3)))
+    g5 = next(g for g, *_ in arm.hulls if w.model.body(w.model.geom_bodyid[g]).name == "panda/panda_link5")
+    centre = arm.data.geom_xpos[g5].copy()
+    blob = centre + np.random.default_rng(0).uniform(-0.01, 0.01, (20, 3))
+    assert arm.hits(home, blob) == 20
+    assert arm.hits(home, blob + [0, 0, 0.4]) == 0
+    turned = home.copy()
+    turned[0] += 1.0                                    # the base joint swings the arm ~57 degrees
+    assert arm.hits(turned, blob) == 0
+    assert not arm.clear([home, turned], blob) and arm.clear([turned], blob)

@@ -123,9 +123,14 @@ LIFT = 0.10        # our choice: lift at least 10 cm after grasping ...
 CARRY_CLEARANCE = 0.05  # ... and carry the object 5 cm above the highest point in view
 STANDOFF = 0.10    # issue 6: a standoff 10 cm above the planned placement
 RELEASE = 0.02     # paper: release 2 cm above the predicted pose
+CHECK_LINKS = ("panda_link2", "panda_link3", "panda_link4", "panda_link5", "panda_link6")  # the arm's links
+                   # checked against the scene on the way down to a placement (the gripper has its boxes)
+ARM_MARGIN = 0.01  # our choice: scene points within 1 cm of an arm link count as a hit
 PLACE_CLEAR = 3    # our choice: the hand at the standoff and release poses may hold at most 3 scene points (noise)
 FRAME_EVERY = 25   # record a viewer frame every 25 physics steps (20 frames per simulated second)
-PLACE_TRIES = 5    # our choice: when the arm cannot reach the best placement, try the next best (up to 5)
+PLACE_TRIES = 10   # our choice: when the arm cannot reach the best placement (or would hit the scene), try the next best (up to 10)
+PLACE_MARGIN = 0.01  # our choice: placements 1 cm or more from the other objects' points are tried first
+CONTACT_PREDICATES = ("touching", "above", "below", "centered")  # goals whose placements may touch the anchor
 HEIGHT_STEP = 0.05  # our choice: where the carry height is out of reach, try 5 cm lower each time
 LIFT_MIN = 0.05     # our choice: far from the base, where the arm cannot lift 10 cm straight up, lift 5 cm
 LINE_STEP = 0.025  # our choice: straight-line moves are IK-solved every 2.5 cm

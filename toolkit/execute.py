@@ -4,17 +4,21 @@ the object is released 2 cm above its planned pose and left to settle.  Outcomes
 
 waypoints: observe -> home -> pregrasp -> grasp | close | lift -> carry (above the placement, clear
 of the scene) -> standoff (10 cm above the placement) -> release (2 cm above, paper) | open |
-retreat -> home.  From pregrasp to retreat the TCP moves along straight lines.  A grasp is used
-for a placement only if the hand, at the standoff and release poses, clears the scene's points.
+retreat -> depart (straight up to the carry height) -> home.  From pregrasp to depart the TCP moves
+along straight lines, so the hand rises clear of what it just placed before the joint-space move home.  A grasp is used
+for a placement only if the hand, at the standoff and release poses, clears the scene's points,
+and placements that keep a margin from the other objects are tried first (the grasp is not exact).
 """
 from dataclasses import dataclass, field
 
 import mujoco
 import numpy as np
+from scipy.spatial import cKDTree
 
 from . import config as C
 from . import grasp as G
 from . import predicates as P
+from .arm_check import ArmChecker
 from .trajectory import chain
 
 OPEN, CLOSED = 0.04, -C.GRIP_SQUEEZE   # finger targets: fully open; past contact, so the grip force is ~ constant
@@ -69,7 +73,7 @@ def _heights(top, bottom, step=C.HEIGHT_STEP):
 
 
 def _motion(ik, g, q_pre, M, carry_z):
-    """Waypoints (grasp, lift, carry, standoff, release, retreat) and the straight-line moves that
+    """Waypoints (grasp, lift, carry, standoff, release, retreat, depart) and the straight-line moves that
     end at them, for grasp g and placement motion M, or None when any of them is out of reach.
     The object is carried with the TCP at height carry_z, clear of the scene; where the arm cannot
     lift (or carry) that high at the object's spot (far from the base), the highest height it
@@ -91,9 +95,10 @@ def _motion(ik, g, q_pre, M, carry_z):
     q = lines["approach"][-1]
     lifts = [at(g.T, z) for z in _heights(max(carry_z, g.T[2, 3] + C.LIFT), g.T[2, 3] + C.LIFT_MIN)]
     carries = [at(T_place, z) for z in _heights(max(carry_z, T_place[2, 3] + C.STANDOFF), T_place[2, 3] + C.STANDOFF)]
+    departs = [at(T_retreat, z) for z in _heights(max(carry_z, T_retreat[2, 3]), T_retreat[2, 3])]
     T0 = g.T
     for name, targets in (("lift", lifts), ("carry", carries), ("standoff", [T_standoff]),
-                          ("release", [T_release]), ("retreat", [T_retreat])):
+                          ("release", [T_release]), ("retreat", [T_retreat]), ("depart", departs)):
         for T1 in targets:
             lines[name] = straight_line(ik, q, T0, T1)
             if lines[name] is not None:
@@ -114,6 +119,27 @@ def hand_clear(T_place, width, scene):
         if G.count_collisions(T, width, scene) > C.PLACE_CLEAR:
             return False
     return True
+
+
+def clearance(placed, others):
+    """Smallest horizontal distance from the placed query cloud to the other objects' points that rise
+    above its bottom (inf if none). Horizontal, because the camera sees the tops and fronts of things:
+    a box's top face marks its footprint, while its back face is hidden."""
+    others = others[others[:, 2] > placed[:, 2].min() + 0.005]
+    if len(others) == 0:
+        return float("inf")
+    return float(cKDTree(others[:, :2]).query(placed[:, :2], k=1)[0].min())
+
+
+def by_margin(deltas, cloud, others, o_j, goal):
+    """The planner's placements, those keeping C.PLACE_MARGIN from the other objects first (each group
+    in the planner's order). The object shifts in the hand by up to ~1 cm as the fingers close, so a
+    placement touching the anchor can catch it on the way down. Goals that ask for contact keep the order."""
+    if any(p in C.CONTACT_PREDICATES for p in goal):
+        return list(deltas)
+    far = [clearance(cloud @ M[:3, :3].T + M[:3, 3], others) >= C.PLACE_MARGIN
+           for M in (placement_motion(d, cloud.mean(0), o_j) for d in deltas)]
+    return [d for d, ok in zip(deltas, far) if ok] + [d for d, ok in zip(deltas, far) if not ok]
 
 
 def _run(world, q_traj, finger, ex, record=True):
@@ -152,14 +178,19 @@ def pick_and_place(world, problem, result, ik, goal=None):
         return ex
     # carry the object with its bottom C.CARRY_CLEARANCE above the highest thing in view
     carry_z = np.percentile(scene[:, 2], 99.9) + C.CARRY_CLEARANCE
-    chosen, blocked = None, 0
-    for delta in result.ranked(C.PLACE_TRIES):          # the best placement first, then the next best
+    arm = ArmChecker(world)
+    chosen, blocked, arm_blocked = None, 0, 0
+    others = problem.points[(lab != problem.query) & (lab > 0)]    # the other objects (0: counter, kitchen)
+    for delta in by_margin(result.ranked(C.PLACE_TRIES), cloud, others, result.o_j, goal):
         M = placement_motion(delta, cloud.mean(0), result.o_j)
         for g, q_pre, _ in grasps:
             if not hand_clear(M @ g.T, g.width, scene):
                 blocked += 1
                 continue
             motion = _motion(ik, g, q_pre, M, carry_z + g.T[2, 3] - support)
+            if motion is not None and not arm.clear(motion[1]["standoff"] + motion[1]["release"], scene):
+                arm_blocked += 1                        # the forearm would hit the scene on the way down
+                continue
             if motion is not None:
                 chosen = (delta, M, g, q_pre, *motion)
                 break
@@ -168,7 +199,8 @@ def pick_and_place(world, problem, result, ik, goal=None):
     if chosen is None:
         ex.planned = False
         ex.reason = "placement pose unreachable for every grasp" + (
-            f" (the hand would hit the scene for {blocked} grasp-placement pairs)" if blocked else "")
+            f" (the hand would hit the scene for {blocked} grasp-placement pairs)" if blocked else "") + (
+            f" (the arm would hit the scene for {arm_blocked})" if arm_blocked else "")
         return ex
     ex.delta, M, g, q_pre, sol, lines = chosen
     ex.grasp = g
@@ -194,7 +226,7 @@ def pick_and_place(world, problem, result, ik, goal=None):
     _run(world, chain([sol["lift"]] + lines["carry"] + lines["standoff"] + lines["release"]).q, CLOSED, ex)
     world.data.ctrl[7:9] = world.data.qpos[world.finger_qpos]     # release the squeeze at once (a gripper's
     _hold(world, OPEN, 0.8, ex)                                  # stop), then open: 2 cm above the pose
-    _run(world, chain([sol["release"]] + lines["retreat"] + [q_home]).q, OPEN, ex)
+    _run(world, chain([sol["release"]] + lines["retreat"] + lines["depart"] + [q_home]).q, OPEN, ex)
     _hold(world, OPEN, C.EVAL_SETTLE_STEPS * C.TIMESTEP, ex)     # let it settle
     mujoco.mj_forward(world.model, world.data)
     truth = P.ground_truth(world, [(problem.query, problem.anchor)])[0]
