@@ -125,6 +125,7 @@ STANDOFF = 0.10    # issue 6: a standoff 10 cm above the planned placement
 RELEASE = 0.02     # paper: release 2 cm above the predicted pose
 CHECK_LINKS = ("panda_link2", "panda_link3", "panda_link4", "panda_link5", "panda_link6")  # the arm's links
                    # checked against the scene on the way down to a placement (the gripper has its boxes)
+HOME_SAMPLES = 20  # our choice: the joint-space move home is checked against the scene at 20 configurations
 ARM_MARGIN = 0.01  # our choice: scene points within 1 cm of an arm link count as a hit
 PLACE_CLEAR = 3    # our choice: the hand at the standoff and release poses may hold at most 3 scene points (noise)
 FRAME_EVERY = 25   # record a viewer frame every 25 physics steps (20 frames per simulated second)

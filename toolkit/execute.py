@@ -4,8 +4,8 @@ the object is released 2 cm above its planned pose and left to settle.  Outcomes
 
 waypoints: observe -> home -> pregrasp -> grasp | close | lift -> carry (above the placement, clear
 of the scene) -> standoff (10 cm above the placement) -> release (2 cm above, paper) | open |
-retreat -> depart (straight up to the carry height) -> home.  From pregrasp to depart the TCP moves
-along straight lines, so the hand rises clear of what it just placed before the joint-space move home.  A grasp is used
+retreat -> depart (straight up to the carry height) -> home.  From pregrasp to home the TCP moves
+along straight lines (home: where the arm can), so the hand rises clear of what it just placed.  A grasp is used
 for a placement only if the hand, at the standoff and release poses, clears the scene's points,
 and placements that keep a margin from the other objects are tried first (the grasp is not exact).
 """
@@ -110,6 +110,19 @@ def _motion(ik, g, q_pre, M, carry_z):
     return waypoints, lines
 
 
+def home_path(ik, q_depart, q_home):
+    """From the depart pose: a straight line to above home keeping the hand's orientation (where the
+    arm can), then the joint-space move home. Returns the line and joint samples of that last move,
+    which is checked against the scene: an arc from a low, folded pose (a rim grasp's hand is turned
+    ~170 degrees from home's) can sweep the hand down through what it just placed."""
+    T_dep = ik.fk(q_depart)
+    T_mid = T_dep.copy()
+    T_mid[:3, 3] = ik.fk(q_home)[:3, 3]
+    line = straight_line(ik, q_depart, T_dep, T_mid) or []
+    start = line[-1] if line else q_depart
+    return line, list(np.linspace(start, q_home, C.HOME_SAMPLES))
+
+
 def hand_clear(T_place, width, scene):
     """The gripper (fingers, hand, wrist) at the standoff and release poses above a placement holds
     no scene points, a few for sensor noise: the hand must not come down on the anchor or a neighbour."""
@@ -178,7 +191,7 @@ def pick_and_place(world, problem, result, ik, goal=None):
         return ex
     # carry the object with its bottom C.CARRY_CLEARANCE above the highest thing in view
     carry_z = np.percentile(scene[:, 2], 99.9) + C.CARRY_CLEARANCE
-    arm = ArmChecker(world)
+    arm, arm_hand = ArmChecker(world), ArmChecker(world, C.CHECK_LINKS + ("panda_link7",))
     chosen, blocked, arm_blocked = None, 0, 0
     others = problem.points[(lab != problem.query) & (lab > 0)]    # the other objects (0: counter, kitchen)
     for delta in by_margin(result.ranked(C.PLACE_TRIES), cloud, others, result.o_j, goal):
@@ -188,12 +201,17 @@ def pick_and_place(world, problem, result, ik, goal=None):
                 blocked += 1
                 continue
             motion = _motion(ik, g, q_pre, M, carry_z + g.T[2, 3] - support)
-            if motion is not None and not arm.clear(motion[1]["standoff"] + motion[1]["release"], scene):
-                arm_blocked += 1                        # the forearm would hit the scene on the way down
+            if motion is None:
                 continue
-            if motion is not None:
-                chosen = (delta, M, g, q_pre, *motion)
-                break
+            sol, lines = motion
+            home_line, arc = home_path(ik, sol["depart"], q_home)
+            placed = cloud @ M[:3, :3].T + M[:3, 3]           # after the release the object stands there
+            if not (arm.clear(lines["standoff"] + lines["release"], scene)
+                    and arm_hand.clear(arc, np.concatenate([scene, placed]))):
+                arm_blocked += 1                        # the arm would hit the scene on the way down or home
+                continue
+            chosen = (delta, M, g, q_pre, sol, lines, home_line)
+            break
         if chosen is not None:
             break
     if chosen is None:
@@ -202,7 +220,7 @@ def pick_and_place(world, problem, result, ik, goal=None):
             f" (the hand would hit the scene for {blocked} grasp-placement pairs)" if blocked else "") + (
             f" (the arm would hit the scene for {arm_blocked})" if arm_blocked else "")
         return ex
-    ex.delta, M, g, q_pre, sol, lines = chosen
+    ex.delta, M, g, q_pre, sol, lines, home_line = chosen
     ex.grasp = g
     ex.waypoints = {"observe": q_obs, "home": q_home, "pregrasp": q_pre, **sol}
     b = world.body_ids[problem.query - 1]
@@ -226,7 +244,7 @@ def pick_and_place(world, problem, result, ik, goal=None):
     _run(world, chain([sol["lift"]] + lines["carry"] + lines["standoff"] + lines["release"]).q, CLOSED, ex)
     world.data.ctrl[7:9] = world.data.qpos[world.finger_qpos]     # release the squeeze at once (a gripper's
     _hold(world, OPEN, 0.8, ex)                                  # stop), then open: 2 cm above the pose
-    _run(world, chain([sol["release"]] + lines["retreat"] + lines["depart"] + [q_home]).q, OPEN, ex)
+    _run(world, chain([sol["release"]] + lines["retreat"] + lines["depart"] + home_line + [q_home]).q, OPEN, ex)
     _hold(world, OPEN, C.EVAL_SETTLE_STEPS * C.TIMESTEP, ex)     # let it settle
     mujoco.mj_forward(world.model, world.data)
     truth = P.ground_truth(world, [(problem.query, problem.anchor)])[0]
