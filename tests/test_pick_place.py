@@ -164,3 +164,18 @@ def test_arm_check_counts_scene_points_inside_the_forearm():
     turned[0] += 1.0                                    # the base joint swings the arm ~57 degrees
     assert arm.hits(turned, blob) == 0
     assert not arm.clear([home, turned], blob) and arm.clear([turned], blob)
+
+
+def test_home_path_rises_to_above_home_with_the_hand_turned_as_it_was(ik):
+    """home_path: a straight line to above home that keeps the hand's orientation, then joint samples
+    ending at home."""
+    from toolkit.execute import home_path
+    home = np.array(C.PANDA_HOME)
+    T = ik.fk(home)
+    T[:3, 3] += (0.2, -0.15, -0.15)                    # a lower pose out to the side, same orientation
+    q = ik.solve(T, home).q
+    line, arc = home_path(ik, q, home)
+    assert line and np.allclose(arc[-1], home) and len(arc) == C.HOME_SAMPLES
+    end = ik.fk(line[-1])
+    assert np.linalg.norm(end[:3, 3] - ik.fk(home)[:3, 3]) < 0.005
+    assert np.allclose(end[:3, :3], ik.fk(q)[:3, :3], atol=0.05)
