@@ -47,7 +47,7 @@ with Lesson("10_pick_and_place", __doc__) as L:
         ex = pick_and_place(scene.world, prob, result, ik)
         L.say(f"motion: {ex.reason}; grasp {ex.grasp.kind if ex.grasp else None}")
         if ex.delta is not None and not np.allclose(ex.delta, result.delta):
-            L.say("  (the best placement was out of reach or blocked for the hand: the next best was used)")
+            L.say("  (the best placement was out of reach or blocked for the hand or arm: the next one was used)")
         for name, q in ex.waypoints.items():
             L.say(f"  waypoint {name:9s} q = {np.round(q, 2).tolist()}")
         if ex.frames:

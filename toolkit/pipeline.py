@@ -44,7 +44,7 @@ def run(scene, rel, disc, ik, viewer=None, preset="full_lf100", seed=0):
     ex = pick_and_place(world, problem, result, ik)
     if viewer is not None and ex.frames:
         fallback = "" if np.allclose(ex.delta, result.delta) else \
-            "; the best placement was out of reach or blocked for the hand, the next best used"
+            "; the best placement was out of reach or blocked for the hand or arm, the next one used"
         viewer.step(f"pick and place ({ex.grasp.kind} grasp): {ex.reason}{fallback}")
         viewer.animate_world(world, ex.frames)
     ok = ex.planned
