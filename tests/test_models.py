@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 import torch
 
-from toolkit import checkpoint, dataset, examples as X, train
+from toolkit import checkpoint, config as C, dataset, examples as X, predicates as P, train
 from toolkit.models import Discriminator, RelationPrior, mdn_log_prob, mdn_sample
 from toolkit import pointnet
 from toolkit.pointnet import PointNet2, ball_pairs, ball_query, farthest_point_sample
@@ -180,3 +180,25 @@ def test_thresholds_are_the_best_on_their_own_scenes_and_table2_uses_them(held_o
     assert thresholds.load(str(tmp_path / "nowhere")) is None
     shipped = thresholds.load(os.path.join(ROOT, "checkpoints"))
     assert shipped is not None and shipped.shape == (len(C.PREDICATES),)
+
+
+def test_moved_pairs_are_labelled_from_the_moved_hull(tiny_data):
+    """moved_truth: a 6 cm cube moved 20 cm to the left of (+y) and then behind (+x) an anchor cube,
+    on its level, is left_of and then behind it; moved_batch gives model-frame clouds and masks near
+    and touching."""
+    cube = torch.tensor([[x, y, z] for x in (0, .06) for y in (0, .06) for z in (0, .06)], dtype=torch.float32)
+    anchor = cube + torch.tensor([0.5, 0.0, 0.0])
+    oi = cube.mean(0)
+    R = torch.eye(3)
+    t_left = anchor.mean(0) + torch.tensor([0.0, 0.2, 0.0])
+    t_behind = anchor.mean(0) + torch.tensor([0.2, 0.0, 0.0])
+    left = X.moved_truth(cube, anchor, oi, R, t_left)
+    behind = X.moved_truth(cube, anchor, oi, R, t_behind)
+    assert left[P.INDEX["left_of"]] and not left[P.INDEX["behind"]]
+    assert behind[P.INDEX["behind"]] and not behind[P.INDEX["left_of"]]
+    assert all(sc.hulls is not None for sc in tiny_data)
+    idx = X.pair_index(tiny_data)[:8]
+    xi, xj, rho, mask = X.moved_batch(tiny_data, idx, torch.Generator().manual_seed(0))
+    assert xi.shape == (8, C.OBJ_POINTS, 3) and rho.shape == (8, len(P.PREDICATES))
+    assert mask[0, P.INDEX["near"]] == 0 and mask[0, P.INDEX["left_of"]] == 1
+    assert (xi.mean(1)[:, :2].norm(dim=1) <= C.MOVED_RADIUS + 1e-4).all()   # within reach of the anchor

@@ -145,4 +145,9 @@ TRAIN_BATCH = 64        # our choice
 TRAIN_LR = 1e-3         # our choice (AdamW, cosine decay)
 CLOSE_PAIR_DIST = 0.25  # our choice: pairs whose centroids are within 25 cm (18% of pairs, every near one) ...
 CLOSE_PAIR_SHARE = 0.5  # ... make half of each relation batch (the prior's NLL is importance-weighted back)
+MOVED_PAIRS = 16        # our choice: beside each relation batch, 16 pairs with the query's cloud moved elsewhere
+                        # as the planner moves it (x_i (+) delta), labelled from the moved hull by the rules
+MOVED_RADIUS = 0.35     # ... delta's horizontal distance from the anchor's centroid, uniform in 0-35 cm
+MOVED_DZ = 0.015        # ... its height: bottoms on the same level, give or take N(0, 1.5 cm)
+MOVED_WEIGHT = 0.5      # ... and their BCE counts half as much as the natural pairs' (near and touching masked)
 TRAJ_SCALE = (0.35, 0.2, 0.02)   # our choice: fraction of the velocity, acceleration and jerk limits

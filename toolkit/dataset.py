@@ -29,6 +29,10 @@ def scene_record(world, obs, rng):
         obj_pts.append(x)
         obj_lab.append(np.full(len(x), k, np.int16))
     pairs = P.visible_pairs(obs.labels, world.n_objects)
+    hulls = []                                    # exact geometry, to label the query moved elsewhere
+    for k in range(1, world.n_objects + 1):       # (examples.moved_batch): convex hull vertices
+        p, R = world.object_pose(k)
+        hulls.append(world.spec.objects[k - 1].mesh.convex_hull.vertices @ R.T + p)
     poses = np.array([np.r_[world.data.xpos[b], world.data.xquat[b]] for b in world.body_ids], np.float32)
     return {
         "points": obs.points[keep], "labels": obs.labels[keep].astype(np.int16),
@@ -36,6 +40,8 @@ def scene_record(world, obs, rng):
         "obj_points": np.concatenate(obj_pts).astype(np.float32), "obj_labels": np.concatenate(obj_lab),
         "cam_K": obs.camera.K, "cam_pos": obs.camera.pos, "cam_R": obs.camera.R,
         "poses": poses, "families": np.array([o.family for o in world.spec.objects]),
+        "hull_points": np.concatenate(hulls).astype(np.float32),
+        "hull_labels": np.concatenate([np.full(len(h), k + 1, np.int16) for k, h in enumerate(hulls)]),
         "pairs": np.array(pairs, np.int16).reshape(-1, 2),
         "predicates": P.ground_truth(world, pairs).reshape(-1, len(P.PREDICATES)),
         "drawer_open": np.array(world.spec.drawer_open), "big_box": np.array(world.spec.big_box),

@@ -6,6 +6,7 @@ import torch
 
 from . import config as C
 from . import dataset
+from . import predicates as P
 from .models import contact_region, local_region, resample
 from .transform import rotz
 
@@ -17,6 +18,7 @@ class Scene:
     objects: dict            # id -> (M, 3) object cloud
     pairs: np.ndarray        # (P, 2)
     predicates: np.ndarray   # (P, 10) bool
+    hulls: dict = None       # id -> (H, 3) convex hull vertices of the exact mesh (datasets from session 6 on)
 
 
 def to_scene(rec):
@@ -26,8 +28,12 @@ def to_scene(rec):
         if len(x) >= C.MIN_VISIBLE_POINTS:
             objs[int(k)] = torch.from_numpy(np.ascontiguousarray(x, np.float32))
     keep = np.random.default_rng(0).permutation(len(rec["points"]))[:C.SCENE_KEEP]   # fewer points: faster regions
+    hulls = None
+    if "hull_points" in rec:
+        hulls = {int(k): torch.from_numpy(np.ascontiguousarray(rec["hull_points"][rec["hull_labels"] == k], np.float32))
+                 for k in np.unique(rec["hull_labels"])}
     return Scene(torch.from_numpy(rec["points"][keep]), torch.from_numpy(rec["labels"][keep].astype(np.int64)), objs,
-                 rec["pairs"].astype(int), rec["predicates"].astype(bool))
+                 rec["pairs"].astype(int), rec["predicates"].astype(bool), hulls)
 
 
 def relation_batch(scenes, index, gen):
@@ -51,6 +57,45 @@ def relation_batch(scenes, index, gen):
         delta.append(torch.cat([oi - oj, theta]))
     st = torch.stack
     return st(xi), st(xj), st(xi_own), st(xz), st(rho_in), st(rho), st(delta)
+
+
+MOVED_MASK = torch.ones(len(P.PREDICATES))
+MOVED_MASK[[P.INDEX["near"], P.INDEX["touching"]]] = 0     # these need surface distances, not boxes
+
+
+def moved_truth(vi, vj, oi, R, t):
+    """The ground-truth predicates (near and touching left false) of hull vi moved by p -> R (p - oi) + t,
+    against hull vj where it stands."""
+    v = ((vi - oi) @ R.T + t).numpy()
+    w = vj.numpy()
+    lo_i, hi_i, lo_j, hi_j = v.min(0), v.max(0), w.min(0), w.max(0)
+    return P.relations(lo_i, hi_i, (lo_i + hi_i) / 2, lo_j, hi_j, (lo_j + hi_j) / 2, 1.0, P.GROUND_TRUTH)
+
+
+def moved_batch(scenes, index, gen):
+    """p_rho's inputs and targets with the query moved elsewhere, the way the planner moves it: the
+    query's cloud (as seen where it stood) turned about its centroid and set at o_j + delta. The
+    targets come from its hull moved the same way, by the ground-truth rules; near and touching
+    need surface distances, so they are masked. Returns xi, xj, rho, mask."""
+    xi, xj, rho = [], [], []
+    for s, r in index:
+        sc = scenes[s]
+        i, j = sc.pairs[r]
+        ci, cj, vi, vj = sc.objects[i], sc.objects[j], sc.hulls[i], sc.hulls[j]
+        oi, oj = ci.mean(0), cj.mean(0)
+        u = torch.rand(4, generator=gen)
+        ang, rad, yaw = u[0] * 2 * np.pi, u[1] * C.MOVED_RADIUS, (u[2] * 2 - 1) * np.pi
+        level = (oi[2] - vi[:, 2].min()) - (oj[2] - vj[:, 2].min())      # the two bottoms at one height
+        dz = level + C.MOVED_DZ * torch.randn(1, generator=gen)[0]
+        R = rotz(yaw[None])[0]
+        t = oj + torch.stack([rad * torch.cos(ang), rad * torch.sin(ang), dz])
+        a, b = resample(ci, C.OBJ_POINTS, gen), resample(cj, C.OBJ_POINTS, gen)
+        truth = moved_truth(vi, vj, oi, R, t)
+        xi.append((a - oi) @ R.T + t - oj)
+        xj.append(b - oj)
+        rho.append(torch.from_numpy(truth.astype(np.float32)))
+    st = torch.stack
+    return st(xi), st(xj), st(rho), MOVED_MASK.expand(len(index), -1)
 
 
 def discriminator_batch(scenes, index, gen, negative):

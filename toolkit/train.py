@@ -44,14 +44,23 @@ def _pos_weight(scenes):
 def relation_loss(model, batch, pos_weight):
     """BCE on the predicates of every pair; the prior's NLL weighted so that the close pairs drawn
     more often (see _batches) count as often as in the data."""
-    xi, xj, xi_own, xz, rho_in, rho, delta, w = batch
+    xi, xj, xi_own, xz, rho_in, rho, delta, w, moved = batch
     b = xi.shape[0]
-    h = model.e(torch.cat([xi, xj, xi_own]))          # one encoder call for the three object clouds
-    hi, hj, hi_own = h[:b], h[b:2 * b], h[2 * b:]
+    clouds = [xi, xj, xi_own] + ([moved[0], moved[1]] if moved is not None else [])
+    h = model.e(torch.cat(clouds))                    # one encoder call for all the object clouds
+    hi, hj, hi_own = h[:b], h[b:2 * b], h[2 * b:3 * b]
     logits = model.relations_from_embeddings(hi, hj, xi, xj)
     bce = F.binary_cross_entropy_with_logits(logits, rho, pos_weight=pos_weight)
     nll = -(w * mdn_log_prob(*model.prior_from_embeddings(hi_own, hj, model.e_z(xz), rho_in), delta)).mean()
-    return bce + 0.05 * nll, {"bce": bce.item(), "nll": nll.item()}
+    loss, logs = bce + 0.05 * nll, {"bce": bce.item(), "nll": nll.item()}
+    if moved is not None:                             # the query moved elsewhere (examples.moved_batch)
+        mi, mj, mrho, mask = moved
+        m = mi.shape[0]
+        mlogits = model.relations_from_embeddings(h[3 * b:3 * b + m], h[3 * b + m:], mi, mj)
+        mb = (F.binary_cross_entropy_with_logits(mlogits, mrho, pos_weight=pos_weight, reduction="none")
+              * mask).sum() / mask.sum()
+        loss, logs["bce_moved"] = loss + C.MOVED_WEIGHT * mb, mb.item()
+    return loss, logs
 
 
 def discriminator_loss(model, batch):
@@ -69,12 +78,17 @@ def _batches(name, scenes, gen):
         close = torch.nonzero(torch.from_numpy(X.pair_distance(scenes, idx) < C.CLOSE_PAIR_DIST))[:, 0]
         n_close = int(C.TRAIN_BATCH * C.CLOSE_PAIR_SHARE) if len(close) else 0
         share = n_close / C.TRAIN_BATCH
+        with_hulls = C.MOVED_PAIRS > 0 and all(sc.hulls is not None for sc in scenes)
         p_drawn = (1 - share) + share * len(idx) / max(len(close), 1) * torch.isin(torch.arange(len(idx)), close)
         while True:
             pick = torch.randint(len(idx), (C.TRAIN_BATCH - n_close,), generator=gen)
             if n_close:
                 pick = torch.cat([pick, close[torch.randint(len(close), (n_close,), generator=gen)]])
-            yield (*X.relation_batch(scenes, [idx[i] for i in pick], gen), 1.0 / p_drawn[pick])
+            moved = None
+            if with_hulls:                  # pairs drawn uniformly, the query moved elsewhere
+                rows = torch.randint(len(idx), (C.MOVED_PAIRS,), generator=gen)
+                moved = X.moved_batch(scenes, [idx[i] for i in rows], gen)
+            yield (*X.relation_batch(scenes, [idx[i] for i in pick], gen), 1.0 / p_drawn[pick], moved)
     else:
         idx = X.object_index(scenes)
         while True:
