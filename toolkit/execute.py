@@ -4,10 +4,12 @@ the object is released 2 cm above its planned pose and left to settle.  Outcomes
 
 waypoints: observe -> home -> pregrasp -> grasp | close | lift -> carry (above the placement, clear
 of the scene) -> standoff (10 cm above the placement) -> release (2 cm above, paper) | open |
-retreat -> depart (straight up to the carry height) -> home.  From pregrasp to home the TCP moves
-along straight lines (home: where the arm can), so the hand rises clear of what it just placed.  A grasp is used
-for a placement only if the hand, at the standoff and release poses, clears the scene's points,
-and placements that keep a margin from the other objects are tried first (the grasp is not exact).
+retreat -> depart (straight up to the carry height) -> home.  From pregrasp to depart the TCP
+moves along straight lines, and then, where the arm can, straight to above home.  A grasp and a
+placement are used together only if the hand, at the standoff and release poses, and the forearm
+on the way down clear the scene's points, and the last, joint-space move home clears the scene
+and the placed object (arm_check.py).  Placements that keep a margin from the other objects are
+tried first (the grasp is not exact).
 """
 from dataclasses import dataclass, field
 
