@@ -2,8 +2,10 @@
 
 Both object clouds go through the shared PointNet++ encoder e (in the anchor's frame);
 an MLP on [h_i, h_j, gap] gives ten predicate probabilities, where gap is the clouds' closest
-distance (our addition: two global embeddings resolve a 5 cm gap poorly).  We compare its predictions
-with the ground truth on a held-out scene, then swap in the rule baseline.
+distance (our addition: two global embeddings resolve a 5 cm gap poorly).  Besides the scenes'
+own pairs it is trained on pairs whose query cloud is moved elsewhere, as the planner will move
+it, labelled from the moved object's hull (our addition: examples.moved_batch).  We compare its
+predictions with the ground truth on a held-out scene, then swap in the rule baseline.
 """
 # %% setup
 import numpy as np
