@@ -83,7 +83,7 @@ def moved_batch(scenes, index, gen):
         i, j = sc.pairs[r]
         ci, cj, vi, vj = sc.objects[i], sc.objects[j], sc.hulls[i], sc.hulls[j]
         oi, oj = ci.mean(0), cj.mean(0)
-        u = torch.rand(4, generator=gen)
+        u = torch.rand(4, generator=gen)         # (u[3] is unused; drawn so the shipped model reproduces)
         ang, rad, yaw = u[0] * 2 * np.pi, u[1] * C.MOVED_RADIUS, (u[2] * 2 - 1) * np.pi
         level = (oi[2] - vi[:, 2].min()) - (oj[2] - vj[:, 2].min())      # the two bottoms at one height
         dz = level + C.MOVED_DZ * torch.randn(1, generator=gen)[0]

@@ -140,7 +140,7 @@ def clearance(placed, others):
     """Smallest horizontal distance from the placed query cloud to the other objects' points that rise
     above its bottom (inf if none). Horizontal, because the camera sees the tops and fronts of things:
     a box's top face marks its footprint, while its back face is hidden."""
-    others = others[others[:, 2] > placed[:, 2].min() + 0.005]
+    others = others[others[:, 2] > placed[:, 2].min() + C.MARGIN_ABOVE]
     if len(others) == 0:
         return float("inf")
     return float(cKDTree(others[:, :2]).query(placed[:, :2], k=1)[0].min())
@@ -206,11 +206,13 @@ def pick_and_place(world, problem, result, ik, goal=None):
             if motion is None:
                 continue
             sol, lines = motion
+            if not arm.clear(lines["standoff"] + lines["release"], scene):
+                arm_blocked += 1                        # the forearm would hit the scene on the way down
+                continue
             home_line, arc = home_path(ik, sol["depart"], q_home)
             placed = cloud @ M[:3, :3].T + M[:3, 3]           # after the release the object stands there
-            if not (arm.clear(lines["standoff"] + lines["release"], scene)
-                    and arm_hand.clear(arc, np.concatenate([scene, placed]))):
-                arm_blocked += 1                        # the arm would hit the scene on the way down or home
+            if not arm_hand.clear(arc, np.concatenate([scene, placed])):
+                arm_blocked += 1                        # ... or on the way home
                 continue
             chosen = (delta, M, g, q_pre, sol, lines, home_line)
             break
