@@ -13,7 +13,8 @@ of a batch is scored in one batched call.  Every iteration is kept for the viewe
 f is scored on random subsamples of the query and of the scene region, so one score is noisy,
 and the lowest cost of hundreds of noisy scores is biased toward lucky draws.  At the end the
 N_elite best feasible candidates are therefore scored again in RESCORE_DRAWS fresh contexts
-(new subsamples), and the best mean cost wins (our choice; the paper keeps the lowest single cost).
+(new subsamples), and the best mean cost wins among those whose mean goal probability still
+passes eps_rho (our choice; the paper keeps the lowest single cost).
 """
 import time
 from dataclasses import dataclass, field
@@ -179,7 +180,9 @@ def find_placement(problem, parts, seed=0, iters=C.N_ITERS, batch=C.BATCH, n_eli
     cand = torch.as_tensor(np.stack([history[k].samples[i] for _, k, i in top]))
     seeds = [(seed + 1) * 7919 + k for k in range(C.RESCORE_DRAWS)]     # our choice of distinct seeds
     moved, f, gp, cost = rescore(problem, parts, cand, seeds)
-    order = torch.argsort(cost)
+    # Eq. 4 again on the means: a candidate whose mean goal probability fell to eps_rho or below
+    # passed it by a lucky draw, and goes after every candidate that still passes
+    order = torch.argsort(cost + 1e6 * (gp <= C.EPS_RHO).float(), stable=True)
     b = int(order[0])
     common.update(seconds=time.perf_counter() - t0, rescored=cand[order].numpy())
     return PlanResult(cand[b].numpy(), "ok", float(cost[b]), float(f[b]), float(gp[b]), moved[b].numpy(), **common)
