@@ -1,15 +1,17 @@
 """Lesson 10: pick and place with the Panda.
 
-Antipodal grasp candidates on the query's cloud (top, side and rim approaches) are
-filtered by the gripper's opening, the shape under the finger pads, collisions with the
-scene's points and placo reachability; placo solves whole-arm IK for pregrasp, grasp, lift,
+Antipodal grasp candidates on the query's cloud (top, side and rim approaches; for a box,
+also square to its faces, found from the top face's tightest rectangle) are filtered by the
+gripper's opening, the shape under the finger pads, collisions with the scene's points and
+placo reachability; placo solves whole-arm IK for pregrasp, grasp, lift,
 carry (above everything in view), standoff and release (2 cm above the planned pose), and
 for straight TCP lines between them near the scene; ruckig times jerk-limited segments
 between the waypoints; MuJoCo's position servos track them, and the coupled fingers squeeze
 the object with a limited force and hold it by friction alone.  A grasp is used for a
 placement only if the hand (fingers, hand, wrist) clears the scene's points at the standoff and
-release poses, and the forearm (links 2-6, their meshes' convex hulls) clears them all the way
-down; at the release the squeeze drops at once and the fingers open.  The planner is asked for
+release poses, the forearm (links 2-6, their meshes' convex hulls) clears them all the way
+down and on the way in to the grasp, and the object in the hand clears them on the carry; at
+the release the squeeze drops at once and the fingers open.  The planner is asked for
 placements within the arm's reach; those 1 cm or more from the other objects are tried first
 (the object shifts in the hand as the fingers close); if the best is still out of reach (or
 the hand or arm would hit the scene there), the next best is used.

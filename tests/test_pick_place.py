@@ -179,3 +179,61 @@ def test_home_path_rises_to_above_home_with_the_hand_turned_as_it_was(ik):
     end = ik.fk(line[-1])
     assert np.linalg.norm(end[:3, 3] - ik.fk(home)[:3, 3]) < 0.005
     assert np.allclose(end[:3, :3], ik.fk(q)[:3, :3], atol=0.05)
+
+
+@pytest.mark.parametrize("deg", [7, 20, 37])
+def test_top_grasps_close_square_to_a_turned_cartons_faces(deg):
+    """A 7 cm carton spans 7.9 cm across the fingers when turned 7.5 degrees from them, past the
+    opening's limit; the top face's tightest rectangle gives the faces' directions, so a turned carton
+    still gets top grasps, each closing within 2 degrees of a face's normal."""
+    from toolkit import grasp as G, objects
+    carton = objects.make_held_out("juice_carton").mesh
+    pts, faces = carton.sample(6000, return_index=True)
+    seen = pts[carton.face_normals[faces][:, 2] > -0.2]          # the faces a camera above sees
+    th = np.deg2rad(deg)
+    R = np.array([[np.cos(th), -np.sin(th), 0], [np.sin(th), np.cos(th), 0], [0, 0, 1]])
+    tops = [g for g in G.candidates(seen @ R.T + np.array([0.5, 0.1, 0.0]), 0.0) if g.kind == "top"]
+    assert tops
+    for g in tops:
+        off = (np.rad2deg(np.arctan2(g.T[1, 1], g.T[0, 1])) - deg) % 90
+        assert min(off, 90 - off) < 2.0 and g.width < C.MAX_OPENING - 2 * C.MIN_MARGIN
+
+
+def test_carried_object_must_clear_the_scene(ik):
+    """carried_clear: a 4 cm cube held at the TCP and carried 20 cm along x is blocked by points in
+    its way, not by points 15 cm to its side."""
+    from toolkit import grasp as G
+    from toolkit.execute import carried_clear, straight_line
+    q0 = np.array(C.PANDA_HOME)
+    T0 = ik.fk(q0)
+    T1 = T0.copy()
+    T1[0, 3] += 0.20
+    line = straight_line(ik, q0, T0, T1)
+    g = G.Grasp(T0, 0.04, "top", 1.0)
+    cube = T0[:3, 3] + np.random.default_rng(0).uniform(-0.02, 0.02, (300, 3))
+    wall = T0[:3, 3] + np.array([0.10, 0.0, 0.0]) + np.random.default_rng(1).uniform(-0.01, 0.01, (50, 3))
+    assert not carried_clear(ik, line, g, cube, wall)
+    assert carried_clear(ik, line, g, cube, wall + np.array([0.0, 0.15, 0.0]))
+
+
+def test_table3_pools_its_trial_sets(tmp_path):
+    """eval table3 --sets 2 (quick mode: 2 objects x 1 trial per setting and set) reports each set
+    and pools them: the pooled counts are the sets' sums, the rates are fractions of them."""
+    import json
+    import os
+    import subprocess
+    import sys
+    env = dict(os.environ, TOOLKIT_QUICK="1")
+    r = subprocess.run([sys.executable, "-m", "toolkit", "eval", "table3", "--sets", "2", "--json", "--out", str(tmp_path)],
+                       env=env, capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr[-1500:]
+    out = json.loads(r.stdout)
+    assert out["seeds"] == [0, 1] and set(out["per_seed"]) == {"0", "1"}
+    for setting in ("table", "table_with_box"):
+        pooled, sets = out["settings"][setting], [out["per_seed"][s][setting] for s in ("0", "1")]
+        for key in ("trials", "grasped", "placed"):
+            assert pooled[key] == sum(s[key] for s in sets)
+        assert pooled["trials"] == 4 and 0 <= pooled["plan"] <= 1 and 0 <= pooled["grasp"] <= 1
+        assert pooled["grasp"] == pooled["grasped"] / pooled["trials"]
+        if pooled["grasped"]:
+            assert pooled["placement"] == pooled["placed"] / pooled["grasped"]

@@ -202,8 +202,16 @@ PAPER_T3 = {"table": {"plan": 0.95, "grasp": 0.75, "placement": 1.00},
             "table_with_box": {"plan": 0.75, "grasp": 0.56, "placement": 0.60}}
 
 
+def _rates(rows):
+    grasped = [r for r in rows if r[2]]
+    return {"plan": float(np.mean([r[1] for r in rows])), "grasp": float(np.mean([r[2] for r in rows])),
+            "placement": float(np.mean([r[3] for r in grasped])) if grasped else float("nan"), "trials": len(rows),
+            "grasped": len(grasped), "placed": int(sum(r[3] for r in rows))}
+
+
 def table3(a):
-    """Table 3 in simulation: each held-out object as the query, three trials, two settings."""
+    """Table 3 in simulation: each held-out object as the query, three trials, two settings; with
+    --sets K, K trial sets (seeds seed .. seed+K-1), each reported and all pooled."""
     from tqdm import tqdm
     from .evaluate import load_models
     from .ik import IK
@@ -213,24 +221,24 @@ def table3(a):
     ik = IK()
     trials = 1 if C.QUICK else 3
     names = objects.HELD_OUT[:2] if C.QUICK else objects.HELD_OUT
-    out = {"settings": {}, "per_object": {}, "failures": {}}
+    seeds = list(range(a.seed, a.seed + max(1, getattr(a, "sets", 1))))
+    out = {"settings": {}, "per_object": {}, "failures": {}, "seeds": seeds, "per_seed": {}}
     for setting, box in (("table", False), ("table_with_box", True)):
         rows = []
-        for name in tqdm(names, desc=f"table3 {setting}", file=sys.stderr):
-            for t in range(trials):
-                seed = a.seed * 100_000 + 70_000 + 100 * objects.HELD_OUT.index(name) + t + (50 if box else 0)
-                try:
-                    scene = eval_scene(seed, big_box=box, query_name=name, reachable=True)
-                except RuntimeError as e:
-                    rows.append((name, False, False, False, str(e)))
-                    continue
-                o = run(scene, rel, disc, ik, seed=seed)
-                rows.append((name, o.planned, o.grasped, o.placed, o.reason))
-        plan = np.mean([r[1] for r in rows])
-        grasped = [r for r in rows if r[2]]
-        out["settings"][setting] = {"plan": float(plan), "grasp": float(np.mean([r[2] for r in rows])),
-                                    "placement": float(np.mean([r[3] for r in grasped])) if grasped else float("nan"),
-                                    "trials": len(rows)}
+        for set_seed in seeds:
+            for name in tqdm(names, desc=f"table3 {setting} seed {set_seed}", file=sys.stderr):
+                for t in range(trials):
+                    seed = set_seed * 100_000 + 70_000 + 100 * objects.HELD_OUT.index(name) + t + (50 if box else 0)
+                    try:
+                        scene = eval_scene(seed, big_box=box, query_name=name, reachable=True)
+                    except RuntimeError as e:
+                        rows.append((name, False, False, False, str(e), set_seed))
+                        continue
+                    o = run(scene, rel, disc, ik, seed=seed)
+                    rows.append((name, o.planned, o.grasped, o.placed, o.reason, set_seed))
+        out["settings"][setting] = _rates(rows)
+        for set_seed in seeds:
+            out["per_seed"].setdefault(str(set_seed), {})[setting] = _rates([r for r in rows if r[5] == set_seed])
         out["per_object"][setting] = {n: [list(r[1:4]) for r in rows if r[0] == n] for n in names}
         reasons = {}
         for r in rows:
@@ -244,6 +252,11 @@ def table3(a):
         print(json.dumps(out))
         return
     print("Table 3 in simulation (ours [paper]); placement is conditioned on a successful grasp")
+    if len(seeds) > 1:
+        for set_seed, per in out["per_seed"].items():
+            print(f"  seed {set_seed}: " + ";  ".join(f"{k} {100 * v['plan']:.1f} / {100 * v['grasp']:.1f} / "
+                                                    f"{100 * v['placement']:.1f}" for k, v in per.items()))
+        print(f"  pooled over seeds {seeds[0]}-{seeds[-1]}:")
     for setting, v in out["settings"].items():
         ref = PAPER_T3[setting]
         print(f"  {setting:15s} plan {100 * v['plan']:5.1f}% [{100 * ref['plan']:.0f}]  grasp {100 * v['grasp']:5.1f}% "

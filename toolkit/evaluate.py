@@ -30,6 +30,7 @@ def add_arguments(p):
     p.add_argument("--preset", default=None, help="table1: these presets (comma-separated) instead of the paper's five")
     p.add_argument("--out", default="out/eval")
     p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--sets", type=int, default=1, help="table3: this many trial sets (seeds seed, seed+1, ...), pooled")
 
 
 def f1(pred, true):

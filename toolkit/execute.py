@@ -5,11 +5,12 @@ the object is released 2 cm above its planned pose and left to settle.  Outcomes
 waypoints: observe -> home -> pregrasp -> grasp | close | lift -> carry (above the placement, clear
 of the scene) -> standoff (10 cm above the placement) -> release (2 cm above, paper) | open |
 retreat -> depart (straight up to the carry height) -> home.  From pregrasp to depart the TCP
-moves along straight lines, and then, where the arm can, straight to above home.  A grasp and a
-placement are used together only if the hand, at the standoff and release poses, and the forearm
-on the way down clear the scene's points, and the last, joint-space move home clears the scene
-and the placed object (arm_check.py).  Placements that keep a margin from the other objects are
-tried first (the grasp is not exact).
+moves along straight lines, and then, where the arm can, straight to above home.  A grasp is used
+only if the joint-space move from home to its pregrasp and the forearm on the line in clear the
+scene's points.  A grasp and a placement are used together only if the object in the hand clears
+the scene on the carry, the hand at the standoff and release poses and the forearm on the way down
+clear it, and the last, joint-space move home clears the scene and the placed object (arm_check.py).
+Placements that keep a margin from the other objects are tried first (the grasp is not exact).
 """
 from dataclasses import dataclass, field
 
@@ -74,9 +75,26 @@ def _heights(top, bottom, step=C.HEIGHT_STEP):
     return [top] if top <= bottom else list(np.arange(top, bottom, -step)) + [bottom]
 
 
-def _motion(ik, g, q_pre, M, carry_z):
+def carried_clear(ik, qs, g, cloud, obstacles, margin=C.CARRY_MARGIN):
+    """The object held by grasp g (its cloud as seen), carried along the joint path qs, keeps `margin`
+    from the obstacle points at every configuration (a few points allowed for sensor noise)."""
+    if len(obstacles) == 0:
+        return True
+    tree = cKDTree(obstacles)
+    inv = np.linalg.inv(g.T)
+    in_hand = cloud @ inv[:3, :3].T + inv[:3, 3]                      # the object in the TCP frame
+    for q in qs:
+        T = ik.fk(q)
+        d, _ = tree.query(in_hand @ T[:3, :3].T + T[:3, 3], distance_upper_bound=margin)
+        if int(np.isfinite(d).sum()) > C.PLACE_CLEAR:
+            return False
+    return True
+
+
+def _motion(ik, g, approach, M, carry_z):
     """Waypoints (grasp, lift, carry, standoff, release, retreat, depart) and the straight-line moves that
-    end at them, for grasp g and placement motion M, or None when any of them is out of reach.
+    end at them, for grasp g (reached by the line `approach` from its pregrasp) and placement motion M,
+    or None when any of them is out of reach.
     The object is carried with the TCP at height carry_z, clear of the scene; where the arm cannot
     lift (or carry) that high at the object's spot (far from the base), the highest height it
     reaches is used, down to LIFT_MIN above the grasp (STANDOFF above the placement); the carry
@@ -91,25 +109,30 @@ def _motion(ik, g, q_pre, M, carry_z):
     T_retreat[:3, 3] -= C.PREGRASP * T_release[:3, 2]     # back out along the approach
     # every move near the scene follows a straight line of the TCP, not a joint-space arc;
     # each line starts where the previous one ended, and its last point is the waypoint
-    lines = {"approach": straight_line(ik, q_pre, g.pregrasp(), g.T)}
-    if lines["approach"] is None:
-        return None
-    q = lines["approach"][-1]
+    lines = {"approach": approach}
+    q = approach[-1]
     lifts = [at(g.T, z) for z in _heights(max(carry_z, g.T[2, 3] + C.LIFT), g.T[2, 3] + C.LIFT_MIN)]
     carries = [at(T_place, z) for z in _heights(max(carry_z, T_place[2, 3] + C.STANDOFF), T_place[2, 3] + C.STANDOFF)]
     departs = [at(T_retreat, z) for z in _heights(max(carry_z, T_retreat[2, 3]), T_retreat[2, 3])]
     T0 = g.T
     for name, targets in (("lift", lifts), ("carry", carries), ("standoff", [T_standoff]),
                           ("release", [T_release]), ("retreat", [T_retreat]), ("depart", departs)):
-        for T1 in targets:
-            lines[name] = straight_line(ik, q, T0, T1)
-            if lines[name] is not None:
-                break
-        if lines[name] is None:
+        found = _first_line(ik, q, T0, targets)
+        if found is None:
             return None
+        lines[name], T1 = found
         q, T0 = lines[name][-1], T1
     waypoints = {("grasp" if name == "approach" else name): line[-1] for name, line in lines.items()}
     return waypoints, lines
+
+
+def _first_line(ik, q, T0, targets):
+    """The straight line from T0 (at q) to the first of the targets it reaches: (line, target) or None."""
+    for T1 in targets:
+        line = straight_line(ik, q, T0, T1)
+        if line is not None:
+            return line, T1
+    return None
 
 
 def home_path(ik, q_depart, q_home):
@@ -194,18 +217,34 @@ def pick_and_place(world, problem, result, ik, goal=None):
     # carry the object with its bottom C.CARRY_CLEARANCE above the highest thing in view
     carry_z = np.percentile(scene[:, 2], 99.9) + C.CARRY_CLEARANCE
     arm, arm_hand = ArmChecker(world), ArmChecker(world, C.CHECK_LINKS + ("panda_link7",))
-    chosen, blocked, arm_blocked = None, 0, 0
+    raised = scene[scene[:, 2] > support + C.ABOVE_SUPPORT]       # obstacles, the support itself left out
+    # the joint-space move from home to the pregrasp must not sweep the arm or hand through the scene,
+    # nor the forearm on the straight line in to the grasp (the hand's boxes were checked there)
+    reachable = []
+    for g, q_pre, _ in grasps:
+        approach = straight_line(ik, q_pre, g.pregrasp(), g.T)
+        if approach is not None and arm_hand.clear(np.linspace(q_home, q_pre, C.HOME_SAMPLES), raised) \
+                and arm.clear(approach, raised):
+            reachable.append((g, q_pre, approach))
+    grasps = reachable
+    if not grasps:
+        ex.planned, ex.reason = False, "no grasp whose approach from home is reachable and clears the scene"
+        return ex
+    chosen, blocked, arm_blocked, carry_blocked = None, 0, 0, 0
     others = problem.points[(lab != problem.query) & (lab > 0)]    # the other objects (0: counter, kitchen)
     for delta in by_margin(result.ranked(C.PLACE_TRIES), cloud, others, result.o_j, goal):
         M = placement_motion(delta, cloud.mean(0), result.o_j)
-        for g, q_pre, _ in grasps:
+        for g, q_pre, approach in grasps:
             if not hand_clear(M @ g.T, g.width, scene):
                 blocked += 1
                 continue
-            motion = _motion(ik, g, q_pre, M, carry_z + g.T[2, 3] - support)
+            motion = _motion(ik, g, approach, M, carry_z + g.T[2, 3] - support)
             if motion is None:
                 continue
             sol, lines = motion
+            if not carried_clear(ik, lines["carry"], g, cloud, raised):
+                carry_blocked += 1                      # the object in the hand would hit the scene on its way
+                continue
             if not arm.clear(lines["standoff"] + lines["release"], scene):
                 arm_blocked += 1                        # the forearm would hit the scene on the way down
                 continue
@@ -222,7 +261,8 @@ def pick_and_place(world, problem, result, ik, goal=None):
         ex.planned = False
         ex.reason = "placement pose unreachable for every grasp" + (
             f" (the hand would hit the scene for {blocked} grasp-placement pairs)" if blocked else "") + (
-            f" (the arm would hit the scene for {arm_blocked})" if arm_blocked else "")
+            f" (the arm would hit the scene for {arm_blocked})" if arm_blocked else "") + (
+            f" (the carried object would hit the scene for {carry_blocked})" if carry_blocked else "")
         return ex
     ex.delta, M, g, q_pre, sol, lines, home_line = chosen
     ex.grasp = g

@@ -1,12 +1,13 @@
 """Antipodal grasps for the Panda's parallel gripper on a segmented object cloud.
 
-Candidates come from top approaches (closing direction at 12 angles in the horizontal plane,
-pads at three depths below the top), side approaches (horizontal or tilted, around the
-direction from the robot) and, for open containers, rim grasps across the wall.  All are
-centred on the top face's centre (a single view sees the top whole but not the far faces).
-Each is kept if the width across the fingers fits the opening, the object does not widen at
-the fingertips, the gripper's boxes hold no scene points, and placo reaches both the
-pregrasp and the grasp.  Ranked: top before side, narrow grips, pads near the centroid's
+Candidates come from top approaches (closing direction at 12 angles in the horizontal plane
+and square to the faces of the top face's tightest rectangle, pads at three depths below the
+top), side approaches (horizontal or tilted, around the direction from the robot and square to
+a face) and, for open containers, rim grasps across the wall.  All are centred on the top
+face's centre (a single view sees the top whole but not the far faces).  Each is kept if the
+width across the fingers fits the opening, the object does not widen at the fingertips, the
+gripper's boxes hold no scene points, and placo reaches both the pregrasp (10 cm back, or 5 cm
+near the edge of reach) and the grasp.  Ranked: top before side, narrow grips, pads near the centroid's
 height.  The TCP frame: z = approach, y = closing direction (the fingers slide along the
 hand's y), x = y cross z.
 """
@@ -24,10 +25,11 @@ class Grasp:
     kind: str             # "top" or "side"
     score: float
     collisions: int = 0
+    back: float = C.PREGRASP   # the pregrasp lies this far back along the approach
 
     def pregrasp(self):
         T = self.T.copy()
-        T[:3, 3] -= C.PREGRASP * T[:3, 2]
+        T[:3, 3] -= self.back * T[:3, 2]
         return T
 
 
@@ -88,15 +90,20 @@ def candidates(cloud, support_z=None):
     bottom = support_z if support_z is not None else cloud[:, 2].min()
     height = top - bottom
     out = []
+    # a box fits the opening only when the fingers close square to its faces (a 7 cm carton turned by
+    # 7.5 degrees spans 7.9 cm), so the faces' directions, from the top face's tightest rectangle, join
+    # the fixed angles
+    face = _face_angle(lid[:, :2])
     for depth in C.TOP_DEPTHS:
         z = max(top - depth, bottom + 0.5 * height)
-        for k in range(12):
-            th = np.pi * k / 12
+        for th in [np.pi * k / 12 for k in range(12)] + [face, face + np.pi / 2]:
             closing = np.array([np.cos(th), np.sin(th), 0.0])
             out.append(("top", _frame(np.array([0, 0, -1.0]), closing, np.array([c[0], c[1], z]))))
     radial = np.array([c[0], c[1], 0.0])
     radial /= max(np.linalg.norm(radial), 1e-9)
-    for a in np.deg2rad(C.SIDE_ANGLES):
+    facing = [a for a in (face + k * np.pi / 2 for k in range(4))             # square to a face, from the robot's side
+              if np.cos(a - np.arctan2(radial[1], radial[0])) > np.cos(np.deg2rad(C.SIDE_ANGLES[-1]))]
+    for a in list(np.deg2rad(C.SIDE_ANGLES)) + [a - np.arctan2(radial[1], radial[0]) for a in facing]:
         r = np.array([np.cos(a) * radial[0] - np.sin(a) * radial[1], np.sin(a) * radial[0] + np.cos(a) * radial[1], 0])
         for tilt in (0.0, 0.35):                      # horizontal and slightly downward
             approach = r * np.cos(tilt) + np.array([0, 0, -np.sin(tilt)])
@@ -113,6 +120,18 @@ def candidates(cloud, support_z=None):
         score = (1.0 if kind == "top" else 0.9) - 2.0 * w - 3.0 * abs(T[2, 3] - c[2])
         grasps.append(Grasp(T, w, kind, score))
     return grasps
+
+
+def _face_angle(xy):
+    """The direction (radians, in [0, pi/2)) of the sides of the tightest rectangle around the top
+    face's points (2nd-98th percentiles, for sensor noise), searched in 1-degree steps."""
+    best, angle = np.inf, 0.0
+    for th in np.deg2rad(np.arange(0, 90, 1)):
+        u = xy @ np.array([[np.cos(th), -np.sin(th)], [np.sin(th), np.cos(th)]])
+        lo, hi = np.percentile(u, 2, 0), np.percentile(u, 98, 0)
+        if np.prod(hi - lo) < best:
+            best, angle = np.prod(hi - lo), th
+    return float(angle)
 
 
 def _rim_grasps(cloud, c, top):
@@ -140,20 +159,21 @@ def plan_grasps(cloud, scene_points, ik, q_seed, support_z=None, max_keep=8):
     """Collision-free, reachable grasps ranked by score: [(grasp, q_pregrasp, q_grasp)]."""
     ranked = []
     for g in sorted(candidates(cloud, support_z), key=lambda g: -g.score):
-        g.collisions = count_collisions(g.T, g.width, scene_points) + count_collisions(g.pregrasp(), g.width, scene_points)
-        if g.collisions > 3:                          # our choice: tolerate a few noisy points
-            continue
         for flip in (False, True):                    # a parallel gripper is symmetric about its approach:
             T = g.T.copy()                            # both hand turns are kept (the placement may reach only one)
             if flip:
                 T[:3, :2] *= -1
-            gg = Grasp(T, g.width, g.kind, g.score, g.collisions)
-            pre = ik.solve(gg.pregrasp(), q_seed)
-            if not pre.ok:
-                continue
-            at = ik.solve(gg.T, pre.q)
-            if at.ok:
-                ranked.append((gg, pre.q, at.q))
+            for back in C.PREGRASPS:                  # near the edge of reach, a shorter pregrasp
+                gg = Grasp(T, g.width, g.kind, g.score, back=back)
+                gg.collisions = count_collisions(gg.T, gg.width, scene_points) + \
+                    count_collisions(gg.pregrasp(), gg.width, scene_points)
+                if gg.collisions > 3:                 # our choice: tolerate a few noisy points
+                    continue
+                pre = ik.solve_any(gg.pregrasp(), q_seed)
+                at = ik.solve(gg.T, pre.q) if pre.ok else None
+                if at is not None and at.ok:
+                    ranked.append((gg, pre.q, at.q))
+                    break
         if len(ranked) >= max_keep:
             break
     return ranked
