@@ -140,10 +140,28 @@ def test_placements_clear_of_the_other_objects_are_tried_first():
     spaced = np.array([0.0, 0.08, 0.0, 0.0])       # faces 3 cm apart
     moved = cloud - cloud.mean(0) + o_j + touching[:3]
     assert clearance(moved, anchor) < C.PLACE_MARGIN
-    assert [tuple(d) for d in by_margin([touching, spaced], cloud, anchor, o_j, ["left_of"])] == \
+    assert [tuple(d) for d in by_margin([touching, spaced], cloud, anchor, o_j, ["left_of"], anchor)] == \
         [tuple(spaced), tuple(touching)]
-    assert [tuple(d) for d in by_margin([touching, spaced], cloud, anchor, o_j, ["touching"])] == \
+    assert [tuple(d) for d in by_margin([touching, spaced], cloud, anchor, o_j, ["touching"], anchor)] == \
         [tuple(touching), tuple(spaced)]
+
+
+def test_placements_where_the_goal_holds_with_room_to_spare_are_tried_first():
+    """by_margin with goal_slack: a placement 2 cm clear of the anchor but beside it diagonally, its
+    box overlapping the anchor's in y by 1.5 cm (not yet "left of" on the clouds), goes after one
+    3 cm to the left; the diagonal one's slack is negative, the other's 3 cm."""
+    from toolkit.execute import by_margin, clearance, goal_slack
+    g = np.random.default_rng(2)
+    cloud = g.uniform(-0.02, 0.02, (200, 3)) + [0.5, 0.3, 0.05]
+    anchor = g.uniform(-0.03, 0.03, (300, 3)) + [0.5, 0.0, 0.05]
+    o_j = anchor.mean(0)
+    diagonal, spaced = np.array([0.07, 0.035, 0.0, 0.0]), np.array([0.0, 0.08, 0.0, 0.0])
+    placed = {k: cloud - cloud.mean(0) + o_j + d[:3] for k, d in (("diagonal", diagonal), ("spaced", spaced))}
+    assert clearance(placed["diagonal"], anchor) >= C.PLACE_MARGIN
+    assert goal_slack(placed["diagonal"], anchor, ["left_of"]) < 0 < C.PLACE_MARGIN < goal_slack(placed["spaced"], anchor, ["left_of"])
+    assert goal_slack(placed["diagonal"], anchor, ["near"]) == float("inf")
+    assert [tuple(d) for d in by_margin([diagonal, spaced], cloud, anchor, o_j, ["left_of"], anchor)] == \
+        [tuple(spaced), tuple(diagonal)]
 
 
 def test_arm_check_counts_scene_points_inside_the_forearm():

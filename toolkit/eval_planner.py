@@ -170,10 +170,12 @@ def fig4(a):
             found_stable += o.stable
             found_both += o.stable and o.goal_holds
     S, Pl = np.array(samples), np.array(planned).reshape(-1, 2)
+    os.makedirs(a.out, exist_ok=True)
+    with open(os.path.join(a.out, "fig4_points.json"), "w") as fh:       # every point, outliers included
+        json.dump({"columns": ["moved_m", "realism"], "samples": S.tolist(), "planned": Pl.tolist()}, fh)
     S, Pl = S[S[:, 0] < 0.5], Pl[Pl[:, 0] < 0.5]          # the paper drops outliers moved >= 0.5 m
     rs, ps = pearsonr(S[:, 0], S[:, 1]) if len(S) > 2 and S[:, 1].std() > 0 else (float("nan"), float("nan"))
     rp, pp = pearsonr(Pl[:, 0], Pl[:, 1]) if len(Pl) > 2 and Pl[:, 1].std() > 0 else (float("nan"), float("nan"))
-    os.makedirs(a.out, exist_ok=True)
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt

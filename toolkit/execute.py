@@ -169,14 +169,26 @@ def clearance(placed, others):
     return float(cKDTree(others[:, :2]).query(placed[:, :2], k=1)[0].min())
 
 
-def by_margin(deltas, cloud, others, o_j, goal):
-    """The planner's placements, those keeping C.PLACE_MARGIN from the other objects first (each group
-    in the planner's order). The object shifts in the hand by up to ~1 cm as the fingers close, so a
-    placement touching the anchor can catch it on the way down. Goals that ask for contact keep the order."""
+def goal_slack(placed, anchor, goal):
+    """How far (m) the placed cloud's box clears the anchor cloud's box along each directional goal's
+    axis (the ground-truth rule asks for a gap there), the smallest over the goal; inf if none is
+    directional. The boxes are the clouds', which miss the hidden faces."""
+    lo_i, hi_i, lo_j, hi_j = placed.min(0), placed.max(0), anchor.min(0), anchor.max(0)
+    gaps = {"left_of": lo_i[1] - hi_j[1], "right_of": lo_j[1] - hi_i[1],
+            "in_front_of": lo_j[0] - hi_i[0], "behind": lo_i[0] - hi_j[0]}
+    return min([float(gaps[p]) for p in goal if p in gaps], default=float("inf"))
+
+
+def by_margin(deltas, cloud, others, o_j, goal, anchor):
+    """The planner's placements, those keeping C.PLACE_MARGIN from the other objects, and with the goal
+    holding by that much on the clouds (goal_slack), first (each group in the planner's order). The
+    object shifts in the hand by up to ~1 cm as the fingers close, so a placement touching the anchor
+    can catch it on the way down, and one at the edge of "right of" can end past it. Goals that ask
+    for contact keep the order."""
     if any(p in C.CONTACT_PREDICATES for p in goal):
         return list(deltas)
-    far = [clearance(cloud @ M[:3, :3].T + M[:3, 3], others) >= C.PLACE_MARGIN
-           for M in (placement_motion(d, cloud.mean(0), o_j) for d in deltas)]
+    placed = [cloud @ M[:3, :3].T + M[:3, 3] for M in (placement_motion(d, cloud.mean(0), o_j) for d in deltas)]
+    far = [clearance(x, others) >= C.PLACE_MARGIN and goal_slack(x, anchor, goal) >= C.PLACE_MARGIN for x in placed]
     return [d for d, ok in zip(deltas, far) if ok] + [d for d, ok in zip(deltas, far) if not ok]
 
 
@@ -232,7 +244,8 @@ def pick_and_place(world, problem, result, ik, goal=None):
         return ex
     chosen, blocked, arm_blocked, carry_blocked = None, 0, 0, 0
     others = problem.points[(lab != problem.query) & (lab > 0)]    # the other objects (0: counter, kitchen)
-    for delta in by_margin(result.ranked(C.PLACE_TRIES), cloud, others, result.o_j, goal):
+    anchor = problem.points[lab == problem.anchor]
+    for delta in by_margin(result.ranked(C.PLACE_TRIES), cloud, others, result.o_j, goal, anchor):
         M = placement_motion(delta, cloud.mean(0), result.o_j)
         for g, q_pre, approach in grasps:
             if not hand_clear(M @ g.T, g.width, scene):
