@@ -12,7 +12,8 @@ placement only if the hand (fingers, hand, wrist) clears the scene's points at t
 release poses, the forearm (links 2-6, their meshes' convex hulls) clears them all the way
 down and on the way in to the grasp, and the object in the hand clears them on the carry; at
 the release the squeeze drops at once and the fingers open.  The planner is asked for
-placements within the arm's reach; those 1 cm or more from the other objects are tried first
+placements within the arm's reach; those 1 cm or more from the other objects, and whose goal
+holds on the clouds with 1 cm to spare, are tried first
 (the object shifts in the hand as the fingers close); if the best is still out of reach (or
 the hand or arm would hit the scene there), the next best is used.
 """

@@ -255,3 +255,6 @@ def test_table3_pools_its_trial_sets(tmp_path):
         assert pooled["grasp"] == pooled["grasped"] / pooled["trials"]
         if pooled["grasped"]:
             assert pooled["placement"] == pooled["placed"] / pooled["grasped"]
+        runs = out["runs"][setting]
+        assert len(runs) == 4 and sum(r["placed"] for r in runs) == pooled["placed"]
+        assert {r["set"] for r in runs} == {0, 1} and all(isinstance(r["seed"], int) for r in runs)

@@ -111,6 +111,7 @@ WIDTH_MARGIN = 0.007      # our choice: clearance left on each side of the objec
 MIN_MARGIN = 0.004        # ... or at least this much when the object nearly fills the opening
 PREGRASP = 0.10           # our choice: pregrasp 10 cm back along the approach (and the retreat after release) ...
 PREGRASPS = (PREGRASP, 0.05)  # ... or 5 cm where 10 cm is out of reach (a top grasp near the edge of reach)
+IK_LIMIT_MARGIN = 0.15    # our choice (rad): an IK solution this close to a joint limit is retried from a turned seed
 FINGER_PAD = (-0.009, 0.0095)    # Panda finger pad along the approach axis, in the TCP frame (from the URDF's boxes)
 FINGER_BACK = -0.045      # where the fingers meet the hand, in the TCP frame
 HAND_BOX = ((-0.032, -0.104, -0.129), (0.032, 0.104, -0.037))   # the hand's collision mesh, bounds in the TCP frame

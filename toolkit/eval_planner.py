@@ -224,7 +224,7 @@ def table3(a):
     trials = 1 if C.QUICK else 3
     names = objects.HELD_OUT[:2] if C.QUICK else objects.HELD_OUT
     seeds = list(range(a.seed, a.seed + max(1, getattr(a, "sets", 1))))
-    out = {"settings": {}, "per_object": {}, "failures": {}, "seeds": seeds, "per_seed": {}}
+    out = {"settings": {}, "per_object": {}, "failures": {}, "seeds": seeds, "per_seed": {}, "runs": {}}
     for setting, box in (("table", False), ("table_with_box", True)):
         rows = []
         for set_seed in seeds:
@@ -234,14 +234,16 @@ def table3(a):
                     try:
                         scene = eval_scene(seed, big_box=box, query_name=name, reachable=True)
                     except RuntimeError as e:
-                        rows.append((name, False, False, False, str(e), set_seed))
+                        rows.append((name, False, False, False, str(e), set_seed, seed))
                         continue
                     o = run(scene, rel, disc, ik, seed=seed)
-                    rows.append((name, o.planned, o.grasped, o.placed, o.reason, set_seed))
+                    rows.append((name, o.planned, o.grasped, o.placed, o.reason, set_seed, seed))
         out["settings"][setting] = _rates(rows)
         for set_seed in seeds:
             out["per_seed"].setdefault(str(set_seed), {})[setting] = _rates([r for r in rows if r[5] == set_seed])
         out["per_object"][setting] = {n: [list(r[1:4]) for r in rows if r[0] == n] for n in names}
+        out["runs"][setting] = [dict(zip(("object", "planned", "grasped", "placed", "reason", "set", "seed"), r))
+                                for r in rows]            # every trial, with the scene seed to rerun it
         reasons = {}
         for r in rows:
             if not r[3]:

@@ -8,10 +8,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import config as C
 from . import panda
 
 POS_TOL, ROT_TOL = 0.005, np.deg2rad(3.0)   # issue 6's acceptance: 5 mm and 3 degrees
-LIMIT_MARGIN = 0.15                          # our choice (rad): a solution this close to a joint limit is "contorted"
 
 
 @dataclass
@@ -67,11 +67,11 @@ class IK:
         return IKResult(q if (pe < POS_TOL and re < ROT_TOL and inside) else None, pe, re)
 
     def solve_any(self, T_target, q_seed):
-        """solve() from q_seed and, where that fails or ends within LIMIT_MARGIN of a joint limit (a
+        """solve() from q_seed and, where that fails or ends within C.IK_LIMIT_MARGIN of a joint limit (a
         far, low target from home often does, and no straight line can start from such a pose), also
         from q_seed with the base joint turned to face the target; the solution farther from its limits."""
         r = self.solve(T_target, q_seed)
-        if r.ok and self.margin(r.q) >= LIMIT_MARGIN:
+        if r.ok and self.margin(r.q) >= C.IK_LIMIT_MARGIN:
             return r
         turned = np.array(q_seed, float)
         turned[0] = np.clip(np.arctan2(T_target[1, 3], T_target[0, 3]), self.lim[0, 0], self.lim[0, 1])
