@@ -77,10 +77,11 @@ def _heights(top, bottom, step=C.HEIGHT_STEP):
 
 def carried_clear(ik, qs, g, cloud, obstacles, margin=C.CARRY_MARGIN):
     """The object held by grasp g (its cloud as seen), carried along the joint path qs, keeps `margin`
-    from the obstacle points at every configuration (a few points allowed for sensor noise)."""
-    if len(obstacles) == 0:
+    from the obstacle points (an array, or a cKDTree of them built once for many calls) at every
+    configuration (a few points allowed for sensor noise)."""
+    tree = obstacles if isinstance(obstacles, cKDTree) else cKDTree(np.asarray(obstacles).reshape(-1, 3))
+    if tree.n == 0:
         return True
-    tree = cKDTree(obstacles)
     inv = np.linalg.inv(g.T)
     in_hand = cloud @ inv[:3, :3].T + inv[:3, 3]                      # the object in the TCP frame
     for q in qs:
@@ -230,6 +231,7 @@ def pick_and_place(world, problem, result, ik, goal=None):
     carry_z = np.percentile(scene[:, 2], 99.9) + C.CARRY_CLEARANCE
     arm, arm_hand = ArmChecker(world), ArmChecker(world, C.CHECK_LINKS + ("panda_link7",))
     raised = scene[scene[:, 2] > support + C.ABOVE_SUPPORT]       # obstacles, the support itself left out
+    raised_tree = cKDTree(raised)
     # the joint-space move from home to the pregrasp must not sweep the arm or hand through the scene,
     # nor the forearm on the straight line in to the grasp (the hand's boxes were checked there)
     reachable = []
@@ -255,7 +257,7 @@ def pick_and_place(world, problem, result, ik, goal=None):
             if motion is None:
                 continue
             sol, lines = motion
-            if not carried_clear(ik, lines["carry"], g, cloud, raised):
+            if not carried_clear(ik, lines["carry"], g, cloud, raised_tree):
                 carry_blocked += 1                      # the object in the hand would hit the scene on its way
                 continue
             if not arm.clear(lines["standoff"] + lines["release"], scene):
