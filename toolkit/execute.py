@@ -249,6 +249,7 @@ def pick_and_place(world, problem, result, ik, goal=None):
     anchor = problem.points[lab == problem.anchor]
     for delta in by_margin(result.ranked(C.PLACE_TRIES), cloud, others, result.o_j, goal, anchor):
         M = placement_motion(delta, cloud.mean(0), result.o_j)
+        after = np.concatenate([scene, cloud @ M[:3, :3].T + M[:3, 3]])   # after the release the object stands there
         for g, q_pre, approach in grasps:
             if not hand_clear(M @ g.T, g.width, scene):
                 blocked += 1
@@ -264,8 +265,7 @@ def pick_and_place(world, problem, result, ik, goal=None):
                 arm_blocked += 1                        # the forearm would hit the scene on the way down
                 continue
             home_line, arc = home_path(ik, sol["depart"], q_home)
-            placed = cloud @ M[:3, :3].T + M[:3, 3]           # after the release the object stands there
-            if not arm_hand.clear(arc, np.concatenate([scene, placed])):
+            if not arm_hand.clear(arc, after):
                 arm_blocked += 1                        # ... or on the way home
                 continue
             chosen = (delta, M, g, q_pre, sol, lines, home_line)
