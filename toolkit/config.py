@@ -156,3 +156,12 @@ MOVED_RADIUS = 0.35     # ... delta's horizontal distance from the anchor's cent
 MOVED_DZ = 0.015        # ... its height: bottoms on the same level, give or take N(0, 1.5 cm)
 MOVED_WEIGHT = 0.5      # ... and their BCE counts half as much as the natural pairs' (near and touching masked)
 TRAJ_SCALE = (0.35, 0.2, 0.02)   # our choice: fraction of the velocity, acceleration and jerk limits
+# ---------------------------------------------------------------- support check (support.py; pick and place only)
+SUPPORT_CELL = 0.01      # our choice: height-map cells of 1 cm
+SUPPORT_XY = ((-0.3, -1.0), (1.3, 1.0))   # our choice: the height map covers this xy square (m), the kitchen in view
+SUPPORT_TOL = 0.02       # our choice: a surface within 2 cm of the placed bottom holds it (the release is 2 cm up)
+SUPPORT_HITS = 0.05      # our choice: at most 5% of the placed cloud's points may stand over something higher (noise, contact)
+SUPPORT_MIN = 0.15       # our choice: at least 15% of its points over a surface at its bottom's height
+SUPPORT_OVERHANG = 0.1   # our choice: at most 10% of them over a drop, or over a spot only the query hid
+SUPPORT_MARGIN = 0.01    # our choice: its centre at least 1 cm inside the supported (or hidden) part of its footprint
+SUPPORT_FREE = 0.02      # our choice: the camera "saw past" a spot when the nearest depth at its pixel is 2 cm farther

@@ -26,6 +26,7 @@ class Context:
     goal_idx: torch.Tensor     # indices of the goal predicates
     gen: torch.Generator
     reach: float | None = None # placements must lie this close (xy) to the robot's base (None: anywhere)
+    support: object = None     # a support.SeenScene: placements must be held up by, and clear of, the seen scene
 
 
 # ------------------------------------------------------------------ samplers

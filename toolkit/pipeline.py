@@ -35,7 +35,8 @@ def run(scene, rel, disc, ik, viewer=None, preset="full_lf100", seed=0):
         keep = problem.points[:, 2] > -0.3
         viewer.step(f"sensed: segmented cloud; goal {', '.join(problem.goal)}(query {problem.query}, anchor {problem.anchor})")
         viewer.cloud("pipeline/cloud", problem.points[keep], problem.labels[keep], 0.005)
-    problem = dataclasses.replace(problem, reach=C.REACH)       # the arm must reach the placement
+    # the arm must reach the placement, and what the camera saw must hold the object up there
+    problem = dataclasses.replace(problem, reach=C.REACH, support=True)
     result = find_placement(problem, parts.preset(preset, rel, disc), seed=seed)
     if viewer is not None:
         show_plan(viewer, problem, result, name="pipeline/plan")

@@ -24,6 +24,7 @@ import torch
 
 from . import config as C
 from . import predicates as P
+from . import support
 from .models import resample
 from .parts import Context
 from .transform import place
@@ -38,6 +39,7 @@ class Problem:
     goal: tuple               # predicate names that must hold, e.g. ("right_of",)
     camera: object            # sensing.Camera, for Pi
     reach: float | None = None  # if set, the placed centroid must lie this close (xy) to the robot's base
+    support: bool = False       # if set, the placed cloud must be held up by, and clear of, the seen scene (support.py)
 
 
 @dataclass
@@ -96,8 +98,10 @@ def make_context(problem, seed=0):
     goal[idx] = 1
     rest = pts[lab != problem.query]
     rest = rest[torch.randperm(len(rest), generator=gen)[:C.SCENE_KEEP]]   # as many scene points as in training
+    seen = support.SeenScene.from_cloud(problem.points, problem.labels, problem.query, problem.camera) \
+        if problem.support else None
     return Context(resample(q, C.OBJ_POINTS, gen), resample(a, C.OBJ_POINTS, gen), a.mean(0), rest, goal, idx, gen,
-                   problem.reach)
+                   problem.reach, seen)
 
 
 def score(ctx, parts, delta, camera):
@@ -111,6 +115,8 @@ def score(ctx, parts, delta, camera):
     feasible = (f > eps_f) & (goal_p > C.EPS_RHO) & in_view
     if ctx.reach is not None:                                          # for execution: within the arm's reach
         feasible &= moved.mean(1)[:, :2].norm(dim=1) < ctx.reach
+    if ctx.support is not None:                                        # ... and held up by what the camera saw
+        feasible &= support.supported(ctx.support, moved)
     cost = parts.lambda_f * (1 - f).abs() + parts.lambda_rho * (rho[:, ctx.goal_idx] - 1).norm(dim=1)
     return moved, f, goal_p, feasible, cost
 

@@ -1,0 +1,119 @@
+"""Does what the camera saw hold a placed object up, and leave room for it?  A geometric check.
+
+The discriminator f judges realism from point clouds, and in our Table 3 runs it passed poses a
+student sees at a glance are wrong: a box hanging in the air beside the large box at the height
+of its top, a can half over the counter's edge, a pitcher pushed into a lying carton.  For
+execution (pick and place) the planner also asks each candidate to pass this check
+(`Problem.support`, our addition to Algorithm 1; Table 1 and Figure 4 plan without it).
+
+From the segmented cloud, the query's points removed, a height map keeps the highest scene point
+in each CELL x CELL square.  Under the query's old place the camera saw the query, not the
+surface, so those cells get the height of the query's bottom (it stood there).  Each point of a
+placed cloud looks up the height h below it, relative to the placed bottom b:
+- |h - b| <= TOL: support;  h > b + TOL: a hit (something stands inside the object);
+- otherwise nothing was seen in that cell, and the spot TOL below b is looked at from the
+  camera: if the camera saw past it (the nearest depth seen along that ray is FREE farther), it
+  is free space, a drop.  If something taller than b hid it (the counter behind a tall object
+  is hidden from the camera), it is unknown, and allowed.  If what hid it is no taller than b
+  (the support's own edge in front of a spot past it), or was the query itself (which will have
+  left: an object may stand in its shadow), it is doubtful, and not allowed.
+A placement passes when at most a share HITS of its points are hits, at least MIN_SUPPORT of them
+are supported, at most OVERHANG of them hang over a drop or are doubtful, and its centre (of its box: the top is seen whole, the cloud's mean leans toward
+the camera) lies inside the box around the supported and unknown points,
+shrunk by MARGIN: the centre of mass must not hang over a drop or the edge of what was seen.
+"""
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+
+from . import config as C
+
+
+@dataclass
+class SeenScene:
+    top: torch.Tensor      # (nx, ny) highest scene point in each cell, -inf where none was seen
+    origin: torch.Tensor   # (2,) xy of cell (0, 0)'s corner
+    depth: torch.Tensor    # (H, W) nearest depth seen at each pixel (from the cloud), -inf where none
+    seen_z: torch.Tensor   # (H, W) the height (world z) of that nearest point
+    camera: object         # sensing.Camera
+
+    @staticmethod
+    def from_cloud(points, labels, query, camera, lo=C.SUPPORT_XY[0], hi=C.SUPPORT_XY[1]):
+        """The height map (over the xy square lo..hi) and the per-pixel nearest depth of a segmented cloud."""
+        pts = torch.as_tensor(np.asarray(points), dtype=torch.float32)
+        is_q = torch.as_tensor(np.asarray(labels) == query)
+        n = [int(np.ceil((h - l) / C.SUPPORT_CELL)) for l, h in zip(lo, hi)]
+        hw = (camera.height, camera.width)
+        seen = SeenScene(torch.full(n, float("-inf")), torch.tensor(lo, dtype=torch.float32),
+                         torch.full(hw, float("inf")), torch.full(hw, float("-inf")), camera)
+        rest, q = pts[~is_q], pts[is_q]
+        seen._raise(rest, rest[:, 2])
+        if len(q):
+            seen._raise(q, torch.full((len(q),), float(q[:, 2].min())))     # the surface it stood on
+        flat, z, ok = seen._pixels(rest)       # each point hides what is behind it; the query will have left,
+        flat, z, pz = flat[ok], z[ok], rest[ok, 2]   # so what it hid is not known to be hidden by a taller thing
+        seen.depth.view(-1).scatter_reduce_(0, flat, z, reduce="amin")
+        nearest = z == seen.depth.view(-1)[flat]
+        seen.seen_z.view(-1)[flat[nearest]] = pz[nearest]
+        seen.depth[torch.isinf(seen.depth)] = float("-inf")                # pixels without a point: nothing known
+        return seen
+
+    def _cells(self, pts):
+        """Flat height-map cell of each point (..., 3) and whether it lies on the map."""
+        ij = torch.floor((pts[..., :2] - self.origin) / C.SUPPORT_CELL).long()
+        nx, ny = self.top.shape
+        inside = (ij[..., 0] >= 0) & (ij[..., 0] < nx) & (ij[..., 1] >= 0) & (ij[..., 1] < ny)
+        return ij[..., 0].clamp(0, nx - 1) * ny + ij[..., 1].clamp(0, ny - 1), inside
+
+    def _raise(self, pts, z):
+        """Each cell's height becomes the highest of its own and the z of the points (N, 3) in it."""
+        flat, inside = self._cells(pts)
+        self.top.view(-1).scatter_reduce_(0, flat[inside], z[inside], reduce="amax")
+
+    def _pixels(self, pts):
+        """Flat pixel index, depth along the view axis and whether it is in the image, of points (..., 3)."""
+        cam = self.camera
+        R, pos, K = (torch.as_tensor(np.asarray(a), dtype=torch.float32) for a in (cam.R, cam.pos, cam.K))
+        pc = (pts - pos) @ R
+        z = -pc[..., 2]
+        zs = z.clamp(min=1e-6)
+        u = K[0, 0] * pc[..., 0] / zs + K[0, 2]
+        v = -K[1, 1] * pc[..., 1] / zs + K[1, 2]
+        ok = (z > 0.05) & (u >= 0) & (u < cam.width) & (v >= 0) & (v < cam.height)
+        i, j = v.long().clamp(0, cam.height - 1), u.long().clamp(0, cam.width - 1)
+        return i * cam.width + j, z, ok
+
+    def below(self, pts):
+        """Height seen under each point (..., 3); -inf where nothing was seen or off the map."""
+        flat, inside = self._cells(pts)
+        h = self.top.reshape(-1)[flat]
+        return torch.where(inside, h, torch.full_like(h, float("-inf")))
+
+    def look(self, pts):
+        """For points (..., 3): whether the camera saw past each (empty space there), and the height of
+        what it saw first along the ray (-inf where the pixel holds no point or lies outside the image)."""
+        flat, z, ok = self._pixels(pts)
+        d, hz = self.depth.reshape(-1)[flat], self.seen_z.reshape(-1)[flat]
+        return ok & (d > z + C.SUPPORT_FREE), torch.where(ok, hz, torch.full_like(hz, float("-inf")))
+
+
+def supported(seen, moved, tol=C.SUPPORT_TOL, hits=C.SUPPORT_HITS, min_support=C.SUPPORT_MIN, margin=C.SUPPORT_MARGIN,
+              overhang=C.SUPPORT_OVERHANG):
+    """(B,) bool for a batch of placed clouds (B, N, 3): clear of the seen scene and held up by it."""
+    h = seen.below(moved)                                        # (B, N)
+    b = moved[..., 2].min(1, keepdim=True).values                # (B, 1) each placement's bottom
+    hit = h > b + tol
+    sup = (h - b).abs() <= tol
+    probe = torch.cat([moved[..., :2], (b - tol).expand_as(h)[..., None]], -1)
+    free, first = seen.look(probe)
+    hidden = ~torch.isfinite(h) & ~free & (first > b + tol)     # nothing seen there: a taller thing hid it
+    ok_xy = sup | hidden                                         # held up, or hidden from the camera
+    big = torch.tensor(1e3)
+    xy = moved[..., :2]
+    lo = torch.where(ok_xy[..., None], xy, big).min(1).values + margin
+    hi = torch.where(ok_xy[..., None], xy, -big).max(1).values - margin
+    c = (xy.min(1).values + xy.max(1).values) / 2                # the box's centre: a view's mean leans toward the camera
+    over = ((c >= lo) & (c <= hi)).all(1)
+    over_drop = (~hit & ~ok_xy).float().mean(1)                  # the share hanging over a drop, or doubtful
+    return (hit.float().mean(1) <= hits) & (sup.float().mean(1) >= min_support) & (over_drop <= overhang) & over
