@@ -34,8 +34,8 @@ from . import config as C
 class SeenScene:
     top: torch.Tensor      # (nx, ny) highest scene point in each cell, -inf where none was seen
     origin: torch.Tensor   # (2,) xy of cell (0, 0)'s corner
-    depth: torch.Tensor    # (H, W) nearest depth seen at each pixel (from the cloud), -inf where none
-    seen_z: torch.Tensor   # (H, W) the height (world z) of that nearest point
+    depth: torch.Tensor    # (H, W) nearest depth seen around each pixel (from the cloud), inf where none
+    seen_z: torch.Tensor   # (H, W) the height (world z) of that nearest point, -inf where none
     camera: object         # sensing.Camera
 
     @staticmethod
@@ -56,7 +56,11 @@ class SeenScene:
         seen.depth.view(-1).scatter_reduce_(0, flat, z, reduce="amin")
         nearest = z == seen.depth.view(-1)[flat]
         seen.seen_z.view(-1)[flat[nearest]] = pz[nearest]
-        seen.depth[torch.isinf(seen.depth)] = float("-inf")                # pixels without a point: nothing known
+        # the sensor drops pixels at depth jumps (sensing.py), just where a tall thing's silhouette
+        # hides the counter, so each pixel takes the nearest point within a WINDOW x WINDOW square
+        k = C.SUPPORT_WINDOW
+        neg, idx = torch.nn.functional.max_pool2d(-seen.depth[None, None], k, 1, k // 2, return_indices=True)
+        seen.depth, seen.seen_z = -neg[0, 0], seen.seen_z.view(-1)[idx[0, 0]]
         return seen
 
     def _cells(self, pts):
@@ -92,10 +96,10 @@ class SeenScene:
 
     def look(self, pts):
         """For points (..., 3): whether the camera saw past each (empty space there), and the height of
-        what it saw first along the ray (-inf where the pixel holds no point or lies outside the image)."""
+        what it saw first along the ray (-inf where no point lies near its pixel or it is outside the image)."""
         flat, z, ok = self._pixels(pts)
         d, hz = self.depth.reshape(-1)[flat], self.seen_z.reshape(-1)[flat]
-        return ok & (d > z + C.SUPPORT_FREE), torch.where(ok, hz, torch.full_like(hz, float("-inf")))
+        return ok & torch.isfinite(d) & (d > z + C.SUPPORT_FREE), torch.where(ok, hz, torch.full_like(hz, float("-inf")))
 
 
 def supported(seen, moved, tol=C.SUPPORT_TOL, hits=C.SUPPORT_HITS, min_support=C.SUPPORT_MIN, margin=C.SUPPORT_MARGIN,

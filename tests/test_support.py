@@ -1,0 +1,80 @@
+"""support.py: what the camera saw must hold a placed object up and leave room for it."""
+import numpy as np
+import pytest
+import torch
+
+from helpers import box
+from toolkit import config as C, sensing, support, world as W
+
+
+@pytest.fixture(scope="module")
+def seen_scene():
+    """A 6 x 6 x 8 cm box (the query) and a 6 x 6 x 20 cm one on the counter, beside the large box."""
+    spec = W.SceneSpec([box(0.06, 0.06, 0.08), box(0.06, 0.06, 0.20, "tall")],
+                       np.array([[0.40, 0.30, 0.0, 0.0], [0.45, -0.35, 0.0, 0.0]]), big_box=True)
+    w = W.build_world(spec)
+    with sensing.Sensor(w) as s:
+        obs = s.observe(noise=True, rng=np.random.default_rng(0))
+    seen = support.SeenScene.from_cloud(obs.points, obs.labels, 1, obs.camera)
+    return seen, obs.points[obs.labels == 1]
+
+
+def _at(cloud, x, y, bottom):
+    """The query's cloud moved (no turn) so that its box is centred at (x, y) with its bottom at `bottom`."""
+    c = (cloud[:, :2].min(0) + cloud[:, :2].max(0)) / 2
+    return torch.as_tensor(cloud + np.r_[x - c[0], y - c[1], bottom - cloud[:, 2].min()], dtype=torch.float32)
+
+
+def _check(seen_scene, *placements):
+    seen, cloud = seen_scene
+    return support.supported(seen, torch.stack([_at(cloud, *p) for p in placements])).tolist()
+
+
+def test_free_counter_and_the_box_top_hold_an_object(seen_scene):
+    bx, by = C.BIG_BOX_XY
+    assert _check(seen_scene, (0.35, 0.15, 0.0), (bx, by, C.BIG_BOX_SIZE[2])) == [True, True]
+
+
+def test_floating_beside_the_large_box_is_refused(seen_scene):
+    """At the height of the large box's top, 5 cm beside it: the counter is seen 20 cm below."""
+    bx, by = C.BIG_BOX_XY
+    side = by + C.BIG_BOX_SIZE[1] / 2 + 0.05
+    assert _check(seen_scene, (bx, side, C.BIG_BOX_SIZE[2]), (bx, side, 0.0)) == [False, True]
+
+
+def test_inside_the_large_box_is_refused(seen_scene):
+    bx, by = C.BIG_BOX_XY
+    front = bx - C.BIG_BOX_SIZE[0] / 2
+    assert _check(seen_scene, (front + 0.01, by, 0.0), (front - 0.05, by, 0.0)) == [False, True]
+
+
+def test_hanging_over_the_counter_edge_is_refused(seen_scene):
+    """Centre 1 cm inside the counter's right edge (half the box hangs in the air), then 4 cm inside."""
+    edge = C.COUNTER_Y[0]
+    assert _check(seen_scene, (0.40, edge + 0.01, 0.0), (0.40, edge + 0.04, 0.0)) == [False, True]
+
+
+def test_the_counter_hidden_behind_a_tall_object_is_allowed(seen_scene):
+    """Right behind the 20 cm box the camera cannot see the counter: unknown, not a drop."""
+    seen, cloud = seen_scene
+    spot = _at(cloud, 0.53, -0.35, 0.0)
+    h = seen.below(spot)
+    assert (~torch.isfinite(h)).float().mean() > 0.2          # much of its footprint was not seen ...
+    assert support.supported(seen, spot[None]).tolist() == [True]    # ... and is allowed
+
+
+def test_the_planner_keeps_only_supported_placements(seen_scene):
+    """With Problem.support, every feasible sample of every iteration passes the check."""
+    import dataclasses
+
+    from toolkit import eval_planner as E, evaluate, parts
+    from toolkit.planner import find_placement, make_context
+    from toolkit.transform import place
+    scene = E.eval_scene(4, big_box=True)
+    prob = dataclasses.replace(scene.problem, support=True)
+    res = find_placement(prob, parts.preset("full_lf100", *evaluate.load_models()), seed=0, budget=300)
+    ctx = make_context(prob, 0)
+    for it in res.iterations:
+        ok = it.feasible
+        if ok.any():
+            assert support.supported(ctx.support, place(ctx.query, ctx.o_j, torch.as_tensor(it.samples[ok]))).all()
