@@ -78,3 +78,33 @@ def test_the_planner_keeps_only_supported_placements(seen_scene):
         ok = it.feasible
         if ok.any():
             assert support.supported(ctx.support, place(ctx.query, ctx.o_j, torch.as_tensor(it.samples[ok]))).all()
+
+
+def test_standing_height_sees_past_a_hidden_bottom():
+    """A 20 cm box right behind a wider one hides its lower part: its seen bottom is high, yet it stands
+    on the counter; a box in the open stands at its seen bottom."""
+    spec = W.SceneSpec([box(0.06, 0.06, 0.20, "hidden"), box(0.06, 0.16, 0.20, "front"), box(0.06, 0.06, 0.08)],
+                       np.array([[0.56, -0.05, 0.0, 0.0], [0.47, -0.05, 0.0, 0.0], [0.40, 0.30, 0.0, 0.0]]))
+    w = W.build_world(spec)
+    with sensing.Sensor(w) as s:
+        obs = s.observe(noise=True, rng=np.random.default_rng(0))
+    seen_bottom = obs.points[obs.labels == 1][:, 2].min()
+    assert seen_bottom > 0.03                                       # the camera misses its lower part ...
+    assert abs(support.standing_height(obs.points, obs.labels, 1)) < 0.006   # ... the counter is at 0
+    open_bottom = obs.points[obs.labels == 3][:, 2].min()
+    assert support.standing_height(obs.points, obs.labels, 3) == pytest.approx(open_bottom, abs=0.006)
+
+
+def test_on_surface_sets_the_true_bottom_on_the_counter(seen_scene):
+    """A placement whose bottom the planner put 1.5 cm into the counter is raised onto it; with 5 cm of
+    the object hidden from the camera, its seen bottom ends 5 cm above the counter."""
+    from toolkit.transform import place
+    seen, cloud = seen_scene
+    o_j = np.array([0.45, 0.0, 0.05])
+    delta = np.r_[0.35 - o_j[0], 0.15 - o_j[1], 0.0, 0.3]
+    delta[2] += (cloud.mean(0)[2] - cloud[:, 2].min()) - o_j[2] - 0.015      # its seen bottom at z = -1.5 cm
+    for hidden in (0.0, 0.05):
+        d = support.on_surface(seen, delta, cloud, o_j, hidden)
+        placed = place(torch.as_tensor(cloud), torch.as_tensor(o_j, dtype=torch.float32), torch.as_tensor(d[None]))
+        assert float(placed[0, :, 2].min()) == pytest.approx(hidden, abs=0.006)
+        assert np.allclose(d[[0, 1, 3]], delta[[0, 1, 3]])              # only the height changes

@@ -21,6 +21,7 @@ from scipy.spatial import cKDTree
 from . import config as C
 from . import grasp as G
 from . import predicates as P
+from . import support as S
 from .arm_check import ArmChecker
 from .trajectory import chain
 
@@ -222,7 +223,8 @@ def pick_and_place(world, problem, result, ik, goal=None):
     scene = problem.points[lab != problem.query]
     q_obs = world.data.qpos[world.arm_qpos].copy()
     q_home = np.array(C.PANDA_HOME)
-    support = cloud[:, 2].min()
+    # the surface it stands on: the camera may not see its lowest part (a nearer object hides it)
+    support = S.standing_height(problem.points, lab, problem.query)
     grasps = G.plan_grasps(cloud, scene, ik, q_home, support_z=support)
     if not grasps:
         ex.planned, ex.reason = False, "no collision-free reachable grasp"
@@ -247,7 +249,10 @@ def pick_and_place(world, problem, result, ik, goal=None):
     chosen, blocked, arm_blocked, carry_blocked = None, 0, 0, 0
     others = problem.points[(lab != problem.query) & (lab > 0)]    # the other objects (0: counter, kitchen)
     anchor = problem.points[lab == problem.anchor]
+    seen = S.SeenScene.from_cloud(problem.points, lab, problem.query, problem.camera)
     for delta in by_margin(result.ranked(C.PLACE_TRIES), cloud, others, result.o_j, goal, anchor):
+        # the planner's height is only as sharp as f; set the object's true bottom on the surface seen there
+        delta = S.on_surface(seen, delta, cloud, result.o_j, cloud[:, 2].min() - support)
         M = placement_motion(delta, cloud.mean(0), result.o_j)
         after = np.concatenate([scene, cloud @ M[:3, :3].T + M[:3, 3]])   # after the release the object stands there
         for g, q_pre, approach in grasps:

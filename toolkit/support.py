@@ -49,8 +49,8 @@ class SeenScene:
                          torch.full(hw, float("inf")), torch.full(hw, float("-inf")), camera)
         rest, q = pts[~is_q], pts[is_q]
         seen._raise(rest, rest[:, 2])
-        if len(q):
-            seen._raise(q, torch.full((len(q),), float(q[:, 2].min())))     # the surface it stood on
+        if len(q):                                                         # the surface it stood on
+            seen._raise(q, torch.full((len(q),), standing_height(points, labels, query)))
         flat, z, ok = seen._pixels(rest)       # each point hides what is behind it; the query will have left,
         flat, z, pz = flat[ok], z[ok], rest[ok, 2]   # so what it hid is not known to be hidden by a taller thing
         seen.depth.view(-1).scatter_reduce_(0, flat, z, reduce="amin")
@@ -121,3 +121,36 @@ def supported(seen, moved, tol=C.SUPPORT_TOL, hits=C.SUPPORT_HITS, min_support=C
     over = ((c >= lo) & (c <= hi)).all(1)
     over_drop = (~hit & ~ok_xy).float().mean(1)                  # the share hanging over a drop, or doubtful
     return (hit.float().mean(1) <= hits) & (sup.float().mean(1) >= min_support) & (over_drop <= overhang) & over
+
+
+def standing_height(points, labels, query):
+    """The height of the surface the query stands on.  A nearer object can hide the query's lowest
+    part from the camera, so its seen bottom may lie well above that surface (a juice carton's 5 cm).
+    The static scene's points (counter, drawer) around it, no higher than its seen bottom, give the
+    surface; where objects' points lie under the query itself it stands on them: its seen bottom."""
+    points, labels = np.asarray(points), np.asarray(labels)
+    q = points[labels == query]
+    b = float(q[:, 2].min())
+    lo, hi = q[:, :2].min(0), q[:, :2].max(0)
+    inside = np.all((points[:, :2] > lo + 0.01) & (points[:, :2] < hi - 0.01), axis=1)
+    if np.any(inside & (labels > 0) & (labels != query) & (points[:, 2] < b - 0.01)):
+        return b                                                    # stacked on another object
+    around = np.all((points[:, :2] > lo - C.STAND_RING) & (points[:, :2] < hi + C.STAND_RING), axis=1)
+    floor = points[around & (labels == 0) & (points[:, 2] <= b + 0.005), 2]
+    return min(b, float(np.median(floor))) if len(floor) >= C.MIN_VISIBLE_POINTS else b
+
+
+def on_surface(seen, delta, cloud, o_j, hidden, tol=C.SUPPORT_TOL):
+    """delta with its height corrected so that the placed object's bottom (its seen bottom less the
+    `hidden` part the camera did not see) rests on the surface seen under it; unchanged if none is."""
+    from .transform import place
+    placed = place(torch.as_tensor(cloud, dtype=torch.float32), torch.as_tensor(o_j, dtype=torch.float32),
+                   torch.as_tensor(np.asarray(delta)[None], dtype=torch.float32))
+    h = seen.below(placed)[0]
+    b = float(placed[0, :, 2].min())
+    near = h[(h - b).abs() <= 2 * tol]                 # the surface under it, and not what stands far above
+    if len(near) == 0:
+        return np.asarray(delta)
+    out = np.array(delta, dtype=float)
+    out[2] += float(near.median()) - (b - hidden)
+    return out
