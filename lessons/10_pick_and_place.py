@@ -12,7 +12,11 @@ placement only if the hand (fingers, hand, wrist) clears the scene's points at t
 release poses, the forearm (links 2-6, their meshes' convex hulls) clears them all the way
 down and on the way in to the grasp, and the object in the hand clears them on the carry; at
 the release the squeeze drops at once and the fingers open.  The planner is asked for
-placements within the arm's reach; those 1 cm or more from the other objects, and whose goal
+placements within the arm's reach, and held up by what the camera saw (support.py: a height map
+of the cloud and the free space the camera looked through refuse a box floating beside the
+large box, a can over the counter's edge, or a pitcher pushed into a neighbour); execution sets
+the object's true bottom on the surface seen there (a nearer object may hide its lowest part
+from the camera).  Those 1 cm or more from the other objects, and whose goal
 holds on the clouds with 1 cm to spare, are tried first
 (the object shifts in the hand as the fingers close); if the best is still out of reach (or
 the hand or arm would hit the scene there), the next best is used.
@@ -21,19 +25,21 @@ the hand or arm would hit the scene there), the next best is used.
 import dataclasses
 
 import numpy as np
+import torch
 
-from toolkit import config as C, eval_planner as E, evaluate, grasp as G, parts
+from toolkit import config as C, eval_planner as E, evaluate, grasp as G, parts, support
 from toolkit.execute import pick_and_place
 from toolkit.ik import IK
 from toolkit.lesson import Lesson
-from toolkit.planner import find_placement
+from toolkit.planner import find_placement, make_context
+from toolkit.transform import place
 
 with Lesson("10_pick_and_place", __doc__) as L:
     rel, disc = evaluate.load_models()
     scene = E.eval_scene(L.args.seed, query_name="sauce_bottle")
     L.viewer.world(scene.world)
     ik = IK()
-    prob = dataclasses.replace(scene.problem, reach=C.REACH)    # placements the arm can reach
+    prob = dataclasses.replace(scene.problem, reach=C.REACH, support=True)   # reachable, held up
     cloud = prob.points[prob.labels == prob.query]
 
     # %% grasp candidates, drawn as the corners of their gripper boxes (fingers, hand, wrist)
@@ -48,6 +54,15 @@ with Lesson("10_pick_and_place", __doc__) as L:
     L.say(f"placement: {result.reason}")
     if result.found:
         ex = pick_and_place(scene.world, prob, result, ik)
+        # which of the prior's first samples would the seen scene hold up?  (green: yes, red: no)
+        ctx = make_context(prob, L.args.seed)
+        first = result.iterations[0].samples
+        held = support.supported(ctx.support, place(ctx.query, ctx.o_j, torch.as_tensor(first))).numpy()
+        centres = ctx.o_j.numpy() + first[:, :3]
+        L.viewer.step(f"support check: {held.sum()} of {len(held)} first samples held up by the seen scene (green)")
+        L.viewer.points("support/held", centres[held], np.tile([0.1, 0.8, 0.2], (int(held.sum()), 1)), 0.012)
+        L.viewer.points("support/refused", centres[~held], np.tile([0.9, 0.1, 0.1], (int((~held).sum()), 1)), 0.012)
+        L.say(f"support check: {held.sum()} of {len(held)} first-iteration samples held up and clear of the scene")
         L.say(f"motion: {ex.reason}; grasp {ex.grasp.kind if ex.grasp else None}")
         if ex.delta is not None and not np.allclose(ex.delta, result.delta):
             L.say("  (the best placement was out of reach or blocked for the hand or arm: the next one was used)")
