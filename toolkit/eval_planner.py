@@ -8,7 +8,10 @@ the paper's full model is successful in 84 scenes but stable in 71, so it does n
 stability), and the centre's motion stability.  Ours: "successful_and_stable" asks for both;
 "successful_and_realistic" asks for "found realistic" too, which is how the paper seems to count
 (in each of its ablation rows, successful equals found realistic).
+With --support the planner also asks for pick and place's support check (support.py, ours):
+what the camera saw must hold the placed object up and leave room for it.
 """
+import dataclasses
 import json
 import os
 import sys
@@ -116,15 +119,17 @@ def table1(a):
     times = {p: [] for p in names}
     for s in tqdm(range(n), desc="table1 scenes", file=sys.stderr):
         scene = eval_scene(a.seed * 100_000 + s)
+        problem = dataclasses.replace(scene.problem, support=bool(getattr(a, "support", False)))
         for p in names:
-            res = find_placement(scene.problem, parts.preset(p, rel, disc), seed=s)
+            res = find_placement(problem, parts.preset(p, rel, disc), seed=s)
             rows[p].append(judge(scene, res, rel, disc))
             times[p].append(res.seconds)
     keys = ("found_predicates", "found_realistic", "successful", "stable")     # the paper's four columns
     # ours: success with stability too, and success with "found realistic" too (the paper's Table 1
     # has successful = found realistic in every ablation row, so it seems to count only realistic plans)
     extra = ("successful_and_stable", "successful_and_realistic")
-    out = {"scenes": n, "variants": {p: {k: float(np.mean([r[k] for r in rows[p]])) for k in keys + extra}
+    out = {"scenes": n, "support": bool(getattr(a, "support", False)),
+           "variants": {p: {k: float(np.mean([r[k] for r in rows[p]])) for k in keys + extra}
                                      for p in names},
            "plan_seconds_median": {p: float(np.median(times[p])) for p in names},
            "paper": {p: dict(zip(keys, [v / 100 for v in parts.PAPER_T1[p]])) for p in names if p in parts.PAPER_T1}}
@@ -162,7 +167,7 @@ def fig4(a):
         o = teleport_and_settle(scene.world, scene.query, scene.anchor, scene.goal, delta[0].numpy(),
                                 ctx.o_j.numpy(), ctx.query.mean(0).numpy())
         samples.append((o.moved, float(f[0])))
-        res = find_placement(scene.problem, full, seed=s)
+        res = find_placement(dataclasses.replace(scene.problem, support=bool(getattr(a, "support", False))), full, seed=s)
         if res.found:
             o = teleport_and_settle(scene.world, scene.query, scene.anchor, scene.goal, res.delta, res.o_j,
                                     res.query_centroid)
@@ -187,7 +192,7 @@ def fig4(a):
     png = os.path.join(a.out, "fig4.png")
     fig.savefig(png, dpi=100)
     plt.close(fig)
-    out = {"scenes": n, "r_samples": float(rs), "p_samples": float(ps), "r_planned": float(rp), "p_planned": float(pp),
+    out = {"scenes": n, "support": bool(getattr(a, "support", False)), "r_samples": float(rs), "p_samples": float(ps), "r_planned": float(rp), "p_planned": float(pp),
            "stable_found": found_stable / n, "stable_and_predicates": found_both / n, "plot": png,
            "paper": {"r_samples": -0.147, "p_samples": 0.161, "r_planned": -0.278, "p_planned": 0.006,
                      "stable_found": 0.95, "stable_and_predicates": 0.90}}

@@ -30,6 +30,8 @@ def add_arguments(p):
     p.add_argument("--preset", default=None, help="table1: these presets (comma-separated) instead of the paper's five")
     p.add_argument("--out", default="out/eval")
     p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--support", action="store_true",
+                   help="table1 / fig4: plan with pick and place's support check (ours, support.py), not the paper's planner")
     p.add_argument("--sets", type=int, default=1, help="table3: this many trial sets (seeds seed, seed+1, ...), pooled")
 
 
