@@ -81,15 +81,15 @@ def test_the_planner_keeps_only_supported_placements(seen_scene):
 
 
 def test_standing_height_sees_past_a_hidden_bottom():
-    """A 20 cm box right behind a wider one hides its lower part: its seen bottom is high, yet it stands
+    """A 20 cm box right behind a wider 16 cm one hides its lower part: its seen bottom is high, yet it stands
     on the counter; a box in the open stands at its seen bottom."""
-    spec = W.SceneSpec([box(0.06, 0.06, 0.20, "hidden"), box(0.06, 0.16, 0.20, "front"), box(0.06, 0.06, 0.08)],
+    spec = W.SceneSpec([box(0.06, 0.06, 0.20, "hidden"), box(0.06, 0.16, 0.16, "front"), box(0.06, 0.06, 0.08)],
                        np.array([[0.56, -0.05, 0.0, 0.0], [0.47, -0.05, 0.0, 0.0], [0.40, 0.30, 0.0, 0.0]]))
     w = W.build_world(spec)
     with sensing.Sensor(w) as s:
         obs = s.observe(noise=True, rng=np.random.default_rng(0))
     seen_bottom = obs.points[obs.labels == 1][:, 2].min()
-    assert seen_bottom > 0.03                                       # the camera misses its lower part ...
+    assert seen_bottom > 0.02                                       # the camera misses its lower part ...
     assert abs(support.standing_height(obs.points, obs.labels, 1)) < 0.006   # ... the counter is at 0
     open_bottom = obs.points[obs.labels == 3][:, 2].min()
     assert support.standing_height(obs.points, obs.labels, 3) == pytest.approx(open_bottom, abs=0.006)
@@ -108,3 +108,13 @@ def test_on_surface_sets_the_true_bottom_on_the_counter(seen_scene):
         placed = place(torch.as_tensor(cloud), torch.as_tensor(o_j, dtype=torch.float32), torch.as_tensor(d[None]))
         assert float(placed[0, :, 2].min()) == pytest.approx(hidden, abs=0.006)
         assert np.allclose(d[[0, 1, 3]], delta[[0, 1, 3]])              # only the height changes
+
+
+def test_standing_height_at_the_counter_edge_above_the_open_drawer():
+    """A box 5 cm from the counter's front edge, the open drawer right below it: it stands on the
+    counter (the drawer's floor and the counter's front face are in the ring around it)."""
+    spec = W.SceneSpec([box(0.06, 0.06, 0.08)], np.array([[C.COUNTER_X[0] + 0.05, -0.38, 0.0, 0.0]]), drawer_open=True)
+    w = W.build_world(spec)
+    with sensing.Sensor(w) as s:
+        obs = s.observe(noise=True, rng=np.random.default_rng(0))
+    assert abs(support.standing_height(obs.points, obs.labels, 1)) < 0.012

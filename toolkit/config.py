@@ -163,6 +163,7 @@ SUPPORT_TOL = 0.02       # our choice: a surface within 2 cm of the placed botto
 SUPPORT_HITS = 0.05      # our choice: at most 5% of the placed cloud's points may stand over something higher (noise, contact)
 SUPPORT_MIN = 0.15       # our choice: at least 15% of its points over a surface at its bottom's height
 SUPPORT_OVERHANG = 0.1   # our choice: at most 10% of them over a drop, or over a spot only the query hid
+MAX_HIDDEN = 0.12        # our choice: a neighbour hides at most 12 cm of an object's foot (5 cm seen on cartons)
 STAND_RING = 0.05        # our choice: the counter's points within 5 cm around an object give the height it stands at
 SUPPORT_MARGIN = 0.01    # our choice: its centre at least 1 cm inside the supported (or hidden) part of its footprint
 SUPPORT_WINDOW = 5        # our choice: ... seen within 5 x 5 pixels (2.5 cm at 1.2 m; the sensor drops pixels at edges)

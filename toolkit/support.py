@@ -126,8 +126,9 @@ def supported(seen, moved, tol=C.SUPPORT_TOL, hits=C.SUPPORT_HITS, min_support=C
 def standing_height(points, labels, query):
     """The height of the surface the query stands on.  A nearer object can hide the query's lowest
     part from the camera, so its seen bottom may lie well above that surface (a juice carton's 5 cm).
-    The static scene's points (counter, drawer) around it, no higher than its seen bottom, give the
-    surface; where objects' points lie under the query itself it stands on them: its seen bottom."""
+    The static scene's points (counter, drawer) around it, no higher than its seen bottom and at most
+    MAX_HIDDEN below it (not the open drawer or the floor below the counter's edge), give the surface,
+    the densest thin layer among them; where objects' points lie under the query itself it stands on them: its seen bottom."""
     points, labels = np.asarray(points), np.asarray(labels)
     q = points[labels == query]
     b = float(q[:, 2].min())
@@ -136,9 +137,15 @@ def standing_height(points, labels, query):
     if np.any(inside & (labels > 0) & (labels != query) & (points[:, 2] < b - 0.01)):
         return b                                                    # stacked on another object
     around = np.all((points[:, :2] > lo - C.STAND_RING) & (points[:, :2] < hi + C.STAND_RING), axis=1)
-    floor = points[around & (labels == 0) & (points[:, 2] <= b + 0.005), 2]
-    return min(b, float(np.median(floor))) if len(floor) >= C.MIN_VISIBLE_POINTS else b
-
+    z = points[:, 2]
+    floor = z[around & (labels == 0) & (z <= b + 0.01) & (z >= b - C.MAX_HIDDEN)]   # not the drawer below
+    if len(floor) < C.MIN_VISIBLE_POINTS:
+        return b
+    # a level surface puts its points in one thin layer (a counter's front face spreads them out):
+    # the densest 5 mm layer
+    counts, edges = np.histogram(floor, bins=np.arange(b - C.MAX_HIDDEN, b + 0.0101, 0.005))
+    k = int(np.argmax(counts))
+    return min(b, float(np.median(floor[(floor >= edges[k]) & (floor <= edges[k + 1])])))
 
 def on_surface(seen, delta, cloud, o_j, hidden, tol=C.SUPPORT_TOL):
     """delta with its height corrected so that the placed object's bottom (its seen bottom less the
