@@ -10,7 +10,9 @@ only if the joint-space move from home to its pregrasp and the forearm on the li
 scene's points.  A grasp and a placement are used together only if the object in the hand clears
 the scene on the carry, the hand at the standoff and release poses and the forearm on the way down
 clear it, and the last, joint-space move home clears the scene and the placed object (arm_check.py).
-Placements that keep a margin from the other objects are tried first (the grasp is not exact).
+Placements that keep a margin from the other objects are tried first (the grasp is not exact),
+each lowered or raised so that the object's true bottom rests on the surface seen under it
+(support.py: the camera may not see an object's lowest part).
 """
 from dataclasses import dataclass, field
 

@@ -6,6 +6,9 @@
               p_rho[rho_ij] > eps_rho          (Eq. 4)
               Pi(x_i (+) delta) = 1            (Eq. 5, the placed object is in the camera's view)
 
+For pick and place (ours, not the paper's): Problem.reach keeps placements within the arm's
+reach, and Problem.support asks that what the camera saw hold the placed object up (support.py).
+
 Iteration 0 samples delta from the prior pi, later ones from the Gaussian N(mu', Sigma')
 fitted to the previous iteration's N_elite lowest-cost feasible samples.  Every candidate
 of a batch is scored in one batched call.  Every iteration is kept for the viewer.
@@ -83,7 +86,9 @@ class PlanResult:
         return (first + rest)[:k]
 
 
-def make_context(problem, seed=0):
+def make_context(problem, seed=0, seen=None):
+    """The parts' view of a problem: subsampled clouds (seeded), the goal, and the seen scene for the
+    support check (built here unless given: one plan builds it once)."""
     gen = torch.Generator().manual_seed(seed)
     pts = torch.as_tensor(problem.points, dtype=torch.float32)
     lab = torch.as_tensor(problem.labels)
@@ -98,8 +103,8 @@ def make_context(problem, seed=0):
     goal[idx] = 1
     rest = pts[lab != problem.query]
     rest = rest[torch.randperm(len(rest), generator=gen)[:C.SCENE_KEEP]]   # as many scene points as in training
-    seen = support.SeenScene.from_cloud(problem.points, problem.labels, problem.query, problem.camera) \
-        if problem.support else None
+    if problem.support and seen is None:
+        seen = support.SeenScene.from_cloud(problem.points, problem.labels, problem.query, problem.camera)
     return Context(resample(q, C.OBJ_POINTS, gen), resample(a, C.OBJ_POINTS, gen), a.mean(0), rest, goal, idx, gen,
                    problem.reach, seen)
 
@@ -131,12 +136,12 @@ def fit_gaussian(elites):
     return mu, std
 
 
-def rescore(problem, parts, deltas, seeds):
+def rescore(problem, parts, deltas, seeds, seen=None):
     """Mean f, mean goal probability and mean Eq. 1 cost of each delta over fresh contexts (query and
     scene subsamples, region draws), one per seed; the placed points returned are the last context's."""
     f, gp, cost = [], [], []
     for s in seeds:
-        moved, fs, gs, _, cs = score(make_context(problem, s), parts, deltas, problem.camera)
+        moved, fs, gs, _, cs = score(make_context(problem, s, seen), parts, deltas, problem.camera)
         f.append(fs), gp.append(gs), cost.append(cs)
     return moved, torch.stack(f).mean(0), torch.stack(gp).mean(0), torch.stack(cost).mean(0)
 
@@ -185,7 +190,7 @@ def find_placement(problem, parts, seed=0, iters=C.N_ITERS, batch=C.BATCH, n_eli
     top = sorted((c, k, i) for k, it in enumerate(history) for i, c in enumerate(it.cost) if it.feasible[i])[:n_elite]
     cand = torch.as_tensor(np.stack([history[k].samples[i] for _, k, i in top]))
     seeds = [(seed + 1) * 7919 + k for k in range(C.RESCORE_DRAWS)]     # our choice of distinct seeds
-    moved, f, gp, cost = rescore(problem, parts, cand, seeds)
+    moved, f, gp, cost = rescore(problem, parts, cand, seeds, ctx.support)
     # Eq. 4 again on the means: a candidate whose mean goal probability fell to eps_rho or below
     # passed it by a lucky draw, and goes after every candidate that still passes
     order = torch.argsort(cost + 1e6 * (gp <= C.EPS_RHO).float(), stable=True)
