@@ -159,7 +159,8 @@ TRAJ_SCALE = (0.35, 0.2, 0.02)   # our choice: fraction of the velocity, acceler
 # ---------------------------------------------------------------- support check (support.py; pick and place only)
 SUPPORT_CELL = 0.01      # our choice: height-map cells of 1 cm
 SUPPORT_XY = ((-0.3, -1.0), (1.3, 1.0))   # our choice: the height map covers this xy square (m), the kitchen in view
-SUPPORT_TOL = 0.02       # our choice: a surface within 2 cm of the placed bottom holds it (the release is 2 cm up)
+SUPPORT_TOL = 0.03       # our choice: a surface up to 3 cm above the placed bottom still holds it (a sunk pose); higher is a hit
+SUPPORT_BELOW = 0.04     # our choice: ... and one up to 4 cm below it (a floating pose, which execution sets down)
 SUPPORT_HITS = 0.05      # our choice: at most 5% of the placed cloud's points may stand over something higher (noise, contact)
 SUPPORT_MIN = 0.15       # our choice: at least 15% of its points over a surface at its bottom's height
 SUPPORT_OVERHANG = 0.1   # our choice: at most 10% of them over a drop, or over a spot only the query hid

@@ -10,17 +10,19 @@ From the segmented cloud, the query's points removed, a height map keeps the hig
 in each CELL x CELL square.  Under the query's old place the camera saw the query, not the
 surface, so those cells get the height of the query's bottom (it stood there).  Each point of a
 placed cloud looks up the height h below it, relative to the placed bottom b:
-- |h - b| <= TOL: support;  h > b + TOL: a hit (something stands inside the object);
-- otherwise nothing was seen in that cell, and the spot TOL below b is looked at from the
+- b - BELOW <= h <= b + TOL: support (the planner's height is not sharp: a placement a few cm up
+  is set down by execution, `on_surface`);  h > b + TOL: a hit (something stands inside it);
+- otherwise nothing was seen in that cell, and the spot BELOW under b is looked at from the
   camera: if the camera saw past it (the nearest depth seen along that ray is FREE farther), it
   is free space, a drop.  If something taller than b hid it (the counter behind a tall object
   is hidden from the camera), it is unknown, and allowed.  If what hid it is no taller than b
   (the support's own edge in front of a spot past it), or was the query itself (which will have
   left: an object may stand in its shadow), it is doubtful, and not allowed.
 A placement passes when at most a share HITS of its points are hits, at least MIN_SUPPORT of them
-are supported, at most OVERHANG of them hang over a drop or are doubtful, and its centre (of its box: the top is seen whole, the cloud's mean leans toward
-the camera) lies inside the box around the supported and unknown points,
-shrunk by MARGIN: the centre of mass must not hang over a drop or the edge of what was seen.
+are supported, at most OVERHANG of them hang over a drop or are doubtful, and its centre (of its
+box: the top is seen whole, the cloud's mean leans toward the camera) lies inside the box around
+the supported and unknown points, shrunk by MARGIN: the centre of mass must not hang over a drop
+or the edge of what was seen.
 """
 from dataclasses import dataclass
 
@@ -102,14 +104,14 @@ class SeenScene:
         return ok & torch.isfinite(d) & (d > z + C.SUPPORT_FREE), torch.where(ok, hz, torch.full_like(hz, float("-inf")))
 
 
-def supported(seen, moved, tol=C.SUPPORT_TOL, hits=C.SUPPORT_HITS, min_support=C.SUPPORT_MIN, margin=C.SUPPORT_MARGIN,
-              overhang=C.SUPPORT_OVERHANG):
+def supported(seen, moved, tol=C.SUPPORT_TOL, below=C.SUPPORT_BELOW, hits=C.SUPPORT_HITS, min_support=C.SUPPORT_MIN,
+              margin=C.SUPPORT_MARGIN, overhang=C.SUPPORT_OVERHANG):
     """(B,) bool for a batch of placed clouds (B, N, 3): clear of the seen scene and held up by it."""
     h = seen.below(moved)                                        # (B, N)
     b = moved[..., 2].min(1, keepdim=True).values                # (B, 1) each placement's bottom
     hit = h > b + tol
-    sup = (h - b).abs() <= tol
-    probe = torch.cat([moved[..., :2], (b - tol).expand_as(h)[..., None]], -1)
+    sup = ~hit & (h >= b - below)              # the object may float a little: execution sets it down (on_surface)
+    probe = torch.cat([moved[..., :2], (b - below).expand_as(h)[..., None]], -1)
     free, first = seen.look(probe)
     hidden = ~torch.isfinite(h) & ~free & (first > b + tol)     # nothing seen there: a taller thing hid it
     ok_xy = sup | hidden                                         # held up, or hidden from the camera
@@ -147,7 +149,7 @@ def standing_height(points, labels, query):
     k = int(np.argmax(counts))
     return min(b, float(np.median(floor[(floor >= edges[k]) & (floor <= edges[k + 1])])))
 
-def on_surface(seen, delta, cloud, o_j, hidden, tol=C.SUPPORT_TOL):
+def on_surface(seen, delta, cloud, o_j, hidden, tol=C.SUPPORT_TOL, below=C.SUPPORT_BELOW):
     """delta with its height corrected so that the placed object's bottom (its seen bottom less the
     `hidden` part the camera did not see) rests on the surface seen under it; unchanged if none is."""
     from .transform import place
@@ -155,7 +157,7 @@ def on_surface(seen, delta, cloud, o_j, hidden, tol=C.SUPPORT_TOL):
                    torch.as_tensor(np.asarray(delta)[None], dtype=torch.float32))
     h = seen.below(placed)[0]
     b = float(placed[0, :, 2].min())
-    near = h[(h - b).abs() <= 2 * tol]                 # the surface under it, and not what stands far above
+    near = h[(h <= b + tol) & (h >= b - below)]        # the surface under it, as supported() finds it
     if len(near) == 0:
         return np.asarray(delta)
     out = np.array(delta, dtype=float)
