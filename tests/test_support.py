@@ -26,8 +26,12 @@ def _at(cloud, x, y, bottom):
 
 
 def _check(seen_scene, *placements):
+    """The planner's test: the placed cloud's footprint and the ring around it."""
     seen, cloud = seen_scene
-    return support.supported(seen, torch.stack([_at(cloud, *p) for p in placements])).tolist()
+    feet = [support.footprint(_at(cloud, *p).numpy()) for p in placements]
+    n, m = min(len(f[0]) for f in feet), min(len(f[1]) for f in feet)
+    return support.supported(seen, torch.stack([torch.as_tensor(f[0][:n]) for f in feet]),
+                             torch.stack([torch.as_tensor(f[1][:m]) for f in feet])).tolist()
 
 
 def test_free_counter_and_the_box_top_hold_an_object(seen_scene):
@@ -49,9 +53,24 @@ def test_inside_the_large_box_is_refused(seen_scene):
 
 
 def test_hanging_over_the_counter_edge_is_refused(seen_scene):
-    """Centre 1 cm inside the counter's right edge (half the box hangs in the air), then 4 cm inside."""
+    """Centre 1 cm inside the counter's right edge (half the box hangs in the air); its seen side
+    9 mm inside it (the object shifts in the hand: no drop within 1.5 cm); then 2.4 cm inside it."""
     edge = C.COUNTER_Y[0]
-    assert _check(seen_scene, (0.40, edge + 0.01, 0.0), (0.40, edge + 0.04, 0.0)) == [False, True]
+    assert _check(seen_scene, (0.40, edge + 0.01, 0.0), (0.40, edge + 0.035, 0.0), (0.40, edge + 0.05, 0.0)) == \
+        [False, False, True]
+
+
+def test_footprint_fills_a_hollow_outline():
+    """A ring of points (a pitcher's rim, seen from above) has a filled footprint, and a ring around it."""
+    a = np.linspace(0, 2 * np.pi, 200, endpoint=False)
+    rim = np.stack([0.5 + 0.07 * np.cos(a), 0.07 * np.sin(a), np.full_like(a, 0.24)], 1)
+    cloud = np.concatenate([rim, [[0.5, 0.0, 0.0]]])            # and one point at its bottom
+    inner, ring = support.footprint(cloud)
+    r_in = np.linalg.norm(inner[:, :2] - [0.5, 0.0], axis=1)
+    r_ring = np.linalg.norm(ring[:, :2] - [0.5, 0.0], axis=1)
+    assert r_in.max() < 0.0701 and (r_in < 0.03).sum() > 10           # the middle is filled
+    assert r_ring.min() > 0.069 and r_ring.max() < 0.07 + C.SUPPORT_EDGE + 0.001
+    assert np.all(inner[:, 2] == 0.0) and np.all(ring[:, 2] == 0.0)   # at the bottom
 
 
 def test_the_counter_hidden_behind_a_tall_object_is_allowed(seen_scene):
@@ -77,7 +96,9 @@ def test_the_planner_keeps_only_supported_placements(seen_scene):
     for it in res.iterations:
         ok = it.feasible
         if ok.any():
-            assert support.supported(ctx.support, place(ctx.query, ctx.o_j, torch.as_tensor(it.samples[ok]))).all()
+            d = torch.as_tensor(it.samples[ok])
+            inner, ring = (place(f, ctx.o_j, d, o_i=ctx.query.mean(0)) for f in ctx.footprint)
+            assert support.supported(ctx.support, inner, ring).all()
 
 
 def test_standing_height_sees_past_a_hidden_bottom():

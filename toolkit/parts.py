@@ -27,6 +27,7 @@ class Context:
     gen: torch.Generator
     reach: float | None = None # placements must lie this close (xy) to the robot's base (None: anywhere)
     support: object = None     # a support.SeenScene: placements must be held up by, and clear of, the seen scene
+    footprint: tuple = None    # (inner, ring) support.footprint() of the query's whole cloud, where it stands now
 
 
 # ------------------------------------------------------------------ samplers

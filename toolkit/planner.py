@@ -103,10 +103,13 @@ def make_context(problem, seed=0, seen=None):
     goal[idx] = 1
     rest = pts[lab != problem.query]
     rest = rest[torch.randperm(len(rest), generator=gen)[:C.SCENE_KEEP]]   # as many scene points as in training
-    if problem.support and seen is None:
-        seen = support.SeenScene.from_cloud(problem.points, problem.labels, problem.query, problem.camera)
-    return Context(resample(q, C.OBJ_POINTS, gen), resample(a, C.OBJ_POINTS, gen), a.mean(0), rest, goal, idx, gen,
-                   problem.reach, seen)
+    query, foot = resample(q, C.OBJ_POINTS, gen), None
+    if problem.support:
+        if seen is None:
+            seen = support.SeenScene.from_cloud(problem.points, problem.labels, problem.query, problem.camera)
+        foot = tuple(torch.as_tensor(f) for f in support.footprint(q.numpy()))
+    return Context(query, resample(a, C.OBJ_POINTS, gen), a.mean(0), rest, goal, idx, gen,
+                   problem.reach, seen, foot)
 
 
 def score(ctx, parts, delta, camera):
@@ -121,7 +124,8 @@ def score(ctx, parts, delta, camera):
     if ctx.reach is not None:                                          # for execution: within the arm's reach
         feasible &= moved.mean(1)[:, :2].norm(dim=1) < ctx.reach
     if ctx.support is not None:                                        # ... and held up by what the camera saw
-        feasible &= support.supported(ctx.support, moved)
+        inner, ring = (place(f, ctx.o_j, delta, o_i=ctx.query.mean(0)) for f in ctx.footprint)
+        feasible &= support.supported(ctx.support, inner, ring)
     cost = parts.lambda_f * (1 - f).abs() + parts.lambda_rho * (rho[:, ctx.goal_idx] - 1).norm(dim=1)
     return moved, f, goal_p, feasible, cost
 

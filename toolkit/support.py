@@ -104,16 +104,45 @@ class SeenScene:
         return ok & torch.isfinite(d) & (d > z + C.SUPPORT_FREE), torch.where(ok, hz, torch.full_like(hz, float("-inf")))
 
 
-def supported(seen, moved, tol=C.SUPPORT_TOL, below=C.SUPPORT_BELOW, hits=C.SUPPORT_HITS, min_support=C.SUPPORT_MIN,
-              margin=C.SUPPORT_MARGIN, overhang=C.SUPPORT_OVERHANG):
-    """(B,) bool for a batch of placed clouds (B, N, 3): clear of the seen scene and held up by it."""
-    h = seen.below(moved)                                        # (B, N)
+def footprint(cloud, grow=C.SUPPORT_EDGE, step=C.FOOT_STEP, keep=C.SUPPORT_POINTS):
+    """The object's footprint as points at its seen bottom: a step grid inside the convex hull of its
+    cloud's xy (a hollow pitcher's rim and wall outline all of it), and the ring of grid points up to
+    `grow` outside it (the object shifts by about 1 cm in the hand; no drop may lie that near).
+    At most `keep` of each, evenly strided.  Returns (inner (F, 3), ring (R, 3))."""
+    from scipy.spatial import ConvexHull, Delaunay
+    cloud = np.asarray(cloud, float)
+    xy = cloud[:, :2]
+    hull = xy[ConvexHull(xy).vertices]
+    a = np.linspace(0, 2 * np.pi, 16, endpoint=False)
+    disc = np.stack([np.cos(a), np.sin(a)], 1) * grow
+    grown = (hull[:, None] + disc[None]).reshape(-1, 2)                # the hull grown by a disc
+    lo, hi = grown.min(0), grown.max(0)
+    g = np.stack(np.meshgrid(np.arange(lo[0], hi[0] + step, step), np.arange(lo[1], hi[1] + step, step)), -1).reshape(-1, 2)
+    inner = Delaunay(hull).find_simplex(g) >= 0
+    ring = (Delaunay(grown).find_simplex(g) >= 0) & ~inner
+    out = []
+    for m in (inner, ring):
+        pts = g[m][:: max(1, int(np.ceil(m.sum() / keep)))]
+        out.append(np.c_[pts, np.full(len(pts), cloud[:, 2].min())].astype(np.float32))
+    return tuple(out)
+
+
+def supported(seen, moved, ring=None, tol=C.SUPPORT_TOL, below=C.SUPPORT_BELOW, hits=C.SUPPORT_HITS,
+              min_support=C.SUPPORT_MIN, margin=C.SUPPORT_MARGIN, overhang=C.SUPPORT_OVERHANG):
+    """(B,) bool for a batch of placed footprints (B, N, 3; or clouds, whose xy outline the object and
+    whose lowest point is its bottom): clear of the seen scene and held up by it.  With `ring`
+    (B, R, 3, from footprint()), a drop near the object's outline counts as one under it."""
     b = moved[..., 2].min(1, keepdim=True).values                # (B, 1) each placement's bottom
-    hit = h > b + tol
-    sup = ~hit & (h >= b - below)              # the object may float a little: execution sets it down (on_surface)
-    probe = torch.cat([moved[..., :2], (b - below).expand_as(h)[..., None]], -1)
-    free, first = seen.look(probe)
-    hidden = ~torch.isfinite(h) & ~free & (first > b + tol)     # nothing seen there: a taller thing hid it
+
+    def look(pts):                                               # hit, held up, hidden from the camera
+        h = seen.below(pts)
+        hit = h > b + tol
+        sup = ~hit & (h >= b - below)          # the object may float a little: execution sets it down (on_surface)
+        free, first = seen.look(torch.cat([pts[..., :2], (b - below).expand_as(h)[..., None]], -1))
+        hidden = ~torch.isfinite(h) & ~free & (first > b + tol)   # nothing seen there: a taller thing hid it
+        return hit, sup, hidden
+
+    hit, sup, hidden = look(moved)
     ok_xy = sup | hidden                                         # held up, or hidden from the camera
     big = torch.tensor(1e3)
     xy = moved[..., :2]
@@ -121,9 +150,11 @@ def supported(seen, moved, tol=C.SUPPORT_TOL, below=C.SUPPORT_BELOW, hits=C.SUPP
     hi = torch.where(ok_xy[..., None], xy, -big).max(1).values - margin
     c = (xy.min(1).values + xy.max(1).values) / 2                # the box's centre: a view's mean leans toward the camera
     over = ((c >= lo) & (c <= hi)).all(1)
-    over_drop = (~hit & ~ok_xy).float().mean(1)                  # the share hanging over a drop, or doubtful
-    return (hit.float().mean(1) <= hits) & (sup.float().mean(1) >= min_support) & (over_drop <= overhang) & over
-
+    bad = (~hit & ~ok_xy).float().mean(1)                        # the share over a drop, or doubtful
+    if ring is not None:                                         # ... and of the ring around its outline
+        r_hit, r_sup, r_hidden = look(ring)
+        bad = torch.maximum(bad, (~r_hit & ~r_sup & ~r_hidden).float().mean(1))
+    return (hit.float().mean(1) <= hits) & (sup.float().mean(1) >= min_support) & (bad <= overhang) & over
 
 def standing_height(points, labels, query):
     """The height of the surface the query stands on.  A nearer object can hide the query's lowest
@@ -150,11 +181,13 @@ def standing_height(points, labels, query):
     return min(b, float(np.median(floor[(floor >= edges[k]) & (floor <= edges[k + 1])])))
 
 def on_surface(seen, delta, cloud, o_j, hidden, tol=C.SUPPORT_TOL, below=C.SUPPORT_BELOW):
-    """delta with its height corrected so that the placed object's bottom (its seen bottom less the
+    """delta (which moves `cloud`) with its height corrected so that the placed object's bottom (its seen bottom less the
     `hidden` part the camera did not see) rests on the surface seen under it; unchanged if none is."""
     from .transform import place
-    placed = place(torch.as_tensor(cloud, dtype=torch.float32), torch.as_tensor(o_j, dtype=torch.float32),
-                   torch.as_tensor(np.asarray(delta)[None], dtype=torch.float32))
+    cloud = torch.as_tensor(np.asarray(cloud), dtype=torch.float32)
+    inner, _ = footprint(cloud.numpy())
+    placed = place(torch.as_tensor(inner), torch.as_tensor(o_j, dtype=torch.float32),
+                   torch.as_tensor(np.asarray(delta)[None], dtype=torch.float32), o_i=cloud.mean(0))
     h = seen.below(placed)[0]
     b = float(placed[0, :, 2].min())
     near = h[(h <= b + tol) & (h >= b - below)]        # the surface under it, as supported() finds it

@@ -17,11 +17,13 @@ def rotz(yaw):
     return torch.stack([torch.stack([c, -s, z], -1), torch.stack([s, c, z], -1), torch.stack([z, z, o], -1)], -2)
 
 
-def place(query, anchor_centroid, delta):
-    """x_i (+) delta for a batch: query (N, 3), anchor_centroid (3,), delta (B, 4) -> (B, N, 3)."""
+def place(query, anchor_centroid, delta, o_i=None):
+    """x_i (+) delta for a batch: query (N, 3), anchor_centroid (3,), delta (B, 4) -> (B, N, 3).
+    o_i: the centroid the turn is about (default the query's own); pass the cloud's centroid to move
+    other points with the cloud (its footprint, support.py)."""
     query = torch.as_tensor(query, dtype=torch.float32)
     delta = torch.as_tensor(delta, dtype=torch.float32)
-    o_i = query.mean(0)
+    o_i = query.mean(0) if o_i is None else torch.as_tensor(o_i, dtype=torch.float32)
     target = torch.as_tensor(anchor_centroid, dtype=torch.float32) + delta[:, :3]
     return (query - o_i) @ rotz(delta[:, 3]).transpose(1, 2) + target.unsqueeze(1)
 
