@@ -57,7 +57,8 @@ with Lesson("10_pick_and_place", __doc__) as L:
         # which of the prior's first samples would the seen scene hold up?  (green: yes, red: no)
         ctx = make_context(prob, L.args.seed)
         first = result.iterations[0].samples
-        held = support.supported(ctx.support, place(ctx.query, ctx.o_j, torch.as_tensor(first))).numpy()
+        inner, ring = (place(f, ctx.o_j, torch.as_tensor(first), o_i=ctx.query.mean(0)) for f in ctx.footprint)
+        held = support.supported(ctx.support, inner, ring).numpy()       # the footprint and the ring around it
         centres = ctx.o_j.numpy() + first[:, :3]
         L.viewer.step(f"support check: {held.sum()} of {len(held)} first samples held up by the seen scene (green)")
         L.viewer.points("support/held", centres[held], np.tile([0.1, 0.8, 0.2], (int(held.sum()), 1)), 0.012)

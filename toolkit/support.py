@@ -8,8 +8,10 @@ execution (pick and place) the planner also asks each candidate to pass this che
 
 From the segmented cloud, the query's points removed, a height map keeps the highest scene point
 in each CELL x CELL square.  Under the query's old place the camera saw the query, not the
-surface, so those cells get the height of the query's bottom (it stood there).  Each point of a
-placed cloud looks up the height h below it, relative to the placed bottom b:
+surface, so those cells get the height it stood at (`standing_height`).  The object is stood for
+by its footprint (`footprint`: a grid filling the convex hull of its cloud's xy, at its seen
+bottom) and a ring EDGE wide around it.  Each footprint point looks up the height h below it,
+relative to the placed bottom b:
 - b - BELOW <= h <= b + TOL: support (the planner's height is not sharp: a placement a few cm up
   is set down by execution, `on_surface`);  h > b + TOL: a hit (something stands inside it);
 - otherwise nothing was seen in that cell, and the spot BELOW under b is looked at from the
@@ -19,7 +21,8 @@ placed cloud looks up the height h below it, relative to the placed bottom b:
   (the support's own edge in front of a spot past it), or was the query itself (which will have
   left: an object may stand in its shadow), it is doubtful, and not allowed.
 A placement passes when at most a share HITS of its points are hits, at least MIN_SUPPORT of them
-are supported, at most OVERHANG of them hang over a drop or are doubtful, and its centre (of its
+are supported, at most OVERHANG of them (and of the ring's: the object shifts by about 1 cm in the
+hand) hang over a drop or are doubtful, and its centre (of its
 box: the top is seen whole, the cloud's mean leans toward the camera) lies inside the box around
 the supported and unknown points, shrunk by MARGIN: the centre of mass must not hang over a drop
 or the edge of what was seen.
