@@ -86,9 +86,10 @@ class PlanResult:
         return (first + rest)[:k]
 
 
-def make_context(problem, seed=0, seen=None):
-    """The parts' view of a problem: subsampled clouds (seeded), the goal, and the seen scene for the
-    support check (built here unless given: one plan builds it once)."""
+def make_context(problem, seed=0, like=None):
+    """The parts' view of a problem: subsampled clouds (seeded), the goal, and for the support check
+    the seen scene and the query's footprint (taken from the context `like` if given: a plan builds
+    them once)."""
     gen = torch.Generator().manual_seed(seed)
     pts = torch.as_tensor(problem.points, dtype=torch.float32)
     lab = torch.as_tensor(problem.labels)
@@ -103,10 +104,11 @@ def make_context(problem, seed=0, seen=None):
     goal[idx] = 1
     rest = pts[lab != problem.query]
     rest = rest[torch.randperm(len(rest), generator=gen)[:C.SCENE_KEEP]]   # as many scene points as in training
-    query, foot = resample(q, C.OBJ_POINTS, gen), None
-    if problem.support:
-        if seen is None:
-            seen = support.SeenScene.from_cloud(problem.points, problem.labels, problem.query, problem.camera)
+    query, seen, foot = resample(q, C.OBJ_POINTS, gen), None, None
+    if problem.support and like is not None:
+        seen, foot = like.support, like.footprint
+    elif problem.support:
+        seen = support.SeenScene.from_cloud(problem.points, problem.labels, problem.query, problem.camera)
         foot = tuple(torch.as_tensor(f) for f in support.footprint(q.numpy()))
     return Context(query, resample(a, C.OBJ_POINTS, gen), a.mean(0), rest, goal, idx, gen,
                    problem.reach, seen, foot)
@@ -140,12 +142,12 @@ def fit_gaussian(elites):
     return mu, std
 
 
-def rescore(problem, parts, deltas, seeds, seen=None):
+def rescore(problem, parts, deltas, seeds, like=None):
     """Mean f, mean goal probability and mean Eq. 1 cost of each delta over fresh contexts (query and
     scene subsamples, region draws), one per seed; the placed points returned are the last context's."""
     f, gp, cost = [], [], []
     for s in seeds:
-        moved, fs, gs, _, cs = score(make_context(problem, s, seen), parts, deltas, problem.camera)
+        moved, fs, gs, _, cs = score(make_context(problem, s, like), parts, deltas, problem.camera)
         f.append(fs), gp.append(gs), cost.append(cs)
     return moved, torch.stack(f).mean(0), torch.stack(gp).mean(0), torch.stack(cost).mean(0)
 
@@ -194,7 +196,7 @@ def find_placement(problem, parts, seed=0, iters=C.N_ITERS, batch=C.BATCH, n_eli
     top = sorted((c, k, i) for k, it in enumerate(history) for i, c in enumerate(it.cost) if it.feasible[i])[:n_elite]
     cand = torch.as_tensor(np.stack([history[k].samples[i] for _, k, i in top]))
     seeds = [(seed + 1) * 7919 + k for k in range(C.RESCORE_DRAWS)]     # our choice of distinct seeds
-    moved, f, gp, cost = rescore(problem, parts, cand, seeds, ctx.support)
+    moved, f, gp, cost = rescore(problem, parts, cand, seeds, ctx)
     # Eq. 4 again on the means: a candidate whose mean goal probability fell to eps_rho or below
     # passed it by a lucky draw, and goes after every candidate that still passes
     order = torch.argsort(cost + 1e6 * (gp <= C.EPS_RHO).float(), stable=True)
