@@ -125,7 +125,7 @@ def test_on_surface_sets_the_true_bottom_on_the_counter(seen_scene):
     delta = np.r_[0.35 - o_j[0], 0.15 - o_j[1], 0.0, 0.3]
     delta[2] += (cloud.mean(0)[2] - cloud[:, 2].min()) - o_j[2] - 0.015      # its seen bottom at z = -1.5 cm
     for hidden in (0.0, 0.05):
-        d = support.on_surface(seen, delta, cloud, o_j, hidden)
+        d = support.on_surface(seen, delta, support.footprint(cloud)[0], cloud.mean(0), o_j, hidden)
         placed = place(torch.as_tensor(cloud), torch.as_tensor(o_j, dtype=torch.float32), torch.as_tensor(d[None]))
         assert float(placed[0, :, 2].min()) == pytest.approx(hidden, abs=0.006)
         assert np.allclose(d[[0, 1, 3]], delta[[0, 1, 3]])              # only the height changes

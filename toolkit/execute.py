@@ -252,9 +252,10 @@ def pick_and_place(world, problem, result, ik, goal=None):
     others = problem.points[(lab != problem.query) & (lab > 0)]    # the other objects (0: counter, kitchen)
     anchor = problem.points[lab == problem.anchor]
     seen = S.SeenScene.from_cloud(problem.points, lab, problem.query, problem.camera)
+    foot, _ = S.footprint(cloud)
     for delta in by_margin(result.ranked(C.PLACE_TRIES), cloud, others, result.o_j, goal, anchor):
         # the planner's height is only as sharp as f; set the object's true bottom on the surface seen there
-        delta = S.on_surface(seen, delta, cloud, result.o_j, cloud[:, 2].min() - support)
+        delta = S.on_surface(seen, delta, foot, cloud.mean(0), result.o_j, cloud[:, 2].min() - support)
         M = placement_motion(delta, cloud.mean(0), result.o_j)
         after = np.concatenate([scene, cloud @ M[:3, :3].T + M[:3, 3]])   # after the release the object stands there
         for g, q_pre, approach in grasps:

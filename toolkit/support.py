@@ -164,7 +164,8 @@ def standing_height(points, labels, query):
     part from the camera, so its seen bottom may lie well above that surface (a juice carton's 5 cm).
     The static scene's points (counter, drawer) around it, no higher than its seen bottom and at most
     MAX_HIDDEN below it (not the open drawer or the floor below the counter's edge), give the surface,
-    the densest thin layer among them; where objects' points lie under the query itself it stands on them: its seen bottom."""
+    the densest thin layer among them.  Where objects' points lie under the query itself, it stands
+    on them: its seen bottom."""
     points, labels = np.asarray(points), np.asarray(labels)
     q = points[labels == query]
     b = float(q[:, 2].min())
@@ -183,14 +184,13 @@ def standing_height(points, labels, query):
     k = int(np.argmax(counts))
     return min(b, float(np.median(floor[(floor >= edges[k]) & (floor <= edges[k + 1])])))
 
-def on_surface(seen, delta, cloud, o_j, hidden, tol=C.SUPPORT_TOL, below=C.SUPPORT_BELOW):
-    """delta (which moves `cloud`) with its height corrected so that the placed object's bottom (its seen bottom less the
-    `hidden` part the camera did not see) rests on the surface seen under it; unchanged if none is."""
+def on_surface(seen, delta, foot, o_i, o_j, hidden, tol=C.SUPPORT_TOL, below=C.SUPPORT_BELOW):
+    """delta (which moves a cloud of centroid o_i whose footprint() is `foot`) with its height
+    corrected so that the placed object's bottom (its seen bottom less the `hidden` part the camera
+    did not see) rests on the surface seen under it; unchanged if none is."""
     from .transform import place
-    cloud = torch.as_tensor(np.asarray(cloud), dtype=torch.float32)
-    inner, _ = footprint(cloud.numpy())
-    placed = place(torch.as_tensor(inner), torch.as_tensor(o_j, dtype=torch.float32),
-                   torch.as_tensor(np.asarray(delta)[None], dtype=torch.float32), o_i=cloud.mean(0))
+    placed = place(torch.as_tensor(foot), torch.as_tensor(o_j, dtype=torch.float32),
+                   torch.as_tensor(np.asarray(delta)[None], dtype=torch.float32), o_i=o_i)
     h = seen.below(placed)[0]
     b = float(placed[0, :, 2].min())
     near = h[(h <= b + tol) & (h >= b - below)]        # the surface under it, as supported() finds it
