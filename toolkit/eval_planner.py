@@ -115,11 +115,12 @@ def table1(a):
     n = a.scenes or (5 if C.QUICK else 100)
     rel, disc = load_models(a.checkpoints)
     names = a.preset.split(",") if a.preset else list(parts.PRESETS)     # the paper's rows unless asked
+    support = bool(getattr(a, "support", False))                          # --support: ours, not the paper's planner
     rows = {p: [] for p in names}
     times = {p: [] for p in names}
     for s in tqdm(range(n), desc="table1 scenes", file=sys.stderr):
         scene = eval_scene(a.seed * 100_000 + s)
-        problem = dataclasses.replace(scene.problem, support=bool(getattr(a, "support", False)))
+        problem = dataclasses.replace(scene.problem, support=support)
         for p in names:
             res = find_placement(problem, parts.preset(p, rel, disc), seed=s)
             rows[p].append(judge(scene, res, rel, disc))
@@ -128,7 +129,7 @@ def table1(a):
     # ours: success with stability too, and success with "found realistic" too (the paper's Table 1
     # has successful = found realistic in every ablation row, so it seems to count only realistic plans)
     extra = ("successful_and_stable", "successful_and_realistic")
-    out = {"scenes": n, "support": bool(getattr(a, "support", False)),
+    out = {"scenes": n, "support": support,
            "variants": {p: {k: float(np.mean([r[k] for r in rows[p]])) for k in keys + extra}
                                      for p in names},
            "plan_seconds_median": {p: float(np.median(times[p])) for p in names},
@@ -156,6 +157,7 @@ def fig4(a):
     n = a.scenes or (5 if C.QUICK else 100)
     rel, disc = load_models(a.checkpoints)
     full = parts.preset("full_lf100", rel, disc)
+    support = bool(getattr(a, "support", False))                          # --support: ours, not the paper's planner
     samples, planned = [], []
     found_stable = found_both = 0
     from .planner import make_context, score
@@ -167,7 +169,7 @@ def fig4(a):
         o = teleport_and_settle(scene.world, scene.query, scene.anchor, scene.goal, delta[0].numpy(),
                                 ctx.o_j.numpy(), ctx.query.mean(0).numpy())
         samples.append((o.moved, float(f[0])))
-        res = find_placement(dataclasses.replace(scene.problem, support=bool(getattr(a, "support", False))), full, seed=s)
+        res = find_placement(dataclasses.replace(scene.problem, support=support), full, seed=s)
         if res.found:
             o = teleport_and_settle(scene.world, scene.query, scene.anchor, scene.goal, res.delta, res.o_j,
                                     res.query_centroid)
@@ -192,7 +194,7 @@ def fig4(a):
     png = os.path.join(a.out, "fig4.png")
     fig.savefig(png, dpi=100)
     plt.close(fig)
-    out = {"scenes": n, "support": bool(getattr(a, "support", False)), "r_samples": float(rs), "p_samples": float(ps), "r_planned": float(rp), "p_planned": float(pp),
+    out = {"scenes": n, "support": support, "r_samples": float(rs), "p_samples": float(ps), "r_planned": float(rp), "p_planned": float(pp),
            "stable_found": found_stable / n, "stable_and_predicates": found_both / n, "plot": png,
            "paper": {"r_samples": -0.147, "p_samples": 0.161, "r_planned": -0.278, "p_planned": 0.006,
                      "stable_found": 0.95, "stable_and_predicates": 0.90}}

@@ -251,7 +251,7 @@ def pick_and_place(world, problem, result, ik, goal=None):
     chosen, blocked, arm_blocked, carry_blocked = None, 0, 0, 0
     others = problem.points[(lab != problem.query) & (lab > 0)]    # the other objects (0: counter, kitchen)
     anchor = problem.points[lab == problem.anchor]
-    seen = S.SeenScene.from_cloud(problem.points, lab, problem.query, problem.camera)
+    seen = S.SeenScene.from_cloud(problem.points, lab, problem.query, problem.camera, stand=support)
     foot, _ = S.footprint(cloud)
     for delta in by_margin(result.ranked(C.PLACE_TRIES), cloud, others, result.o_j, goal, anchor):
         # the planner's height is only as sharp as f; set the object's true bottom on the surface seen there

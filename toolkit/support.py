@@ -44,8 +44,9 @@ class SeenScene:
     camera: object         # sensing.Camera
 
     @staticmethod
-    def from_cloud(points, labels, query, camera, lo=C.SUPPORT_XY[0], hi=C.SUPPORT_XY[1]):
-        """The height map (over the xy square lo..hi) and the per-pixel nearest depth of a segmented cloud."""
+    def from_cloud(points, labels, query, camera, stand=None, lo=C.SUPPORT_XY[0], hi=C.SUPPORT_XY[1]):
+        """The height map (over the xy square lo..hi) and the per-pixel nearest depth of a segmented
+        cloud; stand: the query's standing_height() if already known."""
         pts = torch.as_tensor(np.asarray(points), dtype=torch.float32)
         is_q = torch.as_tensor(np.asarray(labels) == query)
         n = [int(np.ceil((h - l) / C.SUPPORT_CELL)) for l, h in zip(lo, hi)]
@@ -55,7 +56,8 @@ class SeenScene:
         rest, q = pts[~is_q], pts[is_q]
         seen._raise(rest, rest[:, 2])
         if len(q):                                                         # the surface it stood on
-            seen._raise(q, torch.full((len(q),), standing_height(points, labels, query)))
+            stand = standing_height(points, labels, query) if stand is None else stand
+            seen._raise(q, torch.full((len(q),), float(stand)))
         flat, z, ok = seen._pixels(rest)       # each point hides what is behind it; the query will have left,
         flat, z, pz = flat[ok], z[ok], rest[ok, 2]   # so what it hid is not known to be hidden by a taller thing
         seen.depth.view(-1).scatter_reduce_(0, flat, z, reduce="amin")
