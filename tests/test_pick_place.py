@@ -260,3 +260,20 @@ def test_table3_pools_its_trial_sets(tmp_path):
         runs = out["runs"][setting]
         assert len(runs) == 4 and sum(r["placed"] for r in runs) == pooled["placed"]
         assert {r["set"] for r in runs} == {0, 1} and all(isinstance(r["seed"], int) for r in runs)
+
+
+def test_goal_slack_allows_for_the_anchors_unseen_back():
+    """Table 3's juice carton "behind" a cookie box (scene 270301): the camera does not see the box's
+    back, so its cloud ends 1.1 cm short of it. A placement 4 mm behind the true back looks 1.5 cm clear
+    on the clouds; goal_slack, taking the far side C.HIDDEN_FAR further, gives it less than the margin."""
+    from toolkit.eval_planner import eval_scene
+    from toolkit.execute import goal_slack
+    sc = eval_scene(270301, query_name="juice_carton", reachable=True)
+    pts, lab = sc.obs.points, sc.obs.labels
+    anchor, query = pts[lab == sc.anchor], pts[lab == sc.query]
+    back = sc.world.object_vertices(sc.anchor)[:, 0].max()
+    assert back - anchor[:, 0].max() > 0.008                         # the unseen part of the back
+    placed = query + [back + 0.004 - query[:, 0].min(), 0.0, 0.0]    # truly 4 mm behind it
+    assert placed[:, 0].min() - anchor[:, 0].max() > C.PLACE_MARGIN   # on the bare clouds: room to spare
+    assert goal_slack(placed, anchor, ["behind"]) < C.PLACE_MARGIN
+    assert goal_slack(placed + [0.03, 0.0, 0.0], anchor, ["behind"]) > C.PLACE_MARGIN

@@ -133,6 +133,8 @@ PLACE_CLEAR = 3    # our choice: the hand at the standoff and release poses may 
 FRAME_EVERY = 25   # record a viewer frame every 25 physics steps (20 frames per simulated second)
 PLACE_TRIES = 10   # our choice: when the arm cannot reach the best placement (or would hit the scene), try the next best (up to 10)
 PLACE_MARGIN = 0.01  # our choice: placements 1 cm or more from the other objects' points are tried first
+HIDDEN_FAR = 0.013  # our choice: a cloud's box misses up to 1.3 cm of an object's far side (+x, away from the camera)
+                    # for 90% of objects (median 3 mm; measured ad hoc on 60 eval scenes, 301 objects)
 MARGIN_ABOVE = 0.005  # ... counting the points more than 5 mm above the placed object's bottom (not its support)
 CONTACT_PREDICATES = ("touching", "above", "below", "centered")  # goals whose placements may touch the anchor
 HEIGHT_STEP = 0.05  # our choice: where the carry height is out of reach, try 5 cm lower each time

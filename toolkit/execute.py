@@ -176,24 +176,29 @@ def clearance(placed, others):
 def goal_slack(placed, anchor, goal):
     """How far (m) the placed cloud's box clears the anchor cloud's box along each directional goal's
     axis (the ground-truth rule asks for a gap there), the smallest over the goal; inf if none is
-    directional. The boxes are the clouds', which miss the hidden faces."""
+    directional. The clouds' boxes miss the faces turned away from the camera (it looks along +x), so
+    each box's far side (+x) is taken C.HIDDEN_FAR further: "behind" must clear the anchor's unseen
+    back, "in front of" the query's."""
     lo_i, hi_i, lo_j, hi_j = placed.min(0), placed.max(0), anchor.min(0), anchor.max(0)
     gaps = {"left_of": lo_i[1] - hi_j[1], "right_of": lo_j[1] - hi_i[1],
-            "in_front_of": lo_j[0] - hi_i[0], "behind": lo_i[0] - hi_j[0]}
+            "in_front_of": lo_j[0] - (hi_i[0] + C.HIDDEN_FAR), "behind": lo_i[0] - (hi_j[0] + C.HIDDEN_FAR)}
     return min([float(gaps[p]) for p in goal if p in gaps], default=float("inf"))
 
 
 def by_margin(deltas, cloud, others, o_j, goal, anchor):
-    """The planner's placements, those keeping C.PLACE_MARGIN from the other objects, and with the goal
-    holding by that much on the clouds (goal_slack), first (each group in the planner's order). The
-    object shifts in the hand by up to ~1 cm as the fingers close, so a placement touching the anchor
-    can catch it on the way down, and one at the edge of "right of" can end past it. Goals that ask
-    for contact keep the order."""
+    """The planner's placements in three groups, each in the planner's order: first those keeping
+    C.PLACE_MARGIN from the other objects with the goal holding by that much on the clouds
+    (goal_slack); then those where only the goal holds by that much; then the rest. The object shifts
+    in the hand by up to ~1 cm as the fingers close, so a placement touching the anchor can catch it
+    on the way down, and one at the edge of "right of" can end past it; the second is the surer
+    failure, so the goal's slack counts first. Goals that ask for contact keep the order."""
     if any(p in C.CONTACT_PREDICATES for p in goal):
         return list(deltas)
     placed = [cloud @ M[:3, :3].T + M[:3, 3] for M in (placement_motion(d, cloud.mean(0), o_j) for d in deltas)]
-    far = [clearance(x, others) >= C.PLACE_MARGIN and goal_slack(x, anchor, goal) >= C.PLACE_MARGIN for x in placed]
-    return [d for d, ok in zip(deltas, far) if ok] + [d for d, ok in zip(deltas, far) if not ok]
+    slack = [goal_slack(x, anchor, goal) >= C.PLACE_MARGIN for x in placed]
+    clear = [clearance(x, others) >= C.PLACE_MARGIN for x in placed]
+    group = [0 if s and c else 1 if s else 2 for s, c in zip(slack, clear)]
+    return [d for g in (0, 1, 2) for d, k in zip(deltas, group) if k == g]
 
 
 def _run(world, q_traj, finger, ex, record=True):
