@@ -211,6 +211,12 @@ PAPER_T3 = {"table": {"plan": 0.95, "grasp": 0.75, "placement": 1.00},
             "table_with_box": {"plan": 0.75, "grasp": 0.56, "placement": 0.60}}
 
 
+def _metres(x):
+    """A distance for the JSON: rounded to 0.1 mm; None where there is none (inf: no other object, no
+    directional goal; nan: not placed)."""
+    return round(float(x), 4) if np.isfinite(x) else None
+
+
 def _rates(rows):
     grasped = [r for r in rows if r[2]]
     return {"plan": float(np.mean([r[1] for r in rows])), "grasp": float(np.mean([r[2] for r in rows])),
@@ -241,15 +247,19 @@ def table3(a):
                     try:
                         scene = eval_scene(seed, big_box=box, query_name=name, reachable=True)
                     except RuntimeError as e:
-                        rows.append((name, False, False, False, str(e), set_seed, seed))
+                        rows.append((name, False, False, False, str(e), set_seed, seed, {}))
                         continue
                     o = run(scene, rel, disc, ik, seed=seed)
-                    rows.append((name, o.planned, o.grasped, o.placed, o.reason, set_seed, seed))
+                    ex = o.execution
+                    detail = {} if ex is None or ex.rank < 0 else {     # the placement executed, for tracing failures
+                        "rank": ex.rank, "clearance_m": _metres(ex.clearance), "slack_m": _metres(ex.slack),
+                        "moved_m": _metres(ex.moved)}
+                    rows.append((name, o.planned, o.grasped, o.placed, o.reason, set_seed, seed, detail))
         out["settings"][setting] = _rates(rows)
         for set_seed in seeds:
             out["per_seed"].setdefault(str(set_seed), {})[setting] = _rates([r for r in rows if r[5] == set_seed])
         out["per_object"][setting] = {n: [list(r[1:4]) for r in rows if r[0] == n] for n in names}
-        out["runs"][setting] = [dict(zip(("object", "planned", "grasped", "placed", "reason", "set", "seed"), r))
+        out["runs"][setting] = [dict(zip(("object", "planned", "grasped", "placed", "reason", "set", "seed", "placement"), r))
                                 for r in rows]            # every trial, with the scene seed to rerun it
         reasons = {}
         for r in rows:

@@ -42,6 +42,9 @@ class Execution:
     frames: list = field(default_factory=list)      # qpos snapshots for the viewer
     moved: float = float("nan")                      # distance of the settled object from its planned pose
     goal_holds: bool = False
+    rank: int = -1                                   # the executed placement's place in the planner's ranking
+    clearance: float = float("nan")                  # its clearance from the other objects' points (m) ...
+    slack: float = float("nan")                      # ... and the goal's slack on the clouds (m), as by_margin saw them
 
 
 def placement_motion(delta, o_i, o_j):
@@ -258,7 +261,9 @@ def pick_and_place(world, problem, result, ik, goal=None):
     anchor = problem.points[lab == problem.anchor]
     seen = S.SeenScene.from_cloud(problem.points, lab, problem.query, problem.camera, stand=support)
     foot, _ = S.footprint(cloud)
-    for delta in by_margin(result.ranked(C.PLACE_TRIES), cloud, others, result.o_j, goal, anchor):
+    ranked = result.ranked(C.PLACE_TRIES)
+    for delta in by_margin(ranked, cloud, others, result.o_j, goal, anchor):
+        rank = next(k for k, d in enumerate(ranked) if d is delta)
         # the planner's height is only as sharp as f; set the object's true bottom on the surface seen there
         delta = S.on_surface(seen, delta, foot, cloud.mean(0), result.o_j, cloud[:, 2].min() - support)
         M = placement_motion(delta, cloud.mean(0), result.o_j)
@@ -282,6 +287,8 @@ def pick_and_place(world, problem, result, ik, goal=None):
                 arm_blocked += 1                        # ... or on the way home
                 continue
             chosen = (delta, M, g, q_pre, sol, lines, home_line)
+            placed = cloud @ M[:3, :3].T + M[:3, 3]
+            ex.rank, ex.clearance, ex.slack = rank, clearance(placed, others), goal_slack(placed, anchor, goal)
             break
         if chosen is not None:
             break
