@@ -150,7 +150,7 @@ def table1(a):
 
 
 def fig4(a):
-    from scipy.stats import pearsonr
+    from scipy.stats import pearsonr, spearmanr
     from tqdm import tqdm
     from .evaluate import load_models
     torch.set_num_threads(2)
@@ -183,6 +183,10 @@ def fig4(a):
     S, Pl = S[S[:, 0] < 0.5], Pl[Pl[:, 0] < 0.5]          # the paper drops outliers moved >= 0.5 m
     rs, ps = pearsonr(S[:, 0], S[:, 1]) if len(S) > 2 and S[:, 1].std() > 0 else (float("nan"), float("nan"))
     rp, pp = pearsonr(Pl[:, 0], Pl[:, 1]) if len(Pl) > 2 and Pl[:, 1].std() > 0 else (float("nan"), float("nan"))
+    # ours: Spearman's rank correlation too; Pearson's r on these is led by the few poses that moved
+    # centimetres, among hundreds that moved millimetres
+    ranks = {k: float(spearmanr(X[:, 0], X[:, 1])[0]) if len(X) > 2 and X[:, 1].std() > 0 else float("nan")
+             for k, X in (("samples", S), ("planned", Pl))}
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -196,6 +200,8 @@ def fig4(a):
     plt.close(fig)
     out = {"scenes": n, "support": support, "r_samples": float(rs), "p_samples": float(ps), "r_planned": float(rp), "p_planned": float(pp),
            "stable_found": found_stable / n, "stable_and_predicates": found_both / n, "plot": png,
+           "spearman_samples": ranks["samples"], "spearman_planned": ranks["planned"],
+           "fell": int(np.sum(np.array(planned).reshape(-1, 2)[:, 0] >= 0.5)), "planned_n": len(planned),
            "paper": {"r_samples": -0.147, "p_samples": 0.161, "r_planned": -0.278, "p_planned": 0.006,
                      "stable_found": 0.95, "stable_and_predicates": 0.90}}
     if a.json:
@@ -203,6 +209,8 @@ def fig4(a):
         return
     print(f"Figure 4 on {n} scenes: r_samples {rs:.3f} (p {ps:.3g}) [paper -0.147, p 0.161]; "
           f"r_planned {rp:.3f} (p {pp:.3g}) [paper -0.278, p 0.006]")
+    print(f"Spearman's rank correlation: samples {ranks['samples']:.3f}, planned {ranks['planned']:.3f}; "
+          f"{out['fell']} of {len(planned)} planned poses moved 0.5 m or more (left out, as the paper does)")
     print(f"stable pose found in {100 * found_stable / n:.0f}% [95], and predicates too in {100 * found_both / n:.0f}% [90]")
     print(f"scatter plot: {png}")
 
