@@ -277,3 +277,20 @@ def test_goal_slack_allows_for_the_anchors_unseen_back():
     assert placed[:, 0].min() - anchor[:, 0].max() > C.PLACE_MARGIN   # on the bare clouds: room to spare
     assert goal_slack(placed, anchor, ["behind"]) < C.PLACE_MARGIN
     assert goal_slack(placed + [0.03, 0.0, 0.0], anchor, ["behind"]) > C.PLACE_MARGIN
+
+
+def test_placements_short_of_the_margin_go_largest_slack_first():
+    """by_margin: of two placements whose goal lacks its margin, the one nearer to holding it (slack
+    -0.5 cm) is tried before the planner's first (-3 cm): Table 3's pitcher 170702 ended wrong from
+    the planner's first, and was placed from its second."""
+    from toolkit.execute import by_margin, goal_slack
+    g = np.random.default_rng(3)
+    cloud = g.uniform(-0.02, 0.02, (200, 3)) + [0.5, 0.3, 0.05]
+    anchor = g.uniform(-0.03, 0.03, (300, 3)) + [0.5, 0.0, 0.05]
+    o_j = anchor.mean(0)
+    worse, nearer = np.array([0.0, 0.02, 0.0, 0.0]), np.array([0.0, 0.045, 0.0, 0.0])
+    for d, want in ((worse, -0.03), (nearer, -0.005)):
+        x = cloud - cloud.mean(0) + o_j + d[:3]
+        assert abs(goal_slack(x, anchor, ["left_of"]) - want) < 0.003
+    assert [tuple(d) for d in by_margin([worse, nearer], cloud, anchor, o_j, ["left_of"], anchor)] == \
+        [tuple(nearer), tuple(worse)]

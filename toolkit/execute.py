@@ -189,19 +189,21 @@ def goal_slack(placed, anchor, goal):
 
 
 def by_margin(deltas, cloud, others, o_j, goal, anchor):
-    """The planner's placements in three groups, each in the planner's order: first those keeping
-    C.PLACE_MARGIN from the other objects with the goal holding by that much on the clouds
-    (goal_slack); then those where only the goal holds by that much; then the rest. The object shifts
-    in the hand by up to ~1 cm as the fingers close, so a placement touching the anchor can catch it
-    on the way down, and one at the edge of "right of" can end past it; the second is the surer
-    failure, so the goal's slack counts first. Goals that ask for contact keep the order."""
+    """The planner's placements in three groups: first those keeping C.PLACE_MARGIN from the other
+    objects with the goal holding by that much on the clouds (goal_slack); then those where only the
+    goal holds by that much (both in the planner's order); then the rest, the largest slack first.
+    The object shifts in the hand by up to ~1 cm as the fingers close, so a placement touching the
+    anchor can catch it on the way down, and one at the edge of "right of" can end past it; the
+    second is the surer failure, so the goal's slack counts first. Goals that ask for contact keep
+    the order."""
     if any(p in C.CONTACT_PREDICATES for p in goal):
         return list(deltas)
     placed = [cloud @ M[:3, :3].T + M[:3, 3] for M in (placement_motion(d, cloud.mean(0), o_j) for d in deltas)]
-    slack = [goal_slack(x, anchor, goal) >= C.PLACE_MARGIN for x in placed]
+    slack = [goal_slack(x, anchor, goal) for x in placed]
     clear = [clearance(x, others) >= C.PLACE_MARGIN for x in placed]
-    group = [0 if s and c else 1 if s else 2 for s, c in zip(slack, clear)]
-    return [d for g in (0, 1, 2) for d, k in zip(deltas, group) if k == g]
+    group = [0 if s >= C.PLACE_MARGIN and c else 1 if s >= C.PLACE_MARGIN else 2 for s, c in zip(slack, clear)]
+    rest = sorted((k for k, g in enumerate(group) if g == 2), key=lambda k: -slack[k])
+    return [d for g in (0, 1) for d, k in zip(deltas, group) if k == g] + [deltas[k] for k in rest]
 
 
 def _run(world, q_traj, finger, ex, record=True):
