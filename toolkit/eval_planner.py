@@ -180,6 +180,7 @@ def fig4(a):
     os.makedirs(a.out, exist_ok=True)
     with open(os.path.join(a.out, "fig4_points.json"), "w") as fh:       # every point, outliers included
         json.dump({"columns": ["moved_m", "realism"], "samples": S.tolist(), "planned": Pl.tolist()}, fh)
+    fell = int(np.sum(Pl[:, 0] >= 0.5))
     S, Pl = S[S[:, 0] < 0.5], Pl[Pl[:, 0] < 0.5]          # the paper drops outliers moved >= 0.5 m
     rs, ps = pearsonr(S[:, 0], S[:, 1]) if len(S) > 2 and S[:, 1].std() > 0 else (float("nan"), float("nan"))
     rp, pp = pearsonr(Pl[:, 0], Pl[:, 1]) if len(Pl) > 2 and Pl[:, 1].std() > 0 else (float("nan"), float("nan"))
@@ -201,7 +202,7 @@ def fig4(a):
     out = {"scenes": n, "support": support, "r_samples": float(rs), "p_samples": float(ps), "r_planned": float(rp), "p_planned": float(pp),
            "stable_found": found_stable / n, "stable_and_predicates": found_both / n, "plot": png,
            "spearman_samples": ranks["samples"], "spearman_planned": ranks["planned"],
-           "fell": int(np.sum(np.array(planned).reshape(-1, 2)[:, 0] >= 0.5)), "planned_n": len(planned),
+           "fell": fell, "planned_n": len(planned),
            "paper": {"r_samples": -0.147, "p_samples": 0.161, "r_planned": -0.278, "p_planned": 0.006,
                      "stable_found": 0.95, "stable_and_predicates": 0.90}}
     if a.json:
