@@ -31,8 +31,7 @@ from toolkit import config as C, eval_planner as E, evaluate, grasp as G, parts,
 from toolkit.execute import pick_and_place
 from toolkit.ik import IK
 from toolkit.lesson import Lesson
-from toolkit.planner import find_placement, make_context
-from toolkit.transform import place
+from toolkit.planner import find_placement, make_context, placed_footprint
 
 with Lesson("10_pick_and_place", __doc__) as L:
     rel, disc = evaluate.load_models()
@@ -57,8 +56,7 @@ with Lesson("10_pick_and_place", __doc__) as L:
         # which of the prior's first samples would the seen scene hold up?  (green: yes, red: no)
         ctx = make_context(prob, L.args.seed)
         first = result.iterations[0].samples
-        inner, ring = (place(f, ctx.o_j, torch.as_tensor(first), o_i=ctx.query.mean(0)) for f in ctx.footprint)
-        held = support.supported(ctx.support, inner, ring).numpy()       # the footprint and the ring around it
+        held = support.supported(ctx.support, *placed_footprint(ctx, torch.as_tensor(first))).numpy()  # footprint and ring
         centres = ctx.o_j.numpy() + first[:, :3]
         L.viewer.step(f"support check: {held.sum()} of {len(held)} first samples held up by the seen scene (green)")
         L.viewer.points("support/held", centres[held], np.tile([0.1, 0.8, 0.2], (int(held.sum()), 1)), 0.012)

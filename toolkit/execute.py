@@ -44,7 +44,7 @@ class Execution:
     goal_holds: bool = False
     rank: int = -1                                   # the executed placement's place in the planner's ranking
     clearance: float = float("nan")                  # its clearance from the other objects' points (m) ...
-    slack: float = float("nan")                      # ... and the goal's slack on the clouds (m), as by_margin saw them
+    slack: float = float("nan")                      # ... and the goal's slack on the clouds (m), at its executed height
 
 
 def placement_motion(delta, o_i, o_j):

@@ -114,6 +114,12 @@ def make_context(problem, seed=0, like=None):
                    problem.reach, seen, foot)
 
 
+def placed_footprint(ctx, delta):
+    """The query's footprint and the ring around it (ctx.footprint) moved by each delta, as
+    x_i (+) delta moves the query: (B, F, 3), (B, R, 3)."""
+    return tuple(place(f, ctx.o_j, delta, o_i=ctx.query.mean(0)) for f in ctx.footprint)
+
+
 def score(ctx, parts, delta, camera):
     """Eqs. 1, 3-5 for a batch of deltas, in one batched call of each model."""
     moved = place(ctx.query, ctx.o_j, delta)                           # (B, N, 3)
@@ -126,8 +132,7 @@ def score(ctx, parts, delta, camera):
     if ctx.reach is not None:                                          # for execution: within the arm's reach
         feasible &= moved.mean(1)[:, :2].norm(dim=1) < ctx.reach
     if ctx.support is not None:                                        # ... and held up by what the camera saw
-        inner, ring = (place(f, ctx.o_j, delta, o_i=ctx.query.mean(0)) for f in ctx.footprint)
-        feasible &= support.supported(ctx.support, inner, ring)
+        feasible &= support.supported(ctx.support, *placed_footprint(ctx, delta))
     cost = parts.lambda_f * (1 - f).abs() + parts.lambda_rho * (rho[:, ctx.goal_idx] - 1).norm(dim=1)
     return moved, f, goal_p, feasible, cost
 

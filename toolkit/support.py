@@ -161,6 +161,7 @@ def supported(seen, moved, ring=None, tol=C.SUPPORT_TOL, below=C.SUPPORT_BELOW, 
         bad = torch.maximum(bad, (~r_hit & ~r_sup & ~r_hidden).float().mean(1))
     return (hit.float().mean(1) <= hits) & (sup.float().mean(1) >= min_support) & (bad <= overhang) & over
 
+
 def standing_height(points, labels, query):
     """The height of the surface the query stands on.  A nearer object can hide the query's lowest
     part from the camera, so its seen bottom may lie well above that surface (a juice carton's 5 cm).
@@ -185,6 +186,7 @@ def standing_height(points, labels, query):
     counts, edges = np.histogram(floor, bins=np.arange(b - C.MAX_HIDDEN, b + 0.0101, 0.005))
     k = int(np.argmax(counts))
     return min(b, float(np.median(floor[(floor >= edges[k]) & (floor <= edges[k + 1])])))
+
 
 def on_surface(seen, delta, foot, o_i, o_j, hidden, tol=C.SUPPORT_TOL, below=C.SUPPORT_BELOW):
     """delta (which moves a cloud of centroid o_i whose footprint() is `foot`) with its height
