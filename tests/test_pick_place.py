@@ -294,3 +294,20 @@ def test_placements_short_of_the_margin_go_largest_slack_first():
         assert abs(goal_slack(x, anchor, ["left_of"]) - want) < 0.003
     assert [tuple(d) for d in by_margin([worse, nearer], cloud, anchor, o_j, ["left_of"], anchor)] == \
         [tuple(nearer), tuple(worse)]
+
+
+def test_a_side_grasped_can_behind_a_tall_pitcher_is_placed_turned(ik):
+    """Table 3's parmesan can "behind" a pitcher (scene 370500): every grasp of the can is from the
+    side, and at each placement as planned that keeps its margins the hand would come down on the
+    pitcher. Turned 90 degrees, the hand comes in from the side; the goal still holds with its margin
+    on the clouds, and the can is placed (session 9 executed a placement 1.7 mm from a mug instead)."""
+    import dataclasses
+    from toolkit import evaluate, parts
+    from toolkit.eval_planner import eval_scene
+    from toolkit.planner import find_placement
+    sc = eval_scene(370500, query_name="parmesan_can", reachable=True)
+    prob = dataclasses.replace(sc.problem, reach=C.REACH, support=True)
+    res = find_placement(prob, parts.preset("full_lf100", *evaluate.load_models()), seed=370500, budget=None)
+    ex = pick_and_place(sc.world, prob, res, ik)
+    assert ex.grasp.kind == "side" and abs(ex.turn) > 0.5
+    assert ex.grasped and ex.goal_holds and ex.placed               # judged in MuJoCo after settling

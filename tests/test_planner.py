@@ -46,7 +46,7 @@ def test_out_of_view_goal_returns_none_with_reason(models, scene):
     rel, disc = models
     p = parts.preset("no_discriminator", rel, disc)
     p.sampler = FarAway()
-    res = find_placement(scene.problem, p, seed=0, budget=300)     # a loaded machine must not hit the budget
+    res = find_placement(scene.problem, p, seed=0, budget=None)    # draws only: a loaded machine plans the same
     assert res.delta is None and res.reason == "no feasible sample"
     assert res.iterations and not res.iterations[0].feasible.any()
 
@@ -61,12 +61,18 @@ def test_unknown_predicate_is_a_clear_error(models, scene):
 
 def test_same_seed_same_plan(models, scene):
     # no time budget in play: the budget is the one thing that makes a plan depend on the machine's speed
-    a = find_placement(scene.problem, parts.preset("full_lf100", *models), seed=3, budget=300)
-    b = find_placement(scene.problem, parts.preset("full_lf100", *models), seed=3, budget=300)
+    a = find_placement(scene.problem, parts.preset("full_lf100", *models), seed=3, budget=None)
+    b = find_placement(scene.problem, parts.preset("full_lf100", *models), seed=3, budget=None)
     assert a.reason == b.reason
     if a.found:
         assert np.array_equal(a.delta, b.delta)
     assert all(np.array_equal(x.samples, y.samples) for x, y in zip(a.iterations, b.iterations))
+
+
+def test_spent_time_budget_returns_none_with_reason(models, scene):
+    # the clock budget (plan, demo) stops before the first draw when it is already spent
+    res = find_placement(scene.problem, parts.preset("full_lf100", *models), seed=0, budget=0.0)
+    assert res.delta is None and res.reason == "time budget spent" and not res.iterations
 
 
 @pytest.mark.parametrize("name", parts.PRESETS + parts.EXTRA_PRESETS)
@@ -97,7 +103,7 @@ def test_plan_on_simple_scene_holds_after_physics(models):
 
 
 def test_ranked_placements_start_with_the_best_and_are_feasible(models, scene):
-    res = find_placement(scene.problem, parts.preset("full_lf100", *models), seed=1, budget=300)
+    res = find_placement(scene.problem, parts.preset("full_lf100", *models), seed=1, budget=None)
     assert res.found
     ranked = res.ranked(5)
     assert np.array_equal(ranked[0], res.delta) and 1 <= len(ranked) <= 5
@@ -110,7 +116,7 @@ def test_reach_keeps_placements_near_the_robot(models, scene):
     import dataclasses
     reach = 0.72        # this scene's goal is "behind" an anchor 57 cm out: its unconstrained best lies at 73 cm
     prob = dataclasses.replace(scene.problem, reach=reach)
-    res = find_placement(prob, parts.preset("full_lf100", *models), seed=1, budget=300)
+    res = find_placement(prob, parts.preset("full_lf100", *models), seed=1, budget=None)
     assert any(it.feasible.any() for it in res.iterations)
     for it in res.iterations:                       # the placed centroid is o_j + delta_xyz
         assert np.all(np.linalg.norm((res.o_j + it.samples[it.feasible, :3])[:, :2], axis=1) < reach + 1e-4)

@@ -91,7 +91,7 @@ def test_the_planner_keeps_only_supported_placements(seen_scene):
     from toolkit.transform import place
     scene = E.eval_scene(4, big_box=True)
     prob = dataclasses.replace(scene.problem, support=True)
-    res = find_placement(prob, parts.preset("full_lf100", *evaluate.load_models()), seed=0, budget=300)
+    res = find_placement(prob, parts.preset("full_lf100", *evaluate.load_models()), seed=0, budget=None)
     ctx = make_context(prob, 0)
     for it in res.iterations:
         ok = it.feasible

@@ -94,6 +94,8 @@ EPS_F = 0.5                 # our choice: realism threshold
 EPS_RHO = 0.8               # our choice: predicate threshold (0.8 beat 0.5 on 40 validation scenes, eval seed 1)
 LAMBDA_RHO = 1.0            # our choice (paper varies lambda_f in {0, 1, 100})
 TIME_BUDGET = 2.0 if QUICK else 5.0   # our choice: seconds per plan (shorter in quick mode)
+EVAL_BUDGET = None          # our choice: evaluations stop a plan by its draws (MAX_DRAWS), not by the clock,
+                            # so their figures do not depend on what else the machine runs
 MAX_DRAWS = 20              # our choice: rejection-sampling rounds per iteration
 RESCORE_DRAWS = 8           # our choice: the N_elite best are scored again in 8 fresh contexts, best mean wins
 JUDGE_DRAWS = 8             # our choice: evaluations judge realism by f's mean over 8 fresh contexts
@@ -132,6 +134,8 @@ ARM_MARGIN = 0.01  # our choice: scene points within 1 cm of an arm link count a
 PLACE_CLEAR = 3    # our choice: the hand at the standoff and release poses may hold at most 3 scene points (noise)
 FRAME_EVERY = 25   # record a viewer frame every 25 physics steps (20 frames per simulated second)
 PLACE_TRIES = 10   # our choice: when the arm cannot reach the best placement (or would hit the scene), try the next best (up to 10)
+PLACE_TURNS = (1.5708, -1.5708, 0.7854, -0.7854)  # our choice: where no placement is reachable as planned, try it
+                    # turned +-90 and +-45 degrees (the hand turns with the object, so it comes in from another side)
 PLACE_MARGIN = 0.01  # our choice: placements 1 cm or more from the other objects' points are tried first
 HIDDEN_FAR = 0.013  # our choice: a cloud's box misses up to 1.3 cm of an object's far side (+x, away from the camera)
                     # for 90% of objects (median 3 mm; measured ad hoc on 60 eval scenes, 301 objects)

@@ -122,7 +122,7 @@ def table1(a):
         scene = eval_scene(a.seed * 100_000 + s)
         problem = dataclasses.replace(scene.problem, support=support)
         for p in names:
-            res = find_placement(problem, parts.preset(p, rel, disc), seed=s)
+            res = find_placement(problem, parts.preset(p, rel, disc), seed=s, budget=C.EVAL_BUDGET)
             rows[p].append(judge(scene, res, rel, disc))
             times[p].append(res.seconds)
     keys = ("found_predicates", "found_realistic", "successful", "stable")     # the paper's four columns
@@ -169,7 +169,7 @@ def fig4(a):
         o = teleport_and_settle(scene.world, scene.query, scene.anchor, scene.goal, delta[0].numpy(),
                                 ctx.o_j.numpy(), ctx.query.mean(0).numpy())
         samples.append((o.moved, float(f[0])))
-        res = find_placement(dataclasses.replace(scene.problem, support=support), full, seed=s)
+        res = find_placement(dataclasses.replace(scene.problem, support=support), full, seed=s, budget=C.EVAL_BUDGET)
         if res.found:
             o = teleport_and_settle(scene.world, scene.query, scene.anchor, scene.goal, res.delta, res.o_j,
                                     res.query_centroid)
@@ -258,7 +258,7 @@ def table3(a):
                     except RuntimeError as e:
                         rows.append((name, False, False, False, str(e), set_seed, seed, {}))
                         continue
-                    o = run(scene, rel, disc, ik, seed=seed)
+                    o = run(scene, rel, disc, ik, seed=seed, budget=C.EVAL_BUDGET)
                     ex = o.execution
                     detail = {} if ex is None or ex.rank < 0 else {     # the placement executed, for tracing failures
                         "rank": ex.rank, "clearance_m": _metres(ex.clearance), "slack_m": _metres(ex.slack),

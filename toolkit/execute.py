@@ -14,10 +14,12 @@ Placements that keep a margin from the other objects are tried first (the grasp 
 each lowered or raised so that the object's true bottom rests on the surface seen under it
 (support.py: the camera may not see an object's lowest part).
 """
+import itertools
 from dataclasses import dataclass, field
 
 import mujoco
 import numpy as np
+import torch
 from scipy.spatial import cKDTree
 
 from . import config as C
@@ -45,6 +47,7 @@ class Execution:
     rank: int = -1                                   # the executed placement's place in the planner's ranking
     clearance: float = float("nan")                  # its clearance from the other objects' points (m) ...
     slack: float = float("nan")                      # ... and the goal's slack on the clouds (m), at its executed height
+    turn: float = 0.0                                # how far (rad) it was turned from the planned yaw (turned_placements)
 
 
 def placement_motion(delta, o_i, o_j):
@@ -176,34 +179,66 @@ def clearance(placed, others):
     return float(cKDTree(others[:, :2]).query(placed[:, :2], k=1)[0].min())
 
 
-def goal_slack(placed, anchor, goal):
+def goal_slack(placed, anchor, goal, grow=0.0):
     """How far (m) the placed cloud's box clears the anchor cloud's box along each directional goal's
     axis (the ground-truth rule asks for a gap there), the smallest over the goal; inf if none is
     directional. The clouds' boxes miss the faces turned away from the camera (it looks along +x), so
     each box's far side (+x) is taken C.HIDDEN_FAR further: "behind" must clear the anchor's unseen
-    back, "in front of" the query's."""
-    lo_i, hi_i, lo_j, hi_j = placed.min(0), placed.max(0), anchor.min(0), anchor.max(0)
+    back, "in front of" the query's. grow: the placed box is taken this much wider on every side
+    (a turned object's unseen side may face any way)."""
+    lo_i, hi_i, lo_j, hi_j = placed.min(0) - grow, placed.max(0) + grow, anchor.min(0), anchor.max(0)
     gaps = {"left_of": lo_i[1] - hi_j[1], "right_of": lo_j[1] - hi_i[1],
             "in_front_of": lo_j[0] - (hi_i[0] + C.HIDDEN_FAR), "behind": lo_i[0] - (hi_j[0] + C.HIDDEN_FAR)}
     return min([float(gaps[p]) for p in goal if p in gaps], default=float("inf"))
 
 
-def by_margin(deltas, cloud, others, o_j, goal, anchor):
+def by_margin(deltas, cloud, others, o_j, goal, anchor, split=False):
     """The planner's placements in three groups: first those keeping C.PLACE_MARGIN from the other
     objects with the goal holding by that much on the clouds (goal_slack); then those where only the
     goal holds by that much (both in the planner's order); then the rest, the largest slack first.
     The object shifts in the hand by up to ~1 cm as the fingers close, so a placement touching the
     anchor can catch it on the way down, and one at the edge of "right of" can end past it; the
     second is the surer failure, so the goal's slack counts first. Goals that ask for contact keep
-    the order."""
+    the order. split: return the three groups instead of one list."""
     if any(p in C.CONTACT_PREDICATES for p in goal):
-        return list(deltas)
+        return (list(deltas), [], []) if split else list(deltas)
     placed = [cloud @ M[:3, :3].T + M[:3, 3] for M in (placement_motion(d, cloud.mean(0), o_j) for d in deltas)]
     slack = [goal_slack(x, anchor, goal) for x in placed]
     clear = [clearance(x, others) >= C.PLACE_MARGIN for x in placed]
     group = [0 if s >= C.PLACE_MARGIN and c else 1 if s >= C.PLACE_MARGIN else 2 for s, c in zip(slack, clear)]
     rest = sorted((k for k, g in enumerate(group) if g == 2), key=lambda k: -slack[k])
-    return [d for g in (0, 1) for d, k in zip(deltas, group) if k == g] + [deltas[k] for k in rest]
+    groups = [[d for d, k in zip(deltas, group) if k == g] for g in (0, 1)] + [[deltas[k] for k in rest]]
+    return groups if split else [d for g in groups for d in g]
+
+
+def turned(delta, angle):
+    """delta with the object turned `angle` (rad) further about its vertical axis."""
+    out = np.array(delta, dtype=float)
+    out[3] = np.arctan2(np.sin(out[3] + angle), np.cos(out[3] + angle))
+    return out
+
+
+def turned_placements(deltas, cloud, others, o_j, goal, anchor, seen, foot, ring, hidden):
+    """Yields (delta, k, angle): the planner's placements (k: rank) turned by each of C.PLACE_TURNS,
+    set on the surface seen there, that still hold a directional goal with C.PLACE_MARGIN to spare,
+    keep that margin from the other objects and stand on what the camera saw. The cloud is one view,
+    so its unseen side (C.HIDDEN_FAR) is allowed for on every side. Tried when the hand or arm cannot
+    reach any placement as planned: a side grasp behind a tall object may reach it turned."""
+    from .transform import place
+    if any(p in C.CONTACT_PREDICATES for p in goal):
+        return
+    o_i, t = cloud.mean(0), (lambda a: torch.as_tensor(np.asarray(a), dtype=torch.float32))
+    for k, d in enumerate(deltas):
+        for angle in C.PLACE_TURNS:
+            dt = S.on_surface(seen, turned(d, angle), foot, o_i, o_j, hidden)
+            M = placement_motion(dt, o_i, o_j)
+            x = cloud @ M[:3, :3].T + M[:3, 3]
+            if goal_slack(x, anchor, goal, grow=C.HIDDEN_FAR) < C.PLACE_MARGIN or \
+                    clearance(x, others) < C.PLACE_MARGIN + C.HIDDEN_FAR:
+                continue
+            moved = [place(t(f), t(o_j), t(dt[None]), o_i=t(o_i)) for f in (foot, ring)]
+            if bool(S.supported(seen, *moved)[0]):
+                yield dt, k, angle
 
 
 def _run(world, q_traj, finger, ex, record=True):
@@ -262,12 +297,19 @@ def pick_and_place(world, problem, result, ik, goal=None):
     others = problem.points[(lab != problem.query) & (lab > 0)]    # the other objects (0: counter, kitchen)
     anchor = problem.points[lab == problem.anchor]
     seen = S.SeenScene.from_cloud(problem.points, lab, problem.query, problem.camera, stand=support)
-    foot, _ = S.footprint(cloud)
+    foot, ring = S.footprint(cloud)
+    hidden = cloud[:, 2].min() - support
     ranked = result.ranked(C.PLACE_TRIES)
-    for delta in by_margin(ranked, cloud, others, result.o_j, goal, anchor):
-        rank = next(k for k, d in enumerate(ranked) if d is delta)
-        # the planner's height is only as sharp as f; set the object's true bottom on the surface seen there
-        delta = S.on_surface(seen, delta, foot, cloud.mean(0), result.o_j, cloud[:, 2].min() - support)
+    rank_of = lambda d: next(k for k, x in enumerate(ranked) if x is d)
+    sure, close, rest = by_margin(ranked, cloud, others, result.o_j, goal, anchor, split=True)
+    # as planned where the goal and the clearance have their margins; else turned so that they still
+    # have them (lazily: only if none of the first is reachable); then the others as planned
+    order = itertools.chain(((d, rank_of(d), 0.0) for d in sure),
+                            turned_placements(ranked, cloud, others, result.o_j, goal, anchor, seen, foot, ring, hidden),
+                            ((d, rank_of(d), 0.0) for d in close + rest))
+    for delta, rank, turn in order:
+        if turn == 0.0:     # the planner's height is only as sharp as f; set the object's true bottom on the surface seen there
+            delta = S.on_surface(seen, delta, foot, cloud.mean(0), result.o_j, hidden)
         M = placement_motion(delta, cloud.mean(0), result.o_j)
         after = np.concatenate([scene, cloud @ M[:3, :3].T + M[:3, 3]])   # after the release the object stands there
         for g, q_pre, approach in grasps:
@@ -290,7 +332,7 @@ def pick_and_place(world, problem, result, ik, goal=None):
                 continue
             chosen = (delta, M, g, q_pre, sol, lines, home_line)
             placed = cloud @ M[:3, :3].T + M[:3, 3]
-            ex.rank, ex.clearance, ex.slack = rank, clearance(placed, others), goal_slack(placed, anchor, goal)
+            ex.rank, ex.turn, ex.clearance, ex.slack = rank, turn, clearance(placed, others), goal_slack(placed, anchor, goal)
             break
         if chosen is not None:
             break

@@ -24,8 +24,9 @@ class Outcome:
     execution: object = None
 
 
-def run(scene, rel, disc, ik, viewer=None, preset="full_lf100", seed=0):
-    """Plan and execute scene.goal for scene.query relative to scene.anchor; show each stage if a viewer is given."""
+def run(scene, rel, disc, ik, viewer=None, preset="full_lf100", seed=0, budget=C.TIME_BUDGET):
+    """Plan and execute scene.goal for scene.query relative to scene.anchor; show each stage if a viewer is
+    given. budget: the planner's, in seconds (None: by draws only, as the evaluations plan)."""
     from .execute import pick_and_place
     from .plan_cli import show_plan
     t0 = time.perf_counter()
@@ -37,7 +38,7 @@ def run(scene, rel, disc, ik, viewer=None, preset="full_lf100", seed=0):
         viewer.cloud("pipeline/cloud", problem.points[keep], problem.labels[keep], 0.005)
     # the arm must reach the placement, and what the camera saw must hold the object up there
     problem = dataclasses.replace(problem, reach=C.REACH, support=True)
-    result = find_placement(problem, parts.preset(preset, rel, disc), seed=seed)
+    result = find_placement(problem, parts.preset(preset, rel, disc), seed=seed, budget=budget)
     if viewer is not None:
         show_plan(viewer, problem, result, name="pipeline/plan")
     if not result.found:

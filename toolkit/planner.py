@@ -160,7 +160,8 @@ def rescore(problem, parts, deltas, seeds, like=None):
 def find_placement(problem, parts, seed=0, iters=C.N_ITERS, batch=C.BATCH, n_elite=C.N_ELITE,
                    budget=C.TIME_BUDGET, max_draws=C.MAX_DRAWS):
     """FINDPLACEMENT of Algorithm 1. Returns, of the N_elite lowest-cost feasible deltas seen, the one
-    with the lowest re-scored mean cost, or None with the reason."""
+    with the lowest re-scored mean cost, or None with the reason. budget: seconds, or None to stop
+    only on max_draws (rounds of rejection sampling), which makes the plan independent of the clock."""
     t0 = time.perf_counter()
     ctx = make_context(problem, seed)
     found, history, reason = False, [], "no feasible sample"
@@ -170,7 +171,7 @@ def find_placement(problem, parts, seed=0, iters=C.N_ITERS, batch=C.BATCH, n_eli
         rows = []
         n_ok = 0
         while n_ok < batch and draws < max_draws:
-            if time.perf_counter() - t0 > budget:
+            if budget is not None and time.perf_counter() - t0 > budget:
                 reason = reason if found else "time budget spent"
                 break
             draws += 1
