@@ -261,7 +261,8 @@ def table3(a):
                     o = run(scene, rel, disc, ik, seed=seed, budget=C.EVAL_BUDGET)
                     ex = o.execution
                     detail = {} if ex is None or ex.rank < 0 else {     # the placement executed, for tracing failures
-                        "rank": ex.rank, "clearance_m": _metres(ex.clearance), "slack_m": _metres(ex.slack),
+                        "rank": ex.rank, "turn_deg": round(float(np.degrees(ex.turn)), 1),
+                        "clearance_m": _metres(ex.clearance), "slack_m": _metres(ex.slack),
                         "moved_m": _metres(ex.moved)}
                     rows.append((name, o.planned, o.grasped, o.placed, o.reason, set_seed, seed, detail))
         out["settings"][setting] = _rates(rows)
