@@ -45,9 +45,9 @@ def run(scene, rel, disc, ik, viewer=None, preset="full_lf100", seed=0, budget=C
         return Outcome(False, False, False, f"planner: {result.reason}", time.perf_counter() - t0, result)
     ex = pick_and_place(world, problem, result, ik)
     if viewer is not None and ex.frames:
-        fallback = "" if np.allclose(ex.delta, result.delta) else \
-            "; the best placement was out of reach or blocked for the hand or arm, the next one used" + (
-                f" turned {np.degrees(ex.turn):+.0f} degrees" if ex.turn else "")
+        fallback = "" if ex.rank == 0 and not ex.turn else \
+            f"; the best placement was out of reach or blocked for the hand or arm, the planner's #{ex.rank + 1} used" + (
+                f", turned {np.degrees(ex.turn):+.0f} degrees" if ex.turn else "")
         viewer.step(f"pick and place ({ex.grasp.kind} grasp): {ex.reason}{fallback}")
         viewer.animate_world(world, ex.frames)
     ok = ex.planned
