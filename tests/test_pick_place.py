@@ -1,5 +1,6 @@
 import numpy as np
 import pytest
+from scipy.spatial import cKDTree
 
 from toolkit import config as C, ik as IKm, panda, trajectory
 from toolkit.execute import pick_and_place
@@ -234,6 +235,27 @@ def test_carried_object_must_clear_the_scene(ik):
     wall = T0[:3, 3] + np.array([0.10, 0.0, 0.0]) + np.random.default_rng(1).uniform(-0.01, 0.01, (50, 3))
     assert not carried_clear(ik, line, g, cube, wall)
     assert carried_clear(ik, line, g, cube, wall + np.array([0.0, 0.15, 0.0]))
+
+
+def test_an_edge_cutting_into_the_carried_object_is_a_hit(ik):
+    """carried_clear: the object's cloud is its surface. A 10 cm box seen as its faces (points 1 cm
+    apart) is held still while an edge runs through its middle, 5 cm from every face point: the
+    margin alone would pass it, the hull does not; the same edge 2 cm outside the box passes."""
+    from toolkit import grasp as G
+    from toolkit.execute import carried_clear
+    q0 = np.array(C.PANDA_HOME)
+    T0 = ik.fk(q0)
+    g = G.Grasp(T0, 0.08, "top", 1.0)
+    u = np.arange(-0.05, 0.0501, 0.01)
+    a, b = (x.ravel() for x in np.meshgrid(u, u))
+    h = np.full_like(a, 0.05)
+    faces = np.concatenate([np.c_[a, b, s * h] for s in (-1, 1)] + [np.c_[a, s * h, b] for s in (-1, 1)] +
+                           [np.c_[s * h, a, b] for s in (-1, 1)])
+    box = faces + T0[:3, 3]
+    edge = T0[:3, 3] + np.c_[np.linspace(-0.02, 0.02, 9), np.zeros(9), np.zeros(9)]
+    assert cKDTree(box).query(edge)[0].min() > C.CARRY_MARGIN
+    assert not carried_clear(ik, [q0], g, box, edge)
+    assert carried_clear(ik, [q0], g, box, edge + [0.0, 0.0, 0.07])
 
 
 def test_table3_pools_its_trial_sets(tmp_path):

@@ -86,17 +86,28 @@ def _heights(top, bottom, step=C.HEIGHT_STEP):
 
 def carried_clear(ik, qs, g, cloud, obstacles, margin=C.CARRY_MARGIN):
     """The object held by grasp g (its cloud as seen), carried along the joint path qs, keeps `margin`
-    from the obstacle points (an array, or a cKDTree of them built once for many calls) at every
-    configuration (a few points allowed for sensor noise)."""
+    from the obstacle points (an array, or a cKDTree of them built once for many calls) and holds none
+    inside its cloud's convex hull, at every configuration (a few points allowed for sensor noise).
+    The hull matters: the cloud is the object's surface, so an edge that cuts into the carried object
+    can lie more than `margin` from every point of it (Table 3's juice carton 70352 caught the large
+    box's top edge 8 mm deep and toppled)."""
+    from scipy.spatial import Delaunay
     tree = obstacles if isinstance(obstacles, cKDTree) else cKDTree(np.asarray(obstacles).reshape(-1, 3))
     if tree.n == 0:
         return True
     inv = np.linalg.inv(g.T)
     in_hand = cloud @ inv[:3, :3].T + inv[:3, 3]                      # the object in the TCP frame
+    hull, mid = Delaunay(in_hand), in_hand.mean(0)
+    radius = float(np.linalg.norm(in_hand - mid, axis=1).max())
     for q in qs:
         T = ik.fk(q)
         d, _ = tree.query(in_hand @ T[:3, :3].T + T[:3, 3], distance_upper_bound=margin)
-        if int(np.isfinite(d).sum()) > C.PLACE_CLEAR:
+        near = int(np.isfinite(d).sum())
+        close = tree.query_ball_point(T[:3, :3] @ mid + T[:3, 3], radius)   # obstacle points that may lie inside
+        if close:
+            local = (tree.data[close] - T[:3, 3]) @ T[:3, :3]                # into the TCP frame
+            near += int((hull.find_simplex(local) >= 0).sum())
+        if near > C.PLACE_CLEAR:
             return False
     return True
 
