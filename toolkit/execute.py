@@ -232,24 +232,29 @@ def turned(delta, angle):
 def turned_placements(deltas, cloud, others, o_j, goal, anchor, seen, foot, ring, hidden):
     """Yields (delta, k, angle): the planner's placements (k: rank) turned by each of C.PLACE_TURNS,
     set on the surface seen there, that still hold a directional goal with C.PLACE_MARGIN to spare,
-    keep that margin from the other objects and stand on what the camera saw. The cloud is one view,
-    so its unseen side (C.HIDDEN_FAR) is allowed for on every side. Tried when the hand or arm cannot
-    reach any placement as planned: a side grasp behind a tall object may reach it turned."""
+    keep that margin from the other objects and stand on what the camera saw (one batched support
+    check). The cloud is one view, so its unseen side (C.HIDDEN_FAR) is allowed for on every side.
+    Tried when the hand or arm cannot reach any placement as planned: a side grasp behind a tall
+    object may reach it turned. Nothing is computed until the first one is asked for."""
     from .transform import place
     if any(p in C.CONTACT_PREDICATES for p in goal):
         return
-    o_i, t = cloud.mean(0), (lambda a: torch.as_tensor(np.asarray(a), dtype=torch.float32))
+    o_i = cloud.mean(0)
+    rows = []
     for k, d in enumerate(deltas):
         for angle in C.PLACE_TURNS:
             dt = S.on_surface(seen, turned(d, angle), foot, o_i, o_j, hidden)
             M = placement_motion(dt, o_i, o_j)
             x = cloud @ M[:3, :3].T + M[:3, 3]
-            if goal_slack(x, anchor, goal, grow=C.HIDDEN_FAR) < C.PLACE_MARGIN or \
-                    clearance(x, others) < C.PLACE_MARGIN + C.HIDDEN_FAR:
-                continue
-            moved = [place(t(f), t(o_j), t(dt[None]), o_i=t(o_i)) for f in (foot, ring)]
-            if bool(S.supported(seen, *moved)[0]):
-                yield dt, k, angle
+            if goal_slack(x, anchor, goal, grow=C.HIDDEN_FAR) >= C.PLACE_MARGIN and \
+                    clearance(x, others) >= C.PLACE_MARGIN + C.HIDDEN_FAR:
+                rows.append((dt, k, angle))
+    if not rows:
+        return
+    t = lambda a: torch.as_tensor(np.asarray(a), dtype=torch.float32)
+    batch = t(np.stack([r[0] for r in rows]))
+    ok = S.supported(seen, *(place(t(f), t(o_j), batch, o_i=t(o_i)) for f in (foot, ring)))
+    yield from (r for r, good in zip(rows, ok.tolist()) if good)
 
 
 def _run(world, q_traj, finger, ex, record=True):
