@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 import torch
-from scipy.spatial import cKDTree
+from scipy.spatial import Delaunay, cKDTree
 
 from . import config as C
 from . import grasp as G
@@ -91,7 +91,6 @@ def carried_clear(ik, qs, g, cloud, obstacles, margin=C.CARRY_MARGIN):
     The hull matters: the cloud is the object's surface, so an edge that cuts into the carried object
     can lie more than `margin` from every point of it (Table 3's juice carton 70352 caught the large
     box's top edge 8 mm deep and toppled)."""
-    from scipy.spatial import Delaunay
     tree = obstacles if isinstance(obstacles, cKDTree) else cKDTree(np.asarray(obstacles).reshape(-1, 3))
     if tree.n == 0:
         return True
@@ -320,12 +319,12 @@ def pick_and_place(world, problem, result, ik, goal=None):
     sure, close, rest = by_margin(ranked, cloud, others, result.o_j, goal, anchor, split=True)
     # as planned where the goal and the clearance have their margins; else turned so that they still
     # have them (lazily: only if none of the first is reachable); then the others as planned
-    order = itertools.chain(((d, rank_of(d), 0.0) for d in sure),
+    # each set on the surface seen there: the planner's height is only as sharp as f (turned_placements does the same)
+    as_planned = lambda ds: ((S.on_surface(seen, d, foot, cloud.mean(0), result.o_j, hidden), rank_of(d), 0.0) for d in ds)
+    order = itertools.chain(as_planned(sure),
                             turned_placements(ranked, cloud, others, result.o_j, goal, anchor, seen, foot, ring, hidden),
-                            ((d, rank_of(d), 0.0) for d in close + rest))
+                            as_planned(close + rest))
     for delta, rank, turn in order:
-        if turn == 0.0:     # the planner's height is only as sharp as f; set the object's true bottom on the surface seen there
-            delta = S.on_surface(seen, delta, foot, cloud.mean(0), result.o_j, hidden)
         M = placement_motion(delta, cloud.mean(0), result.o_j)
         after = np.concatenate([scene, cloud @ M[:3, :3].T + M[:3, 3]])   # after the release the object stands there
         for g, q_pre, approach in grasps:
