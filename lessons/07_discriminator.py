@@ -3,13 +3,14 @@
 f looks at the 0.5 m region around a candidate centroid, with the query's points flagged,
 and says how realistic (stable) the placement looks.  We score a grid of placements of
 the query around the anchor (a realism map) and show what the shifted negatives of its
-training look like.
+training look like: the paper's (moved 2-15 cm in a random direction) and ours (moved just
+past the edge of what holds them up).
 """
 # %% setup
 import numpy as np
 import torch
 
-from toolkit import config as C, eval_planner as E, evaluate, parts
+from toolkit import config as C, eval_planner as E, evaluate, examples as X, parts
 from toolkit.lesson import Lesson
 from toolkit.planner import make_context
 from toolkit.transform import place
@@ -53,3 +54,20 @@ with Lesson("07_discriminator", __doc__) as L:
     L.say("scores: real " + f"{s_both[0]:.2f}; shifted " + ", ".join(f"{v:.2f}" for v in s_both[1:]))
     L.figure("f at the real placement", float(s_both[0]))
     L.figure("mean f of the shifted negatives", float(s_both[1:].mean()))
+
+    # %% ours: negatives moved just past the edge of their support (the counter's, the drawer's)
+    sc = X.Scene(None, None, {}, None, None,          # edge_shift needs only the query's hull and the kitchen
+                 hulls={scene.query: torch.as_tensor(scene.world.object_hull(scene.query), dtype=torch.float32)},
+                 drawer_open=scene.world.spec.drawer_open, big_box=scene.world.spec.big_box)
+    shifts = [X.edge_shift(sc, scene.query, ctx.gen) for _ in range(6)]
+    if shifts[0] is None:
+        L.say("the query stands on a stack, not on the kitchen: it has no edge negatives")
+    else:
+        edge = torch.stack([torch.cat([real[0, :3] + s, torch.zeros(1)]) for s in shifts])
+        s_edge = f(ctx, place(ctx.query, ctx.o_j, edge), edge).numpy()
+        L.viewer.step(f"six placements with the query's centre {100 * C.EDGE_PAST[0]:.1f}-{100 * C.EDGE_PAST[1]:.0f} cm past its support's edge")
+        moved = place(ctx.query, ctx.o_j, edge).numpy()
+        for k in range(len(edge)):
+            L.viewer.points(f"realism/edge/{k}", moved[k], np.tile(score_colors(s_edge[k:k + 1]), (moved.shape[1], 1)), 0.008)
+        L.say("scores past the edge: " + ", ".join(f"{v:.2f}" for v in s_edge))
+        L.figure("mean f past the edge", float(s_edge.mean()))

@@ -202,3 +202,32 @@ def test_moved_pairs_are_labelled_from_the_moved_hull(tiny_data):
     assert xi.shape == (8, C.OBJ_POINTS, 3) and rho.shape == (8, len(P.PREDICATES))
     assert mask[0, P.INDEX["near"]] == 0 and mask[0, P.INDEX["left_of"]] == 1
     assert (xi.mean(1)[:, :2].norm(dim=1) <= C.MOVED_RADIUS + 1e-4).all()   # within reach of the anchor
+
+
+def test_edge_negatives_carry_the_centre_just_past_the_support_edge(tiny_data):
+    """edge_shift: a 6 cm cube on the counter is moved horizontally until its centre is 0.5-4 cm
+    past the counter's edge or inside the large box's footprint; a cube on a stack gets none; the
+    discriminator batch uses the edge shift for the negatives flagged so."""
+    cube = torch.tensor([[x, y, z] for x in (0, .06) for y in (0, .06) for z in (0, .06)], dtype=torch.float32)
+    on_counter = cube + torch.tensor([C.COUNTER_X[1] - 0.1, 0.3, C.COUNTER_TOP_Z])
+    sc = X.Scene(torch.zeros(1, 3), torch.zeros(1, dtype=torch.long), {1: on_counter}, np.zeros((0, 2), int),
+                 np.zeros((0, 10), bool), hulls={1: on_counter}, big_box=True)
+    gen = torch.Generator().manual_seed(0)
+    (bx, by), (sx, sy, _) = C.BIG_BOX_XY, C.BIG_BOX_SIZE
+    for _ in range(50):
+        s = X.edge_shift(sc, 1, gen)
+        assert s is not None and s[2] == 0 and 0 < s[:2].norm() <= C.EDGE_MAX
+        x, y = (on_counter.mean(0)[:2] + s[:2]).tolist()
+        past = [C.COUNTER_X[0] - x, x - C.COUNTER_X[1], C.COUNTER_Y[0] - y, y - C.COUNTER_Y[1]]
+        in_box = [x - (bx - sx / 2), (bx + sx / 2) - x, y - (by - sy / 2), (by + sy / 2) - y]
+        lo, hi = C.EDGE_PAST[0] - 1e-5, C.EDGE_PAST[1] + 1e-5
+        crossed = [e for e in past if e > 0] if max(past) > 0 else ([min(in_box)] if min(in_box) > 0 else [])
+        assert crossed and any(lo <= e <= hi for e in crossed) and all(e >= lo for e in crossed), (x, y)
+    stacked = X.Scene(sc.points, sc.labels, {1: cube + torch.tensor([0.5, 0.0, 0.1])}, sc.pairs, sc.predicates,
+                      hulls={1: cube + torch.tensor([0.5, 0.0, 0.1])})
+    assert X.support_under(stacked, 1) is None and X.edge_shift(stacked, 1, gen) is None
+    sc = tiny_data[0]
+    k = next(k for k in sc.objects if X.support_under(sc, k) is not None)
+    neg = torch.ones(4, dtype=torch.bool)
+    q, reg = X.discriminator_batch([sc], [(0, k)] * 4, torch.Generator().manual_seed(1), neg, edge=neg)
+    assert q.shape == (4, C.OBJ_POINTS, 3) and reg.shape == (4, C.SCENE_POINTS_MODEL, 3)

@@ -29,10 +29,8 @@ def scene_record(world, obs, rng):
         obj_pts.append(x)
         obj_lab.append(np.full(len(x), k, np.int16))
     pairs = P.visible_pairs(obs.labels, world.n_objects)
-    hulls = []                                    # exact geometry, to label the query moved elsewhere
-    for k in range(1, world.n_objects + 1):       # (examples.moved_batch): convex hull vertices
-        p, R = world.object_pose(k)
-        hulls.append(world.spec.objects[k - 1].mesh.convex_hull.vertices @ R.T + p)
+    # exact geometry, to label the query moved elsewhere (examples.moved_batch): convex hull vertices
+    hulls = [world.object_hull(k) for k in range(1, world.n_objects + 1)]
     poses = np.array([np.r_[world.data.xpos[b], world.data.xquat[b]] for b in world.body_ids], np.float32)
     return {
         "points": obs.points[keep], "labels": obs.labels[keep].astype(np.int16),

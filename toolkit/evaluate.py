@@ -80,19 +80,34 @@ def relation_scores(model, scenes, n_examples=3000, seed=0, tuned=None):
 
 @torch.no_grad()
 def discriminator_auc(model, scenes, n=1000, seed=0):
-    """ROC AUC of f on n real placements of the held-out scenes against 2-15 cm shifted ones."""
+    """ROC AUC of f on n real placements of the held-out scenes against 2-15 cm shifted ones (the
+    paper's negatives), and (ours) against the same placements moved just past their support's
+    edge (`examples.edge_shift`; objects on a stack left out)."""
     from .metrics import roc_auc
     gen = torch.Generator().manual_seed(seed)
     idx = X.object_index(scenes)
     pick = torch.randint(len(idx), (n,), generator=gen)
     neg = torch.rand(n, generator=gen) < 0.5
-    scores = []
-    for s0 in range(0, n, 100):
-        q, reg = X.discriminator_batch(scenes, [idx[i] for i in pick[s0:s0 + 100]], gen, neg[s0:s0 + 100])
-        scores.append(torch.sigmoid(model(q, reg)).numpy())
-    scores = np.concatenate(scores)
+
+    def scores_of(negative, edge=None):
+        out = []
+        for s0 in range(0, n, 100):
+            sl = slice(s0, s0 + 100)
+            q, reg = X.discriminator_batch(scenes, [idx[i] for i in pick[sl]], gen, negative[sl],
+                                           None if edge is None else edge[sl])
+            out.append(torch.sigmoid(model(q, reg)).numpy())
+        return np.concatenate(out)
+
+    with torch.no_grad():
+        scores = scores_of(neg)
+        real = scores[~neg.numpy()]
+        has_edge = torch.tensor([X.support_under(scenes[s], k) is not None for s, k in (idx[i] for i in pick)])
+        edge_scores = scores_of(torch.ones(n, dtype=torch.bool), torch.ones(n, dtype=torch.bool))[has_edge.numpy()]
+    both = np.r_[real, edge_scores]
     return {"auc": roc_auc(scores, ~neg.numpy()), "examples": n,
-            "accuracy": float(((scores > C.EPS_F) == ~neg.numpy()).mean())}
+            "accuracy": float(((scores > C.EPS_F) == ~neg.numpy()).mean()),
+            "auc_edge": roc_auc(both, np.r_[np.ones(len(real), bool), np.zeros(len(edge_scores), bool)]),
+            "edge_examples": int(len(edge_scores)), "edge_rejected": float((edge_scores <= C.EPS_F).mean())}
 
 
 def model_metrics(name, model, test_dir):
@@ -143,6 +158,8 @@ def table2(a):
               f" all correct {100 * ac['learned_tuned']:.1f}%")
     d = out["discriminator"]
     print(f"discriminator ROC AUC {d['auc']:.3f} on {d['examples']} real vs 2-15 cm shifted placements")
+    print(f"  and (ours) {d['auc_edge']:.3f} against {d['edge_examples']} placements moved just past their support's edge"
+          f" ({100 * d['edge_rejected']:.0f}% of them at f <= {C.EPS_F})")
 
 
 def main(a):

@@ -19,6 +19,8 @@ class Scene:
     pairs: np.ndarray        # (P, 2)
     predicates: np.ndarray   # (P, 10) bool
     hulls: dict = None       # id -> (H, 3) convex hull vertices of the exact mesh (datasets from session 6 on)
+    drawer_open: bool = False
+    big_box: bool = False
 
 
 def to_scene(rec):
@@ -33,7 +35,8 @@ def to_scene(rec):
         hulls = {int(k): torch.from_numpy(np.ascontiguousarray(rec["hull_points"][rec["hull_labels"] == k], np.float32))
                  for k in np.unique(rec["hull_labels"])}
     return Scene(torch.from_numpy(rec["points"][keep]), torch.from_numpy(rec["labels"][keep].astype(np.int64)), objs,
-                 rec["pairs"].astype(int), rec["predicates"].astype(bool), hulls)
+                 rec["pairs"].astype(int), rec["predicates"].astype(bool), hulls,
+                 bool(rec.get("drawer_open", False)), bool(rec.get("big_box", False)))
 
 
 def relation_batch(scenes, index, gen):
@@ -98,10 +101,88 @@ def moved_batch(scenes, index, gen):
     return st(xi), st(xj), st(rho), MOVED_MASK.expand(len(index), -1)
 
 
-def discriminator_batch(scenes, index, gen, negative):
-    """index: list of (scene, object id); negative: (B,) bool, shift those by 2-15 cm in a random direction."""
+def supports(sc):
+    """The kitchen's flat supports in this scene, from its known geometry: (x0, x1, y0, y1, z) each,
+    and the large box's footprint (x0, x1, y0, y1), which is no support at the counter's level."""
+    from .kitchen import drawer_box
+    out = [(*C.COUNTER_X, *C.COUNTER_Y, C.COUNTER_TOP_Z)]
+    (bx, by), (sx, sy, sz) = C.BIG_BOX_XY, C.BIG_BOX_SIZE
+    box = (bx - sx / 2, bx + sx / 2, by - sy / 2, by + sy / 2) if sc.big_box else None
+    if box:
+        out.append((*box, C.COUNTER_TOP_Z + sz))
+    if sc.drawer_open:
+        (x0, x1), (y0, y1), (zf, _) = drawer_box(True)
+        out.append((x0, x1, y0, y1, zf))
+    return out, box
+
+
+def _exit(c, u, rect):
+    """How far along u (unit, 2D) the point c leaves the rectangle it is inside, and across which axis."""
+    return min((((rect[2 * a + 1] if u[a] > 0 else rect[2 * a]) - c[a]) / u[a], a) for a in (0, 1) if abs(u[a]) > 1e-9)
+
+
+def _entry(c, u, rect):
+    """How far along u the point c enters the rectangle (inf if it never does), and across which axis."""
+    lo, hi, axis = 0.0, float("inf"), 0
+    for a in (0, 1):
+        r0, r1 = rect[2 * a], rect[2 * a + 1]
+        if abs(u[a]) < 1e-9:
+            if not r0 <= c[a] <= r1:
+                return float("inf"), 0
+            continue
+        t0, t1 = sorted(((r0 - c[a]) / u[a], (r1 - c[a]) / u[a]))
+        if t0 > lo:
+            lo, axis = t0, a
+        hi = min(hi, t1)
+    return (lo, axis) if lo <= hi else (float("inf"), 0)
+
+
+def _outside(p, rect):
+    """How far the point p lies outside the rectangle along one axis (negative: inside, by so much)."""
+    return max(rect[0] - p[0], p[0] - rect[1], rect[2] - p[1], p[1] - rect[3])
+
+
+def support_under(sc, k):
+    """The kitchen support object k stands on and its centre (of its hull's box), or None (a stack)."""
+    h = None if sc.hulls is None else sc.hulls.get(k)
+    if h is None:
+        return None
+    c = ((h.min(0).values + h.max(0).values) / 2).tolist()
+    bottom = float(h[:, 2].min())
+    rects, _ = supports(sc)
+    under = [r for r in rects if abs(r[4] - bottom) < C.EDGE_LEVEL and r[0] <= c[0] <= r[1] and r[2] <= c[1] <= r[3]]
+    return (under[0], c) if under else None
+
+
+def edge_shift(sc, k, gen):
+    """Ours: a horizontal shift that carries object k's centre just past the edge of the kitchen
+    support it stands on (EDGE_PAST), or into the large box: it would tip or fall.  None when it
+    stands on no kitchen support (a stack), or no edge lies within EDGE_MAX in 32 directions."""
+    found = support_under(sc, k)
+    if found is None:
+        return None
+    rect, c = found
+    _, box = supports(sc)
+    for _ in range(32):
+        a = float(torch.rand(1, generator=gen)) * 2 * np.pi
+        u = (np.cos(a), np.sin(a))
+        t, axis = _exit(c, u, rect)
+        if box and rect[4] == C.COUNTER_TOP_Z:
+            t, axis = min((t, axis), _entry(c, u, box))
+        lo, hi = C.EDGE_PAST                            # past the edge, at right angles to it
+        d = t + (lo + (hi - lo) * float(torch.rand(1, generator=gen))) / abs(u[axis])
+        p = (c[0] + d * u[0], c[1] + d * u[1])
+        if d <= C.EDGE_MAX and max(_outside(p, rect), -_outside(p, box) if box else -1.0) >= lo - 1e-6:
+            return torch.tensor([d * u[0], d * u[1], 0.0], dtype=torch.float32)   # (a ray that clips a corner is not)
+    return None
+
+
+def discriminator_batch(scenes, index, gen, negative, edge=None):
+    """index: list of (scene, object id); negative: (B,) bool, shift those by 2-15 cm in a random
+    direction; edge: (B,) bool (ours), shift those negatives past their support's edge instead
+    (`edge_shift`; a random shift where it finds none)."""
     q, reg = [], []
-    for (s, k), neg in zip(index, negative):
+    for b, ((s, k), neg) in enumerate(zip(index, negative)):
         sc = scenes[s]
         x = resample(sc.objects[k], C.OBJ_POINTS, gen)
         shift = torch.zeros(3)
@@ -109,6 +190,9 @@ def discriminator_batch(scenes, index, gen, negative):
             u = torch.randn(3, generator=gen)
             lo, hi = C.NEG_SHIFT
             shift = u / u.norm() * (lo + (hi - lo) * torch.rand(1, generator=gen))
+            if edge is not None and edge[b]:
+                e = edge_shift(sc, k, gen)
+                shift = shift if e is None else e
         x = x + shift
         c = x.mean(0)
         rest = sc.points[sc.labels != k]

@@ -33,6 +33,8 @@ def add_arguments(p):
     p.add_argument("--threads", type=int, default=2)
     p.add_argument("--generate", type=int, default=0, help="first generate this many fresh training scenes")
     p.add_argument("--no-resume", action="store_true")
+    p.add_argument("--edge-share", type=float, default=C.EDGE_NEG_SHARE,
+                   help="discriminator: share of the negatives moved past their support's edge (ours; 0: the paper's only)")
 
 
 def _pos_weight(scenes):
@@ -70,7 +72,7 @@ def discriminator_loss(model, batch):
     return loss, {"bce": loss.item(), "acc": ((logits > 0).float() == y).float().mean().item()}
 
 
-def _batches(name, scenes, gen):
+def _batches(name, scenes, gen, edge_share=0.0):
     if name == "relation":
         # a share of each batch comes from the close pairs, where near, touching and centered are
         # decided; w = p_data / p_drawn is the importance weight that keeps the prior's NLL unbiased
@@ -94,7 +96,8 @@ def _batches(name, scenes, gen):
         while True:
             pick = torch.randint(len(idx), (C.TRAIN_BATCH,), generator=gen)
             neg = torch.rand(C.TRAIN_BATCH, generator=gen) < 0.5
-            q, reg = X.discriminator_batch(scenes, [idx[i] for i in pick], gen, neg)
+            edge = neg & (torch.rand(C.TRAIN_BATCH, generator=gen) < edge_share) if edge_share > 0 else None
+            q, reg = X.discriminator_batch(scenes, [idx[i] for i in pick], gen, neg, edge)
             yield q, reg, (~neg).float()          # 1 = a real placement, 0 = shifted
 
 
@@ -139,7 +142,8 @@ def train_one(name, a):
             start, history, before = st["step"], json.loads(st["history"]), float(st.get("seconds", 0.0))
             print(f"resuming {name} at step {start}", file=sys.stderr)
     pw = _pos_weight(scenes)
-    batches = _batches(name, scenes, gen)
+    edge_share = getattr(a, "edge_share", 0.0) if name == "discriminator" else 0.0
+    batches = _batches(name, scenes, gen, edge_share)
     model.train()
     bar = tqdm(range(start, steps), initial=start, total=steps, desc=f"train {name}", file=sys.stderr)
     running = {}
@@ -163,7 +167,7 @@ def train_one(name, a):
     bar.close()
     model.eval()
     metrics = {}
-    meta = {"model": name, "steps": steps, "batch": C.TRAIN_BATCH, "lr": C.TRAIN_LR, "seed": a.seed,
+    meta = {"model": name, "steps": steps, "edge_share": edge_share, "batch": C.TRAIN_BATCH, "lr": C.TRAIN_LR, "seed": a.seed,
             "data": {"dir": a.data, "scenes": len(scenes), **meta_data}, "train_seconds": round(before + time.time() - t0, 1),
             "code_version": __version__, "metrics": metrics,
             "config": {k: getattr(C, k) for k in ("OBJ_POINTS", "SCENE_POINTS_MODEL", "SCENE_RADIUS", "EMBED", "MDN_K")}}

@@ -49,6 +49,11 @@ class World:
         p, R = self.object_pose(k)
         return self.spec.objects[k - 1].mesh.vertices @ R.T + p
 
+    def object_hull(self, k):
+        """World-frame vertices of the convex hull of object k's exact mesh."""
+        p, R = self.object_pose(k)
+        return self.spec.objects[k - 1].mesh.convex_hull.vertices @ R.T + p
+
     def object_qpos_adr(self, k):
         j = self.model.body_jntadr[self.body_ids[k - 1]]
         return self.model.jnt_qposadr[j]
