@@ -71,3 +71,10 @@ with Lesson("07_discriminator", __doc__) as L:
             L.viewer.points(f"realism/edge/{k}", moved[k], np.tile(score_colors(s_edge[k:k + 1]), (moved.shape[1], 1)), 0.008)
         L.say("scores past the edge: " + ", ".join(f"{v:.2f}" for v in s_edge))
         L.figure("mean f past the edge", float(s_edge.mean()))
+        # the same placements, judged by a discriminator trained with such negatives too (ours:
+        # `train discriminator --edge-negatives`); swap it into the planner with parts.DiscriminatorScore
+        _, disc_edge = evaluate.load_models(discriminator="discriminator_edge.pt")
+        s_trained = parts.DiscriminatorScore(disc_edge)(ctx, place(ctx.query, ctx.o_j, edge), edge).numpy()
+        s_real = parts.DiscriminatorScore(disc_edge)(ctx, place(ctx.query, ctx.o_j, real), real).numpy()
+        L.say(f"trained with edge negatives: real {s_real[0]:.2f}; past the edge " + ", ".join(f"{v:.2f}" for v in s_trained))
+        L.figure("mean f past the edge, edge-trained discriminator", float(s_trained.mean()))

@@ -164,6 +164,10 @@ def test_shipped_checkpoints_reach_their_targets_on_a_small_held_out_set(held_ou
         assert r["f1"]["learned"][p] >= PAPER_T2["learned"][p], (p, r["f1"]["learned"][p])
     d = evaluate.discriminator_auc(disc, scenes, n=400)
     assert d["auc"] >= 0.95, d
+    _, disc_edge = evaluate.load_models(os.path.join(ROOT, "checkpoints"), "discriminator_edge.pt")
+    e = evaluate.discriminator_auc(disc_edge, scenes, n=400)       # trained with edge negatives too (ours)
+    assert e["auc"] >= 0.93 and e["auc_edge"] > d["auc_edge"] and e["edge_rejected"] > d["edge_rejected"], (d, e)
+    assert checkpoint.read(os.path.join(ROOT, "checkpoints", "discriminator_edge.pt"))["meta"]["edge_share"] == C.EDGE_NEG_SHARE
 
 
 def test_thresholds_are_the_best_on_their_own_scenes_and_table2_uses_them(held_out, tmp_path):

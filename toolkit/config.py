@@ -86,7 +86,8 @@ EMBED = 128                 # our choice: embedding size of e(x)
 GAP_CAP = 4.0               # our choice: p_rho's gap input (in units of NEAR_DIST) is capped at 4 (20 cm)
 MDN_K = 6                   # our choice: number of mixture components
 NEG_SHIFT = (0.02, 0.15)    # paper: negatives moved 2-15 cm
-EDGE_NEG_SHARE = 0.3        # our choice: this share of the negatives is moved past its support's edge instead
+EDGE_NEG_SHARE = 0.3        # our choice: with `train discriminator --edge-negatives`, this share of the negatives
+                            # is moved past its support's edge instead (checkpoints/discriminator_edge.pt)
 EDGE_PAST = (0.005, 0.04)   # ... its centre 0.5-4 cm past the edge (of the counter, the drawer, the large box's top)
 EDGE_MAX = 0.4              # ... where an edge lies within 40 cm (32 directions tried; else a paper negative)
 EDGE_LEVEL = 0.02           # ... an object stands on a support when its bottom is within 2 cm of its height

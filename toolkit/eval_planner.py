@@ -113,7 +113,7 @@ def table1(a):
     from .evaluate import load_models
     torch.set_num_threads(2)
     n = a.scenes or (5 if C.QUICK else 100)
-    rel, disc = load_models(a.checkpoints)
+    rel, disc = load_models(a.checkpoints, getattr(a, "discriminator", None))
     names = a.preset.split(",") if a.preset else list(parts.PRESETS)     # the paper's rows unless asked
     support = bool(getattr(a, "support", False))                          # --support: ours, not the paper's planner
     rows = {p: [] for p in names}
@@ -155,7 +155,7 @@ def fig4(a):
     from .evaluate import load_models
     torch.set_num_threads(2)
     n = a.scenes or (5 if C.QUICK else 100)
-    rel, disc = load_models(a.checkpoints)
+    rel, disc = load_models(a.checkpoints, getattr(a, "discriminator", None))
     full = parts.preset("full_lf100", rel, disc)
     support = bool(getattr(a, "support", False))                          # --support: ours, not the paper's planner
     samples, planned = [], []
@@ -241,7 +241,7 @@ def table3(a):
     from .ik import IK
     from .pipeline import run
     torch.set_num_threads(2)
-    rel, disc = load_models(a.checkpoints)
+    rel, disc = load_models(a.checkpoints, getattr(a, "discriminator", None))
     ik = IK()
     trials = 1 if C.QUICK else 3
     names = objects.HELD_OUT[:2] if C.QUICK else objects.HELD_OUT

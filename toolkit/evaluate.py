@@ -25,6 +25,8 @@ def add_arguments(p):
     p.add_argument("--json", action="store_true")
     p.add_argument("--data", default="data/test", help="held-out scenes (table2); generated with seed 2 if missing")
     p.add_argument("--checkpoints", default="checkpoints")
+    p.add_argument("--discriminator", default=None,
+                   help="another discriminator file (path or name in --checkpoints), e.g. discriminator_edge.pt")
     p.add_argument("--examples", type=int, default=3000)
     p.add_argument("--scenes", type=int, default=None, help="scenes for table1 / fig4")
     p.add_argument("--preset", default=None, help="table1: these presets (comma-separated) instead of the paper's five")
@@ -118,20 +120,25 @@ def model_metrics(name, model, test_dir):
     return discriminator_auc(model, scenes)
 
 
-def load_models(folder=None):
-    """The shipped relation/prior and discriminator (folder: $TOOLKIT_CHECKPOINTS or checkpoints/)."""
+def load_models(folder=None, discriminator=None):
+    """The shipped relation/prior and discriminator (folder: $TOOLKIT_CHECKPOINTS or checkpoints/);
+    discriminator: another discriminator file instead (a path, or a name in the folder), e.g.
+    "discriminator_edge.pt", trained with edge negatives too."""
     from . import checkpoint
     folder = folder or os.environ.get("TOOLKIT_CHECKPOINTS", "checkpoints")
     from .models import Discriminator, RelationPrior
     rel, _ = checkpoint.load(os.path.join(folder, "relation.pt"), RelationPrior())
-    disc, _ = checkpoint.load(os.path.join(folder, "discriminator.pt"), Discriminator())
+    path = os.path.join(folder, "discriminator.pt")
+    if discriminator:
+        path = discriminator if os.path.exists(discriminator) else os.path.join(folder, discriminator)
+    disc, _ = checkpoint.load(path, Discriminator())
     return rel, disc
 
 
 def table2(a):
     torch.set_num_threads(2)
     test = ensure_test_data(a.data)
-    rel, disc = load_models(a.checkpoints)
+    rel, disc = load_models(a.checkpoints, a.discriminator)
     from .thresholds import load as load_thresholds
     scenes = X.load_scenes(test)                                   # loaded once for both parts
     out = relation_scores(rel, scenes, a.examples, a.seed, tuned=load_thresholds(a.checkpoints))

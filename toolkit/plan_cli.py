@@ -15,6 +15,8 @@ def add_arguments(p):
     p.add_argument("--goal", default=None, help="comma-separated predicates, e.g. right_of or left_of,near")
     p.add_argument("--preset", default="full_lf100")
     p.add_argument("--checkpoints", default="checkpoints")
+    p.add_argument("--discriminator", default=None,
+                   help="another discriminator file (path or name in --checkpoints), e.g. discriminator_edge.pt")
     p.add_argument("--out", default="out/plan")
     p.add_argument("--save", default=None, help="save the sensed scene to this .npz")
     p.add_argument("--json", action="store_true")
@@ -54,7 +56,7 @@ def main(a):
     from .planner import Problem, find_placement
     from .viewer import Viewer
     torch.set_num_threads(2)
-    rel, disc = evaluate.load_models(a.checkpoints)
+    rel, disc = evaluate.load_models(a.checkpoints, a.discriminator)
     scene = None
     if a.scene:
         z = np.load(a.scene)

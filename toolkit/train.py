@@ -33,8 +33,9 @@ def add_arguments(p):
     p.add_argument("--threads", type=int, default=2)
     p.add_argument("--generate", type=int, default=0, help="first generate this many fresh training scenes")
     p.add_argument("--no-resume", action="store_true")
-    p.add_argument("--edge-share", type=float, default=C.EDGE_NEG_SHARE,
-                   help="discriminator: share of the negatives moved past their support's edge (ours; 0: the paper's only)")
+    p.add_argument("--edge-negatives", action="store_true",
+                   help="discriminator: move a share (EDGE_NEG_SHARE) of the negatives past their support's edge"
+                        " (ours; checkpoints/discriminator_edge.pt); without it, the paper's negatives only")
 
 
 def _pos_weight(scenes):
@@ -142,7 +143,7 @@ def train_one(name, a):
             start, history, before = st["step"], json.loads(st["history"]), float(st.get("seconds", 0.0))
             print(f"resuming {name} at step {start}", file=sys.stderr)
     pw = _pos_weight(scenes)
-    edge_share = getattr(a, "edge_share", 0.0) if name == "discriminator" else 0.0
+    edge_share = C.EDGE_NEG_SHARE if name == "discriminator" and getattr(a, "edge_negatives", False) else 0.0
     batches = _batches(name, scenes, gen, edge_share)
     model.train()
     bar = tqdm(range(start, steps), initial=start, total=steps, desc=f"train {name}", file=sys.stderr)
