@@ -100,11 +100,10 @@ def discriminator_auc(model, scenes, n=1000, seed=0):
             out.append(torch.sigmoid(model(q, reg)).numpy())
         return np.concatenate(out)
 
-    with torch.no_grad():
-        scores = scores_of(neg)
-        real = scores[~neg.numpy()]
-        has_edge = torch.tensor([X.support_under(scenes[s], k) is not None for s, k in (idx[i] for i in pick)])
-        edge_scores = scores_of(torch.ones(n, dtype=torch.bool), torch.ones(n, dtype=torch.bool))[has_edge.numpy()]
+    scores = scores_of(neg)
+    real = scores[~neg.numpy()]
+    has_edge = np.array([X.support_under(scenes[s], k) is not None for s, k in (idx[i] for i in pick)])
+    edge_scores = scores_of(torch.ones(n, dtype=torch.bool), torch.ones(n, dtype=torch.bool))[has_edge]
     both = np.r_[real, edge_scores]
     return {"auc": roc_auc(scores, ~neg.numpy()), "examples": n,
             "accuracy": float(((scores > C.EPS_F) == ~neg.numpy()).mean()),
