@@ -34,3 +34,15 @@ def test_readme_command_runs(cmd, scratch):
     r = subprocess.run([sys.executable] + args[1:], cwd=scratch, env=env, capture_output=True, text=True, timeout=600)
     assert r.returncode == 0, r.stdout[-1500:] + r.stderr[-1500:]
     assert r.stdout.strip(), "a command should print its result"
+
+
+def test_readme_python_snippet_runs(scratch):
+    """The 'Swapping parts' example, as a user would paste it, plans with the parts it swapped in."""
+    text = (ROOT / "README.md").read_text()
+    code = re.search(r"```python\n(.*?)```", text, re.S).group(1)
+    code += "\nassert isinstance(p.realism, parts.DiscriminatorScore) and isinstance(p.predicates, parts.RulePredicates)"
+    code += "\nprint(result.found, result.reason)\n"
+    env = dict(os.environ, TOOLKIT_QUICK="1", PYTHONPATH=str(ROOT))
+    r = subprocess.run([sys.executable, "-c", code], cwd=scratch, env=env, capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stdout[-1500:] + r.stderr[-1500:]
+    assert r.stdout.split()[0] in ("True", "False")
