@@ -3,7 +3,9 @@
 The same scenes under each preset: the full model (lambda_f = 100 and 1), no
 discriminator, the prior's mean only, and the MDN density as the realism score.
 Without the discriminator the planner still finds poses the relational classifier
-likes, but they are not physically realistic: look at where they land.
+likes, but they are not physically realistic: look at where they land.  A last row (ours)
+plans with the full model and the discriminator trained with edge negatives too
+(`discriminator_edge.pt`); every row is judged by the shipped discriminator.
 """
 # %% setup
 import numpy as np
@@ -14,14 +16,17 @@ from toolkit.planner import find_placement
 
 with Lesson("09_ablations", __doc__) as L:
     rel, disc = evaluate.load_models()
+    _, disc_edge = evaluate.load_models(discriminator="discriminator_edge.pt")
     n = 2 if L.quick else 10
-    rows = {p: [] for p in parts.PRESETS}
+    presets = {p: parts.preset(p, rel, disc) for p in parts.PRESETS}
+    presets["full_lf100_edge_f"] = parts.preset("full_lf100", rel, disc_edge)
+    rows = {p: [] for p in presets}
     for s in range(n):
         scene = E.eval_scene(20_000 + L.args.seed * 100 + s)
         if s == 0:
             L.viewer.world(scene.world)
-        for p in parts.PRESETS:
-            res = find_placement(scene.problem, parts.preset(p, rel, disc), seed=s)
+        for p, preset in presets.items():
+            res = find_placement(scene.problem, preset, seed=s)
             j = E.judge(scene, res, rel, disc)
             rows[p].append(j)
             if s == 0 and res.found:
@@ -29,7 +34,7 @@ with Lesson("09_ablations", __doc__) as L:
                 L.viewer.step(f"{p}: f {j['realism']:.2f}, moved {100 * j['moved']:.1f} cm, success {j['successful']}")
                 L.viewer.points(f"ablation/{p}", res.placed, np.tile([1.0, 0.8, 0.0], (len(res.placed), 1)), 0.012)
     L.say(f"{'preset':18s} found_pred  realistic  success  stable   (of {n} scenes)")
-    for p in parts.PRESETS:
+    for p in presets:
         m = {k: np.mean([r[k] for r in rows[p]]) for k in ("found_predicates", "found_realistic", "successful", "stable")}
         L.say(f"{p:18s} {m['found_predicates']:9.2f} {m['found_realistic']:10.2f} {m['successful']:8.2f} {m['stable']:7.2f}")
         L.figure(f"{p} success", float(m["successful"]))
