@@ -104,12 +104,12 @@ def moved_batch(scenes, index, gen):
 def supports(sc):
     """The kitchen's flat supports in this scene, from its known geometry: (x0, x1, y0, y1, z) each,
     and the large box's footprint (x0, x1, y0, y1), which is no support at the counter's level."""
-    from .kitchen import drawer_box
-    out = [(*C.COUNTER_X, *C.COUNTER_Y, C.COUNTER_TOP_Z)]
-    (bx, by), (sx, sy, sz) = C.BIG_BOX_XY, C.BIG_BOX_SIZE
-    box = (bx - sx / 2, bx + sx / 2, by - sy / 2, by + sy / 2) if sc.big_box else None
-    if box:
-        out.append((*box, C.COUNTER_TOP_Z + sz))
+    from .kitchen import big_box_box, drawer_box
+    out, box = [(*C.COUNTER_X, *C.COUNTER_Y, C.COUNTER_TOP_Z)], None
+    if sc.big_box:
+        (x0, x1), (y0, y1), (_, top) = big_box_box()
+        box = (x0, x1, y0, y1)
+        out.append((*box, top))
     if sc.drawer_open:
         (x0, x1), (y0, y1), (zf, _) = drawer_box(True)
         out.append((x0, x1, y0, y1, zf))
@@ -143,15 +143,16 @@ def _outside(p, rect):
 
 
 def support_under(sc, k):
-    """The kitchen support object k stands on and its centre (of its hull's box), or None (a stack)."""
+    """The kitchen support object k stands on, its centre (of its hull's box) and the large box's
+    footprint (`supports`), or None (a stack)."""
     h = None if sc.hulls is None else sc.hulls.get(k)
     if h is None:
         return None
     c = ((h.min(0).values + h.max(0).values) / 2).tolist()
     bottom = float(h[:, 2].min())
-    rects, _ = supports(sc)
+    rects, box = supports(sc)
     under = [r for r in rects if abs(r[4] - bottom) < C.EDGE_LEVEL and r[0] <= c[0] <= r[1] and r[2] <= c[1] <= r[3]]
-    return (under[0], c) if under else None
+    return (under[0], c, box) if under else None
 
 
 def edge_shift(sc, k, gen):
@@ -161,8 +162,7 @@ def edge_shift(sc, k, gen):
     found = support_under(sc, k)
     if found is None:
         return None
-    rect, c = found
-    _, box = supports(sc)
+    rect, c, box = found
     for _ in range(32):
         a = float(torch.rand(1, generator=gen)) * 2 * np.pi
         u = (np.cos(a), np.sin(a))
@@ -173,7 +173,8 @@ def edge_shift(sc, k, gen):
         d = t + (lo + (hi - lo) * float(torch.rand(1, generator=gen))) / abs(u[axis])
         p = (c[0] + d * u[0], c[1] + d * u[1])
         if d <= C.EDGE_MAX and max(_outside(p, rect), -_outside(p, box) if box else -1.0) >= lo - 1e-6:
-            return torch.tensor([d * u[0], d * u[1], 0.0], dtype=torch.float32)   # (a ray that clips a corner is not)
+            return torch.tensor([d * u[0], d * u[1], 0.0], dtype=torch.float32)
+        # else: too far, or a ray that only clipped the large box's corner and left it again
     return None
 
 

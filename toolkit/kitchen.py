@@ -25,6 +25,12 @@ def drawer_box(open_):
            (C.DRAWER_TOP_Z - C.DRAWER_DEPTH, C.DRAWER_TOP_Z)
 
 
+def big_box_box():
+    """(x0, x1), (y0, y1), (z_bottom, z_top) of the large box, standing on the counter."""
+    (sx, sy, sz), (bx, by) = C.BIG_BOX_SIZE, C.BIG_BOX_XY
+    return (bx - sx / 2, bx + sx / 2), (by - sy / 2, by + sy / 2), (C.COUNTER_TOP_Z, C.COUNTER_TOP_Z + sz)
+
+
 def build_kitchen(drawer_open=False, big_box=False):
     """An mjcf.RootElement with the floor, counter, cabinet, drawer and optional large box."""
     root = mjcf.RootElement(model="kitchen")
@@ -60,9 +66,8 @@ def build_kitchen(drawer_open=False, big_box=False):
     _add_box(wb, "drawer", (x0, y0, zf), (x1, y0 + t, zr), grey)
     _add_box(wb, "drawer", (x0, y1 - t, zf), (x1, y1, zr), grey)
     if big_box:
-        sx, sy, sz = C.BIG_BOX_SIZE
-        bx, by = C.BIG_BOX_XY
-        _add_box(wb, "big_box", (bx - sx / 2, by - sy / 2, top), (bx + sx / 2, by + sy / 2, top + sz), (0.6, 0.45, 0.3, 1))
+        (x0, x1), (y0, y1), (z0, z1) = big_box_box()
+        _add_box(wb, "big_box", (x0, y0, z0), (x1, y1, z1), (0.6, 0.45, 0.3, 1))
     return root
 
 
