@@ -128,3 +128,35 @@ def test_reachable_goals_leave_out_spots_off_the_counter_or_out_of_reach():
     assert "behind" not in back and "in_front_of" in back
     edge = E.reachable_goals(np.array([0.45, 0.52, 0.05]))                     # at the counter's left edge
     assert "left_of" not in edge and "right_of" in edge
+
+
+def test_run_log_keeps_whole_rows_and_sets_aside_another_setup(tmp_path):
+    from toolkit.runlog import RunLog
+    path = tmp_path / "t.log.jsonl"
+    log = RunLog(str(path), {"what": "x", "seed": 0})
+    log.add(3, {"ok": np.bool_(True), "moved": np.float64(0.25)})
+    log.add(4, {"ok": False, "moved": None})
+    with open(path, "a") as fh:                       # a stop in the middle of writing a row
+        fh.write('{"key": "5", "row": {"ok": tr')
+    again = RunLog(str(path), {"what": "x", "seed": 0})
+    assert again.resumed == 2 and 3 in again and 5 not in again
+    assert again[3] == {"ok": True, "moved": 0.25}
+    other = RunLog(str(path), {"what": "x", "seed": 1})          # other settings: start afresh
+    assert other.resumed == 0 and (tmp_path / "t.log.jsonl.old").exists()
+    fresh = RunLog(str(path), {"what": "x", "seed": 1}, resume=False)
+    assert fresh.resumed == 0
+
+
+def test_a_stopped_table1_resumes_to_the_table_a_whole_run_gives(tmp_path):
+    """eval table1 stopped after one scene, run again for two, gives what one run for two gives."""
+    import json
+    from toolkit.__main__ import main
+    base = ["eval", "table1", "--preset", "full_lf100,no_discriminator", "--json"]
+    assert main(base + ["--scenes", "1", "--out", str(tmp_path / "a")]) == 0
+    assert main(base + ["--scenes", "2", "--out", str(tmp_path / "a")]) == 0
+    assert main(base + ["--scenes", "2", "--out", str(tmp_path / "b"), "--no-resume"]) == 0
+    a, b = (json.load(open(tmp_path / d / "table1.json")) for d in "ab")
+    assert a["scenes"] == b["scenes"] == 2
+    assert a["rows"] == b["rows"] and a["variants"] == b["variants"]
+    lines = (tmp_path / "a" / "table1.log.jsonl").read_text().splitlines()
+    assert len(lines) == 1 + 2 * 2                    # settings, then a row per scene and preset

@@ -89,6 +89,19 @@ def eval_scene(seed, big_box=False, query_name=None, drawer_open=None, reachable
     return EvalScene(world, obs, int(i), int(j), goal, seed)
 
 
+def open_log(a, what):
+    """The run's log, <out>/<what>.log.jsonl (runlog.py): rows already done are kept and skipped,
+    unless --no-resume or the settings, the toolkit's code or the model files have changed."""
+    from .evaluate import model_paths
+    from .runlog import RunLog, fingerprint
+    settings = {"what": what, "seed": a.seed, "support": bool(getattr(a, "support", False)), "quick": C.QUICK,
+                "fingerprint": fingerprint(model_paths(a.checkpoints, getattr(a, "discriminator", None)))}
+    log = RunLog(os.path.join(a.out, f"{what}.log.jsonl"), settings, resume=not getattr(a, "no_resume", False))
+    if log.resumed:
+        print(f"resuming: {log.resumed} rows already in {log.path} (--no-resume to start afresh)", file=sys.stderr)
+    return log
+
+
 def judge(scene, result, rel_model, disc):
     """The four columns of Table 1 for one plan."""
     if not result.found:
@@ -118,13 +131,21 @@ def table1(a):
     support = bool(getattr(a, "support", False))                          # --support: ours, not the paper's planner
     rows = {p: [] for p in names}
     times = {p: [] for p in names}
+    log = open_log(a, "table1")                                           # a stopped run resumes
     for s in tqdm(range(n), desc="table1 scenes", file=sys.stderr):
-        scene = eval_scene(a.seed * 100_000 + s)
-        problem = dataclasses.replace(scene.problem, support=support)
+        seed = a.seed * 100_000 + s
+        scene = None
         for p in names:
-            res = find_placement(problem, parts.preset(p, rel, disc), seed=s, budget=C.EVAL_BUDGET)
-            rows[p].append(judge(scene, res, rel, disc))
-            times[p].append(res.seconds)
+            key = f"{seed}/{p}"
+            if key not in log:
+                if scene is None:
+                    scene = eval_scene(seed)
+                    problem = dataclasses.replace(scene.problem, support=support)
+                res = find_placement(problem, parts.preset(p, rel, disc), seed=s, budget=C.EVAL_BUDGET)
+                log.add(key, {**judge(scene, res, rel, disc), "seconds": res.seconds})
+            row = dict(log[key])
+            times[p].append(row.pop("seconds"))
+            rows[p].append(row)
     keys = ("found_predicates", "found_realistic", "successful", "stable")     # the paper's four columns
     # ours: success with stability too, and success with "found realistic" too (the paper's Table 1
     # has successful = found realistic in every ablation row, so it seems to count only realistic plans)
@@ -161,21 +182,30 @@ def fig4(a):
     samples, planned = [], []
     found_stable = found_both = 0
     from .planner import make_context, score
+    log = open_log(a, "fig4")                                             # a stopped run resumes
     for s in tqdm(range(n), desc="fig4 scenes", file=sys.stderr):
-        scene = eval_scene(a.seed * 100_000 + 50_000 + s)
-        ctx = make_context(scene.problem, seed=s)
-        delta = full.sampler.sample(ctx, 1)                      # one random prior sample
-        _, f, _, _, _ = score(ctx, full, delta, scene.obs.camera)
-        o = teleport_and_settle(scene.world, scene.query, scene.anchor, scene.goal, delta[0].numpy(),
-                                ctx.o_j.numpy(), ctx.query.mean(0).numpy())
-        samples.append((o.moved, float(f[0])))
-        res = find_placement(dataclasses.replace(scene.problem, support=support), full, seed=s, budget=C.EVAL_BUDGET)
-        if res.found:
-            o = teleport_and_settle(scene.world, scene.query, scene.anchor, scene.goal, res.delta, res.o_j,
-                                    res.query_centroid)
-            planned.append((o.moved, res.realism))
-            found_stable += o.stable
-            found_both += o.stable and o.goal_holds
+        seed = a.seed * 100_000 + 50_000 + s
+        if seed not in log:
+            scene = eval_scene(seed)
+            ctx = make_context(scene.problem, seed=s)
+            delta = full.sampler.sample(ctx, 1)                      # one random prior sample
+            _, f, _, _, _ = score(ctx, full, delta, scene.obs.camera)
+            o = teleport_and_settle(scene.world, scene.query, scene.anchor, scene.goal, delta[0].numpy(),
+                                    ctx.o_j.numpy(), ctx.query.mean(0).numpy())
+            row = {"sample": [o.moved, float(f[0])], "planned": None, "stable": False, "goal_holds": False}
+            res = find_placement(dataclasses.replace(scene.problem, support=support), full, seed=s,
+                                 budget=C.EVAL_BUDGET)
+            if res.found:
+                o = teleport_and_settle(scene.world, scene.query, scene.anchor, scene.goal, res.delta, res.o_j,
+                                        res.query_centroid)
+                row.update(planned=[o.moved, res.realism], stable=bool(o.stable), goal_holds=bool(o.goal_holds))
+            log.add(seed, row)
+        row = log[seed]
+        samples.append(tuple(row["sample"]))
+        if row["planned"] is not None:
+            planned.append(tuple(row["planned"]))
+            found_stable += row["stable"]
+            found_both += row["stable"] and row["goal_holds"]
     S, Pl = np.array(samples), np.array(planned).reshape(-1, 2)
     os.makedirs(a.out, exist_ok=True)
     with open(os.path.join(a.out, "fig4_points.json"), "w") as fh:       # every point, outliers included
@@ -233,6 +263,21 @@ def _rates(rows):
             "grasped": len(grasped), "placed": int(sum(r[3] for r in rows))}
 
 
+def _trial(seed, box, name, set_seed, rel, disc, ik, run):
+    """One Table 3 trial: (object, planned, grasped, placed, reason, set, seed, placement detail)."""
+    try:
+        scene = eval_scene(seed, big_box=box, query_name=name, reachable=True)
+    except RuntimeError as e:
+        return (name, False, False, False, str(e), set_seed, seed, {})
+    o = run(scene, rel, disc, ik, seed=seed, budget=C.EVAL_BUDGET)
+    ex = o.execution
+    detail = {} if ex is None or ex.rank < 0 else {     # the placement executed, for tracing failures
+        "rank": ex.rank, "turn_deg": round(float(np.degrees(ex.turn)), 1),
+        "clearance_m": _metres(ex.clearance), "slack_m": _metres(ex.slack),
+        "moved_m": _metres(ex.moved)}
+    return (name, bool(o.planned), bool(o.grasped), bool(o.placed), o.reason, set_seed, seed, detail)
+
+
 def table3(a):
     """Table 3 in simulation: each held-out object as the query, three trials, two settings; with
     --sets K, K trial sets (seeds seed .. seed+K-1), each reported and all pooled."""
@@ -247,24 +292,16 @@ def table3(a):
     names = objects.HELD_OUT[:2] if C.QUICK else objects.HELD_OUT
     seeds = list(range(a.seed, a.seed + max(1, getattr(a, "sets", 1))))
     out = {"settings": {}, "per_object": {}, "failures": {}, "seeds": seeds, "per_seed": {}, "runs": {}}
+    log = open_log(a, "table3")                                           # a stopped run resumes
     for setting, box in (("table", False), ("table_with_box", True)):
         rows = []
         for set_seed in seeds:
             for name in tqdm(names, desc=f"table3 {setting} seed {set_seed}", file=sys.stderr):
                 for t in range(trials):
                     seed = set_seed * 100_000 + 70_000 + 100 * objects.HELD_OUT.index(name) + t + (50 if box else 0)
-                    try:
-                        scene = eval_scene(seed, big_box=box, query_name=name, reachable=True)
-                    except RuntimeError as e:
-                        rows.append((name, False, False, False, str(e), set_seed, seed, {}))
-                        continue
-                    o = run(scene, rel, disc, ik, seed=seed, budget=C.EVAL_BUDGET)
-                    ex = o.execution
-                    detail = {} if ex is None or ex.rank < 0 else {     # the placement executed, for tracing failures
-                        "rank": ex.rank, "turn_deg": round(float(np.degrees(ex.turn)), 1),
-                        "clearance_m": _metres(ex.clearance), "slack_m": _metres(ex.slack),
-                        "moved_m": _metres(ex.moved)}
-                    rows.append((name, o.planned, o.grasped, o.placed, o.reason, set_seed, seed, detail))
+                    if seed not in log:
+                        log.add(seed, _trial(seed, box, name, set_seed, rel, disc, ik, run))
+                    rows.append(tuple(log[seed]))
         out["settings"][setting] = _rates(rows)
         for set_seed in seeds:
             out["per_seed"].setdefault(str(set_seed), {})[setting] = _rates([r for r in rows if r[5] == set_seed])

@@ -35,6 +35,8 @@ def add_arguments(p):
     p.add_argument("--support", action="store_true",
                    help="table1 / fig4: plan with pick and place's support check (ours, support.py), not the paper's planner")
     p.add_argument("--sets", type=int, default=1, help="table3: this many trial sets (seeds seed, seed+1, ...), pooled")
+    p.add_argument("--no-resume", action="store_true",
+                   help="table1 / fig4 / table3: start afresh instead of resuming from <out>/<what>.log.jsonl")
 
 
 def f1(pred, true):
@@ -119,18 +121,24 @@ def model_metrics(name, model, test_dir):
     return discriminator_auc(model, scenes)
 
 
+def model_paths(folder=None, discriminator=None):
+    """The relation/prior file and the discriminator file that load_models reads."""
+    folder = folder or os.environ.get("TOOLKIT_CHECKPOINTS", "checkpoints")
+    path = os.path.join(folder, "discriminator.pt")
+    if discriminator:
+        path = discriminator if os.path.exists(discriminator) else os.path.join(folder, discriminator)
+    return os.path.join(folder, "relation.pt"), path
+
+
 def load_models(folder=None, discriminator=None):
     """The shipped relation/prior and discriminator (folder: $TOOLKIT_CHECKPOINTS or checkpoints/);
     discriminator: another discriminator file instead (a path, or a name in the folder), e.g.
     "discriminator_edge.pt", trained with edge negatives too."""
     from . import checkpoint
-    folder = folder or os.environ.get("TOOLKIT_CHECKPOINTS", "checkpoints")
     from .models import Discriminator, RelationPrior
-    rel, _ = checkpoint.load(os.path.join(folder, "relation.pt"), RelationPrior())
-    path = os.path.join(folder, "discriminator.pt")
-    if discriminator:
-        path = discriminator if os.path.exists(discriminator) else os.path.join(folder, discriminator)
-    disc, _ = checkpoint.load(path, Discriminator())
+    rel_path, disc_path = model_paths(folder, discriminator)
+    rel, _ = checkpoint.load(rel_path, RelationPrior())
+    disc, _ = checkpoint.load(disc_path, Discriminator())
     return rel, disc
 
 
