@@ -160,3 +160,43 @@ def test_a_stopped_table1_resumes_to_the_table_a_whole_run_gives(tmp_path):
     assert a["rows"] == b["rows"] and a["variants"] == b["variants"]
     lines = (tmp_path / "a" / "table1.log.jsonl").read_text().splitlines()
     assert len(lines) == 1 + 2 * 2                    # settings, then a row per scene and preset
+
+
+def test_hidden_by_agrees_with_the_renderer():
+    """A box moved by 18 cm in the cloud hides the counter points that a render with the box really
+    there lacks (the patch under it and its shadow), and beyond them only a band under 2.5 cm wide (about four pixels)."""
+    from scipy.spatial import cKDTree
+    from helpers import two_box_world
+    from toolkit import sensing
+    from toolkit.occlusion import hidden_by
+    a, b, far = (0.5, 0.12, 0.0), (0.5, -0.06, 0.0), (0.72, -0.35, 0.0)
+    size = (0.08, 0.06, 0.12)
+    views = []
+    for spot in (a, b):
+        with sensing.Sensor(two_box_world(spot, far, s1=size)) as s:
+            views.append(s.observe(noise=False))
+    seen, truth = views
+    rest = seen.points[seen.labels != 1]
+    moved = seen.points[seen.labels == 1] + np.subtract(b, a).astype(np.float32)
+    query = torch.as_tensor(moved)[torch.randperm(len(moved), generator=torch.Generator().manual_seed(0))[:128]]
+    hidden = hidden_by(seen.camera, query[None], torch.as_tensor(rest))[0].numpy()
+    lacking = cKDTree(truth.points[truth.labels == 0]).query(rest)[0] > 1e-3   # not seen with the box at b
+    near_b = np.hypot(rest[:, 0] - b[0], rest[:, 1] - b[1]) < 0.3
+    truly = lacking & near_b & (seen.labels[seen.labels != 1] == 0)
+    assert hidden.sum() > 100
+    assert (hidden & truly).sum() / truly.sum() > 0.95                    # what the render lacks, it hides
+    band = cKDTree(rest[truly]).query(rest[hidden & ~lacking])[0]
+    assert band.max() < 0.025                                             # the rest lies at its edge
+    assert not hidden[~near_b].any()
+
+
+def test_discriminator_regions_leave_out_hidden_points():
+    from toolkit.models import contact_region
+    scene = torch.rand(500, 3)
+    hidden = torch.zeros(2, 500, dtype=torch.bool)
+    hidden[0, :250] = True
+    reg = contact_region(scene, torch.full((2, 3), 0.5), 64, torch.Generator().manual_seed(0), hidden)
+    pts = reg[0] + 0.5
+    d = torch.cdist(pts, scene).amin(1)
+    kept = torch.cdist(pts, scene[250:]).amin(1)
+    assert torch.all((d < 1e-6) <= (kept < 1e-6))                        # every real point is from the kept half

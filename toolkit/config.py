@@ -91,6 +91,11 @@ EDGE_NEG_SHARE = 0.3        # our choice: with `train discriminator --edge-negat
 EDGE_PAST = (0.005, 0.04)   # ... its centre 0.5-4 cm past the edge (of the counter, the drawer, the large box's top)
 EDGE_MAX = 0.4              # ... where an edge lies within 40 cm (32 directions tried; else a paper negative)
 EDGE_LEVEL = 0.02           # ... an object stands on a support when its bottom is within 2 cm of its height
+OCCLUSION_PIXEL = 2          # our choice: f's scene hides what a placed query would occlude (occlusion.py), judged
+                             # on 2 x 2-pixel cells of the 320 x 240 image ...
+OCCLUSION_SPLAT = 1          # ... each of the query's points covering the cells within 1 of its own (3 x 3) ...
+OCCLUSION_MARGIN = 0.01      # ... a scene point is hidden 1 cm or more behind the placed cloud ...
+OCCLUSION_BOTTOM = 0.01      # ... unless it lies inside the cloud's box, 1 cm or more above its bottom (a collision)
 # ---------------------------------------------------------------- planner (Algorithm 1)
 BATCH = 100                 # paper: B = 100
 N_ELITE = 10                # our choice

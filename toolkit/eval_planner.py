@@ -102,16 +102,22 @@ def open_log(a, what):
     return log
 
 
+def judged(scene, delta, rel_model, disc):
+    """f and the goal probability of a planned delta as the evaluations judge them: means over
+    JUDGE_DRAWS fresh contexts (subsamples and region draws with seeds the planner never used)."""
+    from .planner import rescore
+    delta = torch.as_tensor(delta, dtype=torch.float32)[None]
+    seeds = [scene.seed * 31 + 100_003 + k for k in range(C.JUDGE_DRAWS)]    # not the planner's seeds
+    _, f, gp, _ = rescore(scene.problem, parts.preset("full_lf100", rel_model, disc), delta, seeds)
+    return f, gp
+
+
 def judge(scene, result, rel_model, disc):
     """The four columns of Table 1 for one plan."""
     if not result.found:
         return {"found_predicates": False, "found_realistic": False, "successful": False, "stable": False,
                 "successful_and_stable": False, "successful_and_realistic": False, "moved": None, "realism": None}
-    ctx_parts = parts.preset("full_lf100", rel_model, disc)
-    from .planner import rescore
-    delta = torch.as_tensor(result.delta, dtype=torch.float32)[None]
-    seeds = [scene.seed * 31 + 100_003 + k for k in range(C.JUDGE_DRAWS)]    # not the planner's seeds
-    _, f, gp, _ = rescore(scene.problem, ctx_parts, delta, seeds)            # f: a mean, less noisy
+    f, gp = judged(scene, result.delta, rel_model, disc)
     out = teleport_and_settle(scene.world, scene.query, scene.anchor, scene.goal, result.delta, result.o_j,
                               result.query_centroid)
     realistic = bool(f[0] > C.EPS_F)
@@ -156,6 +162,7 @@ def table1(a):
            "plan_seconds_median": {p: float(np.median(times[p])) for p in names},
            "paper": {p: dict(zip(keys, [v / 100 for v in parts.PAPER_T1[p]])) for p in names if p in parts.PAPER_T1}}
     os.makedirs(a.out, exist_ok=True)
+    out["plot"] = plot_table1(out, keys, os.path.join(a.out, "table1.png"))
     json.dump({**out, "rows": rows}, open(os.path.join(a.out, "table1.json"), "w"), indent=1)
     if a.json:
         print(json.dumps(out))
@@ -168,6 +175,31 @@ def table1(a):
               + "".join(f"{100 * out['variants'][p][k]:>26.0f}" for k in extra))
     if any(p not in parts.PAPER_T1 for p in names):
         print("(rows without paper figures are ours, e.g. uniform: a uniform sampler in place of the prior)")
+    print(f"bar chart: {out['plot']}")
+
+
+def plot_table1(out, keys, png):
+    """Table 1 as grouped bars: a group per column, a bar per preset (ours solid, the paper's as a
+    black tick on it)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    names = list(out["variants"])
+    fig, ax = plt.subplots(figsize=(8, 3.6))
+    w = 0.8 / len(names)
+    for i, p in enumerate(names):
+        xs = np.arange(len(keys)) + (i - (len(names) - 1) / 2) * w
+        ax.bar(xs, [100 * out["variants"][p][k] for k in keys], w, label=p, color=f"C{i}")
+        if p in parts.PAPER_T1:
+            ax.scatter(xs, parts.PAPER_T1[p], marker="_", s=180, c="k", zorder=3,
+                       label="paper" if i == 0 else None)
+    ax.set_xticks(np.arange(len(keys)), [k.replace("_", " ") for k in keys])
+    ax.set_ylabel(f"% of {out['scenes']} scenes"), ax.set_ylim(0, 105), ax.grid(axis="y", alpha=0.3)
+    ax.legend(fontsize=7, ncol=len(names) + 1, loc="lower center", bbox_to_anchor=(0.5, 1.0), frameon=False)
+    fig.tight_layout()
+    fig.savefig(png, dpi=100)
+    plt.close(fig)
+    return png
 
 
 def fig4(a):
@@ -179,7 +211,7 @@ def fig4(a):
     rel, disc = load_models(a.checkpoints, getattr(a, "discriminator", None))
     full = parts.preset("full_lf100", rel, disc)
     support = bool(getattr(a, "support", False))                          # --support: ours, not the paper's planner
-    samples, planned = [], []
+    samples, planned, judged_f = [], [], []
     found_stable = found_both = 0
     from .planner import make_context, score
     log = open_log(a, "fig4")                                             # a stopped run resumes
@@ -198,22 +230,29 @@ def fig4(a):
             if res.found:
                 o = teleport_and_settle(scene.world, scene.query, scene.anchor, scene.goal, res.delta, res.o_j,
                                         res.query_centroid)
-                row.update(planned=[o.moved, res.realism], stable=bool(o.stable), goal_holds=bool(o.goal_holds))
+                row.update(planned=[o.moved, res.realism], stable=bool(o.stable), goal_holds=bool(o.goal_holds),
+                           judged=float(judged(scene, res.delta, rel, disc)[0][0]))   # ours: f from fresh draws
             log.add(seed, row)
         row = log[seed]
         samples.append(tuple(row["sample"]))
         if row["planned"] is not None:
             planned.append(tuple(row["planned"]))
+            judged_f.append(row["judged"])
             found_stable += row["stable"]
             found_both += row["stable"] and row["goal_holds"]
     S, Pl = np.array(samples), np.array(planned).reshape(-1, 2)
     os.makedirs(a.out, exist_ok=True)
     with open(os.path.join(a.out, "fig4_points.json"), "w") as fh:       # every point, outliers included
-        json.dump({"columns": ["moved_m", "realism"], "samples": S.tolist(), "planned": Pl.tolist()}, fh)
+        json.dump({"columns": ["moved_m", "realism"], "samples": S.tolist(), "planned": Pl.tolist(),
+                   "planned_judged_realism": judged_f}, fh)
     fell = int(np.sum(Pl[:, 0] >= 0.5))
+    J = np.array(judged_f)[Pl[:, 0] < 0.5]
     S, Pl = S[S[:, 0] < 0.5], Pl[Pl[:, 0] < 0.5]          # the paper drops outliers moved >= 0.5 m
     rs, ps = pearsonr(S[:, 0], S[:, 1]) if len(S) > 2 and S[:, 1].std() > 0 else (float("nan"), float("nan"))
     rp, pp = pearsonr(Pl[:, 0], Pl[:, 1]) if len(Pl) > 2 and Pl[:, 1].std() > 0 else (float("nan"), float("nan"))
+    # ours: the planned poses' f as the judge of Table 1 scores them (fresh draws), not the planner's own
+    # re-scored f, which is the best of the candidates and so biased upward
+    rj, pj = pearsonr(Pl[:, 0], J) if len(Pl) > 2 and J.std() > 0 else (float("nan"), float("nan"))
     # ours: Spearman's rank correlation too; Pearson's r on these is led by the few poses that moved
     # centimetres, among hundreds that moved millimetres
     ranks = {k: float(spearmanr(X[:, 0], X[:, 1])[0]) if len(X) > 2 and X[:, 1].std() > 0 else float("nan")
@@ -232,7 +271,7 @@ def fig4(a):
     out = {"scenes": n, "support": support, "r_samples": float(rs), "p_samples": float(ps), "r_planned": float(rp), "p_planned": float(pp),
            "stable_found": found_stable / n, "stable_and_predicates": found_both / n, "plot": png,
            "spearman_samples": ranks["samples"], "spearman_planned": ranks["planned"],
-           "fell": fell, "planned_n": len(planned),
+           "fell": fell, "planned_n": len(planned), "r_planned_judged": float(rj), "p_planned_judged": float(pj),
            "paper": {"r_samples": -0.147, "p_samples": 0.161, "r_planned": -0.278, "p_planned": 0.006,
                      "stable_found": 0.95, "stable_and_predicates": 0.90}}
     if a.json:
@@ -240,6 +279,7 @@ def fig4(a):
         return
     print(f"Figure 4 on {n} scenes: r_samples {rs:.3f} (p {ps:.3g}) [paper -0.147, p 0.161]; "
           f"r_planned {rp:.3f} (p {pp:.3g}) [paper -0.278, p 0.006]")
+    print(f"r_planned with f judged on fresh draws (ours): {rj:.3f} (p {pj:.3g})")
     print(f"Spearman's rank correlation: samples {ranks['samples']:.3f}, planned {ranks['planned']:.3f}; "
           f"{out['fell']} of {len(planned)} planned poses moved 0.5 m or more (left out, as the paper does)")
     print(f"stable pose found in {100 * found_stable / n:.0f}% [95], and predicates too in {100 * found_both / n:.0f}% [90]")

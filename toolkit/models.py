@@ -31,11 +31,14 @@ def resample(x, n, gen=None):
     return x[idx]
 
 
-def local_region(scene, centers, n, gen=None):
+def local_region(scene, centers, n, gen=None, hidden=None):
     """(S, 3) scene points, (B, 3) centres -> (B, n, 3) random points within SCENE_RADIUS of each centre,
-    expressed relative to the centre (points outside the ball are replaced by the centre itself)."""
+    expressed relative to the centre (points outside the ball are replaced by the centre itself).
+    hidden: (B, S) bool, points left out for that centre (occlusion.hidden_by)."""
     d2 = torch.cdist(centers.unsqueeze(0), scene.unsqueeze(0))[0].pow_(2)          # (B, S)
     inside = d2 <= C.SCENE_RADIUS ** 2
+    if hidden is not None:
+        inside &= ~hidden
     key = torch.rand(d2.shape, generator=gen) + (~inside) * 2.0
     idx = key.topk(min(n, scene.shape[0]), dim=1, largest=False).indices
     pts = scene[idx] - centers.unsqueeze(1)
@@ -46,16 +49,19 @@ def local_region(scene, centers, n, gen=None):
     return pts
 
 
-def contact_region(scene, centers, n=C.SCENE_POINTS_MODEL, gen=None):
+def contact_region(scene, centers, n=C.SCENE_POINTS_MODEL, gen=None, hidden=None):
     """The discriminator's view of Z': half of the n points are the scene points nearest the
-    candidate centroid (where contact happens), half random within SCENE_RADIUS; relative to the centre."""
+    candidate centroid (where contact happens), half random within SCENE_RADIUS; relative to the centre.
+    hidden: (B, S) bool, points left out for that centre (occlusion.hidden_by)."""
     near = n // 2
     d2 = torch.cdist(centers.unsqueeze(0), scene.unsqueeze(0))[0].pow_(2)          # (B, S)
+    if hidden is not None:
+        d2 = d2.masked_fill(hidden, float("inf"))
     idx_near = d2.topk(min(near, scene.shape[0]), dim=1, largest=False).indices
     pts = scene[idx_near] - centers.unsqueeze(1)
     if pts.shape[1] < near:
         pts = torch.cat([pts, pts[:, : near - pts.shape[1]]], 1)
-    return torch.cat([pts, local_region(scene, centers, n - near, gen)], 1)
+    return torch.cat([pts, local_region(scene, centers, n - near, gen, hidden)], 1)
 
 
 # ------------------------------------------------------------------ relation predictor and prior (trained jointly)

@@ -13,6 +13,7 @@ import torch
 from . import config as C
 from . import predicates as P
 from .models import contact_region, local_region, mdn_log_prob, mdn_sample
+from .occlusion import hidden_by
 
 
 @dataclass
@@ -28,6 +29,7 @@ class Context:
     reach: float | None = None # placements must lie this close (xy) to the robot's base (None: anywhere)
     support: object = None     # a support.SeenScene: placements must be held up by, and clear of, the seen scene
     footprint: tuple = None    # (inner, ring) support.footprint() of the query's whole cloud, where it stands now
+    camera: object = None      # sensing.Camera: what the placed query would hide from it (occlusion.py)
 
 
 # ------------------------------------------------------------------ samplers
@@ -70,13 +72,18 @@ class UniformSampler:
 
 # ------------------------------------------------------------------ realism
 class DiscriminatorScore:
-    def __init__(self, model):
-        self.model = model
+    """f on the region around each placed query. hide (ours): the region leaves out the scene
+    points the placed query would hide from the camera (occlusion.py); hide=False gives Eq. 2's
+    T as the paper writes it, the scene exactly as it was seen."""
+
+    def __init__(self, model, hide=True):
+        self.model, self.hide = model, hide
 
     def __call__(self, ctx, moved, delta):
         with torch.no_grad():
             c = moved.mean(1)
-            region = contact_region(ctx.scene_rest, c, C.SCENE_POINTS_MODEL, ctx.gen)
+            hidden = hidden_by(ctx.camera, moved, ctx.scene_rest) if self.hide and ctx.camera is not None else None
+            region = contact_region(ctx.scene_rest, c, C.SCENE_POINTS_MODEL, ctx.gen, hidden)
             return torch.sigmoid(self.model(moved - c.unsqueeze(1), region))
 
 

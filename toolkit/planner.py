@@ -111,7 +111,7 @@ def make_context(problem, seed=0, like=None):
         seen = support.SeenScene.from_cloud(problem.points, problem.labels, problem.query, problem.camera)
         foot = tuple(torch.as_tensor(f) for f in support.footprint(q.numpy()))
     return Context(query, resample(a, C.OBJ_POINTS, gen), a.mean(0), rest, goal, idx, gen,
-                   problem.reach, seen, foot)
+                   problem.reach, seen, foot, problem.camera)
 
 
 def placed_footprint(ctx, delta):

@@ -182,11 +182,10 @@ def sample_spec(rng, n_objects=None, families=objects.FAMILIES, held_out=(), dra
                 x, y = rng.uniform(*C.PLACE_REGION_X), rng.uniform(*C.PLACE_REGION_Y)
                 z = C.COUNTER_TOP_Z
                 if big_box:
-                    bx, by = C.BIG_BOX_XY
-                    sx, sy, sz = C.BIG_BOX_SIZE
-                    if abs(x - bx) < sx / 2 + r and abs(y - by) < sy / 2 + r:
-                        if abs(x - bx) < sx / 2 - r and abs(y - by) < sy / 2 - r:
-                            z = C.COUNTER_TOP_Z + sz      # on top of the big box
+                    (x0, x1), (y0, y1), (_, top) = kitchen.big_box_box()
+                    if x0 - r < x < x1 + r and y0 - r < y < y1 + r:
+                        if x0 + r < x < x1 - r and y0 + r < y < y1 - r:
+                            z = top                       # on top of the big box
                         else:
                             continue
             if any(abs(p[3] - z) < 1e-6 and np.hypot(p[0] - x, p[1] - y) < p[2] + r + 0.005 for p in placed):
