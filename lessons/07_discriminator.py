@@ -2,8 +2,8 @@
 
 f looks at the 0.5 m region around a candidate centroid, with the query's points flagged,
 and says how realistic (stable) the placement looks.  We score a grid of placements of
-the query around the anchor (a realism map) and show what the shifted negatives of its
-training look like: the paper's (moved 2-15 cm in a random direction) and ours (moved just
+the query around the anchor (a realism map), with and without the scene points the placed
+query would hide from the camera, and show what the shifted negatives of its training look like: the paper's (moved 2-15 cm in a random direction) and ours (moved just
 past the edge of what holds them up).
 """
 # %% setup
@@ -12,6 +12,7 @@ import torch
 
 from toolkit import config as C, eval_planner as E, evaluate, examples as X, parts
 from toolkit.lesson import Lesson
+from toolkit.occlusion import hidden_by
 from toolkit.planner import make_context
 from toolkit.transform import place
 from toolkit.viewer import score_colors
@@ -28,17 +29,39 @@ with Lesson("07_discriminator", __doc__) as L:
     g = np.linspace(-0.3, 0.3, n)
     dz = float(ctx.query.mean(0)[2] - ctx.o_j[2])
     deltas = torch.tensor([[x, y, dz, 0.0] for x in g for y in g], dtype=torch.float32)
-    scores = torch.cat([f(ctx, place(ctx.query, ctx.o_j, deltas[k:k + 100]), deltas[k:k + 100])
-                        for k in range(0, len(deltas), 100)]).numpy()
+
+    def realism_map(part):
+        return torch.cat([part(ctx, place(ctx.query, ctx.o_j, deltas[k:k + 100]), deltas[k:k + 100])
+                          for k in range(0, len(deltas), 100)]).numpy()
+
+    scores = realism_map(f)
     L.viewer.step(f"realism map: {len(deltas)} placements of the query around the anchor")
     L.viewer.points("realism/map", (ctx.o_j + deltas[:, :3]).numpy(), score_colors(scores), 0.02)
+
+    # %% ours: f leaves out the scene points the placed query would hide from the camera
+    # T(Z, x_i (+) delta) keeps the scene as it was seen, so wherever the query goes the counter under it
+    # and its shadow are still there, as no real scene has them; f learned to reject moved objects by them.
+    # DiscriminatorScore hides them (occlusion.py); hide=False scores the scene as it was seen.
+    scores_seen = realism_map(parts.DiscriminatorScore(disc, hide=False))
+    k = int(np.argmax(scores - scores_seen))               # where hiding matters most
+    one = deltas[k:k + 1]
+    hidden = hidden_by(scene.obs.camera, place(ctx.query, ctx.o_j, one), ctx.scene_rest)[0]
+    L.viewer.step(f"one placement: the {int(hidden.sum())} scene points it would hide (magenta) are left out of f's view")
+    L.viewer.points("realism/hidden", ctx.scene_rest[hidden].numpy(), np.tile([[1.0, 0.0, 1.0]], (int(hidden.sum()), 1)), 0.012)
+    L.viewer.points("realism/placed", place(ctx.query, ctx.o_j, one)[0].numpy(),
+                    np.tile(score_colors(scores[k:k + 1]), (ctx.query.shape[0], 1)), 0.008)
+    L.say(f"at that placement f is {scores[k]:.2f} with them hidden, {scores_seen[k]:.2f} as seen")
+    L.figure("mean f over the map, hidden points left out", float(scores.mean()))
+    L.figure("mean f over the map, the scene as seen", float(scores_seen.mean()))
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(figsize=(4.5, 4))
-    im = ax.imshow(scores.reshape(n, n).T, origin="lower", extent=(-0.3, 0.3, -0.3, 0.3), vmin=0, vmax=1, cmap="RdYlGn")
-    ax.set_xlabel("dx (m, away from the robot)"), ax.set_ylabel("dy (m, robot's left)"), fig.colorbar(im, label="f")
-    fig.tight_layout(), fig.savefig(L.path("realism_map.png"), dpi=90), plt.close(fig)
+    fig, axes = plt.subplots(1, 2, figsize=(8.5, 4))
+    for ax, sc_, title in ((axes[0], scores, "hidden points left out (default)"), (axes[1], scores_seen, "the scene as seen")):
+        im = ax.imshow(sc_.reshape(n, n).T, origin="lower", extent=(-0.3, 0.3, -0.3, 0.3), vmin=0, vmax=1, cmap="RdYlGn")
+        ax.set_xlabel("dx (m, away from the robot)"), ax.set_title(title, fontsize=9)
+    axes[0].set_ylabel("dy (m, robot's left)"), fig.colorbar(im, ax=axes, label="f")
+    fig.savefig(L.path("realism_map.png"), dpi=90), plt.close(fig)
 
     # %% the real placement against shifted negatives (2-15 cm in random directions)
     real = torch.tensor([[*(ctx.query.mean(0) - ctx.o_j).tolist(), 0.0]])

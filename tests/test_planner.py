@@ -150,6 +150,7 @@ def test_run_log_keeps_whole_rows_and_sets_aside_another_setup(tmp_path):
 def test_a_stopped_table1_resumes_to_the_table_a_whole_run_gives(tmp_path):
     """eval table1 stopped after one scene, run again for two, gives what one run for two gives."""
     import json
+    import os
     from toolkit.__main__ import main
     base = ["eval", "table1", "--preset", "full_lf100,no_discriminator", "--json"]
     assert main(base + ["--scenes", "1", "--out", str(tmp_path / "a")]) == 0
@@ -158,6 +159,7 @@ def test_a_stopped_table1_resumes_to_the_table_a_whole_run_gives(tmp_path):
     a, b = (json.load(open(tmp_path / d / "table1.json")) for d in "ab")
     assert a["scenes"] == b["scenes"] == 2
     assert a["rows"] == b["rows"] and a["variants"] == b["variants"]
+    assert a["plot"].endswith("table1.png") and os.path.getsize(a["plot"]) > 10_000   # the bar chart
     lines = (tmp_path / "a" / "table1.log.jsonl").read_text().splitlines()
     assert len(lines) == 1 + 2 * 2                    # settings, then a row per scene and preset
 
@@ -200,3 +202,26 @@ def test_discriminator_regions_leave_out_hidden_points():
     d = torch.cdist(pts, scene).amin(1)
     kept = torch.cdist(pts, scene[250:]).amin(1)
     assert torch.all((d < 1e-6) <= (kept < 1e-6))                        # every real point is from the kept half
+
+
+def test_hiding_lets_f_tell_a_flat_move_from_a_floating_one(models):
+    """The shipped f scores a box moved flat onto free counter higher once the counter points it
+    would hide are left out, and still far above the same box raised 4 cm."""
+    from helpers import two_box_world
+    from toolkit import sensing
+    from toolkit.planner import Problem, make_context
+    with sensing.Sensor(two_box_world((0.5, 0.12, 0.0), (0.62, -0.3, 0.0), s1=(0.07, 0.07, 0.1))) as s:
+        obs = s.observe(noise=True, rng=np.random.default_rng(0))
+    problem = Problem(obs.points, obs.labels, 1, 2, ("left_of",), obs.camera)
+    _, disc = models
+    shown, seen = parts.DiscriminatorScore(disc), parts.DiscriminatorScore(disc, hide=False)
+    scores = {"flat": [], "flat as seen": [], "raised": []}
+    for seed in range(6):
+        ctx = make_context(problem, seed)
+        o_i = ctx.query.mean(0)
+        flat = torch.cat([o_i - ctx.o_j + torch.tensor([0.0, -0.18, 0.0]), torch.zeros(1)])[None]
+        raised = flat + torch.tensor([[0.0, 0.0, 0.04, 0.0]])
+        for key, part, d in (("flat", shown, flat), ("flat as seen", seen, flat), ("raised", shown, raised)):
+            scores[key].append(float(part(ctx, place(ctx.query, ctx.o_j, d), d)[0]))
+    m = {k: np.mean(v) for k, v in scores.items()}
+    assert m["flat"] > m["flat as seen"] + 0.1 and m["flat"] > 0.6 and m["raised"] < m["flat"] - 0.3, m

@@ -35,6 +35,10 @@ def _lazy(module, fn):
     return run
 
 
+NO_HIDE = ("score f on the scene as it was seen (Eq. 2's T as the paper writes it), not with the points the "
+           "placed query would hide from the camera left out (occlusion.py)")
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="python -m toolkit", description=__doc__)
     sub = ap.add_subparsers(dest="command", required=True)
@@ -57,6 +61,7 @@ def main(argv=None):
     b.add_argument("what", choices=["datagen", "pointnet", "plan"])
     b.add_argument("--json", action="store_true")
     b.add_argument("--scenes", type=int, default=None)
+    b.add_argument("--no-hide", action="store_true", help=NO_HIDE)
     b.set_defaults(fn=_bench)
 
     d = sub.add_parser("demo", help="the main job: a kitchen scene, sensed, planned and shown")
@@ -77,6 +82,9 @@ def main(argv=None):
         p.set_defaults(fn=_lazy(module, fn))
 
     a = ap.parse_args(argv)
+    if getattr(a, "no_hide", False):
+        from . import config
+        config.HIDE_OCCLUDED = False
     try:
         a.fn(a)
     except (ValueError, FileNotFoundError, RuntimeError) as e:

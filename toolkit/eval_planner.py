@@ -95,6 +95,7 @@ def open_log(a, what):
     from .evaluate import model_paths
     from .runlog import RunLog, fingerprint
     settings = {"what": what, "seed": a.seed, "support": bool(getattr(a, "support", False)), "quick": C.QUICK,
+                "hide": C.HIDE_OCCLUDED,
                 "fingerprint": fingerprint(model_paths(a.checkpoints, getattr(a, "discriminator", None)))}
     log = RunLog(os.path.join(a.out, f"{what}.log.jsonl"), settings, resume=not getattr(a, "no_resume", False))
     if log.resumed:

@@ -74,15 +74,17 @@ class UniformSampler:
 class DiscriminatorScore:
     """f on the region around each placed query. hide (ours): the region leaves out the scene
     points the placed query would hide from the camera (occlusion.py); hide=False gives Eq. 2's
-    T as the paper writes it, the scene exactly as it was seen."""
+    T as the paper writes it, the scene exactly as it was seen; None (default) follows
+    config.HIDE_OCCLUDED (`--no-hide` on the command line)."""
 
-    def __init__(self, model, hide=True):
+    def __init__(self, model, hide=None):
         self.model, self.hide = model, hide
 
     def __call__(self, ctx, moved, delta):
+        hide = C.HIDE_OCCLUDED if self.hide is None else self.hide
         with torch.no_grad():
             c = moved.mean(1)
-            hidden = hidden_by(ctx.camera, moved, ctx.scene_rest) if self.hide and ctx.camera is not None else None
+            hidden = hidden_by(ctx.camera, moved, ctx.scene_rest) if hide and ctx.camera is not None else None
             region = contact_region(ctx.scene_rest, c, C.SCENE_POINTS_MODEL, ctx.gen, hidden)
             return torch.sigmoid(self.model(moved - c.unsqueeze(1), region))
 
