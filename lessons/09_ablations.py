@@ -2,8 +2,11 @@
 
 The same scenes under each preset: the full model (lambda_f = 100 and 1), no
 discriminator, the prior's mean only, and the MDN density as the realism score.
-Without the discriminator the planner still finds poses the relational classifier
-likes, but they are not physically realistic: look at where they land.  A last row (ours)
+In the paper, without the discriminator the planner finds poses the relational classifier
+likes that are not physically realistic (3 of 100 successful).  Here p_rho has learned that
+a directional relation asks for the same surface, so most of those poses still stand
+(`eval table1`: 84 of 100); the rows part on f's judgement ("found realistic": 82 with the
+discriminator, 54 without).  Look at where they land.  A last row (ours)
 plans with the full model and the discriminator trained with edge negatives too
 (`discriminator_edge.pt`); every row is judged by the shipped discriminator.
 """

@@ -21,7 +21,7 @@ from . import config as C
 
 
 def _pixels(camera, pts):
-    """(..., 3) world points -> coarse pixel index (...,) (-1 outside the image) and depth (...,)."""
+    """(..., 3) world points -> coarse pixel row and column (...,), and whether in the image."""
     p = (pts - torch.as_tensor(camera.pos, dtype=pts.dtype)) @ torch.as_tensor(camera.R, dtype=pts.dtype)
     z = -p[..., 2]
     zs = z.clamp(min=1e-3)
@@ -29,28 +29,31 @@ def _pixels(camera, pts):
     v = -camera.K[1, 1] * p[..., 1] / zs + camera.K[1, 2]
     s = C.OCCLUSION_PIXEL
     w, h = -(-camera.width // s), -(-camera.height // s)
-    iu, iv = torch.div(u, s, rounding_mode="floor").long(), torch.div(v, s, rounding_mode="floor").long()
-    ok = (z > 0.05) & (iu >= 0) & (iu < w) & (iv >= 0) & (iv < h)
-    return torch.where(ok, iv * w + iu, torch.full_like(iu, -1)), z, (w, h)
+    col, row = torch.div(u, s, rounding_mode="floor").long(), torch.div(v, s, rounding_mode="floor").long()
+    ok = (z > 0.05) & (col >= 0) & (col < w) & (row >= 0) & (row < h)
+    return row, col, z, ok
 
 
 def hidden_by(camera, placed, scene):
     """placed (B, N, 3) clouds, scene (S, 3) -> (B, S) bool: the scene points each placed cloud hides."""
     B, N, _ = placed.shape
-    idx, z, (w, h) = _pixels(camera, placed)                         # (B, N)
+    row, col, z, ok = _pixels(camera, placed)                        # (B, N)
+    hidden = torch.zeros(B, scene.shape[0], dtype=torch.bool)
+    if not ok.any():
+        return hidden
     r = C.OCCLUSION_SPLAT
-    depth = torch.full((B, (h + 2 * r) * (w + 2 * r)), float("inf"))   # a border of r pixels for the splats
-    row, col = torch.div(idx, w, rounding_mode="floor") + r, idx % w + r
+    r0, c0 = int(row[ok].min()) - r, int(col[ok].min()) - r          # the window the placed clouds cover
+    hh, ww = int(row[ok].max()) + r + 1 - r0, int(col[ok].max()) + r + 1 - c0
+    depth = torch.full((B, hh * ww), float("inf"))
+    z = torch.where(ok, z, torch.full_like(z, float("inf")))
     for dv in range(-r, r + 1):                                      # splat each point on (2r+1)^2 coarse pixels
         for du in range(-r, r + 1):
-            flat = (row + dv) * (w + 2 * r) + col + du
-            flat = torch.where(idx >= 0, flat, torch.zeros_like(flat))
-            zz = torch.where(idx >= 0, z, torch.full_like(z, float("inf")))
-            depth.scatter_reduce_(1, flat, zz, reduce="amin")
-    sidx, sz, _ = _pixels(camera, scene)                             # (S,)
-    srow, scol = torch.div(sidx, w, rounding_mode="floor") + r, sidx % w + r
-    front = depth[:, torch.where(sidx >= 0, srow * (w + 2 * r) + scol, torch.zeros_like(sidx))]   # (B, S)
-    behind = (sidx >= 0) & (sz > front + C.OCCLUSION_MARGIN)
+            flat = torch.where(ok, (row + dv - r0) * ww + col + du - c0, torch.zeros_like(row))
+            depth.scatter_reduce_(1, flat, z, reduce="amin")
+    srow, scol, sz, sok = _pixels(camera, scene)                     # (S,)
+    sok &= (srow >= r0) & (srow < r0 + hh) & (scol >= c0) & (scol < c0 + ww)
+    front = depth[:, torch.where(sok, (srow - r0) * ww + scol - c0, torch.zeros_like(srow))]   # (B, S)
+    behind = sok & (sz > front + C.OCCLUSION_MARGIN)
     lo, hi = placed.amin(1), placed.amax(1)                          # (B, 3): the placed cloud's box
     inside = ((scene[None, :, :2] >= lo[:, None, :2]) & (scene[None, :, :2] <= hi[:, None, :2])).all(-1) \
         & (scene[None, :, 2] > lo[:, None, 2] + C.OCCLUSION_BOTTOM) & (scene[None, :, 2] <= hi[:, None, 2])

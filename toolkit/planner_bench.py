@@ -20,4 +20,4 @@ def bench_plan(a):
         times.append(r.seconds)
         found += r.found
     return {"median_s": float(np.median(times)), "p90_s": float(np.percentile(times, 90)), "scenes": n,
-            "found": found / n, "batch": C.BATCH, "iterations": C.N_ITERS, "threads": 2}
+            "found": found / n, "batch": C.BATCH, "iterations": C.N_ITERS, "threads": 2, "hide": C.HIDE_OCCLUDED}
