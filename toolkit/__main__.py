@@ -35,10 +35,6 @@ def _lazy(module, fn):
     return run
 
 
-NO_HIDE = ("score f on the scene as it was seen (Eq. 2's T as the paper writes it), not with the points the "
-           "placed query would hide from the camera left out (occlusion.py)")
-
-
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="python -m toolkit", description=__doc__)
     sub = ap.add_subparsers(dest="command", required=True)
@@ -57,11 +53,12 @@ def main(argv=None):
     i.add_argument("--json", action="store_true")
     i.set_defaults(fn=_inspect)
 
+    from .occlusion import NO_HIDE_HELP
     b = sub.add_parser("bench", help="benchmarks: datagen, pointnet, plan")
     b.add_argument("what", choices=["datagen", "pointnet", "plan"])
     b.add_argument("--json", action="store_true")
     b.add_argument("--scenes", type=int, default=None)
-    b.add_argument("--no-hide", action="store_true", help=NO_HIDE)
+    b.add_argument("--no-hide", action="store_true", help=NO_HIDE_HELP)
     b.set_defaults(fn=_bench)
 
     d = sub.add_parser("demo", help="the main job: a kitchen scene, sensed, planned and shown")
@@ -82,9 +79,9 @@ def main(argv=None):
         p.set_defaults(fn=_lazy(module, fn))
 
     a = ap.parse_args(argv)
-    if getattr(a, "no_hide", False):
-        from . import config
-        config.HIDE_OCCLUDED = False
+    from . import config
+    hide = config.HIDE_OCCLUDED
+    config.HIDE_OCCLUDED = hide and not getattr(a, "no_hide", False)    # --no-hide, for this command only
     try:
         a.fn(a)
     except (ValueError, FileNotFoundError, RuntimeError) as e:
@@ -93,6 +90,8 @@ def main(argv=None):
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return 130
+    finally:
+        config.HIDE_OCCLUDED = hide
     return 0
 
 

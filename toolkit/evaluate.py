@@ -35,8 +35,8 @@ def add_arguments(p):
     p.add_argument("--support", action="store_true",
                    help="table1 / fig4: plan with pick and place's support check (ours, support.py), not the paper's planner")
     p.add_argument("--sets", type=int, default=1, help="table3: this many trial sets (seeds seed, seed+1, ...), pooled")
-    from .__main__ import NO_HIDE
-    p.add_argument("--no-hide", action="store_true", help="table1 / fig4 / table3: " + NO_HIDE)
+    from .occlusion import NO_HIDE_HELP
+    p.add_argument("--no-hide", action="store_true", help="table1 / fig4 / table3: " + NO_HIDE_HELP)
     p.add_argument("--no-resume", action="store_true",
                    help="table1 / fig4 / table3: start afresh instead of resuming from <out>/<what>.log.jsonl")
 

@@ -19,6 +19,9 @@ import torch
 
 from . import config as C
 
+NO_HIDE_HELP = ("score f on the scene as it was seen (Eq. 2's T as the paper writes it), not with the points the "
+                "placed query would hide from the camera left out (occlusion.py)")
+
 
 def _pixels(camera, pts):
     """(..., 3) world points -> coarse pixel row and column (...,), and whether in the image."""

@@ -20,8 +20,8 @@ def add_arguments(p):
     p.add_argument("--out", default="out/plan")
     p.add_argument("--save", default=None, help="save the sensed scene to this .npz")
     p.add_argument("--json", action="store_true")
-    from .__main__ import NO_HIDE
-    p.add_argument("--no-hide", action="store_true", help=NO_HIDE)
+    from .occlusion import NO_HIDE_HELP
+    p.add_argument("--no-hide", action="store_true", help=NO_HIDE_HELP)
     p.add_argument("--execute", action="store_true", help="also move the object there in MuJoCo and judge")
 
 
