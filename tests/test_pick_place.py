@@ -72,7 +72,7 @@ def test_unreachable_placement_is_reported(ik):
     w, prob = _box_problem()
     cloud = prob.points[prob.labels == 1]
     o_j = prob.points[prob.labels == 2].mean(0)
-    delta = np.array([1.5, 0.0, 0.0, 0.0])                      # 1.5 m beyond the anchor
+    delta = np.array([0.0, 1.5, 0.0, 0.0])                      # 1.5 m to the anchor's left: far out of reach
     ex = pick_and_place(w, prob, PlanResult(delta, "ok", 0, 1, 1, None, o_j=o_j, query_centroid=cloud.mean(0)), ik)
     assert not ex.planned and "unreachable" in ex.reason
 
@@ -147,10 +147,10 @@ def test_placements_clear_of_the_other_objects_are_tried_first():
         [tuple(touching), tuple(spaced)]
 
 
-def test_placements_where_the_goal_holds_with_room_to_spare_are_tried_first():
+def test_placements_where_the_goal_fails_on_the_clouds_are_left_out():
     """by_margin with goal_slack: a placement 2 cm clear of the anchor but beside it diagonally, its
-    box overlapping the anchor's in y by 1.5 cm (not yet "left of" on the clouds), goes after one
-    3 cm to the left; the diagonal one's slack is negative, the other's 3 cm."""
+    box overlapping the anchor's in y by 1.5 cm (not "left of" on the clouds), is left out; one
+    3 cm to the left is kept. The diagonal one's slack is negative, the other's 3 cm."""
     from toolkit.execute import by_margin, clearance, goal_slack
     g = np.random.default_rng(2)
     cloud = g.uniform(-0.02, 0.02, (200, 3)) + [0.5, 0.3, 0.05]
@@ -162,7 +162,8 @@ def test_placements_where_the_goal_holds_with_room_to_spare_are_tried_first():
     assert goal_slack(placed["diagonal"], anchor, ["left_of"]) < 0 < C.PLACE_MARGIN < goal_slack(placed["spaced"], anchor, ["left_of"])
     assert goal_slack(placed["diagonal"], anchor, ["near"]) == float("inf")
     assert [tuple(d) for d in by_margin([diagonal, spaced], cloud, anchor, o_j, ["left_of"], anchor)] == \
-        [tuple(spaced), tuple(diagonal)]
+        [tuple(spaced)]
+    assert [tuple(d) for d in by_margin([diagonal], cloud, anchor, o_j, ["left_of"], anchor)] == []
 
 
 def test_arm_check_counts_scene_points_inside_the_forearm():
@@ -302,20 +303,52 @@ def test_goal_slack_allows_for_the_anchors_unseen_back():
 
 
 def test_placements_short_of_the_margin_go_largest_slack_first():
-    """by_margin: of two placements whose goal lacks its margin, the one nearer to holding it (slack
-    -0.5 cm) is tried before the planner's first (-3 cm): Table 3's pitcher 170702 ended wrong from
-    the planner's first, and was placed from its second."""
+    """by_margin: of the placements whose goal lacks its margin, the one nearer to holding it (slack
+    -0.5 cm, with the anchor's unseen back allowed for) is tried before the planner's first (-1 cm);
+    one whose box, as seen, overlaps the anchor's in x (-3 cm) is left out. Table 3's pitcher 170702
+    once ended wrong from the planner's first and was placed from its second (session 9)."""
     from toolkit.execute import by_margin, goal_slack
     g = np.random.default_rng(3)
     cloud = g.uniform(-0.02, 0.02, (200, 3)) + [0.5, 0.3, 0.05]
     anchor = g.uniform(-0.03, 0.03, (300, 3)) + [0.5, 0.0, 0.05]
     o_j = anchor.mean(0)
-    worse, nearer = np.array([0.0, 0.02, 0.0, 0.0]), np.array([0.0, 0.045, 0.0, 0.0])
-    for d, want in ((worse, -0.03), (nearer, -0.005)):
+    far = C.HIDDEN_FAR
+    lower, worse, nearer = (np.array([dx, 0.0, 0.0, 0.0]) for dx in (0.04 + far, 0.02 + far, 0.045 + far))
+    for d, want in ((lower, -0.01), (worse, -0.03), (nearer, -0.005)):
         x = cloud - cloud.mean(0) + o_j + d[:3]
-        assert abs(goal_slack(x, anchor, ["left_of"]) - want) < 0.003
-    assert [tuple(d) for d in by_margin([worse, nearer], cloud, anchor, o_j, ["left_of"], anchor)] == \
-        [tuple(nearer), tuple(worse)]
+        assert abs(goal_slack(x, anchor, ["behind"]) - want) < 0.003
+        assert (goal_slack(x, anchor, ["behind"], far=0.0) < 0) == (d is worse)
+    assert [tuple(d) for d in by_margin([lower, worse, nearer], cloud, anchor, o_j, ["behind"], anchor)] == \
+        [tuple(nearer), tuple(lower)]
+
+
+def test_a_placement_that_fails_the_goal_on_the_clouds_is_not_executed(ik):
+    """Table 3's large pitcher "in front of" a neighbour (scene 170702): p_rho passes the planner's
+    first placement, but there the pitcher's box, as seen, overlaps the anchor's in x. Session 12
+    executed it (the others were out of reach) and the goal was false after settling. by_margin now
+    leaves it out, and pick and place reports the trial unplanned, the pitcher where it stands."""
+    import dataclasses
+    from toolkit import evaluate, parts
+    from toolkit.eval_planner import eval_scene
+    from toolkit.execute import by_margin, goal_slack, placement_motion
+    from toolkit.planner import find_placement
+    sc = eval_scene(170702, query_name="large_pitcher", reachable=True)
+    prob = dataclasses.replace(sc.problem, reach=C.REACH, support=True)
+    res = find_placement(prob, parts.preset("full_lf100", *evaluate.load_models()), seed=170702, budget=None)
+    assert res.found and prob.goal == ("in_front_of",)
+    lab = prob.labels
+    cloud, anchor = prob.points[lab == prob.query], prob.points[lab == prob.anchor]
+    others = prob.points[(lab != prob.query) & (lab > 0)]
+    ranked = res.ranked(C.PLACE_TRIES)
+    M = placement_motion(ranked[0], cloud.mean(0), res.o_j)
+    assert goal_slack(cloud @ M[:3, :3].T + M[:3, 3], anchor, prob.goal, far=0.0) < 0
+    kept = by_margin(ranked, cloud, others, res.o_j, prob.goal, anchor)
+    assert all(d is not ranked[0] for d in kept) and len(kept) < len(ranked)
+    b = sc.world.body_ids[prob.query - 1]
+    before = sc.world.data.xipos[b].copy()
+    ex = pick_and_place(sc.world, prob, res, ik)
+    assert not ex.planned and not ex.grasped, ex.reason
+    assert np.linalg.norm(sc.world.data.xipos[b] - before) < 1e-6      # nothing was executed
 
 
 def test_a_side_grasped_can_behind_a_tall_pitcher_is_placed_turned(ik):

@@ -189,16 +189,16 @@ def clearance(placed, others):
     return float(cKDTree(others[:, :2]).query(placed[:, :2], k=1)[0].min())
 
 
-def goal_slack(placed, anchor, goal, grow=0.0):
+def goal_slack(placed, anchor, goal, grow=0.0, far=C.HIDDEN_FAR):
     """How far (m) the placed cloud's box clears the anchor cloud's box along each directional goal's
     axis (the ground-truth rule asks for a gap there), the smallest over the goal; inf if none is
     directional. The clouds' boxes miss the faces turned away from the camera (it looks along +x), so
-    each box's far side (+x) is taken C.HIDDEN_FAR further: "behind" must clear the anchor's unseen
-    back, "in front of" the query's. grow: the placed box is taken this much wider on every side
-    (a turned object's unseen side may face any way)."""
+    each box's far side (+x) is taken `far` further: "behind" must clear the anchor's unseen
+    back, "in front of" the query's (far=0: the boxes as seen). grow: the placed box is taken this
+    much wider on every side (a turned object's unseen side may face any way)."""
     lo_i, hi_i, lo_j, hi_j = placed.min(0) - grow, placed.max(0) + grow, anchor.min(0), anchor.max(0)
     gaps = {"left_of": lo_i[1] - hi_j[1], "right_of": lo_j[1] - hi_i[1],
-            "in_front_of": lo_j[0] - (hi_i[0] + C.HIDDEN_FAR), "behind": lo_i[0] - (hi_j[0] + C.HIDDEN_FAR)}
+            "in_front_of": lo_j[0] - (hi_i[0] + far), "behind": lo_i[0] - (hi_j[0] + far)}
     return min([float(gaps[p]) for p in goal if p in gaps], default=float("inf"))
 
 
@@ -208,15 +208,19 @@ def by_margin(deltas, cloud, others, o_j, goal, anchor, split=False):
     goal holds by that much (both in the planner's order); then the rest, the largest slack first.
     The object shifts in the hand by up to ~1 cm as the fingers close, so a placement touching the
     anchor can catch it on the way down, and one at the edge of "right of" can end past it; the
-    second is the surer failure, so the goal's slack counts first. Goals that ask for contact keep
-    the order. split: return the three groups instead of one list."""
+    second is the surer failure, so the goal's slack counts first. Placements whose boxes, as seen,
+    overlap the anchor's along the goal's axis (the goal's rule fails on the clouds themselves,
+    goal_slack with far=0 below 0) are left out: executing one is a planned failure (session 13:
+    Table 3's pitcher 170702, all ten of whose placements did so, was set down with the goal false).
+    Goals that ask for contact keep the order. split: return the three groups instead of one list."""
     if any(p in C.CONTACT_PREDICATES for p in goal):
         return (list(deltas), [], []) if split else list(deltas)
     placed = [cloud @ M[:3, :3].T + M[:3, 3] for M in (placement_motion(d, cloud.mean(0), o_j) for d in deltas)]
     slack = [goal_slack(x, anchor, goal) for x in placed]
+    fails = [goal_slack(x, anchor, goal, far=0.0) < 0 for x in placed]
     clear = [clearance(x, others) >= C.PLACE_MARGIN for x in placed]
     group = [0 if s >= C.PLACE_MARGIN and c else 1 if s >= C.PLACE_MARGIN else 2 for s, c in zip(slack, clear)]
-    rest = sorted((k for k, g in enumerate(group) if g == 2), key=lambda k: -slack[k])
+    rest = sorted((k for k, g in enumerate(group) if g == 2 and not fails[k]), key=lambda k: -slack[k])
     groups = [[d for d, k in zip(deltas, group) if k == g] for g in (0, 1)] + [[deltas[k] for k in rest]]
     return groups if split else [d for g in groups for d in g]
 
@@ -308,7 +312,7 @@ def pick_and_place(world, problem, result, ik, goal=None):
     if not grasps:
         ex.planned, ex.reason = False, "no grasp whose approach from home is reachable and clears the scene"
         return ex
-    chosen, blocked, arm_blocked, carry_blocked = None, 0, 0, 0
+    chosen, blocked, arm_blocked, carry_blocked, tried = None, 0, 0, 0, 0
     others = problem.points[(lab != problem.query) & (lab > 0)]    # the other objects (0: counter, kitchen)
     anchor = problem.points[lab == problem.anchor]
     seen = S.SeenScene.from_cloud(problem.points, lab, problem.query, problem.camera, stand=support)
@@ -325,6 +329,7 @@ def pick_and_place(world, problem, result, ik, goal=None):
                             turned_placements(ranked, cloud, others, result.o_j, goal, anchor, seen, foot, ring, hidden),
                             as_planned(close + rest))
     for delta, rank, turn in order:
+        tried += 1
         M = placement_motion(delta, cloud.mean(0), result.o_j)
         after = np.concatenate([scene, cloud @ M[:3, :3].T + M[:3, 3]])   # after the release the object stands there
         for g, q_pre, approach in grasps:
@@ -351,6 +356,9 @@ def pick_and_place(world, problem, result, ik, goal=None):
             break
         if chosen is not None:
             break
+    if chosen is None and not tried:
+        ex.planned, ex.reason = False, "the goal fails on the clouds at every placement the planner found"
+        return ex
     if chosen is None:
         ex.planned = False
         ex.reason = "placement pose unreachable for every grasp" + (
