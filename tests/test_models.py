@@ -235,3 +235,49 @@ def test_edge_negatives_carry_the_centre_just_past_the_support_edge(tiny_data):
     neg = torch.ones(4, dtype=torch.bool)
     q, reg = X.discriminator_batch([sc], [(0, k)] * 4, torch.Generator().manual_seed(1), neg, edge=neg)
     assert q.shape == (4, C.OBJ_POINTS, 3) and reg.shape == (4, C.SCENE_POINTS_MODEL, 3)
+
+
+def test_discriminator_examples_with_hide_leave_out_what_the_object_would_hide(tiny_data):
+    """discriminator_batch(hide=True) shows f each example as the planner does: the region holds none
+    of the scene points its (shifted) object would hide from the camera, and a shifted object hides
+    some. The scenes carry the camera they were seen from."""
+    from toolkit.models import resample
+    from toolkit.occlusion import hidden_by
+    sc = next(s for s in tiny_data if s.camera is not None)
+    k = max(sc.objects, key=lambda k: len(sc.objects[k]))
+    rest = sc.points[sc.labels != k]
+    hid_any = 0
+    for neg in (False, True):
+        gen = torch.Generator().manual_seed(5)
+        q, reg = X.discriminator_batch([sc], [(0, k)], gen, torch.tensor([neg]), hide=True)
+        gen = torch.Generator().manual_seed(5)                 # the same draws, to rebuild the placed cloud
+        x = resample(sc.objects[k], C.OBJ_POINTS, gen)
+        if neg:
+            u = torch.randn(3, generator=gen)
+            lo, hi = C.NEG_SHIFT
+            x = x + u / u.norm() * (lo + (hi - lo) * torch.rand(1, generator=gen))
+        c = x.mean(0)
+        assert torch.allclose(q[0], x - c)
+        hidden = rest[hidden_by(sc.camera, x[None], rest)[0]] - c
+        hid_any += len(hidden)
+        if len(hidden):
+            assert torch.cdist(reg[0], hidden).min() > 1e-6       # none of them is in the region
+    assert hid_any > 0
+
+
+def test_fine_tune_with_hide_starts_from_the_given_weights(tmp_path):
+    """`train discriminator --hide --init CKPT`: starts from CKPT's weights (after one step they are
+    still close to them, unlike a fresh model's) and records hide and init in the checkpoint."""
+    import argparse
+    from toolkit.models import Discriminator
+    dataset.generate(str(tmp_path / "data"), 3, seed=4, progress=False)
+    init = os.path.join(ROOT, "checkpoints", "discriminator.pt")
+    a = argparse.Namespace(data=str(tmp_path / "data"), test="", out=str(tmp_path / "ck"), steps=1, seed=0,
+                           threads=1, no_resume=True, hide=True, init=init)
+    ck = checkpoint.read(train.train_one("discriminator", a))
+    assert ck["meta"]["hide"] is True and ck["meta"]["init"] == init
+    base, _ = checkpoint.load(init, Discriminator())
+    fresh = Discriminator().state_dict()
+    for name, w in base.state_dict().items():
+        if w.dtype.is_floating_point and w.numel() > 100:
+            assert (ck["state_dict"][name] - w).abs().max() < 0.05 < (fresh[name] - w).abs().max()

@@ -163,6 +163,7 @@ OBJ_CLOUD_MAX = 512   # our choice: points kept of each object's own cloud
 SCENE_KEEP = 3000   # our choice: scene points used by the models (of the 6000 stored)
 MESH_SECTIONS = 24  # our choice: facets around a solid of revolution
 TRAIN_STEPS = {"relation": 6000, "discriminator": 24000}   # our choice: the shipped runs (37 + 70 min at 1 thread each here)
+FINETUNE_STEPS = 6000       # our choice: `train ... --init CKPT` runs this many steps from CKPT's weights (same schedule)
 TRAIN_BATCH = 64        # our choice
 TRAIN_LR = 1e-3         # our choice (AdamW, cosine decay)
 CLOSE_PAIR_DIST = 0.25  # our choice: pairs whose centroids are within 25 cm (18% of pairs, every near one) ...

@@ -85,10 +85,11 @@ def relation_scores(model, scenes, n_examples=3000, seed=0, tuned=None):
 
 
 @torch.no_grad()
-def discriminator_auc(model, scenes, n=1000, seed=0):
+def discriminator_auc(model, scenes, n=1000, seed=0, hide=False):
     """ROC AUC of f on n real placements of the held-out scenes against 2-15 cm shifted ones (the
     paper's negatives), and (ours) against the same placements moved just past their support's
-    edge (`examples.edge_shift`; objects on a stack left out)."""
+    edge (`examples.edge_shift`; objects on a stack left out). hide: f sees each region without
+    the points its object would hide from the camera (as the planner shows it by default)."""
     from .metrics import roc_auc
     gen = torch.Generator().manual_seed(seed)
     idx = X.object_index(scenes)
@@ -100,7 +101,7 @@ def discriminator_auc(model, scenes, n=1000, seed=0):
         for s0 in range(0, n, 100):
             sl = slice(s0, s0 + 100)
             q, reg = X.discriminator_batch(scenes, [idx[i] for i in pick[sl]], gen, negative[sl],
-                                           None if edge is None else edge[sl])
+                                           None if edge is None else edge[sl], hide)
             out.append(torch.sigmoid(model(q, reg)).numpy())
         return np.concatenate(out)
 
@@ -115,12 +116,12 @@ def discriminator_auc(model, scenes, n=1000, seed=0):
             "edge_examples": int(len(edge_scores)), "edge_rejected": float((edge_scores <= C.EPS_F).mean())}
 
 
-def model_metrics(name, model, test_dir):
+def model_metrics(name, model, test_dir, hide=False):
     scenes = X.load_scenes(test_dir)
     if name == "relation":
         r = relation_scores(model, scenes)
         return {"examples": r["examples"], "f1": r["f1"]["learned"], "all_correct": r["all_correct"]["learned"]}
-    return discriminator_auc(model, scenes)
+    return {**discriminator_auc(model, scenes, hide=hide), "hide": hide}
 
 
 def model_paths(folder=None, discriminator=None):
@@ -152,6 +153,7 @@ def table2(a):
     scenes = X.load_scenes(test)                                   # loaded once for both parts
     out = relation_scores(rel, scenes, a.examples, a.seed, tuned=load_thresholds(a.checkpoints))
     out["discriminator"] = discriminator_auc(disc, scenes, seed=a.seed)
+    out["discriminator_hidden"] = discriminator_auc(disc, scenes, seed=a.seed, hide=True)   # as the planner shows f
     out["paper"] = PAPER_T2
     if a.json:
         print(json.dumps(out))
@@ -176,6 +178,9 @@ def table2(a):
     print(f"discriminator ROC AUC {d['auc']:.3f} on {d['examples']} real vs 2-15 cm shifted placements")
     print(f"  and (ours) {d['auc_edge']:.3f} against {d['edge_examples']} placements moved just past their support's edge"
           f" ({100 * d['edge_rejected']:.0f}% of them at f <= {C.EPS_F})")
+    d = out["discriminator_hidden"]
+    print(f"  with the points each placement would hide left out, as the planner shows f (ours): AUC {d['auc']:.3f},"
+          f" {d['auc_edge']:.3f} against the edge placements ({100 * d['edge_rejected']:.0f}% rejected)")
 
 
 def main(a):

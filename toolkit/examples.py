@@ -8,6 +8,8 @@ from . import config as C
 from . import dataset
 from . import predicates as P
 from .models import contact_region, local_region, resample
+from .occlusion import hidden_by
+from .sensing import Camera
 from .transform import rotz
 
 
@@ -21,6 +23,7 @@ class Scene:
     hulls: dict = None       # id -> (H, 3) convex hull vertices of the exact mesh (datasets from session 6 on)
     drawer_open: bool = False
     big_box: bool = False
+    camera: object = None    # sensing.Camera the scene was seen from (for occlusion.hidden_by)
 
 
 def to_scene(rec):
@@ -34,9 +37,10 @@ def to_scene(rec):
     if "hull_points" in rec:
         hulls = {int(k): torch.from_numpy(np.ascontiguousarray(rec["hull_points"][rec["hull_labels"] == k], np.float32))
                  for k in np.unique(rec["hull_labels"])}
+    camera = Camera(rec["cam_K"], rec["cam_pos"], rec["cam_R"], C.IMAGE_W, C.IMAGE_H) if "cam_K" in rec else None
     return Scene(torch.from_numpy(rec["points"][keep]), torch.from_numpy(rec["labels"][keep].astype(np.int64)), objs,
                  rec["pairs"].astype(int), rec["predicates"].astype(bool), hulls,
-                 bool(rec.get("drawer_open", False)), bool(rec.get("big_box", False)))
+                 bool(rec.get("drawer_open", False)), bool(rec.get("big_box", False)), camera)
 
 
 def relation_batch(scenes, index, gen):
@@ -178,10 +182,12 @@ def edge_shift(sc, k, gen):
     return None
 
 
-def discriminator_batch(scenes, index, gen, negative, edge=None):
+def discriminator_batch(scenes, index, gen, negative, edge=None, hide=False):
     """index: list of (scene, object id); negative: (B,) bool, shift those by 2-15 cm in a random
     direction; edge: (B,) bool (ours), shift those negatives past their support's edge instead
-    (`edge_shift`; a random shift where it finds none)."""
+    (`edge_shift`; a random shift where it finds none). hide (ours): each region leaves out the
+    scene points the (shifted or real) object would hide from the camera, as the planner's
+    DiscriminatorScore does (occlusion.hidden_by)."""
     q, reg = [], []
     for b, ((s, k), neg) in enumerate(zip(index, negative)):
         sc = scenes[s]
@@ -197,8 +203,9 @@ def discriminator_batch(scenes, index, gen, negative, edge=None):
         x = x + shift
         c = x.mean(0)
         rest = sc.points[sc.labels != k]
+        hidden = hidden_by(sc.camera, x[None], rest) if hide and sc.camera is not None else None
         q.append(x - c)
-        reg.append(contact_region(rest, c[None], C.SCENE_POINTS_MODEL, gen)[0])
+        reg.append(contact_region(rest, c[None], C.SCENE_POINTS_MODEL, gen, hidden)[0])
     return torch.stack(q), torch.stack(reg)
 
 

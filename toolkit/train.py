@@ -36,6 +36,11 @@ def add_arguments(p):
     p.add_argument("--edge-negatives", action="store_true",
                    help="discriminator: move a share (EDGE_NEG_SHARE) of the negatives past their support's edge"
                         " (ours; checkpoints/discriminator_edge.pt); without it, the paper's negatives only")
+    p.add_argument("--hide", action="store_true",
+                   help="discriminator: leave out of each example's region the scene points its object would hide"
+                        " from the camera, as the planner does (ours, occlusion.py; checkpoints/discriminator_hide.pt)")
+    p.add_argument("--init", default=None, metavar="CKPT",
+                   help="start from this checkpoint's weights (same model) instead of random ones: a fine-tune")
 
 
 def _pos_weight(scenes):
@@ -73,7 +78,7 @@ def discriminator_loss(model, batch):
     return loss, {"bce": loss.item(), "acc": ((logits > 0).float() == y).float().mean().item()}
 
 
-def _batches(name, scenes, gen, edge_share=0.0):
+def _batches(name, scenes, gen, edge_share=0.0, hide=False):
     if name == "relation":
         # a share of each batch comes from the close pairs, where near, touching and centered are
         # decided; w = p_data / p_drawn is the importance weight that keeps the prior's NLL unbiased
@@ -98,7 +103,7 @@ def _batches(name, scenes, gen, edge_share=0.0):
             pick = torch.randint(len(idx), (C.TRAIN_BATCH,), generator=gen)
             neg = torch.rand(C.TRAIN_BATCH, generator=gen) < 0.5
             edge = neg & (torch.rand(C.TRAIN_BATCH, generator=gen) < edge_share) if edge_share > 0 else None
-            q, reg = X.discriminator_batch(scenes, [idx[i] for i in pick], gen, neg, edge)
+            q, reg = X.discriminator_batch(scenes, [idx[i] for i in pick], gen, neg, edge, hide)
             yield q, reg, (~neg).float()          # 1 = a real placement, 0 = shifted
 
 
@@ -127,8 +132,11 @@ def train_one(name, a):
         raise ValueError(f"{a.data!r} holds no scenes")
     scenes = [X.to_scene(r) for r in recs]
     meta_data = json.load(open(os.path.join(a.data, "meta.json")))
-    steps = a.steps or (5 if C.QUICK else C.TRAIN_STEPS[name])
+    steps = a.steps or (5 if C.QUICK else C.FINETUNE_STEPS if getattr(a, "init", None) else C.TRAIN_STEPS[name])
     model = RelationPrior() if name == "relation" else Discriminator()
+    if getattr(a, "init", None):
+        checkpoint.load(a.init, model)
+        model.train()
     opt = torch.optim.AdamW(model.parameters(), lr=C.TRAIN_LR, weight_decay=1e-4)
     sched = torch.optim.lr_scheduler.OneCycleLR(opt, max_lr=C.TRAIN_LR, total_steps=steps, pct_start=0.05)
     gen = torch.Generator().manual_seed(a.seed)
@@ -144,7 +152,8 @@ def train_one(name, a):
             print(f"resuming {name} at step {start}", file=sys.stderr)
     pw = _pos_weight(scenes)
     edge_share = C.EDGE_NEG_SHARE if name == "discriminator" and getattr(a, "edge_negatives", False) else 0.0
-    batches = _batches(name, scenes, gen, edge_share)
+    hide = name == "discriminator" and bool(getattr(a, "hide", False))
+    batches = _batches(name, scenes, gen, edge_share, hide)
     model.train()
     bar = tqdm(range(start, steps), initial=start, total=steps, desc=f"train {name}", file=sys.stderr)
     running = {}
@@ -168,7 +177,8 @@ def train_one(name, a):
     bar.close()
     model.eval()
     metrics = {}
-    meta = {"model": name, "steps": steps, "edge_share": edge_share, "batch": C.TRAIN_BATCH, "lr": C.TRAIN_LR, "seed": a.seed,
+    meta = {"model": name, "steps": steps, "edge_share": edge_share, "hide": hide, "init": getattr(a, "init", None),
+            "batch": C.TRAIN_BATCH, "lr": C.TRAIN_LR, "seed": a.seed,
             "data": {"dir": a.data, "scenes": len(scenes), **meta_data}, "train_seconds": round(before + time.time() - t0, 1),
             "code_version": __version__, "metrics": metrics,
             "config": {k: getattr(C, k) for k in ("OBJ_POINTS", "SCENE_POINTS_MODEL", "SCENE_RADIUS", "EMBED", "MDN_K")}}
@@ -176,7 +186,7 @@ def train_one(name, a):
     checkpoint.save(path, model, meta)          # saved before the metrics: nothing lost if they fail
     if a.test and os.path.isdir(a.test):
         from . import evaluate
-        meta["metrics"] = metrics = evaluate.model_metrics(name, model, a.test)
+        meta["metrics"] = metrics = evaluate.model_metrics(name, model, a.test, hide=hide)
         checkpoint.save(path, model, meta)
     if history:
         plot_curve(history, os.path.join(a.out, f"{name}_curve.png"), f"{name} training")
