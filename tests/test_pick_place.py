@@ -238,6 +238,26 @@ def test_carried_object_must_clear_the_scene(ik):
     assert carried_clear(ik, line, g, cube, wall + np.array([0.0, 0.15, 0.0]))
 
 
+def test_the_carried_object_must_clear_the_unseen_backs_of_things(ik):
+    """with_unseen_back fills in a cloud's far side (+x, away from the camera) by C.HIDDEN_FAR. A 4 cm
+    cube held still beside a wall seen only up to 8 mm short of it in x passes the bare check, not
+    the one with the wall's back filled in (Table 3's mustard bottle 570602 caught a juice carton's
+    unseen back on the carry and knocked it over)."""
+    from toolkit import grasp as G
+    from toolkit.execute import carried_clear, with_unseen_back
+    q0 = np.array(C.PANDA_HOME)
+    T0 = ik.fk(q0)
+    g = G.Grasp(T0, 0.04, "top", 1.0)
+    cube = T0[:3, 3] + np.random.default_rng(0).uniform(-0.02, 0.02, (300, 3))
+    wall = np.random.default_rng(1).uniform(-0.02, 0.02, (200, 3)) * [0.0, 1.0, 1.0]   # a face in the y-z plane
+    wall += T0[:3, 3] + [-0.02 - C.CARRY_MARGIN - 0.008, 0.0, 0.0]        # its seen face 8 mm + margin short of the cube
+    filled = with_unseen_back(wall)
+    assert filled[:, 0].max() - wall[:, 0].max() == pytest.approx(C.HIDDEN_FAR, abs=1e-6)
+    assert filled[:, 0].min() == pytest.approx(wall[:, 0].min(), abs=1e-6)
+    assert carried_clear(ik, [q0], g, cube, wall)
+    assert not carried_clear(ik, [q0], g, cube, filled)
+
+
 def test_an_edge_cutting_into_the_carried_object_is_a_hit(ik):
     """carried_clear: the object's cloud is its surface. A 10 cm box seen as its faces (points 1 cm
     apart) is held still while an edge runs through its middle, 5 cm from every face point: the

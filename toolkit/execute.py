@@ -84,6 +84,12 @@ def _heights(top, bottom, step=C.HEIGHT_STEP):
     return [top] if top <= bottom else list(np.arange(top, bottom, -step)) + [bottom]
 
 
+def with_unseen_back(points, far=C.HIDDEN_FAR):
+    """A cloud with its far side filled in: the points again, far and far / 2 further from the camera
+    in x (it looks along +x and does not see an object's back; goal_slack allows for it the same way)."""
+    return np.concatenate([points + [d, 0.0, 0.0] for d in (0.0, far / 2, far)]) if len(points) else points
+
+
 def carried_clear(ik, qs, g, cloud, obstacles, margin=C.CARRY_MARGIN):
     """The object held by grasp g (its cloud as seen), carried along the joint path qs, keeps `margin`
     from the obstacle points (an array, or a cKDTree of them built once for many calls) and holds none
@@ -299,7 +305,11 @@ def pick_and_place(world, problem, result, ik, goal=None):
     carry_z = np.percentile(scene[:, 2], 99.9) + C.CARRY_CLEARANCE
     arm, arm_hand = ArmChecker(world), ArmChecker(world, C.CHECK_LINKS + ("panda_link7",))
     raised = scene[scene[:, 2] > support + C.ABOVE_SUPPORT]       # obstacles, the support itself left out
-    raised_tree = cKDTree(raised)
+    # for the carried object: the objects' unseen backs too (their points taken up to HIDDEN_FAR further
+    # in +x, away from the camera; Table 3's mustard bottle 570602 caught a juice carton's back on the carry)
+    raised_objects = problem.points[(lab != problem.query) & (lab > 0)]
+    raised_objects = raised_objects[raised_objects[:, 2] > support + C.ABOVE_SUPPORT]
+    raised_tree = cKDTree(np.concatenate([raised, with_unseen_back(raised_objects)]))
     # the joint-space move from home to the pregrasp must not sweep the arm or hand through the scene,
     # nor the forearm on the straight line in to the grasp (the hand's boxes were checked there)
     reachable = []
@@ -340,7 +350,7 @@ def pick_and_place(world, problem, result, ik, goal=None):
             if motion is None:
                 continue
             sol, lines = motion
-            if not carried_clear(ik, lines["carry"], g, cloud, raised_tree):
+            if not carried_clear(ik, lines["carry"], g, with_unseen_back(cloud), raised_tree):
                 carry_blocked += 1                      # the object in the hand would hit the scene on its way
                 continue
             if not arm.clear(lines["standoff"] + lines["release"], scene):
