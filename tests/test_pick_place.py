@@ -337,7 +337,7 @@ def test_placements_short_of_the_margin_go_largest_slack_first():
     for d, want in ((lower, -0.01), (worse, -0.03), (nearer, -0.005)):
         x = cloud - cloud.mean(0) + o_j + d[:3]
         assert abs(goal_slack(x, anchor, ["behind"]) - want) < 0.003
-        assert (goal_slack(x, anchor, ["behind"], far=0.0) < 0) == (d is worse)
+        assert (goal_slack(x, anchor, ["behind"], far=0.0, side=0.0) < 0) == (d is worse)
     assert [tuple(d) for d in by_margin([lower, worse, nearer], cloud, anchor, o_j, ["behind"], anchor)] == \
         [tuple(nearer), tuple(lower)]
 
@@ -361,7 +361,7 @@ def test_a_placement_that_fails_the_goal_on_the_clouds_is_not_executed(ik):
     others = prob.points[(lab != prob.query) & (lab > 0)]
     ranked = res.ranked(C.PLACE_TRIES)
     M = placement_motion(ranked[0], cloud.mean(0), res.o_j)
-    assert goal_slack(cloud @ M[:3, :3].T + M[:3, 3], anchor, prob.goal, far=0.0) < 0
+    assert goal_slack(cloud @ M[:3, :3].T + M[:3, 3], anchor, prob.goal, far=0.0, side=0.0) < 0
     kept = by_margin(ranked, cloud, others, res.o_j, prob.goal, anchor)
     assert all(d is not ranked[0] for d in kept) and len(kept) < len(ranked)
     b = sc.world.body_ids[prob.query - 1]

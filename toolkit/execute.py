@@ -195,16 +195,25 @@ def clearance(placed, others):
     return float(cKDTree(others[:, :2]).query(placed[:, :2], k=1)[0].min())
 
 
-def goal_slack(placed, anchor, goal, grow=0.0, far=C.HIDDEN_FAR):
+def goal_slack(placed, anchor, goal, grow=0.0, far=C.HIDDEN_FAR, side=C.HIDDEN_SIDE):
     """How far (m) the placed cloud's box clears the anchor cloud's box along each directional goal's
     axis (the ground-truth rule asks for a gap there), the smallest over the goal; inf if none is
-    directional. The clouds' boxes miss the faces turned away from the camera (it looks along +x), so
-    each box's far side (+x) is taken `far` further: "behind" must clear the anchor's unseen
-    back, "in front of" the query's (far=0: the boxes as seen). grow: the placed box is taken this
-    much wider on every side (a turned object's unseen side may face any way)."""
-    lo_i, hi_i, lo_j, hi_j = placed.min(0) - grow, placed.max(0) + grow, anchor.min(0), anchor.max(0)
+    directional. A cloud's box misses the faces turned away from the camera, so each box is taken
+    `far` further on its far side (+x: the camera looks along +x), and `side` further on the side
+    facing away from the camera in y: "behind" must clear the anchor's unseen back, "in front of"
+    the query's (far=side=0: the boxes as seen). grow: the placed box is taken this much wider on
+    every side (a turned object's unseen side may face any way)."""
+    def box(x, g):
+        lo, hi = x.min(0) - g, x.max(0) + g
+        hi[0] += far
+        if (lo[1] + hi[1]) / 2 < C.CAMERA_POS[1]:
+            lo[1] -= side
+        else:
+            hi[1] += side
+        return lo, hi
+    (lo_i, hi_i), (lo_j, hi_j) = box(placed, grow), box(anchor, 0.0)
     gaps = {"left_of": lo_i[1] - hi_j[1], "right_of": lo_j[1] - hi_i[1],
-            "in_front_of": lo_j[0] - (hi_i[0] + far), "behind": lo_i[0] - (hi_j[0] + far)}
+            "in_front_of": lo_j[0] - hi_i[0], "behind": lo_i[0] - hi_j[0]}
     return min([float(gaps[p]) for p in goal if p in gaps], default=float("inf"))
 
 
@@ -216,14 +225,14 @@ def by_margin(deltas, cloud, others, o_j, goal, anchor, split=False):
     anchor can catch it on the way down, and one at the edge of "right of" can end past it; the
     second is the surer failure, so the goal's slack counts first. Placements whose boxes, as seen,
     overlap the anchor's along the goal's axis (the goal's rule fails on the clouds themselves,
-    goal_slack with far=0 below 0) are left out: executing one is a planned failure (session 13:
+    goal_slack with far=side=0 below 0) are left out: executing one is a planned failure (session 13:
     Table 3's pitcher 170702, all ten of whose placements did so, was set down with the goal false).
     Goals that ask for contact keep the order. split: return the three groups instead of one list."""
     if any(p in C.CONTACT_PREDICATES for p in goal):
         return (list(deltas), [], []) if split else list(deltas)
     placed = [cloud @ M[:3, :3].T + M[:3, 3] for M in (placement_motion(d, cloud.mean(0), o_j) for d in deltas)]
     slack = [goal_slack(x, anchor, goal) for x in placed]
-    fails = [goal_slack(x, anchor, goal, far=0.0) < 0 for x in placed]
+    fails = [goal_slack(x, anchor, goal, far=0.0, side=0.0) < 0 for x in placed]
     clear = [clearance(x, others) >= C.PLACE_MARGIN for x in placed]
     group = [0 if s >= C.PLACE_MARGIN and c else 1 if s >= C.PLACE_MARGIN else 2 for s, c in zip(slack, clear)]
     rest = sorted((k for k, g in enumerate(group) if g == 2 and not fails[k]), key=lambda k: -slack[k])
