@@ -149,8 +149,9 @@ PLACE_TURNS = (1.5708, -1.5708, 0.7854, -0.7854)  # our choice: where no placeme
                     # turned +-90 and +-45 degrees (the hand turns with the object, so it comes in from another side)
 PLACE_MARGIN = 0.01  # our choice: placements 1 cm or more from the other objects' points are tried first
 HIDDEN_FAR = 0.013  # our choice: a cloud's box misses up to 1.3 cm of an object's far side (+x, away from the camera)
-HIDDEN_SIDE = 0.006  # our choice: ... and up to 6 mm of its side facing away from the camera in y (90% of 317 objects, session 13)
                     # for 90% of objects (median 3 mm; measured ad hoc on 60 eval scenes, 301 objects)
+HIDDEN_SIDE = 0.006  # our choice: ... and up to 6 mm of its side facing away from the camera in y, for 90%
+                    # of objects (median 1.8 mm; ad hoc, 60 eval scenes, 317 objects, session 13)
 MARGIN_ABOVE = 0.005  # ... counting the points more than 5 mm above the placed object's bottom (not its support)
 CONTACT_PREDICATES = ("touching", "above", "below", "centered")  # goals whose placements may touch the anchor
 HEIGHT_STEP = 0.05  # our choice: where the carry height is out of reach, try 5 cm lower each time

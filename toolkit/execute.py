@@ -226,7 +226,7 @@ def by_margin(deltas, cloud, others, o_j, goal, anchor, split=False):
     second is the surer failure, so the goal's slack counts first. Placements whose boxes, as seen,
     overlap the anchor's along the goal's axis (the goal's rule fails on the clouds themselves,
     goal_slack with far=side=0 below 0) are left out: executing one is a planned failure (session 13:
-    Table 3's pitcher 170702, all ten of whose placements did so, was set down with the goal false).
+    Table 3's pitcher 170702 was set down so, from the planner's first placement, with the goal false).
     Goals that ask for contact keep the order. split: return the three groups instead of one list."""
     if any(p in C.CONTACT_PREDICATES for p in goal):
         return (list(deltas), [], []) if split else list(deltas)

@@ -38,7 +38,7 @@ def add_arguments(p):
                         " (ours; checkpoints/discriminator_edge.pt); without it, the paper's negatives only")
     p.add_argument("--hide", action="store_true",
                    help="discriminator: leave out of each example's region the scene points its object would hide"
-                        " from the camera, as the planner does (ours, occlusion.py; checkpoints/discriminator_hide.pt)")
+                        " from the camera, as the planner does (ours, occlusion.py; measured in checkpoints/README.md)")
     p.add_argument("--init", default=None, metavar="CKPT",
                    help="start from this checkpoint's weights (same model) instead of random ones: a fine-tune")
 
