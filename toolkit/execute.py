@@ -314,11 +314,11 @@ def pick_and_place(world, problem, result, ik, goal=None):
     carry_z = np.percentile(scene[:, 2], 99.9) + C.CARRY_CLEARANCE
     arm, arm_hand = ArmChecker(world), ArmChecker(world, C.CHECK_LINKS + ("panda_link7",))
     raised = scene[scene[:, 2] > support + C.ABOVE_SUPPORT]       # obstacles, the support itself left out
-    # for the carried object: the objects' unseen backs too (their points taken up to HIDDEN_FAR further
+    others = problem.points[(lab != problem.query) & (lab > 0)]    # the other objects (0: counter, kitchen)
+    # for the carried object: its own and the objects' unseen backs too (taken up to HIDDEN_FAR further
     # in +x, away from the camera; Table 3's mustard bottle 570602 caught a juice carton's back on the carry)
-    raised_objects = problem.points[(lab != problem.query) & (lab > 0)]
-    raised_objects = raised_objects[raised_objects[:, 2] > support + C.ABOVE_SUPPORT]
-    raised_tree = cKDTree(np.concatenate([raised, with_unseen_back(raised_objects)]))
+    raised_tree = cKDTree(np.concatenate([raised, with_unseen_back(others[others[:, 2] > support + C.ABOVE_SUPPORT])]))
+    carried = with_unseen_back(cloud)
     # the joint-space move from home to the pregrasp must not sweep the arm or hand through the scene,
     # nor the forearm on the straight line in to the grasp (the hand's boxes were checked there)
     reachable = []
@@ -332,7 +332,6 @@ def pick_and_place(world, problem, result, ik, goal=None):
         ex.planned, ex.reason = False, "no grasp whose approach from home is reachable and clears the scene"
         return ex
     chosen, blocked, arm_blocked, carry_blocked, tried = None, 0, 0, 0, 0
-    others = problem.points[(lab != problem.query) & (lab > 0)]    # the other objects (0: counter, kitchen)
     anchor = problem.points[lab == problem.anchor]
     seen = S.SeenScene.from_cloud(problem.points, lab, problem.query, problem.camera, stand=support)
     foot, ring = S.footprint(cloud)
@@ -359,7 +358,7 @@ def pick_and_place(world, problem, result, ik, goal=None):
             if motion is None:
                 continue
             sol, lines = motion
-            if not carried_clear(ik, lines["carry"], g, with_unseen_back(cloud), raised_tree):
+            if not carried_clear(ik, lines["carry"], g, carried, raised_tree):
                 carry_blocked += 1                      # the object in the hand would hit the scene on its way
                 continue
             if not arm.clear(lines["standoff"] + lines["release"], scene):
