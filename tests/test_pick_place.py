@@ -322,6 +322,23 @@ def test_goal_slack_allows_for_the_anchors_unseen_back():
     assert goal_slack(placed + [0.03, 0.0, 0.0], anchor, ["behind"]) > C.PLACE_MARGIN
 
 
+def test_goal_slack_allows_for_the_side_turned_from_the_camera():
+    """goal_slack takes each box C.HIDDEN_SIDE further on its side facing away from the camera in y
+    (the camera stands at y = 0): "right of" an anchor to the camera's right loses that much (its
+    -y side is the unseen one, Table 3's mustard bottle 470600); a pair astride the camera's axis,
+    whose facing sides are both seen, loses nothing."""
+    from toolkit.execute import goal_slack
+    assert C.CAMERA_POS[1] == 0.0
+    g = np.random.default_rng(4)
+    cube = lambda y: g.uniform(-0.02, 0.02, (300, 3)) + [0.5, y, 0.05]
+    for y_j, y_i in ((-0.30, -0.36), (0.04, -0.02)):           # 2 cm apart, both at y < 0; astride y = 0
+        anchor, placed = cube(y_j), cube(y_i)
+        raw = goal_slack(placed, anchor, ["right_of"], far=0.0, side=0.0)
+        assert abs(raw - (anchor[:, 1].min() - placed[:, 1].max())) < 1e-9 and 0.015 < raw < 0.025
+        want = raw - C.HIDDEN_SIDE if y_j < 0 else raw
+        assert goal_slack(placed, anchor, ["right_of"]) == pytest.approx(want, abs=1e-9)
+
+
 def test_placements_short_of_the_margin_go_largest_slack_first():
     """by_margin: of the placements whose goal lacks its margin, the one nearer to holding it (slack
     -0.5 cm, with the anchor's unseen back allowed for) is tried before the planner's first (-1 cm);
