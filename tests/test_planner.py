@@ -225,3 +225,26 @@ def test_hiding_lets_f_tell_a_flat_move_from_a_floating_one(models):
             scores[key].append(float(part(ctx, place(ctx.query, ctx.o_j, d), d)[0]))
     m = {k: np.mean(v) for k, v in scores.items()}
     assert m["flat"] > m["flat as seen"] + 0.1 and m["flat"] > 0.6 and m["raised"] < m["flat"] - 0.3, m
+
+
+
+def test_pearson_interval_covers_the_true_correlation_as_often_as_it_says():
+    """Figure 4's 95% bootstrap interval of r: over many sets of 100 pairs drawn with a true
+    correlation of -0.3, the interval holds -0.3 in about 95% of sets; one pose that moved far
+    widens it."""
+    from toolkit.metrics import pearson_interval
+    rng, rho, n, hits, sets = np.random.default_rng(0), -0.3, 100, 0, 300
+    for k in range(sets):
+        x = rng.normal(size=n)
+        y = rho * x + np.sqrt(1 - rho ** 2) * rng.normal(size=n)
+        lo, hi = pearson_interval(x, y, draws=1000, seed=k)
+        assert lo < np.corrcoef(x, y)[0, 1] < hi
+        hits += lo <= rho <= hi
+    assert 0.90 < hits / sets < 0.98
+    x, y = rng.normal(size=n), rng.normal(size=n)
+    lo, hi = pearson_interval(x, y)
+    x[0], y[0] = 30.0, -30.0                                     # one outlier makes r led by one point
+    lo2, hi2 = pearson_interval(x, y)
+    assert hi2 - lo2 > 2 * (hi - lo)
+    assert pearson_interval(x, y) == pearson_interval(x, y)     # the same seed, the same interval
+    assert np.isnan(pearson_interval([1, 2, 3], [3, 1, 2])[0])

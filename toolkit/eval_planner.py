@@ -207,6 +207,7 @@ def fig4(a):
     from scipy.stats import pearsonr, spearmanr
     from tqdm import tqdm
     from .evaluate import load_models
+    from .metrics import pearson_interval
     torch.set_num_threads(2)
     n = a.scenes or (5 if C.QUICK else 100)
     rel, disc = load_models(a.checkpoints, getattr(a, "discriminator", None))
@@ -254,6 +255,9 @@ def fig4(a):
     # ours: the planned poses' f as the judge of Table 1 scores them (fresh draws), not the planner's own
     # re-scored f, which is the best of the candidates and so biased upward
     rj, pj = pearsonr(Pl[:, 0], J) if len(Pl) > 2 and J.std() > 0 else (float("nan"), float("nan"))
+    # ours: 95% bootstrap intervals of each r over the scenes; on 100 scenes r is a noisy figure
+    ci = {"samples": pearson_interval(S[:, 0], S[:, 1]), "planned": pearson_interval(Pl[:, 0], Pl[:, 1]),
+          "planned_judged": pearson_interval(Pl[:, 0], J)}
     # ours: Spearman's rank correlation too; Pearson's r on these is led by the few poses that moved
     # centimetres, among hundreds that moved millimetres
     ranks = {k: float(spearmanr(X[:, 0], X[:, 1])[0]) if len(X) > 2 and X[:, 1].std() > 0 else float("nan")
@@ -273,6 +277,7 @@ def fig4(a):
            "stable_found": found_stable / n, "stable_and_predicates": found_both / n, "plot": png,
            "spearman_samples": ranks["samples"], "spearman_planned": ranks["planned"],
            "fell": fell, "planned_n": len(planned), "r_planned_judged": float(rj), "p_planned_judged": float(pj),
+           "ci_samples": ci["samples"], "ci_planned": ci["planned"], "ci_planned_judged": ci["planned_judged"],
            "paper": {"r_samples": -0.147, "p_samples": 0.161, "r_planned": -0.278, "p_planned": 0.006,
                      "stable_found": 0.95, "stable_and_predicates": 0.90}}
     if a.json:
@@ -280,7 +285,10 @@ def fig4(a):
         return
     print(f"Figure 4 on {n} scenes: r_samples {rs:.3f} (p {ps:.3g}) [paper -0.147, p 0.161]; "
           f"r_planned {rp:.3f} (p {pp:.3g}) [paper -0.278, p 0.006]")
-    print(f"r_planned with f judged on fresh draws (ours): {rj:.3f} (p {pj:.3g})")
+    print("95% bootstrap intervals of r over the scenes: samples {:.3f} to {:.3f}, planned {:.3f} to {:.3f}".format(
+        *ci["samples"], *ci["planned"]))
+    print(f"r_planned with f judged on fresh draws (ours): {rj:.3f} (p {pj:.3g}; "
+          "95% interval {:.3f} to {:.3f})".format(*ci["planned_judged"]))
     print(f"Spearman's rank correlation: samples {ranks['samples']:.3f}, planned {ranks['planned']:.3f}; "
           f"{out['fell']} of {len(planned)} planned poses moved 0.5 m or more (left out, as the paper does)")
     print(f"stable pose found in {100 * found_stable / n:.0f}% [95], and predicates too in {100 * found_both / n:.0f}% [90]")
