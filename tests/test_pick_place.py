@@ -147,6 +147,32 @@ def test_placements_clear_of_the_other_objects_are_tried_first():
         [tuple(touching), tuple(spaced)]
 
 
+def test_placements_near_a_kitchen_wall_go_after_those_clear_of_it():
+    """clearance with walls: a placement 6 mm from the large box's side goes after one 3 cm from it;
+    the counter it stands on does not count, even under a placement 3 cm too low (the planner's
+    height error); without walls the order is the planner's."""
+    from toolkit.execute import by_margin, clearance
+    g = np.random.default_rng(4)
+    cloud = g.uniform(-0.02, 0.02, (200, 3)) + [0.5, 0.3, 0.02]           # a 4 cm cube on the counter
+    anchor = g.uniform(-0.03, 0.03, (300, 3)) + [0.3, -0.3, 0.03]
+    o_j = anchor.mean(0)
+    counter = np.c_[g.uniform(0.0, 1.0, 4000), g.uniform(-0.6, 0.6, 4000), np.zeros(4000)]
+    side = np.c_[np.full(500, 0.6), g.uniform(-0.1, 0.1, 500), g.uniform(0.0, 0.2, 500)]   # the box's face x = 0.6
+    walls = np.concatenate([counter, side])
+    to = lambda x: np.array([x - o_j[0], 0.3 - o_j[1] + 0.3, 0.0, 0.0])     # the cube's centre to (x, 0.3)
+    near, clear = to(0.574), to(0.55)                                      # its face 6 mm / 3 cm from the box
+    near[1] = clear[1] = -o_j[1] + 0.05                                    # y = 0.05: in front of the box's face
+    moved = lambda d, dz=0.0: cloud - cloud.mean(0) + o_j + d[:3] + [0, 0, dz]
+    assert abs(clearance(moved(near), anchor, walls) - 0.006) < 0.002
+    assert abs(clearance(moved(clear), anchor, walls) - 0.03) < 0.002
+    low = moved(clear, dz=-(cloud[:, 2].min() + o_j[2] - cloud.mean(0)[2]) - 0.03)   # its bottom 3 cm under the counter
+    assert abs(clearance(low, anchor, walls[:4000]) - clearance(low, anchor)) < 1e-9   # the counter is no wall
+    assert [tuple(d) for d in by_margin([near, clear], cloud, anchor, o_j, ["behind"], anchor, walls=walls)] == \
+        [tuple(clear), tuple(near)]
+    assert [tuple(d) for d in by_margin([near, clear], cloud, anchor, o_j, ["behind"], anchor)] == \
+        [tuple(near), tuple(clear)]
+
+
 def test_placements_where_the_goal_fails_on_the_clouds_are_left_out():
     """by_margin with goal_slack: a placement 2 cm clear of the anchor but beside it diagonally, its
     box overlapping the anchor's in y by 1.5 cm (not "left of" on the clouds), is left out; one
@@ -403,3 +429,17 @@ def test_a_side_grasped_can_behind_a_tall_pitcher_is_placed_turned(ik):
     ex = pick_and_place(sc.world, prob, res, ik)
     assert ex.grasp.kind == "side" and abs(ex.turn) > 0.5
     assert ex.grasped and ex.goal_holds and ex.placed               # judged in MuJoCo after settling
+
+
+def test_the_juice_carton_beside_the_large_box_is_placed_clear_of_its_wall(ik):
+    """Table 3's juice carton "behind" a mustard bottle, with the large box (scene 170352): session 13
+    set it from the planner's fifth placement, 6 mm from the box's side; it shifted in the hand onto
+    the box's top edge and fell. Kept clear of the kitchen's walls, it is placed, and stays."""
+    from toolkit import evaluate
+    from toolkit.eval_planner import eval_scene
+    from toolkit.pipeline import run
+    sc = eval_scene(170352, big_box=True, query_name="juice_carton", reachable=True)
+    o = run(sc, *evaluate.load_models(), ik, seed=170352, budget=C.EVAL_BUDGET)
+    ex = o.execution
+    assert o.placed, o.reason
+    assert ex.clearance >= C.PLACE_MARGIN and ex.moved < C.STABLE_DIST

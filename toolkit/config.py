@@ -153,6 +153,8 @@ HIDDEN_FAR = 0.013  # our choice: a cloud's box misses up to 1.3 cm of an object
 HIDDEN_SIDE = 0.006  # our choice: ... and up to 6 mm of its side facing away from the camera in y, for 90%
                     # of objects (median 1.8 mm; ad hoc, 60 eval scenes, 317 objects, session 13)
 MARGIN_ABOVE = 0.005  # ... counting the points more than 5 mm above the placed object's bottom (not its support)
+WALL_ABOVE = 0.04  # our choice: ... and the kitchen's parts (the large box, drawer walls) that rise 4 cm above it
+                   # (past the planner's height error, SUPPORT_TOL: the surface it stands on is not a wall)
 CONTACT_PREDICATES = ("touching", "above", "below", "centered")  # goals whose placements may touch the anchor
 HEIGHT_STEP = 0.05  # our choice: where the carry height is out of reach, try 5 cm lower each time
 LIFT_MIN = 0.05     # our choice: far from the base, where the arm cannot lift 10 cm straight up, lift 5 cm

@@ -185,14 +185,20 @@ def hand_clear(T_place, width, scene):
     return True
 
 
-def clearance(placed, others):
+def clearance(placed, others, walls=None):
     """Smallest horizontal distance from the placed query cloud to the other objects' points that rise
     above its bottom (inf if none). Horizontal, because the camera sees the tops and fronts of things:
-    a box's top face marks its footprint, while its back face is hidden."""
-    others = others[others[:, 2] > placed[:, 2].min() + C.MARGIN_ABOVE]
-    if len(others) == 0:
+    a box's top face marks its footprint, while its back face is hidden. walls: the kitchen's points
+    (label 0), of which those rising WALL_ABOVE above the placed bottom count too (session 14: Table 3's
+    juice carton 170352 was set 6 mm from the large box, shifted in the hand onto its top edge, and fell)."""
+    bottom = placed[:, 2].min()
+    near = [others[others[:, 2] > bottom + C.MARGIN_ABOVE]]
+    if walls is not None:
+        near.append(walls[walls[:, 2] > bottom + C.WALL_ABOVE])
+    near = np.concatenate(near)
+    if len(near) == 0:
         return float("inf")
-    return float(cKDTree(others[:, :2]).query(placed[:, :2], k=1)[0].min())
+    return float(cKDTree(near[:, :2]).query(placed[:, :2], k=1)[0].min())
 
 
 def goal_slack(placed, anchor, goal, grow=0.0, far=C.HIDDEN_FAR, side=C.HIDDEN_SIDE):
@@ -217,11 +223,11 @@ def goal_slack(placed, anchor, goal, grow=0.0, far=C.HIDDEN_FAR, side=C.HIDDEN_S
     return min([float(gaps[p]) for p in goal if p in gaps], default=float("inf"))
 
 
-def by_margin(deltas, cloud, others, o_j, goal, anchor, split=False):
+def by_margin(deltas, cloud, others, o_j, goal, anchor, split=False, walls=None):
     """The planner's placements in three groups: first those keeping C.PLACE_MARGIN from the other
-    objects with the goal holding by that much on the clouds (goal_slack); then those where only the
-    goal holds by that much (both in the planner's order); then the rest, the largest slack first.
-    The object shifts in the hand by up to ~1 cm as the fingers close, so a placement touching the
+    objects (and the kitchen's walls, see clearance) with the goal holding by that much on the clouds
+    (goal_slack); then those where only the goal holds by that much (both in the planner's order);
+    then the rest, the largest slack first. The object shifts in the hand by up to ~1 cm as the fingers close, so a placement touching the
     anchor can catch it on the way down, and one at the edge of "right of" can end past it; the
     second is the surer failure, so the goal's slack counts first. Placements whose boxes, as seen,
     overlap the anchor's along the goal's axis (the goal's rule fails on the clouds themselves,
@@ -233,7 +239,7 @@ def by_margin(deltas, cloud, others, o_j, goal, anchor, split=False):
     placed = [cloud @ M[:3, :3].T + M[:3, 3] for M in (placement_motion(d, cloud.mean(0), o_j) for d in deltas)]
     slack = [goal_slack(x, anchor, goal) for x in placed]
     fails = [goal_slack(x, anchor, goal, far=0.0, side=0.0) < 0 for x in placed]
-    clear = [clearance(x, others) >= C.PLACE_MARGIN for x in placed]
+    clear = [clearance(x, others, walls) >= C.PLACE_MARGIN for x in placed]
     group = [0 if s >= C.PLACE_MARGIN and c else 1 if s >= C.PLACE_MARGIN else 2 for s, c in zip(slack, clear)]
     rest = sorted((k for k, g in enumerate(group) if g == 2 and not fails[k]), key=lambda k: -slack[k])
     groups = [[d for d, k in zip(deltas, group) if k == g] for g in (0, 1)] + [[deltas[k] for k in rest]]
@@ -247,10 +253,10 @@ def turned(delta, angle):
     return out
 
 
-def turned_placements(deltas, cloud, others, o_j, goal, anchor, seen, foot, ring, hidden):
+def turned_placements(deltas, cloud, others, o_j, goal, anchor, seen, foot, ring, hidden, walls=None):
     """Yields (delta, k, angle): the planner's placements (k: rank) turned by each of C.PLACE_TURNS,
     set on the surface seen there, that still hold a directional goal with C.PLACE_MARGIN to spare,
-    keep that margin from the other objects and stand on what the camera saw (one batched support
+    keep that margin from the other objects (and walls) and stand on what the camera saw (one batched support
     check). The cloud is one view, so its unseen side (C.HIDDEN_FAR) is allowed for on every side.
     Tried when the hand or arm cannot reach any placement as planned: a side grasp behind a tall
     object may reach it turned. Nothing is computed until the first one is asked for."""
@@ -265,7 +271,7 @@ def turned_placements(deltas, cloud, others, o_j, goal, anchor, seen, foot, ring
             M = placement_motion(dt, o_i, o_j)
             x = cloud @ M[:3, :3].T + M[:3, 3]
             if goal_slack(x, anchor, goal, grow=C.HIDDEN_FAR) >= C.PLACE_MARGIN and \
-                    clearance(x, others) >= C.PLACE_MARGIN + C.HIDDEN_FAR:
+                    clearance(x, others, walls) >= C.PLACE_MARGIN + C.HIDDEN_FAR:
                 rows.append((dt, k, angle))
     if not rows:
         return
@@ -315,6 +321,7 @@ def pick_and_place(world, problem, result, ik, goal=None):
     arm, arm_hand = ArmChecker(world), ArmChecker(world, C.CHECK_LINKS + ("panda_link7",))
     raised = scene[scene[:, 2] > support + C.ABOVE_SUPPORT]       # obstacles, the support itself left out
     others = problem.points[(lab != problem.query) & (lab > 0)]    # the other objects (0: counter, kitchen)
+    walls = problem.points[lab == 0]                                 # the kitchen, for clearance()
     # for the carried object: its own and the objects' unseen backs too (taken up to HIDDEN_FAR further
     # in +x, away from the camera; Table 3's mustard bottle 570602 caught a juice carton's back on the carry)
     raised_tree = cKDTree(np.concatenate([raised, with_unseen_back(others[others[:, 2] > support + C.ABOVE_SUPPORT])]))
@@ -338,13 +345,14 @@ def pick_and_place(world, problem, result, ik, goal=None):
     hidden = cloud[:, 2].min() - support
     ranked = result.ranked(C.PLACE_TRIES)
     rank_of = lambda d: next(k for k, x in enumerate(ranked) if x is d)
-    sure, close, rest = by_margin(ranked, cloud, others, result.o_j, goal, anchor, split=True)
+    sure, close, rest = by_margin(ranked, cloud, others, result.o_j, goal, anchor, split=True, walls=walls)
     # as planned where the goal and the clearance have their margins; else turned so that they still
     # have them (lazily: only if none of the first is reachable); then the others as planned
     # each set on the surface seen there: the planner's height is only as sharp as f (turned_placements does the same)
     as_planned = lambda ds: ((S.on_surface(seen, d, foot, cloud.mean(0), result.o_j, hidden), rank_of(d), 0.0) for d in ds)
     order = itertools.chain(as_planned(sure),
-                            turned_placements(ranked, cloud, others, result.o_j, goal, anchor, seen, foot, ring, hidden),
+                            turned_placements(ranked, cloud, others, result.o_j, goal, anchor, seen, foot, ring, hidden,
+                                              walls),
                             as_planned(close + rest))
     for delta, rank, turn in order:
         tried += 1
@@ -370,7 +378,7 @@ def pick_and_place(world, problem, result, ik, goal=None):
                 continue
             chosen = (delta, M, g, q_pre, sol, lines, home_line)
             placed = cloud @ M[:3, :3].T + M[:3, 3]
-            ex.rank, ex.turn, ex.clearance, ex.slack = rank, turn, clearance(placed, others), goal_slack(placed, anchor, goal)
+            ex.rank, ex.turn, ex.clearance, ex.slack = rank, turn, clearance(placed, others, walls), goal_slack(placed, anchor, goal)
             break
         if chosen is not None:
             break
