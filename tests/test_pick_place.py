@@ -159,13 +159,12 @@ def test_placements_near_a_kitchen_wall_go_after_those_clear_of_it():
     counter = np.c_[g.uniform(0.0, 1.0, 4000), g.uniform(-0.6, 0.6, 4000), np.zeros(4000)]
     side = np.c_[np.full(500, 0.6), g.uniform(-0.1, 0.1, 500), g.uniform(0.0, 0.2, 500)]   # the box's face x = 0.6
     walls = np.concatenate([counter, side])
-    to = lambda x: np.array([x - o_j[0], 0.3 - o_j[1] + 0.3, 0.0, 0.0])     # the cube's centre to (x, 0.3)
-    near, clear = to(0.574), to(0.55)                                      # its face 6 mm / 3 cm from the box
-    near[1] = clear[1] = -o_j[1] + 0.05                                    # y = 0.05: in front of the box's face
-    moved = lambda d, dz=0.0: cloud - cloud.mean(0) + o_j + d[:3] + [0, 0, dz]
+    at = lambda x: np.array([x - o_j[0], 0.05 - o_j[1], 0.0, 0.0])          # the cube's centre to (x, 0.05)
+    near, clear = at(0.574), at(0.55)                                      # its face 6 mm / 3 cm from the box
+    moved = lambda d: cloud - cloud.mean(0) + o_j + d[:3]
     assert abs(clearance(moved(near), anchor, walls) - 0.006) < 0.002
     assert abs(clearance(moved(clear), anchor, walls) - 0.03) < 0.002
-    low = moved(clear, dz=-(cloud[:, 2].min() + o_j[2] - cloud.mean(0)[2]) - 0.03)   # its bottom 3 cm under the counter
+    low = moved(clear) - [0, 0, moved(clear)[:, 2].min() + 0.03]          # its bottom 3 cm under the counter
     assert abs(clearance(low, anchor, walls[:4000]) - clearance(low, anchor)) < 1e-9   # the counter is no wall
     assert [tuple(d) for d in by_margin([near, clear], cloud, anchor, o_j, ["behind"], anchor, walls=walls)] == \
         [tuple(clear), tuple(near)]

@@ -227,7 +227,6 @@ def test_hiding_lets_f_tell_a_flat_move_from_a_floating_one(models):
     assert m["flat"] > m["flat as seen"] + 0.1 and m["flat"] > 0.6 and m["raised"] < m["flat"] - 0.3, m
 
 
-
 def test_pearson_interval_covers_the_true_correlation_as_often_as_it_says():
     """Figure 4's 95% bootstrap interval of r: over many sets of 100 pairs drawn with a true
     correlation of -0.3, the interval holds -0.3 in about 95% of sets; one pose that moved far

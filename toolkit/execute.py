@@ -227,9 +227,10 @@ def by_margin(deltas, cloud, others, o_j, goal, anchor, split=False, walls=None)
     """The planner's placements in three groups: first those keeping C.PLACE_MARGIN from the other
     objects (and the kitchen's walls, see clearance) with the goal holding by that much on the clouds
     (goal_slack); then those where only the goal holds by that much (both in the planner's order);
-    then the rest, the largest slack first. The object shifts in the hand by up to ~1 cm as the fingers close, so a placement touching the
-    anchor can catch it on the way down, and one at the edge of "right of" can end past it; the
-    second is the surer failure, so the goal's slack counts first. Placements whose boxes, as seen,
+    then the rest, the largest slack first. The object shifts in the hand by up to ~1 cm as the
+    fingers close, so a placement touching the anchor can catch it on the way down, and one at the
+    edge of "right of" can end past it; the second is the surer failure, so the goal's slack counts
+    first. Placements whose boxes, as seen,
     overlap the anchor's along the goal's axis (the goal's rule fails on the clouds themselves,
     goal_slack with far=side=0 below 0) are left out: executing one is a planned failure (session 13:
     Table 3's pitcher 170702 was set down so, from the planner's first placement, with the goal false).
@@ -256,8 +257,8 @@ def turned(delta, angle):
 def turned_placements(deltas, cloud, others, o_j, goal, anchor, seen, foot, ring, hidden, walls=None):
     """Yields (delta, k, angle): the planner's placements (k: rank) turned by each of C.PLACE_TURNS,
     set on the surface seen there, that still hold a directional goal with C.PLACE_MARGIN to spare,
-    keep that margin from the other objects (and walls) and stand on what the camera saw (one batched support
-    check). The cloud is one view, so its unseen side (C.HIDDEN_FAR) is allowed for on every side.
+    keep that margin from the other objects (and walls) and stand on what the camera saw (one batched
+    support check). The cloud is one view, so its unseen side (C.HIDDEN_FAR) is allowed for on every side.
     Tried when the hand or arm cannot reach any placement as planned: a side grasp behind a tall
     object may reach it turned. Nothing is computed until the first one is asked for."""
     from .transform import place
