@@ -6,8 +6,8 @@ is composed with dm_control.mjcf, dropped, and settled by MuJoCo physics.
 # %% setup
 import numpy as np
 
-from toolkit import world as W
-from toolkit.lesson import Lesson
+from toolkit.viewer import Lesson
+from toolkit.world import scene as W
 
 with Lesson("01_kitchen_world", __doc__) as L:
     # %% build a random scene: the same seed always gives the same scene.

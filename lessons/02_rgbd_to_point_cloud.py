@@ -8,9 +8,10 @@ the sensor noise model (depth noise growing with distance, dropped edge pixels).
 # %% setup
 import numpy as np
 
-from toolkit import sensing, world as W
-from toolkit.lesson import Lesson, save_png
-from toolkit.viewer import segment_colors
+from toolkit.viewer import Lesson, save_png, segment_colors
+from toolkit.viewer.drawing import above_floor
+from toolkit.world import scene as W
+from toolkit.world import sensing
 
 with Lesson("02_rgbd_to_point_cloud", __doc__) as L:
     world = W.random_world(L.args.seed)
@@ -24,7 +25,7 @@ with Lesson("02_rgbd_to_point_cloud", __doc__) as L:
     L.say(f"images saved in {L.args.out}: rgb.png, depth.png, segmentation.png")
 
     # %% the cloud: every valid pixel back-projected, robot pixels dropped
-    work = obs.points[:, 2] > -0.3          # leave the floor out of the picture
+    work = above_floor(obs.points)          # leave the floor out of the picture
     L.viewer.step("segmented point cloud (noise off)")
     L.viewer.cloud("cloud/clean", obs.points[work], obs.labels[work])
     counts = np.bincount(obs.labels[obs.labels > 0], minlength=world.n_objects + 1)[1:]
@@ -32,13 +33,13 @@ with Lesson("02_rgbd_to_point_cloud", __doc__) as L:
 
     # %% one object removed, as the paper renders for every object
     hidden = sensor.observe(hide=(1,))
-    w2 = hidden.points[:, 2] > -0.3
+    w2 = above_floor(hidden.points)
     L.viewer.step("the same view with object 1 removed")
     L.viewer.cloud("cloud/without_1", hidden.points[w2], hidden.labels[w2])
 
     # %% sensor noise on
     noisy = sensor.observe(noise=True, rng=np.random.default_rng(L.args.seed))
-    w3 = noisy.points[:, 2] > -0.3
+    w3 = above_floor(noisy.points)
     L.viewer.step("sensor noise on")
     L.viewer.cloud("cloud/noisy", noisy.points[w3], noisy.labels[w3])
     sensor.close()

@@ -7,8 +7,11 @@ where they disagree and show those pairs.
 # %% setup
 import numpy as np
 
-from toolkit import predicates as P, sensing, world as W
-from toolkit.lesson import Lesson
+from toolkit.viewer import Lesson
+from toolkit.viewer.drawing import above_floor
+from toolkit.world import predicates as P
+from toolkit.world import scene as W
+from toolkit.world import sensing
 
 with Lesson("03_predicates", __doc__) as L:
     world = W.random_world(L.args.seed)
@@ -28,7 +31,8 @@ with Lesson("03_predicates", __doc__) as L:
     # %% the pairs where they disagree
     wrong = [(n, p) for n in range(len(pairs)) for p in range(9) if gt[n, p] != base[n, p]]
     L.viewer.step("the whole cloud")
-    L.viewer.cloud("cloud/scene", obs.points[obs.points[:, 2] > -0.3], obs.labels[obs.points[:, 2] > -0.3])
+    keep = above_floor(obs.points)
+    L.viewer.cloud("cloud/scene", obs.points[keep], obs.labels[keep])
     for n, p in wrong[: 3 if L.quick else 12]:
         i, j = pairs[n]
         L.say(f"disagree on {P.PREDICATES[p]}({i}, {j}): truth {bool(gt[n, p])}, baseline {bool(base[n, p])}")

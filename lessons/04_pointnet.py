@@ -11,10 +11,10 @@ about half of the padded form's 16 slots per ball are padding.
 import numpy as np
 import torch
 
-from toolkit import sensing, world as W
-from toolkit.lesson import Lesson
-from toolkit.pointnet import ball_pairs, ball_query, farthest_point_sample
-from toolkit.viewer import PALETTE
+from toolkit.models.pointnet import ball_pairs, ball_query, farthest_point_sample
+from toolkit.viewer import PALETTE, Lesson
+from toolkit.world import scene as W
+from toolkit.world import sensing
 
 with Lesson("04_pointnet", __doc__) as L:
     world = W.random_world(L.args.seed)
@@ -53,7 +53,7 @@ with Lesson("04_pointnet", __doc__) as L:
         c = xyz[:, farthest_point_sample(xyz, m)[0]]
         row, _ = ball_pairs(xyz, c, r, 16)
         return 100 * (1 - len(row) / (16 * m))
-    from toolkit.models import local_region, resample
+    from toolkit.models.networks import local_region, resample
     obj = resample(cloud[0], 128)
     rest = torch.as_tensor(obs.points[obs.labels != k])
     region = local_region(rest, obj.mean(0)[None], 384)[0] + obj.mean(0)

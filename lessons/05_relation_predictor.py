@@ -4,19 +4,23 @@ Both object clouds go through the shared PointNet++ encoder e (in the anchor's f
 an MLP on [h_i, h_j, gap] gives ten predicate probabilities, where gap is the clouds' closest
 distance (our addition: two global embeddings resolve a 5 cm gap poorly).  Besides the scenes'
 own pairs it is trained on pairs whose query cloud is moved elsewhere, as the planner will move
-it, labelled from the moved object's hull (our addition: examples.moved_batch).  We compare its
+it, labelled from the moved object's hull (our addition: models.batches.moved_batch).  We compare its
 predictions with the ground truth on a held-out scene, then swap in the rule baseline.
 """
 # %% setup
 import numpy as np
 import torch
 
-from toolkit import evaluate, predicates as P, sensing, world as W
-from toolkit.lesson import Lesson
-from toolkit.models import resample
+from toolkit.models import load_models
+from toolkit.models.networks import resample
+from toolkit.viewer import Lesson
+from toolkit.viewer.drawing import above_floor
+from toolkit.world import predicates as P
+from toolkit.world import scene as W
+from toolkit.world import sensing
 
 with Lesson("05_relation_predictor", __doc__) as L:
-    rel, _ = evaluate.load_models()
+    rel, _ = load_models()
     world = W.random_world(5_000 + L.args.seed)          # a scene seed the training data never used
     with sensing.Sensor(world) as s:
         obs = s.observe(noise=True, rng=np.random.default_rng(0))
@@ -38,7 +42,7 @@ with Lesson("05_relation_predictor", __doc__) as L:
 
     # %% where each gets it wrong
     L.viewer.step("scene cloud")
-    keep = obs.points[:, 2] > -0.3
+    keep = above_floor(obs.points)
     L.viewer.cloud("cloud/scene", obs.points[keep], obs.labels[keep])
     for name, pred in (("learned", learned), ("rules", rules)):
         wrong = [(n, p) for n in range(len(pairs)) for p in range(9) if pred[n, p] != truth[n, p]]

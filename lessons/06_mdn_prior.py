@@ -8,22 +8,23 @@ on a held-out scene and draw its samples (coloured by component) and component m
 import numpy as np
 import torch
 
-from toolkit import eval_planner as E, evaluate, parts
-from toolkit.lesson import Lesson
-from toolkit.planner import make_context
-from toolkit.viewer import PALETTE
+from toolkit.models import load_models
+from toolkit.planning import Problem, make_context, parts
+from toolkit.viewer import PALETTE, Lesson
+from toolkit.viewer.drawing import above_floor
+from toolkit.world.tasks import make_task
 
 with Lesson("06_mdn_prior", __doc__) as L:
-    rel, disc = evaluate.load_models()
-    scene = E.eval_scene(L.args.seed)
+    rel, disc = load_models()
+    scene = make_task(L.args.seed)
     L.viewer.world(scene.world)
-    keep = scene.obs.points[:, 2] > -0.3
+    keep = above_floor(scene.obs.points)
     L.viewer.cloud("cloud/scene", scene.obs.points[keep], scene.obs.labels[keep], keep=True)
     n = 100 if L.quick else 400
     for goal in ("right_of", "behind"):
         # %% the mixture for this goal
         scene.goal = (goal,)
-        ctx = make_context(scene.problem, seed=0)
+        ctx = make_context(Problem.of(scene), seed=0)
         sampler = parts.MDNSampler(rel)
         la, mu, ls = sampler.mixture(ctx)
         comp = torch.multinomial(la.exp(), n, replacement=True, generator=ctx.gen)

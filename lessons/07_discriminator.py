@@ -10,18 +10,19 @@ past the edge of what holds them up).
 import numpy as np
 import torch
 
-from toolkit import config as C, eval_planner as E, evaluate, examples as X, parts
-from toolkit.lesson import Lesson
-from toolkit.occlusion import hidden_by
-from toolkit.planner import make_context
-from toolkit.transform import place
-from toolkit.viewer import score_colors
+from toolkit import config as C
+from toolkit.models import batches as X
+from toolkit.models import load_models
+from toolkit.planning import Problem, make_context, parts, place
+from toolkit.viewer import Lesson, score_colors
+from toolkit.world.occlusion import hidden_by
+from toolkit.world.tasks import make_task
 
 with Lesson("07_discriminator", __doc__) as L:
-    rel, disc = evaluate.load_models()
-    scene = E.eval_scene(L.args.seed)
+    rel, disc = load_models()
+    scene = make_task(L.args.seed)
     L.viewer.world(scene.world)
-    ctx = make_context(scene.problem, seed=0)
+    ctx = make_context(Problem.of(scene), seed=0)
     f = parts.DiscriminatorScore(disc)
 
     # %% a grid of placements around the anchor, at the query's current height
@@ -41,7 +42,7 @@ with Lesson("07_discriminator", __doc__) as L:
     # %% ours: f leaves out the scene points the placed query would hide from the camera
     # T(Z, x_i (+) delta) keeps the scene as it was seen, so wherever the query goes the counter under it
     # and its shadow are still there, as no real scene has them; f learned to reject moved objects by them.
-    # DiscriminatorScore hides them (occlusion.py); hide=False scores the scene as it was seen.
+    # DiscriminatorScore hides them (world/occlusion.py); hide=False scores the scene as it was seen.
     scores_seen = realism_map(parts.DiscriminatorScore(disc, hide=False))
     k = int(np.argmax(scores - scores_seen))               # where hiding matters most
     one = deltas[k:k + 1]
@@ -88,7 +89,7 @@ with Lesson("07_discriminator", __doc__) as L:
     else:
         edge = torch.stack([torch.cat([real[0, :3] + s, torch.zeros(1)]) for s in shifts])
         s_edge = f(ctx, place(ctx.query, ctx.o_j, edge), edge).numpy()
-        L.viewer.step(f"six placements with the query's centre {100 * C.EDGE_PAST[0]:.1f}-{100 * C.EDGE_PAST[1]:.0f} cm past its support's edge")
+        L.viewer.step(f"six placements with the query's centre {100 * X.EDGE_PAST[0]:.1f}-{100 * X.EDGE_PAST[1]:.0f} cm past its support's edge")
         moved = place(ctx.query, ctx.o_j, edge).numpy()
         for k in range(len(edge)):
             L.viewer.points(f"realism/edge/{k}", moved[k], np.tile(score_colors(s_edge[k:k + 1]), (moved.shape[1], 1)), 0.008)
@@ -96,7 +97,7 @@ with Lesson("07_discriminator", __doc__) as L:
         L.figure("mean f past the edge", float(s_edge.mean()))
         # the same placements, judged by a discriminator trained with such negatives too (ours:
         # `train discriminator --edge-negatives`); swap it into the planner with parts.DiscriminatorScore
-        _, disc_edge = evaluate.load_models(discriminator="discriminator_edge.pt")
+        _, disc_edge = load_models(discriminator="discriminator_edge.pt")
         s_trained = parts.DiscriminatorScore(disc_edge)(ctx, place(ctx.query, ctx.o_j, edge), edge).numpy()
         s_real = parts.DiscriminatorScore(disc_edge)(ctx, place(ctx.query, ctx.o_j, real), real).numpy()
         L.say(f"trained with edge negatives: real {s_real[0]:.2f}; past the edge " + ", ".join(f"{v:.2f}" for v in s_trained))

@@ -13,24 +13,26 @@ plans with the full model and the discriminator trained with edge negatives too
 # %% setup
 import numpy as np
 
-from toolkit import eval_planner as E, evaluate, parts
-from toolkit.lesson import Lesson
-from toolkit.planner import find_placement
+from toolkit.eval.judge import judge
+from toolkit.models import load_models
+from toolkit.planning import Problem, find_placement, parts
+from toolkit.viewer import Lesson
+from toolkit.world.tasks import make_task
 
 with Lesson("09_ablations", __doc__) as L:
-    rel, disc = evaluate.load_models()
-    _, disc_edge = evaluate.load_models(discriminator="discriminator_edge.pt")
+    rel, disc = load_models()
+    _, disc_edge = load_models(discriminator="discriminator_edge.pt")
     n = 2 if L.quick else 10
     presets = {p: parts.preset(p, rel, disc) for p in parts.PRESETS}
     presets["full_lf100_edge_f"] = parts.preset("full_lf100", rel, disc_edge)
     rows = {p: [] for p in presets}
     for s in range(n):
-        scene = E.eval_scene(20_000 + L.args.seed * 100 + s)
+        scene = make_task(20_000 + L.args.seed * 100 + s)
         if s == 0:
             L.viewer.world(scene.world)
         for p, preset in presets.items():
-            res = find_placement(scene.problem, preset, seed=s)
-            j = E.judge(scene, res, rel, disc)
+            res = find_placement(Problem.of(scene), preset, seed=s)
+            j = judge(scene, res, rel, disc)
             rows[p].append(j)
             if s == 0 and res.found:
                 # %% where each preset puts the object in the first scene

@@ -12,7 +12,7 @@ placement only if the hand (fingers, hand, wrist) clears the scene's points at t
 release poses, the forearm (links 2-6, their meshes' convex hulls) clears them all the way
 down and on the way in to the grasp, and the object in the hand clears them on the carry; at
 the release the squeeze drops at once and the fingers open.  The planner is asked for
-placements within the arm's reach, and held up by what the camera saw (support.py: a height map
+placements within the arm's reach, and held up by what the camera saw (planning/seen_scene.py: a height map
 of the cloud and the free space the camera looked through refuse a box floating beside the
 large box, a can over the counter's edge, or a pitcher pushed into a neighbour); execution sets
 the object's true bottom on the surface seen there (a nearer object may hide its lowest part
@@ -22,23 +22,23 @@ holds on the clouds with 1 cm to spare, are tried first
 the hand or arm would hit the scene there), the next best is used.
 """
 # %% setup
-import dataclasses
-
 import numpy as np
 import torch
 
-from toolkit import config as C, eval_planner as E, evaluate, grasp as G, parts, support
-from toolkit.execute import pick_and_place
-from toolkit.ik import IK
-from toolkit.lesson import Lesson
-from toolkit.planner import find_placement, make_context, placed_footprint
+from toolkit import config as C
+from toolkit.models import load_models
+from toolkit.planning import Problem, find_placement, parts, place, seen_scene
+from toolkit.robot import IK, pick_and_place
+from toolkit.robot import grasp as G
+from toolkit.viewer import Lesson
+from toolkit.world.tasks import make_task
 
 with Lesson("10_pick_and_place", __doc__) as L:
-    rel, disc = evaluate.load_models()
-    scene = E.eval_scene(L.args.seed, query_name="sauce_bottle")
+    rel, disc = load_models()
+    scene = make_task(L.args.seed, query_name="sauce_bottle")
     L.viewer.world(scene.world)
     ik = IK()
-    prob = dataclasses.replace(scene.problem, reach=C.REACH, support=True)   # reachable, held up
+    prob = Problem.of(scene, reach=C.REACH, check_support=True)   # reachable, held up
     cloud = prob.points[prob.labels == prob.query]
 
     # %% grasp candidates, drawn as the corners of their gripper boxes (fingers, hand, wrist)
@@ -54,10 +54,10 @@ with Lesson("10_pick_and_place", __doc__) as L:
     if result.found:
         ex = pick_and_place(scene.world, prob, result, ik)
         # which of the prior's first samples would the seen scene hold up?  (green: yes, red: no)
-        ctx = make_context(prob, L.args.seed)
         first = result.iterations[0].samples
-        held = support.supported(ctx.support, *placed_footprint(ctx, torch.as_tensor(first))).numpy()  # footprint and ring
-        centres = ctx.o_j.numpy() + first[:, :3]
+        moved = [place(f, result.o_j, torch.as_tensor(first), o_i=result.query_centroid) for f in result.footprint]
+        held = seen_scene.held_up(result.seen, *moved).numpy()  # the footprint and the ring around it
+        centres = result.o_j + first[:, :3]
         L.viewer.step(f"support check: {held.sum()} of {len(held)} first samples held up by the seen scene (green)")
         L.viewer.points("support/held", centres[held], np.tile([0.1, 0.8, 0.2], (int(held.sum()), 1)), 0.012)
         L.viewer.points("support/refused", centres[~held], np.tile([0.9, 0.1, 0.1], (int((~held).sum()), 1)), 0.012)

@@ -4,10 +4,11 @@
 sense -> plan -> grasp -> move -> place -> measure, each a step in the viewer.
 """
 # %% setup
-from toolkit import eval_planner as E, evaluate
-from toolkit.ik import IK
-from toolkit.lesson import Lesson
-from toolkit.pipeline import run
+from toolkit.models import load_models
+from toolkit.planning import parts
+from toolkit.robot import IK, execute_plan, plan_for_arm
+from toolkit.viewer import Lesson, show_execution, show_plan, show_sensed
+from toolkit.world.tasks import make_task
 
 
 def extra(ap):
@@ -15,14 +16,19 @@ def extra(ap):
 
 
 with Lesson("11_whole_pipeline", __doc__, extra=extra) as L:
-    rel, disc = evaluate.load_models()
-    scene = E.eval_scene(30_000 + L.args.seed)
+    rel, disc = load_models()
+    scene = make_task(30_000 + L.args.seed)
     scene.goal = tuple(L.args.goal.split(","))
     L.viewer.world(scene.world)
     names = [o.name for o in scene.world.spec.objects]
     L.say(f"task: put the {names[scene.query - 1]} {L.args.goal} the {names[scene.anchor - 1]}")
     # %% run it
-    out = run(scene, rel, disc, IK(), viewer=L.viewer, seed=L.args.seed)
+    problem, plan = plan_for_arm(scene, parts.preset("full_lf100", rel, disc), seed=L.args.seed)
+    show_sensed(L.viewer, problem)
+    show_plan(L.viewer, problem, plan, name="pipeline/plan")
+    out = execute_plan(scene, problem, plan, IK(), plan.seconds)
+    if out.execution is not None:
+        show_execution(L.viewer, scene.world, out.execution)
     L.say(f"outcome: {out.reason}")
     L.figure("planned", out.planned)
     L.figure("grasped", out.grasped)

@@ -1,7 +1,8 @@
 """Hand-built scenes for tests."""
 import numpy as np
 
-from toolkit import objects, world as W
+from toolkit.world import objects
+from toolkit.world import scene as W
 
 
 def box(sx, sy, sz, name="box"):

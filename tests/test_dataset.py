@@ -4,7 +4,7 @@ import sys
 
 import numpy as np
 
-from toolkit import dataset
+from toolkit.world import dataset
 
 
 def _cli(*args):
@@ -44,7 +44,7 @@ def test_same_seed_same_shards(tmp_path):
 
 
 def test_bad_arguments_give_clear_errors(tmp_path):
-    for args, msg in [(("--scenes", "0", "--out", str(tmp_path / "x")), "positive"),
+    for args, msg in [(("--scenes", "0", "--out", str(tmp_path / "x")), "must be at least 1"),
                       (("--scenes", "2", "--out", "/proc/nope/ds"), "cannot write"),
                       (("--scenes", "2", "--out", str(tmp_path / "y"), "--families", "teapot"), "unknown object family"),
                       (("--scenes", "2", "--out", str(tmp_path / "z"), "--families", "red_mug"), "held-out")]:

@@ -4,10 +4,15 @@ import numpy as np
 import pytest
 import torch
 
-from toolkit import checkpoint, config as C, dataset, examples as X, predicates as P, train
+from toolkit import config as C
+from toolkit.models import batches as X
+from toolkit.models import checkpoint, train
+from toolkit.world import dataset
+from toolkit.world import predicates as P
+from toolkit.world.kitchen import BIG_BOX_SIZE, BIG_BOX_XY
 from toolkit.models import Discriminator, RelationPrior, mdn_log_prob, mdn_sample
-from toolkit import pointnet
-from toolkit.pointnet import PointNet2, ball_pairs, ball_query, farthest_point_sample
+from toolkit.models import pointnet
+from toolkit.models.pointnet import PointNet2, ball_pairs, ball_query, farthest_point_sample
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -127,21 +132,12 @@ def test_checkpoint_round_trip_and_bad_files(tmp_path):
 
 
 def test_resumed_training_counts_the_earlier_seconds(tmp_path):
-    import argparse
     dataset.generate(str(tmp_path / "data"), 3, seed=4, progress=False)
-    a = argparse.Namespace(data=str(tmp_path / "data"), test="", out=str(tmp_path / "ck"), steps=3, seed=0,
-                           threads=1, no_resume=False)
-    first = checkpoint.read(train.train_one("discriminator", a))["meta"]["train_seconds"]
-    again = checkpoint.read(train.train_one("discriminator", a))["meta"]     # resumes at step 3 of 3
+    s = train.TrainSettings(steps=3, seed=0, threads=1)
+    first = checkpoint.read(train.train("discriminator", str(tmp_path / "data"), str(tmp_path / "ck"), None, s))
+    again = checkpoint.read(train.train("discriminator", str(tmp_path / "data"), str(tmp_path / "ck"), None, s))["meta"]
+    first = first["meta"]["train_seconds"]                                   # the second run resumes at step 3 of 3
     assert again["steps"] == 3 and again["train_seconds"] >= first > 0
-
-
-def test_bench_pointnet_fast_path_scores_as_the_naive_reference():
-    """The benchmark's two formulations give the same scores on the planner's real inputs and on synthetic ones."""
-    from toolkit.models_bench import bench_pointnet
-    out = bench_pointnet(None)
-    assert out["naive_gives_same_scores"] and out["synthetic"]["naive_gives_same_scores"]
-    assert out["poses_per_s"] > 0 and out["naive_poses_per_s"] > 0
 
 
 @pytest.fixture(scope="module")
@@ -153,9 +149,10 @@ def held_out(tmp_path_factory):
 
 
 def test_shipped_checkpoints_reach_their_targets_on_a_small_held_out_set(held_out):
-    from toolkit import evaluate
-    from toolkit.evaluate import PAPER_T2
-    rel, disc = evaluate.load_models(os.path.join(ROOT, "checkpoints"))
+    from toolkit.eval.table2 import PAPER_T2
+    from toolkit.models import metrics as evaluate
+    from toolkit.models.checkpoint import load_models
+    rel, disc = load_models(os.path.join(ROOT, "checkpoints"))
     scenes = X.load_scenes(held_out)
     r = evaluate.relation_scores(rel, scenes, n_examples=3000)
     assert r["examples"] > 100
@@ -164,16 +161,18 @@ def test_shipped_checkpoints_reach_their_targets_on_a_small_held_out_set(held_ou
         assert r["f1"]["learned"][p] >= PAPER_T2["learned"][p], (p, r["f1"]["learned"][p])
     d = evaluate.discriminator_auc(disc, scenes, n=400)
     assert d["auc"] >= 0.95, d
-    _, disc_edge = evaluate.load_models(os.path.join(ROOT, "checkpoints"), "discriminator_edge.pt")
+    _, disc_edge = load_models(os.path.join(ROOT, "checkpoints"), "discriminator_edge.pt")
     e = evaluate.discriminator_auc(disc_edge, scenes, n=400)       # trained with edge negatives too (ours)
     assert e["auc"] >= 0.93 and e["auc_edge"] > d["auc_edge"] and e["edge_rejected"] > d["edge_rejected"], (d, e)
-    assert checkpoint.read(os.path.join(ROOT, "checkpoints", "discriminator_edge.pt"))["meta"]["edge_share"] == C.EDGE_NEG_SHARE
+    assert checkpoint.read(os.path.join(ROOT, "checkpoints", "discriminator_edge.pt"))["meta"]["edge_share"] == train.EDGE_NEG_SHARE
 
 
 def test_thresholds_are_the_best_on_their_own_scenes_and_table2_uses_them(held_out, tmp_path):
     from toolkit import config as C
-    from toolkit import evaluate, thresholds
-    rel, _ = evaluate.load_models(os.path.join(ROOT, "checkpoints"))
+    from toolkit.models import metrics as evaluate
+    from toolkit.models import thresholds
+    from toolkit.models.checkpoint import load_models
+    rel, _ = load_models(os.path.join(ROOT, "checkpoints"))
     t = thresholds.tune(rel, held_out)
     assert set(t) == set(C.PREDICATES) and all(np.isclose(thresholds.GRID, v).any() for v in t.values())
     thresholds.save(str(tmp_path), t, held_out, 3000)
@@ -205,7 +204,7 @@ def test_moved_pairs_are_labelled_from_the_moved_hull(tiny_data):
     xi, xj, rho, mask = X.moved_batch(tiny_data, idx, torch.Generator().manual_seed(0))
     assert xi.shape == (8, C.OBJ_POINTS, 3) and rho.shape == (8, len(P.PREDICATES))
     assert mask[0, P.INDEX["near"]] == 0 and mask[0, P.INDEX["left_of"]] == 1
-    assert (xi.mean(1)[:, :2].norm(dim=1) <= C.MOVED_RADIUS + 1e-4).all()   # within reach of the anchor
+    assert (xi.mean(1)[:, :2].norm(dim=1) <= X.MOVED_RADIUS + 1e-4).all()   # within reach of the anchor
 
 
 def test_edge_negatives_carry_the_centre_just_past_the_support_edge(tiny_data):
@@ -217,14 +216,14 @@ def test_edge_negatives_carry_the_centre_just_past_the_support_edge(tiny_data):
     sc = X.Scene(torch.zeros(1, 3), torch.zeros(1, dtype=torch.long), {1: on_counter}, np.zeros((0, 2), int),
                  np.zeros((0, 10), bool), hulls={1: on_counter}, big_box=True)
     gen = torch.Generator().manual_seed(0)
-    (bx, by), (sx, sy, _) = C.BIG_BOX_XY, C.BIG_BOX_SIZE
+    (bx, by), (sx, sy, _) = BIG_BOX_XY, BIG_BOX_SIZE
     for _ in range(50):
         s = X.edge_shift(sc, 1, gen)
-        assert s is not None and s[2] == 0 and 0 < s[:2].norm() <= C.EDGE_MAX
+        assert s is not None and s[2] == 0 and 0 < s[:2].norm() <= X.EDGE_MAX
         x, y = (on_counter.mean(0)[:2] + s[:2]).tolist()
         past = [C.COUNTER_X[0] - x, x - C.COUNTER_X[1], C.COUNTER_Y[0] - y, y - C.COUNTER_Y[1]]
         in_box = [x - (bx - sx / 2), (bx + sx / 2) - x, y - (by - sy / 2), (by + sy / 2) - y]
-        lo, hi = C.EDGE_PAST[0] - 1e-5, C.EDGE_PAST[1] + 1e-5
+        lo, hi = X.EDGE_PAST[0] - 1e-5, X.EDGE_PAST[1] + 1e-5
         crossed = [e for e in past if e > 0] if max(past) > 0 else ([min(in_box)] if min(in_box) > 0 else [])
         assert crossed and any(lo <= e <= hi for e in crossed) and all(e >= lo for e in crossed), (x, y)
     stacked = X.Scene(sc.points, sc.labels, {1: cube + torch.tensor([0.5, 0.0, 0.1])}, sc.pairs, sc.predicates,
@@ -241,8 +240,8 @@ def test_discriminator_examples_with_hide_leave_out_what_the_object_would_hide(t
     """discriminator_batch(hide=True) shows f each example as the planner does: the region holds none
     of the scene points its (shifted) object would hide from the camera, and a shifted object hides
     some. The scenes carry the camera they were seen from."""
-    from toolkit.models import resample
-    from toolkit.occlusion import hidden_by
+    from toolkit.models.networks import resample
+    from toolkit.world.occlusion import hidden_by
     sc = next(s for s in tiny_data if s.camera is not None)
     k = max(sc.objects, key=lambda k: len(sc.objects[k]))
     rest = sc.points[sc.labels != k]
@@ -268,13 +267,11 @@ def test_discriminator_examples_with_hide_leave_out_what_the_object_would_hide(t
 def test_fine_tune_with_hide_starts_from_the_given_weights(tmp_path):
     """`train discriminator --hide --init CKPT`: starts from CKPT's weights (after one step they are
     still close to them, unlike a fresh model's) and records hide and init in the checkpoint."""
-    import argparse
     from toolkit.models import Discriminator
     dataset.generate(str(tmp_path / "data"), 3, seed=4, progress=False)
     init = os.path.join(ROOT, "checkpoints", "discriminator.pt")
-    a = argparse.Namespace(data=str(tmp_path / "data"), test="", out=str(tmp_path / "ck"), steps=1, seed=0,
-                           threads=1, no_resume=True, hide=True, init=init)
-    ck = checkpoint.read(train.train_one("discriminator", a))
+    s = train.TrainSettings(steps=1, seed=0, threads=1, resume=False, hide=True, init=init)
+    ck = checkpoint.read(train.train("discriminator", str(tmp_path / "data"), str(tmp_path / "ck"), None, s))
     assert ck["meta"]["hide"] is True and ck["meta"]["init"] == init
     base, _ = checkpoint.load(init, Discriminator())
     fresh = Discriminator().state_dict()

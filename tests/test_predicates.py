@@ -1,6 +1,6 @@
 import pytest
 
-from toolkit import predicates as P
+from toolkit.world import predicates as P
 from helpers import two_box_world
 
 # (predicate, pair, positive world, negative world); boxes are 6 cm cubes on the counter (z = 0)
@@ -27,7 +27,7 @@ def test_ground_truth_positive_and_negative(name):
 
 
 def test_baseline_sees_clouds_only():
-    from toolkit import sensing
+    from toolkit.world import sensing
     w = two_box_world((0.5, 0.15, 0), (0.5, 0.0, 0))
     with sensing.Sensor(w) as s:
         obs = s.observe()

@@ -1,6 +1,8 @@
 import numpy as np
+import torch
 
-from toolkit import sensing, world as W
+from toolkit.world import scene as W
+from toolkit.world import sensing
 from helpers import box_surface_distance, two_box_world
 
 
@@ -55,3 +57,31 @@ def test_in_view():
     assert cam.in_view(np.array([[0.5, 0.0, 0.0]]))[0]
     assert not cam.in_view(np.array([[-1.0, 0.0, 2.0]]))[0]      # behind the camera
     assert not cam.in_view(np.array([[0.5, 3.0, 0.0]]))[0]       # outside the image
+
+
+def test_hidden_by_agrees_with_the_renderer():
+    """A box moved by 18 cm in the cloud hides the counter points that a render with the box really
+    there lacks (the patch under it and its shadow), and beyond them only a band under 2.5 cm wide (about four pixels)."""
+    from scipy.spatial import cKDTree
+    from helpers import two_box_world
+    from toolkit.world import sensing
+    from toolkit.world.occlusion import hidden_by
+    a, b, far = (0.5, 0.12, 0.0), (0.5, -0.06, 0.0), (0.72, -0.35, 0.0)
+    size = (0.08, 0.06, 0.12)
+    views = []
+    for spot in (a, b):
+        with sensing.Sensor(two_box_world(spot, far, s1=size)) as s:
+            views.append(s.observe(noise=False))
+    seen, truth = views
+    rest = seen.points[seen.labels != 1]
+    moved = seen.points[seen.labels == 1] + np.subtract(b, a).astype(np.float32)
+    query = torch.as_tensor(moved)[torch.randperm(len(moved), generator=torch.Generator().manual_seed(0))[:128]]
+    hidden = hidden_by(seen.camera, query[None], torch.as_tensor(rest))[0].numpy()
+    lacking = cKDTree(truth.points[truth.labels == 0]).query(rest)[0] > 1e-3   # not seen with the box at b
+    near_b = np.hypot(rest[:, 0] - b[0], rest[:, 1] - b[1]) < 0.3
+    truly = lacking & near_b & (seen.labels[seen.labels != 1] == 0)
+    assert hidden.sum() > 100
+    assert (hidden & truly).sum() / truly.sum() > 0.95                    # what the render lacks, it hides
+    band = cKDTree(rest[truly]).query(rest[hidden & ~lacking])[0]
+    assert band.max() < 0.025                                             # the rest lies at its edge
+    assert not hidden[~near_b].any()

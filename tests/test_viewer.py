@@ -10,7 +10,9 @@ import numpy as np
 import pytest
 import umsgpack
 
-from toolkit import sensing, viewer, world as W
+from toolkit import viewer
+from toolkit.world import scene as W
+from toolkit.world import sensing
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 

@@ -1,0 +1,44 @@
+"""`generate` and `inspect`: datasets of random kitchen scenes."""
+
+import json
+
+from .. import config as C
+from ..world import dataset
+from .args import positive_int, writable_dir
+
+PAPER_PREVALENCE = dict(zip(C.PREDICATES[:9], (0.139, 0.140, 0.046, 0.050, 0.043, 0.043, 0.290, 0.127, 0.056)))
+
+
+def add_commands(sub):
+    g = sub.add_parser("generate", help="generate a dataset of random kitchen scenes")
+    g.add_argument("--scenes", type=positive_int, required=True, help="how many scenes")
+    g.add_argument("--out", required=True, help="the dataset folder (a stopped run resumes there)")
+    g.add_argument("--seed", type=int, default=0, help="dataset seed (scene s is built from seed (seed, s))")
+    g.add_argument("--workers", type=positive_int, default=1, help="worker processes")
+    g.add_argument("--families", default=None, help="comma-separated training families (default: all)")
+    g.add_argument("--no-noise", action="store_true", help="turn the sensor noise model off")
+    g.set_defaults(fn=generate)
+    i = sub.add_parser("inspect", help="summarise a dataset folder: scenes, pairs, how often each predicate holds")
+    i.add_argument("dir", help="a dataset folder")
+    i.add_argument("--json", action="store_true", help="print the summary as JSON")
+    i.set_defaults(fn=inspect)
+
+
+def generate(a):
+    writable_dir(a.out)
+    dataset.generate(a.out, a.scenes, a.seed, a.workers, noise=not a.no_noise,
+                     families=a.families.split(",") if a.families else None,
+                     shard_scenes=4 if C.QUICK else dataset.SHARD_SCENES)
+    print(f"wrote {a.scenes} scenes to {a.out}")
+
+
+def inspect(a):
+    info = dataset.inspect(a.dir)
+    info["paper_prevalence"] = PAPER_PREVALENCE
+    if a.json:
+        print(json.dumps(info))
+        return
+    print(f"{info['scenes']} scenes, {info['pairs']} ordered pairs (paper's held-out data in brackets)")
+    for p, v in info["prevalence"].items():
+        ref = f" [{100 * PAPER_PREVALENCE[p]:4.1f}%]" if p in PAPER_PREVALENCE else ""
+        print(f"  {p:12s} {100 * v:5.1f}% true{ref}")

@@ -1,0 +1,64 @@
+"""`eval table1|table2|table3|fig4`: the paper's results, measured."""
+
+import json
+
+from .. import config as C
+from ..eval.fig4 import fig4, format_fig4
+from ..eval.setup import EvalSetup
+from ..eval.table1 import format_table1, table1
+from ..eval.table2 import ensure_test_data, format_table2, table2
+from ..eval.table3 import format_table3, table3
+from ..planning import PRESETS
+from ..planning.parts import EXTRA_PRESETS, PRESET_HELP
+from ..world.objects import HELD_OUT
+from .args import positive_int, writable_dir
+
+NO_HIDE_HELP = ("score f on the scene as it was seen (Eq. 2's T as the paper writes it), not with the points the "
+                "placed query would hide from the camera left out (world/occlusion.py)")
+
+
+def add_commands(sub):
+    p = sub.add_parser("eval", help="evaluations: table1, table2, table3, fig4")
+    p.add_argument("what", choices=["table1", "table2", "table3", "fig4"], help="the paper's result to measure")
+    p.add_argument("--json", action="store_true", help="print the result as JSON (progress goes to stderr)")
+    p.add_argument("--data", default="data/test", help="table2: held-out scenes; generated with seed 2 if missing")
+    p.add_argument("--checkpoints", default=None, help="the models' folder (default: the shipped checkpoints/)")
+    p.add_argument("--discriminator", default=None,
+                   help="another discriminator file (path or name in --checkpoints), e.g. discriminator_edge.pt")
+    p.add_argument("--examples", type=positive_int, default=3000, help="table2: ordered pairs scored")
+    p.add_argument("--scenes", type=positive_int, default=None, help="table1 / fig4: tasks (default 100)")
+    p.add_argument("--preset", default=None, help="table1: these presets (comma-separated) instead of the paper's"
+                   f" five; {PRESET_HELP}")
+    p.add_argument("--out", default="out/eval", help="where the JSON, the plot and the run log go")
+    p.add_argument("--seed", type=int, default=0, help="evaluation seed")
+    p.add_argument("--support", action="store_true",
+                   help="table1 / fig4: plan with pick and place's support check (ours, planning/seen_scene.py)")
+    p.add_argument("--sets", type=positive_int, default=1,
+                   help="table3: this many trial sets (seeds seed, seed+1, ...), pooled")
+    p.add_argument("--no-hide", action="store_true", help="table1 / fig4 / table3: " + NO_HIDE_HELP)
+    p.add_argument("--no-resume", action="store_true",
+                   help="table1 / fig4 / table3: start afresh instead of resuming from <out>/<what>.log.jsonl")
+    p.set_defaults(fn=main)
+
+
+def main(a):
+    writable_dir(a.out)
+    if a.what == "table2":
+        data = ensure_test_data(a.data, 6 if C.QUICK else 200)
+        out = table2(data, a.checkpoints, a.discriminator, a.examples, a.seed)
+        print(json.dumps(out) if a.json else format_table2(out))
+        return
+    setup = EvalSetup(a.out, a.seed, a.checkpoints, a.discriminator, not a.no_hide, a.support, not a.no_resume)
+    scenes = a.scenes or (5 if C.QUICK else 100)
+    if a.what == "table1":
+        presets = tuple(a.preset.split(",")) if a.preset else PRESETS
+        for p in presets:
+            if p not in PRESETS + EXTRA_PRESETS:
+                raise ValueError(f"unknown preset {p!r}; choose from {', '.join(PRESETS + EXTRA_PRESETS)}")
+        out, text = table1(setup, scenes, presets), format_table1
+    elif a.what == "fig4":
+        out, text = fig4(setup, scenes), format_fig4
+    else:
+        out = table3(setup, a.sets, 1 if C.QUICK else 3, HELD_OUT[:2] if C.QUICK else HELD_OUT)
+        text = format_table3
+    print(json.dumps(out) if a.json else text(out))

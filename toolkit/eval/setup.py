@@ -1,0 +1,30 @@
+"""What every planner evaluation (Table 1, Figure 4, Table 3) is run with: where it writes, its
+seed, the models, whether f hides what a placed query would occlude, and its run log."""
+
+import os
+from dataclasses import dataclass
+
+from ..models.checkpoint import load_models, model_paths
+from .runlog import open_log
+
+
+@dataclass
+class EvalSetup:
+    out: str = "out/eval"  # the JSON, the plot and the run log go here
+    seed: int = 0  # the evaluation's seed (its tasks' seeds derive from it)
+    checkpoints: str | None = None  # None: $TOOLKIT_CHECKPOINTS or the shipped checkpoints/
+    discriminator: str | None = None  # another discriminator file (a path, or a name in the folder)
+    hide: bool = True  # f's region without what the placed query hides from the camera (world.occlusion)
+    support: bool = False  # plan with pick and place's support check too (ours; not the paper's planner)
+    resume: bool = True  # skip the rows already in <out>/<what>.log.jsonl
+
+    def models(self):
+        return load_models(self.checkpoints, self.discriminator)
+
+    def log(self, what):
+        settings = {"seed": self.seed, "support": self.support, "hide": self.hide}
+        return open_log(self.out, what, settings, model_paths(self.checkpoints, self.discriminator), self.resume)
+
+    def path(self, name):
+        os.makedirs(self.out, exist_ok=True)
+        return os.path.join(self.out, name)

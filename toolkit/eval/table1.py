@@ -1,0 +1,97 @@
+"""Table 1 in simulation: the planner's presets on held-out tasks.
+
+Tasks (world.tasks): random kitchens with held-out objects on the counter or in the open top
+drawer, a random query/anchor pair and a random goal from in_front_of, behind, left_of, right_of.
+A plan is executed by moving the query to the planned pose in MuJoCo and running 500 physics
+steps (judge.py); the ground-truth rules then judge the goal ("successful": the paper's full model
+is successful in 84 scenes but stable in 71, so it does not ask for stability), and the centre's
+motion stability.  Ours: "successful_and_stable" asks for both; "successful_and_realistic" asks
+for "found realistic" too, which is how the paper seems to count (in each of its ablation rows,
+successful equals found realistic).  With support (ours), the planner also asks for pick and
+place's support check (planning.seen_scene).
+"""
+
+import json
+import sys
+
+import numpy as np
+
+from ..planning import PRESETS, Problem, find_placement, parts
+from ..world.tasks import make_task
+from .judge import judge
+from .setup import EvalSetup
+
+PAPER_T1 = {"full_lf100": (93, 87, 84, 71), "full_lf1": (94, 81, 78, 67), "no_discriminator": (100, 3, 3, 25),
+            "mean_only": (96, 27, 27, 39), "mdn_prior": (99, 6, 6, 42)}
+KEYS = ("found_predicates", "found_realistic", "successful", "stable")  # the paper's four columns
+EXTRA = ("successful_and_stable", "successful_and_realistic")  # ours
+
+
+def table1(setup: EvalSetup, scenes: int = 100, presets: tuple = PRESETS) -> dict:
+    """Plan every preset on `scenes` tasks and judge each plan; writes table1.json and table1.png."""
+    from tqdm import tqdm
+
+    rel, disc = setup.models()
+    rows, times = {p: [] for p in presets}, {p: [] for p in presets}
+    log = setup.log("table1")  # a stopped run resumes
+    for s in tqdm(range(scenes), desc="table1 scenes", file=sys.stderr):
+        seed = setup.seed * 100_000 + s
+        task = problem = None
+        for p in presets:
+            key = f"{seed}/{p}"
+            if key not in log:
+                if task is None:
+                    task = make_task(seed)
+                    problem = Problem.of(task, check_support=setup.support)
+                res = find_placement(problem, parts.preset(p, rel, disc, setup.hide), seed=s)
+                log.add(key, {**judge(task, res, rel, disc, setup.hide), "seconds": res.seconds})
+            row = dict(log[key])
+            times[p].append(row.pop("seconds"))
+            rows[p].append(row)
+    out = {"scenes": scenes, "support": setup.support,
+           "variants": {p: {k: float(np.mean([r[k] for r in rows[p]])) for k in KEYS + EXTRA} for p in presets},
+           "plan_seconds_median": {p: float(np.median(times[p])) for p in presets},
+           "paper": {p: dict(zip(KEYS, [v / 100 for v in PAPER_T1[p]])) for p in presets if p in PAPER_T1}}
+    out["plot"] = plot_table1(out, setup.path("table1.png"))
+    with open(setup.path("table1.json"), "w") as fh:
+        json.dump({**out, "rows": rows}, fh, indent=1)
+    return out
+
+
+def format_table1(out: dict) -> str:
+    names = list(out["variants"])
+    lines = [f"Table 1 on {out['scenes']} scenes (ours [paper], % of scenes)",
+             f"{'variant':18s}" + "".join(f"{k:>26s}" for k in KEYS + EXTRA)]
+    for p in names:
+        ref = [f"{v:>3d}" for v in PAPER_T1[p]] if p in PAPER_T1 else ["  -"] * 4
+        lines.append(f"{p:18s}" + "".join(f"{100 * out['variants'][p][k]:>19.0f} [{ref[i]}]" for i, k in enumerate(KEYS))
+                     + "".join(f"{100 * out['variants'][p][k]:>26.0f}" for k in EXTRA))
+    if any(p not in PAPER_T1 for p in names):
+        lines.append("(rows without paper figures are ours, e.g. uniform: a uniform sampler in place of the prior)")
+    lines.append(f"bar chart: {out['plot']}")
+    return "\n".join(lines)
+
+
+def plot_table1(out: dict, png: str) -> str:
+    """Table 1 as grouped bars: a group per column, a bar per preset (ours solid, the paper's as a
+    black tick on it)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    names = list(out["variants"])
+    fig, ax = plt.subplots(figsize=(8, 3.6))
+    w = 0.8 / len(names)
+    for i, p in enumerate(names):
+        xs = np.arange(len(KEYS)) + (i - (len(names) - 1) / 2) * w
+        ax.bar(xs, [100 * out["variants"][p][k] for k in KEYS], w, label=p, color=f"C{i}")
+        if p in PAPER_T1:
+            ax.scatter(xs, PAPER_T1[p], marker="_", s=180, c="k", zorder=3, label="paper" if i == 0 else None)
+    ax.set_xticks(np.arange(len(KEYS)), [k.replace("_", " ") for k in KEYS])
+    ax.set_ylabel(f"% of {out['scenes']} scenes"), ax.set_ylim(0, 105), ax.grid(axis="y", alpha=0.3)
+    ax.legend(fontsize=7, ncol=len(names) + 1, loc="lower center", bbox_to_anchor=(0.5, 1.0), frameon=False)
+    fig.tight_layout()
+    fig.savefig(png, dpi=100)
+    plt.close(fig)
+    return png

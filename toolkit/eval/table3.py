@@ -1,0 +1,105 @@
+"""Table 3 in simulation: each held-out object picked and placed by the Panda, on the counter and
+on the counter with the large box.  A trial is planned (the planner found a placement the arm can
+execute), grasped (the object rose with the hand) and placed (the goal holds after settling and
+the object ended within 5 cm of its planned pose); placement is counted on the grasped trials.
+"""
+
+import json
+import sys
+
+import numpy as np
+
+from ..planning import parts
+from ..robot import IK, run
+from ..world.objects import HELD_OUT
+from ..world.tasks import make_task
+from .setup import EvalSetup
+
+PAPER_T3 = {"table": {"plan": 0.95, "grasp": 0.75, "placement": 1.00},
+            "table_with_box": {"plan": 0.75, "grasp": 0.56, "placement": 0.60}}
+
+
+def _metres(x):
+    """A distance for the JSON: rounded to 0.1 mm; None where there is none (inf: no other object, no
+    directional goal; nan: not placed)."""
+    return round(float(x), 4) if np.isfinite(x) else None
+
+
+def _rates(rows):
+    grasped = [r for r in rows if r[2]]
+    return {"plan": float(np.mean([r[1] for r in rows])), "grasp": float(np.mean([r[2] for r in rows])),
+            "placement": float(np.mean([r[3] for r in grasped])) if grasped else float("nan"), "trials": len(rows),
+            "grasped": len(grasped), "placed": int(sum(r[3] for r in rows))}
+
+
+def _trial(seed, box, name, set_seed, preset, ik):
+    """One Table 3 trial: (object, planned, grasped, placed, reason, set, seed, placement detail)."""
+    try:
+        task = make_task(seed, big_box=box, query_name=name, reachable=True)
+    except RuntimeError as e:
+        return (name, False, False, False, str(e), set_seed, seed, {})
+    o = run(task, preset, ik, seed=seed)
+    ex = o.execution
+    detail = {} if ex is None or ex.rank < 0 else {     # the placement executed, for tracing failures
+        "rank": ex.rank, "turn_deg": round(float(np.degrees(ex.turn)), 1),
+        "clearance_m": _metres(ex.clearance), "slack_m": _metres(ex.slack),
+        "moved_m": _metres(ex.moved)}
+    return (name, bool(o.planned), bool(o.grasped), bool(o.placed), o.reason, set_seed, seed, detail)
+
+
+def table3(setup: EvalSetup, sets: int = 1, trials: int = 3, objects: tuple = HELD_OUT) -> dict:
+    """Table 3 in simulation: each held-out object as the query, `trials` trials, two settings (the
+    counter, the counter with the large box); `sets` trial sets (seeds seed .. seed + sets - 1),
+    each reported and all pooled.  Writes table3.json."""
+    from tqdm import tqdm
+
+    rel, disc = setup.models()
+    preset = parts.preset("full_lf100", rel, disc, setup.hide)
+    ik = IK()
+    seeds = list(range(setup.seed, setup.seed + sets))
+    out = {"settings": {}, "per_object": {}, "failures": {}, "seeds": seeds, "per_seed": {}, "runs": {}}
+    log = setup.log("table3")  # a stopped run resumes
+    for setting, box in (("table", False), ("table_with_box", True)):
+        rows = []
+        for set_seed in seeds:
+            for name in tqdm(objects, desc=f"table3 {setting} seed {set_seed}", file=sys.stderr):
+                for t in range(trials):
+                    seed = set_seed * 100_000 + 70_000 + 100 * HELD_OUT.index(name) + t + (50 if box else 0)
+                    if seed not in log:
+                        log.add(seed, _trial(seed, box, name, set_seed, preset, ik))
+                    rows.append(tuple(log[seed]))
+        _summarise(out, setting, rows, seeds, objects)
+    out["paper"] = PAPER_T3
+    with open(setup.path("table3.json"), "w") as fh:
+        json.dump(out, fh, indent=1)
+    return out
+
+
+def _summarise(out, setting, rows, seeds, objects):
+    out["settings"][setting] = _rates(rows)
+    for set_seed in seeds:
+        out["per_seed"].setdefault(str(set_seed), {})[setting] = _rates([r for r in rows if r[5] == set_seed])
+    out["per_object"][setting] = {n: [list(r[1:4]) for r in rows if r[0] == n] for n in objects}
+    out["runs"][setting] = [dict(zip(("object", "planned", "grasped", "placed", "reason", "set", "seed", "placement"), r))
+                            for r in rows]  # every trial, with the task seed to rerun it
+    reasons = {}
+    for r in rows:
+        if not r[3]:
+            reasons[r[4]] = reasons.get(r[4], 0) + 1
+    out["failures"][setting] = reasons
+
+
+def format_table3(out: dict) -> str:
+    lines = ["Table 3 in simulation (ours [paper]); placement is conditioned on a successful grasp"]
+    if len(out["seeds"]) > 1:
+        for set_seed, per in out["per_seed"].items():
+            lines.append(f"  seed {set_seed}: " + ";  ".join(f"{k} {100 * v['plan']:.1f} / {100 * v['grasp']:.1f} / "
+                                                            f"{100 * v['placement']:.1f}" for k, v in per.items()))
+        lines.append(f"  pooled over seeds {out['seeds'][0]}-{out['seeds'][-1]}:")
+    for setting, v in out["settings"].items():
+        ref = PAPER_T3[setting]
+        lines.append(f"  {setting:15s} plan {100 * v['plan']:5.1f}% [{100 * ref['plan']:.0f}]  grasp {100 * v['grasp']:5.1f}% "
+                     f"[{100 * ref['grasp']:.0f}]  placement {100 * v['placement']:5.1f}% [{100 * ref['placement']:.0f}]"
+                     f"  ({v['trials']} trials)")
+        lines.append(f"    failures: {out['failures'][setting]}")
+    return "\n".join(lines)

@@ -1,0 +1,121 @@
+"""How well the models do on held-out scenes: F1 of the predicates (Table 2), ROC AUC of the
+discriminator, and the small metrics they are made of (no extra dependencies).
+
+The training command records these in each checkpoint; `eval table2` prints them beside the paper.
+"""
+
+import numpy as np
+import torch
+
+from .. import config as C
+from ..world import predicates
+from . import batches as X
+
+
+def roc_auc(scores, positive):
+    """Area under the ROC curve = P(score of a random positive > score of a random negative) (ties count half)."""
+    scores, positive = np.asarray(scores, float), np.asarray(positive, bool)
+    order = np.argsort(scores, kind="mergesort")
+    ranks = np.empty(len(scores))
+    s = scores[order]
+    i = 0
+    while i < len(s):                      # average ranks over ties
+        j = i
+        while j + 1 < len(s) and s[j + 1] == s[i]:
+            j += 1
+        ranks[order[i:j + 1]] = (i + j) / 2 + 1
+        i = j + 1
+    npos, nneg = positive.sum(), (~positive).sum()
+    if npos == 0 or nneg == 0:
+        return float("nan")
+    return float((ranks[positive].sum() - npos * (npos + 1) / 2) / (npos * nneg))
+
+
+def f1(pred, true):
+    """F1 of boolean predictions against the truth (nan where neither has a positive)."""
+    tp = np.sum(pred & true)
+    denom = 2 * tp + np.sum(pred & ~true) + np.sum(~pred & true)
+    return float(2 * tp / denom) if denom else float("nan")
+
+
+@torch.no_grad()
+def probabilities(model, scenes, n_examples=3000, seed=0):
+    """p_rho and the truth on the first n_examples ordered pairs of the scenes (batches.Scene)."""
+    index = X.pair_index(scenes)[:n_examples]
+    gen = torch.Generator().manual_seed(seed)
+    prob, truth = [], []
+    for s0 in range(0, len(index), 128):
+        xi, xj, *_, rho, _ = X.relation_batch(scenes, index[s0:s0 + 128], gen)
+        prob.append(torch.sigmoid(model.relations(xi, xj)).numpy())
+        truth.append(rho.numpy() > 0.5)
+    return np.concatenate(prob), np.concatenate(truth)
+
+
+def relation_scores(model, scenes, n_examples=3000, seed=0, tuned=None):
+    """Table 2: F1 of p_rho at 0.5 ("learned") and, given tuned thresholds (10,), at those
+    ("learned_tuned"), and of the rule baseline, on the first n_examples ordered pairs of the
+    held-out scenes (batches.load_scenes)."""
+    index = X.pair_index(scenes)[:n_examples]
+    prob, truth = probabilities(model, scenes, n_examples, seed)
+    base = []
+    for s, r in index:
+        sc = scenes[s]
+        i, j = sc.pairs[r]
+        base.append(predicates.baseline({i: sc.objects[i].numpy(), j: sc.objects[j].numpy()}, [(i, j)])[0])
+    base = np.array(base)
+    preds = {"learned": prob > 0.5, "baseline": base}
+    if tuned is not None:
+        preds["learned_tuned"] = prob > tuned
+    out = {"examples": int(len(truth)), "f1": {who: {} for who in preds}, "true": {}, "false": {}}
+    for k, p in enumerate(C.PREDICATES):
+        for who, pr in preds.items():
+            out["f1"][who][p] = f1(pr[:, k], truth[:, k]) if (who != "baseline" or p != "aligned") else None
+        out["true"][p] = float(truth[:, k].mean())
+        out["false"][p] = 1 - out["true"][p]
+    nine = slice(0, 9)   # the baseline has no rule for "aligned": all-correct counts the paper's nine
+    out["all_correct"] = {who: float((pr[:, nine] == truth[:, nine]).all(1).mean()) for who, pr in preds.items()}
+    out["all_correct"]["learned_with_aligned"] = float((preds["learned"] == truth).all(1).mean())
+    if tuned is not None:
+        out["thresholds"] = dict(zip(C.PREDICATES, map(float, tuned)))
+    return out
+
+
+@torch.no_grad()
+def discriminator_auc(model, scenes, n=1000, seed=0, hide=False, eps_f=C.EPS_F):
+    """ROC AUC of f on n real placements of the held-out scenes against 2-15 cm shifted ones (the
+    paper's negatives), and (ours) against the same placements moved just past their support's
+    edge (`examples.edge_shift`; objects on a stack left out). hide: f sees each region without
+    the points its object would hide from the camera (as the planner shows it by default)."""
+    gen = torch.Generator().manual_seed(seed)
+    idx = X.object_index(scenes)
+    pick = torch.randint(len(idx), (n,), generator=gen)
+    neg = torch.rand(n, generator=gen) < 0.5
+
+    def scores_of(negative, edge=None):
+        out = []
+        for s0 in range(0, n, 100):
+            sl = slice(s0, s0 + 100)
+            q, reg = X.discriminator_batch(scenes, [idx[i] for i in pick[sl]], gen, negative[sl],
+                                           None if edge is None else edge[sl], hide)
+            out.append(torch.sigmoid(model(q, reg)).numpy())
+        return np.concatenate(out)
+
+    scores = scores_of(neg)
+    real = scores[~neg.numpy()]
+    has_edge = np.array([X.support_under(scenes[s], k) is not None for s, k in (idx[i] for i in pick)])
+    edge_scores = scores_of(torch.ones(n, dtype=torch.bool), torch.ones(n, dtype=torch.bool))[has_edge]
+    both = np.r_[real, edge_scores]
+    return {"auc": roc_auc(scores, ~neg.numpy()), "examples": n,
+            "accuracy": float(((scores > eps_f) == ~neg.numpy()).mean()),
+            "auc_edge": roc_auc(both, np.r_[np.ones(len(real), bool), np.zeros(len(edge_scores), bool)]),
+            "edge_examples": int(len(edge_scores)), "edge_rejected": float((edge_scores <= eps_f).mean())}
+
+
+def model_metrics(name, model, test_dir, hide=False):
+    scenes = X.load_scenes(test_dir)
+    if name == "relation":
+        r = relation_scores(model, scenes)
+        return {"examples": r["examples"], "f1": r["f1"]["learned"], "all_correct": r["all_correct"]["learned"]}
+    return {**discriminator_auc(model, scenes, hide=hide), "hide": hide}
+
+

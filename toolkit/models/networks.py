@@ -1,0 +1,146 @@
+"""The learned models of section 2.1, on top of the tiny PointNet++.
+
+  e(x) -> h                       object encoder (shared by p_rho and pi)
+  e_Z(x_Z) -> h_Z                 scene encoder, points within r of the anchor centroid o_j
+  p_rho(x_i, x_j) -> rho_hat      relation predictor, 10 sigmoid outputs (from e(x_i), e(x_j) and the clouds' gap)
+  pi(x_i, x_j, Z, rho) -> GMM     MDN pose prior over delta = (dx, dy, dz, dyaw)
+  f(x_i (+) delta, Z') -> [0, 1]  scene discriminator on the region around the new centroid
+
+Clouds go in as torch float tensors (B, N, 3) already expressed in the frames
+below; `prepare_*` functions build those inputs from world-frame clouds.
+"""
+import math
+
+import torch
+from torch import nn
+from torch.nn import functional as F
+
+from .. import config as C
+from .pointnet import PointNet2, mlp
+
+EMBED = 128                 # our choice: embedding size of e(x)
+GAP_CAP = 4.0               # our choice: p_rho's gap input (in units of NEAR_DIST) is capped at 4 (20 cm)
+MDN_K = 6                   # our choice: number of mixture components
+
+
+def head(sizes):
+    return nn.Sequential(mlp(sizes[:-1], norm=True), nn.Linear(sizes[-2], sizes[-1]))
+
+
+# ------------------------------------------------------------------ input frames
+def resample(x, n, gen=None):
+    """(N, 3) -> (n, 3): a random subset (or with repeats when N < n)."""
+    m = x.shape[0]
+    idx = torch.randperm(m, generator=gen)[:n] if m >= n else torch.randint(m, (n,), generator=gen)
+    return x[idx]
+
+
+def local_region(scene, centers, n, gen=None, hidden=None):
+    """(S, 3) scene points, (B, 3) centres -> (B, n, 3) random points within SCENE_RADIUS of each centre,
+    expressed relative to the centre (points outside the ball are replaced by the centre itself).
+    hidden: (B, S) bool, points left out for that centre (occlusion.hidden_by)."""
+    d2 = torch.cdist(centers.unsqueeze(0), scene.unsqueeze(0))[0].pow_(2)          # (B, S)
+    inside = d2 <= C.SCENE_RADIUS ** 2
+    if hidden is not None:
+        inside &= ~hidden
+    key = torch.rand(d2.shape, generator=gen) + (~inside) * 2.0
+    idx = key.topk(min(n, scene.shape[0]), dim=1, largest=False).indices
+    pts = scene[idx] - centers.unsqueeze(1)
+    ok = torch.gather(inside, 1, idx).unsqueeze(-1)
+    pts = torch.where(ok, pts, torch.zeros_like(pts))
+    if pts.shape[1] < n:
+        pts = torch.cat([pts, pts[:, : n - pts.shape[1]]], 1)
+    return pts
+
+
+def contact_region(scene, centers, n=C.SCENE_POINTS_MODEL, gen=None, hidden=None):
+    """The discriminator's view of Z': half of the n points are the scene points nearest the
+    candidate centroid (where contact happens), half random within SCENE_RADIUS; relative to the centre.
+    hidden: (B, S) bool, points left out for that centre (occlusion.hidden_by)."""
+    near = n // 2
+    d2 = torch.cdist(centers.unsqueeze(0), scene.unsqueeze(0))[0].pow_(2)          # (B, S)
+    if hidden is not None:
+        d2 = d2.masked_fill(hidden, float("inf"))
+    idx_near = d2.topk(min(near, scene.shape[0]), dim=1, largest=False).indices
+    pts = scene[idx_near] - centers.unsqueeze(1)
+    if pts.shape[1] < near:
+        pts = torch.cat([pts, pts[:, : near - pts.shape[1]]], 1)
+    return torch.cat([pts, local_region(scene, centers, n - near, gen, hidden)], 1)
+
+
+# ------------------------------------------------------------------ relation predictor and prior (trained jointly)
+def cloud_gap(xi, xj):
+    """(B, 1): the two clouds' closest distance, in units of NEAR_DIST and capped at GAP_CAP.  Our
+    addition to p_rho's input (the paper feeds it the two embeddings only): two global embeddings
+    resolve a 5 cm gap poorly, and near and touching are judged by the gap."""
+    d = torch.cdist(xi, xj.expand(xi.shape[0], -1, -1)).amin((1, 2))
+    return (d / C.NEAR_DIST).clamp(max=GAP_CAP).unsqueeze(-1)
+
+
+class RelationPrior(nn.Module):
+    """e, e_Z, p_rho and pi of the paper, trained jointly (BCE + MDN negative log-likelihood)."""
+
+    def __init__(self, embed=EMBED, k=MDN_K, n_pred=len(C.PREDICATES)):
+        super().__init__()
+        self.k = k
+        self.e = PointNet2(out=embed)
+        self.e_z = PointNet2(out=embed, m=(48, 12), radius=(0.08, 0.2))
+        self.p_rho = head([2 * embed + 1, 256, 128, n_pred])     # + the clouds' gap (see cloud_gap)
+        self.pi = head([3 * embed + n_pred, 256, 256, k * 9])
+
+    def relations(self, xi, xj, hj=None):
+        """Predicate logits. xi, xj: (B, N, 3) in the anchor frame (minus o_j). hj: cached e(xj)."""
+        hj = self.e(xj) if hj is None else hj
+        return self.relations_from_embeddings(self.e(xi), hj.expand(xi.shape[0], -1), xi, xj)
+
+    def relations_from_embeddings(self, hi, hj, xi, xj):
+        """Predicate logits from e(x_i), e(x_j) (B, EMBED) and the clouds themselves (for the gap)."""
+        return self.p_rho(torch.cat([hi, hj, cloud_gap(xi, xj)], -1))
+
+    def prior(self, xi_own, xj, xz, rho, hj=None):
+        """MDN parameters (log alpha (B,K), mu (B,K,4), log sigma (B,K,4)).
+        xi_own: query minus its own centroid; xj, xz: anchor and scene region minus o_j; rho: (B, 10)."""
+        hj = self.e(xj) if hj is None else hj
+        return self.prior_from_embeddings(self.e(xi_own), hj, self.e_z(xz), rho)
+
+    def prior_from_embeddings(self, hi_own, hj, hz, rho):
+        out = self.pi(torch.cat([hi_own, hj, hz, rho], -1)).view(-1, self.k, 9)
+        log_alpha = F.log_softmax(out[..., 0], -1)
+        mu = out[..., 1:5] * 0.1                      # offsets in decimetres: keeps early outputs small
+        mu = torch.cat([mu[..., :3], out[..., 4:5]], -1)
+        log_sigma = out[..., 5:9].clamp(-6, 1)
+        return log_alpha, mu, log_sigma
+
+
+def mdn_log_prob(log_alpha, mu, log_sigma, delta):
+    """log pi(delta) of a diagonal GMM; the yaw residual is wrapped to (-pi, pi]."""
+    r = delta.unsqueeze(1) - mu
+    r = torch.cat([r[..., :3], torch.atan2(torch.sin(r[..., 3:]), torch.cos(r[..., 3:]))], -1)
+    comp = -0.5 * ((r / log_sigma.exp()) ** 2).sum(-1) - log_sigma.sum(-1) - 2 * math.log(2 * math.pi)
+    return torch.logsumexp(log_alpha + comp, -1)
+
+
+def mdn_sample(log_alpha, mu, log_sigma, n, gen=None):
+    """n samples of delta from the GMM of a single example (log_alpha (K,), mu (K,4), log_sigma (K,4))."""
+    comp = torch.multinomial(log_alpha.exp(), n, replacement=True, generator=gen)
+    eps = torch.randn(n, 4, generator=gen)
+    d = mu[comp] + eps * log_sigma[comp].exp()
+    d[:, 3] = torch.atan2(torch.sin(d[:, 3]), torch.cos(d[:, 3]))
+    return d
+
+
+# ------------------------------------------------------------------ scene discriminator
+class Discriminator(nn.Module):
+    """f(x_i (+) delta, Z'): one PointNet++ over the region around the candidate centroid,
+    with a per-point flag marking the query's points.  Returns logits; sigmoid gives realism."""
+
+    def __init__(self):
+        super().__init__()
+        self.net = PointNet2(c_in=1, out=256, m=(48, 12), radius=(0.06, 0.2))
+        self.out = head([256, 128, 1])
+
+    def forward(self, query, region):
+        """query: (B, Nq, 3), region: (B, Ns, 3), both relative to the candidate centroid."""
+        xyz = torch.cat([query, region], 1)
+        flag = torch.cat([torch.ones_like(query[..., :1]), torch.zeros_like(region[..., :1])], 1)
+        return self.out(self.net(xyz, flag)).squeeze(-1)

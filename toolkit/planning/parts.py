@@ -1,0 +1,168 @@
+"""The planner's swappable parts (design.md) and Table 1's presets.
+
+pose samplers   MDNSampler (the prior pi), MeanSampler (its component means only), UniformSampler
+realism scorers DiscriminatorScore (f), NoRealism (lambda_f = 0, no Eq. 3), MDNDensityScore (pi as the score)
+predicate       LearnedPredicates (p_rho), RulePredicates (the point-cloud rule baseline)
+Each part is a small class; pass any object with the same method to swap one.
+"""
+import dataclasses
+from dataclasses import dataclass, field
+
+import numpy as np
+import torch
+
+from .. import config as C
+from ..models.networks import contact_region, local_region, mdn_log_prob, mdn_sample
+from ..world import predicates as P
+from ..world.occlusion import hidden_by
+from .settings import PlannerSettings
+
+UNIFORM_BOX = (0.35, 0.35, 0.15, np.pi)  # our choice: the uniform sampler's box around the anchor (m, m, m, rad)
+
+
+@dataclass
+class Context:
+    """What the parts see of a planning problem (tensors, world frame)."""
+    query: torch.Tensor        # (Nq, 3) the query's cloud x_i (OBJ_POINTS)
+    anchor: torch.Tensor       # (Na, 3) the anchor's cloud x_j
+    o_j: torch.Tensor          # (3,) anchor centroid
+    scene_rest: torch.Tensor   # (S, 3) Z without the query's points
+    goal: torch.Tensor         # (10,) desired predicates (1 = must hold)
+    goal_idx: torch.Tensor     # indices of the goal predicates
+    gen: torch.Generator
+    reach: float | None = None # placements must lie this close (xy) to the robot's base (None: anywhere)
+    seen: object = None        # a seen_scene.SeenScene: placements must be held up by, and clear of, the seen scene
+    footprint: tuple = None    # (inner, ring) seen_scene.footprint() of the query's whole cloud, where it stands now
+    camera: object = None      # sensing.Camera: what the placed query would hide from it (world.occlusion)
+
+
+# ------------------------------------------------------------------ samplers
+class MDNSampler:
+    def __init__(self, model):
+        self.model = model
+
+    def mixture(self, ctx):
+        m = self.model
+        with torch.no_grad():
+            xi_own = (ctx.query - ctx.query.mean(0))[None]
+            xj = (ctx.anchor - ctx.o_j)[None]
+            xz = local_region(ctx.scene_rest, ctx.o_j[None], C.SCENE_POINTS_MODEL, ctx.gen)
+            la, mu, ls = m.prior(xi_own, xj, xz, ctx.goal[None])
+        return la[0], mu[0], ls[0]
+
+    def sample(self, ctx, n):
+        if not hasattr(ctx, "_mix"):
+            ctx._mix = self.mixture(ctx)
+        return mdn_sample(*ctx._mix, n, ctx.gen)
+
+
+class MeanSampler(MDNSampler):
+    """Samples only the MDN's component means (chosen by their weights): a learned policy, no noise."""
+
+    def sample(self, ctx, n):
+        if not hasattr(ctx, "_mix"):
+            ctx._mix = self.mixture(ctx)
+        la, mu, _ = ctx._mix
+        return mu[torch.multinomial(la.exp(), n, replacement=True, generator=ctx.gen)].clone()
+
+
+class UniformSampler:
+    """Uniform over a box around the anchor (UNIFORM_BOX: +-35 cm, +-15 cm in height, any yaw)."""
+
+    def sample(self, ctx, n):
+        u = torch.rand(n, 4, generator=ctx.gen) * 2 - 1
+        return u * torch.tensor(UNIFORM_BOX)
+
+
+# ------------------------------------------------------------------ realism
+class DiscriminatorScore:
+    """f on the region around each placed query. hide (ours, the default): the region leaves out the
+    scene points the placed query would hide from the camera (world.occlusion); hide=False gives
+    Eq. 2's T as the paper writes it, the scene exactly as it was seen (`--no-hide`)."""
+
+    def __init__(self, model, hide=True):
+        self.model, self.hide = model, hide
+
+    def __call__(self, ctx, moved, delta):
+        with torch.no_grad():
+            c = moved.mean(1)
+            hidden = hidden_by(ctx.camera, moved, ctx.scene_rest) if self.hide and ctx.camera is not None else None
+            region = contact_region(ctx.scene_rest, c, C.SCENE_POINTS_MODEL, ctx.gen, hidden)
+            return torch.sigmoid(self.model(moved - c.unsqueeze(1), region))
+
+
+class NoRealism:
+    """lambda_f = 0 and no realism constraint: every pose counts as realistic."""
+    disabled = True
+
+    def __call__(self, ctx, moved, delta):
+        return torch.ones(len(delta))
+
+
+class MDNDensityScore(MDNSampler):
+    """The prior's density as the realism score: pi(delta) / max_k pi(mu_k), in (0, 1]."""
+
+    def __call__(self, ctx, moved, delta):
+        if not hasattr(ctx, "_mix"):
+            ctx._mix = self.mixture(ctx)
+        la, mu, ls = ctx._mix
+        lp = mdn_log_prob(la[None], mu[None], ls[None], delta)
+        ref = mdn_log_prob(la[None], mu[None], ls[None], mu).max()
+        return (lp - ref).clamp(max=0).exp()
+
+
+# ------------------------------------------------------------------ predicates
+class LearnedPredicates:
+    def __init__(self, model):
+        self.model = model
+
+    def __call__(self, ctx, moved):
+        with torch.no_grad():
+            xj = (ctx.anchor - ctx.o_j)[None]
+            hj = self.model.e(xj)
+            return torch.sigmoid(self.model.relations(moved - ctx.o_j, xj, hj))
+
+
+class RulePredicates:
+    def __call__(self, ctx, moved):
+        anchor = ctx.anchor.numpy()
+        out = [P.baseline({1: m.numpy(), 2: anchor}, [(1, 2)])[0] for m in moved]
+        return torch.tensor(np.array(out), dtype=torch.float32)
+
+
+# ------------------------------------------------------------------ Table 1 presets
+@dataclass
+class Preset:
+    """The planner's parts and settings: a row of Table 1."""
+    name: str
+    sampler: object
+    realism: object
+    predicates: object
+    settings: PlannerSettings = field(default_factory=PlannerSettings)
+
+
+PRESETS = ("full_lf100", "full_lf1", "no_discriminator", "mean_only", "mdn_prior")
+EXTRA_PRESETS = ("uniform", "uniform_no_discriminator", "rules")  # ours, beyond the paper's rows
+PRESET_HELP = ("full_lf100 (the paper's full model, lambda_f 100), full_lf1, no_discriminator, mean_only, mdn_prior"
+               " (Table 1's rows); ours: uniform (no prior), uniform_no_discriminator, rules (the rule baseline as p_rho)")
+
+
+def preset(name: str, relation_model, discriminator, hide: bool = True, settings: PlannerSettings | None = None) -> Preset:
+    """Table 1's row `name` with these models. hide: the discriminator's (DiscriminatorScore).
+    settings: the planner's settings to start from (lambda_f is the preset's own)."""
+    base = settings or PlannerSettings()
+    rel, f = LearnedPredicates(relation_model), DiscriminatorScore(discriminator, hide)
+    rows = {
+        "full_lf100": (MDNSampler(relation_model), f, rel, 100.0),
+        "full_lf1": (MDNSampler(relation_model), f, rel, 1.0),
+        "no_discriminator": (MDNSampler(relation_model), NoRealism(), rel, 0.0),
+        "mean_only": (MeanSampler(relation_model), NoRealism(), rel, 0.0),
+        "mdn_prior": (MDNSampler(relation_model), MDNDensityScore(relation_model), rel, 1.0),
+        "uniform": (UniformSampler(), f, rel, 100.0),  # ours: no prior, the discriminator alone judges realism
+        "uniform_no_discriminator": (UniformSampler(), NoRealism(), rel, 0.0),  # ours: neither prior nor f
+        "rules": (MDNSampler(relation_model), f, RulePredicates(), 100.0),  # ours: the rule baseline as p_rho
+    }
+    if name not in rows:
+        raise ValueError(f"unknown preset {name!r}; choose from {', '.join(PRESETS + EXTRA_PRESETS)}")
+    sampler, realism, predicates, lambda_f = rows[name]
+    return Preset(name, sampler, realism, predicates, dataclasses.replace(base, lambda_f=lambda_f))

@@ -1,0 +1,277 @@
+"""Algorithm 1: placement planning by CEM with rejection sampling.
+
+    minimise  c(delta) = lambda_f ||1 - f(x_i (+) delta, Z')|| + lambda_rho ||p_rho(x_i (+) delta, x_j) - rho_ij||   (Eq. 1)
+    s.t.      Z' = T(Z, x_i (+) delta)        (Eq. 2, by construction)
+              f > eps_f                        (Eq. 3)
+              p_rho[rho_ij] > eps_rho          (Eq. 4)
+              Pi(x_i (+) delta) = 1            (Eq. 5, the placed object is in the camera's view)
+
+For pick and place (ours, not the paper's): Problem.reach keeps placements within the arm's
+reach, and Problem.check_support asks that what the camera saw hold the placed object up
+(seen_scene.py).  The result then carries what execution needs: the ranked candidates, the seen
+scene and the query's footprint.
+
+Iteration 0 samples delta from the prior pi, later ones from the Gaussian N(mu', Sigma')
+fitted to the previous iteration's N_elite lowest-cost feasible samples.  Every candidate
+of a batch is scored in one batched call.  Every iteration is kept for the viewer.
+
+f is scored on random subsamples of the query and of the scene region, so one score is noisy,
+and the lowest cost of hundreds of noisy scores is biased toward lucky draws.  At the end the
+N_elite best feasible candidates are therefore scored again in RESCORE_DRAWS fresh contexts
+(new subsamples), and the best mean cost wins among those whose mean goal probability still
+passes eps_rho (our choice; the paper keeps the lowest single cost).
+
+The sizes (B, N_elite, iterations, draws) and thresholds are a PlannerSettings (settings.py).
+"""
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+import torch
+
+from .. import config as C
+from ..models.networks import resample
+from ..world import predicates as P
+from ..world.sensing import Camera
+from ..world.tasks import Task
+from ..world.transform import place
+from . import seen_scene
+from .parts import Context, Preset
+from .settings import PlannerSettings
+
+SPREAD_FLOOR = (0.005, 0.005, 0.003, 0.05)  # our choice: the CEM Gaussian's smallest std (m, m, m, rad)
+
+
+@dataclass
+class Problem:
+    points: np.ndarray        # (N, 3) segmented scene cloud Z
+    labels: np.ndarray        # (N,)
+    query: int                # segment id of x_i
+    anchor: int               # segment id of x_j
+    goal: tuple               # predicate names that must hold, e.g. ("right_of",)
+    camera: Camera            # for Pi (Eq. 5) and what a placed query hides
+    reach: float | None = None  # if set, the placed centroid must lie this close (xy) to the robot's base
+    check_support: bool = False  # if set, the placed cloud must be held up by, and clear of, the seen scene
+
+    @staticmethod
+    def of(task: Task, **kw) -> "Problem":
+        """The planning problem a task poses, from what its camera saw."""
+        return Problem(task.obs.points, task.obs.labels, task.query, task.anchor, task.goal, task.obs.camera, **kw)
+
+
+@dataclass
+class Iteration:
+    samples: np.ndarray       # (M, 4) every delta drawn this iteration
+    feasible: np.ndarray      # (M,) bool: passed Eqs. 3-5
+    realism: np.ndarray       # (M,) f
+    goal_prob: np.ndarray     # (M,) min over goal predicates of p_rho
+    cost: np.ndarray          # (M,) Eq. 1 (inf where infeasible)
+    elites: np.ndarray        # indices into samples
+    mean: np.ndarray          # (4,) fitted surrogate
+    std: np.ndarray           # (4,)
+
+
+@dataclass
+class PlanResult:
+    delta: np.ndarray | None  # best feasible delta, or None
+    reason: str               # "ok", "no feasible sample", or the time limit's message
+    cost: float
+    realism: float
+    goal_prob: float
+    placed: np.ndarray | None # (Nq, 3) x_i (+) delta
+    iterations: list = field(default_factory=list)
+    seconds: float = 0.0
+    o_j: np.ndarray = None
+    query_centroid: np.ndarray = None
+    rescored: np.ndarray = None   # (R, 4) the best candidates, in the order of their re-scored mean cost
+    seen: object = None           # with check_support: the SeenScene the candidates were checked on ...
+    footprint: tuple = None       # ... and the query's footprint (inner, ring), for execution
+
+    @property
+    def found(self):
+        return self.delta is not None
+
+    def ranked(self, k=5):
+        """Up to k feasible deltas: the re-scored candidates in order (the first is self.delta), then the
+        other feasible ones, lowest cost first; execution falls back on them when the arm cannot reach the best."""
+        if not self.found:
+            return []
+        first = [np.asarray(d) for d in (self.rescored if self.rescored is not None else [self.delta])]
+        rows = [(c, tuple(d)) for it in self.iterations for d, c, ok in zip(it.samples, it.cost, it.feasible) if ok]
+        rest = [np.array(d) for _, d in sorted(rows) if not any(np.allclose(d, x) for x in first)]
+        return (first + rest)[:k]
+
+
+def check_problem(problem: Problem) -> None:
+    """A clear error for a problem the planner cannot take: ids, goal and clouds are checked."""
+    labels = np.asarray(problem.labels)
+    ids = sorted(int(k) for k in np.unique(labels) if k > 0)
+    for role, k in (("query", problem.query), ("anchor", problem.anchor)):
+        if k not in ids:
+            raise ValueError(f"{role} {k} is not an object in the scene; its objects are segments {ids}"
+                             + (" (segment 0 is the kitchen itself)" if k == 0 else ""))
+    if problem.query == problem.anchor:
+        raise ValueError(f"the query and the anchor are the same object ({problem.query}); choose two")
+    if not problem.goal:
+        raise ValueError(f"the goal is empty; give one or more of {', '.join(P.PREDICATES)}")
+    for g in problem.goal:
+        if g not in P.INDEX:
+            raise ValueError(f"unknown predicate {g!r}; choose from {', '.join(P.PREDICATES)}")
+    pts = np.asarray(problem.points)
+    mine = (labels == problem.query) | (labels == problem.anchor)
+    if not np.isfinite(pts[mine]).all():
+        raise ValueError("the query's or the anchor's cloud holds NaN or infinite points")
+    for role, k in (("query", problem.query), ("anchor", problem.anchor)):
+        if (labels == k).sum() < C.MIN_VISIBLE_POINTS:
+            raise ValueError(f"{role} {k} is not visible in the cloud (fewer than {C.MIN_VISIBLE_POINTS} points)")
+
+
+def seen_for(problem: Problem) -> tuple:
+    """The seen scene and the query's footprint (inner, ring) that the support check uses."""
+    labels = np.asarray(problem.labels)
+    seen = seen_scene.SeenScene.from_cloud(problem.points, labels, problem.query, problem.camera)
+    cloud = torch.as_tensor(problem.points, dtype=torch.float32)[torch.as_tensor(labels) == problem.query]
+    return seen, tuple(torch.as_tensor(f) for f in seen_scene.footprint(cloud.numpy()))
+
+
+def make_context(problem: Problem, seed: int = 0, like: Context | None = None) -> Context:
+    """The parts' view of a problem: subsampled clouds (seeded), the goal, and for the support check
+    the seen scene and the query's footprint (taken from the context `like` if given: a plan builds
+    them once)."""
+    gen = torch.Generator().manual_seed(seed)
+    pts = torch.as_tensor(problem.points, dtype=torch.float32)
+    lab = torch.as_tensor(problem.labels)
+    q, a = pts[lab == problem.query], pts[lab == problem.anchor]
+    if len(q) < C.MIN_VISIBLE_POINTS or len(a) < C.MIN_VISIBLE_POINTS:
+        raise ValueError(f"query {problem.query} or anchor {problem.anchor} is not visible in the cloud")
+    for g in problem.goal:
+        if g not in P.INDEX:
+            raise ValueError(f"unknown predicate {g!r}; choose from {', '.join(P.PREDICATES)}")
+    goal = torch.zeros(len(P.PREDICATES))
+    idx = torch.tensor([P.INDEX[g] for g in problem.goal], dtype=torch.long)
+    goal[idx] = 1
+    rest = pts[lab != problem.query]
+    rest = rest[torch.randperm(len(rest), generator=gen)[:C.SCENE_KEEP]]   # as many scene points as in training
+    query, seen, foot = resample(q, C.OBJ_POINTS, gen), None, None
+    if problem.check_support:
+        seen, foot = (like.seen, like.footprint) if like is not None else seen_for(problem)
+    return Context(query, resample(a, C.OBJ_POINTS, gen), a.mean(0), rest, goal, idx, gen,
+                   problem.reach, seen, foot, problem.camera)
+
+
+def placed_footprint(ctx, delta):
+    """The query's footprint and the ring around it (ctx.footprint) moved by each delta, as
+    x_i (+) delta moves the query: (B, F, 3), (B, R, 3)."""
+    return tuple(place(f, ctx.o_j, delta, o_i=ctx.query.mean(0)) for f in ctx.footprint)
+
+
+def score(ctx: Context, parts: Preset, delta: torch.Tensor, camera: Camera):
+    """Eqs. 1, 3-5 for a batch of deltas, in one batched call of each model: the placed clouds,
+    f, the goal probability, feasibility and the cost."""
+    moved = place(ctx.query, ctx.o_j, delta)                           # (B, N, 3)
+    f = parts.realism(ctx, moved, delta)
+    rho = parts.predicates(ctx, moved)                                 # (B, 10)
+    goal_p = rho[:, ctx.goal_idx].min(1).values
+    in_view = torch.as_tensor(camera.in_view(moved.reshape(-1, 3).numpy()).reshape(moved.shape[:2]).all(1))
+    s = parts.settings
+    eps_f = -1.0 if getattr(parts.realism, "disabled", False) else s.eps_f
+    feasible = (f > eps_f) & (goal_p > s.eps_rho) & in_view
+    if ctx.reach is not None:                                          # for execution: within the arm's reach
+        feasible &= moved.mean(1)[:, :2].norm(dim=1) < ctx.reach
+    if ctx.seen is not None:                                           # ... and held up by what the camera saw
+        feasible &= seen_scene.held_up(ctx.seen, *placed_footprint(ctx, delta))
+    cost = s.lambda_f * (1 - f).abs() + s.lambda_rho * (rho[:, ctx.goal_idx] - 1).norm(dim=1)
+    return moved, f, goal_p, feasible, cost
+
+
+def fit_gaussian(elites):
+    """Mean and std of the elite deltas (circular mean for yaw), with a floor on the spread."""
+    mu = elites.mean(0)
+    mu[3] = torch.atan2(torch.sin(elites[:, 3]).mean(), torch.cos(elites[:, 3]).mean())
+    r = elites - mu
+    r[:, 3] = torch.atan2(torch.sin(r[:, 3]), torch.cos(r[:, 3]))
+    std = r.pow(2).mean(0).sqrt().clamp(min=torch.tensor(SPREAD_FLOOR))
+    return mu, std
+
+
+def rescore(problem, parts, deltas, seeds, like=None):
+    """Mean f, mean goal probability and mean Eq. 1 cost of each delta over fresh contexts (query and
+    scene subsamples, region draws), one per seed; the placed points returned are the last context's."""
+    f, gp, cost = [], [], []
+    for s in seeds:
+        moved, fs, gs, _, cs = score(make_context(problem, s, like), parts, deltas, problem.camera)
+        f.append(fs), gp.append(gs), cost.append(cs)
+    return moved, torch.stack(f).mean(0), torch.stack(gp).mean(0), torch.stack(cost).mean(0)
+
+
+def _iteration(ctx, parts, s, k, mu, std, draws, t0, camera):
+    """One CEM iteration (lines 5-17): rounds of B samples until B are feasible or the draws run out.
+    Returns the iteration (None if no round ran), the new Gaussian, the draws used and whether the
+    time limit stopped it."""
+    rows, n_ok = [], 0
+    while n_ok < s.batch and draws < s.max_draws:
+        if s.time_limit is not None and time.perf_counter() - t0 > s.time_limit:
+            if not rows:
+                return None, mu, std, draws, True
+            it, mu, std = _keep(rows, s, mu, std)
+            return it, mu, std, draws, True
+        draws += 1
+        if k == 0 or mu is None:
+            delta = parts.sampler.sample(ctx, s.batch)                    # line 6: delta ~ pi
+        else:
+            delta = mu + std * torch.randn(s.batch, 4, generator=ctx.gen)  # line 8: delta ~ N(mu', Sigma')
+            delta[:, 3] = torch.atan2(torch.sin(delta[:, 3]), torch.cos(delta[:, 3]))
+        _, f, gp, ok, cost = score(ctx, parts, delta, camera)
+        rows.append((delta, f, gp, ok, cost))
+        n_ok += int(ok.sum())
+    if not rows:
+        return None, mu, std, draws, False
+    it, mu, std = _keep(rows, s, mu, std)
+    return it, mu, std, draws, False
+
+
+def _keep(rows, s, mu, std):
+    """The iteration of these rounds, its elites (lines 15-16) and the Gaussian fitted to them (line 17)."""
+    delta, f, gp, ok, cost = (torch.cat([r[k] for r in rows]) for k in range(5))
+    cost = torch.where(ok, cost, torch.full_like(cost, float("inf")))
+    order = torch.zeros(0, dtype=torch.long)
+    if ok.any():
+        order = torch.argsort(cost)[: min(s.n_elite, int(ok.sum()))]
+        mu, std = fit_gaussian(delta[order])
+    it = Iteration(delta.numpy(), ok.numpy(), f.numpy(), gp.numpy(), cost.numpy(), order.numpy(),
+                   None if mu is None else mu.numpy().copy(), None if std is None else std.numpy().copy())
+    return it, mu, std
+
+
+def find_placement(problem: Problem, parts: Preset, seed: int = 0, settings: PlannerSettings | None = None) -> PlanResult:
+    """FINDPLACEMENT of Algorithm 1. Returns, of the N_elite lowest-cost feasible deltas seen, the one
+    with the lowest re-scored mean cost, or None with the reason. settings: the preset's unless given.
+    The same problem, parts, settings and seed give the same plan on any machine and any load."""
+    s = settings or parts.settings
+    check_problem(problem)
+    t0 = time.perf_counter()
+    ctx = make_context(problem, seed)
+    history, mu, std, draws, stopped = [], None, None, 0, False
+    for k in range(s.iters):
+        it, mu, std, draws, stopped = _iteration(ctx, parts, s, k, mu, std, draws, t0, problem.camera)
+        if it is None:
+            break
+        history.append(it)
+        if stopped:
+            break
+    found = any(len(it.elites) for it in history)
+    common = dict(iterations=history, seconds=time.perf_counter() - t0, o_j=ctx.o_j.numpy(),
+                  query_centroid=ctx.query.mean(0).numpy(), seen=ctx.seen, footprint=ctx.footprint)
+    if not found:
+        reason = f"time limit of {s.time_limit} s reached (a safety stop)" if stopped else "no feasible sample"
+        return PlanResult(None, reason, float("inf"), 0.0, 0.0, None, **common)
+    top = sorted((c, k, i) for k, it in enumerate(history) for i, c in enumerate(it.cost) if it.feasible[i])[:s.n_elite]
+    cand = torch.as_tensor(np.stack([history[k].samples[i] for _, k, i in top]))
+    seeds = [(seed + 1) * 7919 + k for k in range(s.rescore_draws)]     # our choice of distinct seeds
+    moved, f, gp, cost = rescore(problem, parts, cand, seeds, ctx)
+    # Eq. 4 again on the means: a candidate whose mean goal probability fell to eps_rho or below
+    # passed it by a lucky draw, and goes after every candidate that still passes
+    order = torch.argsort(cost + 1e6 * (gp <= s.eps_rho).float(), stable=True)
+    b = int(order[0])
+    common.update(seconds=time.perf_counter() - t0, rescored=cand[order].numpy())
+    return PlanResult(cand[b].numpy(), "ok", float(cost[b]), float(f[b]), float(gp[b]), moved[b].numpy(), **common)

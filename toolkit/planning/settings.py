@@ -1,0 +1,34 @@
+"""The planner's settings: one small dataclass that presets, lessons and the quick mode pass around.
+
+    find_placement(problem, preset, seed)                                   # the preset's settings
+    find_placement(problem, preset, seed, dataclasses.replace(preset.settings, iters=1))
+
+A plan is a function of the problem, the parts, these settings and the seed: each iteration
+stops after `max_draws` rounds of rejection sampling, never on the clock.  `time_limit` is a
+separate safety stop, off by default; when it fires, the result says so.
+"""
+
+from dataclasses import dataclass
+
+from .. import config as C
+
+
+@dataclass(frozen=True)
+class PlannerSettings:
+    batch: int = 100  # paper: B = 100 candidates a round
+    n_elite: int = 10  # our choice: N_elite
+    iters: int = 3  # our choice: CEM iterations
+    eps_f: float = C.EPS_F  # Eq. 3's realism threshold
+    eps_rho: float = C.EPS_RHO  # Eq. 4's predicate threshold
+    lambda_f: float = 100.0  # Eq. 1's weight of realism (the paper's Table 1 uses 0, 1 and 100; presets set it)
+    lambda_rho: float = 1.0  # our choice: Eq. 1's weight of the predicates
+    max_draws: int = 20  # our choice: rounds of rejection sampling, over all iterations, before a plan stops
+    rescore_draws: int = 8  # our choice: the N_elite best are scored again in 8 fresh contexts, best mean wins
+    time_limit: float | None = None  # a safety stop in seconds (None: none); the plan then depends on the clock
+
+    def __post_init__(self):
+        for name in ("batch", "n_elite", "iters", "max_draws", "rescore_draws"):
+            if not isinstance(getattr(self, name), int) or getattr(self, name) < 1:
+                raise ValueError(f"PlannerSettings.{name} must be a positive whole number, not {getattr(self, name)!r}")
+        if self.time_limit is not None and not self.time_limit > 0:
+            raise ValueError(f"PlannerSettings.time_limit must be positive seconds or None, not {self.time_limit!r}")

@@ -1,0 +1,192 @@
+"""Antipodal grasps for the Panda's parallel gripper on a segmented object cloud.
+
+Candidates come from top approaches (closing direction at 12 angles in the horizontal plane
+and square to the faces of the top face's tightest rectangle, pads at three depths below the
+top), side approaches (horizontal or tilted, around the direction from the robot and square to
+a face) and, for open containers, rim grasps across the wall.  All are centred on the top
+face's centre (a single view sees the top whole but not the far faces).  Each is kept if the
+width across the fingers fits the opening, the object does not widen at the fingertips, the
+gripper's boxes hold no scene points, and placo reaches both the pregrasp (10 cm back, or 5 cm
+near the edge of reach) and the grasp.  Ranked: top before side, narrow grips, pads near the centroid's
+height.  The TCP frame: z = approach, y = closing direction (the fingers slide along the
+hand's y), x = y cross z.
+"""
+from dataclasses import dataclass
+
+import numpy as np
+
+
+MAX_OPENING = 0.08        # Panda: 2 x 4 cm finger travel
+WIDTH_MARGIN = 0.007      # our choice: clearance left on each side of the object ...
+MIN_MARGIN = 0.004        # ... or at least this much when the object nearly fills the opening
+PREGRASP = 0.10           # our choice: pregrasp 10 cm back along the approach (and the retreat after release) ...
+PREGRASPS = (PREGRASP, 0.05)  # ... or 5 cm where 10 cm is out of reach (a top grasp near the edge of reach)
+FINGER_PAD = (-0.009, 0.0095)    # Panda finger pad along the approach axis, in the TCP frame (from the URDF's boxes)
+FINGER_BACK = -0.045      # where the fingers meet the hand, in the TCP frame
+HAND_BOX = ((-0.032, -0.104, -0.129), (0.032, 0.104, -0.037))   # the hand's collision mesh, bounds in the TCP frame
+WRIST_BOX = ((-0.044, -0.054, -0.158), (0.044, 0.088, -0.104))  # link7's (fixed to the hand), bounds in the TCP frame
+TOP_DEPTHS = (0.015, 0.03, 0.045)  # our choice: pad centre this far below the top for top grasps
+SIDE_ANGLES = (-45, -20, 0, 20, 45)  # our choice: side approaches (degrees) around the direction from the robot
+MAX_TAPER = 0.004         # our choice: the object may widen by 4 mm at the fingertips ...
+FINGERTIP = 0.008         # ... over their last 8 mm
+
+
+@dataclass
+class Grasp:
+    T: np.ndarray         # (4, 4) TCP pose in the world frame
+    width: float          # object width across the fingers (m)
+    kind: str             # "top" or "side"
+    score: float
+    collisions: int = 0
+    back: float = PREGRASP   # the pregrasp lies this far back along the approach
+
+    def pregrasp(self):
+        T = self.T.copy()
+        T[:3, 3] -= self.back * T[:3, 2]
+        return T
+
+
+def _frame(approach, closing, center):
+    z = approach / np.linalg.norm(approach)
+    y = closing - z * (closing @ z)
+    y /= np.linalg.norm(y)
+    T = np.eye(4)
+    T[:3, :3] = np.stack([np.cross(y, z), y, z], 1)
+    T[:3, 3] = center
+    return T
+
+
+def gripper_boxes(width):
+    """Boxes (lo, hi) in the TCP frame: the two fingers, the hand and the wrist (link7), whose
+    bounds come from the URDF's collision meshes (`HAND_BOX`, `WRIST_BOX`)."""
+    half = min(width / 2 + WIDTH_MARGIN, MAX_OPENING / 2)      # fully open when the margin does not fit
+    return [(np.array([-0.011, half, FINGER_BACK]), np.array([0.011, half + 0.02, 0.01])),
+            (np.array([-0.011, -half - 0.02, FINGER_BACK]), np.array([0.011, -half, 0.01])),
+            *((np.array(lo), np.array(hi)) for lo, hi in (HAND_BOX, WRIST_BOX))]
+
+
+def count_collisions(T, width, scene_points):
+    local = (scene_points - T[:3, 3]) @ T[:3, :3]
+    return int(sum(np.all((local >= lo) & (local <= hi), axis=1).sum() for lo, hi in gripper_boxes(width)))
+
+
+def _half(y):
+    """The farther side's distance from the closing line's centre, ignoring the two farthest
+    points (the sensor's outliers) but not the few points a thin rim leaves."""
+    a = np.sort(np.abs(y))
+    return float(a[-min(3, len(a))])
+
+
+def _width(cloud, T):
+    """Width the open fingers must straddle, centred on the TCP (points across the closing line,
+    from the hand's side down to the fingertips), and whether the grip is sound: the object does
+    not widen at the fingertips (a shoulder there would take the squeeze on a slope).  A single view
+    misses the far faces, so the width is twice the farther visible side (objects are near symmetric
+    about their top face's centre)."""
+    local = (cloud - T[:3, 3]) @ T[:3, :3]
+    band = local[(np.abs(local[:, 0]) < 0.02) & (local[:, 2] > -0.10) & (local[:, 2] < FINGER_PAD[1])]
+    if len(band) < 5:
+        return None, False
+    w = 2 * _half(band[:, 1])
+    above = band[band[:, 2] < FINGER_PAD[1] - FINGERTIP, 1]
+    sound = len(above) < 3 or w - 2 * _half(above) < MAX_TAPER
+    return w, sound
+
+
+def candidates(cloud, support_z=None):
+    """Top, side and rim grasp candidates for an object cloud (N, 3)."""
+    top = np.percentile(cloud[:, 2], 98)
+    # the centre of the top face (seen whole from above), not the cloud's mean, which a single
+    # view biases toward the faces it sees
+    lid = cloud[cloud[:, 2] > top - 0.015]
+    c = np.array([*(np.percentile(lid[:, :2], 97, 0) + np.percentile(lid[:, :2], 3, 0)) / 2, cloud[:, 2].mean()])
+    bottom = support_z if support_z is not None else cloud[:, 2].min()
+    height = top - bottom
+    out = []
+    # a box fits the opening only when the fingers close square to its faces (a 7 cm carton turned by
+    # 7.5 degrees spans 7.9 cm), so the faces' directions, from the top face's tightest rectangle, join
+    # the fixed angles
+    face = _face_angle(lid[:, :2])
+    for depth in TOP_DEPTHS:
+        z = max(top - depth, bottom + 0.5 * height)
+        for th in [np.pi * k / 12 for k in range(12)] + [face, face + np.pi / 2]:
+            closing = np.array([np.cos(th), np.sin(th), 0.0])
+            out.append(("top", _frame(np.array([0, 0, -1.0]), closing, np.array([c[0], c[1], z]))))
+    radial = np.array([c[0], c[1], 0.0])
+    radial /= max(np.linalg.norm(radial), 1e-9)
+    facing = [a for a in (face + k * np.pi / 2 for k in range(4))             # square to a face, from the robot's side
+              if np.cos(a - np.arctan2(radial[1], radial[0])) > np.cos(np.deg2rad(SIDE_ANGLES[-1]))]
+    for a in list(np.deg2rad(SIDE_ANGLES)) + [a - np.arctan2(radial[1], radial[0]) for a in facing]:
+        r = np.array([np.cos(a) * radial[0] - np.sin(a) * radial[1], np.sin(a) * radial[0] + np.cos(a) * radial[1], 0])
+        for tilt in (0.0, 0.35):                      # horizontal and slightly downward
+            approach = r * np.cos(tilt) + np.array([0, 0, -np.sin(tilt)])
+            z = max(bottom + 0.5 * height, bottom + 0.03)
+            out.append(("side", _frame(approach, np.cross([0, 0, 1.0], r), np.array([c[0], c[1], z]))))
+    grasps, ring_r = _rim_grasps(cloud, c, top)
+    for kind, T in out:
+        w, sound = _width(cloud, T)
+        if w is not None and ring_r > 0:
+            w = max(w, 2 * ring_r)                    # a container is straddled across its whole rim
+        if w is None or not sound or not (0.005 < w < MAX_OPENING - 2 * MIN_MARGIN):
+            continue
+        # prefer top grasps, narrow grips, and a pad close to the centroid's height (less torque)
+        score = (1.0 if kind == "top" else 0.9) - 2.0 * w - 3.0 * abs(T[2, 3] - c[2])
+        grasps.append(Grasp(T, w, kind, score))
+    return grasps
+
+
+def _face_angle(xy):
+    """The direction (radians, in [0, pi/2)) of the sides of the tightest rectangle around the top
+    face's points (2nd-98th percentiles, for sensor noise), searched in 1-degree steps."""
+    best, angle = np.inf, 0.0
+    for th in np.deg2rad(np.arange(0, 90, 1)):
+        u = xy @ np.array([[np.cos(th), -np.sin(th)], [np.sin(th), np.cos(th)]])
+        lo, hi = np.percentile(u, 2, 0), np.percentile(u, 98, 0)
+        if np.prod(hi - lo) < best:
+            best, angle = np.prod(hi - lo), th
+    return float(angle)
+
+
+def _rim_grasps(cloud, c, top):
+    """Open containers (mugs, pitchers, bowls): top grasps that straddle the rim's wall, and the
+    rim's radius.  A container shows a ring of points near its top with no points near the axis."""
+    ring = cloud[cloud[:, 2] > top - 0.012]
+    r = np.linalg.norm(ring[:, :2] - c[:2], axis=1)
+    if len(ring) < 20 or r.max() < 0.03 or (r < 0.4 * r.max()).mean() > 0.05:
+        return [], 0.0
+    out = []
+    for k in range(8):
+        u = np.array([np.cos(np.pi * k / 4), np.sin(np.pi * k / 4), 0.0])
+        near = ring[np.abs((ring[:, :2] - c[:2]) @ np.array([-u[1], u[0]])) < 0.01]
+        if len(near) < 3:
+            continue
+        reach = ((near[:, :2] - c[:2]) @ u[:2]).max()
+        if reach < 0.6 * r.max():
+            continue
+        center = np.array([*(c[:2] + (reach - 0.004) * u[:2]), top - 0.02])
+        out.append(Grasp(_frame(np.array([0, 0, -1.0]), u, center), 0.012, "rim", 0.6))
+    return out, float(r.max())
+
+
+def plan_grasps(cloud, scene_points, ik, q_seed, support_z=None, max_keep=8):
+    """Collision-free, reachable grasps ranked by score: [(grasp, q_pregrasp, q_grasp)]."""
+    ranked = []
+    for g in sorted(candidates(cloud, support_z), key=lambda g: -g.score):
+        for flip in (False, True):                    # a parallel gripper is symmetric about its approach:
+            T = g.T.copy()                            # both hand turns are kept (the placement may reach only one)
+            if flip:
+                T[:3, :2] *= -1
+            for back in PREGRASPS:                  # near the edge of reach, a shorter pregrasp
+                gg = Grasp(T, g.width, g.kind, g.score, back=back)
+                gg.collisions = count_collisions(gg.T, gg.width, scene_points) + \
+                    count_collisions(gg.pregrasp(), gg.width, scene_points)
+                if gg.collisions > 3:                 # our choice: tolerate a few noisy points
+                    continue
+                pre = ik.solve_any(gg.pregrasp(), q_seed)
+                at = ik.solve(gg.T, pre.q) if pre.ok else None
+                if at is not None and at.ok:
+                    ranked.append((gg, pre.q, at.q))
+                    break
+        if len(ranked) >= max_keep:
+            break
+    return ranked

@@ -1,0 +1,209 @@
+"""The dataset generator: random settled scenes -> segmented clouds + predicate labels, in shards.
+
+Shard n holds scenes n*S .. n*S+S-1; scene s is built from seed (seed, s), so
+the same seed gives the same data, whatever the number of workers.  Each shard
+is written to a temporary file and renamed, so a crash loses at most the
+shards in progress and a rerun resumes.
+"""
+import glob
+import json
+import multiprocessing as mp
+import os
+import sys
+import zipfile
+
+import numpy as np
+
+from .. import __version__
+from .. import config as C
+
+SCENE_POINTS = 6000         # our choice: points kept of each scene cloud
+OBJ_CLOUD_MAX = 512   # our choice: points kept of each object's own cloud
+SHARD_SCENES = 25  # our choice: scenes per shard file
+
+
+def scene_record(world, obs, rng):
+    """One scene as a dict of arrays."""
+    from . import predicates as P
+    n = len(obs.points)
+    keep = np.sort(rng.choice(n, min(n, SCENE_POINTS), replace=False))
+    obj_pts, obj_lab = [], []
+    for k in range(1, world.n_objects + 1):
+        x = obs.object_cloud(k)
+        if len(x) > OBJ_CLOUD_MAX:
+            x = x[np.sort(rng.choice(len(x), OBJ_CLOUD_MAX, replace=False))]
+        obj_pts.append(x)
+        obj_lab.append(np.full(len(x), k, np.int16))
+    pairs = P.visible_pairs(obs.labels, world.n_objects)
+    # exact geometry, to label the query moved elsewhere (examples.moved_batch): convex hull vertices
+    hulls = [world.object_hull(k) for k in range(1, world.n_objects + 1)]
+    poses = np.array([np.r_[world.data.xpos[b], world.data.xquat[b]] for b in world.body_ids], np.float32)
+    return {
+        "points": obs.points[keep], "labels": obs.labels[keep].astype(np.int16),
+        "parts": obs.parts[keep].astype(np.int16),
+        "obj_points": np.concatenate(obj_pts).astype(np.float32), "obj_labels": np.concatenate(obj_lab),
+        "cam_K": obs.camera.K, "cam_pos": obs.camera.pos, "cam_R": obs.camera.R,
+        "poses": poses, "families": np.array([o.family for o in world.spec.objects]),
+        "hull_points": np.concatenate(hulls).astype(np.float32),
+        "hull_labels": np.concatenate([np.full(len(h), k + 1, np.int16) for k, h in enumerate(hulls)]),
+        "pairs": np.array(pairs, np.int16).reshape(-1, 2),
+        "predicates": P.ground_truth(world, pairs).reshape(-1, len(P.PREDICATES)),
+        "drawer_open": np.array(world.spec.drawer_open), "big_box": np.array(world.spec.big_box),
+    }
+
+
+def make_scene(seed, index, noise=True, families=None):
+    """Build, settle, sense and label scene `index` of dataset `seed`."""
+    from . import scene as W
+    from . import sensing
+    scene_seed = int(np.random.default_rng([seed, index]).integers(2 ** 31))
+    kw = {"families": tuple(families)} if families else {}
+    world = W.random_world(scene_seed, **kw)
+    with sensing.Sensor(world) as sensor:
+        obs = sensor.observe(noise=noise, rng=np.random.default_rng([scene_seed, 1]))
+    rec = scene_record(world, obs, np.random.default_rng([scene_seed, 2]))
+    rec["scene_seed"] = np.array(scene_seed)
+    return rec
+
+
+def _shard_path(out, n):
+    return os.path.join(out, f"shard_{n:05d}.npz")
+
+
+def write_shard(args):
+    """Worker: generate one shard and rename it into place. Returns its scene count."""
+    out, seed, n, first, count, noise, families = args
+    recs = {}
+    for s in range(first, first + count):
+        for key, val in make_scene(seed, s, noise, families).items():
+            recs[f"{s:07d}/{key}"] = val
+    tmp = os.path.join(out, f".tmp_shard_{n:05d}_{os.getpid()}.npz")
+    np.savez(tmp, **recs)
+    os.replace(tmp, _shard_path(out, n))
+    return count
+
+
+def shard_ok(path, first, count):
+    """Whether the shard file at `path` opens and holds scenes first .. first + count - 1."""
+    try:
+        with np.load(path) as z:
+            have = {int(k.split("/", 1)[0]) for k in z.files}
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile, KeyError):
+        return False
+    return have == set(range(first, first + count))
+
+
+def read_meta(folder):
+    """The dataset's meta.json as a dict, with a clear error when it is missing or unreadable."""
+    path = os.path.join(folder, "meta.json")
+    try:
+        with open(path) as fh:
+            return json.load(fh)
+    except FileNotFoundError:
+        raise ValueError(f"{path!r} is missing: {folder!r} is not a dataset made by `python -m toolkit generate`") from None
+    except (json.JSONDecodeError, UnicodeDecodeError) as e:
+        raise ValueError(f"{path!r} is not valid JSON ({e}); remove the folder and generate it again") from None
+
+
+def _check_folder(out):
+    try:
+        os.makedirs(out, exist_ok=True)
+        probe = os.path.join(out, ".write_test")
+        open(probe, "w").close()
+        os.remove(probe)
+    except OSError as e:
+        raise ValueError(f"cannot write to {out!r}: {e.strerror}") from None
+
+
+def _check_args(scenes, workers, families):
+    from . import objects
+
+    if scenes <= 0:
+        raise ValueError("--scenes must be a positive number of scenes")
+    if workers <= 0:
+        raise ValueError("--workers must be at least 1")
+    for f in families or ():
+        if f not in objects.FAMILIES:
+            raise ValueError(f"unknown object family {f!r}; training families are {', '.join(objects.FAMILIES)}"
+                             + (" (held-out objects never appear in training data)" if f in objects.HELD_OUT else ""))
+
+
+def _jobs(out, scenes, seed, noise, families, shard_scenes):
+    """The shards still to write: missing ones, and any that do not open or hold the wrong scenes."""
+    jobs = []
+    for n, first in enumerate(range(0, scenes, shard_scenes)):
+        count = min(shard_scenes, scenes - first)
+        path = _shard_path(out, n)
+        if os.path.exists(path) and not shard_ok(path, first, count):
+            print(f"{path}: damaged, written again", file=sys.stderr)
+            os.remove(path)
+        if not os.path.exists(path):
+            jobs.append((out, seed, n, first, count, noise, tuple(families) if families else None))
+    return jobs
+
+
+def generate(out, scenes, seed=0, workers=1, noise=True, families=None, progress=True, shard_scenes=SHARD_SCENES):
+    """Write `scenes` scenes into `out` as shards of `shard_scenes`; resumes an interrupted run,
+    checking the shards already there."""
+    from tqdm import tqdm
+
+    _check_args(scenes, workers, families)
+    _check_folder(out)
+    meta = {"seed": seed, "scenes": scenes, "shard_scenes": shard_scenes, "noise": noise,
+            "families": list(families) if families else None, "version": __version__}
+    if os.path.exists(os.path.join(out, "meta.json")):
+        old = read_meta(out)
+        keys = ("seed", "shard_scenes", "noise", "families")
+        if {k: old.get(k) for k in keys} != {k: meta[k] for k in keys}:
+            raise ValueError(f"{out!r} holds a dataset made with other settings ({old}); use a new folder")
+    with open(os.path.join(out, "meta.json"), "w") as fh:
+        json.dump(meta, fh, indent=1)
+    for stale in glob.glob(os.path.join(out, ".tmp_shard_*.npz")):  # left by a run that was stopped
+        os.remove(stale)
+    jobs = _jobs(out, scenes, seed, noise, families, shard_scenes)
+    done = scenes - sum(j[4] for j in jobs)
+    bar = tqdm(total=scenes, initial=done, desc="scenes", unit="scene", disable=not progress, file=sys.stderr)
+    if workers == 1:
+        for j in jobs:
+            bar.update(write_shard(j))
+    else:
+        with mp.get_context("spawn").Pool(workers) as pool:
+            for c in pool.imap_unordered(write_shard, jobs):
+                bar.update(c)
+    bar.close()
+    return out
+
+
+def load(folder, limit=None):
+    """All scenes of a dataset folder as a list of dicts (sorted by scene index)."""
+    if not os.path.isdir(folder):
+        raise FileNotFoundError(f"no dataset folder {folder!r}; make one with `python -m toolkit generate`")
+    scenes = {}
+    for name in sorted(os.listdir(folder)):
+        if not (name.startswith("shard_") and name.endswith(".npz")):
+            continue
+        path = os.path.join(folder, name)
+        try:
+            with np.load(path) as z:
+                for key in z.files:
+                    s, field = key.split("/", 1)
+                    scenes.setdefault(int(s), {})[field] = z[key]
+        except (OSError, ValueError, EOFError, zipfile.BadZipFile) as e:
+            raise ValueError(f"shard {path!r} is damaged ({type(e).__name__}); run the same `generate` command"
+                             " again to write it anew") from None
+        if limit and len(scenes) >= limit:
+            break
+    out = [scenes[s] for s in sorted(scenes)]
+    return out[:limit] if limit else out
+
+
+def inspect(folder):
+    """Scene and pair counts and the prevalence of every predicate (Table 2's bottom rows)."""
+    scenes = load(folder)
+    if not scenes:
+        raise ValueError(f"{folder!r} holds no shards")
+    labels = np.concatenate([s["predicates"] for s in scenes]).astype(bool)
+    return {"scenes": len(scenes), "pairs": int(len(labels)),
+            "prevalence": {p: float(labels[:, i].mean()) if len(labels) else 0.0 for i, p in enumerate(C.PREDICATES)},
+            "objects_per_scene": float(np.mean([len(s["families"]) for s in scenes])),
+            "drawer_open": float(np.mean([bool(s["drawer_open"]) for s in scenes]))}

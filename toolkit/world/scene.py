@@ -1,0 +1,244 @@
+"""A MuJoCo world: kitchen + Panda + objects, composed with dm_control.mjcf.
+
+SceneSpec (what to build) -> build_world (compile) -> settle (physics until
+at rest).  sample_scene draws a random SceneSpec from a seed; a scene that
+does not settle is resampled with the next sub-seed.
+"""
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+from dm_control import mjcf
+
+from .. import config as C
+from . import kitchen, objects, panda
+
+PANDA_OBSERVE = (2.8, 0.3, 0.0, -1.6, 0.0, 1.8, 0.785)        # our choice: arm folded behind the base, out of the camera view
+CAMERA_TARGET = (0.47, -0.1, -0.05)
+CAMERA_FOVY = 54.0
+P_DRAWER_OPEN = 0.5          # our choice: how often the top drawer is open
+P_IN_DRAWER = 0.25           # our choice: chance an object goes in an open drawer
+P_STACK = 0.2                # our choice: chance an object is stacked on a flat-topped one
+P_STACK_CENTERED = 0.5       # our choice: chance a stack is exactly centred
+SETTLE_MAX_STEPS = 1500      # our choice: settle for up to 3 s
+SETTLE_VEL = 0.005           # our choice: settled when all objects move slower than 5 mm/s
+PLACE_REGION_X = (0.32, 0.78)  # our choice: where objects are dropped on the counter
+PLACE_REGION_Y = (-0.45, 0.45)
+
+
+@dataclass
+class SceneSpec:
+    objects: list                 # ObjectSpec per object (segment ids 1..K in this order)
+    poses: np.ndarray             # (K, 4) initial x, y, z (base), yaw
+    drawer_open: bool = False
+    big_box: bool = False
+    seed: int = 0
+    robot_q: tuple = PANDA_OBSERVE
+
+
+@dataclass
+class World:
+    spec: SceneSpec
+    model: mujoco.MjModel
+    data: mujoco.MjData
+    body_ids: np.ndarray          # (K,) MuJoCo body id of object k+1
+    geom_label: np.ndarray        # (ngeom,) segment id: 0 static, 1..K objects, -1 robot
+    geom_part: np.ndarray         # (ngeom,) index into kitchen.STATIC_PARTS, -1 if not static
+    arm_qpos: np.ndarray = field(default=None)   # qpos addresses of the 7 arm joints
+    finger_qpos: np.ndarray = field(default=None)
+
+    @property
+    def n_objects(self):
+        return len(self.spec.objects)
+
+    def object_pose(self, k):
+        """(pos (3,), rotation (3,3)) of object k (1-based) in the world frame."""
+        b = self.body_ids[k - 1]
+        return self.data.xpos[b].copy(), self.data.xmat[b].reshape(3, 3).copy()
+
+    def object_vertices(self, k):
+        """World-frame vertices of object k's exact mesh."""
+        p, R = self.object_pose(k)
+        return self.spec.objects[k - 1].mesh.vertices @ R.T + p
+
+    def object_hull(self, k):
+        """World-frame vertices of the convex hull of object k's exact mesh."""
+        p, R = self.object_pose(k)
+        return self.spec.objects[k - 1].mesh.convex_hull.vertices @ R.T + p
+
+    def object_qpos_adr(self, k):
+        j = self.model.body_jntadr[self.body_ids[k - 1]]
+        return self.model.jnt_qposadr[j]
+
+    def object_speeds(self):
+        out = []
+        for b in self.body_ids:
+            dof = self.model.jnt_dofadr[self.model.body_jntadr[b]]
+            out.append(np.linalg.norm(self.data.qvel[dof:dof + 3]))
+        return np.array(out)
+
+
+def _yaw_quat(yaw):
+    return (np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2))
+
+
+def build_mjcf(spec):
+    """The scene as an mjcf.RootElement (also used by the viewer)."""
+    root = kitchen.build_kitchen(spec.drawer_open, spec.big_box)
+    robot = mjcf.from_xml_string(panda.panda_mjcf_xml(), model_dir="/")
+    robot.model = "panda"
+    root.attach(robot)
+    cam_xy = kitchen.look_at_xyaxes(C.CAMERA_POS, CAMERA_TARGET)
+    root.worldbody.add("camera", name="rgbd", pos=C.CAMERA_POS, xyaxes=cam_xy, fovy=CAMERA_FOVY)
+    for k, (obj, pose) in enumerate(zip(spec.objects, spec.poses), start=1):
+        body = root.worldbody.add("body", name=f"obj{k}", pos=pose[:3], quat=_yaw_quat(pose[3]))
+        body.add("freejoint", name=f"obj{k}_free")
+        share = obj.mass / sum(p.volume for p in obj.parts)
+        for n, part in enumerate(obj.parts):
+            mesh = root.asset.add("mesh", name=f"obj{k}_mesh{n}", vertex=part.vertices.ravel(),
+                                  face=part.faces.ravel())
+            body.add("geom", name=f"obj{k}_geom{n}", type="mesh", mesh=mesh, rgba=obj.rgba,
+                     mass=share * part.volume, friction=(obj.friction, 0.005, 0.0001),
+                     condim=4, solref=(0.01, 1), priority=1)
+    return root
+
+
+def build_world(spec):
+    """Compile a SceneSpec into a World (robot at spec.robot_q, fingers open)."""
+    root = build_mjcf(spec)
+    model = mujoco.MjModel.from_xml_string(root.to_xml_string(), assets=root.get_assets())
+    data = mujoco.MjData(model)
+    body_ids = np.array([model.body(f"obj{k}").id for k in range(1, len(spec.objects) + 1)], int)
+    geom_label = np.zeros(model.ngeom, int)      # 0 static, k for object k, -1 robot
+    geom_part = -np.ones(model.ngeom, int)
+    for g in range(model.ngeom):
+        b = model.geom_bodyid[g]
+        if b in body_ids:
+            geom_label[g] = int(np.where(body_ids == b)[0][0]) + 1
+        elif b != 0 or model.geom_type[g] == mujoco.mjtGeom.mjGEOM_MESH:
+            geom_label[g] = -1                    # Panda links (link0 is a mesh fixed in the world body)
+        else:
+            part = model.geom(g).name.rsplit("_", 1)[0]
+            geom_part[g] = kitchen.STATIC_PARTS.index(part) if part in kitchen.STATIC_PARTS else 0
+    arm = np.array([model.jnt_qposadr[model.joint(f"panda/{n}").id] for n in panda.ARM_JOINTS])
+    fing = np.array([model.jnt_qposadr[model.joint(f"panda/{n}").id] for n in panda.FINGER_JOINTS])
+    world = World(spec, model, data, body_ids, geom_label, geom_part, arm, fing)
+    set_robot(world, spec.robot_q, 0.04)
+    return world
+
+
+def set_robot(world, q, finger=0.04):
+    """Put the arm at q (and hold it there): qpos and actuator targets."""
+    world.data.qpos[world.arm_qpos] = q
+    world.data.qpos[world.finger_qpos] = finger
+    world.data.ctrl[:7] = q
+    world.data.ctrl[7:9] = finger
+    mujoco.mj_forward(world.model, world.data)
+
+
+def step(world, n=1):
+    """n physics steps, then positions recomputed so xpos matches qpos."""
+    mujoco.mj_step(world.model, world.data, n)
+    mujoco.mj_forward(world.model, world.data)
+
+
+def settle(world, max_steps=SETTLE_MAX_STEPS, min_steps=200, calm_checks=3):
+    """Run physics until every object stays slower than SETTLE_VEL for `calm_checks` checks
+    50 steps apart (a momentary stop, e.g. balanced on an edge, does not count); True if it settled."""
+    calm = 0
+    for i in range(0, max_steps, 50):
+        step(world, 50)
+        calm = calm + 1 if world.object_speeds().max(initial=0) < SETTLE_VEL else 0
+        if i + 50 >= min_steps and calm >= calm_checks:
+            return True
+    return False
+
+
+# ------------------------------------------------------------------ random scenes
+def _footprint_radius(obj):
+    lo, hi = obj.mesh.bounds
+    return 0.5 * float(np.hypot(hi[0] - lo[0], hi[1] - lo[1]))
+
+
+def sample_spec(rng, n_objects=None, families=objects.FAMILIES, held_out=(), drawer_open=None,
+                big_box=None, seed=0):
+    """Draw object models and non-overlapping drop poses on the counter, in the drawer and in stacks."""
+    for f in families:
+        if f not in objects.FAMILIES:
+            raise ValueError(f"unknown object family {f!r}; choose from {', '.join(objects.FAMILIES)}")
+    n = int(n_objects or rng.integers(C.MIN_OBJECTS, C.MAX_OBJECTS + 1))
+    drawer_open = bool(rng.random() < P_DRAWER_OPEN) if drawer_open is None else drawer_open
+    big_box = bool(rng.random() < 0.25) if big_box is None else big_box   # our choice: 1 in 4 scenes
+    pool = list(held_out)
+    objs, poses, placed = [], [], []      # placed: (x, y, radius, surface_z, top_z, flat, k)
+    for k in range(n):
+        obj = objects.make_held_out(pool[k % len(pool)]) if pool else \
+            objects.make_object(families[rng.integers(len(families))], rng)
+        r, yaw = _footprint_radius(obj), rng.uniform(-np.pi, np.pi)
+        for _ in range(40):
+            u = rng.random()
+            flats = [p for p in placed if p[5] and p[7] > 0.8 * r]     # a support wide enough for this object
+            if drawer_open and u < P_IN_DRAWER:
+                (x0, x1), (y0, y1), (zf, _) = kitchen.drawer_box(True)
+                x0, x1 = x0, min(x1, C.COUNTER_X[0] - 0.01)        # the visible part of the drawer
+                if x1 - x0 < 2 * r or y1 - y0 < 2 * r:
+                    continue
+                x, y, z = rng.uniform(x0 + r, x1 - r), rng.uniform(y0 + r, y1 - r), zf
+            elif flats and u < P_IN_DRAWER + P_STACK:
+                s = flats[rng.integers(len(flats))]
+                jitter = 0.0 if rng.random() < P_STACK_CENTERED else 0.3 * s[2]
+                x, y, z = s[0] + rng.uniform(-jitter, jitter), s[1] + rng.uniform(-jitter, jitter), s[4]
+                if any(p[3] == z and np.hypot(p[0] - x, p[1] - y) < p[2] + r for p in placed):
+                    continue
+            else:
+                x, y = rng.uniform(*PLACE_REGION_X), rng.uniform(*PLACE_REGION_Y)
+                z = C.COUNTER_TOP_Z
+                if big_box:
+                    (x0, x1), (y0, y1), (_, top) = kitchen.big_box_box()
+                    if x0 - r < x < x1 + r and y0 - r < y < y1 + r:
+                        if x0 + r < x < x1 - r and y0 + r < y < y1 - r:
+                            z = top                       # on top of the big box
+                        else:
+                            continue
+            if any(abs(p[3] - z) < 1e-6 and np.hypot(p[0] - x, p[1] - y) < p[2] + r + 0.005 for p in placed):
+                continue
+            if z != C.COUNTER_TOP_Z and z < C.COUNTER_TOP_Z and obj.height > kitchen.DRAWER_DEPTH + 0.15:
+                continue
+            half_min = 0.5 * float(min(obj.extents[:2]))
+            placed.append((x, y, r, z, z + obj.height, obj.family in objects.FLAT_TOPPED, k, half_min))
+            objs.append(obj)
+            poses.append((x, y, z + 0.002, yaw))
+            break
+    return SceneSpec(objs, np.array(poses, float).reshape(-1, 4), drawer_open, big_box, seed)
+
+
+def _valid(world):
+    """Objects stayed on a surface near where they were dropped and none fell to the floor."""
+    for k in range(1, world.n_objects + 1):
+        p, R = world.object_pose(k)
+        p0 = world.spec.poses[k - 1]
+        if np.hypot(*(p[:2] - p0[:2])) > 0.06 or abs(p[2] - p0[2]) > 0.01:
+            return False   # slid away, fell, or sank into its support: not the configuration we built
+        if R[2, 2] < 0.95:     # tipped over: not the stable configuration we asked for
+            return False
+    return True
+
+
+def _stays_put(world, steps=250, tol=0.002):
+    """No object moves more than 2 mm in 250 further steps (then the state is kept)."""
+    before = world.data.xpos[world.body_ids].copy()
+    step(world, steps)
+    return float(np.linalg.norm(world.data.xpos[world.body_ids] - before, axis=1).max(initial=0)) < tol
+
+
+def random_world(seed, max_tries=20, **kw):
+    """A settled random World; same seed, same scene.  Unsettled draws are resampled."""
+    for t in range(max_tries):
+        rng = np.random.default_rng([seed, t])
+        spec = sample_spec(rng, seed=seed, **kw)
+        if spec.poses.shape[0] < 2:
+            continue
+        world = build_world(spec)
+        if settle(world) and _valid(world) and _stays_put(world):
+            return world
+    raise RuntimeError(f"scene seed {seed}: no stable scene in {max_tries} draws")

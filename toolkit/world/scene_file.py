@@ -1,0 +1,81 @@
+"""A sensed scene saved to disk (`plan --save`) and loaded again (`plan --scene`), checked on load.
+
+The file is a NumPy .npz without pickled objects: the segmented cloud, the camera, and the task's
+query, anchor and goal.  Loading checks every key, shape, dtype and value, and names the file and
+what is wrong when one is off.
+"""
+
+import zipfile
+from dataclasses import dataclass
+
+import numpy as np
+
+from .sensing import Camera
+
+KEYS = {"points": "(N, 3) float", "labels": "(N,) int", "query": "int", "anchor": "int", "goal": "text",
+        "cam_K": "(3, 3) float", "cam_pos": "(3,) float", "cam_R": "(3, 3) float", "width": "int", "height": "int"}
+
+
+@dataclass
+class SavedScene:
+    points: np.ndarray
+    labels: np.ndarray
+    camera: Camera
+    query: int
+    anchor: int
+    goal: tuple
+
+
+def save(path, points, labels, camera, query, anchor, goal) -> str:
+    np.savez_compressed(path, points=np.asarray(points, np.float32), labels=np.asarray(labels), query=query,
+                        anchor=anchor, goal=",".join(goal), cam_K=camera.K, cam_pos=camera.pos, cam_R=camera.R,
+                        width=camera.width, height=camera.height)
+    return path
+
+
+def _fail(path, what):
+    raise ValueError(f"scene file {path!r}: {what}")
+
+
+def _array(z, path, key, shape, kind):
+    x = z[key]
+    if kind == "f" and x.dtype.kind not in "f":
+        _fail(path, f"{key} must be {KEYS[key]}, not {x.dtype}")
+    if kind == "i" and x.dtype.kind not in "iu":
+        _fail(path, f"{key} must be {KEYS[key]}, not {x.dtype}")
+    if shape is not None and (x.ndim != len(shape) or any(s is not None and s != n for s, n in zip(shape, x.shape))):
+        _fail(path, f"{key} must be {KEYS[key]}, not of shape {x.shape}")
+    if kind == "f" and not np.isfinite(x).all():
+        _fail(path, f"{key} holds NaN or infinite values")
+    return x
+
+
+def load(path) -> SavedScene:
+    """The scene in `path`, checked (see the module's docstring)."""
+    try:
+        z = np.load(path, allow_pickle=False)
+    except FileNotFoundError:
+        raise FileNotFoundError(f"scene file {path!r} not found") from None
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile) as e:
+        _fail(path, f"not a scene saved by `plan --save` ({type(e).__name__}: the file is damaged or of another kind)")
+    if not isinstance(z, np.lib.npyio.NpzFile):
+        _fail(path, "not a scene saved by `plan --save` (a single array, not an .npz of named arrays)")
+    with z:
+        missing = [k for k in KEYS if k not in z.files]
+        if missing:
+            _fail(path, f"missing {', '.join(missing)} (a scene file holds {', '.join(KEYS)})")
+        try:
+            pts = _array(z, path, "points", (None, 3), "f").astype(np.float32)
+            labels = _array(z, path, "labels", (None,), "i").astype(np.int64)
+            K, pos, R = (_array(z, path, k, s, "f") for k, s in (("cam_K", (3, 3)), ("cam_pos", (3,)), ("cam_R", (3, 3))))
+            query, anchor, width, height = (int(_array(z, path, k, (), "i")) for k in ("query", "anchor", "width", "height"))
+            goal = str(z["goal"])
+        except ValueError as e:
+            if str(e).startswith("scene file"):
+                raise
+            _fail(path, f"an entry cannot be read ({e})")
+    if len(labels) != len(pts):
+        _fail(path, f"{len(pts)} points but {len(labels)} labels")
+    if width < 1 or height < 1:
+        _fail(path, f"the camera's image is {width} x {height}")
+    return SavedScene(pts, labels, Camera(K, pos, R, width, height), query, anchor, tuple(g for g in goal.split(",") if g))
