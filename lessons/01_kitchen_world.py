@@ -3,6 +3,7 @@
 A random kitchen scene (Panda, counter, cabinet with its top drawer, 3-7 objects)
 is composed with dm_control.mjcf, dropped, and settled by MuJoCo physics.
 """
+
 # %% setup
 import numpy as np
 

@@ -5,6 +5,7 @@ through the camera intrinsics and pose gives a world-frame cloud with a segment 
 per point.  We compare it with the cloud rendered with one object removed, and with
 the sensor noise model (depth noise growing with distance, dropped edge pixels).
 """
+
 # %% setup
 import numpy as np
 
@@ -25,7 +26,7 @@ with Lesson("02_rgbd_to_point_cloud", __doc__) as L:
     L.say(f"images saved in {L.args.out}: rgb.png, depth.png, segmentation.png")
 
     # %% the cloud: every valid pixel back-projected, robot pixels dropped
-    work = above_floor(obs.points)          # leave the floor out of the picture
+    work = above_floor(obs.points)  # leave the floor out of the picture
     L.viewer.step("segmented point cloud (noise off)")
     L.viewer.cloud("cloud/clean", obs.points[work], obs.labels[work])
     counts = np.bincount(obs.labels[obs.labels > 0], minlength=world.n_objects + 1)[1:]

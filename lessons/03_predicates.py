@@ -4,6 +4,7 @@ Ground truth comes from the simulator's exact state (meshes, poses, exact surfac
 distances); the paper's rule baseline sees only the segmented point clouds.  We list
 where they disagree and show those pairs.
 """
+
 # %% setup
 import numpy as np
 
@@ -37,8 +38,18 @@ with Lesson("03_predicates", __doc__) as L:
         i, j = pairs[n]
         L.say(f"disagree on {P.PREDICATES[p]}({i}, {j}): truth {bool(gt[n, p])}, baseline {bool(base[n, p])}")
         L.viewer.step(f"{P.PREDICATES[p]}({i},{j}): truth {bool(gt[n, p])}, baseline {bool(base[n, p])}")
-        L.viewer.points(f"disagree/{n}_{p}/query", obs.object_cloud(i), np.tile([1.0, 0.9, 0.0], (len(obs.object_cloud(i)), 1)), 0.01)
-        L.viewer.points(f"disagree/{n}_{p}/anchor", obs.object_cloud(j), np.tile([0.0, 0.9, 0.9], (len(obs.object_cloud(j)), 1)), 0.01)
+        L.viewer.points(
+            f"disagree/{n}_{p}/query",
+            obs.object_cloud(i),
+            np.tile([1.0, 0.9, 0.0], (len(obs.object_cloud(i)), 1)),
+            0.01,
+        )
+        L.viewer.points(
+            f"disagree/{n}_{p}/anchor",
+            obs.object_cloud(j),
+            np.tile([0.0, 0.9, 0.9], (len(obs.object_cloud(j)), 1)),
+            0.01,
+        )
     agree = float((gt[:, :9] == base[:, :9]).all(1).mean()) if len(pairs) else float("nan")
     L.figure("pairs", len(pairs))
     L.figure("pairs where the baseline gets all nine right (%)", 100 * agree)

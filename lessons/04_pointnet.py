@@ -7,6 +7,7 @@ and compare FPS's spread with random sampling.  Last, why the toolkit's version 
 runs the MLP on each ball's real points only, and in the discriminator's sparse scene region
 about half of the padded form's 16 slots per ball are padding.
 """
+
 # %% setup
 import numpy as np
 import torch
@@ -20,7 +21,7 @@ with Lesson("04_pointnet", __doc__) as L:
     world = W.random_world(L.args.seed)
     with sensing.Sensor(world) as s:
         obs = s.observe(noise=True, rng=np.random.default_rng(0))
-    k = int(np.argmax(np.bincount(obs.labels[obs.labels > 0])))      # the best-seen object
+    k = int(np.argmax(np.bincount(obs.labels[obs.labels > 0])))  # the best-seen object
     cloud = torch.as_tensor(obs.object_cloud(k))[None]
     L.say(f"object {k} ({world.spec.objects[k - 1].family}): {cloud.shape[1]} points")
     L.viewer.step("the object's segmented cloud")
@@ -44,6 +45,7 @@ with Lesson("04_pointnet", __doc__) as L:
     def min_spacing(p):
         d = torch.cdist(p, p) + torch.eye(len(p)) * 1e3
         return float(d.min())
+
     rand = cloud[0, torch.randperm(cloud.shape[1], generator=torch.Generator().manual_seed(0))[:m]]
     L.figure("smallest spacing of FPS centres (mm)", 1000 * min_spacing(centres))
     L.figure("smallest spacing of random centres (mm)", 1000 * min_spacing(rand))
@@ -53,10 +55,15 @@ with Lesson("04_pointnet", __doc__) as L:
         c = xyz[:, farthest_point_sample(xyz, m)[0]]
         row, _ = ball_pairs(xyz, c, r, 16)
         return 100 * (1 - len(row) / (16 * m))
+
     from toolkit.models.networks import local_region, resample
+
     obj = resample(cloud[0], 128)
     rest = torch.as_tensor(obs.points[obs.labels != k])
     region = local_region(rest, obj.mean(0)[None], 384)[0] + obj.mean(0)
     L.say("share of the padded form's MLP rows that are padding, skipped by the pair list:")
     L.figure("object cloud alone, r = 4 cm (%)", saved(cloud, m, 0.04))
-    L.figure("discriminator input (object + 0.5 m scene region), r = 6 cm (%)", saved(torch.cat([obj, region])[None], 48, 0.06))
+    L.figure(
+        "discriminator input (object + 0.5 m scene region), r = 6 cm (%)",
+        saved(torch.cat([obj, region])[None], 48, 0.06),
+    )

@@ -7,6 +7,7 @@ own pairs it is trained on pairs whose query cloud is moved elsewhere, as the pl
 it, labelled from the moved object's hull (our addition: models.batches.moved_batch).  We compare its
 predictions with the ground truth on a held-out scene, then swap in the rule baseline.
 """
+
 # %% setup
 import numpy as np
 import torch
@@ -21,7 +22,7 @@ from toolkit.world import sensing
 
 with Lesson("05_relation_predictor", __doc__) as L:
     rel, _ = load_models()
-    world = W.random_world(5_000 + L.args.seed)          # a scene seed the training data never used
+    world = W.random_world(5_000 + L.args.seed)  # a scene seed the training data never used
     with sensing.Sensor(world) as s:
         obs = s.observe(noise=True, rng=np.random.default_rng(0))
     pairs = P.visible_pairs(obs.labels, world.n_objects)

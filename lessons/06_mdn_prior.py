@@ -4,6 +4,7 @@ The prior predicts a K-component Gaussian mixture over delta = (dx, dy, dz, dyaw
 query's new centroid relative to the anchor's.  We ask it for "right_of" and "behind"
 on a held-out scene and draw its samples (coloured by component) and component means.
 """
+
 # %% setup
 import numpy as np
 import torch

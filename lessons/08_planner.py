@@ -6,6 +6,7 @@ see; the lowest-cost N_elite refit a Gaussian that the next iteration samples.  
 iteration is a step: samples coloured by cost (grey: rejected), elites in yellow, then
 the final placement, which we then test by physics.
 """
+
 # %% setup
 import numpy as np
 
@@ -33,8 +34,10 @@ with Lesson("08_planner", __doc__, extra=extra) as L:
     problem = Problem.of(scene)
     result = find_placement(problem, parts.preset("full_lf100", rel, disc), seed=L.args.seed)
     for s, it in enumerate(result.iterations):
-        L.say(f"iteration {s}: {len(it.samples)} drawn, {int(it.feasible.sum())} feasible, "
-              f"best cost {np.min(it.cost):.3f}")
+        L.say(
+            f"iteration {s}: {len(it.samples)} drawn, {int(it.feasible.sum())} feasible, "
+            f"best cost {np.min(it.cost):.3f}"
+        )
     show_plan(L.viewer, problem, result)
     L.say(f"result: {result.reason}; cost {result.cost:.3f}, f {result.realism:.2f}, goal p {result.goal_prob:.2f}")
 

@@ -10,6 +10,7 @@ discriminator, 54 without).  Look at where they land.  A last row (ours)
 plans with the full model and the discriminator trained with edge negatives too
 (`discriminator_edge.pt`); every row is judged by the shipped discriminator.
 """
+
 # %% setup
 import numpy as np
 
@@ -40,6 +41,11 @@ with Lesson("09_ablations", __doc__) as L:
                 L.viewer.points(f"ablation/{p}", res.placed, np.tile([1.0, 0.8, 0.0], (len(res.placed), 1)), 0.012)
     L.say(f"{'preset':18s} found_pred  realistic  success  stable   (of {n} scenes)")
     for p in presets:
-        m = {k: np.mean([r[k] for r in rows[p]]) for k in ("found_predicates", "found_realistic", "successful", "stable")}
-        L.say(f"{p:18s} {m['found_predicates']:9.2f} {m['found_realistic']:10.2f} {m['successful']:8.2f} {m['stable']:7.2f}")
+        m = {
+            k: np.mean([r[k] for r in rows[p]]) for k in ("found_predicates", "found_realistic", "successful", "stable")
+        }
+        L.say(
+            f"{p:18s} {m['found_predicates']:9.2f} {m['found_realistic']:10.2f} "
+            f"{m['successful']:8.2f} {m['stable']:7.2f}"
+        )
         L.figure(f"{p} success", float(m["successful"]))

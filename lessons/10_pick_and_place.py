@@ -21,6 +21,7 @@ holds on the clouds with 1 cm to spare, are tried first
 (the object shifts in the hand as the fingers close); if the best is still out of reach (or
 the hand or arm would hit the scene there), the next best is used.
 """
+
 # %% setup
 import numpy as np
 import torch
@@ -38,14 +39,16 @@ with Lesson("10_pick_and_place", __doc__) as L:
     scene = make_task(L.args.seed, query_name="sauce_bottle")
     L.viewer.world(scene.world)
     ik = IK()
-    prob = Problem.of(scene, reach=C.REACH, check_support=True)   # reachable, held up
+    prob = Problem.of(scene, reach=C.REACH, check_support=True)  # reachable, held up
     cloud = prob.points[prob.labels == prob.query]
 
     # %% grasp candidates, drawn as the corners of their gripper boxes (fingers, hand, wrist)
     cands = G.candidates(cloud, cloud[:, 2].min())
     L.viewer.step(f"{len(cands)} grasp candidates on the query's cloud")
     for k, g in enumerate(cands):
-        pts = np.concatenate([np.stack(np.meshgrid(*zip(lo, hi)), -1).reshape(-1, 3) for lo, hi in G.gripper_boxes(g.width)])
+        pts = np.concatenate(
+            [np.stack(np.meshgrid(*zip(lo, hi)), -1).reshape(-1, 3) for lo, hi in G.gripper_boxes(g.width)]
+        )
         L.viewer.points(f"grasps/{k}", pts @ g.T[:3, :3].T + g.T[:3, 3], np.tile([0.1, 0.6, 1.0], (len(pts), 1)), 0.008)
 
     # %% plan the placement, then the motion, then run it in MuJoCo

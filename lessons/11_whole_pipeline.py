@@ -3,6 +3,7 @@
     python lessons/11_whole_pipeline.py --goal left_of --seed 3
 sense -> plan -> grasp -> move -> place -> measure, each a step in the viewer.
 """
+
 # %% setup
 from toolkit.models import load_models
 from toolkit.planning import parts

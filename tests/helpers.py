@@ -1,4 +1,5 @@
 """Hand-built scenes for tests."""
+
 import numpy as np
 
 from toolkit.world import objects

@@ -44,10 +44,12 @@ def test_same_seed_same_shards(tmp_path):
 
 
 def test_bad_arguments_give_clear_errors(tmp_path):
-    for args, msg in [(("--scenes", "0", "--out", str(tmp_path / "x")), "must be at least 1"),
-                      (("--scenes", "2", "--out", "/proc/nope/ds"), "cannot write"),
-                      (("--scenes", "2", "--out", str(tmp_path / "y"), "--families", "teapot"), "unknown object family"),
-                      (("--scenes", "2", "--out", str(tmp_path / "z"), "--families", "red_mug"), "held-out")]:
+    for args, msg in [
+        (("--scenes", "0", "--out", str(tmp_path / "x")), "must be at least 1"),
+        (("--scenes", "2", "--out", "/proc/nope/ds"), "cannot write"),
+        (("--scenes", "2", "--out", str(tmp_path / "y"), "--families", "teapot"), "unknown object family"),
+        (("--scenes", "2", "--out", str(tmp_path / "z"), "--families", "red_mug"), "held-out"),
+    ]:
         r = _cli("generate", *args)
         assert r.returncode == 2 and msg in r.stderr and "Traceback" not in r.stderr, r.stderr
     r = _cli("inspect", str(tmp_path / "missing"))

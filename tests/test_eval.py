@@ -1,22 +1,26 @@
 """The evaluation chapter: run logs, statistics, Table 1, Table 3 and the benchmarks' reference checks."""
+
 import json
 import os
 import subprocess
 import sys
 
 import numpy as np
+
+
 def test_run_log_keeps_whole_rows_and_sets_aside_another_setup(tmp_path):
     from toolkit.eval.runlog import RunLog
+
     path = tmp_path / "t.log.jsonl"
     log = RunLog(str(path), {"what": "x", "seed": 0})
     log.add(3, {"ok": np.bool_(True), "moved": np.float64(0.25)})
     log.add(4, {"ok": False, "moved": None})
-    with open(path, "a") as fh:                       # a stop in the middle of writing a row
+    with open(path, "a") as fh:  # a stop in the middle of writing a row
         fh.write('{"key": "5", "row": {"ok": tr')
     again = RunLog(str(path), {"what": "x", "seed": 0})
     assert again.resumed == 2 and 3 in again and 5 not in again
     assert again[3] == {"ok": True, "moved": 0.25}
-    other = RunLog(str(path), {"what": "x", "seed": 1})          # other settings: start afresh
+    other = RunLog(str(path), {"what": "x", "seed": 1})  # other settings: start afresh
     assert other.resumed == 0 and (tmp_path / "t.log.jsonl.old").exists()
     fresh = RunLog(str(path), {"what": "x", "seed": 1}, resume=False)
     assert fresh.resumed == 0
@@ -24,9 +28,8 @@ def test_run_log_keeps_whole_rows_and_sets_aside_another_setup(tmp_path):
 
 def test_a_stopped_table1_resumes_to_the_table_a_whole_run_gives(tmp_path):
     """eval table1 stopped after one scene, run again for two, gives what one run for two gives."""
-    import json
-    import os
     from toolkit.cli import main
+
     base = ["eval", "table1", "--preset", "full_lf100,no_discriminator", "--json"]
     assert main(base + ["--scenes", "1", "--out", str(tmp_path / "a")]) == 0
     assert main(base + ["--scenes", "2", "--out", str(tmp_path / "a")]) == 0
@@ -34,9 +37,9 @@ def test_a_stopped_table1_resumes_to_the_table_a_whole_run_gives(tmp_path):
     a, b = (json.load(open(tmp_path / d / "table1.json")) for d in "ab")
     assert a["scenes"] == b["scenes"] == 2
     assert a["rows"] == b["rows"] and a["variants"] == b["variants"]
-    assert a["plot"].endswith("table1.png") and os.path.getsize(a["plot"]) > 10_000   # the bar chart
+    assert a["plot"].endswith("table1.png") and os.path.getsize(a["plot"]) > 10_000  # the bar chart
     lines = (tmp_path / "a" / "table1.log.jsonl").read_text().splitlines()
-    assert len(lines) == 1 + 2 * 2                    # settings, then a row per scene and preset
+    assert len(lines) == 1 + 2 * 2  # settings, then a row per scene and preset
 
 
 def test_pearson_interval_covers_the_true_correlation_as_often_as_it_says():
@@ -44,33 +47,36 @@ def test_pearson_interval_covers_the_true_correlation_as_often_as_it_says():
     correlation of -0.3, the interval holds -0.3 in about 95% of sets; one pose that moved far
     widens it."""
     from toolkit.eval.stats import pearson_interval
+
     rng, rho, n, hits, sets = np.random.default_rng(0), -0.3, 100, 0, 300
     for k in range(sets):
         x = rng.normal(size=n)
-        y = rho * x + np.sqrt(1 - rho ** 2) * rng.normal(size=n)
+        y = rho * x + np.sqrt(1 - rho**2) * rng.normal(size=n)
         lo, hi = pearson_interval(x, y, draws=1000, seed=k)
         assert lo < np.corrcoef(x, y)[0, 1] < hi
         hits += lo <= rho <= hi
     assert 0.90 < hits / sets < 0.98
     x, y = rng.normal(size=n), rng.normal(size=n)
     lo, hi = pearson_interval(x, y)
-    x[0], y[0] = 30.0, -30.0                                     # one outlier makes r led by one point
+    x[0], y[0] = 30.0, -30.0  # one outlier makes r led by one point
     lo2, hi2 = pearson_interval(x, y)
     assert hi2 - lo2 > 2 * (hi - lo)
-    assert pearson_interval(x, y) == pearson_interval(x, y)     # the same seed, the same interval
+    assert pearson_interval(x, y) == pearson_interval(x, y)  # the same seed, the same interval
     assert np.isnan(pearson_interval([1, 2, 3], [3, 1, 2])[0])
 
 
 def test_table3_pools_its_trial_sets(tmp_path):
     """eval table3 --sets 2 (quick mode: 2 objects x 1 trial per setting and set) reports each set
     and pools them: the pooled counts are the sets' sums, the rates are fractions of them."""
-    import json
-    import os
-    import subprocess
-    import sys
+
     env = dict(os.environ, TOOLKIT_QUICK="1")
-    r = subprocess.run([sys.executable, "-m", "toolkit", "eval", "table3", "--sets", "2", "--json", "--out", str(tmp_path)],
-                       env=env, capture_output=True, text=True, timeout=600)
+    r = subprocess.run(
+        [sys.executable, "-m", "toolkit", "eval", "table3", "--sets", "2", "--json", "--out", str(tmp_path)],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert r.returncode == 0, r.stderr[-1500:]
     out = json.loads(r.stdout)
     assert out["seeds"] == [0, 1] and set(out["per_seed"]) == {"0", "1"}
@@ -90,6 +96,7 @@ def test_table3_pools_its_trial_sets(tmp_path):
 def test_bench_pointnet_fast_path_scores_as_the_naive_reference():
     """The benchmark's two formulations give the same scores on the planner's real inputs and on synthetic ones."""
     from toolkit.eval.bench_pointnet import bench_pointnet
+
     out = bench_pointnet(rounds=2)
     assert out["naive_gives_same_scores"] and out["synthetic"]["naive_gives_same_scores"]
     assert out["poses_per_s"] > 0 and out["naive_poses_per_s"] > 0

@@ -5,14 +5,12 @@ import pytest
 import torch
 
 from toolkit import config as C
+from toolkit.models import Discriminator, RelationPrior, checkpoint, mdn_log_prob, mdn_sample, pointnet, train
 from toolkit.models import batches as X
-from toolkit.models import checkpoint, train
+from toolkit.models.pointnet import PointNet2, ball_pairs, ball_query, farthest_point_sample
 from toolkit.world import dataset
 from toolkit.world import predicates as P
 from toolkit.world.kitchen import BIG_BOX_SIZE, BIG_BOX_XY
-from toolkit.models import Discriminator, RelationPrior, mdn_log_prob, mdn_sample
-from toolkit.models import pointnet
-from toolkit.models.pointnet import PointNet2, ball_pairs, ball_query, farthest_point_sample
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -33,7 +31,9 @@ def test_shapes_and_permutation_invariance():
     assert la.shape == (3, 6) and mu.shape == (3, 6, 4) and ls.shape == (3, 6, 4)
     d = mdn_sample(la[0], mu[0], ls[0], 50)
     assert d.shape == (50, 4) and torch.all(d[:, 3].abs() <= np.pi)
-    assert torch.isfinite(mdn_log_prob(la[:1].expand(50, -1), mu[:1].expand(50, -1, -1), ls[:1].expand(50, -1, -1), d)).all()
+    assert torch.isfinite(
+        mdn_log_prob(la[:1].expand(50, -1), mu[:1].expand(50, -1, -1), ls[:1].expand(50, -1, -1), d)
+    ).all()
 
 
 def test_fps_distinct_and_spread_wider_than_random():
@@ -41,10 +41,12 @@ def test_fps_distinct_and_spread_wider_than_random():
     x = torch.rand(1, 500, 3, generator=g)
     idx = farthest_point_sample(x, 32)[0]
     assert len(set(idx.tolist())) == 32
-    batch = torch.rand(4, 300, 3, generator=g)                  # the same points as the naive loop picks
+    batch = torch.rand(4, 300, 3, generator=g)  # the same points as the naive loop picks
     assert torch.equal(farthest_point_sample(batch, 24), pointnet.naive_farthest_point_sample(batch, 24))
+
     def spacing(p):
         return (torch.cdist(p, p) + 10 * torch.eye(len(p))).min()
+
     rand = x[0, torch.randperm(500, generator=g)[:32]]
     assert spacing(x[0, idx]) > spacing(rand)
     nbr = ball_query(x, x[:, idx], 0.2, 8)[0]
@@ -61,7 +63,7 @@ def test_sparse_neighbourhoods_match_the_padded_ones():
     padded = ball_query(x, centres, 0.05, 8)
     row, col = ball_pairs(x, centres, 0.05, 8)
     counts = torch.bincount(row, minlength=48)
-    assert counts.max() == 8 and counts.min() >= 1           # some balls crowded, every centre in its own
+    assert counts.max() == 8 and counts.min() >= 1  # some balls crowded, every centre in its own
     for r in range(48):
         b, c = divmod(r, 24)
         assert set((col[row == r] - b * 300).tolist()) == set(padded[b, c].tolist())
@@ -95,14 +97,16 @@ def test_training_step_reduces_loss(tiny_data, name):
     gen = torch.Generator().manual_seed(0)
     batch = next(train._batches(name, tiny_data, gen))
     if name == "discriminator":
-        batch = tuple(t[:16] for t in batch)        # a small batch f can fit quickly
+        batch = tuple(t[:16] for t in batch)  # a small batch f can fit quickly
     model = RelationPrior() if name == "relation" else Discriminator()
     opt = torch.optim.Adam(model.parameters(), lr=2e-3 if name == "relation" else 3e-3)
     pw = train._pos_weight(tiny_data)
     losses = []
     steps, factor = (30, 0.9) if name == "relation" else (60, 0.9)
     for _ in range(steps):
-        loss, _ = train.relation_loss(model, batch, pw) if name == "relation" else train.discriminator_loss(model, batch)
+        loss, _ = (
+            train.relation_loss(model, batch, pw) if name == "relation" else train.discriminator_loss(model, batch)
+        )
         opt.zero_grad()
         loss.backward()
         opt.step()
@@ -136,7 +140,7 @@ def test_resumed_training_counts_the_earlier_seconds(tmp_path):
     s = train.TrainSettings(steps=3, seed=0, threads=1)
     first = checkpoint.read(train.train("discriminator", str(tmp_path / "data"), str(tmp_path / "ck"), None, s))
     again = checkpoint.read(train.train("discriminator", str(tmp_path / "data"), str(tmp_path / "ck"), None, s))["meta"]
-    first = first["meta"]["train_seconds"]                                   # the second run resumes at step 3 of 3
+    first = first["meta"]["train_seconds"]  # the second run resumes at step 3 of 3
     assert again["steps"] == 3 and again["train_seconds"] >= first > 0
 
 
@@ -152,19 +156,23 @@ def test_shipped_checkpoints_reach_their_targets_on_a_small_held_out_set(held_ou
     from toolkit.eval.table2 import PAPER_T2
     from toolkit.models import metrics as evaluate
     from toolkit.models.checkpoint import load_models
+
     rel, disc = load_models(os.path.join(ROOT, "checkpoints"))
     scenes = X.load_scenes(held_out)
     r = evaluate.relation_scores(rel, scenes, n_examples=3000)
     assert r["examples"] > 100
     assert r["all_correct"]["learned"] >= PAPER_T2["all_correct"]["learned"]
-    for p in ("left_of", "right_of", "in_front_of", "behind"):        # the predicates with enough positives here
+    for p in ("left_of", "right_of", "in_front_of", "behind"):  # the predicates with enough positives here
         assert r["f1"]["learned"][p] >= PAPER_T2["learned"][p], (p, r["f1"]["learned"][p])
     d = evaluate.discriminator_auc(disc, scenes, n=400)
     assert d["auc"] >= 0.95, d
     _, disc_edge = load_models(os.path.join(ROOT, "checkpoints"), "discriminator_edge.pt")
-    e = evaluate.discriminator_auc(disc_edge, scenes, n=400)       # trained with edge negatives too (ours)
+    e = evaluate.discriminator_auc(disc_edge, scenes, n=400)  # trained with edge negatives too (ours)
     assert e["auc"] >= 0.93 and e["auc_edge"] > d["auc_edge"] and e["edge_rejected"] > d["edge_rejected"], (d, e)
-    assert checkpoint.read(os.path.join(ROOT, "checkpoints", "discriminator_edge.pt"))["meta"]["edge_share"] == train.EDGE_NEG_SHARE
+    assert (
+        checkpoint.read(os.path.join(ROOT, "checkpoints", "discriminator_edge.pt"))["meta"]["edge_share"]
+        == train.EDGE_NEG_SHARE
+    )
 
 
 def test_thresholds_are_the_best_on_their_own_scenes_and_table2_uses_them(held_out, tmp_path):
@@ -172,12 +180,13 @@ def test_thresholds_are_the_best_on_their_own_scenes_and_table2_uses_them(held_o
     from toolkit.models import metrics as evaluate
     from toolkit.models import thresholds
     from toolkit.models.checkpoint import load_models
+
     rel, _ = load_models(os.path.join(ROOT, "checkpoints"))
     t = thresholds.tune(rel, held_out)
     assert set(t) == set(C.PREDICATES) and all(np.isclose(thresholds.GRID, v).any() for v in t.values())
     thresholds.save(str(tmp_path), t, held_out, 3000)
     r = evaluate.relation_scores(rel, X.load_scenes(held_out), tuned=thresholds.load(str(tmp_path)))
-    for p in C.PREDICATES:                       # 0.5 is on the grid, so tuning cannot do worse there
+    for p in C.PREDICATES:  # 0.5 is on the grid, so tuning cannot do worse there
         if r["true"][p] > 0:
             assert r["f1"]["learned_tuned"][p] >= r["f1"]["learned"][p] - 1e-9, p
     assert thresholds.load(str(tmp_path / "nowhere")) is None
@@ -189,7 +198,7 @@ def test_moved_pairs_are_labelled_from_the_moved_hull(tiny_data):
     """moved_truth: a 6 cm cube moved 20 cm to the left of (+y) and then behind (+x) an anchor cube,
     on its level, is left_of and then behind it; moved_batch gives model-frame clouds and masks near
     and touching."""
-    cube = torch.tensor([[x, y, z] for x in (0, .06) for y in (0, .06) for z in (0, .06)], dtype=torch.float32)
+    cube = torch.tensor([[x, y, z] for x in (0, 0.06) for y in (0, 0.06) for z in (0, 0.06)], dtype=torch.float32)
     anchor = cube + torch.tensor([0.5, 0.0, 0.0])
     oi = cube.mean(0)
     R = torch.eye(3)
@@ -204,17 +213,24 @@ def test_moved_pairs_are_labelled_from_the_moved_hull(tiny_data):
     xi, xj, rho, mask = X.moved_batch(tiny_data, idx, torch.Generator().manual_seed(0))
     assert xi.shape == (8, C.OBJ_POINTS, 3) and rho.shape == (8, len(P.PREDICATES))
     assert mask[0, P.INDEX["near"]] == 0 and mask[0, P.INDEX["left_of"]] == 1
-    assert (xi.mean(1)[:, :2].norm(dim=1) <= X.MOVED_RADIUS + 1e-4).all()   # within reach of the anchor
+    assert (xi.mean(1)[:, :2].norm(dim=1) <= X.MOVED_RADIUS + 1e-4).all()  # within reach of the anchor
 
 
 def test_edge_negatives_carry_the_centre_just_past_the_support_edge(tiny_data):
     """edge_shift: a 6 cm cube on the counter is moved horizontally until its centre is 0.5-4 cm
     past the counter's edge or inside the large box's footprint; a cube on a stack gets none; the
     discriminator batch uses the edge shift for the negatives flagged so."""
-    cube = torch.tensor([[x, y, z] for x in (0, .06) for y in (0, .06) for z in (0, .06)], dtype=torch.float32)
+    cube = torch.tensor([[x, y, z] for x in (0, 0.06) for y in (0, 0.06) for z in (0, 0.06)], dtype=torch.float32)
     on_counter = cube + torch.tensor([C.COUNTER_X[1] - 0.1, 0.3, C.COUNTER_TOP_Z])
-    sc = X.Scene(torch.zeros(1, 3), torch.zeros(1, dtype=torch.long), {1: on_counter}, np.zeros((0, 2), int),
-                 np.zeros((0, 10), bool), hulls={1: on_counter}, big_box=True)
+    sc = X.Scene(
+        torch.zeros(1, 3),
+        torch.zeros(1, dtype=torch.long),
+        {1: on_counter},
+        np.zeros((0, 2), int),
+        np.zeros((0, 10), bool),
+        hulls={1: on_counter},
+        big_box=True,
+    )
     gen = torch.Generator().manual_seed(0)
     (bx, by), (sx, sy, _) = BIG_BOX_XY, BIG_BOX_SIZE
     for _ in range(50):
@@ -226,8 +242,14 @@ def test_edge_negatives_carry_the_centre_just_past_the_support_edge(tiny_data):
         lo, hi = X.EDGE_PAST[0] - 1e-5, X.EDGE_PAST[1] + 1e-5
         crossed = [e for e in past if e > 0] if max(past) > 0 else ([min(in_box)] if min(in_box) > 0 else [])
         assert crossed and any(lo <= e <= hi for e in crossed) and all(e >= lo for e in crossed), (x, y)
-    stacked = X.Scene(sc.points, sc.labels, {1: cube + torch.tensor([0.5, 0.0, 0.1])}, sc.pairs, sc.predicates,
-                      hulls={1: cube + torch.tensor([0.5, 0.0, 0.1])})
+    stacked = X.Scene(
+        sc.points,
+        sc.labels,
+        {1: cube + torch.tensor([0.5, 0.0, 0.1])},
+        sc.pairs,
+        sc.predicates,
+        hulls={1: cube + torch.tensor([0.5, 0.0, 0.1])},
+    )
     assert X.support_under(stacked, 1) is None and X.edge_shift(stacked, 1, gen) is None
     sc = tiny_data[0]
     k = next(k for k in sc.objects if X.support_under(sc, k) is not None)
@@ -242,6 +264,7 @@ def test_discriminator_examples_with_hide_leave_out_what_the_object_would_hide(t
     some. The scenes carry the camera they were seen from."""
     from toolkit.models.networks import resample
     from toolkit.world.occlusion import hidden_by
+
     sc = next(s for s in tiny_data if s.camera is not None)
     k = max(sc.objects, key=lambda k: len(sc.objects[k]))
     rest = sc.points[sc.labels != k]
@@ -249,7 +272,7 @@ def test_discriminator_examples_with_hide_leave_out_what_the_object_would_hide(t
     for neg in (False, True):
         gen = torch.Generator().manual_seed(5)
         q, reg = X.discriminator_batch([sc], [(0, k)], gen, torch.tensor([neg]), hide=True)
-        gen = torch.Generator().manual_seed(5)                 # the same draws, to rebuild the placed cloud
+        gen = torch.Generator().manual_seed(5)  # the same draws, to rebuild the placed cloud
         x = resample(sc.objects[k], C.OBJ_POINTS, gen)
         if neg:
             u = torch.randn(3, generator=gen)
@@ -260,7 +283,7 @@ def test_discriminator_examples_with_hide_leave_out_what_the_object_would_hide(t
         hidden = rest[hidden_by(sc.camera, x[None], rest)[0]] - c
         hid_any += len(hidden)
         if len(hidden):
-            assert torch.cdist(reg[0], hidden).min() > 1e-6       # none of them is in the region
+            assert torch.cdist(reg[0], hidden).min() > 1e-6  # none of them is in the region
     assert hid_any > 0
 
 
@@ -268,6 +291,7 @@ def test_fine_tune_with_hide_starts_from_the_given_weights(tmp_path):
     """`train discriminator --hide --init CKPT`: starts from CKPT's weights (after one step they are
     still close to them, unlike a fresh model's) and records hide and init in the checkpoint."""
     from toolkit.models import Discriminator
+
     dataset.generate(str(tmp_path / "data"), 3, seed=4, progress=False)
     init = os.path.join(ROOT, "checkpoints", "discriminator.pt")
     s = train.TrainSettings(steps=1, seed=0, threads=1, resume=False, hide=True, init=init)

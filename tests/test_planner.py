@@ -29,10 +29,10 @@ def test_transform_moves_only_the_query_exactly():
     np.testing.assert_allclose(moved.mean(0), anchor_c + delta[0, :3], atol=1e-5)
     d0 = np.linalg.norm(q[:, None] - q[None], axis=-1)
     d1 = np.linalg.norm(moved[:, None] - moved[None], axis=-1)
-    np.testing.assert_allclose(d0, d1, atol=1e-5)                  # rigid
+    np.testing.assert_allclose(d0, d1, atol=1e-5)  # rigid
     np.testing.assert_allclose(moved[:, 2] - moved[:, 2].mean(), q[:, 2] - q[:, 2].mean(), atol=1e-5)  # yaw only
     new_pts, new_lab = transform_scene(pts, lab, 2, moved)
-    assert np.array_equal(new_pts[new_lab != 2], pts[lab != 2])     # the rest unchanged
+    assert np.array_equal(new_pts[new_lab != 2], pts[lab != 2])  # the rest unchanged
     assert np.allclose(new_pts[new_lab == 2], moved)
 
 
@@ -47,7 +47,7 @@ def test_out_of_view_goal_returns_none_with_reason(models, scene):
     rel, disc = models
     p = parts.preset("no_discriminator", rel, disc)
     p.sampler = FarAway()
-    res = find_placement(Problem.of(scene), p, seed=0)    # draws only: a loaded machine plans the same
+    res = find_placement(Problem.of(scene), p, seed=0)  # draws only: a loaded machine plans the same
     assert res.delta is None and res.reason == "no feasible sample"
     assert res.iterations and not res.iterations[0].feasible.any()
 
@@ -78,8 +78,9 @@ def test_a_time_limit_is_a_safety_stop_that_says_so(models, scene):
 
 @pytest.mark.parametrize("name", parts.PRESETS + parts.EXTRA_PRESETS)
 def test_each_preset_runs(models, scene, name):
-    res = find_placement(Problem.of(scene), parts.preset(name, *models), seed=0,
-                         settings=PlannerSettings(iters=2, max_draws=3))
+    res = find_placement(
+        Problem.of(scene), parts.preset(name, *models), seed=0, settings=PlannerSettings(iters=2, max_draws=3)
+    )
     assert res.iterations and res.reason in ("ok", "no feasible sample")
     if res.found:
         assert res.placed.shape == (128, 3)
@@ -88,8 +89,10 @@ def test_each_preset_runs(models, scene, name):
 def test_plan_on_simple_scene_holds_after_physics(models):
     """Two boxes on the counter; put one to the right of the other; check with physics + ground truth."""
     from helpers import two_box_world
-    from toolkit.world import sensing
+
     from toolkit.eval.judge import teleport_and_settle
+    from toolkit.world import sensing
+
     w = two_box_world((0.5, 0.15, 0.0), (0.55, -0.05, 0.0), s1=(0.06, 0.06, 0.08), s2=(0.08, 0.08, 0.06))
     with sensing.Sensor(w) as s:
         obs = s.observe(noise=True, rng=np.random.default_rng(0))
@@ -108,23 +111,25 @@ def test_ranked_placements_start_with_the_best_and_are_feasible(models, scene):
     assert res.found
     ranked = res.ranked(5)
     assert np.array_equal(ranked[0], res.delta) and 1 <= len(ranked) <= 5
-    assert np.array_equal(np.stack(ranked), res.rescored[:len(ranked)])     # in the order of the re-scored mean cost
+    assert np.array_equal(np.stack(ranked), res.rescored[: len(ranked)])  # in the order of the re-scored mean cost
     feasible = {tuple(d) for it in res.iterations for d, ok in zip(it.samples, it.feasible) if ok}
     assert all(tuple(d) in feasible for d in ranked)
 
 
 def test_reach_keeps_placements_near_the_robot(models, scene):
     import dataclasses
-    reach = 0.72        # this scene's goal is "behind" an anchor 57 cm out: its unconstrained best lies at 73 cm
+
+    reach = 0.72  # this scene's goal is "behind" an anchor 57 cm out: its unconstrained best lies at 73 cm
     prob = dataclasses.replace(Problem.of(scene), reach=reach)
     res = find_placement(prob, parts.preset("full_lf100", *models), seed=1)
     assert any(it.feasible.any() for it in res.iterations)
-    for it in res.iterations:                       # the placed centroid is o_j + delta_xyz
+    for it in res.iterations:  # the placed centroid is o_j + delta_xyz
         assert np.all(np.linalg.norm((res.o_j + it.samples[it.feasible, :3])[:, :2], axis=1) < reach + 1e-4)
 
 
 def test_discriminator_regions_leave_out_hidden_points():
     from toolkit.models.networks import contact_region
+
     scene = torch.rand(500, 3)
     hidden = torch.zeros(2, 500, dtype=torch.bool)
     hidden[0, :250] = True
@@ -132,15 +137,17 @@ def test_discriminator_regions_leave_out_hidden_points():
     pts = reg[0] + 0.5
     d = torch.cdist(pts, scene).amin(1)
     kept = torch.cdist(pts, scene[250:]).amin(1)
-    assert torch.all((d < 1e-6) <= (kept < 1e-6))                        # every real point is from the kept half
+    assert torch.all((d < 1e-6) <= (kept < 1e-6))  # every real point is from the kept half
 
 
 def test_hiding_lets_f_tell_a_flat_move_from_a_floating_one(models):
     """The shipped f scores a box moved flat onto free counter higher once the counter points it
     would hide are left out, and still far above the same box raised 4 cm."""
     from helpers import two_box_world
-    from toolkit.world import sensing
+
     from toolkit.planning import Problem, make_context
+    from toolkit.world import sensing
+
     with sensing.Sensor(two_box_world((0.5, 0.12, 0.0), (0.62, -0.3, 0.0), s1=(0.07, 0.07, 0.1))) as s:
         obs = s.observe(noise=True, rng=np.random.default_rng(0))
     problem = Problem(obs.points, obs.labels, 1, 2, ("left_of",), obs.camera)

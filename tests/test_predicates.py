@@ -1,7 +1,7 @@
 import pytest
+from helpers import two_box_world
 
 from toolkit.world import predicates as P
-from helpers import two_box_world
 
 # (predicate, pair, positive world, negative world); boxes are 6 cm cubes on the counter (z = 0)
 CASES = {
@@ -28,10 +28,11 @@ def test_ground_truth_positive_and_negative(name):
 
 def test_baseline_sees_clouds_only():
     from toolkit.world import sensing
+
     w = two_box_world((0.5, 0.15, 0), (0.5, 0.0, 0))
     with sensing.Sensor(w) as s:
         obs = s.observe()
     clouds = {k: obs.object_cloud(k) for k in (1, 2)}
     pred = P.baseline(clouds, [(1, 2), (2, 1)])
     assert pred[0, P.INDEX["left_of"]] and pred[1, P.INDEX["right_of"]]
-    assert not pred[:, P.INDEX["aligned"]].any()        # the paper has no baseline rule for aligned
+    assert not pred[:, P.INDEX["aligned"]].any()  # the paper has no baseline rule for aligned

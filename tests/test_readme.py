@@ -1,4 +1,5 @@
 """Every `python -m toolkit ...` command in README.md runs (quick mode, small sizes, in a scratch folder)."""
+
 import os
 import pathlib
 import re
@@ -10,8 +11,9 @@ import sys
 import pytest
 
 ROOT = pathlib.Path(__file__).parent.parent
-COMMANDS = [l.strip() for l in (ROOT / "README.md").read_text().splitlines()
-            if l.strip().startswith("python -m toolkit")]
+COMMANDS = [
+    l.strip() for l in (ROOT / "README.md").read_text().splitlines() if l.strip().startswith("python -m toolkit")
+]
 
 
 @pytest.fixture(scope="module")
@@ -23,8 +25,16 @@ def scratch(tmp_path_factory):
 
 def test_readme_has_the_commands():
     kinds = {" ".join(c.split()[3:5]) for c in COMMANDS}
-    assert {"demo --out", "eval table2", "eval table1", "eval fig4", "eval table3", "bench datagen",
-            "bench pointnet", "bench plan"} <= kinds | {" ".join(c.split()[3:4]) for c in COMMANDS}
+    assert {
+        "demo --out",
+        "eval table2",
+        "eval table1",
+        "eval fig4",
+        "eval table3",
+        "bench datagen",
+        "bench pointnet",
+        "bench plan",
+    } <= kinds | {" ".join(c.split()[3:4]) for c in COMMANDS}
 
 
 @pytest.mark.parametrize("cmd", COMMANDS)
@@ -40,7 +50,9 @@ def test_readme_python_snippet_runs(scratch):
     """The 'Swapping parts' example, as a user would paste it, plans with the parts it swapped in."""
     text = (ROOT / "README.md").read_text()
     code = re.search(r"```python\n(.*?)```", text, re.S).group(1)
-    code += "\nassert isinstance(p.realism, parts.DiscriminatorScore) and isinstance(p.predicates, parts.RulePredicates)"
+    code += (
+        "\nassert isinstance(p.realism, parts.DiscriminatorScore) and isinstance(p.predicates, parts.RulePredicates)"
+    )
     code += "\nprint(result.found, result.reason)\n"
     env = dict(os.environ, TOOLKIT_QUICK="1", PYTHONPATH=str(ROOT))
     r = subprocess.run([sys.executable, "-c", code], cwd=scratch, env=env, capture_output=True, text=True, timeout=600)

@@ -3,13 +3,12 @@ import pytest
 from scipy.spatial import cKDTree
 
 from toolkit import config as C
+from toolkit.planning.planner import PlanResult, Problem
 from toolkit.robot import ik as IKm
 from toolkit.robot import trajectory
-from toolkit.robot.execute import PANDA_HOME
+from toolkit.robot.execute import PANDA_HOME, pick_and_place
 from toolkit.world import panda
 from toolkit.world.scene import PANDA_OBSERVE
-from toolkit.robot.execute import pick_and_place
-from toolkit.planning.planner import PlanResult, Problem
 
 
 @pytest.fixture(scope="module")
@@ -56,7 +55,9 @@ def test_ruckig_respects_limits_and_reaches_target():
 
 def _box_problem():
     from helpers import two_box_world
+
     from toolkit.world import sensing
+
     w = two_box_world((0.5, 0.1, 0.0), (0.55, -0.15, 0.0), s1=(0.05, 0.05, 0.1))
     with sensing.Sensor(w) as s:
         obs = s.observe()
@@ -67,7 +68,7 @@ def test_executed_grasp_lifts_a_box(ik):
     w, prob = _box_problem()
     cloud = prob.points[prob.labels == 1]
     o_j = prob.points[prob.labels == 2].mean(0)
-    delta = np.r_[cloud.mean(0) - o_j + np.array([0.0, 0.05, 0.0]), 0.0]   # 5 cm further left
+    delta = np.r_[cloud.mean(0) - o_j + np.array([0.0, 0.05, 0.0]), 0.0]  # 5 cm further left
     ex = pick_and_place(w, prob, PlanResult(delta, "ok", 0, 1, 1, None, o_j=o_j, query_centroid=cloud.mean(0)), ik)
     assert ex.planned and ex.grasped, ex.reason
     assert ex.placed, ex.reason
@@ -77,7 +78,7 @@ def test_unreachable_placement_is_reported(ik):
     w, prob = _box_problem()
     cloud = prob.points[prob.labels == 1]
     o_j = prob.points[prob.labels == 2].mean(0)
-    delta = np.array([0.0, 1.5, 0.0, 0.0])                      # 1.5 m to the anchor's left: far out of reach
+    delta = np.array([0.0, 1.5, 0.0, 0.0])  # 1.5 m to the anchor's left: far out of reach
     ex = pick_and_place(w, prob, PlanResult(delta, "ok", 0, 1, 1, None, o_j=o_j, query_centroid=cloud.mean(0)), ik)
     assert not ex.planned and "unreachable" in ex.reason
 
@@ -87,22 +88,24 @@ def test_top_grasps_on_a_bottle_hold_the_neck_not_the_shoulder():
     above like the camera sees it, has its fingertips within the neck."""
     from toolkit.robot import grasp as G
     from toolkit.world import objects
+
     bottle = objects.make_held_out("sauce_bottle").mesh
     pts, faces = bottle.sample(6000, return_index=True)
-    seen = pts[bottle.face_normals[faces][:, 2] > -0.2] + np.array([0.5, 0.0, 0.0])   # faces a top camera sees
+    seen = pts[bottle.face_normals[faces][:, 2] > -0.2] + np.array([0.5, 0.0, 0.0])  # faces a top camera sees
     top_grasps = [g for g in G.candidates(seen, 0.0) if g.kind == "top"]
     assert top_grasps
-    neck_bottom = 0.82 * bottle.bounds[1, 2]            # objects._bottle: the neck starts at 82% of the height
+    neck_bottom = 0.82 * bottle.bounds[1, 2]  # objects._bottle: the neck starts at 82% of the height
     for g in top_grasps:
         assert g.T[2, 3] + G.FINGER_PAD[1] > neck_bottom - 0.002 and g.width < 0.04
-        assert np.allclose(g.T[:2, 3], [0.5, 0.0], atol=0.004)   # centred on the top face, not the cloud's mean
+        assert np.allclose(g.T[:2, 3], [0.5, 0.0], atol=0.004)  # centred on the top face, not the cloud's mean
 
 
 def test_straight_line_keeps_the_tcp_on_the_segment(ik):
     from toolkit.robot.execute import straight_line
+
     T0 = ik.fk(np.array(PANDA_HOME))
     T1 = T0.copy()
-    T1[:3, 3] += (0.15, -0.10, -0.20)                      # 27 cm down and across, same orientation
+    T1[:3, 3] += (0.15, -0.10, -0.20)  # 27 cm down and across, same orientation
     line = straight_line(ik, np.array(PANDA_HOME), T0, T1)
     assert line is not None and len(line) >= 10
     a, b = T0[:3, 3], T1[:3, 3]
@@ -113,7 +116,7 @@ def test_straight_line_keeps_the_tcp_on_the_segment(ik):
     assert np.linalg.norm(ik.fk(line[-1])[:3, 3] - b) < 0.005  # and ends at T1
     far = T0.copy()
     far[:3, 3] = (1.6, 0.0, 0.3)
-    assert straight_line(ik, np.array(PANDA_HOME), T0, far) is None   # out of reach on the way: None
+    assert straight_line(ik, np.array(PANDA_HOME), T0, far) is None  # out of reach on the way: None
 
 
 def test_the_hand_must_clear_the_scene_above_a_placement():
@@ -121,17 +124,18 @@ def test_the_hand_must_clear_the_scene_above_a_placement():
     closing direction) along the face, and fails with it pointing at the face (the hand is 21 cm long)."""
     from toolkit.robot.execute import hand_clear
     from toolkit.robot.grasp import _frame
+
     g = np.random.default_rng(0)
     wall = np.c_[g.uniform(0.58, 0.62, 3000), g.uniform(-0.1, 0.1, 3000), g.uniform(0.0, 0.3, 3000)]
     counter = np.c_[g.uniform(0.3, 0.7, 3000), g.uniform(-0.3, 0.3, 3000), np.zeros(3000)]
     scene = np.concatenate([wall, counter])
     down = np.array([0, 0, -1.0])
-    along = _frame(down, np.array([0, 1.0, 0]), np.array([0.5, 0.0, 0.05]))     # closing along the face
-    toward = _frame(down, np.array([1.0, 0, 0]), np.array([0.5, 0.0, 0.05]))    # closing toward the face
+    along = _frame(down, np.array([0, 1.0, 0]), np.array([0.5, 0.0, 0.05]))  # closing along the face
+    toward = _frame(down, np.array([1.0, 0, 0]), np.array([0.5, 0.0, 0.05]))  # closing toward the face
     assert hand_clear(along, 0.04, scene)
     assert not hand_clear(toward, 0.04, scene)
     far = toward.copy()
-    far[0, 3] = 0.4                                                         # 18 cm from the face: clear
+    far[0, 3] = 0.4  # 18 cm from the face: clear
     assert hand_clear(far, 0.04, scene)
 
 
@@ -139,43 +143,53 @@ def test_placements_clear_of_the_other_objects_are_tried_first():
     """by_margin: a placement touching the anchor goes after one 3 cm from it, and a goal asking for
     contact keeps the planner's order."""
     from toolkit.robot.placements import PLACE_MARGIN, by_margin, clearance
+
     g = np.random.default_rng(1)
-    cloud = g.uniform(-0.02, 0.02, (200, 3)) + [0.5, 0.3, 0.05]          # a 4 cm cube, centre o_i
-    anchor = g.uniform(-0.03, 0.03, (300, 3)) + [0.5, 0.0, 0.05]         # a 6 cm cube at the origin of delta
+    cloud = g.uniform(-0.02, 0.02, (200, 3)) + [0.5, 0.3, 0.05]  # a 4 cm cube, centre o_i
+    anchor = g.uniform(-0.03, 0.03, (300, 3)) + [0.5, 0.0, 0.05]  # a 6 cm cube at the origin of delta
     o_j = anchor.mean(0)
-    touching = np.array([0.0, 0.05, 0.0, 0.0])     # faces 0 cm apart
-    spaced = np.array([0.0, 0.08, 0.0, 0.0])       # faces 3 cm apart
+    touching = np.array([0.0, 0.05, 0.0, 0.0])  # faces 0 cm apart
+    spaced = np.array([0.0, 0.08, 0.0, 0.0])  # faces 3 cm apart
     moved = cloud - cloud.mean(0) + o_j + touching[:3]
     assert clearance(moved, anchor) < PLACE_MARGIN
-    assert [tuple(d) for d in by_margin([touching, spaced], cloud, anchor, o_j, ["left_of"], anchor)] == \
-        [tuple(spaced), tuple(touching)]
-    assert [tuple(d) for d in by_margin([touching, spaced], cloud, anchor, o_j, ["touching"], anchor)] == \
-        [tuple(touching), tuple(spaced)]
+    assert [tuple(d) for d in by_margin([touching, spaced], cloud, anchor, o_j, ["left_of"], anchor)] == [
+        tuple(spaced),
+        tuple(touching),
+    ]
+    assert [tuple(d) for d in by_margin([touching, spaced], cloud, anchor, o_j, ["touching"], anchor)] == [
+        tuple(touching),
+        tuple(spaced),
+    ]
 
 
 def test_placements_near_a_kitchen_wall_go_after_those_clear_of_it():
     """clearance with walls: a placement 6 mm from the large box's side goes after one 3 cm from it;
     the counter it stands on does not count, even under a placement 3 cm too low (the planner's
     height error); without walls the order is the planner's."""
-    from toolkit.robot.placements import PLACE_MARGIN, by_margin, clearance
+    from toolkit.robot.placements import by_margin, clearance
+
     g = np.random.default_rng(4)
-    cloud = g.uniform(-0.02, 0.02, (200, 3)) + [0.5, 0.3, 0.02]           # a 4 cm cube on the counter
+    cloud = g.uniform(-0.02, 0.02, (200, 3)) + [0.5, 0.3, 0.02]  # a 4 cm cube on the counter
     anchor = g.uniform(-0.03, 0.03, (300, 3)) + [0.3, -0.3, 0.03]
     o_j = anchor.mean(0)
     counter = np.c_[g.uniform(0.0, 1.0, 4000), g.uniform(-0.6, 0.6, 4000), np.zeros(4000)]
-    side = np.c_[np.full(500, 0.6), g.uniform(-0.1, 0.1, 500), g.uniform(0.0, 0.2, 500)]   # the box's face x = 0.6
+    side = np.c_[np.full(500, 0.6), g.uniform(-0.1, 0.1, 500), g.uniform(0.0, 0.2, 500)]  # the box's face x = 0.6
     walls = np.concatenate([counter, side])
-    at = lambda x: np.array([x - o_j[0], 0.05 - o_j[1], 0.0, 0.0])          # the cube's centre to (x, 0.05)
-    near, clear = at(0.574), at(0.55)                                      # its face 6 mm / 3 cm from the box
+    at = lambda x: np.array([x - o_j[0], 0.05 - o_j[1], 0.0, 0.0])  # the cube's centre to (x, 0.05)
+    near, clear = at(0.574), at(0.55)  # its face 6 mm / 3 cm from the box
     moved = lambda d: cloud - cloud.mean(0) + o_j + d[:3]
     assert abs(clearance(moved(near), anchor, walls) - 0.006) < 0.002
     assert abs(clearance(moved(clear), anchor, walls) - 0.03) < 0.002
-    low = moved(clear) - [0, 0, moved(clear)[:, 2].min() + 0.03]          # its bottom 3 cm under the counter
-    assert abs(clearance(low, anchor, walls[:4000]) - clearance(low, anchor)) < 1e-9   # the counter is no wall
-    assert [tuple(d) for d in by_margin([near, clear], cloud, anchor, o_j, ["behind"], anchor, walls=walls)] == \
-        [tuple(clear), tuple(near)]
-    assert [tuple(d) for d in by_margin([near, clear], cloud, anchor, o_j, ["behind"], anchor)] == \
-        [tuple(near), tuple(clear)]
+    low = moved(clear) - [0, 0, moved(clear)[:, 2].min() + 0.03]  # its bottom 3 cm under the counter
+    assert abs(clearance(low, anchor, walls[:4000]) - clearance(low, anchor)) < 1e-9  # the counter is no wall
+    assert [tuple(d) for d in by_margin([near, clear], cloud, anchor, o_j, ["behind"], anchor, walls=walls)] == [
+        tuple(clear),
+        tuple(near),
+    ]
+    assert [tuple(d) for d in by_margin([near, clear], cloud, anchor, o_j, ["behind"], anchor)] == [
+        tuple(near),
+        tuple(clear),
+    ]
 
 
 def test_placements_where_the_goal_fails_on_the_clouds_are_left_out():
@@ -183,6 +197,7 @@ def test_placements_where_the_goal_fails_on_the_clouds_are_left_out():
     box overlapping the anchor's in y by 1.5 cm (not "left of" on the clouds), is left out; one
     3 cm to the left is kept. The diagonal one's slack is negative, the other's 3 cm."""
     from toolkit.robot.placements import PLACE_MARGIN, by_margin, clearance, goal_slack
+
     g = np.random.default_rng(2)
     cloud = g.uniform(-0.02, 0.02, (200, 3)) + [0.5, 0.3, 0.05]
     anchor = g.uniform(-0.03, 0.03, (300, 3)) + [0.5, 0.0, 0.05]
@@ -190,10 +205,14 @@ def test_placements_where_the_goal_fails_on_the_clouds_are_left_out():
     diagonal, spaced = np.array([0.07, 0.035, 0.0, 0.0]), np.array([0.0, 0.08, 0.0, 0.0])
     placed = {k: cloud - cloud.mean(0) + o_j + d[:3] for k, d in (("diagonal", diagonal), ("spaced", spaced))}
     assert clearance(placed["diagonal"], anchor) >= PLACE_MARGIN
-    assert goal_slack(placed["diagonal"], anchor, ["left_of"]) < 0 < PLACE_MARGIN < goal_slack(placed["spaced"], anchor, ["left_of"])
+    assert (
+        goal_slack(placed["diagonal"], anchor, ["left_of"])
+        < 0
+        < PLACE_MARGIN
+        < goal_slack(placed["spaced"], anchor, ["left_of"])
+    )
     assert goal_slack(placed["diagonal"], anchor, ["near"]) == float("inf")
-    assert [tuple(d) for d in by_margin([diagonal, spaced], cloud, anchor, o_j, ["left_of"], anchor)] == \
-        [tuple(spaced)]
+    assert [tuple(d) for d in by_margin([diagonal, spaced], cloud, anchor, o_j, ["left_of"], anchor)] == [tuple(spaced)]
     assert [tuple(d) for d in by_margin([diagonal], cloud, anchor, o_j, ["left_of"], anchor)] == []
 
 
@@ -201,7 +220,9 @@ def test_arm_check_counts_scene_points_inside_the_forearm():
     """ArmChecker: points at link5's centre are inside it; the same points moved 40 cm above the arm
     are not; and a different configuration moves the link away from them."""
     from helpers import two_box_world
+
     from toolkit.robot.arm_check import ArmChecker
+
     w = two_box_world((0.5, 0.1, 0.0), (0.55, -0.15, 0.0))
     arm = ArmChecker(w)
     home = np.array(PANDA_HOME)
@@ -212,7 +233,7 @@ def test_arm_check_counts_scene_points_inside_the_forearm():
     assert arm.hits(home, blob) == 20
     assert arm.hits(home, blob + [0, 0, 0.4]) == 0
     turned = home.copy()
-    turned[0] += 1.0                                    # the base joint swings the arm ~57 degrees
+    turned[0] += 1.0  # the base joint swings the arm ~57 degrees
     assert arm.hits(turned, blob) == 0
     assert not arm.clear([home, turned], blob) and arm.clear([turned], blob)
 
@@ -221,9 +242,10 @@ def test_home_path_rises_to_above_home_with_the_hand_turned_as_it_was(ik):
     """home_path: a straight line to above home that keeps the hand's orientation, then joint samples
     ending at home."""
     from toolkit.robot.execute import HOME_SAMPLES, home_path
+
     home = np.array(PANDA_HOME)
     T = ik.fk(home)
-    T[:3, 3] += (0.2, -0.15, -0.15)                    # a lower pose out to the side, same orientation
+    T[:3, 3] += (0.2, -0.15, -0.15)  # a lower pose out to the side, same orientation
     q = ik.solve(T, home).q
     line, arc = home_path(ik, q, home)
     assert line and np.allclose(arc[-1], home) and len(arc) == HOME_SAMPLES
@@ -239,11 +261,13 @@ def test_top_grasps_close_square_to_a_turned_cartons_faces(deg):
     still gets top grasps, each closing within 2 degrees of a face's normal. (The fit is tight: 7 cm
     in a 7.2 cm limit. With unseeded samples, 1 cloud in 30 at 37 degrees got none; seeded here.)"""
     import trimesh
+
     from toolkit.robot import grasp as G
     from toolkit.world import objects
+
     carton = objects.make_held_out("juice_carton").mesh
     pts, faces = trimesh.sample.sample_surface(carton, 6000, seed=0)
-    seen = pts[carton.face_normals[faces][:, 2] > -0.2]          # the faces a camera above sees
+    seen = pts[carton.face_normals[faces][:, 2] > -0.2]  # the faces a camera above sees
     th = np.deg2rad(deg)
     R = np.array([[np.cos(th), -np.sin(th), 0], [np.sin(th), np.cos(th), 0], [0, 0, 1]])
     tops = [g for g in G.candidates(seen @ R.T + np.array([0.5, 0.1, 0.0]), 0.0) if g.kind == "top"]
@@ -257,7 +281,8 @@ def test_carried_object_must_clear_the_scene(ik):
     """carried_clear: a 4 cm cube held at the TCP and carried 20 cm along x is blocked by points in
     its way, not by points 15 cm to its side."""
     from toolkit.robot import grasp as G
-    from toolkit.robot.execute import CARRY_MARGIN, carried_clear, straight_line
+    from toolkit.robot.execute import carried_clear, straight_line
+
     q0 = np.array(PANDA_HOME)
     T0 = ik.fk(q0)
     T1 = T0.copy()
@@ -273,17 +298,17 @@ def test_carried_object_must_clear_the_scene(ik):
 def test_the_carried_object_must_clear_the_unseen_backs_of_things(ik):
     """with_unseen_back fills in a cloud's far side (+x, away from the camera) by HIDDEN_FAR. A 4 cm
     cube held still beside a wall seen only up to 8 mm short of it in x passes the bare check, not
-    the one with the wall's back filled in (Table 3's mustard bottle 570602 caught a juice carton's
-    unseen back on the carry and knocked it over)."""
+    the one with the wall's back filled in (a carried object can catch a neighbour's unseen back)."""
     from toolkit.robot import grasp as G
     from toolkit.robot.execute import CARRY_MARGIN, carried_clear
     from toolkit.robot.placements import HIDDEN_FAR, with_unseen_back
+
     q0 = np.array(PANDA_HOME)
     T0 = ik.fk(q0)
     g = G.Grasp(T0, 0.04, "top", 1.0)
     cube = T0[:3, 3] + np.random.default_rng(0).uniform(-0.02, 0.02, (300, 3))
-    wall = np.random.default_rng(1).uniform(-0.02, 0.02, (200, 3)) * [0.0, 1.0, 1.0]   # a face in the y-z plane
-    wall += T0[:3, 3] + [-0.02 - CARRY_MARGIN - 0.008, 0.0, 0.0]        # its seen face 8 mm + margin short of the cube
+    wall = np.random.default_rng(1).uniform(-0.02, 0.02, (200, 3)) * [0.0, 1.0, 1.0]  # a face in the y-z plane
+    wall += T0[:3, 3] + [-0.02 - CARRY_MARGIN - 0.008, 0.0, 0.0]  # its seen face 8 mm + margin short of the cube
     filled = with_unseen_back(wall)
     assert filled[:, 0].max() - wall[:, 0].max() == pytest.approx(HIDDEN_FAR, abs=1e-6)
     assert filled[:, 0].min() == pytest.approx(wall[:, 0].min(), abs=1e-6)
@@ -297,14 +322,18 @@ def test_an_edge_cutting_into_the_carried_object_is_a_hit(ik):
     margin alone would pass it, the hull does not; the same edge 2 cm outside the box passes."""
     from toolkit.robot import grasp as G
     from toolkit.robot.execute import CARRY_MARGIN, carried_clear
+
     q0 = np.array(PANDA_HOME)
     T0 = ik.fk(q0)
     g = G.Grasp(T0, 0.08, "top", 1.0)
     u = np.arange(-0.05, 0.0501, 0.01)
     a, b = (x.ravel() for x in np.meshgrid(u, u))
     h = np.full_like(a, 0.05)
-    faces = np.concatenate([np.c_[a, b, s * h] for s in (-1, 1)] + [np.c_[a, s * h, b] for s in (-1, 1)] +
-                           [np.c_[s * h, a, b] for s in (-1, 1)])
+    faces = np.concatenate(
+        [np.c_[a, b, s * h] for s in (-1, 1)]
+        + [np.c_[a, s * h, b] for s in (-1, 1)]
+        + [np.c_[s * h, a, b] for s in (-1, 1)]
+    )
     box = faces + T0[:3, 3]
     edge = T0[:3, 3] + np.c_[np.linspace(-0.02, 0.02, 9), np.zeros(9), np.zeros(9)]
     assert cKDTree(box).query(edge)[0].min() > CARRY_MARGIN
@@ -316,15 +345,16 @@ def test_goal_slack_allows_for_the_anchors_unseen_back():
     """Table 3's juice carton "behind" a cookie box (scene 270301): the camera does not see the box's
     back, so its cloud ends 1.1 cm short of it. A placement 4 mm behind the true back looks 1.5 cm clear
     on the clouds; goal_slack, taking the far side HIDDEN_FAR further, gives it less than the margin."""
+    from toolkit.robot.placements import PLACE_MARGIN, goal_slack
     from toolkit.world.tasks import make_task as eval_scene
-    from toolkit.robot.placements import HIDDEN_FAR, HIDDEN_SIDE, PLACE_MARGIN, goal_slack
+
     sc = eval_scene(270301, query_name="juice_carton", reachable=True)
     pts, lab = sc.obs.points, sc.obs.labels
     anchor, query = pts[lab == sc.anchor], pts[lab == sc.query]
     back = sc.world.object_vertices(sc.anchor)[:, 0].max()
-    assert back - anchor[:, 0].max() > 0.008                         # the unseen part of the back
-    placed = query + [back + 0.004 - query[:, 0].min(), 0.0, 0.0]    # truly 4 mm behind it
-    assert placed[:, 0].min() - anchor[:, 0].max() > PLACE_MARGIN   # on the bare clouds: room to spare
+    assert back - anchor[:, 0].max() > 0.008  # the unseen part of the back
+    placed = query + [back + 0.004 - query[:, 0].min(), 0.0, 0.0]  # truly 4 mm behind it
+    assert placed[:, 0].min() - anchor[:, 0].max() > PLACE_MARGIN  # on the bare clouds: room to spare
     assert goal_slack(placed, anchor, ["behind"]) < PLACE_MARGIN
     assert goal_slack(placed + [0.03, 0.0, 0.0], anchor, ["behind"]) > PLACE_MARGIN
 
@@ -334,11 +364,12 @@ def test_goal_slack_allows_for_the_side_turned_from_the_camera():
     (the camera stands at y = 0): "right of" an anchor to the camera's right loses that much (its
     -y side is the unseen one, Table 3's mustard bottle 470600); a pair astride the camera's axis,
     whose facing sides are both seen, loses nothing."""
-    from toolkit.robot.placements import HIDDEN_FAR, HIDDEN_SIDE, PLACE_MARGIN, goal_slack
+    from toolkit.robot.placements import HIDDEN_SIDE, goal_slack
+
     assert C.CAMERA_POS[1] == 0.0
     g = np.random.default_rng(4)
     cube = lambda y: g.uniform(-0.02, 0.02, (300, 3)) + [0.5, y, 0.05]
-    for y_j, y_i in ((-0.30, -0.36), (0.04, -0.02)):           # 2 cm apart, both at y < 0; astride y = 0
+    for y_j, y_i in ((-0.30, -0.36), (0.04, -0.02)):  # 2 cm apart, both at y < 0; astride y = 0
         anchor, placed = cube(y_j), cube(y_i)
         raw = goal_slack(placed, anchor, ["right_of"], far=0.0, side=0.0)
         assert abs(raw - (anchor[:, 1].min() - placed[:, 1].max())) < 1e-9 and 0.015 < raw < 0.025
@@ -349,9 +380,9 @@ def test_goal_slack_allows_for_the_side_turned_from_the_camera():
 def test_placements_short_of_the_margin_go_largest_slack_first():
     """by_margin: of the placements whose goal lacks its margin, the one nearer to holding it (slack
     -0.5 cm, with the anchor's unseen back allowed for) is tried before the planner's first (-1 cm);
-    one whose box, as seen, overlaps the anchor's in x (-3 cm) is left out. Table 3's pitcher 170702
-    once ended wrong from the planner's first and was placed from its second (session 9)."""
-    from toolkit.robot.placements import HIDDEN_FAR, PLACE_MARGIN, by_margin, goal_slack
+    one whose box, as seen, overlaps the anchor's in x (-3 cm) is left out."""
+    from toolkit.robot.placements import HIDDEN_FAR, by_margin, goal_slack
+
     g = np.random.default_rng(3)
     cloud = g.uniform(-0.02, 0.02, (200, 3)) + [0.5, 0.3, 0.05]
     anchor = g.uniform(-0.03, 0.03, (300, 3)) + [0.5, 0.0, 0.05]
@@ -362,22 +393,23 @@ def test_placements_short_of_the_margin_go_largest_slack_first():
         x = cloud - cloud.mean(0) + o_j + d[:3]
         assert abs(goal_slack(x, anchor, ["behind"]) - want) < 0.003
         assert (goal_slack(x, anchor, ["behind"], far=0.0, side=0.0) < 0) == (d is worse)
-    assert [tuple(d) for d in by_margin([lower, worse, nearer], cloud, anchor, o_j, ["behind"], anchor)] == \
-        [tuple(nearer), tuple(lower)]
+    assert [tuple(d) for d in by_margin([lower, worse, nearer], cloud, anchor, o_j, ["behind"], anchor)] == [
+        tuple(nearer),
+        tuple(lower),
+    ]
 
 
 def test_a_placement_that_fails_the_goal_on_the_clouds_is_not_executed(ik):
     """Table 3's large pitcher "in front of" a neighbour (scene 170702): p_rho passes the planner's
-    first placement, but there the pitcher's box, as seen, overlaps the anchor's in x. Session 12
-    executed it (the others were out of reach) and the goal was false after settling. by_margin now
-    leaves it out, and pick and place reports the trial unplanned, the pitcher where it stands."""
-    import dataclasses
+    first placement, but there the pitcher's box, as seen, overlaps the anchor's in x, and the others
+    are out of reach: by_margin leaves it out, and pick and place reports the trial unplanned, the
+    pitcher where it stands."""
     from toolkit.models import load_models
-    from toolkit.planning import Problem, parts
+    from toolkit.planning import Problem, find_placement, parts
+    from toolkit.robot.placements import PLACE_TRIES, by_margin, goal_slack
     from toolkit.world.tasks import make_task as eval_scene
-    from toolkit.robot.placements import PLACE_MARGIN, PLACE_TRIES, by_margin, goal_slack
     from toolkit.world.transform import motion as placement_motion
-    from toolkit.planning import find_placement
+
     sc = eval_scene(170702, query_name="large_pitcher", reachable=True)
     prob = Problem.of(sc, reach=C.REACH, check_support=True)
     res = find_placement(prob, parts.preset("full_lf100", *load_models()), seed=170702)
@@ -394,37 +426,38 @@ def test_a_placement_that_fails_the_goal_on_the_clouds_is_not_executed(ik):
     before = sc.world.data.xipos[b].copy()
     ex = pick_and_place(sc.world, prob, res, ik)
     assert not ex.planned and not ex.grasped, ex.reason
-    assert np.linalg.norm(sc.world.data.xipos[b] - before) < 1e-6      # nothing was executed
+    assert np.linalg.norm(sc.world.data.xipos[b] - before) < 1e-6  # nothing was executed
 
 
 def test_a_side_grasped_can_behind_a_tall_pitcher_is_placed_turned(ik):
     """Table 3's parmesan can "behind" a pitcher (scene 370500): every grasp of the can is from the
     side, and at each placement as planned that keeps its margins the hand would come down on the
     pitcher. Turned 90 degrees, the hand comes in from the side; the goal still holds with its margin
-    on the clouds, and the can is placed (session 9 executed a placement 1.7 mm from a mug instead)."""
-    import dataclasses
+    on the clouds, and the can is placed."""
     from toolkit.models import load_models
-    from toolkit.planning import Problem, parts
+    from toolkit.planning import Problem, find_placement, parts
     from toolkit.world.tasks import make_task as eval_scene
-    from toolkit.planning import find_placement
+
     sc = eval_scene(370500, query_name="parmesan_can", reachable=True)
     prob = Problem.of(sc, reach=C.REACH, check_support=True)
     res = find_placement(prob, parts.preset("full_lf100", *load_models()), seed=370500)
     ex = pick_and_place(sc.world, prob, res, ik)
     assert ex.grasp.kind == "side" and abs(ex.turn) > 0.5
-    assert ex.grasped and ex.goal_holds and ex.placed               # judged in MuJoCo after settling
+    assert ex.grasped and ex.goal_holds and ex.placed  # judged in MuJoCo after settling
 
 
 def test_the_juice_carton_beside_the_large_box_is_placed_clear_of_its_wall(ik):
-    """Table 3's juice carton "behind" a mustard bottle, with the large box (scene 170352): session 13
-    set it from the planner's fifth placement, 6 mm from the box's side; it shifted in the hand onto
-    the box's top edge and fell. Kept clear of the kitchen's walls, it is placed, and stays."""
+    """Table 3's juice carton "behind" a mustard bottle, with the large box (scene 170352): the planner's
+    fifth placement stands 6 mm from the box's side, where the carton would shift in the hand onto the
+    box's top edge and fall. Kept clear of the kitchen's walls, it is placed, and stays."""
     from toolkit.models import load_models
     from toolkit.planning import preset
     from toolkit.robot import run
     from toolkit.world.tasks import make_task as eval_scene
+
     sc = eval_scene(170352, big_box=True, query_name="juice_carton", reachable=True)
     from toolkit.robot.placements import PLACE_MARGIN
+
     o = run(sc, preset("full_lf100", *load_models()), ik, seed=170352)
     ex = o.execution
     assert o.placed, o.reason

@@ -1,9 +1,10 @@
 """planning/seen_scene.py: what the camera saw must hold a placed object up and leave room for it."""
+
 import numpy as np
 import pytest
 import torch
-
 from helpers import box
+
 from toolkit import config as C
 from toolkit.planning import seen_scene as support
 from toolkit.world import scene as W
@@ -14,8 +15,11 @@ from toolkit.world.kitchen import BIG_BOX_SIZE, BIG_BOX_XY
 @pytest.fixture(scope="module")
 def seen_scene():
     """A 6 x 6 x 8 cm box (the query) and a 6 x 6 x 20 cm one on the counter, beside the large box."""
-    spec = W.SceneSpec([box(0.06, 0.06, 0.08), box(0.06, 0.06, 0.20, "tall")],
-                       np.array([[0.40, 0.30, 0.0, 0.0], [0.45, -0.35, 0.0, 0.0]]), big_box=True)
+    spec = W.SceneSpec(
+        [box(0.06, 0.06, 0.08), box(0.06, 0.06, 0.20, "tall")],
+        np.array([[0.40, 0.30, 0.0, 0.0], [0.45, -0.35, 0.0, 0.0]]),
+        big_box=True,
+    )
     w = W.build_world(spec)
     with sensing.Sensor(w) as s:
         obs = s.observe(noise=True, rng=np.random.default_rng(0))
@@ -34,8 +38,11 @@ def _check(seen_scene, *placements):
     seen, cloud = seen_scene
     feet = [support.footprint(_at(cloud, *p).numpy()) for p in placements]
     n, m = min(len(f[0]) for f in feet), min(len(f[1]) for f in feet)
-    return support.held_up(seen, torch.stack([torch.as_tensor(f[0][:n]) for f in feet]),
-                             torch.stack([torch.as_tensor(f[1][:m]) for f in feet])).tolist()
+    return support.held_up(
+        seen,
+        torch.stack([torch.as_tensor(f[0][:n]) for f in feet]),
+        torch.stack([torch.as_tensor(f[1][:m]) for f in feet]),
+    ).tolist()
 
 
 def test_free_counter_and_the_box_top_hold_an_object(seen_scene):
@@ -60,21 +67,24 @@ def test_hanging_over_the_counter_edge_is_refused(seen_scene):
     """Centre 1 cm inside the counter's right edge (half the box hangs in the air); its seen side
     9 mm inside it (the object shifts in the hand: no drop within 1.5 cm); then 2.4 cm inside it."""
     edge = C.COUNTER_Y[0]
-    assert _check(seen_scene, (0.40, edge + 0.01, 0.0), (0.40, edge + 0.035, 0.0), (0.40, edge + 0.05, 0.0)) == \
-        [False, False, True]
+    assert _check(seen_scene, (0.40, edge + 0.01, 0.0), (0.40, edge + 0.035, 0.0), (0.40, edge + 0.05, 0.0)) == [
+        False,
+        False,
+        True,
+    ]
 
 
 def test_footprint_fills_a_hollow_outline():
     """A ring of points (a pitcher's rim, seen from above) has a filled footprint, and a ring around it."""
     a = np.linspace(0, 2 * np.pi, 200, endpoint=False)
     rim = np.stack([0.5 + 0.07 * np.cos(a), 0.07 * np.sin(a), np.full_like(a, 0.24)], 1)
-    cloud = np.concatenate([rim, [[0.5, 0.0, 0.0]]])            # and one point at its bottom
+    cloud = np.concatenate([rim, [[0.5, 0.0, 0.0]]])  # and one point at its bottom
     inner, ring = support.footprint(cloud)
     r_in = np.linalg.norm(inner[:, :2] - [0.5, 0.0], axis=1)
     r_ring = np.linalg.norm(ring[:, :2] - [0.5, 0.0], axis=1)
-    assert r_in.max() < 0.0701 and (r_in < 0.03).sum() > 10           # the middle is filled
+    assert r_in.max() < 0.0701 and (r_in < 0.03).sum() > 10  # the middle is filled
     assert r_ring.min() > 0.069 and r_ring.max() < 0.07 + support.SUPPORT_EDGE + 0.001
-    assert np.all(inner[:, 2] == 0.0) and np.all(ring[:, 2] == 0.0)   # at the bottom
+    assert np.all(inner[:, 2] == 0.0) and np.all(ring[:, 2] == 0.0)  # at the bottom
 
 
 def test_the_counter_hidden_behind_a_tall_object_is_allowed(seen_scene):
@@ -82,8 +92,8 @@ def test_the_counter_hidden_behind_a_tall_object_is_allowed(seen_scene):
     seen, cloud = seen_scene
     spot = _at(cloud, 0.53, -0.35, 0.0)
     h = seen.below(spot)
-    assert (~torch.isfinite(h)).float().mean() > 0.2          # much of its footprint was not seen ...
-    assert support.held_up(seen, spot[None]).tolist() == [True]    # ... and is allowed
+    assert (~torch.isfinite(h)).float().mean() > 0.2  # much of its footprint was not seen ...
+    assert support.held_up(seen, spot[None]).tolist() == [True]  # ... and is allowed
 
 
 def test_the_planner_keeps_only_supported_placements(seen_scene):
@@ -92,6 +102,7 @@ def test_the_planner_keeps_only_supported_placements(seen_scene):
     from toolkit.planning import Problem, find_placement, make_context, parts
     from toolkit.world.tasks import make_task
     from toolkit.world.transform import place
+
     scene = make_task(4, big_box=True)
     prob = Problem.of(scene, check_support=True)
     res = find_placement(prob, parts.preset("full_lf100", *load_models()), seed=0)
@@ -107,14 +118,16 @@ def test_the_planner_keeps_only_supported_placements(seen_scene):
 def test_standing_height_sees_past_a_hidden_bottom():
     """A 20 cm box right behind a wider 16 cm one hides its lower part: its seen bottom is high, yet it stands
     on the counter; a box in the open stands at its seen bottom."""
-    spec = W.SceneSpec([box(0.06, 0.06, 0.20, "hidden"), box(0.06, 0.16, 0.16, "front"), box(0.06, 0.06, 0.08)],
-                       np.array([[0.56, -0.05, 0.0, 0.0], [0.47, -0.05, 0.0, 0.0], [0.40, 0.30, 0.0, 0.0]]))
+    spec = W.SceneSpec(
+        [box(0.06, 0.06, 0.20, "hidden"), box(0.06, 0.16, 0.16, "front"), box(0.06, 0.06, 0.08)],
+        np.array([[0.56, -0.05, 0.0, 0.0], [0.47, -0.05, 0.0, 0.0], [0.40, 0.30, 0.0, 0.0]]),
+    )
     w = W.build_world(spec)
     with sensing.Sensor(w) as s:
         obs = s.observe(noise=True, rng=np.random.default_rng(0))
     seen_bottom = obs.points[obs.labels == 1][:, 2].min()
-    assert seen_bottom > 0.02                                       # the camera misses its lower part ...
-    assert abs(support.standing_height(obs.points, obs.labels, 1)) < 0.006   # ... the counter is at 0
+    assert seen_bottom > 0.02  # the camera misses its lower part ...
+    assert abs(support.standing_height(obs.points, obs.labels, 1)) < 0.006  # ... the counter is at 0
     open_bottom = obs.points[obs.labels == 3][:, 2].min()
     assert support.standing_height(obs.points, obs.labels, 3) == pytest.approx(open_bottom, abs=0.006)
 
@@ -123,15 +136,16 @@ def test_on_surface_sets_the_true_bottom_on_the_counter(seen_scene):
     """A placement whose bottom the planner put 1.5 cm into the counter is raised onto it; with 5 cm of
     the object hidden from the camera, its seen bottom ends 5 cm above the counter."""
     from toolkit.world.transform import place
+
     seen, cloud = seen_scene
     o_j = np.array([0.45, 0.0, 0.05])
     delta = np.r_[0.35 - o_j[0], 0.15 - o_j[1], 0.0, 0.3]
-    delta[2] += (cloud.mean(0)[2] - cloud[:, 2].min()) - o_j[2] - 0.015      # its seen bottom at z = -1.5 cm
+    delta[2] += (cloud.mean(0)[2] - cloud[:, 2].min()) - o_j[2] - 0.015  # its seen bottom at z = -1.5 cm
     for hidden in (0.0, 0.05):
         d = support.on_surface(seen, delta, support.footprint(cloud)[0], cloud.mean(0), o_j, hidden)
         placed = place(torch.as_tensor(cloud), torch.as_tensor(o_j, dtype=torch.float32), torch.as_tensor(d[None]))
         assert float(placed[0, :, 2].min()) == pytest.approx(hidden, abs=0.006)
-        assert np.allclose(d[[0, 1, 3]], delta[[0, 1, 3]])              # only the height changes
+        assert np.allclose(d[[0, 1, 3]], delta[[0, 1, 3]])  # only the height changes
 
 
 def test_standing_height_at_the_counter_edge_above_the_open_drawer():

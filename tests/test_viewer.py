@@ -40,7 +40,7 @@ def recorded_page(path, steps=3):
 def test_recorded_page_has_one_frame_per_step(tmp_path):
     v, _ = recorded_page(tmp_path / "p.html", steps=4)
     html = open(tmp_path / "p.html").read()
-    assert "MeshCat.Viewer" in html and "<script src" not in html     # self-contained
+    assert "MeshCat.Viewer" in html and "<script src" not in html  # self-contained
     anim = [c for c in page_commands(html) if c["type"] == "set_animation"]
     assert len(anim) == 1
     times = {k["time"] for clip in anim[0]["animations"] for t in clip["clip"]["tracks"] for k in t["keys"]}
@@ -51,14 +51,31 @@ def test_recorded_page_has_one_frame_per_step(tmp_path):
 def test_browser_shows_the_scene(tmp_path):
     recorded_page(tmp_path / "p.html", steps=1)
     shot = tmp_path / "shot.png"
-    subprocess.run([CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-                    "--no-first-run", "--disable-component-update", "--disable-sync", "--enable-unsafe-swiftshader",
-                    "--use-angle=swiftshader", f"--user-data-dir={tmp_path / 'profile'}", "--window-size=800,600",
-                    "--virtual-time-budget=8000", f"--screenshot={shot}", f"file://{tmp_path / 'p.html'}"],
-                   capture_output=True, timeout=120)
+    subprocess.run(
+        [
+            CHROMIUM,
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-background-networking",
+            "--no-first-run",
+            "--disable-component-update",
+            "--disable-sync",
+            "--enable-unsafe-swiftshader",
+            "--use-angle=swiftshader",
+            f"--user-data-dir={tmp_path / 'profile'}",
+            "--window-size=800,600",
+            "--virtual-time-budget=8000",
+            f"--screenshot={shot}",
+            f"file://{tmp_path / 'p.html'}",
+        ],
+        capture_output=True,
+        timeout=120,
+    )
     import cv2
+
     img = cv2.imread(str(shot))[..., ::-1].astype(int)
-    assert img.std() > 10                                   # not blank
+    assert img.std() > 10  # not blank
     found = 0
     for rgb in (255 * viewer.PALETTE[1:6]).astype(int):
         found += (np.abs(img - rgb).max(-1) < 40).sum() > 20
@@ -73,10 +90,10 @@ def test_live_server_starts_on_loopback_and_stops(tmp_path):
     assert urllib.request.urlopen(v.url, timeout=10).status == 200
     listen = [l.split() for l in open("/proc/net/tcp").read().splitlines()[1:]]
     local = [l[1] for l in listen if l[3] == "0A" and int(l[1].split(":")[1], 16) == port]
-    assert local and all(a.split(":")[0] == "0100007F" for a in local)      # 127.0.0.1 only
+    assert local and all(a.split(":")[0] == "0100007F" for a in local)  # 127.0.0.1 only
     v.points("p", np.zeros((3, 3)), np.ones((3, 3)))
     v.close()
     time.sleep(0.2)
     assert not os.path.exists(f"/proc/{pid}") or open(f"/proc/{pid}/stat").read().split()[2] == "Z"
-    with pytest.raises(Exception):
+    with pytest.raises(OSError):
         urllib.request.urlopen(v.url, timeout=2)

@@ -1,10 +1,10 @@
 import numpy as np
 import pytest
 
+from toolkit.robot.execute import PANDA_HOME
 from toolkit.world import panda
 from toolkit.world import scene as W
 from toolkit.world.scene import PANDA_OBSERVE
-from toolkit.robot.execute import PANDA_HOME
 from toolkit.world.tasks import GOALS, reachable_goals
 
 
@@ -26,7 +26,7 @@ def test_fk_matches_placo():
 
 
 def test_home_pose_within_limits_and_tracked():
-    from toolkit import config as C
+
     lim = panda.joint_limits()
     for q in (PANDA_HOME, PANDA_OBSERVE):
         assert np.all(np.array(q) > lim[:, 0]) and np.all(np.array(q) < lim[:, 1])
@@ -57,6 +57,7 @@ def test_same_seed_same_scene():
 def test_kitchen_parts_and_drawer():
     w = W.random_world(3, drawer_open=True, big_box=True)
     from toolkit.world.kitchen import STATIC_PARTS
+
     parts = {STATIC_PARTS[p] for p in w.geom_part if p >= 0}
     assert {"counter", "cabinet", "drawer", "big_box"} <= parts
     assert np.all(w.geom_label[w.geom_part >= 0] == 0)
@@ -68,8 +69,8 @@ def test_unknown_family_is_a_clear_error():
 
 
 def test_reachable_goals_leave_out_spots_off_the_counter_or_out_of_reach():
-    assert reachable_goals(np.array([0.45, 0.0, 0.05])) == GOALS          # mid-counter: all four
-    back = reachable_goals(np.array([0.70, 0.0, 0.05]))                      # at the back of the counter
+    assert reachable_goals(np.array([0.45, 0.0, 0.05])) == GOALS  # mid-counter: all four
+    back = reachable_goals(np.array([0.70, 0.0, 0.05]))  # at the back of the counter
     assert "behind" not in back and "in_front_of" in back
-    edge = reachable_goals(np.array([0.45, 0.52, 0.05]))                     # at the counter's left edge
+    edge = reachable_goals(np.array([0.45, 0.52, 0.05]))  # at the counter's left edge
     assert "left_of" not in edge and "right_of" in edge

@@ -1,4 +1,5 @@
 """Semantic placement toolkit: Paxton et al., CoRL 2021, in MuJoCo."""
+
 import os
 
 os.environ.setdefault("MUJOCO_GL", "egl")  # headless rendering; must precede `import mujoco`

@@ -25,7 +25,18 @@ GRIP_SQUEEZE = 0.02  # our choice: closing aims 2 cm past contact, so each finge
 
 # ---------------------------------------------------------------- scenes and predicates
 MIN_OBJECTS, MAX_OBJECTS = 3, 7  # paper: 3 to 7 objects
-PREDICATES = ("left_of", "right_of", "in_front_of", "behind", "above", "below", "near", "touching", "centered", "aligned")
+PREDICATES = (
+    "left_of",
+    "right_of",
+    "in_front_of",
+    "behind",
+    "above",
+    "below",
+    "near",
+    "touching",
+    "centered",
+    "aligned",
+)
 NEAR_DIST = 0.05  # paper: near is 5 cm
 BASE_CENTERED = 0.002  # paper: the rule baseline's centred is 2 mm ...
 BASE_TOUCH = 0.0025  # ... touching 2.5 mm ...

@@ -20,8 +20,11 @@ def _terminate(signum, frame):
 
 
 def parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog="python -m toolkit", description="Semantic placement toolkit (Paxton et al., "
-                                 "CoRL 2021) in MuJoCo: data, training, planning, evaluation, benchmarks, the demo.")
+    ap = argparse.ArgumentParser(
+        prog="python -m toolkit",
+        description="Semantic placement toolkit (Paxton et al., "
+        "CoRL 2021) in MuJoCo: data, training, planning, evaluation, benchmarks, the demo.",
+    )
     sub = ap.add_subparsers(dest="command", required=True, metavar="command")
     for module in COMMANDS:
         module.add_commands(sub)

@@ -3,8 +3,8 @@
 import json
 
 from .. import config as C
+from ..options import positive_int, writable_dir
 from ..world import dataset
-from .args import positive_int, writable_dir
 
 PAPER_PREVALENCE = dict(zip(C.PREDICATES[:9], (0.139, 0.140, 0.046, 0.050, 0.043, 0.043, 0.290, 0.127, 0.056)))
 
@@ -26,9 +26,15 @@ def add_commands(sub):
 
 def generate(a):
     writable_dir(a.out)
-    dataset.generate(a.out, a.scenes, a.seed, a.workers, noise=not a.no_noise,
-                     families=a.families.split(",") if a.families else None,
-                     shard_scenes=4 if C.QUICK else dataset.SHARD_SCENES)
+    dataset.generate(
+        a.out,
+        a.scenes,
+        a.seed,
+        a.workers,
+        noise=not a.no_noise,
+        families=a.families.split(",") if a.families else None,
+        shard_scenes=4 if C.QUICK else dataset.SHARD_SCENES,
+    )
     print(f"wrote {a.scenes} scenes to {a.out}")
 
 

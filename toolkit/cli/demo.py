@@ -14,12 +14,12 @@ import time
 import torch
 
 from ..models import load_models
+from ..options import port, writable_dir
 from ..planning import preset
 from ..robot import IK, execute_plan, plan_for_arm
 from ..viewer import Viewer, show_execution, show_plan, show_sensed
 from ..world import predicates as P
 from ..world.tasks import make_task
-from .args import port, writable_dir
 
 
 def add_commands(sub):
@@ -30,7 +30,9 @@ def add_commands(sub):
     d.add_argument("--seed", type=int, default=0, help="task seed (and plan seed)")
     d.add_argument("--port", type=port, default=7000, help="the live viewer's port (the next free one from here)")
     d.add_argument("--json", action="store_true", help="print {planned, grasped, placed} as JSON alone on stdout")
-    d.add_argument("--goal", default=None, help="comma-separated goal predicates (default: a random reachable direction)")
+    d.add_argument(
+        "--goal", default=None, help="comma-separated goal predicates (default: a random reachable direction)"
+    )
     d.add_argument("--checkpoints", default=None, help="the models' folder (default: the shipped checkpoints/)")
     d.set_defaults(fn=main)
 

@@ -8,13 +8,15 @@ from ..eval.setup import EvalSetup
 from ..eval.table1 import format_table1, table1
 from ..eval.table2 import ensure_test_data, format_table2, table2
 from ..eval.table3 import format_table3, table3
+from ..options import positive_int, writable_dir
 from ..planning import PRESETS
 from ..planning.parts import EXTRA_PRESETS, PRESET_HELP
 from ..world.objects import HELD_OUT
-from .args import positive_int, writable_dir
 
-NO_HIDE_HELP = ("score f on the scene as it was seen (Eq. 2's T as the paper writes it), not with the points the "
-                "placed query would hide from the camera left out (world/occlusion.py)")
+NO_HIDE_HELP = (
+    "score f on the scene as it was seen (Eq. 2's T as the paper writes it), not with the points the "
+    "placed query would hide from the camera left out (world/occlusion.py)"
+)
 
 
 def add_commands(sub):
@@ -23,21 +25,34 @@ def add_commands(sub):
     p.add_argument("--json", action="store_true", help="print the result as JSON (progress goes to stderr)")
     p.add_argument("--data", default="data/test", help="table2: held-out scenes; generated with seed 2 if missing")
     p.add_argument("--checkpoints", default=None, help="the models' folder (default: the shipped checkpoints/)")
-    p.add_argument("--discriminator", default=None,
-                   help="another discriminator file (path or name in --checkpoints), e.g. discriminator_edge.pt")
+    p.add_argument(
+        "--discriminator",
+        default=None,
+        help="another discriminator file (path or name in --checkpoints), e.g. discriminator_edge.pt",
+    )
     p.add_argument("--examples", type=positive_int, default=3000, help="table2: ordered pairs scored")
     p.add_argument("--scenes", type=positive_int, default=None, help="table1 / fig4: tasks (default 100)")
-    p.add_argument("--preset", default=None, help="table1: these presets (comma-separated) instead of the paper's"
-                   f" five; {PRESET_HELP}")
+    p.add_argument(
+        "--preset",
+        default=None,
+        help=f"table1: these presets (comma-separated) instead of the paper's five; {PRESET_HELP}",
+    )
     p.add_argument("--out", default="out/eval", help="where the JSON, the plot and the run log go")
     p.add_argument("--seed", type=int, default=0, help="evaluation seed")
-    p.add_argument("--support", action="store_true",
-                   help="table1 / fig4: plan with pick and place's support check (ours, planning/seen_scene.py)")
-    p.add_argument("--sets", type=positive_int, default=1,
-                   help="table3: this many trial sets (seeds seed, seed+1, ...), pooled")
+    p.add_argument(
+        "--support",
+        action="store_true",
+        help="table1 / fig4: plan with pick and place's support check (ours, planning/seen_scene.py)",
+    )
+    p.add_argument(
+        "--sets", type=positive_int, default=1, help="table3: this many trial sets (seeds seed, seed+1, ...), pooled"
+    )
     p.add_argument("--no-hide", action="store_true", help="table1 / fig4 / table3: " + NO_HIDE_HELP)
-    p.add_argument("--no-resume", action="store_true",
-                   help="table1 / fig4 / table3: start afresh instead of resuming from <out>/<what>.log.jsonl")
+    p.add_argument(
+        "--no-resume",
+        action="store_true",
+        help="table1 / fig4 / table3: start afresh instead of resuming from <out>/<what>.log.jsonl",
+    )
     p.set_defaults(fn=main)
 
 

@@ -9,13 +9,13 @@ import torch
 
 from ..eval.judge import judge
 from ..models import load_models
+from ..options import port, segment_id, writable_dir, writable_file
 from ..planning import Problem, find_placement, preset
 from ..planning.parts import PRESET_HELP
 from ..viewer import Viewer, show_plan
 from ..viewer.drawing import above_floor
 from ..world import scene_file
 from ..world.tasks import make_task
-from .args import port, segment_id, writable_dir, writable_file
 from .evaluate import NO_HIDE_HELP
 
 
@@ -28,14 +28,21 @@ def add_commands(sub):
     p.add_argument("--goal", default=None, help="comma-separated predicates, e.g. right_of or left_of,near")
     p.add_argument("--preset", default="full_lf100", help=f"the planner's parts: {PRESET_HELP}")
     p.add_argument("--checkpoints", default=None, help="the models' folder (default: the shipped checkpoints/)")
-    p.add_argument("--discriminator", default=None,
-                   help="another discriminator file (path or name in --checkpoints), e.g. discriminator_edge.pt")
+    p.add_argument(
+        "--discriminator",
+        default=None,
+        help="another discriminator file (path or name in --checkpoints), e.g. discriminator_edge.pt",
+    )
     p.add_argument("--out", default="out/plan", help="where plan.html goes")
     p.add_argument("--save", default=None, help="save the sensed scene to this .npz")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.add_argument("--no-hide", action="store_true", help=NO_HIDE_HELP)
-    p.add_argument("--execute", action="store_true", help="also move the object there in MuJoCo and judge (--seed only)")
-    p.add_argument("--step", action="store_true", help="show the plan live in meshcat on 127.0.0.1, Enter between steps")
+    p.add_argument(
+        "--execute", action="store_true", help="also move the object there in MuJoCo and judge (--seed only)"
+    )
+    p.add_argument(
+        "--step", action="store_true", help="show the plan live in meshcat on 127.0.0.1, Enter between steps"
+    )
     p.add_argument("--port", type=port, default=7000, help="the live viewer's port (the next free one from here)")
     p.set_defaults(fn=main)
 
@@ -72,17 +79,30 @@ def main(a):
     problem, task = _problem(a)
     check_problem(problem)
     if a.save:
-        scene_file.save(a.save, problem.points, problem.labels, problem.camera, problem.query, problem.anchor, problem.goal)
+        scene_file.save(
+            a.save, problem.points, problem.labels, problem.camera, problem.query, problem.anchor, problem.goal
+        )
     result = find_placement(problem, parts, seed=a.seed)
-    out = {"found": result.found, "reason": result.reason, "query": problem.query, "anchor": problem.anchor,
-           "goal": list(problem.goal), "preset": a.preset,
-           "delta": None if result.delta is None else [round(float(v), 4) for v in result.delta],
-           "realism": round(result.realism, 3), "goal_prob": round(result.goal_prob, 3)}
+    out = {
+        "found": result.found,
+        "reason": result.reason,
+        "query": problem.query,
+        "anchor": problem.anchor,
+        "goal": list(problem.goal),
+        "preset": a.preset,
+        "delta": None if result.delta is None else [round(float(v), 4) for v in result.delta],
+        "realism": round(result.realism, 3),
+        "goal_prob": round(result.goal_prob, 3),
+    }
     if a.execute and task is not None and result.found:
         judged = judge(task, result, rel, disc, hide=not a.no_hide)
         out.update({k: v for k, v in judged.items() if k in ("successful", "stable", "moved")})
-    with Viewer(live=a.step, port=a.port, step=a.step,
-                title=f"plan: {problem.goal} of {problem.query} relative to {problem.anchor}") as v:
+    with Viewer(
+        live=a.step,
+        port=a.port,
+        step=a.step,
+        title=f"plan: {problem.goal} of {problem.query} relative to {problem.anchor}",
+    ) as v:
         v.look_at()
         if task is not None:
             v.world(task.world)

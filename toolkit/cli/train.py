@@ -5,14 +5,17 @@ import sys
 
 from .. import config as C
 from ..models.train import TrainSettings, train, train_thresholds
+from ..options import positive_int, writable_dir
 from ..world import dataset
-from .args import positive_int, writable_dir
 
 
 def add_commands(sub):
     p = sub.add_parser("train", help="train a model: relation, discriminator, thresholds, all")
-    p.add_argument("model", choices=["relation", "discriminator", "thresholds", "all"],
-                   help="relation: e, e_Z, p_rho and pi; discriminator: f; thresholds: p_rho's decision thresholds")
+    p.add_argument(
+        "model",
+        choices=["relation", "discriminator", "thresholds", "all"],
+        help="relation: e, e_Z, p_rho and pi; discriminator: f; thresholds: p_rho's decision thresholds",
+    )
     p.add_argument("--data", default="data/train", help="training scenes (a `generate` folder)")
     p.add_argument("--test", default="data/test", help="held-out scenes for the metrics in the checkpoint")
     p.add_argument("--val", default="data/val", help="validation scenes for the thresholds (seed 3)")
@@ -20,17 +23,32 @@ def add_commands(sub):
     p.add_argument("--steps", type=positive_int, default=None, help="optimisation steps (default: the shipped runs')")
     p.add_argument("--seed", type=int, default=0, help="training seed")
     p.add_argument("--threads", type=positive_int, default=2, help="torch threads")
-    p.add_argument("--generate", type=positive_int, default=None, metavar="N",
-                   help="first generate N fresh training scenes (and N/12, at least 50, test and validation ones)")
+    p.add_argument(
+        "--generate",
+        type=positive_int,
+        default=None,
+        metavar="N",
+        help="first generate N fresh training scenes (and N/12, at least 50, test and validation ones)",
+    )
     p.add_argument("--no-resume", action="store_true", help="start afresh instead of going on from a stopped run")
-    p.add_argument("--edge-negatives", action="store_true",
-                   help="discriminator: move a share (EDGE_NEG_SHARE) of the negatives past their support's edge"
-                        " (ours; checkpoints/discriminator_edge.pt); without it, the paper's negatives only")
-    p.add_argument("--hide", action="store_true",
-                   help="discriminator: leave out of each example's region the scene points its object would hide"
-                        " from the camera, as the planner does (ours, world/occlusion.py)")
-    p.add_argument("--init", default=None, metavar="CKPT",
-                   help="start from this checkpoint's weights (same model) instead of random ones: a fine-tune")
+    p.add_argument(
+        "--edge-negatives",
+        action="store_true",
+        help="discriminator: move a share (EDGE_NEG_SHARE) of the negatives past their support's edge"
+        " (ours; checkpoints/discriminator_edge.pt); without it, the paper's negatives only",
+    )
+    p.add_argument(
+        "--hide",
+        action="store_true",
+        help="discriminator: leave out of each example's region the scene points its object would hide"
+        " from the camera, as the planner does (ours, world/occlusion.py)",
+    )
+    p.add_argument(
+        "--init",
+        default=None,
+        metavar="CKPT",
+        help="start from this checkpoint's weights (same model) instead of random ones: a fine-tune",
+    )
     p.set_defaults(fn=main)
 
 
@@ -38,12 +56,22 @@ def main(a):
     writable_dir(a.out)
     workers = os.cpu_count() or 1
     if a.generate:
-        for folder, n, seed in ((a.data, a.generate, 1), (a.test, max(50, a.generate // 12), 2),
-                                (a.val, max(50, a.generate // 12), 3)):
+        for folder, n, seed in (
+            (a.data, a.generate, 1),
+            (a.test, max(50, a.generate // 12), 2),
+            (a.val, max(50, a.generate // 12), 3),
+        ):
             dataset.generate(folder, n, seed=seed, workers=workers)
-    settings = TrainSettings(steps=a.steps or (5 if C.QUICK else None), seed=a.seed, threads=a.threads,
-                             resume=not a.no_resume, edge_negatives=a.edge_negatives, hide=a.hide, init=a.init)
-    for name in (["relation", "discriminator", "thresholds"] if a.model == "all" else [a.model]):
+    settings = TrainSettings(
+        steps=a.steps or (5 if C.QUICK else None),
+        seed=a.seed,
+        threads=a.threads,
+        resume=not a.no_resume,
+        edge_negatives=a.edge_negatives,
+        hide=a.hide,
+        init=a.init,
+    )
+    for name in ["relation", "discriminator", "thresholds"] if a.model == "all" else [a.model]:
         if name != "thresholds":
             train(name, a.data, a.out, a.test, settings)
             continue

@@ -20,6 +20,8 @@ def bench_datagen(scenes: int = 40) -> dict:
 
 def format_bench(what: str, res: dict) -> str:
     if what == "datagen":
-        return (f"datagen: {res['workers_1']:.2f} scenes/s with 1 worker, "
-                f"{res['workers_2']:.2f} scenes/s with 2 workers ({res['scenes']} scenes each)")
+        return (
+            f"datagen: {res['workers_1']:.2f} scenes/s with 1 worker, "
+            f"{res['workers_2']:.2f} scenes/s with 2 workers ({res['scenes']} scenes each)"
+        )
     return "\n".join(f"{k}: {v:.4g}" if isinstance(v, float) else f"{k}: {v}" for k, v in res.items())

@@ -21,5 +21,13 @@ def bench_plan(scenes: int = 20, hide: bool = True, checkpoints: str | None = No
         times.append(r.seconds)
         found += r.found
     s = full.settings
-    return {"median_s": float(np.median(times)), "p90_s": float(np.percentile(times, 90)), "scenes": scenes,
-            "found": found / scenes, "batch": s.batch, "iterations": s.iters, "threads": 2, "hide": hide}
+    return {
+        "median_s": float(np.median(times)),
+        "p90_s": float(np.percentile(times, 90)),
+        "scenes": scenes,
+        "found": found / scenes,
+        "batch": s.batch,
+        "iterations": s.iters,
+        "threads": 2,
+        "hide": hide,
+    }

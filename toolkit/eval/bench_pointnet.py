@@ -7,6 +7,7 @@ Two kinds of input: the headline uses the planner's own inputs (100 poses drawn 
 held-out kitchen scene, each with its contact region); "synthetic" uses random clouds (a 3 cm
 Gaussian query in a 0.8 m cube of scene points), which hold fewer points per ball.
 """
+
 import contextlib
 import time
 
@@ -22,7 +23,10 @@ BATCH = 100  # the planner's B (paper)
 @contextlib.contextmanager
 def naive_ops():
     fast = pointnet.farthest_point_sample, pointnet.group_and_pool
-    pointnet.farthest_point_sample, pointnet.group_and_pool = pointnet.naive_farthest_point_sample, pointnet.naive_group_and_pool
+    pointnet.farthest_point_sample, pointnet.group_and_pool = (
+        pointnet.naive_farthest_point_sample,
+        pointnet.naive_group_and_pool,
+    )
     try:
         yield
     finally:
@@ -63,7 +67,7 @@ def compare(model, q, r, rounds=7):
     spell of the machine hits both) and reported as the median round; and whether they score alike."""
     fast, naive = [], []
     with torch.no_grad():
-        model(q, r)                                                 # warm-up
+        model(q, r)  # warm-up
         fast_scores = model(q, r)
         with naive_ops():
             same = torch.allclose(model(q, r), fast_scores, atol=1e-5)
@@ -72,8 +76,14 @@ def compare(model, q, r, rounds=7):
         with naive_ops():
             naive.append(_rate(model, q, r, repeats=1))
     f, n = float(np.median(fast)), float(np.median(naive))
-    return {"poses_per_s": f, "naive_poses_per_s": n, "ratio": f / n, "rounds": rounds,
-            "ratio_range": [min(fast) / max(naive), max(fast) / min(naive)], "naive_gives_same_scores": bool(same)}
+    return {
+        "poses_per_s": f,
+        "naive_poses_per_s": n,
+        "ratio": f / n,
+        "rounds": rounds,
+        "ratio_range": [min(fast) / max(naive), max(fast) / min(naive)],
+        "naive_gives_same_scores": bool(same),
+    }
 
 
 def bench_pointnet(rounds: int = 7) -> dict:
@@ -88,7 +98,12 @@ def bench_pointnet(rounds: int = 7) -> dict:
     except (FileNotFoundError, ValueError):
         rel, model, weights = None, Discriminator().eval(), "random init (prior: uniform samples)"
     out = compare(model, *scene_inputs(BATCH, rel), rounds)
-    out.update(batch=BATCH, points_per_pose=C.OBJ_POINTS + C.SCENE_POINTS_MODEL, threads=2, weights=weights,
-               inputs="100 prior samples on eval scene 0 with their contact regions")
+    out.update(
+        batch=BATCH,
+        points_per_pose=C.OBJ_POINTS + C.SCENE_POINTS_MODEL,
+        threads=2,
+        weights=weights,
+        inputs="100 prior samples on eval scene 0 with their contact regions",
+    )
     out["synthetic"] = compare(model, *synthetic_inputs(BATCH), rounds)
     return out

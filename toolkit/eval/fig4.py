@@ -19,20 +19,26 @@ from .judge import judged, settle_plan, teleport_and_settle
 from .setup import EvalSetup
 from .stats import pearson_interval
 
+
 def _row(task, s, full, rel, disc, setup):
     """One scene's points: a random prior sample and the planned pose, each moved and settled."""
     problem = Problem.of(task)
     ctx = make_context(problem, seed=s)
     delta = full.sampler.sample(ctx, 1)  # one random prior sample
     _, f, _, _, _ = score(ctx, full, delta, task.obs.camera)
-    o = teleport_and_settle(task.world, task.query, task.anchor, task.goal, delta[0].numpy(),
-                            ctx.o_j.numpy(), ctx.query.mean(0).numpy())
+    o = teleport_and_settle(
+        task.world, task.query, task.anchor, task.goal, delta[0].numpy(), ctx.o_j.numpy(), ctx.query.mean(0).numpy()
+    )
     row = {"sample": [o.moved, float(f[0])], "planned": None, "stable": False, "goal_holds": False}
     res = find_placement(Problem.of(task, check_support=setup.support), full, seed=s)
     if res.found:
         o = settle_plan(task, res)
-        row.update(planned=[o.moved, res.realism], stable=bool(o.stable), goal_holds=bool(o.goal_holds),
-                   judged=float(judged(task, res.delta, rel, disc, setup.hide)[0][0]))  # ours: f from fresh draws
+        row.update(
+            planned=[o.moved, res.realism],
+            stable=bool(o.stable),
+            goal_holds=bool(o.goal_holds),
+            judged=float(judged(task, res.delta, rel, disc, setup.hide)[0][0]),
+        )  # ours: f from fresh draws
     return row
 
 
@@ -60,12 +66,31 @@ def fig4(setup: EvalSetup, scenes: int = 100) -> dict:
             found_both += row["stable"] and row["goal_holds"]
     S, Pl = np.array(samples), np.array(planned).reshape(-1, 2)
     with open(setup.path("fig4_points.json"), "w") as fh:  # every point, outliers included
-        json.dump({"columns": ["moved_m", "realism"], "samples": S.tolist(), "planned": Pl.tolist(),
-                   "planned_judged_realism": judged_f}, fh)
-    out = {"scenes": n, "support": setup.support, **correlations(S, Pl, np.array(judged_f)),
-           "stable_found": found_stable / n, "stable_and_predicates": found_both / n, "planned_n": len(planned),
-           "paper": {"r_samples": -0.147, "p_samples": 0.161, "r_planned": -0.278, "p_planned": 0.006,
-                     "stable_found": 0.95, "stable_and_predicates": 0.90}}
+        json.dump(
+            {
+                "columns": ["moved_m", "realism"],
+                "samples": S.tolist(),
+                "planned": Pl.tolist(),
+                "planned_judged_realism": judged_f,
+            },
+            fh,
+        )
+    out = {
+        "scenes": n,
+        "support": setup.support,
+        **correlations(S, Pl, np.array(judged_f)),
+        "stable_found": found_stable / n,
+        "stable_and_predicates": found_both / n,
+        "planned_n": len(planned),
+        "paper": {
+            "r_samples": -0.147,
+            "p_samples": 0.161,
+            "r_planned": -0.278,
+            "p_planned": 0.006,
+            "stable_found": 0.95,
+            "stable_and_predicates": 0.90,
+        },
+    }
     out["plot"] = plot_fig4(S[S[:, 0] < 0.5], Pl[Pl[:, 0] < 0.5], out, setup.path("fig4.png"))
     return out
 
@@ -88,14 +113,25 @@ def correlations(S, Pl, J) -> dict:
     rj, pj = _pearson(Pl[:, 0], J)
     # ours: Spearman's rank correlation too; Pearson's r on these is led by the few poses that moved
     # centimetres, among many that moved millimetres
-    ranks = {k: float(spearmanr(X[:, 0], X[:, 1])[0]) if len(X) > 2 and X[:, 1].std() > 0 else float("nan")
-             for k, X in (("samples", S), ("planned", Pl))}
-    return {"r_samples": float(rs), "p_samples": float(ps), "r_planned": float(rp), "p_planned": float(pp),
-            "spearman_samples": ranks["samples"], "spearman_planned": ranks["planned"], "fell": fell,
-            "r_planned_judged": float(rj), "p_planned_judged": float(pj),
-            # ours: 95% bootstrap intervals of each r over the scenes; on 100 scenes r is a noisy figure
-            "ci_samples": pearson_interval(S[:, 0], S[:, 1]), "ci_planned": pearson_interval(Pl[:, 0], Pl[:, 1]),
-            "ci_planned_judged": pearson_interval(Pl[:, 0], J)}
+    ranks = {
+        k: float(spearmanr(X[:, 0], X[:, 1])[0]) if len(X) > 2 and X[:, 1].std() > 0 else float("nan")
+        for k, X in (("samples", S), ("planned", Pl))
+    }
+    return {
+        "r_samples": float(rs),
+        "p_samples": float(ps),
+        "r_planned": float(rp),
+        "p_planned": float(pp),
+        "spearman_samples": ranks["samples"],
+        "spearman_planned": ranks["planned"],
+        "fell": fell,
+        "r_planned_judged": float(rj),
+        "p_planned_judged": float(pj),
+        # ours: 95% bootstrap intervals of each r over the scenes; on 100 scenes r is a noisy figure
+        "ci_samples": pearson_interval(S[:, 0], S[:, 1]),
+        "ci_planned": pearson_interval(Pl[:, 0], Pl[:, 1]),
+        "ci_planned_judged": pearson_interval(Pl[:, 0], J),
+    }
 
 
 def plot_fig4(S, Pl, out, png) -> str:
@@ -116,15 +152,20 @@ def plot_fig4(S, Pl, out, png) -> str:
 
 def format_fig4(out: dict) -> str:
     o, n = out, out["scenes"]
-    return "\n".join([
-        f"Figure 4 on {n} scenes: r_samples {o['r_samples']:.3f} (p {o['p_samples']:.3g}) [paper -0.147, p 0.161]; "
-        f"r_planned {o['r_planned']:.3f} (p {o['p_planned']:.3g}) [paper -0.278, p 0.006]",
-        "95% bootstrap intervals of r over the scenes: samples {:.3f} to {:.3f}, planned {:.3f} to {:.3f}".format(
-            *o["ci_samples"], *o["ci_planned"]),
-        f"r_planned with f judged on fresh draws (ours): {o['r_planned_judged']:.3f} (p {o['p_planned_judged']:.3g}; "
-        "95% interval {:.3f} to {:.3f})".format(*o["ci_planned_judged"]),
-        f"Spearman's rank correlation: samples {o['spearman_samples']:.3f}, planned {o['spearman_planned']:.3f}; "
-        f"{o['fell']} of {o['planned_n']} planned poses moved 0.5 m or more (left out, as the paper does)",
-        f"stable pose found in {100 * o['stable_found']:.0f}% [95], and predicates too in "
-        f"{100 * o['stable_and_predicates']:.0f}% [90]",
-        f"scatter plot: {o['plot']}"])
+    return "\n".join(
+        [
+            f"Figure 4 on {n} scenes: r_samples {o['r_samples']:.3f} (p {o['p_samples']:.3g}) [paper -0.147, p 0.161]; "
+            f"r_planned {o['r_planned']:.3f} (p {o['p_planned']:.3g}) [paper -0.278, p 0.006]",
+            "95% bootstrap intervals of r over the scenes: samples {:.3f} to {:.3f}, planned {:.3f} to {:.3f}".format(
+                *o["ci_samples"], *o["ci_planned"]
+            ),
+            f"r_planned with f judged on fresh draws (ours): {o['r_planned_judged']:.3f} "
+            f"(p {o['p_planned_judged']:.3g}; "
+            "95% interval {:.3f} to {:.3f})".format(*o["ci_planned_judged"]),
+            f"Spearman's rank correlation: samples {o['spearman_samples']:.3f}, planned {o['spearman_planned']:.3f}; "
+            f"{o['fell']} of {o['planned_n']} planned poses moved 0.5 m or more (left out, as the paper does)",
+            f"stable pose found in {100 * o['stable_found']:.0f}% [95], and predicates too in "
+            f"{100 * o['stable_and_predicates']:.0f}% [90]",
+            f"scatter plot: {o['plot']}",
+        ]
+    )

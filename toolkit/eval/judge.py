@@ -34,7 +34,7 @@ def teleport_and_settle(world, query, anchor, goal, delta, o_j, cloud_centroid, 
     b = world.body_ids[query - 1]
     pos, quat = body_pose_after(delta, d.xpos[b], d.xquat[b], cloud_centroid, o_j)
     a = world.object_qpos_adr(query)
-    d.qpos[a:a + 3], d.qpos[a + 3:a + 7] = pos, quat
+    d.qpos[a : a + 3], d.qpos[a + 3 : a + 7] = pos, quat
     d.qvel[:] = 0
     mujoco.mj_forward(m, d)
     start = d.xipos[b].copy()
@@ -50,8 +50,9 @@ def teleport_and_settle(world, query, anchor, goal, delta, o_j, cloud_centroid, 
 
 def settle_plan(task: Task, result: PlanResult) -> Settled:
     """The task's query teleported to the plan's delta and settled."""
-    return teleport_and_settle(task.world, task.query, task.anchor, task.goal, result.delta, result.o_j,
-                               result.query_centroid)
+    return teleport_and_settle(
+        task.world, task.query, task.anchor, task.goal, result.delta, result.o_j, result.query_centroid
+    )
 
 
 def judged(task: Task, delta, rel_model, disc, hide: bool = True):
@@ -67,12 +68,26 @@ def judge(task: Task, result: PlanResult, rel_model, disc, hide: bool = True) ->
     """The four columns of Table 1 for one plan, and ours: successful and stable, successful and
     realistic, how far it moved, its judged realism."""
     if not result.found:
-        return {"found_predicates": False, "found_realistic": False, "successful": False, "stable": False,
-                "successful_and_stable": False, "successful_and_realistic": False, "moved": None, "realism": None}
+        return {
+            "found_predicates": False,
+            "found_realistic": False,
+            "successful": False,
+            "stable": False,
+            "successful_and_stable": False,
+            "successful_and_realistic": False,
+            "moved": None,
+            "realism": None,
+        }
     f, gp = judged(task, result.delta, rel_model, disc, hide)
     out = settle_plan(task, result)
     realistic = bool(f[0] > C.EPS_F)
-    return {"found_predicates": bool(gp[0] > C.EPS_RHO), "found_realistic": realistic,
-            "successful": out.goal_holds, "stable": out.stable, "successful_and_stable": out.goal_holds and out.stable,
-            "successful_and_realistic": out.goal_holds and realistic, "moved": out.moved,
-            "realism": float(f[0])}
+    return {
+        "found_predicates": bool(gp[0] > C.EPS_RHO),
+        "found_realistic": realistic,
+        "successful": out.goal_holds,
+        "stable": out.stable,
+        "successful_and_stable": out.goal_holds and out.stable,
+        "successful_and_realistic": out.goal_holds and realistic,
+        "moved": out.moved,
+        "realism": float(f[0]),
+    }

@@ -7,6 +7,7 @@ toolkit's source files and the model files.  A log whose first line differs (oth
 changed code, retrained models) is set aside as <name>.old and the run starts afresh, so a
 resumed table never mixes rows from two setups.
 """
+
 import glob
 import hashlib
 import json
@@ -30,7 +31,7 @@ class RunLog:
 
     def __init__(self, path, settings, resume=True):
         self.path = path
-        head = json.loads(json.dumps({"settings": settings}))   # as it reads back (tuples as lists)
+        head = json.loads(json.dumps({"settings": settings}))  # as it reads back (tuples as lists)
         self.rows = {}
         if resume and os.path.exists(path):
             with open(path) as fh:
@@ -38,14 +39,14 @@ class RunLog:
             if lines and _parse(lines[0]) == head:
                 for line in lines[1:]:
                     item = _parse(line)
-                    if item is not None:             # a line cut short by the stop is dropped
+                    if item is not None:  # a line cut short by the stop is dropped
                         self.rows[item["key"]] = item["row"]
             else:
                 os.replace(path, path + ".old")
         elif os.path.exists(path):
             os.replace(path, path + ".old")
         os.makedirs(os.path.dirname(path) or ".", exist_ok=True)
-        with open(path, "w") as fh:                  # the rows kept, without a line cut short
+        with open(path, "w") as fh:  # the rows kept, without a line cut short
             fh.write(json.dumps(head) + "\n")
             for k, r in self.rows.items():
                 fh.write(json.dumps({"key": k, "row": r}) + "\n")
@@ -58,7 +59,7 @@ class RunLog:
         return self.rows[str(key)]
 
     def add(self, key, row):
-        key, row = str(key), json.loads(json.dumps(row, default=_plain))   # as it reads back on a resume
+        key, row = str(key), json.loads(json.dumps(row, default=_plain))  # as it reads back on a resume
         self.rows[key] = row
         with open(self.path, "a") as fh:
             fh.write(json.dumps({"key": key, "row": row}) + "\n")
@@ -86,8 +87,11 @@ def open_log(out, what, settings, model_files, resume=True):
     resume is False or the settings, the toolkit's code or the model files have changed."""
     import sys
 
-    log = RunLog(os.path.join(out, f"{what}.log.jsonl"), {"what": what, **settings, "fingerprint": fingerprint(model_files)},
-                 resume=resume)
+    log = RunLog(
+        os.path.join(out, f"{what}.log.jsonl"),
+        {"what": what, **settings, "fingerprint": fingerprint(model_files)},
+        resume=resume,
+    )
     if log.resumed:
         print(f"resuming: {log.resumed} rows already in {log.path} (--no-resume to start afresh)", file=sys.stderr)
     return log

@@ -14,6 +14,6 @@ def pearson_interval(x, y, level=0.95, draws=2000, seed=0):
     X, Y = x[idx], y[idx]
     X, Y = X - X.mean(1, keepdims=True), Y - Y.mean(1, keepdims=True)
     den = np.sqrt((X * X).sum(1) * (Y * Y).sum(1))
-    r = (X * Y).sum(1)[den > 0] / den[den > 0]               # a resample with no spread has no r
+    r = (X * Y).sum(1)[den > 0] / den[den > 0]  # a resample with no spread has no r
     lo, hi = np.percentile(r, [50 - 50 * level, 50 + 50 * level])
     return float(lo), float(hi)

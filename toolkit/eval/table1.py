@@ -21,8 +21,13 @@ from ..world.tasks import make_task
 from .judge import judge
 from .setup import EvalSetup
 
-PAPER_T1 = {"full_lf100": (93, 87, 84, 71), "full_lf1": (94, 81, 78, 67), "no_discriminator": (100, 3, 3, 25),
-            "mean_only": (96, 27, 27, 39), "mdn_prior": (99, 6, 6, 42)}
+PAPER_T1 = {
+    "full_lf100": (93, 87, 84, 71),
+    "full_lf1": (94, 81, 78, 67),
+    "no_discriminator": (100, 3, 3, 25),
+    "mean_only": (96, 27, 27, 39),
+    "mdn_prior": (99, 6, 6, 42),
+}
 KEYS = ("found_predicates", "found_realistic", "successful", "stable")  # the paper's four columns
 EXTRA = ("successful_and_stable", "successful_and_realistic")  # ours
 
@@ -48,10 +53,13 @@ def table1(setup: EvalSetup, scenes: int = 100, presets: tuple = PRESETS) -> dic
             row = dict(log[key])
             times[p].append(row.pop("seconds"))
             rows[p].append(row)
-    out = {"scenes": scenes, "support": setup.support,
-           "variants": {p: {k: float(np.mean([r[k] for r in rows[p]])) for k in KEYS + EXTRA} for p in presets},
-           "plan_seconds_median": {p: float(np.median(times[p])) for p in presets},
-           "paper": {p: dict(zip(KEYS, [v / 100 for v in PAPER_T1[p]])) for p in presets if p in PAPER_T1}}
+    out = {
+        "scenes": scenes,
+        "support": setup.support,
+        "variants": {p: {k: float(np.mean([r[k] for r in rows[p]])) for k in KEYS + EXTRA} for p in presets},
+        "plan_seconds_median": {p: float(np.median(times[p])) for p in presets},
+        "paper": {p: dict(zip(KEYS, [v / 100 for v in PAPER_T1[p]])) for p in presets if p in PAPER_T1},
+    }
     out["plot"] = plot_table1(out, setup.path("table1.png"))
     with open(setup.path("table1.json"), "w") as fh:
         json.dump({**out, "rows": rows}, fh, indent=1)
@@ -60,12 +68,17 @@ def table1(setup: EvalSetup, scenes: int = 100, presets: tuple = PRESETS) -> dic
 
 def format_table1(out: dict) -> str:
     names = list(out["variants"])
-    lines = [f"Table 1 on {out['scenes']} scenes (ours [paper], % of scenes)",
-             f"{'variant':18s}" + "".join(f"{k:>26s}" for k in KEYS + EXTRA)]
+    lines = [
+        f"Table 1 on {out['scenes']} scenes (ours [paper], % of scenes)",
+        f"{'variant':18s}" + "".join(f"{k:>26s}" for k in KEYS + EXTRA),
+    ]
     for p in names:
         ref = [f"{v:>3d}" for v in PAPER_T1[p]] if p in PAPER_T1 else ["  -"] * 4
-        lines.append(f"{p:18s}" + "".join(f"{100 * out['variants'][p][k]:>19.0f} [{ref[i]}]" for i, k in enumerate(KEYS))
-                     + "".join(f"{100 * out['variants'][p][k]:>26.0f}" for k in EXTRA))
+        lines.append(
+            f"{p:18s}"
+            + "".join(f"{100 * out['variants'][p][k]:>19.0f} [{ref[i]}]" for i, k in enumerate(KEYS))
+            + "".join(f"{100 * out['variants'][p][k]:>26.0f}" for k in EXTRA)
+        )
     if any(p not in PAPER_T1 for p in names):
         lines.append("(rows without paper figures are ours, e.g. uniform: a uniform sampler in place of the prior)")
     lines.append(f"bar chart: {out['plot']}")

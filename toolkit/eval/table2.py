@@ -15,9 +15,11 @@ from ..models.metrics import discriminator_auc, relation_scores
 from ..models.thresholds import load as load_thresholds
 from ..world import dataset
 
-PAPER_T2 = {"learned": dict(zip(C.PREDICATES[:9], (0.92, 0.93, 0.74, 0.65, 0.90, 0.92, 0.88, 0.90, 0.70))),
-            "baseline": dict(zip(C.PREDICATES[:9], (0.95, 0.95, 0.67, 0.87, 0.91, 0.94, 0.90, 0.31, 0.01))),
-            "all_correct": {"learned": 0.694, "baseline": 0.585}}
+PAPER_T2 = {
+    "learned": dict(zip(C.PREDICATES[:9], (0.92, 0.93, 0.74, 0.65, 0.90, 0.92, 0.88, 0.90, 0.70))),
+    "baseline": dict(zip(C.PREDICATES[:9], (0.95, 0.95, 0.67, 0.87, 0.91, 0.94, 0.90, 0.31, 0.01))),
+    "all_correct": {"learned": 0.694, "baseline": 0.585},
+}
 
 
 def ensure_test_data(path: str, scenes: int = 200, workers: int | None = None) -> str:
@@ -28,8 +30,9 @@ def ensure_test_data(path: str, scenes: int = 200, workers: int | None = None) -
     return path
 
 
-def table2(data: str, checkpoints: str | None = None, discriminator: str | None = None, examples: int = 3000,
-           seed: int = 0) -> dict:
+def table2(
+    data: str, checkpoints: str | None = None, discriminator: str | None = None, examples: int = 3000, seed: int = 0
+) -> dict:
     """Table 2 on the held-out scenes in `data`: F1 of p_rho (at 0.5 and at the tuned thresholds)
     and of the rule baseline, and the discriminator's AUC with and without hiding."""
     if examples < 1:
@@ -59,18 +62,26 @@ def format_table2(out: dict) -> str:
     for row in ("true", "false"):
         lines.append(f"%{row:9s}" + "".join(f"{100 * out[row][p]:>9.1f}%" for p in C.PREDICATES))
     ac = out["all_correct"]
-    lines.append(f"all predicates correct: learned {100 * ac['learned']:.1f}% [69.4], baseline {100 * ac['baseline']:.1f}% [58.5]"
-          f" (learned incl. aligned {100 * ac['learned_with_aligned']:.1f}%)")
+    lines.append(
+        f"all predicates correct: learned {100 * ac['learned']:.1f}% [69.4], "
+        f"baseline {100 * ac['baseline']:.1f}% [58.5] (learned incl. aligned {100 * ac['learned_with_aligned']:.1f}%)"
+    )
     if "thresholds" in out:
-        lines.append(f"learned_tuned: p_rho at the thresholds tuned on validation scenes ({', '.join(f'{p} {t:.2f}' for p, t in out['thresholds'].items())});"
-              f" all correct {100 * ac['learned_tuned']:.1f}%")
+        lines.append(
+            "learned_tuned: p_rho at the thresholds tuned on validation scenes ("
+            + ", ".join(f"{p} {t:.2f}" for p, t in out["thresholds"].items())
+            + f"); all correct {100 * ac['learned_tuned']:.1f}%"
+        )
     d = out["discriminator"]
     lines.append(f"discriminator ROC AUC {d['auc']:.3f} on {d['examples']} real vs 2-15 cm shifted placements")
-    lines.append(f"  and (ours) {d['auc_edge']:.3f} against {d['edge_examples']} placements moved just past their support's edge"
-          f" ({100 * d['edge_rejected']:.0f}% of them at f <= {C.EPS_F})")
+    lines.append(
+        f"  and (ours) {d['auc_edge']:.3f} against {d['edge_examples']} placements moved just past their support's edge"
+        f" ({100 * d['edge_rejected']:.0f}% of them at f <= {C.EPS_F})"
+    )
     d = out["discriminator_hidden"]
-    lines.append(f"  with the points each placement would hide left out, as the planner shows f (ours): AUC {d['auc']:.3f},"
-          f" {d['auc_edge']:.3f} against the edge placements ({100 * d['edge_rejected']:.0f}% rejected)")
-
+    lines.append(
+        f"  with the points each placement would hide left out, as the planner shows f (ours): AUC {d['auc']:.3f},"
+        f" {d['auc_edge']:.3f} against the edge placements ({100 * d['edge_rejected']:.0f}% rejected)"
+    )
 
     return "\n".join(lines)

@@ -15,8 +15,10 @@ from ..world.objects import HELD_OUT
 from ..world.tasks import make_task
 from .setup import EvalSetup
 
-PAPER_T3 = {"table": {"plan": 0.95, "grasp": 0.75, "placement": 1.00},
-            "table_with_box": {"plan": 0.75, "grasp": 0.56, "placement": 0.60}}
+PAPER_T3 = {
+    "table": {"plan": 0.95, "grasp": 0.75, "placement": 1.00},
+    "table_with_box": {"plan": 0.75, "grasp": 0.56, "placement": 0.60},
+}
 
 
 def _metres(x):
@@ -27,9 +29,14 @@ def _metres(x):
 
 def _rates(rows):
     grasped = [r for r in rows if r[2]]
-    return {"plan": float(np.mean([r[1] for r in rows])), "grasp": float(np.mean([r[2] for r in rows])),
-            "placement": float(np.mean([r[3] for r in grasped])) if grasped else float("nan"), "trials": len(rows),
-            "grasped": len(grasped), "placed": int(sum(r[3] for r in rows))}
+    return {
+        "plan": float(np.mean([r[1] for r in rows])),
+        "grasp": float(np.mean([r[2] for r in rows])),
+        "placement": float(np.mean([r[3] for r in grasped])) if grasped else float("nan"),
+        "trials": len(rows),
+        "grasped": len(grasped),
+        "placed": int(sum(r[3] for r in rows)),
+    }
 
 
 def _trial(seed, box, name, set_seed, preset, ik):
@@ -40,10 +47,17 @@ def _trial(seed, box, name, set_seed, preset, ik):
         return (name, False, False, False, str(e), set_seed, seed, {})
     o = run(task, preset, ik, seed=seed)
     ex = o.execution
-    detail = {} if ex is None or ex.rank < 0 else {     # the placement executed, for tracing failures
-        "rank": ex.rank, "turn_deg": round(float(np.degrees(ex.turn)), 1),
-        "clearance_m": _metres(ex.clearance), "slack_m": _metres(ex.slack),
-        "moved_m": _metres(ex.moved)}
+    detail = (
+        {}
+        if ex is None or ex.rank < 0
+        else {  # the placement executed, for tracing failures
+            "rank": ex.rank,
+            "turn_deg": round(float(np.degrees(ex.turn)), 1),
+            "clearance_m": _metres(ex.clearance),
+            "slack_m": _metres(ex.slack),
+            "moved_m": _metres(ex.moved),
+        }
+    )
     return (name, bool(o.planned), bool(o.grasped), bool(o.placed), o.reason, set_seed, seed, detail)
 
 
@@ -80,8 +94,9 @@ def _summarise(out, setting, rows, seeds, objects):
     for set_seed in seeds:
         out["per_seed"].setdefault(str(set_seed), {})[setting] = _rates([r for r in rows if r[5] == set_seed])
     out["per_object"][setting] = {n: [list(r[1:4]) for r in rows if r[0] == n] for n in objects}
-    out["runs"][setting] = [dict(zip(("object", "planned", "grasped", "placed", "reason", "set", "seed", "placement"), r))
-                            for r in rows]  # every trial, with the task seed to rerun it
+    out["runs"][setting] = [
+        dict(zip(("object", "planned", "grasped", "placed", "reason", "set", "seed", "placement"), r)) for r in rows
+    ]  # every trial, with the task seed to rerun it
     reasons = {}
     for r in rows:
         if not r[3]:
@@ -93,13 +108,20 @@ def format_table3(out: dict) -> str:
     lines = ["Table 3 in simulation (ours [paper]); placement is conditioned on a successful grasp"]
     if len(out["seeds"]) > 1:
         for set_seed, per in out["per_seed"].items():
-            lines.append(f"  seed {set_seed}: " + ";  ".join(f"{k} {100 * v['plan']:.1f} / {100 * v['grasp']:.1f} / "
-                                                            f"{100 * v['placement']:.1f}" for k, v in per.items()))
+            lines.append(
+                f"  seed {set_seed}: "
+                + ";  ".join(
+                    f"{k} {100 * v['plan']:.1f} / {100 * v['grasp']:.1f} / {100 * v['placement']:.1f}"
+                    for k, v in per.items()
+                )
+            )
         lines.append(f"  pooled over seeds {out['seeds'][0]}-{out['seeds'][-1]}:")
     for setting, v in out["settings"].items():
         ref = PAPER_T3[setting]
-        lines.append(f"  {setting:15s} plan {100 * v['plan']:5.1f}% [{100 * ref['plan']:.0f}]  grasp {100 * v['grasp']:5.1f}% "
-                     f"[{100 * ref['grasp']:.0f}]  placement {100 * v['placement']:5.1f}% [{100 * ref['placement']:.0f}]"
-                     f"  ({v['trials']} trials)")
+        lines.append(
+            f"  {setting:15s} plan {100 * v['plan']:5.1f}% [{100 * ref['plan']:.0f}]  grasp {100 * v['grasp']:5.1f}% "
+            f"[{100 * ref['grasp']:.0f}]  placement {100 * v['placement']:5.1f}% [{100 * ref['placement']:.0f}]"
+            f"  ({v['trials']} trials)"
+        )
         lines.append(f"    failures: {out['failures'][setting]}")
     return "\n".join(lines)

@@ -1,4 +1,5 @@
 """Training and evaluation examples built from dataset scenes (world-frame clouds -> model frames)."""
+
 from dataclasses import dataclass
 
 import numpy as np
@@ -13,24 +14,26 @@ from ..world.sensing import Camera
 from ..world.transform import rotz
 from .networks import contact_region, local_region, resample
 
-EDGE_PAST = (0.005, 0.04)   # our choice: an edge negative (train --edge-negatives) has its centre 0.5-4 cm past the edge (of the counter, the drawer, the large box's top)
-EDGE_MAX = 0.4              # ... where an edge lies within 40 cm (32 directions tried; else a paper negative)
-EDGE_LEVEL = 0.02           # ... an object stands on a support when its bottom is within 2 cm of its height
-MOVED_RADIUS = 0.35     # our choice: a moved pair (moved_batch) has delta's horizontal distance from the anchor's centroid, uniform in 0-35 cm
-MOVED_DZ = 0.015        # ... its height: bottoms on the same level, give or take N(0, 1.5 cm)
+# our choice: an edge negative (train --edge-negatives) has its centre 0.5-4 cm past the edge of its
+# support (the counter, the drawer, the large box's top) ...
+EDGE_PAST = (0.005, 0.04)
+EDGE_MAX = 0.4  # ... where an edge lies within 40 cm (32 directions tried; else a paper negative)
+EDGE_LEVEL = 0.02  # ... an object stands on a support when its bottom is within 2 cm of its height
+MOVED_RADIUS = 0.35  # our choice: a moved pair (moved_batch) lies 0-35 cm (uniform, horizontally) from the anchor ...
+MOVED_DZ = 0.015  # ... its bottom on the anchor's level, give or take N(0, 1.5 cm)
 
 
 @dataclass
 class Scene:
-    points: torch.Tensor     # (S, 3) scene cloud
-    labels: torch.Tensor     # (S,)
-    objects: dict            # id -> (M, 3) object cloud
-    pairs: np.ndarray        # (P, 2)
-    predicates: np.ndarray   # (P, 10) bool
-    hulls: dict = None       # id -> (H, 3) convex hull vertices of the exact mesh
+    points: torch.Tensor  # (S, 3) scene cloud
+    labels: torch.Tensor  # (S,)
+    objects: dict  # id -> (M, 3) object cloud
+    pairs: np.ndarray  # (P, 2)
+    predicates: np.ndarray  # (P, 10) bool
+    hulls: dict = None  # id -> (H, 3) convex hull vertices of the exact mesh
     drawer_open: bool = False
     big_box: bool = False
-    camera: object = None    # sensing.Camera the scene was seen from (for occlusion.hidden_by)
+    camera: object = None  # sensing.Camera the scene was seen from (for occlusion.hidden_by)
 
 
 def to_scene(rec):
@@ -39,15 +42,25 @@ def to_scene(rec):
         x = rec["obj_points"][rec["obj_labels"] == k]
         if len(x) >= C.MIN_VISIBLE_POINTS:
             objs[int(k)] = torch.from_numpy(np.ascontiguousarray(x, np.float32))
-    keep = np.random.default_rng(0).permutation(len(rec["points"]))[:C.SCENE_KEEP]   # fewer points: faster regions
+    keep = np.random.default_rng(0).permutation(len(rec["points"]))[: C.SCENE_KEEP]  # fewer points: faster regions
     hulls = None
     if "hull_points" in rec:
-        hulls = {int(k): torch.from_numpy(np.ascontiguousarray(rec["hull_points"][rec["hull_labels"] == k], np.float32))
-                 for k in np.unique(rec["hull_labels"])}
+        hulls = {
+            int(k): torch.from_numpy(np.ascontiguousarray(rec["hull_points"][rec["hull_labels"] == k], np.float32))
+            for k in np.unique(rec["hull_labels"])
+        }
     camera = Camera(rec["cam_K"], rec["cam_pos"], rec["cam_R"], C.IMAGE_W, C.IMAGE_H) if "cam_K" in rec else None
-    return Scene(torch.from_numpy(rec["points"][keep]), torch.from_numpy(rec["labels"][keep].astype(np.int64)), objs,
-                 rec["pairs"].astype(int), rec["predicates"].astype(bool), hulls,
-                 bool(rec.get("drawer_open", False)), bool(rec.get("big_box", False)), camera)
+    return Scene(
+        torch.from_numpy(rec["points"][keep]),
+        torch.from_numpy(rec["labels"][keep].astype(np.int64)),
+        objs,
+        rec["pairs"].astype(int),
+        rec["predicates"].astype(bool),
+        hulls,
+        bool(rec.get("drawer_open", False)),
+        bool(rec.get("big_box", False)),
+        camera,
+    )
 
 
 def relation_batch(scenes, index, gen):
@@ -74,7 +87,7 @@ def relation_batch(scenes, index, gen):
 
 
 MOVED_MASK = torch.ones(len(P.PREDICATES))
-MOVED_MASK[[P.INDEX["near"], P.INDEX["touching"]]] = 0     # these need surface distances, not boxes
+MOVED_MASK[[P.INDEX["near"], P.INDEX["touching"]]] = 0  # these need surface distances, not boxes
 
 
 def moved_truth(vi, vj, oi, R, t):
@@ -97,9 +110,9 @@ def moved_batch(scenes, index, gen):
         i, j = sc.pairs[r]
         ci, cj, vi, vj = sc.objects[i], sc.objects[j], sc.hulls[i], sc.hulls[j]
         oi, oj = ci.mean(0), cj.mean(0)
-        u = torch.rand(4, generator=gen)         # (u[3] is unused; drawn so the shipped model reproduces)
+        u = torch.rand(4, generator=gen)  # (u[3] is unused; drawn so the shipped model reproduces)
         ang, rad, yaw = u[0] * 2 * np.pi, u[1] * MOVED_RADIUS, (u[2] * 2 - 1) * np.pi
-        level = (oi[2] - vi[:, 2].min()) - (oj[2] - vj[:, 2].min())      # the two bottoms at one height
+        level = (oi[2] - vi[:, 2].min()) - (oj[2] - vj[:, 2].min())  # the two bottoms at one height
         dz = level + MOVED_DZ * torch.randn(1, generator=gen)[0]
         R = rotz(yaw[None])[0]
         t = oj + torch.stack([rad * torch.cos(ang), rad * torch.sin(ang), dz])
@@ -179,7 +192,7 @@ def edge_shift(sc, k, gen):
         t, axis = _exit(c, u, rect)
         if box and rect[4] == C.COUNTER_TOP_Z:
             t, axis = min((t, axis), _entry(c, u, box))
-        lo, hi = EDGE_PAST                            # past the edge, at right angles to it
+        lo, hi = EDGE_PAST  # past the edge, at right angles to it
         d = t + (lo + (hi - lo) * float(torch.rand(1, generator=gen))) / abs(u[axis])
         p = (c[0] + d * u[0], c[1] + d * u[1])
         if d <= EDGE_MAX and max(_outside(p, rect), -_outside(p, box) if box else -1.0) >= lo - 1e-6:
@@ -221,14 +234,23 @@ def load_scenes(folder):
 
 
 def pair_index(scenes):
-    return [(s, r) for s, sc in enumerate(scenes) for r, (i, j) in enumerate(sc.pairs)
-            if i in sc.objects and j in sc.objects]
+    return [
+        (s, r)
+        for s, sc in enumerate(scenes)
+        for r, (i, j) in enumerate(sc.pairs)
+        if i in sc.objects and j in sc.objects
+    ]
 
 
 def pair_distance(scenes, index):
     """Centroid distance (m) of each indexed pair's two object clouds."""
-    return np.array([float((scenes[s].objects[i].mean(0) - scenes[s].objects[j].mean(0)).norm())
-                     for s, r in index for i, j in [scenes[s].pairs[r]]])
+    return np.array(
+        [
+            float((scenes[s].objects[i].mean(0) - scenes[s].objects[j].mean(0)).norm())
+            for s, r in index
+            for i, j in [scenes[s].pairs[r]]
+        ]
+    )
 
 
 def object_index(scenes):

@@ -3,6 +3,7 @@
 The shipped models live in the repository's checkpoints/ folder; `load_models` finds them from
 any working folder, or in $TOOLKIT_CHECKPOINTS when that is set.
 """
+
 import os
 import pickle
 import zipfile
@@ -18,8 +19,15 @@ SHIPPED = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.a
 def save(path, model, meta):
     os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
     tmp = path + ".tmp"
-    torch.save({"format": FORMAT, "version": __version__, "meta": meta,
-                "state_dict": {k: v.detach().cpu() for k, v in model.state_dict().items()}}, tmp)
+    torch.save(
+        {
+            "format": FORMAT,
+            "version": __version__,
+            "meta": meta,
+            "state_dict": {k: v.detach().cpu() for k, v in model.state_dict().items()},
+        },
+        tmp,
+    )
     os.replace(tmp, path)
 
 
@@ -34,7 +42,9 @@ def read(path):
     if not isinstance(ck, dict) or "state_dict" not in ck:
         raise ValueError(f"checkpoint {path!r} is not a toolkit checkpoint")
     if ck.get("format") != FORMAT:
-        raise ValueError(f"checkpoint {path!r} has format {ck.get('format')}, this toolkit reads format {FORMAT}; retrain it")
+        raise ValueError(
+            f"checkpoint {path!r} has format {ck.get('format')}, this toolkit reads format {FORMAT}; retrain it"
+        )
     return ck
 
 

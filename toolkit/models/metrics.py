@@ -19,11 +19,11 @@ def roc_auc(scores, positive):
     ranks = np.empty(len(scores))
     s = scores[order]
     i = 0
-    while i < len(s):                      # average ranks over ties
+    while i < len(s):  # average ranks over ties
         j = i
         while j + 1 < len(s) and s[j + 1] == s[i]:
             j += 1
-        ranks[order[i:j + 1]] = (i + j) / 2 + 1
+        ranks[order[i : j + 1]] = (i + j) / 2 + 1
         i = j + 1
     npos, nneg = positive.sum(), (~positive).sum()
     if npos == 0 or nneg == 0:
@@ -45,7 +45,7 @@ def probabilities(model, scenes, n_examples=3000, seed=0):
     gen = torch.Generator().manual_seed(seed)
     prob, truth = [], []
     for s0 in range(0, len(index), 128):
-        xi, xj, *_, rho, _ = X.relation_batch(scenes, index[s0:s0 + 128], gen)
+        xi, xj, *_, rho, _ = X.relation_batch(scenes, index[s0 : s0 + 128], gen)
         prob.append(torch.sigmoid(model.relations(xi, xj)).numpy())
         truth.append(rho.numpy() > 0.5)
     return np.concatenate(prob), np.concatenate(truth)
@@ -72,7 +72,7 @@ def relation_scores(model, scenes, n_examples=3000, seed=0, tuned=None):
             out["f1"][who][p] = f1(pr[:, k], truth[:, k]) if (who != "baseline" or p != "aligned") else None
         out["true"][p] = float(truth[:, k].mean())
         out["false"][p] = 1 - out["true"][p]
-    nine = slice(0, 9)   # the baseline has no rule for "aligned": all-correct counts the paper's nine
+    nine = slice(0, 9)  # the baseline has no rule for "aligned": all-correct counts the paper's nine
     out["all_correct"] = {who: float((pr[:, nine] == truth[:, nine]).all(1).mean()) for who, pr in preds.items()}
     out["all_correct"]["learned_with_aligned"] = float((preds["learned"] == truth).all(1).mean())
     if tuned is not None:
@@ -95,8 +95,9 @@ def discriminator_auc(model, scenes, n=1000, seed=0, hide=False, eps_f=C.EPS_F):
         out = []
         for s0 in range(0, n, 100):
             sl = slice(s0, s0 + 100)
-            q, reg = X.discriminator_batch(scenes, [idx[i] for i in pick[sl]], gen, negative[sl],
-                                           None if edge is None else edge[sl], hide)
+            q, reg = X.discriminator_batch(
+                scenes, [idx[i] for i in pick[sl]], gen, negative[sl], None if edge is None else edge[sl], hide
+            )
             out.append(torch.sigmoid(model(q, reg)).numpy())
         return np.concatenate(out)
 
@@ -105,10 +106,14 @@ def discriminator_auc(model, scenes, n=1000, seed=0, hide=False, eps_f=C.EPS_F):
     has_edge = np.array([X.support_under(scenes[s], k) is not None for s, k in (idx[i] for i in pick)])
     edge_scores = scores_of(torch.ones(n, dtype=torch.bool), torch.ones(n, dtype=torch.bool))[has_edge]
     both = np.r_[real, edge_scores]
-    return {"auc": roc_auc(scores, ~neg.numpy()), "examples": n,
-            "accuracy": float(((scores > eps_f) == ~neg.numpy()).mean()),
-            "auc_edge": roc_auc(both, np.r_[np.ones(len(real), bool), np.zeros(len(edge_scores), bool)]),
-            "edge_examples": int(len(edge_scores)), "edge_rejected": float((edge_scores <= eps_f).mean())}
+    return {
+        "auc": roc_auc(scores, ~neg.numpy()),
+        "examples": n,
+        "accuracy": float(((scores > eps_f) == ~neg.numpy()).mean()),
+        "auc_edge": roc_auc(both, np.r_[np.ones(len(real), bool), np.zeros(len(edge_scores), bool)]),
+        "edge_examples": int(len(edge_scores)),
+        "edge_rejected": float((edge_scores <= eps_f).mean()),
+    }
 
 
 def model_metrics(name, model, test_dir, hide=False):
@@ -117,5 +122,3 @@ def model_metrics(name, model, test_dir, hide=False):
         r = relation_scores(model, scenes)
         return {"examples": r["examples"], "f1": r["f1"]["learned"], "all_correct": r["all_correct"]["learned"]}
     return {**discriminator_auc(model, scenes, hide=hide), "hide": hide}
-
-

@@ -9,6 +9,7 @@
 Clouds go in as torch float tensors (B, N, 3) already expressed in the frames
 below; `prepare_*` functions build those inputs from world-frame clouds.
 """
+
 import math
 
 import torch
@@ -18,9 +19,9 @@ from torch.nn import functional as F
 from .. import config as C
 from .pointnet import PointNet2, mlp
 
-EMBED = 128                 # our choice: embedding size of e(x)
-GAP_CAP = 4.0               # our choice: p_rho's gap input (in units of NEAR_DIST) is capped at 4 (20 cm)
-MDN_K = 6                   # our choice: number of mixture components
+EMBED = 128  # our choice: embedding size of e(x)
+GAP_CAP = 4.0  # our choice: p_rho's gap input (in units of NEAR_DIST) is capped at 4 (20 cm)
+MDN_K = 6  # our choice: number of mixture components
 
 
 def head(sizes):
@@ -39,8 +40,8 @@ def local_region(scene, centers, n, gen=None, hidden=None):
     """(S, 3) scene points, (B, 3) centres -> (B, n, 3) random points within SCENE_RADIUS of each centre,
     expressed relative to the centre (points outside the ball are replaced by the centre itself).
     hidden: (B, S) bool, points left out for that centre (occlusion.hidden_by)."""
-    d2 = torch.cdist(centers.unsqueeze(0), scene.unsqueeze(0))[0].pow_(2)          # (B, S)
-    inside = d2 <= C.SCENE_RADIUS ** 2
+    d2 = torch.cdist(centers.unsqueeze(0), scene.unsqueeze(0))[0].pow_(2)  # (B, S)
+    inside = d2 <= C.SCENE_RADIUS**2
     if hidden is not None:
         inside &= ~hidden
     key = torch.rand(d2.shape, generator=gen) + (~inside) * 2.0
@@ -58,7 +59,7 @@ def contact_region(scene, centers, n=C.SCENE_POINTS_MODEL, gen=None, hidden=None
     candidate centroid (where contact happens), half random within SCENE_RADIUS; relative to the centre.
     hidden: (B, S) bool, points left out for that centre (occlusion.hidden_by)."""
     near = n // 2
-    d2 = torch.cdist(centers.unsqueeze(0), scene.unsqueeze(0))[0].pow_(2)          # (B, S)
+    d2 = torch.cdist(centers.unsqueeze(0), scene.unsqueeze(0))[0].pow_(2)  # (B, S)
     if hidden is not None:
         d2 = d2.masked_fill(hidden, float("inf"))
     idx_near = d2.topk(min(near, scene.shape[0]), dim=1, largest=False).indices
@@ -85,7 +86,7 @@ class RelationPrior(nn.Module):
         self.k = k
         self.e = PointNet2(out=embed)
         self.e_z = PointNet2(out=embed, m=(48, 12), radius=(0.08, 0.2))
-        self.p_rho = head([2 * embed + 1, 256, 128, n_pred])     # + the clouds' gap (see cloud_gap)
+        self.p_rho = head([2 * embed + 1, 256, 128, n_pred])  # + the clouds' gap (see cloud_gap)
         self.pi = head([3 * embed + n_pred, 256, 256, k * 9])
 
     def relations(self, xi, xj, hj=None):
@@ -106,7 +107,7 @@ class RelationPrior(nn.Module):
     def prior_from_embeddings(self, hi_own, hj, hz, rho):
         out = self.pi(torch.cat([hi_own, hj, hz, rho], -1)).view(-1, self.k, 9)
         log_alpha = F.log_softmax(out[..., 0], -1)
-        mu = out[..., 1:5] * 0.1                      # offsets in decimetres: keeps early outputs small
+        mu = out[..., 1:5] * 0.1  # offsets in decimetres: keeps early outputs small
         mu = torch.cat([mu[..., :3], out[..., 4:5]], -1)
         log_sigma = out[..., 5:9].clamp(-6, 1)
         return log_alpha, mu, log_sigma

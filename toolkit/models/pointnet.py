@@ -13,6 +13,7 @@ pairs (`ball_pairs`), the MLP runs on those pairs only and a scatter-max pools t
 (B, M, S) form (`ball_query`) gives the same result, with the padding's duplicates run through
 the MLP.
 """
+
 import numpy as np
 import torch
 from torch import nn
@@ -25,18 +26,18 @@ def farthest_point_sample(xyz, m):
     (N, 3) x (3, 1) product (fewer passes over the points than three coordinate differences)."""
     x = xyz.detach().cpu().numpy()
     b, n, _ = x.shape
-    ones = np.ones(3, np.float32)                       # sums over the axis of 3 as products: NumPy's
-    sq = (x * x) @ ones                                 # .sum(-1) and .mean(1) are 20x slower here; |p|^2, (B, N)
+    ones = np.ones(3, np.float32)  # sums over the axis of 3 as products: NumPy's
+    sq = (x * x) @ ones  # .sum(-1) and .mean(1) are 20x slower here; |p|^2, (B, N)
     idx = np.empty((b, m), np.int64)
     dist = np.full((b, n), np.inf, np.float32)
     dot = np.empty((b, n, 1), np.float32)
-    d = dot[..., 0]                                                     # a view: (B, N)
-    mean = np.ones((1, n), np.float32) @ x / n                         # (B, 1, 3)
-    far = (((x - mean) ** 2) @ ones).argmax(1)                          # start: farthest from the mean
+    d = dot[..., 0]  # a view: (B, N)
+    mean = np.ones((1, n), np.float32) @ x / n  # (B, 1, 3)
+    far = (((x - mean) ** 2) @ ones).argmax(1)  # start: farthest from the mean
     rows = np.arange(b)
     for i in range(m):
         idx[:, i] = far
-        np.matmul(x, x[rows, far][:, :, None], out=dot)                 # p.c
+        np.matmul(x, x[rows, far][:, :, None], out=dot)  # p.c
         d *= -2
         d += sq
         d += sq[rows, far][:, None]
@@ -48,7 +49,7 @@ def farthest_point_sample(xyz, m):
 def ball_query(xyz, centers, radius, s):
     """Indices (B, M, s) of the s nearest points within radius of each centre, padded with the nearest.
     (Nearest rather than first-found: the result does not depend on the order of the points.)"""
-    d2 = torch.cdist(centers, xyz).pow_(2)                        # (B, M, N)
+    d2 = torch.cdist(centers, xyz).pow_(2)  # (B, M, N)
     d2, idx = d2.topk(s, dim=-1, largest=False, sorted=True)
     return torch.where(d2 <= radius * radius, idx, idx[..., :1])
 
@@ -63,13 +64,13 @@ def ball_pairs(xyz, centers, radius, s):
     centres, col into the B*N points) of each centre's in-ball points, the s nearest where more."""
     b, m, n = centers.shape[0], centers.shape[1], xyz.shape[1]
     d2 = torch.baddbmm(sq_norm(xyz).unsqueeze(1), centers, xyz.transpose(1, 2), alpha=-2)
-    d2 = d2.add_(sq_norm(centers).unsqueeze(-1)).view(b * m, n)            # |c|^2 - 2 c.p + |p|^2
+    d2 = d2.add_(sq_norm(centers).unsqueeze(-1)).view(b * m, n)  # |c|^2 - 2 c.p + |p|^2
     row, col = (d2 <= radius * radius).nonzero(as_tuple=True)
     crowded = torch.bincount(row, minlength=b * m) > s
     big = crowded.nonzero()[:, 0]
-    if len(big):                                        # crowded balls: only the s nearest (non-negative
+    if len(big):  # crowded balls: only the s nearest (non-negative
         near = d2[big].clamp_min_(0).view(torch.int32).topk(s, dim=1, largest=False, sorted=False).indices
-        keep = ~crowded[row]                            # floats sort as their int32 bits)
+        keep = ~crowded[row]  # floats sort as their int32 bits)
         row, col = torch.cat([row[keep], big.repeat_interleave(s)]), torch.cat([col[keep], near.reshape(-1)])
     return row, col + (row // m) * n
 
@@ -99,7 +100,7 @@ class SetAbstraction(nn.Module):
         self.mlp = mlp([c_in + 3, *widths])
 
     def forward(self, xyz, feat=None):
-        centers = gather(xyz, farthest_point_sample(xyz, self.m))            # (B, M, 3)
+        centers = gather(xyz, farthest_point_sample(xyz, self.m))  # (B, M, 3)
         return centers, group_and_pool(self, xyz, feat, centers)
 
 
@@ -107,10 +108,10 @@ def group_and_pool(sa, xyz, feat, centers):
     """h_c = max over c's ball of MLP([(p - c) / r, f_p]), on the (centre, point) pairs: (B, M, C)."""
     b, m = centers.shape[:2]
     row, col = ball_pairs(xyz, centers, sa.radius, sa.s)
-    local = (xyz.reshape(-1, 3)[col] - centers.reshape(-1, 3)[row]) / sa.radius     # (P, 3), in radii
+    local = (xyz.reshape(-1, 3)[col] - centers.reshape(-1, 3)[row]) / sa.radius  # (P, 3), in radii
     if feat is not None:
         local = torch.cat([local, feat.reshape(-1, feat.shape[-1])[col]], -1)
-    h = sa.mlp(local)                                   # (P, C), >= 0 after the last ReLU
+    h = sa.mlp(local)  # (P, C), >= 0 after the last ReLU
     out = h.new_zeros(b * m, h.shape[1]).scatter_reduce(0, row[:, None].expand_as(h), h, "amax")
     return out.view(b, m, -1)
 
@@ -133,7 +134,7 @@ class PointNet2(nn.Module):
 # ------------------------------------------------------------------ the naive reference (benchmark only)
 def naive_group_and_pool(sa, xyz, feat, centers):
     """The common public formulation: the padded (B, M, S) neighbourhoods, all of them through the MLP."""
-    nbr = naive_ball_query(xyz, centers, sa.radius, sa.s)                # (B, M, S)
+    nbr = naive_ball_query(xyz, centers, sa.radius, sa.s)  # (B, M, S)
     local = (gather(xyz, nbr) - centers.unsqueeze(2)) / sa.radius
     if feat is not None:
         local = torch.cat([local, gather(feat, nbr)], -1)

@@ -7,15 +7,17 @@ where its F1 peaks for the rare predicates (near, centered).  `python -m toolkit
 checkpoints/relation_thresholds.json.  Table 2 reports the learned predictor both at 0.5 and at
 these thresholds; the planner keeps its own goal threshold (config.EPS_RHO).
 """
+
 import json
 import os
 
 import numpy as np
+
 from .. import config as C
 from .batches import load_scenes
 from .metrics import f1, probabilities
 
-GRID = np.round(np.arange(0.05, 0.96, 0.05), 2)   # our choice: thresholds tried
+GRID = np.round(np.arange(0.05, 0.96, 0.05), 2)  # our choice: thresholds tried
 FILE = "relation_thresholds.json"
 
 
@@ -31,7 +33,9 @@ def tune(model, val_dir):
 
 def save(folder, thresholds, val_dir, examples):
     path = os.path.join(folder, FILE)
-    json.dump({"thresholds": thresholds, "validation": {"dir": val_dir, "examples": examples}}, open(path, "w"), indent=1)
+    json.dump(
+        {"thresholds": thresholds, "validation": {"dir": val_dir, "examples": examples}}, open(path, "w"), indent=1
+    )
     return path
 
 

@@ -7,6 +7,7 @@ all           all three; with --generate N it first makes fresh train/test/valid
 Progress bars, a fixed seed, resumable state every 200 steps, a training-curve PNG,
 and a checkpoint with metadata (config, data, code version, metrics).
 """
+
 import json
 import os
 import sys
@@ -24,23 +25,26 @@ from . import batches as X
 from . import checkpoint, metrics, thresholds
 from .networks import EMBED, MDN_K, Discriminator, RelationPrior, mdn_log_prob
 
-TRAIN_STEPS = {"relation": 6000, "discriminator": 24000}   # our choice: the shipped runs (37 + 70 min at 1 thread each here)
-FINETUNE_STEPS = 6000       # our choice: `train ... --init CKPT` runs this many steps from CKPT's weights (same schedule)
-TRAIN_BATCH = 64        # our choice
-TRAIN_LR = 1e-3         # our choice (AdamW, cosine decay)
+TRAIN_STEPS = {
+    "relation": 6000,
+    "discriminator": 24000,
+}  # our choice: the shipped runs (37 + 70 min at 1 thread each here)
+FINETUNE_STEPS = 6000  # our choice: `train ... --init CKPT` runs this many steps from CKPT's weights (same schedule)
+TRAIN_BATCH = 64  # our choice
+TRAIN_LR = 1e-3  # our choice (AdamW, cosine decay)
 CLOSE_PAIR_DIST = 0.25  # our choice: pairs whose centroids are within 25 cm (18% of pairs, every near one) ...
 CLOSE_PAIR_SHARE = 0.5  # ... make half of each relation batch (the prior's NLL is importance-weighted back)
-MOVED_PAIRS = 16        # our choice: beside each relation batch, 16 pairs with the query's cloud moved elsewhere
+MOVED_PAIRS = 16  # our choice: beside each relation batch, 16 pairs with the query's cloud moved elsewhere
 # as the planner moves it (x_i (+) delta), labelled from the moved hull by the rules
-MOVED_WEIGHT = 0.5      # ... and their BCE counts half as much as the natural pairs' (near and touching masked)
-EDGE_NEG_SHARE = 0.3        # our choice: with `train discriminator --edge-negatives`, this share of the negatives
+MOVED_WEIGHT = 0.5  # ... and their BCE counts half as much as the natural pairs' (near and touching masked)
+EDGE_NEG_SHARE = 0.3  # our choice: with `train discriminator --edge-negatives`, this share of the negatives
 # is moved past its support's edge instead (checkpoints/discriminator_edge.pt)
 
 
 def _pos_weight(scenes):
     y = np.concatenate([s.predicates for s in scenes]).astype(float)
     p = y.mean(0).clip(1e-3, 1)
-    return torch.tensor(np.sqrt((1 - p) / p).clip(1, 5), dtype=torch.float32)   # our choice: sqrt balancing
+    return torch.tensor(np.sqrt((1 - p) / p).clip(1, 5), dtype=torch.float32)  # our choice: sqrt balancing
 
 
 def relation_loss(model, batch, pos_weight):
@@ -49,18 +53,19 @@ def relation_loss(model, batch, pos_weight):
     xi, xj, xi_own, xz, rho_in, rho, delta, w, moved = batch
     b = xi.shape[0]
     clouds = [xi, xj, xi_own] + ([moved[0], moved[1]] if moved is not None else [])
-    h = model.e(torch.cat(clouds))                    # one encoder call for all the object clouds
-    hi, hj, hi_own = h[:b], h[b:2 * b], h[2 * b:3 * b]
+    h = model.e(torch.cat(clouds))  # one encoder call for all the object clouds
+    hi, hj, hi_own = h[:b], h[b : 2 * b], h[2 * b : 3 * b]
     logits = model.relations_from_embeddings(hi, hj, xi, xj)
     bce = F.binary_cross_entropy_with_logits(logits, rho, pos_weight=pos_weight)
     nll = -(w * mdn_log_prob(*model.prior_from_embeddings(hi_own, hj, model.e_z(xz), rho_in), delta)).mean()
     loss, logs = bce + 0.05 * nll, {"bce": bce.item(), "nll": nll.item()}
-    if moved is not None:                             # the query moved elsewhere (examples.moved_batch)
+    if moved is not None:  # the query moved elsewhere (examples.moved_batch)
         mi, mj, mrho, mask = moved
         m = mi.shape[0]
-        mlogits = model.relations_from_embeddings(h[3 * b:3 * b + m], h[3 * b + m:], mi, mj)
-        mb = (F.binary_cross_entropy_with_logits(mlogits, mrho, pos_weight=pos_weight, reduction="none")
-              * mask).sum() / mask.sum()
+        mlogits = model.relations_from_embeddings(h[3 * b : 3 * b + m], h[3 * b + m :], mi, mj)
+        mb = (
+            F.binary_cross_entropy_with_logits(mlogits, mrho, pos_weight=pos_weight, reduction="none") * mask
+        ).sum() / mask.sum()
         loss, logs["bce_moved"] = loss + MOVED_WEIGHT * mb, mb.item()
     return loss, logs
 
@@ -87,7 +92,7 @@ def _batches(name, scenes, gen, edge_share=0.0, hide=False):
             if n_close:
                 pick = torch.cat([pick, close[torch.randint(len(close), (n_close,), generator=gen)]])
             moved = None
-            if with_hulls:                  # pairs drawn uniformly, the query moved elsewhere
+            if with_hulls:  # pairs drawn uniformly, the query moved elsewhere
                 rows = torch.randint(len(idx), (MOVED_PAIRS,), generator=gen)
                 moved = X.moved_batch(scenes, [idx[i] for i in rows], gen)
             yield (*X.relation_batch(scenes, [idx[i] for i in pick], gen), 1.0 / p_drawn[pick], moved)
@@ -98,13 +103,15 @@ def _batches(name, scenes, gen, edge_share=0.0, hide=False):
             neg = torch.rand(TRAIN_BATCH, generator=gen) < 0.5
             edge = neg & (torch.rand(TRAIN_BATCH, generator=gen) < edge_share) if edge_share > 0 else None
             q, reg = X.discriminator_batch(scenes, [idx[i] for i in pick], gen, neg, edge, hide)
-            yield q, reg, (~neg).float()          # 1 = a real placement, 0 = shifted
+            yield q, reg, (~neg).float()  # 1 = a real placement, 0 = shifted
 
 
 def plot_curve(history, path, title):
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     steps = [h["step"] for h in history]
     fig, ax = plt.subplots(figsize=(6, 3.5))
     for key in history[0]:
@@ -166,6 +173,18 @@ def _loop(name, model, batches, steps, start, history, pos_weight, opt, sched, s
     model.eval()
 
 
+def _meta(name, steps, s, edge_share, hide, data, scenes, seconds):
+    """What a checkpoint records of its run: the settings, the data, the time, the model's sizes."""
+    return {
+        "model": name, "steps": steps, "edge_share": edge_share, "hide": hide, "init": s.init,
+        "batch": TRAIN_BATCH, "lr": TRAIN_LR, "seed": s.seed,
+        "data": {"dir": data, "scenes": len(scenes), **dataset.read_meta(data)},
+        "train_seconds": round(seconds, 1), "code_version": __version__, "metrics": {},
+        "config": {"OBJ_POINTS": C.OBJ_POINTS, "SCENE_POINTS_MODEL": C.SCENE_POINTS_MODEL,
+                   "SCENE_RADIUS": C.SCENE_RADIUS, "EMBED": EMBED, "MDN_K": MDN_K},
+    }  # fmt: skip
+
+
 def train(name: str, data: str, out: str, test: str | None = None, settings: TrainSettings = TrainSettings()) -> str:
     """Train `name` ("relation" or "discriminator") on the dataset folder `data`; write <out>/<name>.pt
     (with its scores on the held-out folder `test`, when there is one) and its training curve."""
@@ -176,7 +195,7 @@ def train(name: str, data: str, out: str, test: str | None = None, settings: Tra
     scenes = [X.to_scene(r) for r in dataset.load(data)]
     if not scenes:
         raise ValueError(f"{data!r} holds no scenes")
-    meta_data = dataset.read_meta(data)
+    dataset.read_meta(data)  # a clear error now, not after training, when meta.json is off
     steps = s.steps or (FINETUNE_STEPS if s.init else TRAIN_STEPS[name])
     model = RelationPrior() if name == "relation" else Discriminator()
     if s.init:
@@ -189,20 +208,16 @@ def train(name: str, data: str, out: str, test: str | None = None, settings: Tra
     start, history, before = _resume(state_path, steps, model, opt, sched, gen) if s.resume else (0, [], 0.0)
 
     def save_state(step):
-        torch.save({"model": model.state_dict(), "opt": opt.state_dict(), "sched": sched.state_dict(),
-                    "gen": gen.get_state(), "step": step, "steps": steps,
-                    "history": json.dumps(history), "seconds": before + time.time() - t0}, state_path)
+        state = {"model": model.state_dict(), "opt": opt.state_dict(), "sched": sched.state_dict(),
+                 "gen": gen.get_state(), "step": step, "steps": steps, "history": json.dumps(history),
+                 "seconds": before + time.time() - t0}  # fmt: skip
+        torch.save(state, state_path)
 
     edge_share = EDGE_NEG_SHARE if name == "discriminator" and s.edge_negatives else 0.0
     hide = name == "discriminator" and s.hide
     batches = _batches(name, scenes, gen, edge_share, hide)
     _loop(name, model, batches, steps, start, history, _pos_weight(scenes), opt, sched, save_state)
-    meta = {"model": name, "steps": steps, "edge_share": edge_share, "hide": hide, "init": s.init,
-            "batch": TRAIN_BATCH, "lr": TRAIN_LR, "seed": s.seed,
-            "data": {"dir": data, "scenes": len(scenes), **meta_data}, "train_seconds": round(before + time.time() - t0, 1),
-            "code_version": __version__, "metrics": {},
-            "config": {"OBJ_POINTS": C.OBJ_POINTS, "SCENE_POINTS_MODEL": C.SCENE_POINTS_MODEL,
-                       "SCENE_RADIUS": C.SCENE_RADIUS, "EMBED": EMBED, "MDN_K": MDN_K}}
+    meta = _meta(name, steps, s, edge_share, hide, data, scenes, before + time.time() - t0)
     path = os.path.join(out, f"{name}.pt")
     checkpoint.save(path, model, meta)  # saved before the metrics: nothing lost if they fail
     if test and os.path.isdir(test):

@@ -14,5 +14,17 @@ from .parts import PRESETS, Preset, preset
 from .planner import PlanResult, Problem, find_placement, make_context, score
 from .settings import PlannerSettings
 
-__all__ = ["PRESETS", "PlanResult", "PlannerSettings", "Preset", "Problem", "find_placement", "make_context",
-           "motion", "place", "preset", "score", "transform_scene"]
+__all__ = [
+    "PRESETS",
+    "PlanResult",
+    "PlannerSettings",
+    "Preset",
+    "Problem",
+    "find_placement",
+    "make_context",
+    "motion",
+    "place",
+    "preset",
+    "score",
+    "transform_scene",
+]

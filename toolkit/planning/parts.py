@@ -5,6 +5,7 @@ realism scorers DiscriminatorScore (f), NoRealism (lambda_f = 0, no Eq. 3), MDND
 predicate       LearnedPredicates (p_rho), RulePredicates (the point-cloud rule baseline)
 Each part is a small class; pass any object with the same method to swap one.
 """
+
 import dataclasses
 from dataclasses import dataclass, field
 
@@ -23,17 +24,18 @@ UNIFORM_BOX = (0.35, 0.35, 0.15, np.pi)  # our choice: the uniform sampler's box
 @dataclass
 class Context:
     """What the parts see of a planning problem (tensors, world frame)."""
-    query: torch.Tensor        # (Nq, 3) the query's cloud x_i (OBJ_POINTS)
-    anchor: torch.Tensor       # (Na, 3) the anchor's cloud x_j
-    o_j: torch.Tensor          # (3,) anchor centroid
-    scene_rest: torch.Tensor   # (S, 3) Z without the query's points
-    goal: torch.Tensor         # (10,) desired predicates (1 = must hold)
-    goal_idx: torch.Tensor     # indices of the goal predicates
+
+    query: torch.Tensor  # (Nq, 3) the query's cloud x_i (OBJ_POINTS)
+    anchor: torch.Tensor  # (Na, 3) the anchor's cloud x_j
+    o_j: torch.Tensor  # (3,) anchor centroid
+    scene_rest: torch.Tensor  # (S, 3) Z without the query's points
+    goal: torch.Tensor  # (10,) desired predicates (1 = must hold)
+    goal_idx: torch.Tensor  # indices of the goal predicates
     gen: torch.Generator
-    reach: float | None = None # placements must lie this close (xy) to the robot's base (None: anywhere)
-    seen: object = None        # a seen_scene.SeenScene: placements must be held up by, and clear of, the seen scene
-    footprint: tuple = None    # (inner, ring) seen_scene.footprint() of the query's whole cloud, where it stands now
-    camera: object = None      # sensing.Camera: what the placed query would hide from it (world.occlusion)
+    reach: float | None = None  # placements must lie this close (xy) to the robot's base (None: anywhere)
+    seen: object = None  # a seen_scene.SeenScene: placements must be held up by, and clear of, the seen scene
+    footprint: tuple = None  # (inner, ring) seen_scene.footprint() of the query's whole cloud, where it stands now
+    camera: object = None  # sensing.Camera: what the placed query would hide from it (world.occlusion)
 
 
 # ------------------------------------------------------------------ samplers
@@ -93,6 +95,7 @@ class DiscriminatorScore:
 
 class NoRealism:
     """lambda_f = 0 and no realism constraint: every pose counts as realistic."""
+
     disabled = True
 
     def __call__(self, ctx, moved, delta):
@@ -134,6 +137,7 @@ class RulePredicates:
 @dataclass
 class Preset:
     """The planner's parts and settings: a row of Table 1."""
+
     name: str
     sampler: object
     realism: object
@@ -143,11 +147,15 @@ class Preset:
 
 PRESETS = ("full_lf100", "full_lf1", "no_discriminator", "mean_only", "mdn_prior")
 EXTRA_PRESETS = ("uniform", "uniform_no_discriminator", "rules")  # ours, beyond the paper's rows
-PRESET_HELP = ("full_lf100 (the paper's full model, lambda_f 100), full_lf1, no_discriminator, mean_only, mdn_prior"
-               " (Table 1's rows); ours: uniform (no prior), uniform_no_discriminator, rules (the rule baseline as p_rho)")
+PRESET_HELP = (
+    "full_lf100 (the paper's full model, lambda_f 100), full_lf1, no_discriminator, mean_only, mdn_prior"
+    " (Table 1's rows); ours: uniform (no prior), uniform_no_discriminator, rules (the rule baseline as p_rho)"
+)
 
 
-def preset(name: str, relation_model, discriminator, hide: bool = True, settings: PlannerSettings | None = None) -> Preset:
+def preset(
+    name: str, relation_model, discriminator, hide: bool = True, settings: PlannerSettings | None = None
+) -> Preset:
     """Table 1's row `name` with these models. hide: the discriminator's (DiscriminatorScore).
     settings: the planner's settings to start from (lambda_f is the preset's own)."""
     base = settings or PlannerSettings()

@@ -1,6 +1,7 @@
 """Algorithm 1: placement planning by CEM with rejection sampling.
 
-    minimise  c(delta) = lambda_f ||1 - f(x_i (+) delta, Z')|| + lambda_rho ||p_rho(x_i (+) delta, x_j) - rho_ij||   (Eq. 1)
+    minimise  c(delta) = lambda_f ||1 - f(x_i (+) delta, Z')||
+                       + lambda_rho ||p_rho(x_i (+) delta, x_j) - rho_ij||   (Eq. 1)
     s.t.      Z' = T(Z, x_i (+) delta)        (Eq. 2, by construction)
               f > eps_f                        (Eq. 3)
               p_rho[rho_ij] > eps_rho          (Eq. 4)
@@ -23,6 +24,7 @@ passes eps_rho (our choice; the paper keeps the lowest single cost).
 
 The sizes (B, N_elite, iterations, draws) and thresholds are a PlannerSettings (settings.py).
 """
+
 import time
 from dataclasses import dataclass, field
 
@@ -44,12 +46,12 @@ SPREAD_FLOOR = (0.005, 0.005, 0.003, 0.05)  # our choice: the CEM Gaussian's sma
 
 @dataclass
 class Problem:
-    points: np.ndarray        # (N, 3) segmented scene cloud Z
-    labels: np.ndarray        # (N,)
-    query: int                # segment id of x_i
-    anchor: int               # segment id of x_j
-    goal: tuple               # predicate names that must hold, e.g. ("right_of",)
-    camera: Camera            # for Pi (Eq. 5) and what a placed query hides
+    points: np.ndarray  # (N, 3) segmented scene cloud Z
+    labels: np.ndarray  # (N,)
+    query: int  # segment id of x_i
+    anchor: int  # segment id of x_j
+    goal: tuple  # predicate names that must hold, e.g. ("right_of",)
+    camera: Camera  # for Pi (Eq. 5) and what a placed query hides
     reach: float | None = None  # if set, the placed centroid must lie this close (xy) to the robot's base
     check_support: bool = False  # if set, the placed cloud must be held up by, and clear of, the seen scene
 
@@ -61,31 +63,31 @@ class Problem:
 
 @dataclass
 class Iteration:
-    samples: np.ndarray       # (M, 4) every delta drawn this iteration
-    feasible: np.ndarray      # (M,) bool: passed Eqs. 3-5
-    realism: np.ndarray       # (M,) f
-    goal_prob: np.ndarray     # (M,) min over goal predicates of p_rho
-    cost: np.ndarray          # (M,) Eq. 1 (inf where infeasible)
-    elites: np.ndarray        # indices into samples
-    mean: np.ndarray          # (4,) fitted surrogate
-    std: np.ndarray           # (4,)
+    samples: np.ndarray  # (M, 4) every delta drawn this iteration
+    feasible: np.ndarray  # (M,) bool: passed Eqs. 3-5
+    realism: np.ndarray  # (M,) f
+    goal_prob: np.ndarray  # (M,) min over goal predicates of p_rho
+    cost: np.ndarray  # (M,) Eq. 1 (inf where infeasible)
+    elites: np.ndarray  # indices into samples
+    mean: np.ndarray  # (4,) fitted surrogate
+    std: np.ndarray  # (4,)
 
 
 @dataclass
 class PlanResult:
     delta: np.ndarray | None  # best feasible delta, or None
-    reason: str               # "ok", "no feasible sample", or the time limit's message
+    reason: str  # "ok", "no feasible sample", or the time limit's message
     cost: float
     realism: float
     goal_prob: float
-    placed: np.ndarray | None # (Nq, 3) x_i (+) delta
+    placed: np.ndarray | None  # (Nq, 3) x_i (+) delta
     iterations: list = field(default_factory=list)
     seconds: float = 0.0
     o_j: np.ndarray = None
     query_centroid: np.ndarray = None
-    rescored: np.ndarray = None   # (R, 4) the best candidates, in the order of their re-scored mean cost
-    seen: object = None           # with check_support: the SeenScene the candidates were checked on ...
-    footprint: tuple = None       # ... and the query's footprint (inner, ring), for execution
+    rescored: np.ndarray = None  # (R, 4) the best candidates, in the order of their re-scored mean cost
+    seen: object = None  # with check_support: the SeenScene the candidates were checked on ...
+    footprint: tuple = None  # ... and the query's footprint (inner, ring), for execution
 
     @property
     def found(self):
@@ -108,8 +110,10 @@ def check_problem(problem: Problem) -> None:
     ids = sorted(int(k) for k in np.unique(labels) if k > 0)
     for role, k in (("query", problem.query), ("anchor", problem.anchor)):
         if k not in ids:
-            raise ValueError(f"{role} {k} is not an object in the scene; its objects are segments {ids}"
-                             + (" (segment 0 is the kitchen itself)" if k == 0 else ""))
+            raise ValueError(
+                f"{role} {k} is not an object in the scene; its objects are segments {ids}"
+                + (" (segment 0 is the kitchen itself)" if k == 0 else "")
+            )
     if problem.query == problem.anchor:
         raise ValueError(f"the query and the anchor are the same object ({problem.query}); choose two")
     if not problem.goal:
@@ -151,12 +155,23 @@ def make_context(problem: Problem, seed: int = 0, like: Context | None = None) -
     idx = torch.tensor([P.INDEX[g] for g in problem.goal], dtype=torch.long)
     goal[idx] = 1
     rest = pts[lab != problem.query]
-    rest = rest[torch.randperm(len(rest), generator=gen)[:C.SCENE_KEEP]]   # as many scene points as in training
+    rest = rest[torch.randperm(len(rest), generator=gen)[: C.SCENE_KEEP]]  # as many scene points as in training
     query, seen, foot = resample(q, C.OBJ_POINTS, gen), None, None
     if problem.check_support:
         seen, foot = (like.seen, like.footprint) if like is not None else seen_for(problem)
-    return Context(query, resample(a, C.OBJ_POINTS, gen), a.mean(0), rest, goal, idx, gen,
-                   problem.reach, seen, foot, problem.camera)
+    return Context(
+        query,
+        resample(a, C.OBJ_POINTS, gen),
+        a.mean(0),
+        rest,
+        goal,
+        idx,
+        gen,
+        problem.reach,
+        seen,
+        foot,
+        problem.camera,
+    )
 
 
 def placed_footprint(ctx, delta):
@@ -168,17 +183,17 @@ def placed_footprint(ctx, delta):
 def score(ctx: Context, parts: Preset, delta: torch.Tensor, camera: Camera):
     """Eqs. 1, 3-5 for a batch of deltas, in one batched call of each model: the placed clouds,
     f, the goal probability, feasibility and the cost."""
-    moved = place(ctx.query, ctx.o_j, delta)                           # (B, N, 3)
+    moved = place(ctx.query, ctx.o_j, delta)  # (B, N, 3)
     f = parts.realism(ctx, moved, delta)
-    rho = parts.predicates(ctx, moved)                                 # (B, 10)
+    rho = parts.predicates(ctx, moved)  # (B, 10)
     goal_p = rho[:, ctx.goal_idx].min(1).values
     in_view = torch.as_tensor(camera.in_view(moved.reshape(-1, 3).numpy()).reshape(moved.shape[:2]).all(1))
     s = parts.settings
     eps_f = -1.0 if getattr(parts.realism, "disabled", False) else s.eps_f
     feasible = (f > eps_f) & (goal_p > s.eps_rho) & in_view
-    if ctx.reach is not None:                                          # for execution: within the arm's reach
+    if ctx.reach is not None:  # for execution: within the arm's reach
         feasible &= moved.mean(1)[:, :2].norm(dim=1) < ctx.reach
-    if ctx.seen is not None:                                           # ... and held up by what the camera saw
+    if ctx.seen is not None:  # ... and held up by what the camera saw
         feasible &= seen_scene.held_up(ctx.seen, *placed_footprint(ctx, delta))
     cost = s.lambda_f * (1 - f).abs() + s.lambda_rho * (rho[:, ctx.goal_idx] - 1).norm(dim=1)
     return moved, f, goal_p, feasible, cost
@@ -217,7 +232,7 @@ def _iteration(ctx, parts, s, k, mu, std, draws, t0, camera):
             return it, mu, std, draws, True
         draws += 1
         if k == 0 or mu is None:
-            delta = parts.sampler.sample(ctx, s.batch)                    # line 6: delta ~ pi
+            delta = parts.sampler.sample(ctx, s.batch)  # line 6: delta ~ pi
         else:
             delta = mu + std * torch.randn(s.batch, 4, generator=ctx.gen)  # line 8: delta ~ N(mu', Sigma')
             delta[:, 3] = torch.atan2(torch.sin(delta[:, 3]), torch.cos(delta[:, 3]))
@@ -238,12 +253,22 @@ def _keep(rows, s, mu, std):
     if ok.any():
         order = torch.argsort(cost)[: min(s.n_elite, int(ok.sum()))]
         mu, std = fit_gaussian(delta[order])
-    it = Iteration(delta.numpy(), ok.numpy(), f.numpy(), gp.numpy(), cost.numpy(), order.numpy(),
-                   None if mu is None else mu.numpy().copy(), None if std is None else std.numpy().copy())
+    it = Iteration(
+        delta.numpy(),
+        ok.numpy(),
+        f.numpy(),
+        gp.numpy(),
+        cost.numpy(),
+        order.numpy(),
+        None if mu is None else mu.numpy().copy(),
+        None if std is None else std.numpy().copy(),
+    )
     return it, mu, std
 
 
-def find_placement(problem: Problem, parts: Preset, seed: int = 0, settings: PlannerSettings | None = None) -> PlanResult:
+def find_placement(
+    problem: Problem, parts: Preset, seed: int = 0, settings: PlannerSettings | None = None
+) -> PlanResult:
     """FINDPLACEMENT of Algorithm 1. Returns, of the N_elite lowest-cost feasible deltas seen, the one
     with the lowest re-scored mean cost, or None with the reason. settings: the preset's unless given.
     The same problem, parts, settings and seed give the same plan on any machine and any load."""
@@ -260,14 +285,22 @@ def find_placement(problem: Problem, parts: Preset, seed: int = 0, settings: Pla
         if stopped:
             break
     found = any(len(it.elites) for it in history)
-    common = dict(iterations=history, seconds=time.perf_counter() - t0, o_j=ctx.o_j.numpy(),
-                  query_centroid=ctx.query.mean(0).numpy(), seen=ctx.seen, footprint=ctx.footprint)
+    common = dict(
+        iterations=history,
+        seconds=time.perf_counter() - t0,
+        o_j=ctx.o_j.numpy(),
+        query_centroid=ctx.query.mean(0).numpy(),
+        seen=ctx.seen,
+        footprint=ctx.footprint,
+    )
     if not found:
         reason = f"time limit of {s.time_limit} s reached (a safety stop)" if stopped else "no feasible sample"
         return PlanResult(None, reason, float("inf"), 0.0, 0.0, None, **common)
-    top = sorted((c, k, i) for k, it in enumerate(history) for i, c in enumerate(it.cost) if it.feasible[i])[:s.n_elite]
+    top = sorted((c, k, i) for k, it in enumerate(history) for i, c in enumerate(it.cost) if it.feasible[i])[
+        : s.n_elite
+    ]
     cand = torch.as_tensor(np.stack([history[k].samples[i] for _, k, i in top]))
-    seeds = [(seed + 1) * 7919 + k for k in range(s.rescore_draws)]     # our choice of distinct seeds
+    seeds = [(seed + 1) * 7919 + k for k in range(s.rescore_draws)]  # our choice of distinct seeds
     moved, f, gp, cost = rescore(problem, parts, cand, seeds, ctx)
     # Eq. 4 again on the means: a candidate whose mean goal probability fell to eps_rho or below
     # passed it by a lucky draw, and goes after every candidate that still passes

@@ -27,6 +27,7 @@ box: the top is seen whole, the cloud's mean leans toward the camera) lies insid
 the supported and unknown points, shrunk by MARGIN: the centre of mass must not hang over a drop
 or the edge of what was seen.
 """
+
 from dataclasses import dataclass
 
 import numpy as np
@@ -34,30 +35,36 @@ import torch
 
 from .. import config as C
 
-SUPPORT_CELL = 0.01      # our choice: height-map cells of 1 cm
-SUPPORT_XY = ((-0.3, -1.0), (1.3, 1.0))   # our choice: the height map covers this xy square (m), the kitchen in view
-SUPPORT_TOL = 0.03       # our choice: a surface up to 3 cm above the placed bottom still holds it (a sunk pose); higher is a hit
-SUPPORT_BELOW = 0.04     # our choice: ... and one up to 4 cm below it (a floating pose, which execution sets down)
-SUPPORT_HITS = 0.05      # our choice: at most 5% of the placed cloud's points may stand over something higher (noise, contact)
-SUPPORT_MIN = 0.15       # our choice: at least 15% of its points over a surface at its bottom's height
-SUPPORT_OVERHANG = 0.1   # our choice: at most 10% of them (and of the ring around them) over a drop, or a spot only the query hid
-MAX_HIDDEN = 0.12        # our choice: a neighbour hides at most 12 cm of an object's foot (5 cm seen on cartons)
-STAND_RING = 0.05        # our choice: the counter's points within 5 cm around an object give the height it stands at
-SUPPORT_EDGE = 0.015     # our choice: no drop within 1.5 cm of the object's outline (it shifts ~1 cm in the hand)
-FOOT_STEP = 0.005        # our choice: footprint points on a 5 mm grid
-SUPPORT_POINTS = 160     # our choice: at most 160 footprint points (and as many in the ring around it)
-SUPPORT_MARGIN = 0.01    # our choice: its centre at least 1 cm inside the supported (or hidden) part of its footprint
-SUPPORT_WINDOW = 5        # our choice: ... seen within 5 x 5 pixels (2.5 cm at 1.2 m; the sensor drops pixels at edges)
-SUPPORT_FREE = 0.02      # our choice: the camera "saw past" a spot when the nearest depth at its pixel is 2 cm farther
+SUPPORT_CELL = 0.01  # our choice: height-map cells of 1 cm
+SUPPORT_XY = ((-0.3, -1.0), (1.3, 1.0))  # our choice: the height map covers this xy square (m), the kitchen in view
+SUPPORT_TOL = (
+    0.03  # our choice: a surface up to 3 cm above the placed bottom still holds it (a sunk pose); higher is a hit
+)
+SUPPORT_BELOW = 0.04  # our choice: ... and one up to 4 cm below it (a floating pose, which execution sets down)
+SUPPORT_HITS = (
+    0.05  # our choice: at most 5% of the placed cloud's points may stand over something higher (noise, contact)
+)
+SUPPORT_MIN = 0.15  # our choice: at least 15% of its points over a surface at its bottom's height
+SUPPORT_OVERHANG = (
+    0.1  # our choice: at most 10% of them (and of the ring around them) over a drop, or a spot only the query hid
+)
+MAX_HIDDEN = 0.12  # our choice: a neighbour hides at most 12 cm of an object's foot (5 cm seen on cartons)
+STAND_RING = 0.05  # our choice: the counter's points within 5 cm around an object give the height it stands at
+SUPPORT_EDGE = 0.015  # our choice: no drop within 1.5 cm of the object's outline (it shifts ~1 cm in the hand)
+FOOT_STEP = 0.005  # our choice: footprint points on a 5 mm grid
+SUPPORT_POINTS = 160  # our choice: at most 160 footprint points (and as many in the ring around it)
+SUPPORT_MARGIN = 0.01  # our choice: its centre at least 1 cm inside the supported (or hidden) part of its footprint
+SUPPORT_WINDOW = 5  # our choice: ... seen within 5 x 5 pixels (2.5 cm at 1.2 m; the sensor drops pixels at edges)
+SUPPORT_FREE = 0.02  # our choice: the camera "saw past" a spot when the nearest depth at its pixel is 2 cm farther
 
 
 @dataclass
 class SeenScene:
-    top: torch.Tensor      # (nx, ny) highest scene point in each cell, -inf where none was seen
-    origin: torch.Tensor   # (2,) xy of cell (0, 0)'s corner
-    depth: torch.Tensor    # (H, W) nearest depth seen around each pixel (from the cloud), inf where none
-    seen_z: torch.Tensor   # (H, W) the height (world z) of that nearest point, -inf where none
-    camera: object         # sensing.Camera
+    top: torch.Tensor  # (nx, ny) highest scene point in each cell, -inf where none was seen
+    origin: torch.Tensor  # (2,) xy of cell (0, 0)'s corner
+    depth: torch.Tensor  # (H, W) nearest depth seen around each pixel (from the cloud), inf where none
+    seen_z: torch.Tensor  # (H, W) the height (world z) of that nearest point, -inf where none
+    camera: object  # sensing.Camera
     stand: float = float("nan")  # the height of the surface the query stands on (standing_height)
 
     @staticmethod
@@ -68,16 +75,21 @@ class SeenScene:
         is_q = torch.as_tensor(np.asarray(labels) == query)
         n = [int(np.ceil((h - l) / SUPPORT_CELL)) for l, h in zip(lo, hi)]
         hw = (camera.height, camera.width)
-        seen = SeenScene(torch.full(n, float("-inf")), torch.tensor(lo, dtype=torch.float32),
-                         torch.full(hw, float("inf")), torch.full(hw, float("-inf")), camera)
+        seen = SeenScene(
+            torch.full(n, float("-inf")),
+            torch.tensor(lo, dtype=torch.float32),
+            torch.full(hw, float("inf")),
+            torch.full(hw, float("-inf")),
+            camera,
+        )
         rest, q = pts[~is_q], pts[is_q]
         seen._raise(rest, rest[:, 2])
-        if len(q):                                                         # the surface it stood on
+        if len(q):  # the surface it stood on
             stand = standing_height(points, labels, query) if stand is None else stand
             seen._raise(q, torch.full((len(q),), float(stand)))
             seen.stand = float(stand)
-        flat, z, ok = seen._pixels(rest)       # each point hides what is behind it; the query will have left,
-        flat, z, pz = flat[ok], z[ok], rest[ok, 2]   # so what it hid is not known to be hidden by a taller thing
+        flat, z, ok = seen._pixels(rest)  # each point hides what is behind it; the query will have left,
+        flat, z, pz = flat[ok], z[ok], rest[ok, 2]  # so what it hid is not known to be hidden by a taller thing
         seen.depth.view(-1).scatter_reduce_(0, flat, z, reduce="amin")
         nearest = z == seen.depth.view(-1)[flat]
         seen.seen_z.view(-1)[flat[nearest]] = pz[nearest]
@@ -128,14 +140,17 @@ def footprint(cloud, grow=SUPPORT_EDGE, step=FOOT_STEP, keep=SUPPORT_POINTS):
     `grow` outside it (the object shifts by about 1 cm in the hand; no drop may lie that near).
     At most `keep` of each, evenly strided.  Returns (inner (F, 3), ring (R, 3))."""
     from scipy.spatial import ConvexHull, Delaunay
+
     cloud = np.asarray(cloud, float)
     xy = cloud[:, :2]
     hull = xy[ConvexHull(xy).vertices]
     a = np.linspace(0, 2 * np.pi, 16, endpoint=False)
     disc = np.stack([np.cos(a), np.sin(a)], 1) * grow
-    grown = (hull[:, None] + disc[None]).reshape(-1, 2)                # the hull grown by a disc
+    grown = (hull[:, None] + disc[None]).reshape(-1, 2)  # the hull grown by a disc
     lo, hi = grown.min(0), grown.max(0)
-    g = np.stack(np.meshgrid(np.arange(lo[0], hi[0] + step, step), np.arange(lo[1], hi[1] + step, step)), -1).reshape(-1, 2)
+    g = np.stack(np.meshgrid(np.arange(lo[0], hi[0] + step, step), np.arange(lo[1], hi[1] + step, step)), -1).reshape(
+        -1, 2
+    )
     inner = Delaunay(hull).find_simplex(g) >= 0
     ring = (Delaunay(grown).find_simplex(g) >= 0) & ~inner
     out = []
@@ -145,31 +160,40 @@ def footprint(cloud, grow=SUPPORT_EDGE, step=FOOT_STEP, keep=SUPPORT_POINTS):
     return tuple(out)
 
 
-def held_up(seen, moved, ring=None, tol=SUPPORT_TOL, below=SUPPORT_BELOW, hits=SUPPORT_HITS,
-              min_support=SUPPORT_MIN, margin=SUPPORT_MARGIN, overhang=SUPPORT_OVERHANG):
+def held_up(
+    seen,
+    moved,
+    ring=None,
+    tol=SUPPORT_TOL,
+    below=SUPPORT_BELOW,
+    hits=SUPPORT_HITS,
+    min_support=SUPPORT_MIN,
+    margin=SUPPORT_MARGIN,
+    overhang=SUPPORT_OVERHANG,
+):
     """(B,) bool for a batch of placed footprints (B, N, 3; or clouds, whose xy outline the object and
     whose lowest point is its bottom): clear of the seen scene and held up by it.  With `ring`
     (B, R, 3, from footprint()), a drop near the object's outline counts as one under it."""
-    b = moved[..., 2].min(1, keepdim=True).values                # (B, 1) each placement's bottom
+    b = moved[..., 2].min(1, keepdim=True).values  # (B, 1) each placement's bottom
 
-    def look(pts):                                               # hit, held up, hidden from the camera
+    def look(pts):  # hit, held up, hidden from the camera
         h = seen.below(pts)
         hit = h > b + tol
-        sup = ~hit & (h >= b - below)          # the object may float a little: execution sets it down (on_surface)
+        sup = ~hit & (h >= b - below)  # the object may float a little: execution sets it down (on_surface)
         free, first = seen.look(torch.cat([pts[..., :2], (b - below).expand_as(h)[..., None]], -1))
-        hidden = ~torch.isfinite(h) & ~free & (first > b + tol)   # nothing seen there: a taller thing hid it
+        hidden = ~torch.isfinite(h) & ~free & (first > b + tol)  # nothing seen there: a taller thing hid it
         return hit, sup, hidden
 
     hit, sup, hidden = look(moved)
-    ok_xy = sup | hidden                                         # held up, or hidden from the camera
+    ok_xy = sup | hidden  # held up, or hidden from the camera
     big = torch.tensor(1e3)
     xy = moved[..., :2]
     lo = torch.where(ok_xy[..., None], xy, big).min(1).values + margin
     hi = torch.where(ok_xy[..., None], xy, -big).max(1).values - margin
-    c = (xy.min(1).values + xy.max(1).values) / 2                # the box's centre: a view's mean leans toward the camera
+    c = (xy.min(1).values + xy.max(1).values) / 2  # the box's centre: a view's mean leans toward the camera
     over = ((c >= lo) & (c <= hi)).all(1)
-    bad = (~hit & ~ok_xy).float().mean(1)                        # the share over a drop, or doubtful
-    if ring is not None:                                         # ... and of the ring around its outline
+    bad = (~hit & ~ok_xy).float().mean(1)  # the share over a drop, or doubtful
+    if ring is not None:  # ... and of the ring around its outline
         r_hit, r_sup, r_hidden = look(ring)
         bad = torch.maximum(bad, (~r_hit & ~r_sup & ~r_hidden).float().mean(1))
     return (hit.float().mean(1) <= hits) & (sup.float().mean(1) >= min_support) & (bad <= overhang) & over
@@ -188,10 +212,10 @@ def standing_height(points, labels, query):
     lo, hi = q[:, :2].min(0), q[:, :2].max(0)
     inside = np.all((points[:, :2] > lo + 0.01) & (points[:, :2] < hi - 0.01), axis=1)
     if np.any(inside & (labels > 0) & (labels != query) & (points[:, 2] < b - 0.01)):
-        return b                                                    # stacked on another object
+        return b  # stacked on another object
     around = np.all((points[:, :2] > lo - STAND_RING) & (points[:, :2] < hi + STAND_RING), axis=1)
     z = points[:, 2]
-    floor = z[around & (labels == 0) & (z <= b + 0.01) & (z >= b - MAX_HIDDEN)]   # not the drawer below
+    floor = z[around & (labels == 0) & (z <= b + 0.01) & (z >= b - MAX_HIDDEN)]  # not the drawer below
     if len(floor) < C.MIN_VISIBLE_POINTS:
         return b
     # a level surface puts its points in one thin layer (a counter's front face spreads them out):
@@ -207,11 +231,15 @@ def on_surface(seen, delta, foot, o_i, o_j, hidden, tol=SUPPORT_TOL, below=SUPPO
     did not see) rests on the surface seen under it; unchanged if none is."""
     from ..world.transform import place
 
-    placed = place(torch.as_tensor(foot), torch.as_tensor(o_j, dtype=torch.float32),
-                   torch.as_tensor(np.asarray(delta)[None], dtype=torch.float32), o_i=o_i)
+    placed = place(
+        torch.as_tensor(foot),
+        torch.as_tensor(o_j, dtype=torch.float32),
+        torch.as_tensor(np.asarray(delta)[None], dtype=torch.float32),
+        o_i=o_i,
+    )
     h = seen.below(placed)[0]
     b = float(placed[0, :, 2].min())
-    near = h[(h <= b + tol) & (h >= b - below)]        # the surface under it, as held_up() finds it
+    near = h[(h <= b + tol) & (h >= b - below)]  # the surface under it, as held_up() finds it
     if len(near) == 0:
         return np.asarray(delta)
     out = np.array(delta, dtype=float)

@@ -1,12 +1,12 @@
 """Chapter 4, the robot: the Panda picks the query and places it where the planner said.
 
-    grasp        antipodal grasps on the query's cloud (top, side and rim approaches)
-    ik           whole-arm inverse kinematics with placo, on the URDF MuJoCo simulates
-    trajectory   jerk-limited joint trajectories with ruckig
-    arm_check    the arm's links against the scene's points
-    placements   the order the planner's placements are tried in by the arm
-    execute      pick_and_place: waypoints, motion in MuJoCo, the measured outcome
-    pipeline     plan for the arm, execute, measure: one task end to end
+grasp        antipodal grasps on the query's cloud (top, side and rim approaches)
+ik           whole-arm inverse kinematics with placo, on the URDF MuJoCo simulates
+trajectory   jerk-limited joint trajectories with ruckig
+arm_check    the arm's links against the scene's points
+placements   the order the planner's placements are tried in by the arm
+execute      pick_and_place: waypoints, motion in MuJoCo, the measured outcome
+pipeline     plan for the arm, execute, measure: one task end to end
 """
 
 from .execute import Execution, pick_and_place

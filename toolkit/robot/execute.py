@@ -21,8 +21,8 @@ from scipy.spatial import Delaunay, cKDTree
 
 from .. import config as C
 from ..planning.planner import PlanResult, Problem, seen_for
-from ..world.transform import motion
 from ..world import predicates as P
+from ..world.transform import motion
 from . import grasp as G
 from .arm_check import CHECK_LINKS, PLACE_CLEAR, ArmChecker
 from .grasp import PREGRASP
@@ -35,8 +35,12 @@ FINGER_SPEED = 0.05  # our choice: finger speed limit (m/s), as the Franka Hand'
 LIFT = 0.10  # our choice: lift at least 10 cm after grasping ...
 LIFT_MIN = 0.05  # ... or 5 cm far from the base, where the arm cannot lift 10 cm straight up
 CARRY_CLEARANCE = 0.05  # our choice: carry the object 5 cm above the highest point in view
-CARRY_MARGIN = 0.005  # our choice: the carried object keeps 5 mm from the scene's points (a few allowed, PLACE_CLEAR) ...
-ABOVE_SUPPORT = 0.02  # ... counting those more than 2 cm above its support (also for the move from home to the pregrasp)
+CARRY_MARGIN = (
+    0.005  # our choice: the carried object keeps 5 mm from the scene's points (a few allowed, PLACE_CLEAR) ...
+)
+ABOVE_SUPPORT = (
+    0.02  # ... counting those more than 2 cm above its support (also for the move from home to the pregrasp)
+)
 STANDOFF = 0.10  # our choice: a standoff 10 cm above the planned placement
 HEIGHT_STEP = 0.05  # our choice: where the carry height is out of reach, try 5 cm lower each time
 LINE_STEP = 0.025  # our choice: straight-line moves are IK-solved every 2.5 cm
@@ -52,20 +56,21 @@ class Execution:
     placed: bool = False
     reason: str = ""
     grasp: object = None
-    delta: object = None                             # the placement executed (the plan's best, or the next reachable)
+    delta: object = None  # the placement executed (the plan's best, or the next reachable)
     waypoints: dict = field(default_factory=dict)
-    frames: list = field(default_factory=list)      # qpos snapshots for the viewer
-    moved: float = float("nan")                      # distance of the settled object from its planned pose
+    frames: list = field(default_factory=list)  # qpos snapshots for the viewer
+    moved: float = float("nan")  # distance of the settled object from its planned pose
     goal_holds: bool = False
-    rank: int = -1                                   # the executed placement's place in the planner's ranking
-    clearance: float = float("nan")                  # its clearance from the other objects' points (m) ...
-    slack: float = float("nan")                      # ... and the goal's slack on the clouds (m), at its executed height
-    turn: float = 0.0                                # how far (rad) it was turned from the planned yaw (turned_placements)
+    rank: int = -1  # the executed placement's place in the planner's ranking
+    clearance: float = float("nan")  # its clearance from the other objects' points (m) ...
+    slack: float = float("nan")  # ... and the goal's slack on the clouds (m), at its executed height
+    turn: float = 0.0  # how far (rad) it was turned from the planned yaw (turned_placements)
 
 
 @dataclass
 class ArmView:
     """The clouds pick and place works with, cut once from the problem and the plan."""
+
     cloud: np.ndarray  # (Nq, 3) the query as seen
     scene: np.ndarray  # everything else the camera saw
     anchor: np.ndarray  # the anchor's points
@@ -93,14 +98,29 @@ class ArmView:
         raised = scene[scene[:, 2] > stand + ABOVE_SUPPORT]
         # the carried object meets the objects' unseen backs too (taken HIDDEN_FAR further in +x)
         tree = cKDTree(np.concatenate([raised, with_unseen_back(others[others[:, 2] > stand + ABOVE_SUPPORT])]))
-        return ArmView(cloud, scene, pts[lab == problem.anchor], result.o_j, others, pts[lab == 0], raised, tree,
-                       with_unseen_back(cloud), seen, foot, ring, stand, cloud[:, 2].min() - stand,
-                       np.percentile(scene[:, 2], 99.9) + CARRY_CLEARANCE)
+        return ArmView(
+            cloud,
+            scene,
+            pts[lab == problem.anchor],
+            result.o_j,
+            others,
+            pts[lab == 0],
+            raised,
+            tree,
+            with_unseen_back(cloud),
+            seen,
+            foot,
+            ring,
+            stand,
+            cloud[:, 2].min() - stand,
+            np.percentile(scene[:, 2], 99.9) + CARRY_CLEARANCE,
+        )
 
 
 @dataclass
 class Motion:
     """A grasp and a placement the arm can execute together, with every waypoint and line."""
+
     delta: np.ndarray
     M: np.ndarray  # M(delta), 4x4
     grasp: G.Grasp
@@ -114,6 +134,7 @@ def straight_line(ik, q0, T0, T1, step=LINE_STEP):
     """Joint waypoints that move the TCP from T0 (at q0) to T1 along a straight line (orientation
     interpolated), ending at T1; None when a point on the line cannot be reached."""
     from scipy.spatial.transform import Rotation, Slerp
+
     n = max(1, int(np.ceil(np.linalg.norm(T1[:3, 3] - T0[:3, 3]) / step)))
     slerp = Slerp([0, 1], Rotation.from_matrix([T0[:3, :3], T1[:3, :3]]))
     out, q = [], q0
@@ -144,16 +165,16 @@ def carried_clear(ik, qs, g, cloud, obstacles, margin=CARRY_MARGIN):
     if tree.n == 0:
         return True
     inv = np.linalg.inv(g.T)
-    in_hand = cloud @ inv[:3, :3].T + inv[:3, 3]                      # the object in the TCP frame
+    in_hand = cloud @ inv[:3, :3].T + inv[:3, 3]  # the object in the TCP frame
     hull, mid = Delaunay(in_hand), in_hand.mean(0)
     radius = float(np.linalg.norm(in_hand - mid, axis=1).max())
     for q in qs:
         T = ik.fk(q)
         d, _ = tree.query(in_hand @ T[:3, :3].T + T[:3, 3], distance_upper_bound=margin)
         near = int(np.isfinite(d).sum())
-        close = tree.query_ball_point(T[:3, :3] @ mid + T[:3, 3], radius)   # obstacle points that may lie inside
+        close = tree.query_ball_point(T[:3, :3] @ mid + T[:3, 3], radius)  # obstacle points that may lie inside
         if close:
-            local = (tree.data[close] - T[:3, 3]) @ T[:3, :3]                # into the TCP frame
+            local = (tree.data[close] - T[:3, 3]) @ T[:3, :3]  # into the TCP frame
             near += int((hull.find_simplex(local) >= 0).sum())
         if near > PLACE_CLEAR:
             return False
@@ -168,14 +189,16 @@ def _motion(ik, g, approach, M, carry_z):
     lift (or carry) that high at the object's spot (far from the base), the highest height it
     reaches is used, down to LIFT_MIN above the grasp (STANDOFF above the placement); the carry
     line then climbs on its way."""
+
     def at(T, z=None, dz=0.0):
         T = T.copy()
         T[2, 3] = (T[2, 3] if z is None else z) + dz
         return T
+
     T_place = M @ g.T
     T_standoff, T_release = at(T_place, dz=STANDOFF), at(T_place, dz=C.RELEASE)
     T_retreat = T_release.copy()
-    T_retreat[:3, 3] -= PREGRASP * T_release[:3, 2]     # back out along the approach
+    T_retreat[:3, 3] -= PREGRASP * T_release[:3, 2]  # back out along the approach
     # every move near the scene follows a straight line of the TCP, not a joint-space arc;
     # each line starts where the previous one ended, and its last point is the waypoint
     lines = {"approach": approach}
@@ -184,8 +207,14 @@ def _motion(ik, g, approach, M, carry_z):
     carries = [at(T_place, z) for z in _heights(max(carry_z, T_place[2, 3] + STANDOFF), T_place[2, 3] + STANDOFF)]
     departs = [at(T_retreat, z) for z in _heights(max(carry_z, T_retreat[2, 3]), T_retreat[2, 3])]
     T0 = g.T
-    for name, targets in (("lift", lifts), ("carry", carries), ("standoff", [T_standoff]),
-                          ("release", [T_release]), ("retreat", [T_retreat]), ("depart", departs)):
+    for name, targets in (
+        ("lift", lifts),
+        ("carry", carries),
+        ("standoff", [T_standoff]),
+        ("release", [T_release]),
+        ("retreat", [T_retreat]),
+        ("depart", departs),
+    ):
         found = _first_line(ik, q, T0, targets)
         if found is None:
             return None
@@ -255,8 +284,11 @@ def reachable_grasps(ik, view, grasps, q_home, arm, arm_hand):
     out = []
     for g, q_pre, _ in grasps:
         approach = straight_line(ik, q_pre, g.pregrasp(), g.T)
-        if approach is not None and arm_hand.clear(np.linspace(q_home, q_pre, HOME_SAMPLES), view.raised) \
-                and arm.clear(approach, view.raised):
+        if (
+            approach is not None
+            and arm_hand.clear(np.linspace(q_home, q_pre, HOME_SAMPLES), view.raised)
+            and arm.clear(approach, view.raised)
+        ):
             out.append((g, q_pre, approach))
     return out
 
@@ -295,10 +327,12 @@ def first_motion(ik, view, grasps, order, q_home, arm, arm_hand):
 def _unreachable(counts):
     if not counts["tried"]:
         return "the goal fails on the clouds at every placement the planner found"
-    return "placement pose unreachable for every grasp" + (
-        f" (the hand would hit the scene for {counts['hand']} grasp-placement pairs)" if counts["hand"] else "") + (
-        f" (the arm would hit the scene for {counts['arm']})" if counts["arm"] else "") + (
-        f" (the carried object would hit the scene for {counts['carry']})" if counts["carry"] else "")
+    return (
+        "placement pose unreachable for every grasp"
+        + (f" (the hand would hit the scene for {counts['hand']} grasp-placement pairs)" if counts["hand"] else "")
+        + (f" (the arm would hit the scene for {counts['arm']})" if counts["arm"] else "")
+        + (f" (the carried object would hit the scene for {counts['carry']})" if counts["carry"] else "")
+    )
 
 
 def pick_and_place(world, problem: Problem, result: PlanResult, ik, goal: tuple | None = None) -> Execution:
@@ -318,8 +352,9 @@ def pick_and_place(world, problem: Problem, result: PlanResult, ik, goal: tuple 
     if not grasps:
         ex.planned, ex.reason = False, "no grasp whose approach from home is reachable and clears the scene"
         return ex
-    chosen, ex.rank, ex.turn, counts = first_motion(ik, view, grasps, placement_order(result, view, goal), q_home,
-                                                    arm, arm_hand)
+    chosen, ex.rank, ex.turn, counts = first_motion(
+        ik, view, grasps, placement_order(result, view, goal), q_home, arm, arm_hand
+    )
     if chosen is None:
         ex.planned, ex.reason = False, _unreachable(counts)
         return ex
@@ -372,5 +407,12 @@ def measure(world, problem: Problem, goal: tuple, M, com0, ex: Execution) -> Non
     target = M[:3, :3] @ com0 + M[:3, 3]  # where the planned motion puts the centre of mass
     ex.moved = float(np.linalg.norm(world.data.xipos[b] - target))
     ex.placed = ex.goal_holds and ex.moved < C.STABLE_DIST
-    ex.reason = "ok" if ex.placed else ("goal does not hold after settling" if not ex.goal_holds else
-                                       "the object ended more than 5 cm from its planned pose")
+    ex.reason = (
+        "ok"
+        if ex.placed
+        else (
+            "goal does not hold after settling"
+            if not ex.goal_holds
+            else "the object ended more than 5 cm from its planned pose"
+        )
+    )

@@ -11,34 +11,34 @@ near the edge of reach) and the grasp.  Ranked: top before side, narrow grips, p
 height.  The TCP frame: z = approach, y = closing direction (the fingers slide along the
 hand's y), x = y cross z.
 """
+
 from dataclasses import dataclass
 
 import numpy as np
 
-
-MAX_OPENING = 0.08        # Panda: 2 x 4 cm finger travel
-WIDTH_MARGIN = 0.007      # our choice: clearance left on each side of the object ...
-MIN_MARGIN = 0.004        # ... or at least this much when the object nearly fills the opening
-PREGRASP = 0.10           # our choice: pregrasp 10 cm back along the approach (and the retreat after release) ...
+MAX_OPENING = 0.08  # Panda: 2 x 4 cm finger travel
+WIDTH_MARGIN = 0.007  # our choice: clearance left on each side of the object ...
+MIN_MARGIN = 0.004  # ... or at least this much when the object nearly fills the opening
+PREGRASP = 0.10  # our choice: pregrasp 10 cm back along the approach (and the retreat after release) ...
 PREGRASPS = (PREGRASP, 0.05)  # ... or 5 cm where 10 cm is out of reach (a top grasp near the edge of reach)
-FINGER_PAD = (-0.009, 0.0095)    # Panda finger pad along the approach axis, in the TCP frame (from the URDF's boxes)
-FINGER_BACK = -0.045      # where the fingers meet the hand, in the TCP frame
-HAND_BOX = ((-0.032, -0.104, -0.129), (0.032, 0.104, -0.037))   # the hand's collision mesh, bounds in the TCP frame
+FINGER_PAD = (-0.009, 0.0095)  # Panda finger pad along the approach axis, in the TCP frame (from the URDF's boxes)
+FINGER_BACK = -0.045  # where the fingers meet the hand, in the TCP frame
+HAND_BOX = ((-0.032, -0.104, -0.129), (0.032, 0.104, -0.037))  # the hand's collision mesh, bounds in the TCP frame
 WRIST_BOX = ((-0.044, -0.054, -0.158), (0.044, 0.088, -0.104))  # link7's (fixed to the hand), bounds in the TCP frame
 TOP_DEPTHS = (0.015, 0.03, 0.045)  # our choice: pad centre this far below the top for top grasps
 SIDE_ANGLES = (-45, -20, 0, 20, 45)  # our choice: side approaches (degrees) around the direction from the robot
-MAX_TAPER = 0.004         # our choice: the object may widen by 4 mm at the fingertips ...
-FINGERTIP = 0.008         # ... over their last 8 mm
+MAX_TAPER = 0.004  # our choice: the object may widen by 4 mm at the fingertips ...
+FINGERTIP = 0.008  # ... over their last 8 mm
 
 
 @dataclass
 class Grasp:
-    T: np.ndarray         # (4, 4) TCP pose in the world frame
-    width: float          # object width across the fingers (m)
-    kind: str             # "top" or "side"
+    T: np.ndarray  # (4, 4) TCP pose in the world frame
+    width: float  # object width across the fingers (m)
+    kind: str  # "top" or "side"
     score: float
     collisions: int = 0
-    back: float = PREGRASP   # the pregrasp lies this far back along the approach
+    back: float = PREGRASP  # the pregrasp lies this far back along the approach
 
     def pregrasp(self):
         T = self.T.copy()
@@ -59,10 +59,12 @@ def _frame(approach, closing, center):
 def gripper_boxes(width):
     """Boxes (lo, hi) in the TCP frame: the two fingers, the hand and the wrist (link7), whose
     bounds come from the URDF's collision meshes (`HAND_BOX`, `WRIST_BOX`)."""
-    half = min(width / 2 + WIDTH_MARGIN, MAX_OPENING / 2)      # fully open when the margin does not fit
-    return [(np.array([-0.011, half, FINGER_BACK]), np.array([0.011, half + 0.02, 0.01])),
-            (np.array([-0.011, -half - 0.02, FINGER_BACK]), np.array([0.011, -half, 0.01])),
-            *((np.array(lo), np.array(hi)) for lo, hi in (HAND_BOX, WRIST_BOX))]
+    half = min(width / 2 + WIDTH_MARGIN, MAX_OPENING / 2)  # fully open when the margin does not fit
+    return [
+        (np.array([-0.011, half, FINGER_BACK]), np.array([0.011, half + 0.02, 0.01])),
+        (np.array([-0.011, -half - 0.02, FINGER_BACK]), np.array([0.011, -half, 0.01])),
+        *((np.array(lo), np.array(hi)) for lo, hi in (HAND_BOX, WRIST_BOX)),
+    ]
 
 
 def count_collisions(T, width, scene_points):
@@ -114,11 +116,14 @@ def candidates(cloud, support_z=None):
             out.append(("top", _frame(np.array([0, 0, -1.0]), closing, np.array([c[0], c[1], z]))))
     radial = np.array([c[0], c[1], 0.0])
     radial /= max(np.linalg.norm(radial), 1e-9)
-    facing = [a for a in (face + k * np.pi / 2 for k in range(4))             # square to a face, from the robot's side
-              if np.cos(a - np.arctan2(radial[1], radial[0])) > np.cos(np.deg2rad(SIDE_ANGLES[-1]))]
+    facing = [
+        a
+        for a in (face + k * np.pi / 2 for k in range(4))  # square to a face, from the robot's side
+        if np.cos(a - np.arctan2(radial[1], radial[0])) > np.cos(np.deg2rad(SIDE_ANGLES[-1]))
+    ]
     for a in list(np.deg2rad(SIDE_ANGLES)) + [a - np.arctan2(radial[1], radial[0]) for a in facing]:
         r = np.array([np.cos(a) * radial[0] - np.sin(a) * radial[1], np.sin(a) * radial[0] + np.cos(a) * radial[1], 0])
-        for tilt in (0.0, 0.35):                      # horizontal and slightly downward
+        for tilt in (0.0, 0.35):  # horizontal and slightly downward
             approach = r * np.cos(tilt) + np.array([0, 0, -np.sin(tilt)])
             z = max(bottom + 0.5 * height, bottom + 0.03)
             out.append(("side", _frame(approach, np.cross([0, 0, 1.0], r), np.array([c[0], c[1], z]))))
@@ -126,7 +131,7 @@ def candidates(cloud, support_z=None):
     for kind, T in out:
         w, sound = _width(cloud, T)
         if w is not None and ring_r > 0:
-            w = max(w, 2 * ring_r)                    # a container is straddled across its whole rim
+            w = max(w, 2 * ring_r)  # a container is straddled across its whole rim
         if w is None or not sound or not (0.005 < w < MAX_OPENING - 2 * MIN_MARGIN):
             continue
         # prefer top grasps, narrow grips, and a pad close to the centroid's height (less torque)
@@ -172,15 +177,16 @@ def plan_grasps(cloud, scene_points, ik, q_seed, support_z=None, max_keep=8):
     """Collision-free, reachable grasps ranked by score: [(grasp, q_pregrasp, q_grasp)]."""
     ranked = []
     for g in sorted(candidates(cloud, support_z), key=lambda g: -g.score):
-        for flip in (False, True):                    # a parallel gripper is symmetric about its approach:
-            T = g.T.copy()                            # both hand turns are kept (the placement may reach only one)
+        for flip in (False, True):  # a parallel gripper is symmetric about its approach:
+            T = g.T.copy()  # both hand turns are kept (the placement may reach only one)
             if flip:
                 T[:3, :2] *= -1
-            for back in PREGRASPS:                  # near the edge of reach, a shorter pregrasp
+            for back in PREGRASPS:  # near the edge of reach, a shorter pregrasp
                 gg = Grasp(T, g.width, g.kind, g.score, back=back)
-                gg.collisions = count_collisions(gg.T, gg.width, scene_points) + \
-                    count_collisions(gg.pregrasp(), gg.width, scene_points)
-                if gg.collisions > 3:                 # our choice: tolerate a few noisy points
+                gg.collisions = count_collisions(gg.T, gg.width, scene_points) + count_collisions(
+                    gg.pregrasp(), gg.width, scene_points
+                )
+                if gg.collisions > 3:  # our choice: tolerate a few noisy points
                     continue
                 pre = ik.solve_any(gg.pregrasp(), q_seed)
                 at = ik.solve(gg.T, pre.q) if pre.ok else None

@@ -4,15 +4,16 @@ A frame task drives panda_hand_tcp to the target pose; joint limits are hard con
 of placo's QP; the base is fixed and the fingers are masked.  A target that cannot be
 reached within 5 mm and 3 degrees is reported (None and the residual), not forced.
 """
+
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..world import panda
 
-IK_LIMIT_MARGIN = 0.15    # our choice (rad): an IK solution this close to a joint limit is retried from a turned seed
+IK_LIMIT_MARGIN = 0.15  # our choice (rad): an IK solution this close to a joint limit is retried from a turned seed
 
-POS_TOL, ROT_TOL = 0.005, np.deg2rad(3.0)   # issue 6's acceptance: 5 mm and 3 degrees
+POS_TOL, ROT_TOL = 0.005, np.deg2rad(3.0)  # our choice: a pose is reached within 5 mm and 3 degrees
 
 
 @dataclass
@@ -29,6 +30,7 @@ class IKResult:
 class IK:
     def __init__(self):
         import placo
+
         self.robot = panda.placo_robot()
         self.solver = placo.KinematicsSolver(self.robot)
         self.solver.mask_fbase(True)

@@ -44,8 +44,15 @@ def execute_plan(task: Task, problem: Problem, plan: PlanResult, ik, seconds: fl
         return TaskOutcome(False, False, False, f"planner: {plan.reason}", seconds, plan)
     ex = pick_and_place(task.world, problem, plan, ik)
     ok = ex.planned
-    return TaskOutcome(ok, ex.grasped, ex.placed, ex.reason if ok else f"motion: {ex.reason}",
-                       seconds + time.perf_counter() - t0, plan, ex)
+    return TaskOutcome(
+        ok,
+        ex.grasped,
+        ex.placed,
+        ex.reason if ok else f"motion: {ex.reason}",
+        seconds + time.perf_counter() - t0,
+        plan,
+        ex,
+    )
 
 
 def run(task: Task, preset: Preset, ik, seed: int = 0, settings: PlannerSettings | None = None) -> TaskOutcome:

@@ -67,6 +67,7 @@ def goal_slack(placed, anchor, goal, grow=0.0, far=HIDDEN_FAR, side=HIDDEN_SIDE)
     facing away from the camera in y: "behind" must clear the anchor's unseen back, "in front of"
     the query's (far=side=0: the boxes as seen). grow: the placed box is taken this much wider on
     every side (a turned object's unseen side may face any way)."""
+
     def box(x, g):
         lo, hi = x.min(0) - g, x.max(0) + g
         hi[0] += far
@@ -75,9 +76,14 @@ def goal_slack(placed, anchor, goal, grow=0.0, far=HIDDEN_FAR, side=HIDDEN_SIDE)
         else:
             hi[1] += side
         return lo, hi
+
     (lo_i, hi_i), (lo_j, hi_j) = box(placed, grow), box(anchor, 0.0)
-    gaps = {"left_of": lo_i[1] - hi_j[1], "right_of": lo_j[1] - hi_i[1],
-            "in_front_of": lo_j[0] - hi_i[0], "behind": lo_i[0] - hi_j[0]}
+    gaps = {
+        "left_of": lo_i[1] - hi_j[1],
+        "right_of": lo_j[1] - hi_i[1],
+        "in_front_of": lo_j[0] - hi_i[0],
+        "behind": lo_i[0] - hi_j[0],
+    }
     return min([float(gaps[p]) for p in goal if p in gaps], default=float("inf"))
 
 
@@ -88,11 +94,10 @@ def by_margin(deltas, cloud, others, o_j, goal, anchor, split=False, walls=None)
     then the rest, the largest slack first. The object shifts in the hand by up to ~1 cm as the
     fingers close, so a placement touching the anchor can catch it on the way down, and one at the
     edge of "right of" can end past it; the second is the surer failure, so the goal's slack counts
-    first. Placements whose boxes, as seen,
-    overlap the anchor's along the goal's axis (the goal's rule fails on the clouds themselves,
-    goal_slack with far=side=0 below 0) are left out: executing one is a planned failure (session 13:
-    Table 3's pitcher 170702 was set down so, from the planner's first placement, with the goal false).
-    Goals that ask for contact keep the order. split: return the three groups instead of one list."""
+    first. Placements whose boxes, as seen, overlap the anchor's along the goal's axis (the goal's
+    rule fails on the clouds themselves, goal_slack with far=side=0 below 0) are left out: executing
+    one is a planned failure. Goals that ask for contact keep the order. split: return the three
+    groups instead of one list."""
     if any(p in CONTACT_PREDICATES for p in goal):
         return (list(deltas), [], []) if split else list(deltas)
     placed = [cloud @ M[:3, :3].T + M[:3, 3] for M in (motion(d, cloud.mean(0), o_j) for d in deltas)]
@@ -128,8 +133,10 @@ def turned_placements(deltas, cloud, others, o_j, goal, anchor, seen, foot, ring
             dt = S.on_surface(seen, turned(d, angle), foot, o_i, o_j, hidden)
             M = motion(dt, o_i, o_j)
             x = cloud @ M[:3, :3].T + M[:3, 3]
-            if goal_slack(x, anchor, goal, grow=HIDDEN_FAR) >= PLACE_MARGIN and \
-                    clearance(x, others, walls) >= PLACE_MARGIN + HIDDEN_FAR:
+            if (
+                goal_slack(x, anchor, goal, grow=HIDDEN_FAR) >= PLACE_MARGIN
+                and clearance(x, others, walls) >= PLACE_MARGIN + HIDDEN_FAR
+            ):
                 rows.append((dt, k, angle))
     if not rows:
         return
@@ -151,11 +158,27 @@ def placement_order(result, view, goal):
     ranked = result.ranked(PLACE_TRIES)
     rank_of = lambda d: next(k for k, x in enumerate(ranked) if x is d)  # noqa: E731
     o_i = view.cloud.mean(0)
-    sure, close, rest = by_margin(ranked, view.cloud, view.others, result.o_j, goal, view.anchor, split=True,
-                                  walls=view.walls)
-    as_planned = lambda ds: ((S.on_surface(view.seen, d, view.foot, o_i, result.o_j, view.hidden), rank_of(d), 0.0)  # noqa: E731
-                             for d in ds)
-    return itertools.chain(as_planned(sure),
-                           turned_placements(ranked, view.cloud, view.others, result.o_j, goal, view.anchor, view.seen,
-                                             view.foot, view.ring, view.hidden, view.walls),
-                           as_planned(close + rest))
+    sure, close, rest = by_margin(
+        ranked, view.cloud, view.others, result.o_j, goal, view.anchor, split=True, walls=view.walls
+    )
+    as_planned = lambda ds: (
+        (S.on_surface(view.seen, d, view.foot, o_i, result.o_j, view.hidden), rank_of(d), 0.0)  # noqa: E731
+        for d in ds
+    )
+    return itertools.chain(
+        as_planned(sure),
+        turned_placements(
+            ranked,
+            view.cloud,
+            view.others,
+            result.o_j,
+            goal,
+            view.anchor,
+            view.seen,
+            view.foot,
+            view.ring,
+            view.hidden,
+            view.walls,
+        ),
+        as_planned(close + rest),
+    )

@@ -3,13 +3,14 @@
 (The community build's intermediate waypoints call a remote service, so each pair of
 consecutive waypoints is its own time-optimal, phase-synchronised segment at rest to rest.)
 """
+
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..world import panda
 
-TRAJ_SCALE = (0.35, 0.2, 0.02)   # our choice: fraction of the velocity, acceleration and jerk limits
+TRAJ_SCALE = (0.35, 0.2, 0.02)  # our choice: fraction of the velocity, acceleration and jerk limits
 
 # Franka Panda limits (datasheet), scaled down for a calm, well-tracked classroom motion (our choice)
 VEL_LIMIT = panda.velocity_limits()
@@ -19,11 +20,11 @@ JERK_LIMIT = np.array([7500.0, 3750.0, 5000.0, 6250.0, 7500.0, 10000.0, 10000.0]
 
 @dataclass
 class Trajectory:
-    t: np.ndarray        # (T,) sample times (s)
-    q: np.ndarray        # (T, 7) positions
-    qd: np.ndarray       # (T, 7) velocities
-    qdd: np.ndarray      # (T, 7) accelerations
-    limits: tuple        # (vel, acc, jerk) the segments were computed with
+    t: np.ndarray  # (T,) sample times (s)
+    q: np.ndarray  # (T, 7) positions
+    qd: np.ndarray  # (T, 7) velocities
+    qdd: np.ndarray  # (T, 7) accelerations
+    limits: tuple  # (vel, acc, jerk) the segments were computed with
 
     @property
     def duration(self):
@@ -37,6 +38,7 @@ def limits(scale=TRAJ_SCALE):
 def segment(q0, q1, dt=0.002, scale=TRAJ_SCALE):
     """One ruckig segment from rest at q0 to rest at q1, sampled every dt."""
     import ruckig
+
     v, a, j = limits(scale)
     inp = ruckig.InputParameter(7)
     inp.current_position, inp.target_position = list(q0), list(q1)

@@ -11,5 +11,14 @@ from .drawing import show_execution, show_plan, show_sensed
 from .lesson import Lesson, save_png
 from .meshcat_viewer import PALETTE, Viewer, score_colors, segment_colors
 
-__all__ = ["PALETTE", "Lesson", "Viewer", "save_png", "score_colors", "segment_colors", "show_execution",
-           "show_plan", "show_sensed"]
+__all__ = [
+    "PALETTE",
+    "Lesson",
+    "Viewer",
+    "save_png",
+    "score_colors",
+    "segment_colors",
+    "show_execution",
+    "show_plan",
+    "show_sensed",
+]

@@ -8,6 +8,7 @@ Two forms of playback:
 The same commands feed both, so the page shows what the live view showed.  Layers have
 stable paths ("world/kitchen", "cloud/scene", "plan/iter0/samples", ...) to toggle in meshcat's controls.
 """
+
 import base64
 import os
 import signal
@@ -24,9 +25,20 @@ from meshcat.commands import Delete, SetAnimation, SetObject, SetProperty, SetTr
 from meshcat.path import Path
 from meshcat.servers.tree import SceneTree, find_node, walk
 
-PALETTE = np.array([[0.62, 0.62, 0.62], [0.90, 0.10, 0.10], [0.10, 0.45, 0.95], [0.10, 0.75, 0.20],
-                    [0.95, 0.60, 0.05], [0.60, 0.20, 0.85], [0.05, 0.80, 0.80], [0.95, 0.30, 0.65],
-                    [0.55, 0.35, 0.10], [0.70, 0.80, 0.10]])
+PALETTE = np.array(
+    [
+        [0.62, 0.62, 0.62],
+        [0.90, 0.10, 0.10],
+        [0.10, 0.45, 0.95],
+        [0.10, 0.75, 0.20],
+        [0.95, 0.60, 0.05],
+        [0.60, 0.20, 0.85],
+        [0.05, 0.80, 0.80],
+        [0.95, 0.30, 0.65],
+        [0.55, 0.35, 0.10],
+        [0.70, 0.80, 0.10],
+    ]
+)
 
 
 def segment_colors(labels):
@@ -57,8 +69,8 @@ class Viewer:
         self.tree, self.title = SceneTree(), title
         self.live, self.wait_steps = live, step and live
         self.proc, self.socket, self.url = None, None, None
-        self.steps = []              # (title, first frame, n frames)
-        self.layers = {}             # path -> step index (None: always visible)
+        self.steps = []  # (title, first frame, n frames)
+        self.layers = {}  # path -> step index (None: always visible)
         self.anim = Animation(default_framerate=2)
         self.frame = 0
         if live:
@@ -67,9 +79,24 @@ class Viewer:
     # ------------------------------------------------------------ server (live mode)
     def _start_server(self, port):
         import zmq
+
         web, zport = _free_port(port), _free_port(port + 1000)
-        self.proc = subprocess.Popen([sys.executable, "-u", "-m", "toolkit.viewer.server", "--web-port", str(web),
-                                      "--zmq-port", str(zport)], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL)
+        self.proc = subprocess.Popen(
+            [
+                sys.executable,
+                "-u",
+                "-m",
+                "toolkit.viewer.server",
+                "--web-port",
+                str(web),
+                "--zmq-port",
+                str(zport),
+                "--parent",
+                str(os.getpid()),
+            ],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.DEVNULL,
+        )
         lines = [self.proc.stdout.readline().decode().strip() for _ in range(2)]
         if self.proc.poll() is not None or not lines[1].startswith("web_url="):
             self.close()
@@ -144,8 +171,13 @@ class Viewer:
         T = tf.translation_matrix(target)
         self._send(SetTransform(T, Path(("Cameras", "default"))))
         e = np.subtract(eye, target)
-        self._send(SetProperty("position", [float(e[0]), float(e[2]), float(-e[1])],
-                               Path(("Cameras", "default", "rotated", "<object>"))))
+        self._send(
+            SetProperty(
+                "position",
+                [float(e[0]), float(e[2]), float(-e[1])],
+                Path(("Cameras", "default", "rotated", "<object>")),
+            )
+        )
         self._send(SetProperty("visible", False, Path(("Grid",))))
 
     # ------------------------------------------------------------ drawing toolkit data
@@ -153,8 +185,9 @@ class Viewer:
         xyz = np.asarray(xyz, np.float32)
         if len(xyz) == 0:
             return
-        self.set_object(name, g.PointsGeometry(xyz.T, np.asarray(rgb, np.float32).T),
-                        g.PointsMaterial(size=size), keep=keep)
+        self.set_object(
+            name, g.PointsGeometry(xyz.T, np.asarray(rgb, np.float32).T), g.PointsMaterial(size=size), keep=keep
+        )
 
     def cloud(self, name, xyz, labels, size=0.006, keep=False):
         """A point cloud coloured by segment id."""
@@ -163,6 +196,7 @@ class Viewer:
     def world(self, world, name="world", keep=True):
         """Every MuJoCo geom of a World at its current pose: kitchen, objects, Panda links."""
         import mujoco
+
         m = world.model
         for gi in range(m.ngeom):
             kind, lab = m.geom_type[gi], world.geom_label[gi]
@@ -175,7 +209,7 @@ class Viewer:
                 mid = m.geom_dataid[gi]
                 v0, nv = m.mesh_vertadr[mid], m.mesh_vertnum[mid]
                 f0, nf = m.mesh_faceadr[mid], m.mesh_facenum[mid]
-                geom = g.TriangularMeshGeometry(m.mesh_vert[v0:v0 + nv], m.mesh_face[f0:f0 + nf])
+                geom = g.TriangularMeshGeometry(m.mesh_vert[v0 : v0 + nv], m.mesh_face[f0 : f0 + nf])
             else:
                 continue
             rgba = m.geom_rgba[gi]
@@ -193,9 +227,11 @@ class Viewer:
     def animate_world(self, world, qpos_frames, name="world"):
         """Play a recorded sequence of qpos (robot and objects) as animation frames of the current step."""
         import mujoco
+
         saved = world.data.qpos.copy()
-        moving = [gi for gi in range(world.model.ngeom) if world.geom_label[gi] != 0
-                  and world.model.geom_type[gi] in (6, 7)]
+        moving = [
+            gi for gi in range(world.model.ngeom) if world.geom_label[gi] != 0 and world.model.geom_type[gi] in (6, 7)
+        ]
         start = self.frame
         for f, q in enumerate(qpos_frames):
             world.data.qpos[:] = q
@@ -206,8 +242,12 @@ class Viewer:
                 clip_path = self._path(f"{name}/{group}/g{gi}")
                 self.anim.clips.setdefault(clip_path, _clip())
                 self.anim.clips[clip_path].set_property(start + f, "position", "vector3", T[:3, 3].tolist())
-                self.anim.clips[clip_path].set_property(start + f, "quaternion", "quaternion",
-                                                         np.r_[tf.quaternion_from_matrix(T)[1:], tf.quaternion_from_matrix(T)[0]].tolist())
+                self.anim.clips[clip_path].set_property(
+                    start + f,
+                    "quaternion",
+                    "quaternion",
+                    np.r_[tf.quaternion_from_matrix(T)[1:], tf.quaternion_from_matrix(T)[0]].tolist(),
+                )
         world.data.qpos[:] = saved
         mujoco.mj_forward(world.model, world.data)
         self.steps[-1] = (self.steps[-1][0], self.steps[-1][1], max(self.steps[-1][2], len(qpos_frames)))
@@ -219,7 +259,11 @@ class Viewer:
         if self.steps:
             self.frame += 1
             if self.wait_steps:
-                input(f"[step {len(self.steps)}: {self.steps[-1][0]}] press Enter for the next step ")
+                try:
+                    input(f"[step {len(self.steps)}: {self.steps[-1][0]}] press Enter for the next step ")
+                except EOFError:  # standard input ended (a pipe, a closed terminal): go on without waiting
+                    print("standard input ended: the remaining steps run without waiting", file=sys.stderr)
+                    self.wait_steps = False
         self.steps.append((title, self.frame, 1))
         print(f"step {len(self.steps)}: {title}", file=sys.stderr, flush=True)
 
@@ -236,7 +280,7 @@ class Viewer:
             if last + 1 <= self.frame:
                 clip.set_property(last + 1, "visible", "boolean", False)
             clip.set_property(self.frame, "visible", "boolean", last >= self.frame)
-        for clip in self.anim.clips.values():       # make every track span the whole timeline
+        for clip in self.anim.clips.values():  # make every track span the whole timeline
             for t in clip.tracks.values():
                 if t.frames and t.frames[-1] < self.frame:
                     t.set_property(self.frame, t.values[-1])
@@ -248,8 +292,9 @@ class Viewer:
     def html(self):
         """The recorded session as one self-contained HTML page."""
         from meshcat.servers.zmqserver import VIEWER_ROOT
+
         self._visibility_animation()
-        for name, st in self.layers.items():          # open the page on frame 0: later steps start hidden
+        for name, st in self.layers.items():  # open the page on frame 0: later steps start hidden
             if st is not None and self.steps[st][1] > 0:
                 self._send(SetProperty("visible", False, self._path(name)))
         if self.anim.clips:
@@ -287,4 +332,5 @@ for (var i = 0; i < commands.length; i++) viewer.handle_command_bytearray(b64(co
 
 def _clip():
     from meshcat.animation import AnimationClip
+
     return AnimationClip(fps=2)

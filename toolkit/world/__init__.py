@@ -16,5 +16,15 @@ from .scene import SceneSpec, World, build_world, random_world, settle
 from .sensing import Camera, Observation, Sensor
 from .tasks import Task, make_task
 
-__all__ = ["Camera", "Observation", "SceneSpec", "Sensor", "Task", "World", "build_world", "make_task",
-           "random_world", "settle"]
+__all__ = [
+    "Camera",
+    "Observation",
+    "SceneSpec",
+    "Sensor",
+    "Task",
+    "World",
+    "build_world",
+    "make_task",
+    "random_world",
+    "settle",
+]

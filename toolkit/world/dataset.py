@@ -5,6 +5,7 @@ the same seed gives the same data, whatever the number of workers.  Each shard
 is written to a temporary file and renamed, so a crash loses at most the
 shards in progress and a rerun resumes.
 """
+
 import glob
 import json
 import multiprocessing as mp
@@ -17,14 +18,15 @@ import numpy as np
 from .. import __version__
 from .. import config as C
 
-SCENE_POINTS = 6000         # our choice: points kept of each scene cloud
-OBJ_CLOUD_MAX = 512   # our choice: points kept of each object's own cloud
+SCENE_POINTS = 6000  # our choice: points kept of each scene cloud
+OBJ_CLOUD_MAX = 512  # our choice: points kept of each object's own cloud
 SHARD_SCENES = 25  # our choice: scenes per shard file
 
 
 def scene_record(world, obs, rng):
     """One scene as a dict of arrays."""
     from . import predicates as P
+
     n = len(obs.points)
     keep = np.sort(rng.choice(n, min(n, SCENE_POINTS), replace=False))
     obj_pts, obj_lab = [], []
@@ -39,16 +41,22 @@ def scene_record(world, obs, rng):
     hulls = [world.object_hull(k) for k in range(1, world.n_objects + 1)]
     poses = np.array([np.r_[world.data.xpos[b], world.data.xquat[b]] for b in world.body_ids], np.float32)
     return {
-        "points": obs.points[keep], "labels": obs.labels[keep].astype(np.int16),
+        "points": obs.points[keep],
+        "labels": obs.labels[keep].astype(np.int16),
         "parts": obs.parts[keep].astype(np.int16),
-        "obj_points": np.concatenate(obj_pts).astype(np.float32), "obj_labels": np.concatenate(obj_lab),
-        "cam_K": obs.camera.K, "cam_pos": obs.camera.pos, "cam_R": obs.camera.R,
-        "poses": poses, "families": np.array([o.family for o in world.spec.objects]),
+        "obj_points": np.concatenate(obj_pts).astype(np.float32),
+        "obj_labels": np.concatenate(obj_lab),
+        "cam_K": obs.camera.K,
+        "cam_pos": obs.camera.pos,
+        "cam_R": obs.camera.R,
+        "poses": poses,
+        "families": np.array([o.family for o in world.spec.objects]),
         "hull_points": np.concatenate(hulls).astype(np.float32),
         "hull_labels": np.concatenate([np.full(len(h), k + 1, np.int16) for k, h in enumerate(hulls)]),
         "pairs": np.array(pairs, np.int16).reshape(-1, 2),
         "predicates": P.ground_truth(world, pairs).reshape(-1, len(P.PREDICATES)),
-        "drawer_open": np.array(world.spec.drawer_open), "big_box": np.array(world.spec.big_box),
+        "drawer_open": np.array(world.spec.drawer_open),
+        "big_box": np.array(world.spec.big_box),
     }
 
 
@@ -56,7 +64,8 @@ def make_scene(seed, index, noise=True, families=None):
     """Build, settle, sense and label scene `index` of dataset `seed`."""
     from . import scene as W
     from . import sensing
-    scene_seed = int(np.random.default_rng([seed, index]).integers(2 ** 31))
+
+    scene_seed = int(np.random.default_rng([seed, index]).integers(2**31))
     kw = {"families": tuple(families)} if families else {}
     world = W.random_world(scene_seed, **kw)
     with sensing.Sensor(world) as sensor:
@@ -100,7 +109,9 @@ def read_meta(folder):
         with open(path) as fh:
             return json.load(fh)
     except FileNotFoundError:
-        raise ValueError(f"{path!r} is missing: {folder!r} is not a dataset made by `python -m toolkit generate`") from None
+        raise ValueError(
+            f"{path!r} is missing: {folder!r} is not a dataset made by `python -m toolkit generate`"
+        ) from None
     except (json.JSONDecodeError, UnicodeDecodeError) as e:
         raise ValueError(f"{path!r} is not valid JSON ({e}); remove the folder and generate it again") from None
 
@@ -124,8 +135,10 @@ def _check_args(scenes, workers, families):
         raise ValueError("--workers must be at least 1")
     for f in families or ():
         if f not in objects.FAMILIES:
-            raise ValueError(f"unknown object family {f!r}; training families are {', '.join(objects.FAMILIES)}"
-                             + (" (held-out objects never appear in training data)" if f in objects.HELD_OUT else ""))
+            raise ValueError(
+                f"unknown object family {f!r}; training families are {', '.join(objects.FAMILIES)}"
+                + (" (held-out objects never appear in training data)" if f in objects.HELD_OUT else "")
+            )
 
 
 def _jobs(out, scenes, seed, noise, families, shard_scenes):
@@ -149,8 +162,14 @@ def generate(out, scenes, seed=0, workers=1, noise=True, families=None, progress
 
     _check_args(scenes, workers, families)
     _check_folder(out)
-    meta = {"seed": seed, "scenes": scenes, "shard_scenes": shard_scenes, "noise": noise,
-            "families": list(families) if families else None, "version": __version__}
+    meta = {
+        "seed": seed,
+        "scenes": scenes,
+        "shard_scenes": shard_scenes,
+        "noise": noise,
+        "families": list(families) if families else None,
+        "version": __version__,
+    }
     if os.path.exists(os.path.join(out, "meta.json")):
         old = read_meta(out)
         keys = ("seed", "shard_scenes", "noise", "families")
@@ -189,8 +208,10 @@ def load(folder, limit=None):
                     s, field = key.split("/", 1)
                     scenes.setdefault(int(s), {})[field] = z[key]
         except (OSError, ValueError, EOFError, zipfile.BadZipFile) as e:
-            raise ValueError(f"shard {path!r} is damaged ({type(e).__name__}); run the same `generate` command"
-                             " again to write it anew") from None
+            raise ValueError(
+                f"shard {path!r} is damaged ({type(e).__name__}); run the same `generate` command"
+                " again to write it anew"
+            ) from None
         if limit and len(scenes) >= limit:
             break
     out = [scenes[s] for s in sorted(scenes)]
@@ -203,7 +224,10 @@ def inspect(folder):
     if not scenes:
         raise ValueError(f"{folder!r} holds no shards")
     labels = np.concatenate([s["predicates"] for s in scenes]).astype(bool)
-    return {"scenes": len(scenes), "pairs": int(len(labels)),
-            "prevalence": {p: float(labels[:, i].mean()) if len(labels) else 0.0 for i, p in enumerate(C.PREDICATES)},
-            "objects_per_scene": float(np.mean([len(s["families"]) for s in scenes])),
-            "drawer_open": float(np.mean([bool(s["drawer_open"]) for s in scenes]))}
+    return {
+        "scenes": len(scenes),
+        "pairs": int(len(labels)),
+        "prevalence": {p: float(labels[:, i].mean()) if len(labels) else 0.0 for i, p in enumerate(C.PREDICATES)},
+        "objects_per_scene": float(np.mean([len(s["families"]) for s in scenes])),
+        "drawer_open": float(np.mean([bool(s["drawer_open"]) for s in scenes])),
+    }

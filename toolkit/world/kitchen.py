@@ -3,6 +3,7 @@
 Static parts are fixed geoms named `static/<part>`; their segment id is 0
 and their part id is their index in STATIC_PARTS.
 """
+
 import numpy as np
 from dm_control import mjcf
 
@@ -24,15 +25,21 @@ STATIC_PARTS = ("floor", "counter", "cabinet", "drawer", "big_box")
 def _add_box(body, part, lo, hi, rgba):
     lo, hi = np.asarray(lo, float), np.asarray(hi, float)
     n = sum(1 for g in body.find_all("geom") if g.name and g.name.startswith(part))
-    body.add("geom", name=f"{part}_{n}", type="box", pos=(lo + hi) / 2, size=(hi - lo) / 2, rgba=rgba,
-             friction=(1.0, 0.005, 0.0001))
+    body.add(
+        "geom",
+        name=f"{part}_{n}",
+        type="box",
+        pos=(lo + hi) / 2,
+        size=(hi - lo) / 2,
+        rgba=rgba,
+        friction=(1.0, 0.005, 0.0001),
+    )
 
 
 def drawer_box(open_):
     """(x0, x1), (y0, y1), (z_floor, z_rim) of the drawer's interior."""
     x0, x1 = DRAWER_OPEN_X if open_ else DRAWER_CLOSED_X
-    return (x0 + 0.01, x1 - 0.01), (DRAWER_Y[0] + 0.01, DRAWER_Y[1] - 0.01), \
-           (DRAWER_TOP_Z - DRAWER_DEPTH, DRAWER_TOP_Z)
+    return (x0 + 0.01, x1 - 0.01), (DRAWER_Y[0] + 0.01, DRAWER_Y[1] - 0.01), (DRAWER_TOP_Z - DRAWER_DEPTH, DRAWER_TOP_Z)
 
 
 def big_box_box():
@@ -47,9 +54,9 @@ def build_kitchen(drawer_open=False, big_box=False):
     root.compiler.angle = "radian"
     root.option.timestep = C.TIMESTEP
     root.option.cone = "elliptic"
-    root.option.integrator = "implicitfast"   # stable with stiff position servos
-    root.option.flag.multiccd = "enable"   # several contacts between convex meshes: stable stacks
-    root.option.impratio = 10   # our choice: stiffer friction cones so grasps hold
+    root.option.integrator = "implicitfast"  # stable with stiff position servos
+    root.option.flag.multiccd = "enable"  # several contacts between convex meshes: stable stacks
+    root.option.impratio = 10  # our choice: stiffer friction cones so grasps hold
     root.visual.headlight.ambient = (0.45, 0.45, 0.45)
     root.visual.headlight.diffuse = (0.5, 0.5, 0.5)
     root.visual.map.znear = 0.01

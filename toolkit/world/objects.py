@@ -4,27 +4,35 @@ Every object is an ObjectSpec: one or more convex-ish parts (MuJoCo collides
 with each part's convex hull), in the object frame whose origin is the centre
 of the object's base, z up.
 """
+
 from dataclasses import dataclass
 
 import numpy as np
 import trimesh
 
-
 MESH_SECTIONS = 24  # our choice: facets around a solid of revolution
 
 FAMILIES = ("mug", "bowl", "bottle", "box", "cylinder", "can")
-HELD_OUT = ("sauce_bottle", "cookie_box", "red_mug", "juice_carton",
-            "macaroni_box", "parmesan_can", "mustard_bottle", "large_pitcher")
-FLAT_TOPPED = ("box", "cylinder", "can")   # families other objects may be stacked on
+HELD_OUT = (
+    "sauce_bottle",
+    "cookie_box",
+    "red_mug",
+    "juice_carton",
+    "macaroni_box",
+    "parmesan_can",
+    "mustard_bottle",
+    "large_pitcher",
+)
+FLAT_TOPPED = ("box", "cylinder", "can")  # families other objects may be stacked on
 
 
 @dataclass
 class ObjectSpec:
     name: str
     family: str
-    parts: list          # list of trimesh.Trimesh, object frame, base at z=0
+    parts: list  # list of trimesh.Trimesh, object frame, base at z=0
     rgba: tuple
-    mass: float          # kg
+    mass: float  # kg
     friction: float = 1.0  # our choice: rubbery sliding friction for stable grasps
 
     @property
@@ -146,7 +154,11 @@ def make_held_out(name):
         m.apply_scale((1.0, 0.65, 1.0))
         parts, rgba, mass = [m], (0.95, 0.85, 0.1, 1), 0.4
     elif name == "large_pitcher":
-        parts, rgba, mass = _cup_walls(0.07, 0.24, 0.007, 0.01, 16) + _handle(0.07, 0.24, 0.014), (0.2, 0.5, 0.9, 1), 0.5
+        parts, rgba, mass = (
+            _cup_walls(0.07, 0.24, 0.007, 0.01, 16) + _handle(0.07, 0.24, 0.014),
+            (0.2, 0.5, 0.9, 1),
+            0.5,
+        )
     else:
         raise ValueError(f"unknown held-out object {name!r}; choose from {', '.join(HELD_OUT)}")
     return ObjectSpec(name, name, parts, rgba, mass)

@@ -5,6 +5,7 @@ MuJoCo 4's <frame> elements (from fixed joints) into plain body children so
 dm_control.mjcf can attach the robot to the kitchen, and add position
 actuators on the 7 arm joints and the two fingers.
 """
+
 import functools
 import os
 import re
@@ -16,20 +17,21 @@ import numpy as np
 from .. import config
 
 PANDA_KP = (4500, 4500, 3500, 3500, 2000, 2000, 2000)  # our choice: position gains (N m / rad)
-PANDA_KV = (450, 450, 350, 350, 200, 200, 200)          # our choice: damping gains
-FINGER_KP = 1500.0          # our choice: finger position gain (N / m)
-GRIP_FORCE = 35.0           # our choice: the grip force is capped at 35 N a finger (Franka Hand: 70 N continuous grasp force)
-ARMATURE = 0.1              # our choice: joint armature for stable tracking
+PANDA_KV = (450, 450, 350, 350, 200, 200, 200)  # our choice: damping gains
+FINGER_KP = 1500.0  # our choice: finger position gain (N / m)
+GRIP_FORCE = 35.0  # our choice: the grip force is capped at 35 N a finger (Franka Hand: 70 N continuous grasp force)
+ARMATURE = 0.1  # our choice: joint armature for stable tracking
 
 ARM_JOINTS = tuple(f"panda_joint{i}" for i in range(1, 8))
 FINGER_JOINTS = ("panda_finger_joint1", "panda_finger_joint2")
-HAND_OFFSET = 0.107      # URDF: panda_joint8, link7 -> link8 -> hand
-TCP_OFFSET = 0.1034      # URDF: panda_hand -> panda_hand_tcp
+HAND_OFFSET = 0.107  # URDF: panda_joint8, link7 -> link8 -> hand
+TCP_OFFSET = 0.1034  # URDF: panda_hand -> panda_hand_tcp
 
 
 def description_dir():
     """Folder of example-robot-data's panda_description."""
     import site
+
     candidates = []
     for sp in site.getsitepackages() + [site.getusersitepackages()]:
         candidates.append(os.path.join(sp, "cmeel.prefix/share/example-robot-data/robots/panda_description"))
@@ -55,8 +57,14 @@ def resolved_urdf_text(drop_visual=True):
 def _quat_mul(a, b):
     w1, x1, y1, z1 = a
     w2, x2, y2, z2 = b
-    return np.array([w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2, w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
-                     w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2, w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2])
+    return np.array(
+        [
+            w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
+            w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
+            w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
+            w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
+        ]
+    )
 
 
 def _rotate(q, v):
@@ -88,9 +96,13 @@ def _flatten_frames(parent):
 def panda_mjcf_xml():
     """MJCF text of the Panda: URDF compiled by MuJoCo, frames flattened, actuators added."""
     import mujoco
+
     text = resolved_urdf_text()
-    text = text.replace('<robot name="panda">',
-                        '<robot name="panda"><mujoco><compiler discardvisual="false" strippath="false"/></mujoco>', 1)
+    text = text.replace(
+        '<robot name="panda">',
+        '<robot name="panda"><mujoco><compiler discardvisual="false" strippath="false"/></mujoco>',
+        1,
+    )
     model = mujoco.MjModel.from_xml_string(text)
     path = os.path.join(tempfile.mkdtemp(prefix="panda_"), "panda.xml")
     mujoco.mj_saveLastXML(path, model)
@@ -103,7 +115,7 @@ def panda_mjcf_xml():
     ET.SubElement(link7, "site", name="hand", pos=f"0 0 {HAND_OFFSET}", quat=hq, size="0.005")
     ET.SubElement(link7, "site", name="tcp", pos=f"0 0 {HAND_OFFSET + TCP_OFFSET}", quat=hq, size="0.005")
     for b in world.iter("body"):
-        b.set("gravcomp", "1")     # gravity compensation, as the real Panda's controller does
+        b.set("gravcomp", "1")  # gravity compensation, as the real Panda's controller does
     for j in world.iter("joint"):
         j.set("armature", str(ARMATURE))
         j.set("damping", "1.0" if "finger" not in j.get("name") else "5.0")
@@ -113,8 +125,16 @@ def panda_mjcf_xml():
     for name, kp, kv in zip(ARM_JOINTS, PANDA_KP, PANDA_KV):
         ET.SubElement(act, "position", name=name, joint=name, kp=str(kp), kv=str(kv))
     for name in FINGER_JOINTS:
-        ET.SubElement(act, "position", name=name, joint=name, kp=str(FINGER_KP), kv="10",
-                      ctrlrange=f"{-config.GRIP_SQUEEZE} 0.04", forcerange=f"{-GRIP_FORCE} {GRIP_FORCE}")
+        ET.SubElement(
+            act,
+            "position",
+            name=name,
+            joint=name,
+            kp=str(FINGER_KP),
+            kv="10",
+            ctrlrange=f"{-config.GRIP_SQUEEZE} 0.04",
+            forcerange=f"{-GRIP_FORCE} {GRIP_FORCE}",
+        )
     for g in world.iter("geom"):
         g.set("rgba", "0.92 0.92 0.95 1")
     # meshes: keep absolute file paths
@@ -136,13 +156,15 @@ def joint_limits():
 def velocity_limits():
     """(7,) arm joint velocity limits from the URDF (rad/s)."""
     text = open(urdf_path()).read()
-    return np.array([float(re.search(r'velocity="([-\d.e]+)"', text.split(f'<joint name="{n}"')[1]).group(1))
-                     for n in ARM_JOINTS])
+    return np.array(
+        [float(re.search(r'velocity="([-\d.e]+)"', text.split(f'<joint name="{n}"')[1]).group(1)) for n in ARM_JOINTS]
+    )
 
 
 def placo_robot():
     """placo's RobotWrapper on the very URDF MuJoCo compiled (package:// resolved via ROS_PACKAGE_PATH)."""
     import placo
+
     share = os.path.dirname(os.path.dirname(os.path.dirname(description_dir())))  # .../cmeel.prefix/share
     paths = os.environ.get("ROS_PACKAGE_PATH", "")
     if share not in paths.split(":"):

@@ -5,6 +5,7 @@ mesh bounding boxes and MuJoCo's exact surface distances) and with the
 segmented point clouds alone (the paper's rule-based baseline, section 3.2).
 Thresholds live in config.py.
 """
+
 from dataclasses import dataclass
 
 import mujoco
@@ -13,13 +14,13 @@ from scipy.spatial import cKDTree
 
 from .. import config as C
 
-TOUCH_DIST = 0.002          # our choice: touching is a surface gap under 2 mm (exact meshes)
-CENTERED_DIST = 0.01        # our choice: centred when centres are within 1 cm in xy
-ALIGNED_DIST = 0.01         # our choice: aligned when centres line up within 1 cm along x or y
-ALIGNED_RANGE = 0.35        # ... and lie within 35 cm of each other
-DIRECTION_RANGE = 0.5       # our choice: directional relations only within 50 cm (xy centre distance)
-ABOVE_TOL = 0.01            # our choice: i above j if i's bottom is within 1 cm of j's top or higher, xy overlapping
-SAME_LEVEL_TOL = 0.03       # our choice: directional relations need bottoms within 3 cm (same surface)
+TOUCH_DIST = 0.002  # our choice: touching is a surface gap under 2 mm (exact meshes)
+CENTERED_DIST = 0.01  # our choice: centred when centres are within 1 cm in xy
+ALIGNED_DIST = 0.01  # our choice: aligned when centres line up within 1 cm along x or y
+ALIGNED_RANGE = 0.35  # ... and lie within 35 cm of each other
+DIRECTION_RANGE = 0.5  # our choice: directional relations only within 50 cm (xy centre distance)
+ABOVE_TOL = 0.01  # our choice: i above j if i's bottom is within 1 cm of j's top or higher, xy overlapping
+SAME_LEVEL_TOL = 0.03  # our choice: directional relations need bottoms within 3 cm (same surface)
 
 PREDICATES = C.PREDICATES
 INDEX = {p: i for i, p in enumerate(PREDICATES)}
@@ -30,7 +31,7 @@ class Thresholds:
     near: float
     touching: float
     centered: float
-    aligned: float | None     # None: the rule set has no "aligned" (the baseline)
+    aligned: float | None  # None: the rule set has no "aligned" (the baseline)
 
 
 GROUND_TRUTH = Thresholds(C.NEAR_DIST, TOUCH_DIST, CENTERED_DIST, ALIGNED_DIST)

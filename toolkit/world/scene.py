@@ -4,6 +4,7 @@ SceneSpec (what to build) -> build_world (compile) -> settle (physics until
 at rest).  sample_scene draws a random SceneSpec from a seed; a scene that
 does not settle is resampled with the next sub-seed.
 """
+
 from dataclasses import dataclass, field
 
 import mujoco
@@ -13,23 +14,23 @@ from dm_control import mjcf
 from .. import config as C
 from . import kitchen, objects, panda
 
-PANDA_OBSERVE = (2.8, 0.3, 0.0, -1.6, 0.0, 1.8, 0.785)        # our choice: arm folded behind the base, out of the camera view
+PANDA_OBSERVE = (2.8, 0.3, 0.0, -1.6, 0.0, 1.8, 0.785)  # our choice: arm folded behind the base, out of the camera view
 CAMERA_TARGET = (0.47, -0.1, -0.05)
 CAMERA_FOVY = 54.0
-P_DRAWER_OPEN = 0.5          # our choice: how often the top drawer is open
-P_IN_DRAWER = 0.25           # our choice: chance an object goes in an open drawer
-P_STACK = 0.2                # our choice: chance an object is stacked on a flat-topped one
-P_STACK_CENTERED = 0.5       # our choice: chance a stack is exactly centred
-SETTLE_MAX_STEPS = 1500      # our choice: settle for up to 3 s
-SETTLE_VEL = 0.005           # our choice: settled when all objects move slower than 5 mm/s
+P_DRAWER_OPEN = 0.5  # our choice: how often the top drawer is open
+P_IN_DRAWER = 0.25  # our choice: chance an object goes in an open drawer
+P_STACK = 0.2  # our choice: chance an object is stacked on a flat-topped one
+P_STACK_CENTERED = 0.5  # our choice: chance a stack is exactly centred
+SETTLE_MAX_STEPS = 1500  # our choice: settle for up to 3 s
+SETTLE_VEL = 0.005  # our choice: settled when all objects move slower than 5 mm/s
 PLACE_REGION_X = (0.32, 0.78)  # our choice: where objects are dropped on the counter
 PLACE_REGION_Y = (-0.45, 0.45)
 
 
 @dataclass
 class SceneSpec:
-    objects: list                 # ObjectSpec per object (segment ids 1..K in this order)
-    poses: np.ndarray             # (K, 4) initial x, y, z (base), yaw
+    objects: list  # ObjectSpec per object (segment ids 1..K in this order)
+    poses: np.ndarray  # (K, 4) initial x, y, z (base), yaw
     drawer_open: bool = False
     big_box: bool = False
     seed: int = 0
@@ -41,10 +42,10 @@ class World:
     spec: SceneSpec
     model: mujoco.MjModel
     data: mujoco.MjData
-    body_ids: np.ndarray          # (K,) MuJoCo body id of object k+1
-    geom_label: np.ndarray        # (ngeom,) segment id: 0 static, 1..K objects, -1 robot
-    geom_part: np.ndarray         # (ngeom,) index into kitchen.STATIC_PARTS, -1 if not static
-    arm_qpos: np.ndarray = field(default=None)   # qpos addresses of the 7 arm joints
+    body_ids: np.ndarray  # (K,) MuJoCo body id of object k+1
+    geom_label: np.ndarray  # (ngeom,) segment id: 0 static, 1..K objects, -1 robot
+    geom_part: np.ndarray  # (ngeom,) index into kitchen.STATIC_PARTS, -1 if not static
+    arm_qpos: np.ndarray = field(default=None)  # qpos addresses of the 7 arm joints
     finger_qpos: np.ndarray = field(default=None)
 
     @property
@@ -74,7 +75,7 @@ class World:
         out = []
         for b in self.body_ids:
             dof = self.model.jnt_dofadr[self.model.body_jntadr[b]]
-            out.append(np.linalg.norm(self.data.qvel[dof:dof + 3]))
+            out.append(np.linalg.norm(self.data.qvel[dof : dof + 3]))
         return np.array(out)
 
 
@@ -95,11 +96,19 @@ def build_mjcf(spec):
         body.add("freejoint", name=f"obj{k}_free")
         share = obj.mass / sum(p.volume for p in obj.parts)
         for n, part in enumerate(obj.parts):
-            mesh = root.asset.add("mesh", name=f"obj{k}_mesh{n}", vertex=part.vertices.ravel(),
-                                  face=part.faces.ravel())
-            body.add("geom", name=f"obj{k}_geom{n}", type="mesh", mesh=mesh, rgba=obj.rgba,
-                     mass=share * part.volume, friction=(obj.friction, 0.005, 0.0001),
-                     condim=4, solref=(0.01, 1), priority=1)
+            mesh = root.asset.add("mesh", name=f"obj{k}_mesh{n}", vertex=part.vertices.ravel(), face=part.faces.ravel())
+            body.add(
+                "geom",
+                name=f"obj{k}_geom{n}",
+                type="mesh",
+                mesh=mesh,
+                rgba=obj.rgba,
+                mass=share * part.volume,
+                friction=(obj.friction, 0.005, 0.0001),
+                condim=4,
+                solref=(0.01, 1),
+                priority=1,
+            )
     return root
 
 
@@ -109,14 +118,14 @@ def build_world(spec):
     model = mujoco.MjModel.from_xml_string(root.to_xml_string(), assets=root.get_assets())
     data = mujoco.MjData(model)
     body_ids = np.array([model.body(f"obj{k}").id for k in range(1, len(spec.objects) + 1)], int)
-    geom_label = np.zeros(model.ngeom, int)      # 0 static, k for object k, -1 robot
+    geom_label = np.zeros(model.ngeom, int)  # 0 static, k for object k, -1 robot
     geom_part = -np.ones(model.ngeom, int)
     for g in range(model.ngeom):
         b = model.geom_bodyid[g]
         if b in body_ids:
             geom_label[g] = int(np.where(body_ids == b)[0][0]) + 1
         elif b != 0 or model.geom_type[g] == mujoco.mjtGeom.mjGEOM_MESH:
-            geom_label[g] = -1                    # Panda links (link0 is a mesh fixed in the world body)
+            geom_label[g] = -1  # Panda links (link0 is a mesh fixed in the world body)
         else:
             part = model.geom(g).name.rsplit("_", 1)[0]
             geom_part[g] = kitchen.STATIC_PARTS.index(part) if part in kitchen.STATIC_PARTS else 0
@@ -160,27 +169,29 @@ def _footprint_radius(obj):
     return 0.5 * float(np.hypot(hi[0] - lo[0], hi[1] - lo[1]))
 
 
-def sample_spec(rng, n_objects=None, families=objects.FAMILIES, held_out=(), drawer_open=None,
-                big_box=None, seed=0):
+def sample_spec(rng, n_objects=None, families=objects.FAMILIES, held_out=(), drawer_open=None, big_box=None, seed=0):
     """Draw object models and non-overlapping drop poses on the counter, in the drawer and in stacks."""
     for f in families:
         if f not in objects.FAMILIES:
             raise ValueError(f"unknown object family {f!r}; choose from {', '.join(objects.FAMILIES)}")
     n = int(n_objects or rng.integers(C.MIN_OBJECTS, C.MAX_OBJECTS + 1))
     drawer_open = bool(rng.random() < P_DRAWER_OPEN) if drawer_open is None else drawer_open
-    big_box = bool(rng.random() < 0.25) if big_box is None else big_box   # our choice: 1 in 4 scenes
+    big_box = bool(rng.random() < 0.25) if big_box is None else big_box  # our choice: 1 in 4 scenes
     pool = list(held_out)
-    objs, poses, placed = [], [], []      # placed: (x, y, radius, surface_z, top_z, flat, k)
+    objs, poses, placed = [], [], []  # placed: (x, y, radius, surface_z, top_z, flat, k)
     for k in range(n):
-        obj = objects.make_held_out(pool[k % len(pool)]) if pool else \
-            objects.make_object(families[rng.integers(len(families))], rng)
+        obj = (
+            objects.make_held_out(pool[k % len(pool)])
+            if pool
+            else objects.make_object(families[rng.integers(len(families))], rng)
+        )
         r, yaw = _footprint_radius(obj), rng.uniform(-np.pi, np.pi)
         for _ in range(40):
             u = rng.random()
-            flats = [p for p in placed if p[5] and p[7] > 0.8 * r]     # a support wide enough for this object
+            flats = [p for p in placed if p[5] and p[7] > 0.8 * r]  # a support wide enough for this object
             if drawer_open and u < P_IN_DRAWER:
                 (x0, x1), (y0, y1), (zf, _) = kitchen.drawer_box(True)
-                x0, x1 = x0, min(x1, C.COUNTER_X[0] - 0.01)        # the visible part of the drawer
+                x0, x1 = x0, min(x1, C.COUNTER_X[0] - 0.01)  # the visible part of the drawer
                 if x1 - x0 < 2 * r or y1 - y0 < 2 * r:
                     continue
                 x, y, z = rng.uniform(x0 + r, x1 - r), rng.uniform(y0 + r, y1 - r), zf
@@ -197,7 +208,7 @@ def sample_spec(rng, n_objects=None, families=objects.FAMILIES, held_out=(), dra
                     (x0, x1), (y0, y1), (_, top) = kitchen.big_box_box()
                     if x0 - r < x < x1 + r and y0 - r < y < y1 + r:
                         if x0 + r < x < x1 - r and y0 + r < y < y1 - r:
-                            z = top                       # on top of the big box
+                            z = top  # on top of the big box
                         else:
                             continue
             if any(abs(p[3] - z) < 1e-6 and np.hypot(p[0] - x, p[1] - y) < p[2] + r + 0.005 for p in placed):
@@ -218,8 +229,8 @@ def _valid(world):
         p, R = world.object_pose(k)
         p0 = world.spec.poses[k - 1]
         if np.hypot(*(p[:2] - p0[:2])) > 0.06 or abs(p[2] - p0[2]) > 0.01:
-            return False   # slid away, fell, or sank into its support: not the configuration we built
-        if R[2, 2] < 0.95:     # tipped over: not the stable configuration we asked for
+            return False  # slid away, fell, or sank into its support: not the configuration we built
+        if R[2, 2] < 0.95:  # tipped over: not the stable configuration we asked for
             return False
     return True
 

@@ -5,6 +5,7 @@ query, anchor and goal.  Loading checks every key, shape, dtype and value, and n
 what is wrong when one is off.
 """
 
+import os
 import zipfile
 from dataclasses import dataclass
 
@@ -12,8 +13,18 @@ import numpy as np
 
 from .sensing import Camera
 
-KEYS = {"points": "(N, 3) float", "labels": "(N,) int", "query": "int", "anchor": "int", "goal": "text",
-        "cam_K": "(3, 3) float", "cam_pos": "(3,) float", "cam_R": "(3, 3) float", "width": "int", "height": "int"}
+KEYS = {
+    "points": "(N, 3) float",
+    "labels": "(N,) int",
+    "query": "int",
+    "anchor": "int",
+    "goal": "text",
+    "cam_K": "(3, 3) float",
+    "cam_pos": "(3,) float",
+    "cam_R": "(3, 3) float",
+    "width": "int",
+    "height": "int",
+}
 
 
 @dataclass
@@ -27,9 +38,20 @@ class SavedScene:
 
 
 def save(path, points, labels, camera, query, anchor, goal) -> str:
-    np.savez_compressed(path, points=np.asarray(points, np.float32), labels=np.asarray(labels), query=query,
-                        anchor=anchor, goal=",".join(goal), cam_K=camera.K, cam_pos=camera.pos, cam_R=camera.R,
-                        width=camera.width, height=camera.height)
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    np.savez_compressed(
+        path,
+        points=np.asarray(points, np.float32),
+        labels=np.asarray(labels),
+        query=query,
+        anchor=anchor,
+        goal=",".join(goal),
+        cam_K=camera.K,
+        cam_pos=camera.pos,
+        cam_R=camera.R,
+        width=camera.width,
+        height=camera.height,
+    )
     return path
 
 
@@ -67,8 +89,12 @@ def load(path) -> SavedScene:
         try:
             pts = _array(z, path, "points", (None, 3), "f").astype(np.float32)
             labels = _array(z, path, "labels", (None,), "i").astype(np.int64)
-            K, pos, R = (_array(z, path, k, s, "f") for k, s in (("cam_K", (3, 3)), ("cam_pos", (3,)), ("cam_R", (3, 3))))
-            query, anchor, width, height = (int(_array(z, path, k, (), "i")) for k in ("query", "anchor", "width", "height"))
+            K, pos, R = (
+                _array(z, path, k, s, "f") for k, s in (("cam_K", (3, 3)), ("cam_pos", (3,)), ("cam_R", (3, 3)))
+            )
+            query, anchor, width, height = (
+                int(_array(z, path, k, (), "i")) for k in ("query", "anchor", "width", "height")
+            )
             goal = str(z["goal"])
         except ValueError as e:
             if str(e).startswith("scene file"):
@@ -78,4 +104,6 @@ def load(path) -> SavedScene:
         _fail(path, f"{len(pts)} points but {len(labels)} labels")
     if width < 1 or height < 1:
         _fail(path, f"the camera's image is {width} x {height}")
-    return SavedScene(pts, labels, Camera(K, pos, R, width, height), query, anchor, tuple(g for g in goal.split(",") if g))
+    return SavedScene(
+        pts, labels, Camera(K, pos, R, width, height), query, anchor, tuple(g for g in goal.split(",") if g)
+    )

@@ -4,6 +4,7 @@ through the pinhole intrinsics and the camera pose gives a world-frame cloud.
     z = depth(u, v),  p_cam = (z (u + 1/2 - c_x) / f, -z (v + 1/2 - c_y) / f, -z),
     p_world = t_cam + R_cam p_cam          (MuJoCo cameras look along -z)
 """
+
 from dataclasses import dataclass
 
 import cv2
@@ -13,9 +14,9 @@ import torch
 
 from .. import config as C
 
-DEPTH_NOISE_BASE = 0.001    # our choice: sensor model sigma(z) = base + k z^2 (Kinect-like)
+DEPTH_NOISE_BASE = 0.001  # our choice: sensor model sigma(z) = base + k z^2 (Kinect-like)
 DEPTH_NOISE_QUAD = 0.0025
-EDGE_DROP_JUMP = 0.02       # our choice: drop pixels whose 3x3 depth range exceeds 2 cm
+EDGE_DROP_JUMP = 0.02  # our choice: drop pixels whose 3x3 depth range exceeds 2 cm
 EDGE_DROP_PROB = 0.5
 RANDOM_DROP_PROB = 0.01
 MAX_RANGE = 2.5
@@ -23,9 +24,9 @@ MAX_RANGE = 2.5
 
 @dataclass
 class Camera:
-    K: np.ndarray        # (3, 3) intrinsics
-    pos: np.ndarray      # (3,) camera centre, world frame
-    R: np.ndarray        # (3, 3) camera-to-world rotation (columns: right, up, backward)
+    K: np.ndarray  # (3, 3) intrinsics
+    pos: np.ndarray  # (3,) camera centre, world frame
+    R: np.ndarray  # (3, 3) camera-to-world rotation (columns: right, up, backward)
     width: int
     height: int
 
@@ -54,14 +55,14 @@ class Camera:
 
 @dataclass
 class Observation:
-    depth: np.ndarray    # (H, W) float32 metres (0 = no return)
-    seg: np.ndarray      # (H, W) int segment id (0 static, 1..K objects, -1 robot / nothing)
-    part: np.ndarray     # (H, W) int static part id (-1 elsewhere)
-    points: np.ndarray   # (N, 3) float32 world frame
-    labels: np.ndarray   # (N,) int segment ids
-    parts: np.ndarray    # (N,) int static part ids
+    depth: np.ndarray  # (H, W) float32 metres (0 = no return)
+    seg: np.ndarray  # (H, W) int segment id (0 static, 1..K objects, -1 robot / nothing)
+    part: np.ndarray  # (H, W) int static part id (-1 elsewhere)
+    points: np.ndarray  # (N, 3) float32 world frame
+    labels: np.ndarray  # (N,) int segment ids
+    parts: np.ndarray  # (N,) int static part ids
     camera: Camera
-    rgb: np.ndarray = None   # (H, W, 3) uint8, when asked for
+    rgb: np.ndarray = None  # (H, W, 3) uint8, when asked for
 
     def object_cloud(self, k):
         return self.points[self.labels == k]
@@ -108,7 +109,7 @@ class Sensor:
         saved = w.data.qpos.copy()
         for k in hide:
             a = w.object_qpos_adr(k)
-            w.data.qpos[a:a + 3] = (0.0, 0.0, -50.0 - k)
+            w.data.qpos[a : a + 3] = (0.0, 0.0, -50.0 - k)
         if hide:
             mujoco.mj_kinematics(w.model, w.data)
         depth = self._render("depth").astype(np.float32)
@@ -127,7 +128,7 @@ class Sensor:
         cam = self.camera()
         pts, idx = backproject(depth, cam)
         labels, parts = seg.reshape(-1)[idx], part.reshape(-1)[idx]
-        keep = labels >= 0                      # drop the robot's points
+        keep = labels >= 0  # drop the robot's points
         return Observation(depth, seg, part, pts[keep], labels[keep], parts[keep], cam, image)
 
 
@@ -154,7 +155,7 @@ def apply_sensor_noise(depth, rng):
     jump = cv2.dilate(big, kernel) - cv2.erode(small, kernel)
     edge = valid & (jump > EDGE_DROP_JUMP)
     drop = (edge & (rng.random(d.shape) < EDGE_DROP_PROB)) | (rng.random(d.shape) < RANDOM_DROP_PROB)
-    sigma = DEPTH_NOISE_BASE + DEPTH_NOISE_QUAD * d ** 2
+    sigma = DEPTH_NOISE_BASE + DEPTH_NOISE_QUAD * d**2
     d = np.where(valid, d + rng.normal(0, 1, d.shape).astype(np.float32) * sigma, 0)
     d[drop] = 0
     return d.astype(np.float32)

@@ -48,8 +48,13 @@ def reachable_goals(anchor_centroid) -> tuple:
     return tuple(out) or GOALS
 
 
-def make_task(seed: int, big_box: bool = False, query_name: str | None = None, drawer_open: bool | None = None,
-              reachable: bool = False) -> Task:
+def make_task(
+    seed: int,
+    big_box: bool = False,
+    query_name: str | None = None,
+    drawer_open: bool | None = None,
+    reachable: bool = False,
+) -> Task:
     """A held-out-object kitchen scene with a query, an anchor and a goal (same seed, same task).
     With query_name, that object is the query (Table 3) and the drawer is closed unless asked.
     With reachable, the goal is drawn only among the directions the arm can reach (Table 3)."""
@@ -60,8 +65,9 @@ def make_task(seed: int, big_box: bool = False, query_name: str | None = None, d
         others = [x for x in objects.HELD_OUT if x != query_name]
         names = (query_name,) + tuple(rng.choice(others, min(n, 4) - 1, replace=False))
         drawer_open = False if drawer_open is None else drawer_open
-    world = W.random_world(10_000 + seed, held_out=names, big_box=big_box, n_objects=len(names),
-                           drawer_open=drawer_open)
+    world = W.random_world(
+        10_000 + seed, held_out=names, big_box=big_box, n_objects=len(names), drawer_open=drawer_open
+    )
     with Sensor(world) as s:
         obs = s.observe(noise=True, rng=np.random.default_rng([seed, 1]))
     pairs = P.visible_pairs(obs.labels, world.n_objects)
@@ -74,8 +80,9 @@ def make_task(seed: int, big_box: bool = False, query_name: str | None = None, d
     if not cands:
         raise RuntimeError(f"eval scene {seed}: fewer than two visible objects")
     if query_name:
-        cands = [(i, j) for i, j in cands if world.spec.objects[i - 1].name == query_name] or \
-            [(i, j) for i, j in pairs if world.spec.objects[i - 1].name == query_name]
+        cands = [(i, j) for i, j in cands if world.spec.objects[i - 1].name == query_name] or [
+            (i, j) for i, j in pairs if world.spec.objects[i - 1].name == query_name
+        ]
         if not cands:
             raise RuntimeError(f"eval scene {seed}: the {query_name} is not visible")
     i, j = cands[rng.integers(len(cands))]

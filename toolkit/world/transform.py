@@ -49,7 +49,9 @@ def transform_scene(points, labels, query_id, moved):
     points, labels = np.asarray(points), np.asarray(labels)
     keep = labels != query_id
     moved = np.asarray(moved, points.dtype)
-    return np.concatenate([points[keep], moved]), np.concatenate([labels[keep], np.full(len(moved), query_id, labels.dtype)])
+    return np.concatenate([points[keep], moved]), np.concatenate(
+        [labels[keep], np.full(len(moved), query_id, labels.dtype)]
+    )
 
 
 def body_pose_after(delta, body_pos, body_quat, cloud_centroid, anchor_centroid):

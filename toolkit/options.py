@@ -1,4 +1,5 @@
-"""Checked argument types and output folders: bad input gets one clear line, before any work."""
+"""Checked argument types and output folders for the command line and the lessons: bad input gets
+one clear line, before any work."""
 
 import argparse
 import os
@@ -38,22 +39,21 @@ def port(text):
 
 
 def writable_dir(path):
-    """Make the output folder `path` now, or say in one line why it cannot be made."""
-    try:
-        os.makedirs(path, exist_ok=True)
-    except FileExistsError:
-        raise ValueError(f"cannot write to {path!r}: a file is in the way of that folder") from None
-    except NotADirectoryError:
-        raise ValueError(f"cannot write to {path!r}: a part of that path is a file, not a folder") from None
-    except OSError as e:
-        raise ValueError(f"cannot write to {path!r}: {e.strerror}") from None
-    if not os.access(path, os.W_OK):
-        raise ValueError(f"cannot write to {path!r}: permission denied")
+    """Check now, before any work, that the output folder `path` can be written (made where it is
+    missing, by whoever writes into it), or say in one line why not.  Nothing is created here."""
+    probe = os.path.abspath(path)
+    while not os.path.exists(probe):
+        probe = os.path.dirname(probe)
+    if not os.path.isdir(probe):
+        what = "it is a file" if probe == os.path.abspath(path) else f"{probe!r} is a file, not a folder"
+        raise ValueError(f"cannot write to {path!r}: {what}")
+    if not os.access(probe, os.W_OK | os.X_OK):
+        raise ValueError(f"cannot write to {path!r}: permission denied in {probe!r}")
     return path
 
 
 def writable_file(path):
-    """The folder of the output file `path` is made now (see writable_dir); a folder at `path` is refused."""
+    """Check that the output file `path` can be written (see writable_dir); a folder at `path` is refused."""
     if os.path.isdir(path):
         raise ValueError(f"cannot write the file {path!r}: it is a folder")
     writable_dir(os.path.dirname(os.path.abspath(path)))
