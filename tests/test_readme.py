@@ -20,6 +20,7 @@ COMMANDS = [
 def scratch(tmp_path_factory):
     d = tmp_path_factory.mktemp("readme")
     shutil.copytree(ROOT / "checkpoints", d / "checkpoints")
+    shutil.copytree(ROOT / "scenes", d / "scenes")
     return d
 
 

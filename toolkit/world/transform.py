@@ -7,9 +7,10 @@ is turned by dyaw about the vertical axis through its own centroid o_i:
     x_i (+) delta = M(delta) x_i
     T(Z, x_i (+) delta) = (Z minus the query's points)  U  (x_i (+) delta)
 
-One motion, in the two forms its users need, side by side: `place` moves clouds for a batch of
+One motion, in the three forms its users need, side by side: `place` moves clouds for a batch of
 deltas in torch (the planner scores hundreds at once); `motion` is the same motion as one 4x4
-matrix (execution moves grasp poses with it, the judge moves the simulated body).
+matrix (execution moves grasp poses and clouds with it); `body_pose_after` applies it to a
+MuJoCo body's pose (the judge teleports the simulated object with it).
 """
 
 import numpy as np
@@ -55,10 +56,11 @@ def transform_scene(points, labels, query_id, moved):
 
 
 def body_pose_after(delta, body_pos, body_quat, cloud_centroid, anchor_centroid):
-    """The MuJoCo body pose (pos, quat w-x-y-z) that realises delta: M(delta) applied to the body frame."""
+    """M(delta) applied to a MuJoCo body frame: the body pose (pos, quat w-x-y-z) that realises delta,
+    p -> R_z(dyaw) (p - o_i) + o_j + delta_xyz on its position, R_z(dyaw) composed with its rotation."""
     from scipy.spatial.transform import Rotation
 
-    M = motion(delta, cloud_centroid, anchor_centroid)
-    R = Rotation.from_matrix(M[:3, :3]) * Rotation.from_quat(np.r_[body_quat[1:], body_quat[0]])
-    x, y, z, w = R.as_quat()
-    return M[:3, :3] @ np.asarray(body_pos) + M[:3, 3], np.array([w, x, y, z])
+    Rz = Rotation.from_euler("z", float(delta[3]))
+    pos = Rz.apply(np.asarray(body_pos) - cloud_centroid) + (np.asarray(anchor_centroid) + np.asarray(delta[:3]))
+    x, y, z, w = (Rz * Rotation.from_quat(np.r_[body_quat[1:], body_quat[0]])).as_quat()
+    return pos, np.array([w, x, y, z])
