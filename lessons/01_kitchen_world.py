@@ -1,32 +1,54 @@
 """Lesson 01: the kitchen world.
 
-A random kitchen scene (Panda, counter, cabinet with its top drawer, 3-7 objects)
-is composed with dm_control.mjcf, dropped, and settled by MuJoCo physics.
+Everything the robot will see and do happens in a MuJoCo simulation.  A kitchen scene is
+composed with dm_control.mjcf: the Franka Panda (from the same URDF placo will use for IK), a
+counter, a cabinet with its top drawer, sometimes a large box, and 3-7 objects made with
+trimesh (mugs, bowls, bottles, boxes, cylinders, cans).  The objects are dropped at random
+poses, on the counter, in the open drawer or stacked, and physics settles them.  A scene that
+tips over or slides away is drawn again, so every scene is at rest: the configurations the
+planner must learn to produce.
 """
 
 # %% setup
 import numpy as np
 
 from toolkit.viewer import Lesson
+from toolkit.viewer.meshcat_viewer import framing
 from toolkit.world import scene as W
 
-with Lesson("01_kitchen_world", __doc__) as L:
-    # %% build a random scene: the same seed always gives the same scene.
-    # random_world samples objects and drop poses (counter, open drawer, stacks), runs physics
-    # until everything is at rest, and resamples a scene that tips over or falls.
-    world = W.random_world(L.args.seed, drawer_open=True)
+
+def extra(ap):
+    ap.add_argument("--objects", type=int, default=None, help="how many objects (default: 3-7 at random)")
+
+
+TRY_THIS = (
+    "--objects 7",
+    "A full counter: more objects land on others' flat tops (stacks), the settling "
+    "takes longer, and more draws are thrown away before one settles.",
+)
+
+with Lesson("01_kitchen_world", __doc__, extra=extra, try_this=TRY_THIS) as L:
+    # %% build a random scene: the same seed always gives the same scene
+    # `random_world` (world/scene.py) draws a SceneSpec (objects and drop poses) from the seed,
+    # compiles it into a MuJoCo model, runs physics until every object moves slower than 5 mm/s,
+    # and draws again when an object tipped over, slid more than 6 cm or fell.
+    world = W.random_world(L.args.seed, drawer_open=True, n_objects=L.args.objects)
     spec = world.spec
     L.say(f"{world.n_objects} objects: {', '.join(o.family for o in spec.objects)}; drawer open: {spec.drawer_open}")
-    L.viewer.step("objects at their drop poses")
+    L.viewer.step("objects at their drop poses, 2 mm above their supports")
     L.viewer.world(W.build_world(spec), "dropped", keep=False)
 
     # %% after settling
+    # MuJoCo steps the scene at 2 ms; the objects fall the last 2 mm, settle into contact, and
+    # those on a stack come to rest on the object below.
     moved = [np.linalg.norm(world.object_pose(k)[0][:2] - spec.poses[k - 1, :2]) for k in range(1, world.n_objects + 1)]
     L.say(f"settled after {world.data.time:.2f} s of simulated time")
-    L.viewer.step("after settling")
+    L.viewer.step("after settling", framing(np.array([world.object_pose(k)[0] for k in range(1, world.n_objects + 1)])))
     L.viewer.world(world, "settled", keep=False)
 
     # %% the settled scene stays put: 500 more steps
+    # This is what "stable" means in the paper's evaluation: 500 more physics steps, and an object
+    # that moves less than 5 cm is stable.
     before = np.array([world.object_pose(k)[0] for k in range(1, world.n_objects + 1)])
     W.step(world, 500)
     after = np.array([world.object_pose(k)[0] for k in range(1, world.n_objects + 1)])

@@ -1,8 +1,12 @@
 """Lesson 03: predicates, ground truth against the rule baseline.
 
-Ground truth comes from the simulator's exact state (meshes, poses, exact surface
-distances); the paper's rule baseline sees only the segmented point clouds.  We list
-where they disagree and show those pairs.
+A goal is a set of predicates rho_ij between the query i and the anchor j: left_of, right_of,
+in_front_of, behind (as the robot sees them: left is +y, in front is nearer the robot), above,
+below, near (within 5 cm), touching, centered, aligned.  Ground truth comes from the simulator's
+exact state: the meshes' boxes and MuJoCo's exact surface distances.  The paper's rule baseline
+applies the same kind of rules to what the camera saw, the segmented clouds, and that is where
+it fails: a cloud misses an object's far side, so its box is short, and two clouds that touch
+show a gap.  We list where the two disagree and show those pairs.
 """
 
 # %% setup
@@ -10,18 +14,34 @@ import numpy as np
 
 from toolkit.viewer import Lesson
 from toolkit.viewer.drawing import above_floor
+from toolkit.viewer.meshcat_viewer import framing
 from toolkit.world import predicates as P
 from toolkit.world import scene as W
 from toolkit.world import sensing
 
-with Lesson("03_predicates", __doc__) as L:
+
+def extra(ap):
+    ap.add_argument("--no-noise", action="store_true", help="a perfect depth sensor")
+
+
+TRY_THIS = (
+    "--no-noise",
+    "A perfect depth sensor: the baseline's direction errors stay (a cloud still "
+    "misses the far side), while the touching and near errors at the boundary change.",
+)
+
+with Lesson("03_predicates", __doc__, extra=extra, try_this=TRY_THIS) as L:
     world = W.random_world(L.args.seed)
     with sensing.Sensor(world) as s:
-        obs = s.observe(noise=True, rng=np.random.default_rng(0))
+        obs = s.observe(noise=not L.args.no_noise, rng=np.random.default_rng(0))
+    L.viewer.mark("the query of a pair (cloud)", (1.0, 0.9, 0.0))
+    L.viewer.mark("the anchor of a pair (cloud)", (0.0, 0.9, 0.9))
     L.viewer.world(world)
     pairs = P.visible_pairs(obs.labels, world.n_objects)
 
     # %% both rule sets on every visible ordered pair
+    # One function (world/predicates.py, `relations`) turns two boxes, two centres and a surface
+    # gap into the ten booleans; it is fed the exact meshes (ground truth) or the clouds (baseline).
     gt = P.ground_truth(world, pairs)
     base = P.baseline({k: obs.object_cloud(k) for k in range(1, world.n_objects + 1)}, pairs)
     for (i, j), row in zip(pairs, gt):
@@ -30,6 +50,7 @@ with Lesson("03_predicates", __doc__) as L:
             L.say(f"  {i}->{j}: {', '.join(true)}")
 
     # %% the pairs where they disagree
+    # Each step frames one pair: the query's cloud in yellow, the anchor's in cyan.
     wrong = [(n, p) for n in range(len(pairs)) for p in range(9) if gt[n, p] != base[n, p]]
     L.viewer.step("the whole cloud")
     keep = above_floor(obs.points)
@@ -37,7 +58,9 @@ with Lesson("03_predicates", __doc__) as L:
     for n, p in wrong[: 3 if L.quick else 12]:
         i, j = pairs[n]
         L.say(f"disagree on {P.PREDICATES[p]}({i}, {j}): truth {bool(gt[n, p])}, baseline {bool(base[n, p])}")
-        L.viewer.step(f"{P.PREDICATES[p]}({i},{j}): truth {bool(gt[n, p])}, baseline {bool(base[n, p])}")
+        both = np.r_[obs.object_cloud(i), obs.object_cloud(j)]
+        L.viewer.step(f"{P.PREDICATES[p]}({i},{j}): truth {bool(gt[n, p])}, baseline {bool(base[n, p])}",
+                      framing(both))  # fmt: skip
         L.viewer.points(
             f"disagree/{n}_{p}/query",
             obs.object_cloud(i),

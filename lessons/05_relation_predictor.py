@@ -1,14 +1,19 @@
 """Lesson 05: the relation predictor p_rho(x_i, x_j).
 
-Both object clouds go through the shared PointNet++ encoder e (in the anchor's frame);
-an MLP on [h_i, h_j, gap] gives ten predicate probabilities, where gap is the clouds' closest
-distance (our addition: two global embeddings resolve a 5 cm gap poorly).  Besides the scenes'
-own pairs it is trained on pairs whose query cloud is moved elsewhere, as the planner will move
-it, labelled from the moved object's hull (our addition: models.batches.moved_batch).  We compare its
-predictions with the ground truth on a held-out scene, then swap in the rule baseline.
+p_rho reads two object clouds and says which of the ten predicates hold between them.  Both
+clouds go through the shared PointNet++ encoder e, in the anchor's frame (minus its centroid
+o_j); an MLP on [e(x_i), e(x_j), gap] gives ten probabilities, where gap is the clouds' closest
+distance (our addition: two global embeddings resolve a 5 cm gap poorly):
+
+    rho_hat = sigmoid(MLP([e(x_i - o_j), e(x_j - o_j), gap(x_i, x_j)]))
+
+It is trained with BCE on the scenes' own pairs, and on pairs whose query cloud is moved
+elsewhere as the planner will move it (our addition: models/batches.py, `moved_batch`).  We
+compare its predictions and the rule baseline's with the ground truth on a held-out scene.
 """
 
-# %% setup
+# %% setup: a held-out scene, sensed with noise
+# Scene seeds from 5,000 on were never used by the training data (seed 1's scenes).
 import numpy as np
 import torch
 
@@ -16,39 +21,72 @@ from toolkit.models import load_models
 from toolkit.models.networks import resample
 from toolkit.viewer import Lesson
 from toolkit.viewer.drawing import above_floor
+from toolkit.viewer.meshcat_viewer import framing
 from toolkit.world import predicates as P
 from toolkit.world import scene as W
 from toolkit.world import sensing
 
-with Lesson("05_relation_predictor", __doc__) as L:
+
+def extra(ap):
+    ap.add_argument("--threshold", type=float, default=0.5, help="p_rho's decision threshold")
+
+
+TRY_THIS = ("--threshold 0.2", "A lower decision threshold: p_rho says yes more often, so its misses turn into "
+            "false positives; watch near and aligned, whose probabilities sit closest to the boundary.")  # fmt: skip
+
+with Lesson("05_relation_predictor", __doc__, extra=extra, try_this=TRY_THIS) as L:
     rel, _ = load_models()
-    world = W.random_world(5_000 + L.args.seed)  # a scene seed the training data never used
+    world = W.random_world(5_000 + L.args.seed)
     with sensing.Sensor(world) as s:
         obs = s.observe(noise=True, rng=np.random.default_rng(0))
     pairs = P.visible_pairs(obs.labels, world.n_objects)
     truth = P.ground_truth(world, pairs)
     L.viewer.world(world)
+    L.viewer.mark("the query of a pair (cloud)", (1.0, 0.9, 0.0))
+    L.viewer.mark("the anchor of a pair (cloud)", (0.0, 0.9, 0.9))
 
     # %% learned predictions for every ordered pair
+    # 128 points of each cloud (a random subsample), in the anchor's frame, one pair at a time.
     g = torch.Generator().manual_seed(0)
-    learned = []
+    prob = []
     with torch.no_grad():
         for i, j in pairs:
             xi, xj = torch.as_tensor(obs.object_cloud(i)), torch.as_tensor(obs.object_cloud(j))
             oj = xj.mean(0)
             p = torch.sigmoid(rel.relations((resample(xi, 128, g) - oj)[None], (resample(xj, 128, g) - oj)[None]))
-            learned.append(p[0].numpy() > 0.5)
-    learned = np.array(learned).reshape(-1, 10)
+            prob.append(p[0].numpy())
+    prob = np.array(prob).reshape(-1, 10)
+    learned = prob > L.args.threshold
     rules = P.baseline({k: obs.object_cloud(k) for k in range(1, world.n_objects + 1)}, pairs)
 
-    # %% where each gets it wrong
-    L.viewer.step("scene cloud")
+    # %% the pairs, with what each of them says
+    # Each step frames one pair; its narration lists the predicates true by the ground truth, and
+    # where p_rho or the rules disagree. The pairs shown first are those where one of them errs.
+    L.viewer.step("the scene's cloud")
     keep = above_floor(obs.points)
-    L.viewer.cloud("cloud/scene", obs.points[keep], obs.labels[keep])
-    for name, pred in (("learned", learned), ("rules", rules)):
-        wrong = [(n, p) for n in range(len(pairs)) for p in range(9) if pred[n, p] != truth[n, p]]
-        L.say(f"{name}: {len(wrong)} wrong predicate values of {9 * len(pairs)}")
-        for n, p in wrong[:5]:
-            L.say(f"   {P.PREDICATES[p]}{pairs[n]}: truth {bool(truth[n, p])}, {name} {bool(pred[n, p])}")
+    L.viewer.cloud("cloud/scene", obs.points[keep], obs.labels[keep], keep=True)
+    err = (learned[:, :9] != truth[:, :9]).any(1) | (rules[:, :9] != truth[:, :9]).any(1)
+    order = sorted(range(len(pairs)), key=lambda n: (not err[n], n))[: 3 if L.quick else 8]
+    for n in order:
+        i, j = pairs[n]
+        name = lambda k: world.spec.objects[k - 1].name.replace("_", " ")  # noqa: E731
+        L.viewer.step(f"{name(i)} ({i}) and {name(j)} ({j})", framing(np.r_[obs.object_cloud(i), obs.object_cloud(j)]))
+        L.viewer.points(
+            f"pairs/{n}/query", obs.object_cloud(i), np.tile([1.0, 0.9, 0.0], (len(obs.object_cloud(i)), 1)), 0.01
+        )
+        L.viewer.points(
+            f"pairs/{n}/anchor", obs.object_cloud(j), np.tile([0.0, 0.9, 0.9], (len(obs.object_cloud(j)), 1)), 0.01
+        )
+        true = [p for p, v in zip(P.PREDICATES, truth[n]) if v]
+        L.say(f"truth: {', '.join(true) or 'none of the ten'}")
+        for who, pred in (("p_rho", learned), ("rules", rules)):
+            wrong = [
+                f"{P.PREDICATES[p]} ({'said yes' if pred[n, p] else 'missed'})"
+                for p in range(9)
+                if pred[n, p] != truth[n, p]
+            ]
+            L.say(f"{who}: " + ("all nine right" if not wrong else "wrong on " + ", ".join(wrong)))
+    for name_, pred in (("learned", learned), ("rules", rules)):
+        L.say(f"{name_}: {int((pred[:, :9] != truth[:, :9]).sum())} wrong predicate values of {9 * len(pairs)}")
     L.figure("learned: pairs with all nine right (%)", 100 * float((learned[:, :9] == truth[:, :9]).all(1).mean()))
     L.figure("rules: pairs with all nine right (%)", 100 * float((rules[:, :9] == truth[:, :9]).all(1).mean()))

@@ -1,11 +1,18 @@
 """Lesson 06: the MDN pose prior pi(x_i, x_j, Z, rho).
 
-The prior predicts a K-component Gaussian mixture over delta = (dx, dy, dz, dyaw), the
-query's new centroid relative to the anchor's.  We ask it for "right_of" and "behind"
-on a held-out scene and draw its samples (coloured by component) and component means.
+Where might the query go?  The prior answers before any search: a mixture density network reads
+the query's cloud (about its own centroid), the anchor's and the scene region around the anchor
+(each through PointNet++) and the goal rho, and predicts a K = 6 component Gaussian mixture over
+delta = (dx, dy, dz, dyaw), the query's new centroid relative to the anchor's:
+
+    pi(delta) = sum_k alpha_k N(delta; mu_k, diag(sigma_k^2))
+
+It is trained with the negative log-likelihood of the deltas the scenes really show.  We ask it
+for "right_of" and for "behind" on a held-out task and draw its samples, a colour per component,
+with each component's mean as a large dot of the same colour.
 """
 
-# %% setup
+# %% setup: a held-out task and the shipped models
 import numpy as np
 import torch
 
@@ -13,27 +20,45 @@ from toolkit.models import load_models
 from toolkit.planning import Problem, make_context, parts
 from toolkit.viewer import PALETTE, Lesson
 from toolkit.viewer.drawing import above_floor
+from toolkit.viewer.meshcat_viewer import framing
 from toolkit.world.tasks import make_task
 
-with Lesson("06_mdn_prior", __doc__) as L:
+
+def extra(ap):
+    ap.add_argument("--goals", default="right_of,behind", help="comma-separated goals, one step each")
+
+
+TRY_THIS = ("--goals left_of,in_front_of", "Other directions: the mixture moves to the anchor's other sides; a "
+            "component whose side is off the counter or hidden keeps little weight.")  # fmt: skip
+
+with Lesson("06_mdn_prior", __doc__, extra=extra, try_this=TRY_THIS) as L:
     rel, disc = load_models()
-    scene = make_task(L.args.seed)
-    L.viewer.world(scene.world)
-    keep = above_floor(scene.obs.points)
-    L.viewer.cloud("cloud/scene", scene.obs.points[keep], scene.obs.labels[keep], keep=True)
+    task = make_task(L.args.seed)
+    names = dict(enumerate(task.names, start=1))
+    L.viewer.world(task.world)
+    L.viewer.task(names, task.query, task.anchor, task.goal)
+    keep = above_floor(task.obs.points)
+    L.viewer.cloud("cloud/scene", task.obs.points[keep], task.obs.labels[keep], keep=True)
     n = 100 if L.quick else 400
-    for goal in ("right_of", "behind"):
-        # %% the mixture for this goal
-        scene.goal = (goal,)
-        ctx = make_context(Problem.of(scene), seed=0)
-        sampler = parts.MDNSampler(rel)
-        la, mu, ls = sampler.mixture(ctx)
+    for k in range(6):
+        L.viewer.mark(f"prior component {k + 1} (samples; its mean: a large dot)", PALETTE[1 + k % 9])
+
+    # %% one mixture per goal
+    # The sampler (planning/parts.py, `MDNSampler`) runs the network once per problem and draws
+    # from its mixture: a component by its weight alpha_k, then delta ~ N(mu_k, sigma_k).
+    for goal in L.args.goals.split(","):
+        task.goal = (goal,)
+        ctx = make_context(Problem.of(task), seed=0)
+        la, mu, ls = parts.MDNSampler(rel).mixture(ctx)
         comp = torch.multinomial(la.exp(), n, replacement=True, generator=ctx.gen)
         d = mu[comp] + torch.randn(n, 4, generator=ctx.gen) * ls[comp].exp()
         centres = (ctx.o_j + d[:, :3]).numpy()
-        L.viewer.step(f"{n} samples of pi for {goal}(query {scene.query}, anchor {scene.anchor})")
+        L.viewer.step(f"{n} samples of pi for {goal}: the query's centroid, a colour per component",
+                      framing(np.r_[centres, ctx.anchor.numpy()]))  # fmt: skip
         L.viewer.points(f"prior/{goal}/samples", centres, PALETTE[1 + comp.numpy() % 9], 0.01)
-        L.viewer.points(f"prior/{goal}/means", (ctx.o_j + mu[:, :3]).numpy(), np.tile([0, 0, 0], (len(mu), 1)), 0.03)
-        L.say(f"{goal}: weights " + ", ".join(f"{w:.2f}" for w in la.exp().tolist()))
+        means = (ctx.o_j + mu[:, :3]).numpy()
+        L.viewer.points(f"prior/{goal}/means", means, PALETTE[1 + np.arange(len(mu)) % 9], 0.035)
+        L.say(f"{goal}: component weights " + ", ".join(f"{w:.2f}" for w in la.exp().tolist()))
         frac = float((d[:, 1] < 0).float().mean()) if goal == "right_of" else float((d[:, 0] > 0).float().mean())
-        L.figure(f"{goal}: samples on the goal's side of the anchor (%)", 100 * frac)
+        if goal in ("right_of", "behind"):
+            L.figure(f"{goal}: samples on the goal's side of the anchor (%)", 100 * frac)

@@ -1,7 +1,12 @@
 """Lesson 07: the scene discriminator f(x_i (+) delta, Z').
 
-f looks at the 0.5 m region around a candidate centroid, with the query's points flagged,
-and says how realistic (stable) the placement looks.  We score a grid of placements of
+f is what makes a placement physically plausible.  It looks at the 0.5 m region of the scene
+around a candidate centroid, with the query's points flagged, and says how realistic (stable) the
+placement looks, in [0, 1]:
+
+    Z' = T(Z, x_i (+) delta),   f = sigmoid(PointNet++([x_i (+) delta, region of Z']))
+
+It is trained on real placements (1) against the same objects shifted 2-15 cm (0).  We score a grid of placements of
 the query around the anchor (a realism map), with and without the scene points the placed
 query would hide from the camera, and show what the shifted negatives of its training look
 like: the paper's (moved 2-15 cm in a random direction) and ours (moved just past the edge of
@@ -17,17 +22,30 @@ from toolkit.models import batches as X
 from toolkit.models import load_models
 from toolkit.planning import Problem, make_context, parts, place
 from toolkit.viewer import Lesson, score_colors
+from toolkit.viewer.meshcat_viewer import framing
 from toolkit.world.occlusion import hidden_by
 from toolkit.world.tasks import make_task
 
-with Lesson("07_discriminator", __doc__) as L:
-    rel, disc = load_models()
+
+def extra(ap):
+    ap.add_argument("--discriminator", default=None, help="another discriminator file, e.g. discriminator_edge.pt")
+
+
+TRY_THIS = ("--discriminator discriminator_edge.pt", "The discriminator trained with edge negatives too: the map "
+            "turns red where a placement would hang over the counter's edge or the drawer's, and the placements "
+            "past the edge score near 0.")  # fmt: skip
+
+with Lesson("07_discriminator", __doc__, extra=extra, try_this=TRY_THIS) as L:
+    rel, disc = load_models(discriminator=L.args.discriminator)
+    L.viewer.mark("f", "#e61a1a|#1ae61a|0 (unrealistic),1 (realistic)", "bar")
     scene = make_task(L.args.seed)
     L.viewer.world(scene.world)
     ctx = make_context(Problem.of(scene), seed=0)
     f = parts.DiscriminatorScore(disc)
 
     # %% a grid of placements around the anchor, at the query's current height
+    # Each grid point is one delta (no turn); the dot at the query's placed centroid is coloured by
+    # f. All of them are scored in batches of 100, as the planner scores its candidates.
     n = 9 if L.quick else 21
     g = np.linspace(-0.3, 0.3, n)
     dz = float(ctx.query.mean(0)[2] - ctx.o_j[2])
@@ -42,7 +60,8 @@ with Lesson("07_discriminator", __doc__) as L:
         ).numpy()
 
     scores = realism_map(f)
-    L.viewer.step(f"realism map: {len(deltas)} placements of the query around the anchor")
+    L.viewer.step(f"realism map: {len(deltas)} placements of the query around the anchor, coloured by f",
+                  framing((ctx.o_j + deltas[:, :3]).numpy()))  # fmt: skip
     L.viewer.points("realism/map", (ctx.o_j + deltas[:, :3]).numpy(), score_colors(scores), 0.02)
 
     # %% ours: f leaves out the scene points the placed query would hide from the camera
@@ -84,6 +103,7 @@ with Lesson("07_discriminator", __doc__) as L:
         ax.set_xlabel("dx (m, away from the robot)"), ax.set_title(title, fontsize=9)
     axes[0].set_ylabel("dy (m, robot's left)"), fig.colorbar(im, ax=axes, label="f")
     fig.savefig(L.path("realism_map.png"), dpi=90), plt.close(fig)
+    L.image("f over the grid, with the hidden points left out (left) and as seen (right)", L.path("realism_map.png"))
 
     # %% the real placement against shifted negatives (2-15 cm in random directions)
     real = torch.tensor([[*(ctx.query.mean(0) - ctx.o_j).tolist(), 0.0]])

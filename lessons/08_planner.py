@@ -1,13 +1,20 @@
 """Lesson 08: the planner, step by step (Algorithm 1).
 
-Iteration 0 draws B = 100 deltas from the prior; rejection sampling keeps those the
-discriminator finds realistic, the relation predictor finds on-goal, and the camera can
-see; the lowest-cost N_elite refit a Gaussian that the next iteration samples.  Each
-iteration is a step: samples coloured by cost (grey: rejected), elites in yellow, then
-the final placement, which we then test by physics.
+The planner looks for delta = (dx, dy, dz, dyaw), where to put the query relative to the anchor's
+centroid and how to turn it, so that the placed object looks physically realistic to the
+discriminator f and satisfies the goal by the relation predictor p_rho.  It is the cross-entropy
+method with rejection sampling: iteration 0 samples delta from the learned prior pi, later ones
+from a Gaussian fitted to the best samples so far.  Step through the iterations below: the
+coloured dots are the samples' centroids (green: low cost, red: high, grey: rejected), the blue
+clouds are the elites, the magenta wireframe is the final placement.
 """
 
-# %% setup
+# %% setup: a held-out task, the shipped models, the planner's parts
+# A task (world/tasks.py) is a sensed kitchen of held-out objects with a query, an anchor and a
+# goal. The preset `full_lf100` is the paper's full model: the MDN prior samples, f judges
+# realism with lambda_f = 100, p_rho judges the goal. Its sizes and thresholds are one
+# PlannerSettings: B = 100 candidates a round, N_elite = 10, 3 iterations, eps_f = 0.5,
+# eps_rho = 0.8, at most 20 rounds of rejection sampling in all.
 import numpy as np
 
 from toolkit.eval.judge import settle_plan
@@ -19,31 +26,59 @@ from toolkit.world.tasks import make_task
 
 
 def extra(ap):
-    ap.add_argument("--goal", default="right_of")
+    ap.add_argument("--goal", default="right_of", help="comma-separated goal predicates")
+    ap.add_argument("--preset", default="full_lf100", help="the planner's parts: a Table 1 preset (or ours: uniform)")
 
 
-with Lesson("08_planner", __doc__, extra=extra) as L:
+TRY_THIS = (
+    "--preset uniform",
+    "The uniform sampler replaces the prior: iteration 0's dots spread over the "
+    "whole 70 x 70 cm box around the anchor, far fewer of them are feasible, and the plan needs more "
+    "rounds of rejection sampling (the `draws` figure) to fill its batch.",
+)
+
+with Lesson("08_planner", __doc__, extra=extra, try_this=TRY_THIS) as L:
     rel, disc = load_models()
-    scene = make_task(L.args.seed)
-    scene.goal = tuple(L.args.goal.split(","))
-    L.viewer.world(scene.world)
-    keep = above_floor(scene.obs.points)
-    L.viewer.cloud("cloud/scene", scene.obs.points[keep], scene.obs.labels[keep], 0.005, keep=True)
+    task = make_task(L.args.seed)
+    task.goal = tuple(L.args.goal.split(","))
+    names = dict(enumerate(task.names, start=1))
+    L.viewer.world(task.world)
+    L.viewer.task(names, task.query, task.anchor, task.goal)
+    keep = above_floor(task.obs.points)
+    L.viewer.cloud("cloud/scene", task.obs.points[keep], task.obs.labels[keep], 0.005, keep=True)
+    preset = parts.preset(L.args.preset, rel, disc)
+    problem = Problem.of(task)
 
-    # %% plan with the full model (lambda_f = 100)
-    problem = Problem.of(scene)
-    result = find_placement(problem, parts.preset("full_lf100", rel, disc), seed=L.args.seed)
+    # %% Algorithm 1, iteration by iteration
+    # Line 6 draws B deltas from the prior (line 8, in later iterations, from N(mu', Sigma')). Each
+    # is scored in one batched call of each model (planning/planner.py, `score`):
+    #
+    #     c(delta) = lambda_f |1 - f(x_i (+) delta, Z')| + lambda_rho |p_rho(x_i (+) delta, x_j) - rho|   (Eq. 1)
+    #
+    # and kept only where f > eps_f (Eq. 3), p_rho of the goal > eps_rho (Eq. 4) and the camera
+    # would see the placed query (Eq. 5). Rounds repeat until B samples are feasible or the draws
+    # run out. The N_elite lowest-cost feasible ones refit the Gaussian (lines 15-17).
+    result = find_placement(problem, preset, seed=L.args.seed)
+    show_plan(L.viewer, problem, result, world=task.world)
     for s, it in enumerate(result.iterations):
-        L.say(
-            f"iteration {s}: {len(it.samples)} drawn, {int(it.feasible.sum())} feasible, "
-            f"best cost {np.min(it.cost):.3f}"
-        )
-    show_plan(L.viewer, problem, result)
-    L.say(f"result: {result.reason}; cost {result.cost:.3f}, f {result.realism:.2f}, goal p {result.goal_prob:.2f}")
+        L.say(f"iteration {s}: {len(it.samples)} drawn, {int(it.feasible.sum())} feasible, "
+              f"best cost {np.min(it.cost):.3f}, the Gaussian's spread {np.round(it.std, 3).tolist()}")  # fmt: skip
 
-    # %% does it hold in physics? Move the object there and run 500 steps
+    # %% the answer: the best of the elites, re-scored
+    # One score of f is noisy (it sees random subsamples of the query and of the scene), and the
+    # lowest of hundreds of noisy costs is biased toward lucky draws. So the N_elite best feasible
+    # candidates are scored again in 8 fresh contexts, and the best mean cost wins among those
+    # whose mean goal probability still passes eps_rho.
+    L.say(f"result: {result.reason}; cost {result.cost:.3f}, f {result.realism:.2f}, "
+          f"goal probability {result.goal_prob:.2f}, {len(result.iterations)} iterations")  # fmt: skip
+
+    # %% does it hold in physics?
+    # The judge moves the simulated query to the planned pose, runs 500 physics steps and asks the
+    # ground-truth rules whether the goal holds and how far the object moved (eval/judge.py).
     if result.found:
-        out = settle_plan(scene, result)
+        out = settle_plan(task, result)
+        L.say(f"after 500 physics steps: goal holds {out.goal_holds}, moved {100 * out.moved:.1f} cm")
         L.figure("goal holds after 500 physics steps", out.goal_holds)
         L.figure("object moved after placement (cm)", 100 * out.moved)
+    L.figure("draws (rounds of B samples)", sum(int(np.ceil(len(it.samples) / 100)) for it in result.iterations))
     L.figure("plan time (s)", result.seconds)

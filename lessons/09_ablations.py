@@ -1,51 +1,80 @@
-"""Lesson 09: ablations (Table 1's rows) side by side.
+"""Lesson 09: ablations, Table 1's rows side by side.
 
-The same scenes under each preset: the full model (lambda_f = 100 and 1), no
-discriminator, the prior's mean only, and the MDN density as the realism score.
-In the paper, without the discriminator the planner finds poses the relational classifier
-likes that are not physically realistic (3 of 100 successful).  Here p_rho has learned that
-a directional relation asks for the same surface, so most of those poses still stand
-(`eval table1`: 84 of 100); the rows part on f's judgement ("found realistic": 82 with the
-discriminator, 54 without).  Look at where they land.  A last row (ours)
-plans with the full model and the discriminator trained with edge negatives too
-(`discriminator_edge.pt`); every row is judged by the shipped discriminator.
+The planner is made of swappable parts, and Table 1 of the paper swaps them: the full model
+(lambda_f = 100 and 1), no discriminator (lambda_f = 0, no Eq. 3), the prior's component means
+only, and the MDN density as the realism score.  In the paper, without the discriminator the
+planner finds poses the relation predictor likes that are not physically realistic (3 of 100
+successful).  Here p_rho has learned that a directional relation asks for the same surface, so
+most of those poses still stand; the rows part on f's judgement ("found realistic").  Every
+row is judged by the shipped discriminator and by physics (500 steps, eval/judge.py).
 """
 
-# %% setup
+# %% setup: the presets, each a planner made of parts
+# `parts.preset(name, rel, disc)` (planning/parts.py) returns the sampler, the realism scorer,
+# the predicate scorer and the planner's settings of one row; a last row (ours) plans with the
+# full model and the discriminator trained with edge negatives too.
+import sys
+
 import numpy as np
+from tqdm import tqdm
 
 from toolkit.eval.judge import judge
 from toolkit.models import load_models
-from toolkit.planning import Problem, find_placement, parts
-from toolkit.viewer import Lesson
+from toolkit.planning import PRESETS, Problem, find_placement, parts
+from toolkit.viewer import PALETTE, Lesson
+from toolkit.viewer.meshcat_viewer import framing
 from toolkit.world.tasks import make_task
 
-with Lesson("09_ablations", __doc__) as L:
+
+def extra(ap):
+    ap.add_argument("--presets", default=",".join(PRESETS) + ",full_lf100_edge_f", help="comma-separated rows")
+    ap.add_argument("--scenes", type=int, default=None, help="tasks to plan (default 4; 2 in quick mode)")
+
+
+TRY_THIS = ("--presets full_lf100,no_discriminator --scenes 8", "Only the full model and the planner without the "
+            "discriminator, on more tasks: their success stays close, but without f far fewer placements are "
+            "judged realistic, and the ones that fall or sink are among them.")  # fmt: skip
+
+with Lesson("09_ablations", __doc__, extra=extra, try_this=TRY_THIS) as L:
     rel, disc = load_models()
     _, disc_edge = load_models(discriminator="discriminator_edge.pt")
-    n = 2 if L.quick else 10
-    presets = {p: parts.preset(p, rel, disc) for p in parts.PRESETS}
-    presets["full_lf100_edge_f"] = parts.preset("full_lf100", rel, disc_edge)
+    n = L.args.scenes or (2 if L.quick else 4)
+    presets = {}
+    for p in L.args.presets.split(","):
+        presets[p] = (
+            parts.preset("full_lf100", rel, disc_edge) if p == "full_lf100_edge_f" else parts.preset(p, rel, disc)
+        )
+
+    # %% every preset on the same tasks
+    # Each row plans the same task with the same seed; the first task's placements are all drawn
+    # in one step, a colour per preset, so the differences can be seen at a glance.
     rows = {p: [] for p in presets}
-    for s in range(n):
-        scene = make_task(20_000 + L.args.seed * 100 + s)
+    first = {}
+    for s in tqdm(range(n), desc="tasks", file=sys.stderr):
+        task = make_task(20_000 + L.args.seed * 100 + s)
         if s == 0:
-            L.viewer.world(scene.world)
+            L.viewer.world(task.world)
+            L.viewer.task(dict(enumerate(task.names, start=1)), task.query, task.anchor, task.goal)
         for p, preset in presets.items():
-            res = find_placement(Problem.of(scene), preset, seed=s)
-            j = judge(scene, res, rel, disc)
+            res = find_placement(Problem.of(task), preset, seed=s)
+            j = judge(task, res, rel, disc)
             rows[p].append(j)
             if s == 0 and res.found:
-                # %% where each preset puts the object in the first scene
-                L.viewer.step(f"{p}: f {j['realism']:.2f}, moved {100 * j['moved']:.1f} cm, success {j['successful']}")
-                L.viewer.points(f"ablation/{p}", res.placed, np.tile([1.0, 0.8, 0.0], (len(res.placed), 1)), 0.012)
-    L.say(f"{'preset':18s} found_pred  realistic  success  stable   (of {n} scenes)")
-    for p in presets:
-        m = {
-            k: np.mean([r[k] for r in rows[p]]) for k in ("found_predicates", "found_realistic", "successful", "stable")
-        }
-        L.say(
-            f"{p:18s} {m['found_predicates']:9.2f} {m['found_realistic']:10.2f} "
-            f"{m['successful']:8.2f} {m['stable']:7.2f}"
-        )
-        L.figure(f"{p} success", float(m["successful"]))
+                first[p] = (res.placed, j)
+    placed = [x for x, _ in first.values()]
+    L.viewer.step(
+        "the first task: where each preset puts the query", framing(np.concatenate(placed)) if placed else None
+    )
+    for k, (p, (x, j)) in enumerate(first.items()):
+        L.viewer.points(f"ablation/{p}", x, np.tile(PALETTE[1 + k % 9], (len(x), 1)), 0.011)
+        L.viewer.mark(f"{p}'s placement", PALETTE[1 + k % 9])
+        L.say(f"{p}: f {j['realism']:.2f}, moved {100 * j['moved']:.1f} cm, successful {j['successful']}")
+
+    # %% the table
+    # Table 1's four columns, as fractions of these tasks (`eval table1` runs 100).
+    keys = ("found_predicates", "found_realistic", "successful", "stable")
+    table = [[p] + [float(np.mean([r[k] for r in rows[p]])) for k in keys] for p in presets]
+    L.viewer.step(f"Table 1 on {n} tasks")
+    L.table(f"Table 1's columns on {n} tasks", ["preset", *keys], table)
+    for p, *vals in table:
+        L.figure(f"{p} successful", vals[2])

@@ -31,20 +31,35 @@ from toolkit.models import load_models
 from toolkit.planning import Problem, find_placement, parts, place, seen_scene
 from toolkit.robot import IK, pick_and_place
 from toolkit.robot import grasp as G
-from toolkit.viewer import Lesson
+from toolkit.viewer import Lesson, show_execution
+from toolkit.viewer.meshcat_viewer import framing
 from toolkit.world.tasks import make_task
 
-with Lesson("10_pick_and_place", __doc__) as L:
+
+def extra(ap):
+    ap.add_argument("--query", default="sauce_bottle", help="the held-out object to pick and place")
+
+
+TRY_THIS = ("--query large_pitcher", "A hollow pitcher: its top is a rim, so the grasps are rim grasps across the "
+            "wall and side grasps; the carry clears the other objects by more, since the pitcher is tall.")  # fmt: skip
+
+with Lesson("10_pick_and_place", __doc__, extra=extra, try_this=TRY_THIS) as L:
     rel, disc = load_models()
-    scene = make_task(L.args.seed, query_name="sauce_bottle")
+    scene = make_task(L.args.seed, query_name=L.args.query)
     L.viewer.world(scene.world)
+    L.viewer.task(dict(enumerate(scene.names, start=1)), scene.query, scene.anchor, scene.goal)
+    L.viewer.mark("a grasp candidate (its gripper boxes' corners)", (0.1, 0.6, 1.0))
     ik = IK()
     prob = Problem.of(scene, reach=C.REACH, check_support=True)  # reachable, held up
     cloud = prob.points[prob.labels == prob.query]
 
     # %% grasp candidates, drawn as the corners of their gripper boxes (fingers, hand, wrist)
+    # Antipodal grasps for a parallel gripper on the query's cloud (robot/grasp.py): top grasps at
+    # 12 angles and square to a box's faces, side grasps around the direction from the robot, rim
+    # grasps on open containers, all centred on the top face. A candidate is kept if its width fits
+    # the 8 cm opening, its boxes hold no scene point and placo reaches its pregrasp and grasp.
     cands = G.candidates(cloud, cloud[:, 2].min())
-    L.viewer.step(f"{len(cands)} grasp candidates on the query's cloud")
+    L.viewer.step(f"{len(cands)} grasp candidates on the query's cloud", framing(cloud, 0.5))
     for k, g in enumerate(cands):
         pts = np.concatenate(
             [np.stack(np.meshgrid(*zip(lo, hi)), -1).reshape(-1, 3) for lo, hi in G.gripper_boxes(g.width)]
@@ -52,6 +67,10 @@ with Lesson("10_pick_and_place", __doc__) as L:
         L.viewer.points(f"grasps/{k}", pts @ g.T[:3, :3].T + g.T[:3, 3], np.tile([0.1, 0.6, 1.0], (len(pts), 1)), 0.008)
 
     # %% plan the placement, then the motion, then run it in MuJoCo
+    # The planner is asked for placements within reach and held up by the seen scene; pick and
+    # place then takes its ranked placements as they are (robot/execute.py): the first one whose
+    # grasp, carry, standoff, release and way home all clear the scene is executed, the actuators
+    # tracking ruckig trajectories between placo waypoints, and physics measures the outcome.
     result = find_placement(prob, parts.preset("full_lf100", rel, disc), seed=L.args.seed)
     L.say(f"placement: {result.reason}")
     if result.found:
@@ -61,7 +80,10 @@ with Lesson("10_pick_and_place", __doc__) as L:
         moved = [place(f, result.o_j, torch.as_tensor(first), o_i=result.query_centroid) for f in result.footprint]
         held = seen_scene.held_up(result.seen, *moved).numpy()  # the footprint and the ring around it
         centres = result.o_j + first[:, :3]
-        L.viewer.step(f"support check: {held.sum()} of {len(held)} first samples held up by the seen scene (green)")
+        L.viewer.step(f"support check: {held.sum()} of {len(held)} first samples held up by the seen scene (green)",
+                      framing(centres))  # fmt: skip
+        L.viewer.mark("a sample the seen scene holds up", (0.1, 0.8, 0.2))
+        L.viewer.mark("a sample it refuses", (0.9, 0.1, 0.1))
         L.viewer.points("support/held", centres[held], np.tile([0.1, 0.8, 0.2], (int(held.sum()), 1)), 0.012)
         L.viewer.points("support/refused", centres[~held], np.tile([0.9, 0.1, 0.1], (int((~held).sum()), 1)), 0.012)
         L.say(f"support check: {held.sum()} of {len(held)} first-iteration samples held up and clear of the scene")
@@ -70,8 +92,6 @@ with Lesson("10_pick_and_place", __doc__) as L:
             L.say("  (the best placement was out of reach or blocked for the hand or arm: the next one was used)")
         for name, q in ex.waypoints.items():
             L.say(f"  waypoint {name:9s} q = {np.round(q, 2).tolist()}")
-        if ex.frames:
-            L.viewer.step("the execution, replayed")
-            L.viewer.animate_world(scene.world, ex.frames)
+        show_execution(L.viewer, scene.world, ex)
         L.figure("grasped", ex.grasped)
         L.figure("placed (goal holds, within 5 cm of the plan)", ex.placed)

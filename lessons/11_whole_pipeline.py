@@ -1,10 +1,15 @@
-"""Lesson 11: the whole pipeline on a new scene, with the goal from the command line.
+"""Lesson 11: the whole pipeline on a new task, with the goal from the command line.
 
     python lessons/11_whole_pipeline.py --goal left_of --seed 3
-sense -> plan -> grasp -> move -> place -> measure, each a step in the viewer.
+
+Everything the lessons before built, end to end: sense the kitchen (lesson 02), plan a
+placement the arm can reach and the seen scene holds up (lessons 05-08, `robot.plan_for_arm`),
+grasp, carry and place the object with the Panda (lesson 10), and measure the outcome by physics
+and the ground-truth rules.  Each stage is a step; the last replays the arm in simulated time
+(use the speed control to slow it down).
 """
 
-# %% setup
+# %% setup: a task the training data never saw
 from toolkit.models import load_models
 from toolkit.planning import parts
 from toolkit.robot import IK, execute_plan, plan_for_arm
@@ -16,22 +21,36 @@ def extra(ap):
     ap.add_argument("--goal", default="in_front_of", help="comma-separated predicates")
 
 
-with Lesson("11_whole_pipeline", __doc__, extra=extra) as L:
+TRY_THIS = ("--goal behind", "Behind the anchor is farther from the robot: the planner keeps placements within "
+            "72 cm of its base, the arm carries the object higher over the anchor, and a tall anchor can leave no "
+            "reachable placement (the outcome then says why).")  # fmt: skip
+
+with Lesson("11_whole_pipeline", __doc__, extra=extra, try_this=TRY_THIS) as L:
     rel, disc = load_models()
-    scene = make_task(30_000 + L.args.seed)
-    scene.goal = tuple(L.args.goal.split(","))
-    L.viewer.world(scene.world)
-    names = [o.name for o in scene.world.spec.objects]
-    L.say(f"task: put the {names[scene.query - 1]} {L.args.goal} the {names[scene.anchor - 1]}")
-    # %% run it
-    problem, plan = plan_for_arm(scene, parts.preset("full_lf100", rel, disc), seed=L.args.seed)
+    task = make_task(30_000 + L.args.seed)
+    task.goal = tuple(L.args.goal.split(","))
+    names = dict(enumerate(task.names, start=1))
+    L.viewer.world(task.world)
+    L.viewer.task(names, task.query, task.anchor, task.goal)
+    L.say(f"task: {L.viewer.goal}")
+
+    # %% sense and plan for the arm
+    # The planner's problem asks for placements within the arm's reach (config.REACH) and held up
+    # by what the camera saw (planning/seen_scene.py); its result carries the ranked placements,
+    # the seen scene and the query's footprint, which execution uses as they are.
+    problem, plan = plan_for_arm(task, parts.preset("full_lf100", rel, disc), seed=L.args.seed)
     show_sensed(L.viewer, problem)
-    show_plan(L.viewer, problem, plan, name="pipeline/plan")
-    out = execute_plan(scene, problem, plan, IK(), plan.seconds)
+    show_plan(L.viewer, problem, plan, name="pipeline/plan", world=task.world)
+
+    # %% pick and place, then measure
+    # The arm tries the planner's placements in robot/placements.py's order, with a grasp it can
+    # reach; the outcome is judged after the object settles: the goal by the ground-truth rules,
+    # and whether it ended within 5 cm of where the plan put it.
+    out = execute_plan(task, problem, plan, IK(), plan.seconds)
     if out.execution is not None:
-        show_execution(L.viewer, scene.world, out.execution)
+        show_execution(L.viewer, task.world, out.execution)
     L.say(f"outcome: {out.reason}")
+    L.figure("placed", out.placed)
     L.figure("planned", out.planned)
     L.figure("grasped", out.grasped)
-    L.figure("placed", out.placed)
     L.figure("pipeline seconds", out.seconds)

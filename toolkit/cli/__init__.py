@@ -9,9 +9,9 @@ import argparse
 import signal
 import sys
 
-from . import bench, data, demo, evaluate, plan, train
+from . import bench, data, demo, evaluate, lessons, plan, train
 
-COMMANDS = (data, train, evaluate, plan, demo, bench)
+COMMANDS = (data, train, evaluate, plan, demo, lessons, bench)
 
 
 def _terminate(signum, frame):

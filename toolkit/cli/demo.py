@@ -54,11 +54,12 @@ def main(a):
     with Viewer(live=not a.headless, port=a.port, step=a.step, title="semantic placement demo") as v:
         v.look_at()
         v.world(task.world)
+        v.task(dict(enumerate(task.names, start=1)), task.query, task.anchor, task.goal)
         q, an = task.names[task.query - 1], task.names[task.anchor - 1]
         say(f"task: put the {q} (segment {task.query}) {' and '.join(task.goal)} the {an} (segment {task.anchor})")
         problem, plan = plan_for_arm(task, preset("full_lf100", rel, disc), seed=a.seed)
         show_sensed(v, problem)
-        show_plan(v, problem, plan, name="pipeline/plan")
+        show_plan(v, problem, plan, name="pipeline/plan", world=task.world)
         out = execute_plan(task, problem, plan, IK(), plan.seconds)
         if out.execution is not None:
             show_execution(v, task.world, out.execution)

@@ -106,9 +106,10 @@ def main(a):
         v.look_at()
         if task is not None:
             v.world(task.world)
+            v.task(dict(enumerate(task.names, start=1)), problem.query, problem.anchor, problem.goal)
         keep = above_floor(problem.points)
         v.cloud("cloud/scene", problem.points[keep], problem.labels[keep], 0.005, keep=True)
-        show_plan(v, problem, result)
+        show_plan(v, problem, result, world=None if task is None else task.world)
         out["page"] = v.save_html(os.path.join(a.out, "plan.html"))
     if a.json:
         print(json.dumps(out))

@@ -7,8 +7,8 @@ import numpy as np
 import torch
 
 from .. import config as C
-from ..world.transform import place
-from .meshcat_viewer import score_colors
+from ..world.transform import motion, place
+from .meshcat_viewer import OVERVIEW, framing, score_colors
 
 
 def above_floor(points):
@@ -16,56 +16,80 @@ def above_floor(points):
     return np.asarray(points)[:, 2] > C.FLOOR_CUT
 
 
+SAMPLE_SIZE, ELITE_SIZE, FINAL_SIZE = 0.014, 0.006, 0.01  # our choice: point sizes (m) of the planner's layers
+ELITE_RGB = (0.15, 0.35, 1.0)  # blue: not on the cost scale (red -> green) nor grey
+FINAL_RGB = (1.0, 0.0, 1.0)  # magenta, drawn as a wireframe where the mesh is known
+REJECTED_RGB = (0.35, 0.35, 0.35)
+
+
 def show_sensed(viewer, problem, name="pipeline/cloud"):
     """A step with the segmented cloud the planner sees."""
     keep = above_floor(problem.points)
-    viewer.step(
-        f"sensed: segmented cloud; goal {', '.join(problem.goal)}(query {problem.query}, anchor {problem.anchor})"
-    )
+    viewer.step(f"sensed: the segmented cloud the planner sees; goal {', '.join(problem.goal)}"
+                f" (query {problem.query}, anchor {problem.anchor})")  # fmt: skip
     viewer.cloud(name, problem.points[keep], problem.labels[keep], 0.005)
 
 
-def show_plan(viewer, problem, result, name="plan"):
-    """Every iteration as a step: samples coloured by cost, the elites, then the final placement."""
+def plan_legend(viewer):
+    """The planner's layers in the legend: samples by cost, rejected ones, elites, the final placement."""
+    viewer.mark("sample (its centroid), by cost", "#e61a1a|#1ae61a|high cost,low cost", "bar")
+    viewer.mark("rejected sample (Eqs. 3-5 fail)", REJECTED_RGB, "points")
+    viewer.mark("elite: the query placed there", ELITE_RGB, "points")
+    viewer.mark("final placement", FINAL_RGB, "wire")
+
+
+def show_plan(viewer, problem, result, name="plan", world=None):
+    """Every iteration as a step: each sample's centroid coloured by its cost (grey: rejected), the
+    elites as the query's cloud placed there, then the final placement (a wireframe of the query's
+    mesh when `world` is given). The view frames the anchor and the samples."""
     lab = problem.labels
     q = torch.as_tensor(problem.points[lab == problem.query], dtype=torch.float32)
     q = q[torch.randperm(len(q), generator=torch.Generator().manual_seed(0))[:48]]
     o_j = problem.points[lab == problem.anchor].mean(0)
+    plan_legend(viewer)
     for s, it in enumerate(result.iterations):
-        viewer.step(
-            f"iteration {s}: {len(it.samples)} samples, {int(it.feasible.sum())} feasible, {len(it.elites)} elites"
-        )
-        moved = place(q, o_j, it.samples).numpy()
+        centres = o_j + it.samples[:, :3]
+        camera = framing(np.r_[problem.points[lab == problem.anchor], centres]) if s == 0 else None
+        viewer.step(f"iteration {s}: {len(it.samples)} samples, {int(it.feasible.sum())} feasible, "
+                    f"{len(it.elites)} elites", camera)  # fmt: skip
         finite = np.isfinite(it.cost)
         good = np.zeros(len(it.cost))
         if finite.any():
             c = it.cost[finite]
             good[finite] = 1 - (c - c.min()) / max(c.max() - c.min(), 1e-9)
-        colors = np.repeat(np.where(finite[:, None], score_colors(0.3 + 0.7 * good), [[0.35, 0.35, 0.35]]), len(q), 0)
-        show = np.arange(len(moved))[:200]
-        viewer.points(
-            f"{name}/iter{s}/samples",
-            moved[show].reshape(-1, 3),
-            colors.reshape(len(moved), len(q), 3)[show].reshape(-1, 3),
-            0.006,
-        )
+        colors = np.where(finite[:, None], score_colors(good), [REJECTED_RGB])
+        viewer.points(f"{name}/iter{s}/samples", centres, colors, SAMPLE_SIZE)
         if len(it.elites):
-            e = moved[it.elites].reshape(-1, 3)
-            viewer.points(f"{name}/iter{s}/elites", e, np.tile([1.0, 0.85, 0.0], (len(e), 1)), 0.011)
-    viewer.step("final placement" if result.found else f"no placement: {result.reason}")
-    if result.found:
-        viewer.points(f"{name}/final", result.placed, np.tile([1.0, 0.9, 0.0], (len(result.placed), 1)), 0.012)
+            e = place(q, o_j, it.samples[it.elites]).numpy().reshape(-1, 3)
+            viewer.points(f"{name}/iter{s}/elites", e, np.tile(ELITE_RGB, (len(e), 1)), ELITE_SIZE)
+    if not result.found:
+        viewer.step(f"no placement: {result.reason}")
+        return
+    viewer.step(f"final placement: f {result.realism:.2f}, goal probability {result.goal_prob:.2f}",
+                framing(np.r_[problem.points[lab == problem.anchor], result.placed]))  # fmt: skip
+    viewer.points(f"{name}/final", result.placed, np.tile(FINAL_RGB, (len(result.placed), 1)), FINAL_SIZE)
+    if world is not None:
+        placed_mesh(viewer, f"{name}/final_mesh", world, problem.query, result.delta, result.query_centroid,
+                    result.o_j)  # fmt: skip
+
+
+def placed_mesh(viewer, name, world, query, delta, o_i, o_j, rgb=FINAL_RGB):
+    """The query's exact mesh moved by M(delta), as a wireframe."""
+    from meshcat import geometry as g
+
+    M = motion(delta, o_i, o_j)
+    v = world.object_vertices(query) @ M[:3, :3].T + M[:3, 3]
+    faces = world.spec.objects[query - 1].mesh.faces
+    color = int(rgb[0] * 255) << 16 | int(rgb[1] * 255) << 8 | int(rgb[2] * 255)
+    viewer.set_object(name, g.TriangularMeshGeometry(v, faces), g.MeshBasicMaterial(color=color, wireframe=True))
 
 
 def show_execution(viewer, world, ex, name="world"):
-    """A step with the arm's recorded motion, and which placement it used."""
+    """A step with the arm's recorded motion (in simulated time), and which placement it used."""
     if not ex.frames:
         return
-    fallback = (
-        ""
-        if ex.rank == 0 and not ex.turn
-        else f"; the best placement was out of reach or blocked for the hand or arm, the planner's #{ex.rank + 1} used"
-        + (f", turned {np.degrees(ex.turn):+.0f} degrees" if ex.turn else "")
-    )
-    viewer.step(f"pick and place ({ex.grasp.kind} grasp): {ex.reason}{fallback}")
+    fallback = "" if ex.rank == 0 and not ex.turn else (
+        f"; the best placement was out of reach or blocked for the hand or arm, the planner's #{ex.rank + 1} used"
+        + (f", turned {np.degrees(ex.turn):+.0f} degrees" if ex.turn else ""))  # fmt: skip
+    viewer.step(f"pick and place ({ex.grasp.kind} grasp): {ex.reason}{fallback}", OVERVIEW)
     viewer.animate_world(world, ex.frames, name)

@@ -24,7 +24,9 @@ def _terminate(signum, frame):
 
 
 class Lesson:
-    def __init__(self, name, doc="", argv=None, extra=None):
+    def __init__(self, name, doc="", argv=None, extra=None, try_this=None):
+        """name: the page's name; doc: the lesson's docstring; extra(ap): the lesson's own options;
+        try_this: (options, what to look for): one change for the student to run, shown at the end."""
         ap = argparse.ArgumentParser(description=doc)
         ap.add_argument("--out", default=os.path.join("out", name), help="folder for the page and images")
         ap.add_argument("--headless", action="store_true", help="no meshcat server, no waiting")
@@ -34,7 +36,7 @@ class Lesson:
         if extra:
             extra(ap)
         self.args = ap.parse_args(argv)
-        self.name, self.quick = name, config.QUICK
+        self.name, self.quick, self.doc, self.try_this = name, config.QUICK, doc, try_this
         self.figures = {}
         try:
             writable_dir(self.args.out)
@@ -44,17 +46,33 @@ class Lesson:
         self.t0 = time.time()
 
     def say(self, text):
+        """Narration: printed, and kept in the page with the current step."""
         print(text, flush=True)
+        if self.viewer is not None:
+            self.viewer.note(text)
+
+    def table(self, caption, header, rows):
+        """A table shown in the page with the current step (and printed)."""
+        print(caption)
+        for r in [header, *rows]:
+            print("  " + "  ".join(f"{c:.2f}" if isinstance(c, float) else str(c) for c in r))
+        self.viewer.table(caption, header, rows)
+
+    def image(self, caption, png_path):
+        """A picture (PNG file) shown in the page with the current step."""
+        self.viewer.image(caption, png_path)
 
     def path(self, filename):
         return os.path.join(self.args.out, filename)
 
     def figure(self, name, value):
+        """A key figure: printed at the end and listed in the page (the first is the start page's)."""
         self.figures[name] = value
 
     def __enter__(self):
         """Start the viewer (and its server when live); SIGTERM from here on stops the lesson as Ctrl-C does."""
         signal.signal(signal.SIGTERM, _terminate)
+        os.makedirs(self.args.out, exist_ok=True)
         try:
             a = self.args
             self.viewer = Viewer(live=not a.headless, port=a.port, step=a.step, title=self.name)
@@ -68,7 +86,12 @@ class Lesson:
         if self.viewer is None:
             return False
         try:
-            page = self.viewer.save_html(self.path(f"{self.name}.html"))
+            script = getattr(sys.modules.get("__main__"), "__file__", None)
+            source = open(script).read() if script and script.endswith(".py") else None
+            page = self.viewer.save_html(self.path(f"{self.name}.html"), doc=self.doc, source=source,
+                                         figures=self.figures, try_this=self._try(script))  # fmt: skip
+            self._thumbnail()
+            self._summary()
             print(f"page: {page} ({os.path.getsize(page) / 1e6:.1f} MB, {self.viewer.n_frames} frames)")
             print(f"took {time.time() - self.t0:.1f} s" + (" (quick mode)" if self.quick else ""))
             for k, v in self.figures.items():
@@ -79,6 +102,35 @@ class Lesson:
             print("stopped early: the page holds the steps so far", flush=True)
             raise SystemExit(130) from None
         return False
+
+    def _thumbnail(self):
+        """<out>/thumbnail.png: the robot camera's view of the lesson's first world, for the start page."""
+        world = getattr(self.viewer, "first_world", None)
+        if world is None:
+            return
+        from ..world.sensing import Sensor
+
+        with Sensor(world) as s:
+            save_png(self.path("thumbnail.png"), s.observe(rgb=True).rgb)
+
+    def _try(self, script):
+        if not self.try_this:
+            return None
+        options, look_for = self.try_this
+        return f"python lessons/{os.path.basename(script or self.name + '.py')} {options}", look_for
+
+    def _summary(self):
+        """<out>/summary.json: the lesson's title, first paragraph, figures and time, for the start page."""
+        import json
+
+        title, _, rest = self.doc.strip().partition("\n")
+        first = rest.strip().split("\n\n")[0].replace("\n", " ")
+        figures = {k: (v if isinstance(v, (int, float, str, bool)) else str(v)) for k, v in self.figures.items()}
+        with open(self.path("summary.json"), "w") as fh:
+            json.dump({"name": self.name, "title": title, "summary": first, "figures": figures,
+                       "seconds": round(time.time() - self.t0, 1), "page": f"{self.name}.html",
+                       "try_this": self.try_this[0] if self.try_this else None,
+                       "thumbnail": os.path.exists(self.path("thumbnail.png"))}, fh)  # fmt: skip
 
 
 def save_png(path, image):

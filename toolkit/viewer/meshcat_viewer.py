@@ -3,18 +3,22 @@
 Two forms of playback:
   live      a meshcat server we start on 127.0.0.1 (our own subprocess, stopped by its pid);
             with step=True the viewer waits for Enter between steps;
-  recorded  every step is one animation frame; `save_html` writes one self-contained page
-            (meshcat's viewer script inlined, the scene as embedded commands) to scrub offline.
-The same commands feed both, so the page shows what the live view showed.  Layers have
-stable paths ("world/kitchen", "cloud/scene", "plan/iter0/samples", ...) to toggle in meshcat's controls.
+  recorded  every step is a stretch of meshcat's animation timeline (STEP_SECONDS, or as long as
+            the motion recorded in it, in simulated time); `save_html` writes one self-contained
+            page (page.py) with the text, the legend and the steps beside the 3D view.
+The same commands feed both, so the page shows what the live view showed.  Layers have stable
+paths ("world/kitchen", "cloud/scene", "plan/iter0/samples", ...) to toggle in meshcat's controls.
+A step can frame what it is about (a camera pose) and carry narration and pictures.
 """
 
 import base64
+import inspect
 import os
 import signal
 import socket
 import subprocess
 import sys
+from dataclasses import dataclass, field
 
 import numpy as np
 import umsgpack
@@ -23,7 +27,11 @@ from meshcat import transformations as tf
 from meshcat.animation import Animation
 from meshcat.commands import Delete, SetAnimation, SetObject, SetProperty, SetTransform
 from meshcat.path import Path
-from meshcat.servers.tree import SceneTree, find_node, walk
+from meshcat.servers.tree import SceneTree, find_node
+
+FPS = 20  # animation frames per second of page time: one recorded motion frame is 1/20 s of simulation
+STEP_SECONDS = 1.0  # our choice: a step without motion holds the page for 1 s when played
+OVERVIEW = ((0.05, -1.0, 1.25), (0.5, 0.0, 0.0))  # our choice: the camera (eye, target) that shows the whole kitchen
 
 PALETTE = np.array(
     [
@@ -53,6 +61,40 @@ def score_colors(scores):
     return np.concatenate([np.clip(2 - 2 * s, 0, 1), np.clip(2 * s, 0, 1), 0.1 * np.ones_like(s)], 1)
 
 
+def css(rgb):
+    """An (r, g, b) in [0, 1] as a CSS colour."""
+    return "#" + "".join(f"{int(round(255 * float(c))):02x}" for c in list(rgb)[:3])
+
+
+def framing(points, distance=None):
+    """A camera (eye, target) that frames points (N, 3) from the robot's side and above."""
+    pts = np.asarray(points, float).reshape(-1, 3)
+    lo, hi = pts.min(0), pts.max(0)
+    target = (lo + hi) / 2
+    d = distance or max(0.3, 1.2 * float(np.linalg.norm(hi - lo)))
+    view = np.array([-0.25, -0.75, 0.8])  # from the robot's right, in front and above, as OVERVIEW
+    return tuple(target + d * view / np.linalg.norm(view)), tuple(target)
+
+
+@dataclass
+class Step:
+    title: str
+    first: int  # first animation frame
+    frames: int  # how many frames it holds
+    camera: tuple | None = None  # (eye, target) it frames, or None to keep the view
+    notes: list = field(default_factory=list)  # narration and pictures: ("text", str) or ("image", caption, b64 png)
+    origin: int | None = None  # the line of the lesson script that made it (pages group steps by cell)
+
+
+def _caller_line():
+    """The line of the running script (the __main__ file) that called into the viewer, if any."""
+    main = os.path.abspath(getattr(sys.modules.get("__main__"), "__file__", "") or "")
+    for frame in inspect.stack()[2:]:
+        if os.path.abspath(frame.filename) == main:
+            return frame.lineno
+    return None
+
+
 def _free_port(start):
     for p in range(start, start + 100):
         with socket.socket() as s:
@@ -69,10 +111,13 @@ class Viewer:
         self.tree, self.title = SceneTree(), title
         self.live, self.wait_steps = live, step and live
         self.proc, self.socket, self.url = None, None, None
-        self.steps = []  # (title, first frame, n frames)
+        self.steps = []  # Step records, in order
+        self.intro = []  # narration before the first step
         self.layers = {}  # path -> step index (None: always visible)
-        self.anim = Animation(default_framerate=2)
-        self.frame = 0
+        self.anim = Animation(default_framerate=FPS)
+        self.legend = {}  # label -> (css colour, style): what the colours mean
+        self.segment_rgb = {}  # segment id -> rgb of the object's mesh (clouds are drawn in the same colours)
+        self.goal = None  # the task in words, for the page
         if live:
             self._start_server(port)
 
@@ -166,35 +211,44 @@ class Viewer:
         self._send(Delete(self._path(name)))
         self.layers.pop(name, None)
 
-    def look_at(self, eye=(0.05, -1.0, 1.25), target=(0.5, 0.0, 0.0)):
+    def look_at(self, eye=OVERVIEW[0], target=OVERVIEW[1]):
         """Place meshcat's camera (world frame, z up) and hide the grid."""
-        T = tf.translation_matrix(target)
-        self._send(SetTransform(T, Path(("Cameras", "default"))))
-        e = np.subtract(eye, target)
-        self._send(
-            SetProperty(
-                "position",
-                [float(e[0]), float(e[2]), float(-e[1])],
-                Path(("Cameras", "default", "rotated", "<object>")),
-            )
-        )
+        for cmd in self.camera_commands(eye, target):
+            self._send(cmd)
         self._send(SetProperty("visible", False, Path(("Grid",))))
+
+    @staticmethod
+    def camera_commands(eye, target):
+        """The two meshcat commands that put the camera at `eye` looking at `target` (world frame)."""
+        e = np.subtract(eye, target)
+        return [SetTransform(tf.translation_matrix(target), Path(("Cameras", "default"))),
+                SetProperty("position", [float(e[0]), float(e[2]), float(-e[1])],
+                            Path(("Cameras", "default", "rotated", "<object>")))]  # fmt: skip
 
     # ------------------------------------------------------------ drawing toolkit data
     def points(self, name, xyz, rgb, size=0.006, keep=False):
         xyz = np.asarray(xyz, np.float32)
         if len(xyz) == 0:
             return
-        self.set_object(
-            name, g.PointsGeometry(xyz.T, np.asarray(rgb, np.float32).T), g.PointsMaterial(size=size), keep=keep
-        )
+        self.set_object(name, g.PointsGeometry(xyz.T, np.asarray(rgb, np.float32).T), g.PointsMaterial(size=size),
+                        keep=keep)  # fmt: skip
 
     def cloud(self, name, xyz, labels, size=0.006, keep=False):
-        """A point cloud coloured by segment id."""
-        self.points(name, xyz, segment_colors(labels), size, keep)
+        """A point cloud coloured by segment: each object in its mesh's colour (once world() has drawn
+        it), the kitchen grey."""
+        labels = np.asarray(labels)
+        rgb = segment_colors(labels)
+        for k, c in self.segment_rgb.items():
+            rgb[labels == k] = c
+        self.points(name, xyz, rgb, size, keep)
 
-    def world(self, world, name="world", keep=True):
-        """Every MuJoCo geom of a World at its current pose: kitchen, objects, Panda links."""
+    def mark(self, label, rgb, style="points"):
+        """A legend entry: what a colour (and style: points, mesh, wire, bar) stands for."""
+        self.legend[label] = (rgb if isinstance(rgb, str) else css(rgb), style)
+
+    def world(self, world, name="world", keep=True, names=None):
+        """Every MuJoCo geom of a World at its current pose: kitchen, objects, Panda links. The objects
+        join the legend under `names` (segment id -> name; default the simulator's own names)."""
         import mujoco
 
         m = world.model
@@ -216,6 +270,24 @@ class Viewer:
             color = int(rgba[0] * 255) << 16 | int(rgba[1] * 255) << 8 | int(rgba[2] * 255)
             self.set_object(f"{name}/{group}/g{gi}", geom, g.MeshLambertMaterial(color=color), keep=keep)
             self.set_transform(f"{name}/{group}/g{gi}", self._geom_pose(world, gi))
+        if name == "world":
+            self.first_world = getattr(self, "first_world", None) or world
+            for k, obj in enumerate(world.spec.objects, start=1):
+                self.segment_rgb[k] = np.asarray(obj.rgba[:3], np.float32)
+                label = (names or {}).get(k, obj.name.replace("_", " "))
+                self.mark(f"{k}: {label}", obj.rgba, "mesh")
+            self.mark("the kitchen (cloud)", PALETTE[0], "points")
+
+    def task(self, names, query, anchor, goal):
+        """Mark the query and the anchor in the legend and write the goal out, e.g. "put the sauce
+        bottle left of the cookie box". names: segment id -> name."""
+        q, a = names[query].replace("_", " "), names[anchor].replace("_", " ")
+        words = " and ".join(g.replace("_", " ").replace("in front of", "in front of") for g in goal)
+        self.goal = f"put the {q} {words} the {a}"
+        for k, role in ((query, "query"), (anchor, "anchor")):
+            for label in list(self.legend):
+                if label.startswith(f"{k}: ") and "(" not in label:
+                    self.legend[f"{label} ({role})"] = self.legend.pop(label)
 
     @staticmethod
     def _geom_pose(world, gi):
@@ -225,106 +297,110 @@ class Viewer:
         return T
 
     def animate_world(self, world, qpos_frames, name="world"):
-        """Play a recorded sequence of qpos (robot and objects) as animation frames of the current step."""
+        """Play a recorded sequence of qpos (robot and objects, one every 1/FPS simulated seconds) as the
+        current step's animation, in simulated time."""
         import mujoco
 
         saved = world.data.qpos.copy()
-        moving = [
-            gi for gi in range(world.model.ngeom) if world.geom_label[gi] != 0 and world.model.geom_type[gi] in (6, 7)
-        ]
-        start = self.frame
+        moving = [gi for gi in range(world.model.ngeom)
+                  if world.geom_label[gi] != 0 and world.model.geom_type[gi] in (6, 7)]  # fmt: skip
+        start = self.steps[-1].first
         for f, q in enumerate(qpos_frames):
             world.data.qpos[:] = q
             mujoco.mj_kinematics(world.model, world.data)
             for gi in moving:
                 group = "robot" if world.geom_label[gi] < 0 else "objects"
                 T = self._geom_pose(world, gi)
-                clip_path = self._path(f"{name}/{group}/g{gi}")
-                self.anim.clips.setdefault(clip_path, _clip())
-                self.anim.clips[clip_path].set_property(start + f, "position", "vector3", T[:3, 3].tolist())
-                self.anim.clips[clip_path].set_property(
-                    start + f,
-                    "quaternion",
-                    "quaternion",
-                    np.r_[tf.quaternion_from_matrix(T)[1:], tf.quaternion_from_matrix(T)[0]].tolist(),
-                )
+                clip = self.anim.clips.setdefault(self._path(f"{name}/{group}/g{gi}"), _clip())
+                quat = tf.quaternion_from_matrix(T)
+                clip.set_property(start + f, "position", "vector3", T[:3, 3].tolist())
+                clip.set_property(start + f, "quaternion", "quaternion", np.r_[quat[1:], quat[0]].tolist())
         world.data.qpos[:] = saved
         mujoco.mj_forward(world.model, world.data)
-        self.steps[-1] = (self.steps[-1][0], self.steps[-1][1], max(self.steps[-1][2], len(qpos_frames)))
-        self.frame = start + len(qpos_frames) - 1
+        self.steps[-1].frames = max(self.steps[-1].frames, len(qpos_frames))
 
-    # ------------------------------------------------------------ steps
-    def step(self, title):
-        """Start a new step: what is drawn next belongs to it (one animation frame in the page)."""
-        if self.steps:
-            self.frame += 1
-            if self.wait_steps:
-                try:
-                    input(f"[step {len(self.steps)}: {self.steps[-1][0]}] press Enter for the next step ")
-                except EOFError:  # standard input ended (a pipe, a closed terminal): go on without waiting
-                    print("standard input ended: the remaining steps run without waiting", file=sys.stderr)
-                    self.wait_steps = False
-        self.steps.append((title, self.frame, 1))
+    # ------------------------------------------------------------ steps, narration, pictures
+    def step(self, title, camera=None):
+        """Start a new step: what is drawn next belongs to it. camera: (eye, target) it frames (see
+        `framing`), or None to keep the view."""
+        if self.steps and self.wait_steps:
+            try:
+                input(f"[step {len(self.steps)}: {self.steps[-1].title}] press Enter for the next step ")
+            except EOFError:  # standard input ended (a pipe, a closed terminal): go on without waiting
+                print("standard input ended: the remaining steps run without waiting", file=sys.stderr)
+                self.wait_steps = False
+        first = self.steps[-1].first + self.steps[-1].frames if self.steps else 0
+        self.steps.append(Step(title, first, int(STEP_SECONDS * FPS), camera, origin=_caller_line()))
+        if camera is not None and self.socket is not None:  # the live view follows the step's framing
+            for cmd in self.camera_commands(*camera):
+                self._send(cmd)
         print(f"step {len(self.steps)}: {title}", file=sys.stderr, flush=True)
 
+    def note(self, text):
+        """Narration: kept with the current step (or before the first) and shown in the page."""
+        (self.steps[-1].notes if self.steps else self.intro).append(("text", str(text)))
+
+    def table(self, caption, header, rows):
+        """A table kept with the current step and shown in the page."""
+        (self.steps[-1].notes if self.steps else self.intro).append(("table", caption, list(header),
+                                                                        [list(r) for r in rows]))  # fmt: skip
+
+    def image(self, caption, png_path):
+        """A picture (a PNG file) kept with the current step and shown in the page."""
+        with open(png_path, "rb") as fh:
+            data = base64.b64encode(fh.read()).decode()
+        (self.steps[-1].notes if self.steps else self.intro).append(("image", caption, data))
+
+    @property
+    def n_frames(self):
+        return self.steps[-1].first + self.steps[-1].frames if self.steps else 1
+
     def _visibility_animation(self):
+        end = self.n_frames - 1
         for name, s in self.layers.items():
             if s is None:
                 continue
             clip = self.anim.clips.setdefault(self._path(name), _clip())
-            first, n = self.steps[s][1], self.steps[s][2]
-            last = first + n - 1
+            first, last = self.steps[s].first, self.steps[s].first + self.steps[s].frames - 1
             if first > 0:
                 clip.set_property(0, "visible", "boolean", False)
             clip.set_property(first, "visible", "boolean", True)
-            if last + 1 <= self.frame:
+            if last + 1 <= end:
                 clip.set_property(last + 1, "visible", "boolean", False)
-            clip.set_property(self.frame, "visible", "boolean", last >= self.frame)
+            clip.set_property(end, "visible", "boolean", last >= end)
         for clip in self.anim.clips.values():  # make every track span the whole timeline
             for t in clip.tracks.values():
-                if t.frames and t.frames[-1] < self.frame:
-                    t.set_property(self.frame, t.values[-1])
+                if t.frames and t.frames[-1] < end:
+                    t.set_property(end, t.values[-1])
 
-    @property
-    def n_frames(self):
-        return self.frame + 1
-
-    def html(self):
-        """The recorded session as one self-contained HTML page."""
-        from meshcat.servers.zmqserver import VIEWER_ROOT
+    def commands(self):
+        """Every command of the recorded scene (base64 msgpack), the animation included, in tree order."""
+        from meshcat.servers.tree import walk
 
         self._visibility_animation()
-        for name, st in self.layers.items():  # open the page on frame 0: later steps start hidden
-            if st is not None and self.steps[st][1] > 0:
+        for name, st in self.layers.items():  # open the page on the first step: later steps start hidden
+            if st is not None and self.steps[st].first > 0:
                 self._send(SetProperty("visible", False, self._path(name)))
         if self.anim.clips:
             self._send(SetAnimation(self.anim, play=False, repetitions=1))
-        cmds = []
+        out = []
         for node in walk(self.tree):
             for blob in [node.object, *node.properties, node.transform, node.animation]:
                 if blob is not None:
-                    cmds.append(base64.b64encode(blob).decode())
-        js = open(os.path.join(VIEWER_ROOT, "main.min.js")).read()
-        steps = "".join(f"<li>frame {f}: {t}</li>" for t, f, n in self.steps)
-        return f"""<!DOCTYPE html>
-<html><head><meta charset="utf-8"><title>{self.title}</title>
-<style>body{{margin:0}} #meshcat-pane{{width:100vw;height:100vh;overflow:hidden}}
-#steps{{position:absolute;left:8px;bottom:8px;background:rgba(255,255,255,.85);font:13px sans-serif;
-padding:6px 10px;max-height:40vh;overflow:auto}}</style></head>
-<body><div id="meshcat-pane"></div>
-<div id="steps"><b>{self.title}</b> &mdash; {len(self.steps)} steps, {self.n_frames} frames
-(Animations panel: scrub the time slider)<ol>{steps}</ol></div>
-<script>{js}</script>
-<script>
-var viewer = new MeshCat.Viewer(document.getElementById("meshcat-pane"));
-var commands = {cmds!r};
-function b64(s){{var b=atob(s),a=new Uint8Array(b.length);for(var i=0;i<b.length;i++)a[i]=b.charCodeAt(i);return a;}}
-for (var i = 0; i < commands.length; i++) viewer.handle_command_bytearray(b64(commands[i]));
-</script></body></html>"""
+                    out.append(base64.b64encode(blob).decode())
+        return out
 
-    def save_html(self, path):
+    def html(self, doc="", source=None, figures=None, try_this=None):
+        """The recorded session as one self-contained HTML page (page.py): the 3D view, and beside it
+        the text (doc, the lesson's cells from `source`, each step's narration), the figures, a
+        "try this" (command, what to look for) and the legend."""
+        from .page import render
+
+        return render(self, doc=doc, source=source, figures=figures or {}, try_this=try_this)
+
+    def save_html(self, path, **kw):
         os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-        text = self.html()
+        text = self.html(**kw)
         with open(path, "w") as f:
             f.write(text)
         return path
@@ -333,4 +409,4 @@ for (var i = 0; i < commands.length; i++) viewer.handle_command_bytearray(b64(co
 def _clip():
     from meshcat.animation import AnimationClip
 
-    return AnimationClip(fps=2)
+    return AnimationClip(fps=FPS)

@@ -1,0 +1,85 @@
+"""`lessons`: run every lesson (headless) and the demo, and write a start page linking their pages."""
+
+import html
+import json
+import os
+import subprocess
+import sys
+
+from tqdm import tqdm
+
+from ..options import writable_dir
+
+LESSONS = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "lessons")
+
+
+def add_commands(sub):
+    p = sub.add_parser("lessons", help="run every lesson and the demo, and write a start page (index.html)")
+    p.add_argument("--out", default="out/lessons", help="where the pages and index.html go")
+    p.add_argument("--only", default=None, help="comma-separated lesson numbers, e.g. 01,08 (default: all)")
+    p.add_argument("--no-demo", action="store_true", help="leave the demo out")
+    p.set_defaults(fn=main)
+
+
+def _run(cmd, folder):
+    """Run one lesson (or the demo) into `folder`, its output kept in log.txt; its return code."""
+    os.makedirs(folder, exist_ok=True)
+    with open(os.path.join(folder, "log.txt"), "w") as log:
+        return subprocess.run(cmd, stdout=log, stderr=subprocess.STDOUT).returncode
+
+
+def main(a):
+    writable_dir(a.out)
+    names = sorted(f[:-3] for f in os.listdir(LESSONS) if f[:2].isdigit() and f.endswith(".py"))
+    if a.only:
+        wanted = set(a.only.split(","))
+        names = [n for n in names if n[:2] in wanted]
+    cards = []
+    for name in tqdm(names, desc="lessons", file=sys.stderr):
+        folder = os.path.join(a.out, name)
+        rc = _run([sys.executable, os.path.join(LESSONS, name + ".py"), "--headless", "--out", folder], folder)
+        summary = os.path.join(folder, "summary.json")
+        if rc != 0 or not os.path.exists(summary):
+            raise RuntimeError(f"lesson {name} failed (exit {rc}); its output is in {os.path.join(folder, 'log.txt')}")
+        with open(summary) as fh:
+            cards.append((name, json.load(fh)))
+    if not a.no_demo:
+        folder = os.path.join(a.out, "demo")
+        rc = _run([sys.executable, "-m", "toolkit", "demo", "--headless", "--out", folder], folder)
+        if rc != 0:
+            raise RuntimeError(f"the demo failed (exit {rc}); its output is in {os.path.join(folder, 'log.txt')}")
+    path = os.path.join(a.out, "index.html")
+    with open(path, "w") as fh:
+        fh.write(start_page(cards, demo=not a.no_demo))
+    print(f"start page: {path} ({len(cards)} lessons{'' if a.no_demo else ' and the demo'})")
+
+
+def start_page(cards, demo=True) -> str:
+    """The start page: each lesson's title, one-line summary, key figure and thumbnail, linking to its page."""
+    items = []
+    for name, s in cards:
+        figures = list(s["figures"].items())
+        key = f"{html.escape(figures[0][0])}: <b>{html.escape(_fmt(figures[0][1]))}</b>" if figures else ""
+        thumb = f'<img src="{name}/thumbnail.png" alt="">' if s.get("thumbnail") else ""
+        items.append(f'<a class="card" href="{name}/{s["page"]}">{thumb}<h2>{html.escape(s["title"])}</h2>'
+                     f'<p>{html.escape(s["summary"])}</p><p class="fig">{key}</p>'
+                     f'<p class="t">{s["seconds"]:.0f} s to run</p></a>')  # fmt: skip
+    if demo:
+        items.append('<a class="card" href="demo/demo.html"><h2>The demo: the whole job</h2><p>A kitchen task '
+                     "sensed, planned, picked and placed by the Panda, measured by physics: "
+                     "<code>python -m toolkit demo</code>.</p></a>")  # fmt: skip
+    return f"""<!DOCTYPE html><html><head><meta charset="utf-8"><title>Semantic placement: the lessons</title>
+<style>body{{font:15px/1.45 Georgia,serif;margin:24px;background:#fbfaf7;color:#222}}
+.grid{{display:grid;grid-template-columns:repeat(auto-fill,minmax(300px,1fr));gap:16px}}
+.card{{display:block;background:#fff;border:1px solid #ddd;border-radius:6px;padding:10px 14px;color:inherit;
+text-decoration:none}} .card:hover{{border-color:#d6336c}} .card img{{width:100%;border-radius:4px}}
+.card h2{{font-size:17px;margin:8px 0 4px}} .fig{{font-family:sans-serif;font-size:13px}}
+.t{{color:#777;font-size:12px}}
+</style></head><body><h1>Predicting stable configurations for semantic placement: the lessons</h1>
+<p>Paxton et al., CoRL 2021, in MuJoCo. Each lesson is a plain script (<code>lessons/</code>); its page shows
+its text, its code cell by cell and every step in 3D. Use Previous / Next or the arrow keys.</p>
+<div class="grid">{"".join(items)}</div></body></html>"""
+
+
+def _fmt(v):
+    return f"{v:.4g}" if isinstance(v, float) else str(v)
