@@ -40,6 +40,8 @@ with Lesson("04_pointnet", __doc__, extra=extra, try_this=TRY_THIS) as L:
     k = int(np.argmax(np.bincount(obs.labels[obs.labels > 0])))  # the best-seen object
     cloud = torch.as_tensor(obs.object_cloud(k))[None]
     L.say(f"object {k} ({world.spec.objects[k - 1].family}): {cloud.shape[1]} points")
+    L.viewer.step("the scene, and the object whose cloud we read")
+    L.viewer.world(world, keep=False)
     L.viewer.step("the object's segmented cloud", framing(cloud[0].numpy()))
     L.viewer.points("pointnet/cloud", cloud[0].numpy(), np.tile([0.6, 0.6, 0.6], (cloud.shape[1], 1)), 0.004)
 

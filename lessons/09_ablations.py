@@ -38,7 +38,7 @@ TRY_THIS = ("--presets full_lf100,no_discriminator --scenes 8", "Only the full m
 with Lesson("09_ablations", __doc__, extra=extra, try_this=TRY_THIS) as L:
     rel, disc = load_models()
     _, disc_edge = load_models(discriminator="discriminator_edge.pt")
-    n = L.args.scenes or (2 if L.quick else 4)
+    n = min(L.args.scenes or 4, 2 if L.quick else 100)
     presets = {}
     for p in L.args.presets.split(","):
         presets[p] = (

@@ -1,27 +1,140 @@
-"""Every lesson runs in quick, headless mode and writes its page."""
+"""Every lesson runs (quick, headless) through `python -m toolkit lessons`, which writes their pages and the
+start page; each lesson's "Try this" runs too; and the pages are driven in a real browser (Playwright
+with the system Chromium): Next changes the picture before any Play, the text and the legend are in the
+page, every link of the start page opens a page that draws, and the planner's step k shows iteration k."""
 
+import json
 import os
 import pathlib
+import shlex
+import shutil
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
-LESSONS = sorted(p.name for p in (pathlib.Path(__file__).parent.parent / "lessons").glob("[0-9][0-9]_*.py"))
+ROOT = pathlib.Path(__file__).parent.parent
+LESSONS = sorted(p.stem for p in (ROOT / "lessons").glob("[0-9][0-9]_*.py"))
+CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
+ENV = dict(os.environ, TOOLKIT_QUICK="1")
+
+
+@pytest.fixture(scope="module")
+def site(tmp_path_factory):
+    out = tmp_path_factory.mktemp("lessons")
+    r = subprocess.run([sys.executable, "-m", "toolkit", "lessons", "--out", str(out)], env=ENV, capture_output=True,
+                       text=True, timeout=1500)  # fmt: skip
+    assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
+    return out
 
 
 @pytest.mark.parametrize("lesson", LESSONS)
-def test_lesson_runs_quick_and_writes_page(lesson, tmp_path):
-    env = dict(os.environ, TOOLKIT_QUICK="1")
-    path = pathlib.Path(__file__).parent.parent / "lessons" / lesson
-    r = subprocess.run(
-        [sys.executable, str(path), "--headless", "--out", str(tmp_path)],
-        env=env,
-        capture_output=True,
-        text=True,
-        timeout=600,
-    )
-    assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
-    page = tmp_path / (lesson[:-3] + ".html")
+def test_every_lesson_writes_its_page_its_figures_and_a_try_this(site, lesson):
+    s = json.loads((site / lesson / "summary.json").read_text())
+    page = site / lesson / s["page"]
     assert page.exists() and page.stat().st_size > 100_000
-    assert "page:" in r.stdout
+    assert s["title"].startswith("Lesson") and s["summary"] and s["figures"] and s["try_this"]
+    text = page.read_text()
+    assert "Try this" in text and shlex.split(s["try_this"])[0] in text
+
+
+@pytest.mark.parametrize("lesson", LESSONS)
+def test_each_try_this_runs(site, lesson, tmp_path):
+    s = json.loads((site / lesson / "summary.json").read_text())
+    r = subprocess.run([sys.executable, str(ROOT / "lessons" / f"{lesson}.py"), "--headless", "--out", str(tmp_path),
+                        *shlex.split(s["try_this"])], env=ENV, capture_output=True, text=True, timeout=900)  # fmt: skip
+    assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
+    assert (tmp_path / s["page"]).exists()
+
+
+@pytest.fixture(scope="module")
+def browser():
+    if CHROMIUM is None:
+        pytest.skip("chromium is not installed (.ci/run installs it)")
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as p:
+        b = p.chromium.launch(executable_path=CHROMIUM,
+                              args=["--no-sandbox", "--use-gl=swiftshader", "--enable-unsafe-swiftshader"])  # fmt: skip
+        yield b
+        b.close()
+
+
+def _open(browser, path):
+    page = browser.new_page(viewport={"width": 1200, "height": 800})
+    errors = []
+    page.on("pageerror", lambda e: errors.append(str(e)))
+    page.goto(f"file://{path}")
+    page.wait_for_function("window.toolkitPage !== undefined", timeout=60_000)
+    page.wait_for_timeout(800)
+    assert not errors, errors
+    return page
+
+
+def _view(page):
+    """The 3D view's pixels (H, W, 3)."""
+    import cv2
+
+    png = page.locator("#meshcat-pane").screenshot()
+    return cv2.imdecode(np.frombuffer(png, np.uint8), cv2.IMREAD_COLOR).astype(int)
+
+
+def _draws(img):
+    """A drawn scene, not the empty gradient: many distinct colours in the view."""
+    return len(np.unique(img.reshape(-1, 3) // 8, axis=0)) > 200
+
+
+def test_next_changes_the_picture_before_any_play(site, browser):
+    page = _open(browser, site / "08_planner" / "08_planner.html")
+    first = _view(page)
+    page.click("text=Next")  # no Play pressed: seeking works at once
+    page.wait_for_timeout(800)
+    second = _view(page)
+    assert page.evaluate("toolkitPage.current()") == 1
+    assert (np.abs(first - second).max(-1) > 30).mean() > 0.01  # the picture changed
+    page.keyboard.press("ArrowLeft")
+    page.wait_for_timeout(500)
+    assert page.evaluate("toolkitPage.current()") == 0
+    assert "active" in page.get_attribute("#step0", "class")
+
+
+def test_the_text_the_narration_and_the_legend_are_in_the_page(site, browser):
+    s = json.loads((site / "08_planner" / "summary.json").read_text())
+    page = _open(browser, site / "08_planner" / s["page"])
+    text = page.inner_text("#text")
+    assert s["title"] in text and "Eq. 1" in text and "iteration 0:" in text and "result:" in text
+    legend = page.inner_text("#legend")
+    assert "(query)" in legend and "(anchor)" in legend and "elite" in legend and "final placement" in legend
+    assert "The task: put the" in text
+
+
+def test_every_link_of_the_start_page_opens_a_page_that_draws(site, browser):
+    index = _open_plain(browser, site / "index.html")
+    links = index.eval_on_selector_all("a.card", "els => els.map(e => e.getAttribute('href'))")
+    assert len(links) == len(LESSONS) + 1 and "demo/demo.html" in links
+    assert index.locator("img").count() >= len(LESSONS) - 1  # thumbnails
+    for href in links:
+        page = _open(browser, site / href)
+        assert _draws(_view(page)), href
+        page.close()
+
+
+def _open_plain(browser, path):
+    page = browser.new_page()
+    page.goto(f"file://{path}")
+    return page
+
+
+def test_the_planners_step_k_shows_iteration_k(site, browser):
+    page = _open(browser, site / "08_planner" / "08_planner.html")
+    steps = page.evaluate("toolkitPage.steps.map(s => s.title)")
+    iters = [k for k, t in enumerate(steps) if t.startswith("iteration")]
+    assert len(iters) >= 2
+    for n, k in enumerate(iters):
+        page.evaluate(f"toolkitPage.go({k})")
+        page.wait_for_timeout(300)
+        shown = page.evaluate(f"""[...Array({len(iters)}).keys()].map(j => {{
+            var node = toolkitPage.viewer.scene_tree.find(["meshcat", "plan", "iter" + j, "samples"]);
+            return node.object.visible; }})""")
+        assert shown == [j == n for j in range(len(iters))], (k, shown)

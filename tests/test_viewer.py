@@ -1,4 +1,5 @@
 import base64
+import json
 import os
 import re
 import shutil
@@ -18,8 +19,8 @@ CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 
 
 def page_commands(html):
-    blobs = re.search(r"var commands = (\[.*?\]);", html, re.S).group(1)
-    return [umsgpack.unpackb(base64.b64decode(b)) for b in re.findall(r"'([A-Za-z0-9+/=]+)'", blobs)]
+    blobs = json.loads(re.search(r"var COMMANDS = (\[.*?\]);", html, re.S).group(1))
+    return [umsgpack.unpackb(base64.b64decode(b)) for b in blobs]
 
 
 def recorded_page(path, steps=3):
@@ -37,14 +38,16 @@ def recorded_page(path, steps=3):
     return v, obs
 
 
-def test_recorded_page_has_one_frame_per_step(tmp_path):
+def test_recorded_page_gives_each_step_its_stretch_of_the_timeline(tmp_path):
     v, _ = recorded_page(tmp_path / "p.html", steps=4)
     html = open(tmp_path / "p.html").read()
     assert "MeshCat.Viewer" in html and "<script src" not in html  # self-contained
     anim = [c for c in page_commands(html) if c["type"] == "set_animation"]
     assert len(anim) == 1
+    per_step = int(viewer.meshcat_viewer.STEP_SECONDS * viewer.meshcat_viewer.FPS)
     times = {k["time"] for clip in anim[0]["animations"] for t in clip["clip"]["tracks"] for k in t["keys"]}
-    assert max(times) + 1 == 4 == v.n_frames
+    assert max(times) + 1 == 4 * per_step == v.n_frames
+    assert [s.first for s in v.steps] == [0, per_step, 2 * per_step, 3 * per_step]
 
 
 @pytest.mark.skipif(CHROMIUM is None, reason="chromium is not installed (.ci/run installs it)")

@@ -270,8 +270,8 @@ class Viewer:
             color = int(rgba[0] * 255) << 16 | int(rgba[1] * 255) << 8 | int(rgba[2] * 255)
             self.set_object(f"{name}/{group}/g{gi}", geom, g.MeshLambertMaterial(color=color), keep=keep)
             self.set_transform(f"{name}/{group}/g{gi}", self._geom_pose(world, gi))
+        self.first_world = getattr(self, "first_world", None) or world  # the start page's thumbnail
         if name == "world":
-            self.first_world = getattr(self, "first_world", None) or world
             for k, obj in enumerate(world.spec.objects, start=1):
                 self.segment_rgb[k] = np.asarray(obj.rgba[:3], np.float32)
                 label = (names or {}).get(k, obj.name.replace("_", " "))
