@@ -204,10 +204,10 @@ def _live(cmd, tmp_path):
     return proc, port
 
 
-@pytest.mark.parametrize("kind", ["lesson", "demo"])
+@pytest.mark.parametrize("kind", ["lesson", "plan"])
 def test_sigterm_leaves_no_listener(kind, tmp_path):
     cmd = [sys.executable, str(ROOT / "lessons" / "03_predicates.py")] if kind == "lesson" else \
-        [sys.executable, "-m", "toolkit", "demo"]  # fmt: skip
+        [sys.executable, "-m", "toolkit", "plan", "--scene", SCENE]  # fmt: skip
     proc, port = _live(cmd + ["--step", "--port", "7450", "--out", str(tmp_path)], tmp_path)
     proc.send_signal(signal.SIGTERM)
     proc.wait(60)
@@ -218,8 +218,8 @@ def test_sigterm_leaves_no_listener(kind, tmp_path):
 
 
 def test_a_killed_parent_takes_its_server_with_it(tmp_path):
-    proc, port = _live([sys.executable, "-m", "toolkit", "demo", "--step", "--port", "7470", "--out",
-                        str(tmp_path)], tmp_path)  # fmt: skip
+    proc, port = _live([sys.executable, str(ROOT / "lessons" / "01_kitchen_world.py"), "--step", "--port", "7470",
+                        "--out", str(tmp_path)], tmp_path)  # fmt: skip
     proc.kill()  # no handler runs: the server notices that its parent is gone
     proc.wait(30)
     t0 = time.time()
@@ -236,10 +236,12 @@ def test_step_with_standard_input_at_its_end_goes_on(tmp_path):
 
 
 def test_help_texts_say_what_each_option_does():
-    for cmd in (["demo"], ["plan"], ["eval", "table1"], ["bench", "plan"], ["generate"], ["train", "all"]):
+    for cmd in (["demo"], ["plan"], ["eval", "table1"], ["bench", "plan"], ["generate"], ["train", "all"], ["lessons"]):
         r = toolkit(*cmd, "--help")
         assert r.returncode == 0
-        for opt in ("--json", "--out", "--preset", "--headless", "--step", "--port"):
-            if opt in r.stdout:
-                block = r.stdout.split(opt, 1)[1].split("\n  -", 1)[0]
-                assert len(block.split()) > 2, f"{cmd} {opt} has no help text"
+        options = r.stdout.split("options:", 1)[1].split("\n")
+        for n, line in enumerate(options):
+            if line.startswith("  -") and "--help" not in line:
+                described = line.split("  ", 2)[-1].strip() if len(line.strip().split()) > 2 else ""
+                nxt = options[n + 1] if n + 1 < len(options) else ""
+                assert described or nxt.startswith("        "), f"{cmd}: {line.strip()} has no help text"

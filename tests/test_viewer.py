@@ -3,7 +3,6 @@ import json
 import os
 import re
 import shutil
-import subprocess
 import time
 import urllib.request
 
@@ -52,37 +51,25 @@ def test_recorded_page_gives_each_step_its_stretch_of_the_timeline(tmp_path):
 
 @pytest.mark.skipif(CHROMIUM is None, reason="chromium is not installed (.ci/run installs it)")
 def test_browser_shows_the_scene(tmp_path):
-    recorded_page(tmp_path / "p.html", steps=1)
-    shot = tmp_path / "shot.png"
-    subprocess.run(
-        [
-            CHROMIUM,
-            "--headless",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--disable-background-networking",
-            "--no-first-run",
-            "--disable-component-update",
-            "--disable-sync",
-            "--enable-unsafe-swiftshader",
-            "--use-angle=swiftshader",
-            f"--user-data-dir={tmp_path / 'profile'}",
-            "--window-size=800,600",
-            "--virtual-time-budget=8000",
-            f"--screenshot={shot}",
-            f"file://{tmp_path / 'p.html'}",
-        ],
-        capture_output=True,
-        timeout=120,
-    )
+    """The recorded page, opened from disk in Chromium, draws the scene, each object in its own colour."""
     import cv2
+    from playwright.sync_api import sync_playwright
 
-    img = cv2.imread(str(shot))[..., ::-1].astype(int)
+    _, obs = recorded_page(tmp_path / "p.html", steps=1)
+    colours = (255 * np.array([o.rgba[:3] for o in W.random_world(2).spec.objects])).astype(int)
+    with sync_playwright() as p:
+        b = p.chromium.launch(executable_path=CHROMIUM,
+                              args=["--no-sandbox", "--use-gl=swiftshader", "--enable-unsafe-swiftshader"])  # fmt: skip
+        page = b.new_page(viewport={"width": 1200, "height": 800})
+        page.goto(f"file://{tmp_path / 'p.html'}")
+        page.wait_for_function("window.toolkitPage !== undefined", timeout=60_000)
+        page.wait_for_timeout(800)
+        png = page.locator("#meshcat-pane").screenshot()
+        b.close()
+    img = cv2.imdecode(np.frombuffer(png, np.uint8), cv2.IMREAD_COLOR)[..., ::-1].astype(int)
     assert img.std() > 10  # not blank
-    found = 0
-    for rgb in (255 * viewer.PALETTE[1:6]).astype(int):
-        found += (np.abs(img - rgb).max(-1) < 40).sum() > 20
-    assert found >= 2, "segment colours missing from the screenshot"
+    found = sum((np.abs(img - rgb).max(-1) < 40).sum() > 20 for rgb in colours)  # objects in their mesh colours
+    assert found >= 2, "the objects' colours are missing from the screenshot"
 
 
 def test_live_server_starts_on_loopback_and_stops(tmp_path):

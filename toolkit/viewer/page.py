@@ -81,6 +81,8 @@ go(0); follow();
 def _prose(text):
     """Plain text with blank-line paragraphs, indented blocks as code and `code` spans, as HTML."""
     out, block = [], []
+    if not text.strip():
+        return ""
     for para in re.split(r"\n\s*\n", text.strip("\n")):
         lines = para.split("\n")
         if all(line.startswith("    ") or not line.strip() for line in lines):
