@@ -23,6 +23,27 @@ def toolkit(*args, cwd=None, timeout=600, **kw):
                           timeout=timeout, cwd=cwd, env=env, **kw)  # fmt: skip
 
 
+class Result:
+    def __init__(self, returncode, stdout, stderr):
+        self.returncode, self.stdout, self.stderr = returncode, stdout, stderr
+
+
+def in_process(*args):
+    """`python -m toolkit ARGS` run in this process (no start-up cost), its exit code and output."""
+    import contextlib
+    import io
+
+    from toolkit.cli import main
+
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        try:
+            rc = main(list(args))
+        except SystemExit as e:  # argparse's own refusals
+            rc = e.code
+    return Result(rc, out.getvalue(), err.getvalue())
+
+
 def refused(r, *words):
     """Exit 2, no traceback, and the last line of stderr says what is wrong."""
     last = r.stderr.strip().splitlines()[-1] if r.stderr.strip() else ""
@@ -54,7 +75,7 @@ def refused(r, *words):
     ],
 )
 def test_bad_numbers_and_ids_are_refused_in_one_line(args, words, tmp_path):
-    refused(toolkit(*args, "--out", str(tmp_path / "out")), *words)
+    refused(in_process(*args, "--out", str(tmp_path / "out")), *words)
     assert not (tmp_path / "out").exists()  # nothing written
 
 
@@ -82,9 +103,9 @@ def _scene_files(tmp_path):
 
 def test_bad_scene_files_are_named_and_refused(tmp_path):
     for name, words in _scene_files(tmp_path).items():
-        last = refused(toolkit("plan", "--scene", str(tmp_path / name), "--out", str(tmp_path / "o")), words)
+        last = refused(in_process("plan", "--scene", str(tmp_path / name), "--out", str(tmp_path / "o")), words)
         assert name in last and "allow_pickle" not in last
-    refused(toolkit("plan", "--scene", str(tmp_path / "absent.npz"), "--out", str(tmp_path / "o")), "not found")
+    refused(in_process("plan", "--scene", str(tmp_path / "absent.npz"), "--out", str(tmp_path / "o")), "not found")
     assert not (tmp_path / "o").exists()
 
 
@@ -115,10 +136,10 @@ def test_nan_clouds_and_empty_goals_are_clear_errors_in_the_library():
 def test_outputs_under_a_file_are_refused_before_any_work(args, tmp_path):
     (tmp_path / "afile").write_text("x")
     t0 = time.time()
-    refused(toolkit(*args, "--out", str(tmp_path / "afile" / "out")), "cannot write", "afile")
-    assert time.time() - t0 < 30  # refused before planning or simulating
+    refused(in_process(*args, "--out", str(tmp_path / "afile" / "out")), "cannot write", "afile")
+    assert time.time() - t0 < 10  # refused before planning or simulating
     if args[0] == "plan":
-        refused(toolkit(*args, "--save", str(tmp_path / "afile" / "s.npz")), "cannot write")
+        refused(in_process(*args, "--save", str(tmp_path / "afile" / "s.npz")), "cannot write")
 
 
 def test_a_lesson_refuses_an_output_under_a_file(tmp_path):
@@ -130,19 +151,19 @@ def test_a_lesson_refuses_an_output_under_a_file(tmp_path):
 
 def test_shards_damaged_stale_or_without_meta_are_named(tmp_path):
     d = tmp_path / "ds"
-    assert toolkit("generate", "--scenes", "2", "--out", str(d)).returncode == 0
+    assert in_process("generate", "--scenes", "2", "--out", str(d)).returncode == 0
     shard = d / "shard_00000.npz"
     good = shard.read_bytes()
     shard.write_bytes(good[: len(good) // 3])
-    last = refused(toolkit("inspect", str(d)), "shard_00000.npz", "damaged")
+    last = refused(in_process("inspect", str(d)), "shard_00000.npz", "damaged")
     assert "generate" in last
     (d / ".tmp_shard_00007_999.npz").write_bytes(b"left by a stopped run")
-    r = toolkit("generate", "--scenes", "2", "--out", str(d))  # resuming checks the shards it keeps
+    r = in_process("generate", "--scenes", "2", "--out", str(d))  # resuming checks the shards it keeps
     assert r.returncode == 0 and "damaged, written again" in r.stderr
     assert shard.read_bytes() == good and not (d / ".tmp_shard_00007_999.npz").exists()
-    assert toolkit("inspect", str(d), "--json").returncode == 0
+    assert in_process("inspect", str(d), "--json").returncode == 0
     (d / "meta.json").write_text("")
-    refused(toolkit("generate", "--scenes", "2", "--out", str(d)), "meta.json", "not valid JSON")
+    refused(in_process("generate", "--scenes", "2", "--out", str(d)), "meta.json", "not valid JSON")
 
 
 def test_json_output_is_json_alone(tmp_path):
@@ -237,7 +258,7 @@ def test_step_with_standard_input_at_its_end_goes_on(tmp_path):
 
 def test_help_texts_say_what_each_option_does():
     for cmd in (["demo"], ["plan"], ["eval", "table1"], ["bench", "plan"], ["generate"], ["train", "all"], ["lessons"]):
-        r = toolkit(*cmd, "--help")
+        r = in_process(*cmd, "--help")
         assert r.returncode == 0
         options = r.stdout.split("options:", 1)[1].split("\n")
         for n, line in enumerate(options):

@@ -43,6 +43,22 @@ def test_same_seed_same_shards(tmp_path):
     assert za.files == zb.files and all(np.array_equal(za[k], zb[k]) for k in za.files)
 
 
+def _main(*args):
+    """The command line in this process: (exit code, stderr)."""
+    import contextlib
+    import io
+
+    from toolkit.cli import main
+
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+        try:
+            rc = main(list(args))
+        except SystemExit as e:
+            rc = e.code
+    return rc, err.getvalue()
+
+
 def test_bad_arguments_give_clear_errors(tmp_path):
     for args, msg in [
         (("--scenes", "0", "--out", str(tmp_path / "x")), "must be at least 1"),
@@ -50,7 +66,7 @@ def test_bad_arguments_give_clear_errors(tmp_path):
         (("--scenes", "2", "--out", str(tmp_path / "y"), "--families", "teapot"), "unknown object family"),
         (("--scenes", "2", "--out", str(tmp_path / "z"), "--families", "red_mug"), "held-out"),
     ]:
-        r = _cli("generate", *args)
-        assert r.returncode == 2 and msg in r.stderr and "Traceback" not in r.stderr, r.stderr
-    r = _cli("inspect", str(tmp_path / "missing"))
-    assert r.returncode == 2 and "no dataset folder" in r.stderr
+        rc, err = _main("generate", *args)
+        assert rc == 2 and msg in err and "Traceback" not in err, err
+    rc, err = _main("inspect", str(tmp_path / "missing"))
+    assert rc == 2 and "no dataset folder" in err
