@@ -53,6 +53,7 @@ with Lesson("09_ablations", __doc__, extra=extra, try_this=TRY_THIS) as L:
     for s in tqdm(range(n), desc="tasks", file=sys.stderr):
         task = make_task(20_000 + L.args.seed * 100 + s)
         if s == 0:
+            anchor = task.obs.points[task.obs.labels == task.anchor]
             L.viewer.world(task.world)
             L.viewer.task(dict(enumerate(task.names, start=1)), task.query, task.anchor, task.goal)
         for p, preset in presets.items():
@@ -62,9 +63,7 @@ with Lesson("09_ablations", __doc__, extra=extra, try_this=TRY_THIS) as L:
             if s == 0 and res.found:
                 first[p] = (res.placed, j)
     placed = [x for x, _ in first.values()]
-    L.viewer.step(
-        "the first task: where each preset puts the query", framing(np.concatenate(placed)) if placed else None
-    )
+    L.viewer.step("the first task: where each preset puts the query", framing(np.concatenate(placed + [anchor])))
     for k, (p, (x, j)) in enumerate(first.items()):
         L.viewer.points(f"ablation/{p}", x, np.tile(PALETTE[1 + k % 9], (len(x), 1)), 0.011)
         L.viewer.mark(f"{p}'s placement", PALETTE[1 + k % 9])

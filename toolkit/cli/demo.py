@@ -65,7 +65,7 @@ def main(a):
             show_execution(v, task.world, out.execution)
         v.step(f"outcome: planned {out.planned}, grasped {out.grasped}, placed {out.placed}")
         v.world(task.world, "final", keep=False)
-        page = v.save_html(os.path.join(a.out, "demo.html"))
+        page = v.save_html(os.path.join(a.out, "demo.html"), doc=__doc__)
     if a.json:
         print(json.dumps({"planned": out.planned, "grasped": out.grasped, "placed": out.placed}))
     else:

@@ -110,7 +110,7 @@ def main(a):
         keep = above_floor(problem.points)
         v.cloud("cloud/scene", problem.points[keep], problem.labels[keep], 0.005, keep=True)
         show_plan(v, problem, result, world=None if task is None else task.world)
-        out["page"] = v.save_html(os.path.join(a.out, "plan.html"))
+        out["page"] = v.save_html(os.path.join(a.out, "plan.html"), doc=__doc__)
     if a.json:
         print(json.dumps(out))
     else:

@@ -18,13 +18,13 @@ class EvalSetup:
     support: bool = False  # plan with pick and place's support check too (ours; not the paper's planner)
     resume: bool = True  # skip the rows already in <out>/<what>.log.jsonl
 
-    def models(self):
+    def models(self) -> tuple:
         return load_models(self.checkpoints, self.discriminator)
 
     def log(self, what):
         settings = {"seed": self.seed, "support": self.support, "hide": self.hide}
         return open_log(self.out, what, settings, model_paths(self.checkpoints, self.discriminator), self.resume)
 
-    def path(self, name):
+    def path(self, name: str) -> str:
         os.makedirs(self.out, exist_ok=True)
         return os.path.join(self.out, name)

@@ -3,7 +3,7 @@
 import numpy as np
 
 
-def pearson_interval(x, y, level=0.95, draws=2000, seed=0):
+def pearson_interval(x, y, level: float = 0.95, draws: int = 2000, seed: int = 0) -> tuple:
     """Percentile bootstrap interval of Pearson's r between x and y: r over `draws` resamples of the
     pairs, with replacement. Figure 4's r on 100 scenes is led by the few poses that moved
     centimetres, so r is a noisy figure; Fisher's z would assume normal data, which these are not."""

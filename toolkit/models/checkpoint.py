@@ -16,7 +16,7 @@ FORMAT = 2  # the checkpoint layout this toolkit reads (pointnet offsets in unit
 SHIPPED = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "checkpoints")
 
 
-def save(path, model, meta):
+def save(path: str, model: torch.nn.Module, meta: dict) -> None:
     os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
     tmp = path + ".tmp"
     torch.save(
@@ -31,7 +31,7 @@ def save(path, model, meta):
     os.replace(tmp, path)
 
 
-def read(path):
+def read(path: str) -> dict:
     """The checkpoint dict, with clear errors for missing, corrupt or incompatible files."""
     if not os.path.exists(path):
         raise FileNotFoundError(f"checkpoint {path!r} not found; train it with `python -m toolkit train`")
@@ -48,7 +48,7 @@ def read(path):
     return ck
 
 
-def load(path, model):
+def load(path: str, model: torch.nn.Module) -> tuple:
     """Load weights into `model` (its class must match the file); returns (model.eval(), meta)."""
     ck = read(path)
     try:
@@ -63,7 +63,7 @@ def folder(path=None) -> str:
     return path or os.environ.get("TOOLKIT_CHECKPOINTS") or SHIPPED
 
 
-def model_paths(path=None, discriminator=None):
+def model_paths(path: str | None = None, discriminator: str | None = None) -> tuple:
     """The relation/prior file and the discriminator file that load_models reads; discriminator:
     another discriminator file instead (a path, or a name in the folder)."""
     path = folder(path)
@@ -73,7 +73,7 @@ def model_paths(path=None, discriminator=None):
     return os.path.join(path, "relation.pt"), disc
 
 
-def load_models(path=None, discriminator=None):
+def load_models(path: str | None = None, discriminator: str | None = None) -> tuple:
     """The relation/prior model and the discriminator, ready to plan with (see model_paths), e.g.
     load_models(discriminator="discriminator_edge.pt") for the one trained with edge negatives."""
     from .networks import Discriminator, RelationPrior

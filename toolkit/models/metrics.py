@@ -12,7 +12,7 @@ from ..world import predicates
 from . import batches as X
 
 
-def roc_auc(scores, positive):
+def roc_auc(scores, positive) -> float:
     """Area under the ROC curve = P(score of a random positive > score of a random negative) (ties count half)."""
     scores, positive = np.asarray(scores, float), np.asarray(positive, bool)
     order = np.argsort(scores, kind="mergesort")
@@ -31,7 +31,7 @@ def roc_auc(scores, positive):
     return float((ranks[positive].sum() - npos * (npos + 1) / 2) / (npos * nneg))
 
 
-def f1(pred, true):
+def f1(pred, true) -> float:
     """F1 of boolean predictions against the truth (nan where neither has a positive)."""
     tp = np.sum(pred & true)
     denom = 2 * tp + np.sum(pred & ~true) + np.sum(~pred & true)

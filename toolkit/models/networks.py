@@ -29,7 +29,7 @@ def head(sizes):
 
 
 # ------------------------------------------------------------------ input frames
-def resample(x, n, gen=None):
+def resample(x: torch.Tensor, n: int, gen: torch.Generator | None = None) -> torch.Tensor:
     """(N, 3) -> (n, 3): a random subset (or with repeats when N < n)."""
     m = x.shape[0]
     idx = torch.randperm(m, generator=gen)[:n] if m >= n else torch.randint(m, (n,), generator=gen)
@@ -113,7 +113,9 @@ class RelationPrior(nn.Module):
         return log_alpha, mu, log_sigma
 
 
-def mdn_log_prob(log_alpha, mu, log_sigma, delta):
+def mdn_log_prob(
+    log_alpha: torch.Tensor, mu: torch.Tensor, log_sigma: torch.Tensor, delta: torch.Tensor
+) -> torch.Tensor:
     """log pi(delta) of a diagonal GMM; the yaw residual is wrapped to (-pi, pi]."""
     r = delta.unsqueeze(1) - mu
     r = torch.cat([r[..., :3], torch.atan2(torch.sin(r[..., 3:]), torch.cos(r[..., 3:]))], -1)
@@ -121,7 +123,9 @@ def mdn_log_prob(log_alpha, mu, log_sigma, delta):
     return torch.logsumexp(log_alpha + comp, -1)
 
 
-def mdn_sample(log_alpha, mu, log_sigma, n, gen=None):
+def mdn_sample(
+    log_alpha: torch.Tensor, mu: torch.Tensor, log_sigma: torch.Tensor, n: int, gen: torch.Generator | None = None
+) -> torch.Tensor:
     """n samples of delta from the GMM of a single example (log_alpha (K,), mu (K,4), log_sigma (K,4))."""
     comp = torch.multinomial(log_alpha.exp(), n, replacement=True, generator=gen)
     eps = torch.randn(n, 4, generator=gen)

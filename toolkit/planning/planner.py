@@ -93,7 +93,7 @@ class PlanResult:
     def found(self):
         return self.delta is not None
 
-    def ranked(self, k=5):
+    def ranked(self, k: int = 5) -> list:
         """Up to k feasible deltas: the re-scored candidates in order (the first is self.delta), then the
         other feasible ones, lowest cost first; execution falls back on them when the arm cannot reach the best."""
         if not self.found:
@@ -199,7 +199,7 @@ def score(ctx: Context, parts: Preset, delta: torch.Tensor, camera: Camera):
     return moved, f, goal_p, feasible, cost
 
 
-def fit_gaussian(elites):
+def fit_gaussian(elites: torch.Tensor) -> tuple:
     """Mean and std of the elite deltas (circular mean for yaw), with a floor on the spread."""
     mu = elites.mean(0)
     mu[3] = torch.atan2(torch.sin(elites[:, 3]).mean(), torch.cos(elites[:, 3]).mean())
@@ -209,7 +209,7 @@ def fit_gaussian(elites):
     return mu, std
 
 
-def rescore(problem, parts, deltas, seeds, like=None):
+def rescore(problem: Problem, parts: Preset, deltas: torch.Tensor, seeds: list, like: Context | None = None) -> tuple:
     """Mean f, mean goal probability and mean Eq. 1 cost of each delta over fresh contexts (query and
     scene subsamples, region draws), one per seed; the placed points returned are the last context's."""
     f, gp, cost = [], [], []

@@ -42,7 +42,7 @@ class IK:
         self.reg = self.solver.add_regularization_task(1e-4)
         self.lim = panda.joint_limits()
 
-    def fk(self, q, frame="panda_hand_tcp"):
+    def fk(self, q, frame: str = "panda_hand_tcp") -> np.ndarray:
         self.set_q(q)
         return self.robot.get_T_world_frame(frame)
 
@@ -54,7 +54,7 @@ class IK:
     def q(self):
         return np.array([self.robot.get_joint(n) for n in panda.ARM_JOINTS])
 
-    def solve(self, T_target, q_seed, iters=200):
+    def solve(self, T_target: np.ndarray, q_seed, iters: int = 200) -> IKResult:
         """q with FK(q) = T_target (tcp frame), starting from q_seed; None if unreachable."""
         self.set_q(np.clip(q_seed, self.lim[:, 0] + 1e-3, self.lim[:, 1] - 1e-3))
         self.task.T_world_frame = T_target
@@ -69,7 +69,7 @@ class IK:
         inside = np.all(q >= self.lim[:, 0] - 1e-6) and np.all(q <= self.lim[:, 1] + 1e-6)
         return IKResult(q if (pe < POS_TOL and re < ROT_TOL and inside) else None, pe, re)
 
-    def solve_any(self, T_target, q_seed):
+    def solve_any(self, T_target: np.ndarray, q_seed) -> IKResult:
         """solve() from q_seed and, where that fails or ends within IK_LIMIT_MARGIN of a joint limit (a
         far, low target from home often does, and no straight line can start from such a pose), also
         from q_seed with the base joint turned to face the target; the solution farther from its limits."""

@@ -30,7 +30,7 @@ class TaskOutcome:
     execution: Execution | None = None
 
 
-def plan_for_arm(task: Task, preset: Preset, seed: int = 0, settings: PlannerSettings | None = None):
+def plan_for_arm(task: Task, preset: Preset, seed: int = 0, settings: PlannerSettings | None = None) -> tuple:
     """The planning problem for the arm (placements within REACH, held up by what the camera saw)
     and the planner's result on it."""
     problem = Problem.of(task, reach=C.REACH, check_support=True)

@@ -11,7 +11,7 @@ from ..world.transform import motion, place
 from .meshcat_viewer import OVERVIEW, framing, score_colors
 
 
-def above_floor(points):
+def above_floor(points) -> np.ndarray:
     """The points above FLOOR_CUT (the floor seen past the counter is left out of drawings)."""
     return np.asarray(points)[:, 2] > C.FLOOR_CUT
 
@@ -22,7 +22,7 @@ FINAL_RGB = (1.0, 0.0, 1.0)  # magenta, drawn as a wireframe where the mesh is k
 REJECTED_RGB = (0.35, 0.35, 0.35)
 
 
-def show_sensed(viewer, problem, name="pipeline/cloud"):
+def show_sensed(viewer, problem, name: str = "pipeline/cloud") -> None:
     """A step with the segmented cloud the planner sees."""
     keep = above_floor(problem.points)
     viewer.step(f"sensed: the segmented cloud the planner sees; goal {', '.join(problem.goal)}"
@@ -30,7 +30,7 @@ def show_sensed(viewer, problem, name="pipeline/cloud"):
     viewer.cloud(name, problem.points[keep], problem.labels[keep], 0.005)
 
 
-def plan_legend(viewer):
+def plan_legend(viewer) -> None:
     """The planner's layers in the legend: samples by cost, rejected ones, elites, the final placement."""
     viewer.mark("sample (its centroid), by cost", "#e61a1a|#1ae61a|high cost,low cost", "bar")
     viewer.mark("rejected sample (Eqs. 3-5 fail)", REJECTED_RGB, "points")
@@ -38,7 +38,7 @@ def plan_legend(viewer):
     viewer.mark("final placement", FINAL_RGB, "wire")
 
 
-def show_plan(viewer, problem, result, name="plan", world=None):
+def show_plan(viewer, problem, result, name: str = "plan", world=None) -> None:
     """Every iteration as a step: each sample's centroid coloured by its cost (grey: rejected), the
     elites as the query's cloud placed there, then the final placement (a wireframe of the query's
     mesh when `world` is given). The view frames the anchor and the samples."""
@@ -73,7 +73,7 @@ def show_plan(viewer, problem, result, name="plan", world=None):
                     result.o_j)  # fmt: skip
 
 
-def placed_mesh(viewer, name, world, query, delta, o_i, o_j, rgb=FINAL_RGB):
+def placed_mesh(viewer, name: str, world, query: int, delta, o_i, o_j, rgb=FINAL_RGB) -> None:
     """The query's exact mesh moved by M(delta), as a wireframe."""
     from meshcat import geometry as g
 
@@ -84,7 +84,7 @@ def placed_mesh(viewer, name, world, query, delta, o_i, o_j, rgb=FINAL_RGB):
     viewer.set_object(name, g.TriangularMeshGeometry(v, faces), g.MeshBasicMaterial(color=color, wireframe=True))
 
 
-def show_execution(viewer, world, ex, name="world"):
+def show_execution(viewer, world, ex, name: str = "world") -> None:
     """A step with the arm's recorded motion (in simulated time), and which placement it used."""
     if not ex.frames:
         return

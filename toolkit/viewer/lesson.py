@@ -45,27 +45,27 @@ class Lesson:
         self.viewer = None
         self.t0 = time.time()
 
-    def say(self, text):
+    def say(self, text: str) -> None:
         """Narration: printed, and kept in the page with the current step."""
         print(text, flush=True)
         if self.viewer is not None:
             self.viewer.note(text)
 
-    def table(self, caption, header, rows):
+    def table(self, caption: str, header: list, rows: list) -> None:
         """A table shown in the page with the current step (and printed)."""
         print(caption)
         for r in [header, *rows]:
             print("  " + "  ".join(f"{c:.2f}" if isinstance(c, float) else str(c) for c in r))
         self.viewer.table(caption, header, rows)
 
-    def image(self, caption, png_path):
+    def image(self, caption: str, png_path: str) -> None:
         """A picture (PNG file) shown in the page with the current step."""
         self.viewer.image(caption, png_path)
 
-    def path(self, filename):
+    def path(self, filename: str) -> str:
         return os.path.join(self.args.out, filename)
 
-    def figure(self, name, value):
+    def figure(self, name: str, value) -> None:
         """A key figure: printed at the end and listed in the page (the first is the start page's)."""
         self.figures[name] = value
 
@@ -133,7 +133,7 @@ class Lesson:
                        "thumbnail": os.path.exists(self.path("thumbnail.png"))}, fh)  # fmt: skip
 
 
-def save_png(path, image):
+def save_png(path: str, image) -> str:
     """RGB uint8 or a float map (saved with a colour map) as PNG."""
     import cv2
     import numpy as np

@@ -49,24 +49,24 @@ PALETTE = np.array(
 )
 
 
-def segment_colors(labels):
+def segment_colors(labels) -> np.ndarray:
     """RGB in [0, 1] per point: grey for the static scene (0), a palette colour per object id."""
     labels = np.asarray(labels)
     return PALETTE[np.where(labels <= 0, 0, (labels - 1) % (len(PALETTE) - 1) + 1)]
 
 
-def score_colors(scores):
+def score_colors(scores) -> np.ndarray:
     """Red (low) -> yellow -> green (high) for scores in [0, 1]."""
     s = np.clip(np.asarray(scores, float), 0, 1)[:, None]
     return np.concatenate([np.clip(2 - 2 * s, 0, 1), np.clip(2 * s, 0, 1), 0.1 * np.ones_like(s)], 1)
 
 
-def css(rgb):
+def css(rgb) -> str:
     """An (r, g, b) in [0, 1] as a CSS colour."""
     return "#" + "".join(f"{int(round(255 * float(c))):02x}" for c in list(rgb)[:3])
 
 
-def framing(points, distance=None):
+def framing(points, distance: float | None = None) -> tuple:
     """A camera (eye, target) that frames points (N, 3) from the robot's side and above."""
     pts = np.asarray(points, float).reshape(-1, 3)
     lo, hi = pts.min(0), pts.max(0)
@@ -151,7 +151,7 @@ class Viewer:
         self.socket.connect(f"tcp://127.0.0.1:{zport}")
         print(f"meshcat viewer: {self.url}", file=sys.stderr, flush=True)
 
-    def close(self):
+    def close(self) -> None:
         """Stop the server we started (by its own pid)."""
         if self.socket is not None:
             self.socket.close(linger=0)
@@ -226,14 +226,14 @@ class Viewer:
                             Path(("Cameras", "default", "rotated", "<object>")))]  # fmt: skip
 
     # ------------------------------------------------------------ drawing toolkit data
-    def points(self, name, xyz, rgb, size=0.006, keep=False):
+    def points(self, name: str, xyz, rgb, size: float = 0.006, keep: bool = False) -> None:
         xyz = np.asarray(xyz, np.float32)
         if len(xyz) == 0:
             return
         self.set_object(name, g.PointsGeometry(xyz.T, np.asarray(rgb, np.float32).T), g.PointsMaterial(size=size),
                         keep=keep)  # fmt: skip
 
-    def cloud(self, name, xyz, labels, size=0.006, keep=False):
+    def cloud(self, name: str, xyz, labels, size: float = 0.006, keep: bool = False) -> None:
         """A point cloud coloured by segment: each object in its mesh's colour (once world() has drawn
         it), the kitchen grey."""
         labels = np.asarray(labels)
@@ -242,11 +242,11 @@ class Viewer:
             rgb[labels == k] = c
         self.points(name, xyz, rgb, size, keep)
 
-    def mark(self, label, rgb, style="points"):
+    def mark(self, label: str, rgb, style: str = "points") -> None:
         """A legend entry: what a colour (and style: points, mesh, wire, bar) stands for."""
         self.legend[label] = (rgb if isinstance(rgb, str) else css(rgb), style)
 
-    def world(self, world, name="world", keep=True, names=None):
+    def world(self, world, name: str = "world", keep: bool = True, names: dict | None = None) -> None:
         """Every MuJoCo geom of a World at its current pose: kitchen, objects, Panda links. The objects
         join the legend under `names` (segment id -> name; default the simulator's own names)."""
         import mujoco
@@ -278,7 +278,7 @@ class Viewer:
                 self.mark(f"{k}: {label}", obj.rgba, "mesh")
             self.mark("the kitchen (cloud)", PALETTE[0], "points")
 
-    def task(self, names, query, anchor, goal):
+    def task(self, names: dict, query: int, anchor: int, goal: tuple) -> None:
         """Mark the query and the anchor in the legend and write the goal out, e.g. "put the sauce
         bottle left of the cookie box". names: segment id -> name."""
         q, a = names[query].replace("_", " "), names[anchor].replace("_", " ")
@@ -296,7 +296,7 @@ class Viewer:
         T[:3, 3] = world.data.geom_xpos[gi]
         return T
 
-    def animate_world(self, world, qpos_frames, name="world"):
+    def animate_world(self, world, qpos_frames: list, name: str = "world") -> None:
         """Play a recorded sequence of qpos (robot and objects, one every 1/FPS simulated seconds) as the
         current step's animation, in simulated time."""
         import mujoco
@@ -320,7 +320,7 @@ class Viewer:
         self.steps[-1].frames = max(self.steps[-1].frames, len(qpos_frames))
 
     # ------------------------------------------------------------ steps, narration, pictures
-    def step(self, title, camera=None):
+    def step(self, title: str, camera: tuple | None = None) -> None:
         """Start a new step: what is drawn next belongs to it. camera: (eye, target) it frames (see
         `framing`), or None to keep the view."""
         if self.steps and self.wait_steps:
@@ -336,7 +336,7 @@ class Viewer:
                 self._send(cmd)
         print(f"step {len(self.steps)}: {title}", file=sys.stderr, flush=True)
 
-    def note(self, text):
+    def note(self, text: str) -> None:
         """Narration: kept with the current step (or before the first) and shown in the page."""
         (self.steps[-1].notes if self.steps else self.intro).append(("text", str(text)))
 
@@ -345,7 +345,7 @@ class Viewer:
         (self.steps[-1].notes if self.steps else self.intro).append(("table", caption, list(header),
                                                                         [list(r) for r in rows]))  # fmt: skip
 
-    def image(self, caption, png_path):
+    def image(self, caption: str, png_path: str) -> None:
         """A picture (a PNG file) kept with the current step and shown in the page."""
         with open(png_path, "rb") as fh:
             data = base64.b64encode(fh.read()).decode()
@@ -398,7 +398,7 @@ class Viewer:
 
         return render(self, doc=doc, source=source, figures=figures or {}, try_this=try_this)
 
-    def save_html(self, path, **kw):
+    def save_html(self, path: str, **kw) -> str:
         os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
         text = self.html(**kw)
         with open(path, "w") as f:

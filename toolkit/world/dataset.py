@@ -102,7 +102,7 @@ def shard_ok(path, first, count):
     return have == set(range(first, first + count))
 
 
-def read_meta(folder):
+def read_meta(folder: str) -> dict:
     """The dataset's meta.json as a dict, with a clear error when it is missing or unreadable."""
     path = os.path.join(folder, "meta.json")
     try:
@@ -155,7 +155,16 @@ def _jobs(out, scenes, seed, noise, families, shard_scenes):
     return jobs
 
 
-def generate(out, scenes, seed=0, workers=1, noise=True, families=None, progress=True, shard_scenes=SHARD_SCENES):
+def generate(
+    out: str,
+    scenes: int,
+    seed: int = 0,
+    workers: int = 1,
+    noise: bool = True,
+    families=None,
+    progress: bool = True,
+    shard_scenes: int = SHARD_SCENES,
+) -> str:
     """Write `scenes` scenes into `out` as shards of `shard_scenes`; resumes an interrupted run,
     checking the shards already there."""
     from tqdm import tqdm
@@ -193,7 +202,7 @@ def generate(out, scenes, seed=0, workers=1, noise=True, families=None, progress
     return out
 
 
-def load(folder, limit=None):
+def load(folder: str, limit: int | None = None) -> list:
     """All scenes of a dataset folder as a list of dicts (sorted by scene index)."""
     if not os.path.isdir(folder):
         raise FileNotFoundError(f"no dataset folder {folder!r}; make one with `python -m toolkit generate`")
@@ -218,7 +227,7 @@ def load(folder, limit=None):
     return out[:limit] if limit else out
 
 
-def inspect(folder):
+def inspect(folder: str) -> dict:
     """Scene and pair counts and the prevalence of every predicate (Table 2's bottom rows)."""
     scenes = load(folder)
     if not scenes:

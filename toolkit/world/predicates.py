@@ -70,7 +70,7 @@ def surface_gap(world, i, j, groups=None, distmax=0.2):
     return best
 
 
-def ground_truth(world, pairs):
+def ground_truth(world, pairs: list) -> np.ndarray:
     """(P, 10) bool ground-truth predicates for ordered pairs (i, j) of 1-based object ids."""
     groups = _geom_groups(world)
     boxes = {}
@@ -88,7 +88,7 @@ def ground_truth(world, pairs):
     return out
 
 
-def baseline(clouds, pairs):
+def baseline(clouds: dict, pairs: list) -> np.ndarray:
     """(P, 10) rule-based predicates from segmented point clouds only (dict id -> (N, 3))."""
     boxes, trees = {}, {}
     for k in {k for p in pairs for k in p}:
@@ -102,7 +102,7 @@ def baseline(clouds, pairs):
     return out
 
 
-def visible_pairs(labels, n_objects):
+def visible_pairs(labels: np.ndarray, n_objects: int) -> list:
     """Ordered pairs (i, j), i != j, of objects with at least MIN_VISIBLE_POINTS points."""
     counts = np.bincount(labels[labels > 0], minlength=n_objects + 1)
     vis = [k for k in range(1, n_objects + 1) if counts[k] >= C.MIN_VISIBLE_POINTS]

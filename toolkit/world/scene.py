@@ -52,17 +52,17 @@ class World:
     def n_objects(self):
         return len(self.spec.objects)
 
-    def object_pose(self, k):
+    def object_pose(self, k: int) -> tuple:
         """(pos (3,), rotation (3,3)) of object k (1-based) in the world frame."""
         b = self.body_ids[k - 1]
         return self.data.xpos[b].copy(), self.data.xmat[b].reshape(3, 3).copy()
 
-    def object_vertices(self, k):
+    def object_vertices(self, k: int) -> np.ndarray:
         """World-frame vertices of object k's exact mesh."""
         p, R = self.object_pose(k)
         return self.spec.objects[k - 1].mesh.vertices @ R.T + p
 
-    def object_hull(self, k):
+    def object_hull(self, k: int) -> np.ndarray:
         """World-frame vertices of the convex hull of object k's exact mesh."""
         p, R = self.object_pose(k)
         return self.spec.objects[k - 1].mesh.convex_hull.vertices @ R.T + p
@@ -83,7 +83,7 @@ def _yaw_quat(yaw):
     return (np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2))
 
 
-def build_mjcf(spec):
+def build_mjcf(spec: SceneSpec) -> mjcf.RootElement:
     """The scene as an mjcf.RootElement (also used by the viewer)."""
     root = kitchen.build_kitchen(spec.drawer_open, spec.big_box)
     robot = mjcf.from_xml_string(panda.panda_mjcf_xml(), model_dir="/")
@@ -112,7 +112,7 @@ def build_mjcf(spec):
     return root
 
 
-def build_world(spec):
+def build_world(spec: SceneSpec) -> World:
     """Compile a SceneSpec into a World (robot at spec.robot_q, fingers open)."""
     root = build_mjcf(spec)
     model = mujoco.MjModel.from_xml_string(root.to_xml_string(), assets=root.get_assets())
@@ -136,7 +136,7 @@ def build_world(spec):
     return world
 
 
-def set_robot(world, q, finger=0.04):
+def set_robot(world: World, q, finger: float = 0.04) -> None:
     """Put the arm at q (and hold it there): qpos and actuator targets."""
     world.data.qpos[world.arm_qpos] = q
     world.data.qpos[world.finger_qpos] = finger
@@ -145,13 +145,13 @@ def set_robot(world, q, finger=0.04):
     mujoco.mj_forward(world.model, world.data)
 
 
-def step(world, n=1):
+def step(world: World, n: int = 1) -> None:
     """n physics steps, then positions recomputed so xpos matches qpos."""
     mujoco.mj_step(world.model, world.data, n)
     mujoco.mj_forward(world.model, world.data)
 
 
-def settle(world, max_steps=SETTLE_MAX_STEPS, min_steps=200, calm_checks=3):
+def settle(world: World, max_steps: int = SETTLE_MAX_STEPS, min_steps: int = 200, calm_checks: int = 3) -> bool:
     """Run physics until every object stays slower than SETTLE_VEL for `calm_checks` checks
     50 steps apart (a momentary stop, e.g. balanced on an edge, does not count); True if it settled."""
     calm = 0
@@ -242,7 +242,7 @@ def _stays_put(world, steps=250, tol=0.002):
     return float(np.linalg.norm(world.data.xpos[world.body_ids] - before, axis=1).max(initial=0)) < tol
 
 
-def random_world(seed, max_tries=20, **kw):
+def random_world(seed: int, max_tries: int = 20, **kw) -> World:
     """A settled random World; same seed, same scene.  Unsettled draws are resampled."""
     for t in range(max_tries):
         rng = np.random.default_rng([seed, t])

@@ -64,7 +64,7 @@ class Observation:
     camera: Camera
     rgb: np.ndarray = None  # (H, W, 3) uint8, when asked for
 
-    def object_cloud(self, k):
+    def object_cloud(self, k: int) -> np.ndarray:
         return self.points[self.labels == k]
 
 
@@ -84,7 +84,7 @@ class Sensor:
     def __exit__(self, *a):
         self.close()
 
-    def camera(self):
+    def camera(self) -> Camera:
         m, d = self.world.model, self.world.data
         cid = m.camera(self.camera_name).id
         f = 0.5 * self.height / np.tan(np.deg2rad(m.cam_fovy[cid]) / 2)
@@ -103,7 +103,9 @@ class Sensor:
         r.disable_segmentation_rendering()
         return out
 
-    def observe(self, rgb=False, noise=False, rng=None, hide=()):
+    def observe(
+        self, rgb: bool = False, noise: bool = False, rng: np.random.Generator | None = None, hide: tuple = ()
+    ) -> Observation:
         """Render and back-project.  hide: object ids (1-based) removed for this render."""
         w = self.world
         saved = w.data.qpos.copy()
@@ -132,7 +134,7 @@ class Sensor:
         return Observation(depth, seg, part, pts[keep], labels[keep], parts[keep], cam, image)
 
 
-def backproject(depth, cam):
+def backproject(depth: np.ndarray, cam: Camera) -> tuple:
     """Depth image -> (N, 3) float32 world points of the valid pixels, and their flat pixel indices."""
     h, w = depth.shape
     v, u = np.mgrid[0:h, 0:w]
@@ -145,7 +147,7 @@ def backproject(depth, cam):
     return (pc @ cam.R.T + cam.pos).astype(np.float32), idx
 
 
-def apply_sensor_noise(depth, rng):
+def apply_sensor_noise(depth: np.ndarray, rng: np.random.Generator) -> np.ndarray:
     """A Kinect-like sensor: sigma(z) = a + b z^2 Gaussian noise, dropped pixels at depth edges."""
     d = depth.copy()
     valid = d > 0

@@ -45,7 +45,7 @@ def motion(delta, o_i, o_j) -> np.ndarray:
     return M
 
 
-def transform_scene(points, labels, query_id, moved):
+def transform_scene(points, labels, query_id: int, moved) -> tuple:
     """T(Z, x_i (+) delta) for one delta: the query's old points removed, the moved ones added (same id)."""
     points, labels = np.asarray(points), np.asarray(labels)
     keep = labels != query_id
@@ -55,7 +55,7 @@ def transform_scene(points, labels, query_id, moved):
     )
 
 
-def body_pose_after(delta, body_pos, body_quat, cloud_centroid, anchor_centroid):
+def body_pose_after(delta, body_pos, body_quat, cloud_centroid, anchor_centroid) -> tuple:
     """M(delta) applied to a MuJoCo body frame: the body pose (pos, quat w-x-y-z) that realises delta,
     p -> R_z(dyaw) (p - o_i) + o_j + delta_xyz on its position, R_z(dyaw) composed with its rotation."""
     from scipy.spatial.transform import Rotation
