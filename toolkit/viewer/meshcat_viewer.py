@@ -282,7 +282,7 @@ class Viewer:
         """Mark the query and the anchor in the legend and write the goal out, e.g. "put the sauce
         bottle left of the cookie box". names: segment id -> name."""
         q, a = names[query].replace("_", " "), names[anchor].replace("_", " ")
-        words = " and ".join(g.replace("_", " ").replace("in front of", "in front of") for g in goal)
+        words = " and ".join(g.replace("_", " ") for g in goal)
         self.goal = f"put the {q} {words} the {a}"
         for k, role in ((query, "query"), (anchor, "anchor")):
             for label in list(self.legend):
