@@ -154,20 +154,20 @@ def held_out(tmp_path_factory):
 
 def test_shipped_checkpoints_reach_their_targets_on_a_small_held_out_set(held_out):
     from toolkit.eval.table2 import PAPER_T2
-    from toolkit.models import metrics as evaluate
+    from toolkit.models import metrics
     from toolkit.models.checkpoint import load_models
 
     rel, disc = load_models(os.path.join(ROOT, "checkpoints"))
     scenes = X.load_scenes(held_out)
-    r = evaluate.relation_scores(rel, scenes, n_examples=3000)
+    r = metrics.relation_scores(rel, scenes, n_examples=3000)
     assert r["examples"] > 100
     assert r["all_correct"]["learned"] >= PAPER_T2["all_correct"]["learned"]
     for p in ("left_of", "right_of", "in_front_of", "behind"):  # the predicates with enough positives here
         assert r["f1"]["learned"][p] >= PAPER_T2["learned"][p], (p, r["f1"]["learned"][p])
-    d = evaluate.discriminator_auc(disc, scenes, n=400)
+    d = metrics.discriminator_auc(disc, scenes, n=400)
     assert d["auc"] >= 0.95, d
     _, disc_edge = load_models(os.path.join(ROOT, "checkpoints"), "discriminator_edge.pt")
-    e = evaluate.discriminator_auc(disc_edge, scenes, n=400)  # trained with edge negatives too (ours)
+    e = metrics.discriminator_auc(disc_edge, scenes, n=400)  # trained with edge negatives too (ours)
     assert e["auc"] >= 0.93 and e["auc_edge"] > d["auc_edge"] and e["edge_rejected"] > d["edge_rejected"], (d, e)
     assert (
         checkpoint.read(os.path.join(ROOT, "checkpoints", "discriminator_edge.pt"))["meta"]["edge_share"]
@@ -177,15 +177,14 @@ def test_shipped_checkpoints_reach_their_targets_on_a_small_held_out_set(held_ou
 
 def test_thresholds_are_the_best_on_their_own_scenes_and_table2_uses_them(held_out, tmp_path):
     from toolkit import config as C
-    from toolkit.models import metrics as evaluate
-    from toolkit.models import thresholds
+    from toolkit.models import metrics, thresholds
     from toolkit.models.checkpoint import load_models
 
     rel, _ = load_models(os.path.join(ROOT, "checkpoints"))
     t = thresholds.tune(rel, held_out)
     assert set(t) == set(C.PREDICATES) and all(np.isclose(thresholds.GRID, v).any() for v in t.values())
     thresholds.save(str(tmp_path), t, held_out, 3000)
-    r = evaluate.relation_scores(rel, X.load_scenes(held_out), tuned=thresholds.load(str(tmp_path)))
+    r = metrics.relation_scores(rel, X.load_scenes(held_out), tuned=thresholds.load(str(tmp_path)))
     for p in C.PREDICATES:  # 0.5 is on the grid, so tuning cannot do worse there
         if r["true"][p] > 0:
             assert r["f1"]["learned_tuned"][p] >= r["f1"]["learned"][p] - 1e-9, p

@@ -84,7 +84,7 @@ def relation_scores(model, scenes, n_examples=3000, seed=0, tuned=None):
 def discriminator_auc(model, scenes, n=1000, seed=0, hide=False, eps_f=C.EPS_F):
     """ROC AUC of f on n real placements of the held-out scenes against 2-15 cm shifted ones (the
     paper's negatives), and (ours) against the same placements moved just past their support's
-    edge (`examples.edge_shift`; objects on a stack left out). hide: f sees each region without
+    edge (`batches.edge_shift`; objects on a stack left out). hide: f sees each region without
     the points its object would hide from the camera (as the planner shows it by default)."""
     gen = torch.Generator().manual_seed(seed)
     idx = X.object_index(scenes)

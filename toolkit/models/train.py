@@ -59,7 +59,7 @@ def relation_loss(model, batch, pos_weight):
     bce = F.binary_cross_entropy_with_logits(logits, rho, pos_weight=pos_weight)
     nll = -(w * mdn_log_prob(*model.prior_from_embeddings(hi_own, hj, model.e_z(xz), rho_in), delta)).mean()
     loss, logs = bce + 0.05 * nll, {"bce": bce.item(), "nll": nll.item()}
-    if moved is not None:  # the query moved elsewhere (examples.moved_batch)
+    if moved is not None:  # the query moved elsewhere (models.batches.moved_batch)
         mi, mj, mrho, mask = moved
         m = mi.shape[0]
         mlogits = model.relations_from_embeddings(h[3 * b : 3 * b + m], h[3 * b + m :], mi, mj)

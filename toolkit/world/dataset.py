@@ -37,7 +37,7 @@ def scene_record(world, obs, rng):
         obj_pts.append(x)
         obj_lab.append(np.full(len(x), k, np.int16))
     pairs = P.visible_pairs(obs.labels, world.n_objects)
-    # exact geometry, to label the query moved elsewhere (examples.moved_batch): convex hull vertices
+    # exact geometry, to label the query moved elsewhere (models.batches.moved_batch): convex hull vertices
     hulls = [world.object_hull(k) for k in range(1, world.n_objects + 1)]
     poses = np.array([np.r_[world.data.xpos[b], world.data.xquat[b]] for b in world.body_ids], np.float32)
     return {
