@@ -5,37 +5,32 @@ import argparse
 import os
 
 
-def positive_int(text):
-    """A whole number of at least 1 (scenes, examples, sets, workers, steps)."""
+def _whole(text, what, ok, why):
+    """int(text) when ok(n), else argparse's one-line refusal: `what` names the kind, why(n) the reason."""
     try:
         n = int(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
-    if n < 1:
-        raise argparse.ArgumentTypeError(f"must be at least 1, not {n}")
+        raise argparse.ArgumentTypeError(f"{text!r} is not {what}") from None
+    if not ok(n):
+        raise argparse.ArgumentTypeError(why(n))
     return n
+
+
+def positive_int(text):
+    """A whole number of at least 1 (scenes, examples, sets, workers, steps)."""
+    return _whole(text, "a whole number", lambda n: n >= 1, lambda n: f"must be at least 1, not {n}")
 
 
 def segment_id(text):
     """An object's segment id (1, 2, ...; 0 is the kitchen itself)."""
-    try:
-        n = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a segment id") from None
-    if n < 1:
-        raise argparse.ArgumentTypeError(f"{n} is not an object: objects are segments 1, 2, ... (0 is the kitchen)")
-    return n
+    return _whole(text, "a segment id", lambda n: n >= 1,
+                  lambda n: f"{n} is not an object: objects are segments 1, 2, ... (0 is the kitchen)")  # fmt: skip
 
 
 def port(text):
     """A TCP port for the viewer's server (the next free one from here is used)."""
-    try:
-        n = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a port number") from None
-    if not 1024 <= n <= 64535:
-        raise argparse.ArgumentTypeError(f"{n} is outside 1024-64535 (the viewer uses it and the port 1000 above it)")
-    return n
+    return _whole(text, "a port number", lambda n: 1024 <= n <= 64535,
+                  lambda n: f"{n} is outside 1024-64535 (the viewer uses it and the port 1000 above it)")  # fmt: skip
 
 
 def writable_dir(path):
