@@ -80,7 +80,7 @@ go(0); follow();
 
 def _prose(text):
     """Plain text with blank-line paragraphs, indented blocks as code and `code` spans, as HTML."""
-    out, block = [], []
+    out = []
     if not text.strip():
         return ""
     for para in re.split(r"\n\s*\n", text.strip("\n")):
