@@ -5,6 +5,7 @@ import json
 from .. import config as C
 from ..options import positive_int, writable_dir
 from ..world import dataset
+from ..world.scene import LAYOUTS
 
 PAPER_PREVALENCE = dict(zip(C.PREDICATES[:9], (0.139, 0.140, 0.046, 0.050, 0.043, 0.043, 0.290, 0.127, 0.056)))
 
@@ -17,6 +18,13 @@ def add_commands(sub):
     g.add_argument("--workers", type=positive_int, default=1, help="worker processes")
     g.add_argument("--families", default=None, help="comma-separated training families (default: all)")
     g.add_argument("--no-noise", action="store_true", help="turn the sensor noise model off")
+    g.add_argument(
+        "--layout",
+        choices=LAYOUTS,
+        default=C.LAYOUT,
+        help="dense: the paper's clutter, objects beside, touching and on each other (default);"
+        " sparse: objects dropped apart",
+    )
     g.set_defaults(fn=generate)
     i = sub.add_parser("inspect", help="summarise a dataset folder: scenes, pairs, how often each predicate holds")
     i.add_argument("dir", help="a dataset folder")
@@ -34,6 +42,7 @@ def generate(a):
         noise=not a.no_noise,
         families=a.families.split(",") if a.families else None,
         shard_scenes=4 if C.QUICK else dataset.SHARD_SCENES,
+        layout=a.layout,
     )
     print(f"wrote {a.scenes} scenes to {a.out}")
 

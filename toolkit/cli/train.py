@@ -1,5 +1,6 @@
 """`train relation|discriminator|thresholds|all`: the models, trained on the project's own data."""
 
+import dataclasses
 import os
 import sys
 
@@ -14,7 +15,8 @@ def add_commands(sub):
     p.add_argument(
         "model",
         choices=["relation", "discriminator", "thresholds", "all"],
-        help="relation: e, e_Z, p_rho and pi; discriminator: f; thresholds: p_rho's decision thresholds",
+        help="relation: e, e_Z, p_rho and pi; discriminator: f; thresholds: p_rho's decision thresholds;"
+        " all: the three, and f with edge negatives fine-tuned from f",
     )
     p.add_argument("--data", default="data/train", help="training scenes (a `generate` folder)")
     p.add_argument("--test", default="data/test", help="held-out scenes for the metrics in the checkpoint")
@@ -28,7 +30,7 @@ def add_commands(sub):
         type=positive_int,
         default=None,
         metavar="N",
-        help="first generate N fresh training scenes (and N/12, at least 50, test and validation ones)",
+        help="first generate N fresh training scenes (and N/12, from 50 to 200, test and validation ones)",
     )
     p.add_argument("--no-resume", action="store_true", help="start afresh instead of going on from a stopped run")
     p.add_argument(
@@ -56,11 +58,8 @@ def main(a):
     writable_dir(a.out)
     workers = os.cpu_count() or 1
     if a.generate:
-        for folder, n, seed in (
-            (a.data, a.generate, 1),
-            (a.test, max(50, a.generate // 12), 2),
-            (a.val, max(50, a.generate // 12), 3),
-        ):
+        held = min(200, max(50, a.generate // 12))
+        for folder, n, seed in ((a.data, a.generate, 1), (a.test, held, 2), (a.val, held, 3)):
             dataset.generate(folder, n, seed=seed, workers=workers)
     settings = TrainSettings(
         steps=a.steps or (5 if C.QUICK else None),
@@ -71,7 +70,11 @@ def main(a):
         hide=a.hide,
         init=a.init,
     )
-    for name in ["relation", "discriminator", "thresholds"] if a.model == "all" else [a.model]:
+    for name in ["relation", "discriminator", "edge", "thresholds"] if a.model == "all" else [a.model]:
+        if name == "edge":  # f with edge negatives too, fine-tuned from the f just trained
+            edge = dataclasses.replace(settings, edge_negatives=True, init=os.path.join(a.out, "discriminator.pt"))
+            train("discriminator", a.data, a.out, a.test, edge)
+            continue
         if name != "thresholds":
             train(name, a.data, a.out, a.test, settings)
             continue

@@ -3,7 +3,8 @@
 relation      e, e_Z, p_rho and pi jointly (BCE on predicates + MDN NLL on delta), as the paper
 discriminator f, with negatives made online by shifting the query 2-15 cm
 thresholds    p_rho's per-predicate decision thresholds, tuned on the validation scenes (--val)
-all           all three; with --generate N it first makes fresh train/test/validation datasets
+all           all three, and f with edge negatives fine-tuned from f (discriminator_edge.pt);
+              with --generate N it first makes fresh train/test/validation datasets
 Progress bars, a fixed seed, resumable state every 200 steps, a training-curve PNG,
 and a checkpoint with metadata (config, data, code version, metrics).
 """
@@ -187,7 +188,8 @@ def _meta(name, steps, s, edge_share, hide, data, scenes, seconds):
 
 def train(name: str, data: str, out: str, test: str | None = None, settings: TrainSettings = TrainSettings()) -> str:
     """Train `name` ("relation" or "discriminator") on the dataset folder `data`; write <out>/<name>.pt
-    (with its scores on the held-out folder `test`, when there is one) and its training curve."""
+    (<out>/discriminator_edge.pt with edge negatives; with its scores on the held-out folder `test`,
+    when there is one) and its training curve."""
     s = settings
     torch.manual_seed(s.seed)
     torch.set_num_threads(s.threads)
@@ -204,7 +206,9 @@ def train(name: str, data: str, out: str, test: str | None = None, settings: Tra
     sched = torch.optim.lr_scheduler.OneCycleLR(opt, max_lr=TRAIN_LR, total_steps=steps, pct_start=0.05)
     gen = torch.Generator().manual_seed(s.seed)
     os.makedirs(out, exist_ok=True)
-    state_path = os.path.join(out, f".{name}.state.pt")
+    edge_share = EDGE_NEG_SHARE if name == "discriminator" and s.edge_negatives else 0.0
+    stem = "discriminator_edge" if edge_share else name
+    state_path = os.path.join(out, f".{stem}.state.pt")
     start, history, before = _resume(state_path, steps, model, opt, sched, gen) if s.resume else (0, [], 0.0)
 
     def save_state(step):
@@ -213,18 +217,17 @@ def train(name: str, data: str, out: str, test: str | None = None, settings: Tra
                  "seconds": before + time.time() - t0}  # fmt: skip
         torch.save(state, state_path)
 
-    edge_share = EDGE_NEG_SHARE if name == "discriminator" and s.edge_negatives else 0.0
     hide = name == "discriminator" and s.hide
     batches = _batches(name, scenes, gen, edge_share, hide)
     _loop(name, model, batches, steps, start, history, _pos_weight(scenes), opt, sched, save_state)
     meta = _meta(name, steps, s, edge_share, hide, data, scenes, before + time.time() - t0)
-    path = os.path.join(out, f"{name}.pt")
+    path = os.path.join(out, f"{stem}.pt")
     checkpoint.save(path, model, meta)  # saved before the metrics: nothing lost if they fail
     if test and os.path.isdir(test):
         meta["metrics"] = metrics.model_metrics(name, model, test, hide=hide)
         checkpoint.save(path, model, meta)
     if history:
-        plot_curve(history, os.path.join(out, f"{name}_curve.png"), f"{name} training")
+        plot_curve(history, os.path.join(out, f"{stem}_curve.png"), f"{stem} training")
     print(json.dumps({"checkpoint": path, "metrics": meta["metrics"], "train_seconds": meta["train_seconds"]}))
     return path
 

@@ -60,14 +60,14 @@ def scene_record(world, obs, rng):
     }
 
 
-def make_scene(seed, index, noise=True, families=None):
+def make_scene(seed, index, noise=True, families=None, layout=C.LAYOUT):
     """Build, settle, sense and label scene `index` of dataset `seed`."""
     from . import scene as W
     from . import sensing
 
     scene_seed = int(np.random.default_rng([seed, index]).integers(2**31))
     kw = {"families": tuple(families)} if families else {}
-    world = W.random_world(scene_seed, **kw)
+    world = W.random_world(scene_seed, layout=layout, **kw)
     with sensing.Sensor(world) as sensor:
         obs = sensor.observe(noise=noise, rng=np.random.default_rng([scene_seed, 1]))
     rec = scene_record(world, obs, np.random.default_rng([scene_seed, 2]))
@@ -81,10 +81,10 @@ def _shard_path(out, n):
 
 def write_shard(args):
     """Worker: generate one shard and rename it into place. Returns its scene count."""
-    out, seed, n, first, count, noise, families = args
+    out, seed, n, first, count, noise, families, layout = args
     recs = {}
     for s in range(first, first + count):
-        for key, val in make_scene(seed, s, noise, families).items():
+        for key, val in make_scene(seed, s, noise, families, layout).items():
             recs[f"{s:07d}/{key}"] = val
     tmp = os.path.join(out, f".tmp_shard_{n:05d}_{os.getpid()}.npz")
     np.savez(tmp, **recs)
@@ -126,9 +126,12 @@ def _check_folder(out):
         raise ValueError(f"cannot write to {out!r}: {e.strerror}") from None
 
 
-def _check_args(scenes, workers, families):
+def _check_args(scenes, workers, families, layout):
     from . import objects
+    from .scene import LAYOUTS
 
+    if layout not in LAYOUTS:
+        raise ValueError(f"unknown scene layout {layout!r}; choose from {', '.join(LAYOUTS)}")
     if scenes <= 0:
         raise ValueError("--scenes must be a positive number of scenes")
     if workers <= 0:
@@ -141,7 +144,7 @@ def _check_args(scenes, workers, families):
             )
 
 
-def _jobs(out, scenes, seed, noise, families, shard_scenes):
+def _jobs(out, scenes, seed, noise, families, shard_scenes, layout):
     """The shards still to write: missing ones, and any that do not open or hold the wrong scenes."""
     jobs = []
     for n, first in enumerate(range(0, scenes, shard_scenes)):
@@ -151,7 +154,7 @@ def _jobs(out, scenes, seed, noise, families, shard_scenes):
             print(f"{path}: damaged, written again", file=sys.stderr)
             os.remove(path)
         if not os.path.exists(path):
-            jobs.append((out, seed, n, first, count, noise, tuple(families) if families else None))
+            jobs.append((out, seed, n, first, count, noise, tuple(families) if families else None, layout))
     return jobs
 
 
@@ -164,12 +167,13 @@ def generate(
     families=None,
     progress: bool = True,
     shard_scenes: int = SHARD_SCENES,
+    layout: str = C.LAYOUT,
 ) -> str:
     """Write `scenes` scenes into `out` as shards of `shard_scenes`; resumes an interrupted run,
     checking the shards already there."""
     from tqdm import tqdm
 
-    _check_args(scenes, workers, families)
+    _check_args(scenes, workers, families, layout)
     _check_folder(out)
     meta = {
         "seed": seed,
@@ -177,18 +181,19 @@ def generate(
         "shard_scenes": shard_scenes,
         "noise": noise,
         "families": list(families) if families else None,
+        "layout": layout,
         "version": __version__,
     }
     if os.path.exists(os.path.join(out, "meta.json")):
         old = read_meta(out)
-        keys = ("seed", "shard_scenes", "noise", "families")
-        if {k: old.get(k) for k in keys} != {k: meta[k] for k in keys}:
+        keys = ("seed", "shard_scenes", "noise", "families", "layout")
+        if {k: old.get(k, "sparse" if k == "layout" else None) for k in keys} != {k: meta[k] for k in keys}:
             raise ValueError(f"{out!r} holds a dataset made with other settings ({old}); use a new folder")
     with open(os.path.join(out, "meta.json"), "w") as fh:
         json.dump(meta, fh, indent=1)
     for stale in glob.glob(os.path.join(out, ".tmp_shard_*.npz")):  # left by a run that was stopped
         os.remove(stale)
-    jobs = _jobs(out, scenes, seed, noise, families, shard_scenes)
+    jobs = _jobs(out, scenes, seed, noise, families, shard_scenes, layout)
     done = scenes - sum(j[4] for j in jobs)
     bar = tqdm(total=scenes, initial=done, desc="scenes", unit="scene", disable=not progress, file=sys.stderr)
     if workers == 1:

@@ -24,6 +24,7 @@ HELD_OUT = (
     "large_pitcher",
 )
 FLAT_TOPPED = ("box", "cylinder", "can")  # families other objects may be stacked on
+FLAT_TOPPED_HELD_OUT = ("cookie_box", "juice_carton", "macaroni_box", "parmesan_can")  # held-out ones (dense layout)
 
 
 @dataclass

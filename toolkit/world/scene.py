@@ -1,8 +1,9 @@
 """A MuJoCo world: kitchen + Panda + objects, composed with dm_control.mjcf.
 
 SceneSpec (what to build) -> build_world (compile) -> settle (physics until
-at rest).  sample_scene draws a random SceneSpec from a seed; a scene that
-does not settle is resampled with the next sub-seed.
+at rest).  sample_spec draws a random SceneSpec from a seed, in one of two
+layouts (LAYOUTS); a scene that does not settle is resampled with the next
+sub-seed.
 """
 
 from dataclasses import dataclass, field
@@ -12,7 +13,7 @@ import numpy as np
 from dm_control import mjcf
 
 from .. import config as C
-from . import kitchen, objects, panda
+from . import clutter, kitchen, objects, panda
 
 PANDA_OBSERVE = (2.8, 0.3, 0.0, -1.6, 0.0, 1.8, 0.785)  # our choice: arm folded behind the base, out of the camera view
 CAMERA_TARGET = (0.47, -0.1, -0.05)
@@ -25,6 +26,7 @@ SETTLE_MAX_STEPS = 1500  # our choice: settle for up to 3 s
 SETTLE_VEL = 0.005  # our choice: settled when all objects move slower than 5 mm/s
 PLACE_REGION_X = (0.32, 0.78)  # our choice: where objects are dropped on the counter
 PLACE_REGION_Y = (-0.45, 0.45)
+LAYOUTS = ("dense", "sparse")  # how objects are dropped: the paper's clutter, or apart
 
 
 @dataclass
@@ -169,22 +171,46 @@ def _footprint_radius(obj):
     return 0.5 * float(np.hypot(hi[0] - lo[0], hi[1] - lo[1]))
 
 
-def sample_spec(rng, n_objects=None, families=objects.FAMILIES, held_out=(), drawer_open=None, big_box=None, seed=0):
-    """Draw object models and non-overlapping drop poses on the counter, in the drawer and in stacks."""
+def sample_spec(
+    rng,
+    n_objects=None,
+    families=objects.FAMILIES,
+    held_out=(),
+    drawer_open=None,
+    big_box=None,
+    seed=0,
+    layout=C.LAYOUT,
+):
+    """Draw object models and their drop poses, by `layout`: "dense" (the paper's clutter, see
+    clutter.py) or "sparse" (objects dropped apart, fewer stacks)."""
     for f in families:
         if f not in objects.FAMILIES:
             raise ValueError(f"unknown object family {f!r}; choose from {', '.join(objects.FAMILIES)}")
+    if layout not in LAYOUTS:
+        raise ValueError(f"unknown scene layout {layout!r}; choose from {', '.join(LAYOUTS)}")
     n = int(n_objects or rng.integers(C.MIN_OBJECTS, C.MAX_OBJECTS + 1))
     drawer_open = bool(rng.random() < P_DRAWER_OPEN) if drawer_open is None else drawer_open
     big_box = bool(rng.random() < 0.25) if big_box is None else big_box  # our choice: 1 in 4 scenes
     pool = list(held_out)
-    objs, poses, placed = [], [], []  # placed: (x, y, radius, surface_z, top_z, flat, k)
+
+    def make(k):
+        if pool:
+            return objects.make_held_out(pool[k % len(pool)])
+        return objects.make_object(families[rng.integers(len(families))], rng)
+
+    if layout == "sparse":
+        objs, poses = sparse_layout(rng, n, make, drawer_open, big_box)
+    else:
+        objs = [make(k) for k in range(n)]
+        objs, poses = clutter.dense_layout(rng, objs, drawer_open, big_box, PLACE_REGION_X, PLACE_REGION_Y)
+    return SceneSpec(objs, poses, drawer_open, big_box, seed)
+
+
+def sparse_layout(rng, n, make, drawer_open, big_box):
+    """Objects apart from each other on the counter, in the drawer and in stacks: (objects, poses)."""
+    objs, poses, placed = [], [], []  # placed: (x, y, radius, surface_z, top_z, flat, k, half_min)
     for k in range(n):
-        obj = (
-            objects.make_held_out(pool[k % len(pool)])
-            if pool
-            else objects.make_object(families[rng.integers(len(families))], rng)
-        )
+        obj = make(k)
         r, yaw = _footprint_radius(obj), rng.uniform(-np.pi, np.pi)
         for _ in range(40):
             u = rng.random()
@@ -220,7 +246,7 @@ def sample_spec(rng, n_objects=None, families=objects.FAMILIES, held_out=(), dra
             objs.append(obj)
             poses.append((x, y, z + 0.002, yaw))
             break
-    return SceneSpec(objs, np.array(poses, float).reshape(-1, 4), drawer_open, big_box, seed)
+    return objs, np.array(poses, float).reshape(-1, 4)
 
 
 def _valid(world):

@@ -54,6 +54,7 @@ def make_task(
     query_name: str | None = None,
     drawer_open: bool | None = None,
     reachable: bool = False,
+    layout: str = C.LAYOUT,
 ) -> Task:
     """A held-out-object kitchen scene with a query, an anchor and a goal (same seed, same task).
     With query_name, that object is the query (Table 3) and the drawer is closed unless asked.
@@ -66,7 +67,12 @@ def make_task(
         names = (query_name,) + tuple(rng.choice(others, min(n, 4) - 1, replace=False))
         drawer_open = False if drawer_open is None else drawer_open
     world = W.random_world(
-        10_000 + seed, held_out=names, big_box=big_box, n_objects=len(names), drawer_open=drawer_open
+        10_000 + seed,
+        held_out=names,
+        big_box=big_box,
+        n_objects=len(names),
+        drawer_open=drawer_open,
+        layout=layout,
     )
     with Sensor(world) as s:
         obs = s.observe(noise=True, rng=np.random.default_rng([seed, 1]))

@@ -1,0 +1,156 @@
+"""The paper's clutter: objects dropped beside each other, touching, and in stacks.
+
+`dense_layout` places a scene's objects one at a time.  Each one goes, by a draw:
+  - on top of a flat-topped object already placed (a stack, centred or not);
+  - beside an object already placed: it starts a little away along a random direction and
+    slides towards it until their exact surface gap (MuJoCo's convex distance, the measure the
+    ground-truth predicates use) equals a drawn target: under 2 mm (touching) or up to 6 cm;
+  - anywhere free on the counter or in the open drawer.
+A pose is kept only if it overlaps no object already placed.  Physics then settles the scene, as
+for every layout (`scene.random_world`).  `scene.sparse_layout` is the other layout: objects
+dropped apart, with fewer stacks.
+"""
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+from dm_control import mjcf
+
+from .. import config as C
+from . import kitchen, objects
+
+P_STACK = 0.28  # our choice: chance an object is stacked on a flat-topped one
+P_STACK_CENTERED = 0.8  # our choice: chance a stack is centred within 5 mm
+STACK_WIDTH = 0.5  # our choice: a support's half side is at least half the stacked object's radius
+P_BESIDE = 0.55  # our choice: chance an object is slid beside one already placed
+P_TOUCH = 0.3  # our choice: chance a slid object stops touching (gap 0.3-1.5 mm)
+TOUCH_GAP = (0.0003, 0.0015)  # our choice: a touching target gap (m); touching is under 2 mm
+NEAR_GAP = (0.003, 0.06)  # our choice: a near-by target gap (m), up to just past NEAR_DIST
+MIN_GAP = 0.0002  # our choice: any two objects start at least 0.2 mm apart (no overlap)
+TRIES = 40  # our choice: draws per object before it is left out
+PARKED_Z = -50.0  # where objects not yet placed wait in the distance model
+
+
+@dataclass
+class Placed:
+    k: int  # index in the scene's object list
+    x: float
+    y: float
+    z: float  # height of the surface it stands on
+    yaw: float
+    top: float  # height of its top
+    radius: float  # of its footprint's bounding circle
+    flat: bool  # others may stand on it
+    half_side: float  # half its smallest side: how wide a support it is
+
+
+class GapModel:
+    """The scene's objects alone, in a MuJoCo model used only to measure exact gaps."""
+
+    def __init__(self, objs):
+        root = mjcf.RootElement(model="gaps")
+        for k, obj in enumerate(objs):
+            body = root.worldbody.add("body", name=f"o{k}", pos=(0, 0, PARKED_Z - 5 * k))
+            body.add("freejoint")
+            for n, part in enumerate(obj.parts):
+                mesh = root.asset.add("mesh", name=f"o{k}_{n}", vertex=part.vertices.ravel(), face=part.faces.ravel())
+                body.add("geom", type="mesh", mesh=mesh)
+        self.model = mujoco.MjModel.from_xml_string(root.to_xml_string(), assets=root.get_assets())
+        self.data = mujoco.MjData(self.model)
+        bodies = self.model.geom_bodyid - 1  # body 0 is the world
+        self.geoms = [np.nonzero(bodies == k)[0] for k in range(len(objs))]
+        mujoco.mj_kinematics(self.model, self.data)
+
+    def put(self, k, x, y, z, yaw):
+        self.data.qpos[7 * k : 7 * k + 7] = (x, y, z, np.cos(yaw / 2), 0, 0, np.sin(yaw / 2))
+        mujoco.mj_kinematics(self.model, self.data)
+
+    def gap(self, a, b, distmax=0.5):
+        """Exact surface distance between objects a and b (0-based), capped at distmax."""
+        best = distmax
+        for ga in self.geoms[a]:
+            for gb in self.geoms[b]:
+                best = min(best, mujoco.mj_geomDistance(self.model, self.data, int(ga), int(gb), distmax, None))
+        return best
+
+
+def _radius(obj):
+    lo, hi = obj.mesh.bounds
+    return 0.5 * float(np.hypot(hi[0] - lo[0], hi[1] - lo[1]))
+
+
+def _surface_ok(x, y, z, r, drawer_open, big_box):
+    """The footprint (a circle of radius r) lies on the surface at height z, clear of the large box."""
+    if z == C.COUNTER_TOP_Z:
+        ok = C.COUNTER_X[0] + r < x < C.COUNTER_X[1] - r and C.COUNTER_Y[0] + r < y < C.COUNTER_Y[1] - r
+        if big_box:
+            (x0, x1), (y0, y1), _ = kitchen.big_box_box()
+            ok = ok and not (x0 - r < x < x1 + r and y0 - r < y < y1 + r)
+        return ok
+    if drawer_open and z == kitchen.drawer_box(True)[2][0]:
+        (x0, x1), (y0, y1), _ = kitchen.drawer_box(True)
+        x1 = min(x1, C.COUNTER_X[0] - 0.01)  # the part of the drawer the camera sees
+        return x0 + r < x < x1 - r and y0 + r < y < y1 - r
+    return True  # on top of another object or the large box: checked by the caller
+
+
+def _slide(gaps, k, s, start, toward, z, yaw, target, steps=12):
+    """Move object k from `start` towards `toward` until its gap to object s is `target`.
+    The gap shrinks by at most the distance moved, so each step of (gap - target) keeps it above."""
+    p = np.array(start, float)
+    unit = (np.asarray(toward) - p) / np.linalg.norm(np.asarray(toward) - p)
+    for _ in range(steps):
+        gaps.put(k, p[0], p[1], z, yaw)
+        d = gaps.gap(k, s) - target
+        if d < 2e-4:
+            break
+        p = p + d * unit
+    return p
+
+
+def dense_layout(rng, objs, drawer_open, big_box, region_x, region_y):
+    """Drop poses (x, y, z base, yaw) for objs, in the paper's clutter; objects that find no free
+    pose in TRIES draws are left out.  Returns (kept objects, poses (K, 4))."""
+    gaps = GapModel(objs)
+    placed = []
+    drawer_z = kitchen.drawer_box(True)[2][0]
+    for k, obj in enumerate(objs):
+        r = _radius(obj)
+        for _ in range(TRIES):
+            yaw, u = rng.uniform(-np.pi, np.pi), rng.random()
+            flats = [p for p in placed if p.flat and p.half_side > STACK_WIDTH * r]
+            grounded = [p for p in placed if p.z in (C.COUNTER_TOP_Z, drawer_z)]
+            if flats and u < P_STACK:
+                s = flats[rng.integers(len(flats))]
+                jitter = 0.005 if rng.random() < P_STACK_CENTERED else 0.5 * s.half_side
+                x, y, z = s.x + rng.uniform(-jitter, jitter), s.y + rng.uniform(-jitter, jitter), s.top + 2 * MIN_GAP
+            elif grounded and u < P_STACK + P_BESIDE:
+                s = grounded[rng.integers(len(grounded))]
+                a, z, far = rng.uniform(-np.pi, np.pi), s.z, s.radius + r + 0.08
+                target = rng.uniform(*(TOUCH_GAP if rng.random() < P_TOUCH else NEAR_GAP))
+                start = (s.x + far * np.cos(a), s.y + far * np.sin(a))
+                x, y = _slide(gaps, k, s.k, start, (s.x, s.y), z, yaw, target)
+            elif drawer_open and u < P_STACK + P_BESIDE + 0.5 * (1 - P_STACK - P_BESIDE):
+                (x0, x1), (y0, y1), _ = kitchen.drawer_box(True)
+                x, y, z = rng.uniform(x0, min(x1, C.COUNTER_X[0])), rng.uniform(y0, y1), drawer_z
+            else:
+                x, y, z = rng.uniform(*region_x), rng.uniform(*region_y), C.COUNTER_TOP_Z
+                if big_box:
+                    (x0, x1), (y0, y1), (_, top) = kitchen.big_box_box()
+                    if x0 + r < x < x1 - r and y0 + r < y < y1 - r:
+                        z = top  # on top of the large box
+            if not _surface_ok(x, y, z, r, drawer_open, big_box):
+                continue
+            if z < C.COUNTER_TOP_Z and obj.height > kitchen.DRAWER_DEPTH + 0.15:
+                continue  # too tall for the drawer
+            gaps.put(k, x, y, z, yaw)
+            if any(gaps.gap(k, p.k) < MIN_GAP for p in placed):
+                continue
+            flat = obj.family in objects.FLAT_TOPPED + objects.FLAT_TOPPED_HELD_OUT
+            placed.append(Placed(k, x, y, z, yaw, z + obj.height, r, flat, 0.5 * float(min(obj.extents[:2]))))
+            break
+        else:
+            gaps.put(k, 0, 0, PARKED_Z - 5 * k, 0)
+    poses = [(p.x, p.y, p.z + 0.002, p.yaw) for p in placed]
+    return [objs[p.k] for p in placed], np.array(poses, float).reshape(-1, 4)
