@@ -26,9 +26,11 @@ class Settled:
     stable: bool  # moved < STABLE_DIST (paper: 5 cm)
 
 
-def teleport_and_settle(world, query, anchor, goal, delta, o_j, cloud_centroid, steps=C.EVAL_SETTLE_STEPS) -> Settled:
-    """Move the query to the pose delta describes, run `steps` physics steps, judge with ground truth.
-    The world is restored afterwards."""
+def teleport_and_settle(
+    world, query, anchor, goal, delta, o_j, cloud_centroid, steps=C.EVAL_SETTLE_STEPS, more=()
+) -> Settled:
+    """Move the query to the pose delta describes, run `steps` physics steps, judge with ground truth
+    (every (goal, anchor) term: this one and those of `more`).  The world is restored afterwards."""
     m, d = world.model, world.data
     saved = (d.qpos.copy(), d.qvel.copy(), d.time)
     b = world.body_ids[query - 1]
@@ -41,8 +43,9 @@ def teleport_and_settle(world, query, anchor, goal, delta, o_j, cloud_centroid, 
     mujoco.mj_step(m, d, steps)
     mujoco.mj_forward(m, d)
     moved = float(np.linalg.norm(d.xipos[b] - start))
-    truth = P.ground_truth(world, [(query, anchor)])[0]
-    holds = bool(all(truth[P.INDEX[g]] for g in goal))
+    terms = [(goal, anchor)] + list(more)
+    truth = P.ground_truth(world, [(query, a) for _, a in terms])
+    holds = bool(all(row[P.INDEX[g]] for row, (gs, _) in zip(truth, terms) for g in gs))
     d.qpos[:], d.qvel[:], d.time = saved
     mujoco.mj_forward(m, d)
     return Settled(holds, moved, moved < C.STABLE_DIST)

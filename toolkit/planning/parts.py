@@ -36,6 +36,7 @@ class Context:
     seen: object = None  # a seen_scene.SeenScene: placements must be held up by, and clear of, the seen scene
     footprint: tuple = None  # (inner, ring) seen_scene.footprint() of the query's whole cloud, where it stands now
     camera: object = None  # sensing.Camera: what the placed query would hide from it (world.occlusion)
+    more: list = field(default_factory=list)  # one Context per further (goal, anchor) term (planner.make_context)
 
 
 # ------------------------------------------------------------------ samplers

@@ -7,6 +7,10 @@
               p_rho[rho_ij] > eps_rho          (Eq. 4)
               Pi(x_i (+) delta) = 1            (Eq. 5, the placed object is in the camera's view)
 
+A goal over several anchors (ours): Problem.more adds (goal, anchor) terms; Eq. 1's predicate
+term and Eq. 4 then take every goal predicate of every term, and line 6 samples a mixture of the
+per-anchor priors (prior_sample).
+
 For pick and place (ours, not the paper's): Problem.reach keeps placements within the arm's
 reach, and Problem.check_support asks that what the camera saw hold the placed object up
 (seen_scene.py).  The result then carries what execution needs: the ranked candidates, the seen
@@ -25,6 +29,7 @@ passes eps_rho (our choice; the paper keeps the lowest single cost).
 The sizes (B, N_elite, iterations, draws) and thresholds are a PlannerSettings (settings.py).
 """
 
+import dataclasses
 import time
 from dataclasses import dataclass, field
 
@@ -54,6 +59,12 @@ class Problem:
     camera: Camera  # for Pi (Eq. 5) and what a placed query hides
     reach: float | None = None  # if set, the placed centroid must lie this close (xy) to the robot's base
     check_support: bool = False  # if set, the placed cloud must be held up by, and clear of, the seen scene
+    more: tuple = ()  # further (goal, anchor) terms: a goal over several anchors (ours; see make_context)
+
+    @property
+    def terms(self) -> list:
+        """Every (goal, anchor) term: (self.goal, self.anchor) first, then self.more."""
+        return [(tuple(self.goal), self.anchor)] + [(tuple(g), int(a)) for g, a in self.more]
 
     @staticmethod
     def of(task: Task, **kw) -> "Problem":
@@ -108,24 +119,26 @@ def check_problem(problem: Problem) -> None:
     """A clear error for a problem the planner cannot take: ids, goal and clouds are checked."""
     labels = np.asarray(problem.labels)
     ids = sorted(int(k) for k in np.unique(labels) if k > 0)
-    for role, k in (("query", problem.query), ("anchor", problem.anchor)):
+    roles = [("query", problem.query)] + [("anchor", a) for _, a in problem.terms]
+    for role, k in roles:
         if k not in ids:
             raise ValueError(
                 f"{role} {k} is not an object in the scene; its objects are segments {ids}"
                 + (" (segment 0 is the kitchen itself)" if k == 0 else "")
             )
-    if problem.query == problem.anchor:
-        raise ValueError(f"the query and the anchor are the same object ({problem.query}); choose two")
-    if not problem.goal:
-        raise ValueError(f"the goal is empty; give one or more of {', '.join(P.PREDICATES)}")
-    for g in problem.goal:
-        if g not in P.INDEX:
-            raise ValueError(f"unknown predicate {g!r}; choose from {', '.join(P.PREDICATES)}")
+    for goal, anchor in problem.terms:
+        if problem.query == anchor:
+            raise ValueError(f"the query and the anchor are the same object ({anchor}); choose two")
+        if not goal:
+            raise ValueError(f"the goal is empty; give one or more of {', '.join(P.PREDICATES)}")
+        for g in goal:
+            if g not in P.INDEX:
+                raise ValueError(f"unknown predicate {g!r}; choose from {', '.join(P.PREDICATES)}")
     pts = np.asarray(problem.points)
-    mine = (labels == problem.query) | (labels == problem.anchor)
+    mine = np.isin(labels, [k for _, k in roles])
     if not np.isfinite(pts[mine]).all():
         raise ValueError("the query's or the anchor's cloud holds NaN or infinite points")
-    for role, k in (("query", problem.query), ("anchor", problem.anchor)):
+    for role, k in roles:
         if (labels == k).sum() < C.MIN_VISIBLE_POINTS:
             raise ValueError(f"{role} {k} is not visible in the cloud (fewer than {C.MIN_VISIBLE_POINTS} points)")
 
@@ -138,28 +151,33 @@ def seen_for(problem: Problem) -> tuple:
     return seen, tuple(torch.as_tensor(f) for f in seen_scene.footprint(cloud.numpy()))
 
 
+def _goal_vector(goal):
+    for g in goal:
+        if g not in P.INDEX:
+            raise ValueError(f"unknown predicate {g!r}; choose from {', '.join(P.PREDICATES)}")
+    vec, idx = torch.zeros(len(P.PREDICATES)), torch.tensor([P.INDEX[g] for g in goal], dtype=torch.long)
+    vec[idx] = 1
+    return vec, idx
+
+
 def make_context(problem: Problem, seed: int = 0, like: Context | None = None) -> Context:
     """The parts' view of a problem: subsampled clouds (seeded), the goal, and for the support check
     the seen scene and the query's footprint (taken from the context `like` if given: a plan builds
-    them once)."""
+    them once).  Each further term of problem.more gets its own view (ctx.more): the same query and
+    scene with that term's anchor and goal, so the parts score every term the same way."""
     gen = torch.Generator().manual_seed(seed)
     pts = torch.as_tensor(problem.points, dtype=torch.float32)
     lab = torch.as_tensor(problem.labels)
     q, a = pts[lab == problem.query], pts[lab == problem.anchor]
     if len(q) < C.MIN_VISIBLE_POINTS or len(a) < C.MIN_VISIBLE_POINTS:
         raise ValueError(f"query {problem.query} or anchor {problem.anchor} is not visible in the cloud")
-    for g in problem.goal:
-        if g not in P.INDEX:
-            raise ValueError(f"unknown predicate {g!r}; choose from {', '.join(P.PREDICATES)}")
-    goal = torch.zeros(len(P.PREDICATES))
-    idx = torch.tensor([P.INDEX[g] for g in problem.goal], dtype=torch.long)
-    goal[idx] = 1
+    goal, idx = _goal_vector(problem.goal)
     rest = pts[lab != problem.query]
     rest = rest[torch.randperm(len(rest), generator=gen)[: C.SCENE_KEEP]]  # as many scene points as in training
     query, seen, foot = resample(q, C.OBJ_POINTS, gen), None, None
     if problem.check_support:
         seen, foot = (like.seen, like.footprint) if like is not None else seen_for(problem)
-    return Context(
+    ctx = Context(
         query,
         resample(a, C.OBJ_POINTS, gen),
         a.mean(0),
@@ -172,6 +190,12 @@ def make_context(problem: Problem, seed: int = 0, like: Context | None = None) -
         foot,
         problem.camera,
     )
+    for g, anchor in problem.more:
+        a_t = pts[lab == anchor]
+        vec, idx_t = _goal_vector(g)
+        anchor_t = resample(a_t, C.OBJ_POINTS, gen)
+        ctx.more.append(dataclasses.replace(ctx, anchor=anchor_t, o_j=a_t.mean(0), goal=vec, goal_idx=idx_t, more=[]))
+    return ctx
 
 
 def placed_footprint(ctx, delta):
@@ -186,7 +210,8 @@ def score(ctx: Context, parts: Preset, delta: torch.Tensor, camera: Camera):
     moved = place(ctx.query, ctx.o_j, delta)  # (B, N, 3)
     f = parts.realism(ctx, moved, delta)
     rho = parts.predicates(ctx, moved)  # (B, 10)
-    goal_p = rho[:, ctx.goal_idx].min(1).values
+    goal_rho = torch.cat([rho[:, ctx.goal_idx]] + [parts.predicates(t, moved)[:, t.goal_idx] for t in ctx.more], 1)
+    goal_p = goal_rho.min(1).values  # Eq. 4 on every goal predicate of every term
     in_view = torch.as_tensor(camera.in_view(moved.reshape(-1, 3).numpy()).reshape(moved.shape[:2]).all(1))
     s = parts.settings
     eps_f = -1.0 if getattr(parts.realism, "disabled", False) else s.eps_f
@@ -195,7 +220,7 @@ def score(ctx: Context, parts: Preset, delta: torch.Tensor, camera: Camera):
         feasible &= moved.mean(1)[:, :2].norm(dim=1) < ctx.reach
     if ctx.seen is not None:  # ... and held up by what the camera saw
         feasible &= seen_scene.held_up(ctx.seen, *placed_footprint(ctx, delta))
-    cost = s.lambda_f * (1 - f).abs() + s.lambda_rho * (rho[:, ctx.goal_idx] - 1).norm(dim=1)
+    cost = s.lambda_f * (1 - f).abs() + s.lambda_rho * (goal_rho - 1).norm(dim=1)
     return moved, f, goal_p, feasible, cost
 
 
@@ -219,6 +244,20 @@ def rescore(problem: Problem, parts: Preset, deltas: torch.Tensor, seeds: list, 
     return moved, torch.stack(f).mean(0), torch.stack(gp).mean(0), torch.stack(cost).mean(0)
 
 
+def prior_sample(ctx: Context, sampler, n: int) -> torch.Tensor:
+    """Line 6, delta ~ pi.  With several terms (ours), a mixture of the per-anchor priors: the n
+    samples split evenly between the terms, each term's moved into the first anchor's frame."""
+    if not ctx.more:
+        return sampler.sample(ctx, n)
+    terms = [ctx] + ctx.more
+    out = []
+    for k, t in enumerate(terms):
+        d = sampler.sample(t, n // len(terms) + (k < n % len(terms))).clone()
+        d[:, :3] += t.o_j - ctx.o_j
+        out.append(d)
+    return torch.cat(out)
+
+
 def _iteration(ctx, parts, s, k, mu, std, draws, t0, camera):
     """One CEM iteration (lines 5-17): rounds of B samples until B are feasible or the draws run out.
     Returns the iteration (None if no round ran), the new Gaussian, the draws used and whether the
@@ -232,7 +271,7 @@ def _iteration(ctx, parts, s, k, mu, std, draws, t0, camera):
             return it, mu, std, draws, True
         draws += 1
         if k == 0 or mu is None:
-            delta = parts.sampler.sample(ctx, s.batch)  # line 6: delta ~ pi
+            delta = prior_sample(ctx, parts.sampler, s.batch)  # line 6: delta ~ pi
         else:
             delta = mu + std * torch.randn(s.batch, 4, generator=ctx.gen)  # line 8: delta ~ N(mu', Sigma')
             delta[:, 3] = torch.atan2(torch.sin(delta[:, 3]), torch.cos(delta[:, 3]))

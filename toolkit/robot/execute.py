@@ -397,13 +397,19 @@ def run_motion(world, ik, query, m: Motion, q_obs, q_home, ex: Execution) -> np.
     return com0
 
 
+def back_to_observe(world, q_obs, ex: Execution) -> None:
+    """From home back to the observing pose, the way the motion came, so the camera sees the scene again."""
+    _run(world, chain([np.array(PANDA_HOME), np.asarray(q_obs, float)]).q, OPEN, ex)
+
+
 def measure(world, problem: Problem, goal: tuple, M, com0, ex: Execution) -> None:
-    """The outcome by ground truth: the goal holds, and the centre of mass ended within STABLE_DIST
-    of where M(delta) puts it."""
+    """The outcome by ground truth: the goal holds (on every term of the problem), and the centre of
+    mass ended within STABLE_DIST of where M(delta) puts it."""
     mujoco.mj_forward(world.model, world.data)
     b = world.body_ids[problem.query - 1]
-    truth = P.ground_truth(world, [(problem.query, problem.anchor)])[0]
-    ex.goal_holds = bool(all(truth[P.INDEX[p]] for p in goal))
+    terms = [(goal, problem.anchor)] + list(problem.more)
+    truth = P.ground_truth(world, [(problem.query, a) for _, a in terms])
+    ex.goal_holds = bool(all(row[P.INDEX[p]] for row, (g, _) in zip(truth, terms) for p in g))
     target = M[:3, :3] @ com0 + M[:3, 3]  # where the planned motion puts the centre of mass
     ex.moved = float(np.linalg.norm(world.data.xipos[b] - target))
     ex.placed = ex.goal_holds and ex.moved < C.STABLE_DIST

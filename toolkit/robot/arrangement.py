@@ -1,0 +1,79 @@
+"""Arrangements in sequence (ours): steps carried out one after another by the Panda.
+
+    outcome = run_sequence(world, steps, preset, ik, seed)
+
+steps: [(query, [(goal, anchor), ...]), ...].  Before each step the camera senses the scene
+again, as the steps before left it; the step is planned on that cloud (within reach, held up by
+what the camera saw, every term at once), picked and placed, and the arm goes back to its
+observing pose.  At the end the ground truth judges every step's terms once more: a later
+placement may have pushed an earlier object out of its goal.
+"""
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .. import config as C
+from ..planning import Preset, Problem, find_placement
+from ..world import predicates as P
+from ..world.sensing import Sensor
+from .execute import Execution, back_to_observe, pick_and_place
+
+SENSE_SEED = 5  # our choice: the sensor noise of step k's view is seeded (seed, SENSE_SEED, k)
+
+
+@dataclass
+class StepOutcome:
+    query: int
+    terms: list
+    planned: bool  # a placement was found and the arm could reach it
+    grasped: bool
+    placed: bool  # right after this step: its terms hold and the object ended near its planned pose
+    reason: str
+    execution: Execution | None = None
+    plan: object = None
+    obs: object = None  # what the camera saw before this step
+
+
+@dataclass
+class SequenceOutcome:
+    steps: list = field(default_factory=list)  # StepOutcome per step done (the run stops at the first failed one)
+    holds_at_end: list = field(default_factory=list)  # per step: its terms hold when the last step is done
+
+    @property
+    def success(self) -> bool:
+        """Every step was placed and every step's terms still hold at the end."""
+        return bool(self.holds_at_end) and all(self.holds_at_end) and all(s.placed for s in self.steps)
+
+
+def terms_hold(world, query: int, terms: list) -> bool:
+    """Every (goal, anchor) term of a step holds now, by ground truth."""
+    truth = P.ground_truth(world, [(query, a) for _, a in terms])
+    return bool(all(row[P.INDEX[g]] for row, (goal, _) in zip(truth, terms) for g in goal))
+
+
+def run_sequence(world, steps: list, preset: Preset, ik, seed: int = 0, obs=None) -> SequenceOutcome:
+    """Sense, plan, pick and place each step in turn; obs: the first view, if already sensed."""
+    out = SequenceOutcome()
+    q_obs = world.data.qpos[world.arm_qpos].copy()
+    with Sensor(world) as sensor:
+        for k, (query, terms) in enumerate(steps):
+            if obs is None or k > 0:
+                obs = sensor.observe(noise=True, rng=np.random.default_rng([seed, SENSE_SEED, k]))
+            (goal, anchor), *more = terms
+            problem = Problem(obs.points, obs.labels, query, anchor, goal, obs.camera, C.REACH, True, more=tuple(more))
+            plan = find_placement(problem, preset, seed=seed * 10 + k)
+            if not plan.found:
+                why = f"planner: {plan.reason}"
+                out.steps.append(StepOutcome(query, terms, False, False, False, why, None, plan, obs))
+                break
+            ex = pick_and_place(world, problem, plan, ik)
+            reason = ex.reason if ex.planned else f"motion: {ex.reason}"
+            out.steps.append(StepOutcome(query, terms, ex.planned, ex.grasped, ex.placed, reason, ex, plan, obs))
+            if ex.planned:
+                back_to_observe(world, q_obs, ex)
+            if not ex.placed:
+                break
+    if len(out.steps) == len(steps) and all(s.placed for s in out.steps):
+        out.holds_at_end = [terms_hold(world, q, t) for q, t in steps]
+    return out

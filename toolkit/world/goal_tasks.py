@@ -1,0 +1,163 @@
+"""Tasks beyond the paper's one query and one anchor (ours): a goal over several anchors, and an
+arrangement of steps carried out one after another.
+
+    GoalTask       a query and terms [(goal, anchor), ...] that must all hold (`eval goals`)
+    SequenceTask   steps [(query, [(goal, anchor), ...]), ...] executed in order (`eval sequence`)
+    pose_exists    whether some pose of the query on the counter meets every term by ground truth
+
+Scenes are built as the paper's tasks are (held-out objects, world.tasks); queries and anchors
+are visible objects standing on a surface, neither carrying nor carried.  The same seed gives
+the same task.
+"""
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from .. import config as C
+from . import kitchen, objects
+from . import predicates as P
+from . import scene as W
+from .sensing import Observation, Sensor
+from .tasks import reachable_goals
+
+P_NEAR_TERM = 0.5  # our choice: chance a two-term goal's second term is "near" (else a direction)
+GOAL_DRAWS = 8  # our choice: draws of a two-term goal until one can be met
+EXIST_GRID = 0.02  # our choice: pose_exists tries the counter on a 2 cm grid ...
+EXIST_CHECKS = 40  # ... and checks up to 40 of the poses that pass the box rules on exact geometry
+
+
+@dataclass
+class GoalTask:
+    world: W.World
+    obs: Observation
+    query: int
+    terms: list  # [(goal tuple, anchor id), ...]
+    seed: int
+    exists: bool  # pose_exists: some pose on the counter meets every term
+
+
+@dataclass
+class SequenceTask:
+    world: W.World
+    obs: Observation
+    steps: list  # [(query id, [(goal tuple, anchor id), ...]), ...]
+    seed: int
+
+
+def _scene(seed, n_objects, drawer_open, layout):
+    rng = np.random.default_rng([seed, 91])
+    names = tuple(rng.choice(objects.HELD_OUT, n_objects, replace=False))
+    world = W.random_world(20_000 + seed, held_out=names, n_objects=n_objects, drawer_open=drawer_open, layout=layout)
+    with Sensor(world) as s:
+        obs = s.observe(noise=True, rng=np.random.default_rng([seed, 1]))
+    pairs = P.visible_pairs(obs.labels, world.n_objects)
+    gt = P.ground_truth(world, pairs)
+    stacked = {k for (i, j), row in zip(pairs, gt) if row[P.INDEX["above"]] for k in (i, j)}
+    free = sorted({i for i, _ in pairs} - stacked)
+    return rng, world, obs, free
+
+
+def _centroid(obs, k):
+    return obs.points[obs.labels == k].mean(0)
+
+
+def make_goal_task(seed: int, layout: str = C.LAYOUT) -> GoalTask:
+    """A query, and two terms over two anchors: a direction from the first anchor, and "near" or a
+    direction from the second.  Up to GOAL_DRAWS draws of the three objects and the terms, as an
+    operator would pick a goal that can be met; the first that pose_exists accepts is kept (else
+    the last, with exists False)."""
+    for t in range(20):
+        rng, world, obs, free = _scene(seed * 20 + t, 5, None, layout)
+        if len(free) >= 3:
+            break
+    else:
+        raise RuntimeError(f"goal task {seed}: no scene with three free visible objects")
+    for _ in range(GOAL_DRAWS):
+        q, a1, a2 = (int(k) for k in rng.choice(free, 3, replace=False))
+        d1 = reachable_goals(_centroid(obs, a1))
+        terms = [((d1[rng.integers(len(d1))],), a1)]
+        if rng.random() < P_NEAR_TERM:
+            terms.append((("near",), a2))
+        else:
+            d2 = reachable_goals(_centroid(obs, a2))
+            terms.append(((d2[rng.integers(len(d2))],), a2))
+        exists = pose_exists(world, q, terms)
+        if exists:
+            break
+    return GoalTask(world, obs, q, terms, seed, exists)
+
+
+def make_sequence_task(seed: int, steps: int = 2, layout: str = C.LAYOUT) -> SequenceTask:
+    """`steps` steps on the counter (drawer closed), each a direction from one anchor.  A later step
+    moves neither an earlier step's query nor its anchor, so no step needs to undo another."""
+    for t in range(20):
+        rng, world, obs, free = _scene(seed * 20 + t + 7, max(steps + 2, 4), False, layout)
+        if len(free) >= steps + 1:
+            break
+    else:
+        raise RuntimeError(f"sequence task {seed}: too few free visible objects")
+    queries = [int(k) for k in rng.choice(free, steps, replace=False)]
+    plan = []
+    for n, q in enumerate(queries):
+        anchors = [k for k in free if k not in queries[n:]]  # not moved from here on
+        a = int(anchors[rng.integers(len(anchors))])
+        d = reachable_goals(_centroid(obs, a))
+        plan.append((q, [((d[rng.integers(len(d))],), a)]))
+    return SequenceTask(world, obs, plan, seed)
+
+
+def _box_rules(lo, hi, boxes, terms):
+    """For (M,) candidate boxes lo/hi (M, 3), whether each term's predicates other than near and
+    touching hold by the ground-truth box rules (gap set aside)."""
+    ok = np.ones(len(lo), bool)
+    for goal, a in terms:
+        lo_j, hi_j = boxes[a]
+        c_j = (lo_j + hi_j) / 2
+        for m in np.nonzero(ok)[0]:
+            r = P.relations(lo[m], hi[m], (lo[m] + hi[m]) / 2, lo_j, hi_j, c_j, np.inf, P.GROUND_TRUTH)
+            ok[m] = all(r[P.INDEX[g]] for g in goal if g not in ("near", "touching"))
+    return ok
+
+
+def pose_exists(world: W.World, query: int, terms: list, rng=None) -> bool:
+    """Whether the query, moved on the counter (same yaw, on a EXIST_GRID grid), meets every term by
+    ground truth while touching into no object.  Box rules screen the grid; exact geometry decides.
+    The world is restored."""
+    rng = rng or np.random.default_rng(0)
+    d = world.data
+    saved = d.qpos.copy()
+    v = world.object_vertices(query)
+    verts = {k: world.object_vertices(k) for k in range(1, world.n_objects + 1)}
+    boxes = {k: (x.min(0), x.max(0)) for k, x in verts.items()}
+    xs = np.arange(C.COUNTER_X[0] + 0.05, C.COUNTER_X[1] - 0.05, EXIST_GRID)
+    ys = np.arange(C.COUNTER_Y[0] + 0.05, C.COUNTER_Y[1] - 0.05, EXIST_GRID)
+    gx, gy = (g.ravel() for g in np.meshgrid(xs, ys))
+    c0 = (v.min(0) + v.max(0)) / 2
+    shift = np.c_[gx - c0[0], gy - c0[1], np.full(len(gx), C.COUNTER_TOP_Z + 0.001 - v[:, 2].min())]
+    lo, hi = v.min(0) + shift, v.max(0) + shift
+    others = [k for k in boxes if k != query]
+    clear = np.ones(len(lo), bool)
+    for k in others:  # footprint boxes overlapping another object's: not a free pose
+        olo, ohi = boxes[k]
+        clear &= ~((lo[:, 0] < ohi[0]) & (olo[0] < hi[:, 0]) & (lo[:, 1] < ohi[1]) & (olo[1] < hi[:, 1]))
+    if world.spec.big_box:
+        (x0, x1), (y0, y1), _ = kitchen.big_box_box()
+        clear &= ~((lo[:, 0] < x1) & (x0 < hi[:, 0]) & (lo[:, 1] < y1) & (y0 < hi[:, 1]))
+    cand = np.nonzero(clear)[0]
+    cand = cand[_box_rules(lo[cand], hi[cand], boxes, terms)]
+    found = False
+    adr = world.object_qpos_adr(query)
+    start = d.qpos[adr : adr + 3].copy()
+    for m in rng.permutation(cand)[:EXIST_CHECKS]:
+        d.qpos[adr : adr + 3] = start + shift[m]
+        mujoco.mj_forward(world.model, d)
+        truth = P.ground_truth(world, [(query, a) for _, a in terms])
+        holds = all(row[P.INDEX[g]] for row, (goal, _) in zip(truth, terms) for g in goal)
+        if holds and all(P.surface_gap(world, query, k) > 0 for k in others):
+            found = True
+            break
+    d.qpos[:] = saved
+    mujoco.mj_forward(world.model, d)
+    return found
