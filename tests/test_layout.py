@@ -1,6 +1,6 @@
 """The package's layout: chapters import only the chapters before them, and lessons only what they teach.
 
-    world <- models <- planning <- robot <- eval <- cli;   the viewer observes world .. robot
+    world <- models <- planning <- robot <- language <- eval <- cli;   the viewer observes world .. robot
 
 Read from the import statements themselves (ast), so a new import that breaks the order fails here.
 """
@@ -12,7 +12,7 @@ import pytest
 
 ROOT = pathlib.Path(__file__).parent.parent
 PKG = ROOT / "toolkit"
-ORDER = ["world", "models", "planning", "robot", "eval", "cli"]
+ORDER = ["world", "models", "planning", "robot", "language", "eval", "cli"]
 ALLOWED = {c: set(ORDER[: i + 1]) for i, c in enumerate(ORDER)}  # a chapter imports itself and those before
 ALLOWED["viewer"] = {"world", "models", "planning", "robot", "viewer"}  # the viewer observes; only cli imports it
 ALLOWED["cli"] |= {"viewer"}

@@ -3,7 +3,8 @@
 Sense the scene (segmented RGB-D cloud), pick a query, an anchor and a goal, plan the placement
 (Algorithm 1), grasp, move and place with the Panda in MuJoCo, and measure the outcome by
 physics.  The page (always) goes into --out; --step waits between steps in the live viewer;
---json prints {"planned", "grasped", "placed"} alone on stdout.
+--json prints {"planned", "grasped", "placed"} alone on stdout.  With --command, the objects are
+named by what the camera sees and the command's steps are carried out one after another.
 """
 
 import json
@@ -13,10 +14,13 @@ import time
 
 import torch
 
+from ..language import name_segments, parse, steps_of, world_colours
 from ..models import load_models
+from ..models.classifier import load_classifier
 from ..options import port, writable_dir
 from ..planning import preset
 from ..robot import IK, execute_plan, plan_for_arm
+from ..robot.arrangement import run_sequence
 from ..viewer import Viewer, show_execution, show_plan, show_sensed
 from ..world import predicates as P
 from ..world.tasks import make_task
@@ -33,6 +37,12 @@ def add_commands(sub):
     d.add_argument(
         "--goal", default=None, help="comma-separated goal predicates (default: a random reachable direction)"
     )
+    d.add_argument(
+        "--command",
+        default=None,
+        help='a command in words instead of --goal, e.g. "put the red mug left of the yellow box, then move the'
+        ' can near it": its steps are carried out in turn, the scene sensed again before each',
+    )
     d.add_argument("--checkpoints", default=None, help="the models' folder (default: the shipped checkpoints/)")
     d.set_defaults(fn=main)
 
@@ -48,7 +58,11 @@ def main(a):
             raise ValueError(f"unknown predicate {g!r}; choose from {', '.join(P.PREDICATES)}")
     if goal == ():
         raise ValueError(f"the goal is empty; give one or more of {', '.join(P.PREDICATES)}")
+    if a.command is not None and goal is not None:
+        raise ValueError("give either --command or --goal, not both")
     rel, disc = load_models(a.checkpoints)
+    if a.command is not None:
+        return _main_command(a, say, rel, disc, t0)
     task = make_task(a.seed, reachable=goal is None)
     task.goal = goal or task.goal
     with Viewer(live=not a.headless, port=a.port, step=a.step, title="semantic placement demo") as v:
@@ -70,5 +84,49 @@ def main(a):
         print(json.dumps({"planned": out.planned, "grasped": out.grasped, "placed": out.placed}))
     else:
         print(f"planned: {out.planned}, grasped: {out.grasped}, placed: {out.placed} ({out.reason})")
+        print(f"page: {page}")
+        print(f"demo took {time.time() - t0:.1f} s")
+
+
+def _main_command(a, say, rel, disc, t0):
+    """demo --command: name what the camera sees, parse, and carry the steps out in turn."""
+    _, clf = load_classifier(a.checkpoints)
+    task = make_task(a.seed)
+    seen = name_segments(task.obs.points, task.obs.labels, world_colours(task.world), rel, clf)
+    names = {p.segment: p.name for p in seen}
+    say("the robot sees: " + ", ".join(p.name for p in seen))
+    command = parse(a.command, seen)
+    say("parse:\n" + command.describe(names))
+    with Viewer(live=not a.headless, port=a.port, step=a.step, title=f"demo: {a.command}") as v:
+        v.look_at()
+        v.world(task.world)
+        first = command.steps[0]
+        v.task(names, first.query, first.terms[0][1], first.terms[0][0])
+        out = run_sequence(task.world, steps_of(command), preset("full_lf100", rel, disc), IK(), a.seed, task.obs)
+        for k, s in enumerate(out.steps, start=1):
+            v.step(f"step {k} of {len(command.steps)}: {command.steps[k - 1].describe(names)}")
+            show_sensed(v, s.problem, name=f"pipeline/cloud{k}")
+            show_plan(v, s.problem, s.plan, name=f"pipeline/plan{k}", world=task.world)
+            if s.execution is not None:
+                show_execution(v, task.world, s.execution)
+            v.step(f"step {k}: planned {s.planned}, grasped {s.grasped}, placed {s.placed} ({s.reason})")
+        v.step(f"every goal holds at the end: {out.success}")
+        v.world(task.world, "final", keep=False)
+        page = v.save_html(os.path.join(a.out, "demo.html"), doc=__doc__)
+    result = {
+        "command": a.command,
+        "parse": [s.describe(names) for s in command.steps],
+        "steps": [
+            {"planned": s.planned, "grasped": s.grasped, "placed": s.placed, "reason": s.reason} for s in out.steps
+        ],
+        "holds_at_end": out.holds_at_end,
+        "success": out.success,
+    }
+    if a.json:
+        print(json.dumps(result))
+    else:
+        for k, s in enumerate(result["steps"], start=1):
+            print(f"step {k}: planned {s['planned']}, grasped {s['grasped']}, placed {s['placed']} ({s['reason']})")
+        print(f"every goal holds at the end: {out.success}")
         print(f"page: {page}")
         print(f"demo took {time.time() - t0:.1f} s")

@@ -4,6 +4,8 @@ import json
 
 from .. import config as C
 from ..eval.fig4 import fig4, format_fig4
+from ..eval.goals import format_goals, goals
+from ..eval.sequence import LENGTHS, format_sequence, sequence
 from ..eval.setup import EvalSetup
 from ..eval.table1 import format_table1, table1
 from ..eval.table2 import ensure_test_data, format_table2, table2
@@ -12,6 +14,7 @@ from ..options import positive_int, writable_dir
 from ..planning import PRESETS
 from ..planning.parts import EXTRA_PRESETS, PRESET_HELP
 from ..world.objects import HELD_OUT
+from ..world.scene import LAYOUTS
 
 NO_HIDE_HELP = (
     "score f on the scene as it was seen (Eq. 2's T as the paper writes it), not with the points the "
@@ -20,8 +23,12 @@ NO_HIDE_HELP = (
 
 
 def add_commands(sub):
-    p = sub.add_parser("eval", help="evaluations: table1, table2, table3, fig4")
-    p.add_argument("what", choices=["table1", "table2", "table3", "fig4"], help="the paper's result to measure")
+    p = sub.add_parser("eval", help="evaluations: table1, table2, table3, fig4; ours: goals, sequence")
+    p.add_argument(
+        "what",
+        choices=["table1", "table2", "table3", "fig4", "goals", "sequence"],
+        help="the paper's result to measure, or ours: goals (two anchors), sequence (steps in turn)",
+    )
     p.add_argument("--json", action="store_true", help="print the result as JSON (progress goes to stderr)")
     p.add_argument("--data", default="data/test", help="table2: held-out scenes; generated with seed 2 if missing")
     p.add_argument("--checkpoints", default=None, help="the models' folder (default: the shipped checkpoints/)")
@@ -31,7 +38,14 @@ def add_commands(sub):
         help="another discriminator file (path or name in --checkpoints), e.g. discriminator_edge.pt",
     )
     p.add_argument("--examples", type=positive_int, default=3000, help="table2: ordered pairs scored")
-    p.add_argument("--scenes", type=positive_int, default=None, help="table1 / fig4: tasks (default 100)")
+    p.add_argument("--scenes", type=positive_int, default=None, help="table1 / fig4 / goals: tasks (default 100)")
+    p.add_argument("--tasks", type=positive_int, default=None, help="sequence: tasks of each length (default 50)")
+    p.add_argument(
+        "--layout",
+        choices=LAYOUTS,
+        default=C.LAYOUT,
+        help="the tasks' scenes: dense (the paper's clutter, default) or sparse (objects apart)",
+    )
     p.add_argument(
         "--preset",
         default=None,
@@ -51,7 +65,7 @@ def add_commands(sub):
     p.add_argument(
         "--no-resume",
         action="store_true",
-        help="table1 / fig4 / table3: start afresh instead of resuming from <out>/<what>.log.jsonl",
+        help="table1 / fig4 / table3 / goals / sequence: start afresh instead of resuming from <out>/<what>.log.jsonl",
     )
     p.set_defaults(fn=main)
 
@@ -63,7 +77,9 @@ def main(a):
         out = table2(data, a.checkpoints, a.discriminator, a.examples, a.seed)
         print(json.dumps(out) if a.json else format_table2(out))
         return
-    setup = EvalSetup(a.out, a.seed, a.checkpoints, a.discriminator, not a.no_hide, a.support, not a.no_resume)
+    setup = EvalSetup(
+        a.out, a.seed, a.checkpoints, a.discriminator, not a.no_hide, a.support, not a.no_resume, a.layout
+    )
     scenes = a.scenes or (5 if C.QUICK else 100)
     if a.what == "table1":
         presets = tuple(a.preset.split(",")) if a.preset else PRESETS
@@ -73,6 +89,11 @@ def main(a):
         out, text = table1(setup, scenes, presets), format_table1
     elif a.what == "fig4":
         out, text = fig4(setup, scenes), format_fig4
+    elif a.what == "goals":
+        out, text = goals(setup, scenes), format_goals
+    elif a.what == "sequence":
+        tasks = a.tasks or (2 if C.QUICK else 50)
+        out, text = sequence(setup, tasks, (2,) if C.QUICK else LENGTHS), format_sequence
     else:
         out = table3(setup, a.sets, 1 if C.QUICK else 3, HELD_OUT[:2] if C.QUICK else HELD_OUT)
         text = format_table3

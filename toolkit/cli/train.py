@@ -5,6 +5,7 @@ import os
 import sys
 
 from .. import config as C
+from ..models.classifier import train_classifier
 from ..models.train import TrainSettings, train, train_thresholds
 from ..options import positive_int, writable_dir
 from ..world import dataset
@@ -14,9 +15,10 @@ def add_commands(sub):
     p = sub.add_parser("train", help="train a model: relation, discriminator, thresholds, all")
     p.add_argument(
         "model",
-        choices=["relation", "discriminator", "thresholds", "all"],
+        choices=["relation", "discriminator", "thresholds", "classifier", "all"],
         help="relation: e, e_Z, p_rho and pi; discriminator: f; thresholds: p_rho's decision thresholds;"
-        " all: the three, and f with edge negatives fine-tuned from f",
+        " classifier: object categories on e(x) (ours); all: these four, and f with edge negatives"
+        " fine-tuned from f",
     )
     p.add_argument("--data", default="data/train", help="training scenes (a `generate` folder)")
     p.add_argument("--test", default="data/test", help="held-out scenes for the metrics in the checkpoint")
@@ -70,7 +72,11 @@ def main(a):
         hide=a.hide,
         init=a.init,
     )
-    for name in ["relation", "discriminator", "edge", "thresholds"] if a.model == "all" else [a.model]:
+    names = ["relation", "discriminator", "edge", "thresholds", "classifier"] if a.model == "all" else [a.model]
+    for name in names:
+        if name == "classifier":  # on the encoder of <out>/relation.pt
+            train_classifier(a.data, a.out, os.path.join(a.out, "relation.pt"), a.test, a.seed, a.threads)
+            continue
         if name == "edge":  # f with edge negatives too, fine-tuned from the f just trained
             edge = dataclasses.replace(settings, edge_negatives=True, init=os.path.join(a.out, "discriminator.pt"))
             train("discriminator", a.data, a.out, a.test, edge)

@@ -56,7 +56,7 @@ def fig4(setup: EvalSetup, scenes: int = 100) -> dict:
     for s in tqdm(range(n), desc="fig4 scenes", file=sys.stderr):
         seed = setup.seed * 100_000 + 50_000 + s
         if seed not in log:
-            log.add(seed, _row(make_task(seed), s, full, rel, disc, setup))
+            log.add(seed, _row(make_task(seed, layout=setup.layout), s, full, rel, disc, setup))
         row = log[seed]
         samples.append(tuple(row["sample"]))
         if row["planned"] is not None:

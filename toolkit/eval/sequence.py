@@ -67,7 +67,7 @@ def sequence(setup: EvalSetup, tasks: int = 50, lengths: tuple = LENGTHS) -> dic
             seed = setup.seed * 100_000 + t
             key = f"{seed}/{n}"
             if key not in log:
-                task = make_sequence_task(seed, n)
+                task = make_sequence_task(seed, n, setup.layout)
                 out = run_sequence(
                     task.world, task.steps, parts.preset("full_lf100", rel, disc, setup.hide), ik, seed, task.obs
                 )

@@ -4,6 +4,7 @@ seed, the models, whether f hides what a placed query would occlude, and its run
 import os
 from dataclasses import dataclass
 
+from .. import config as C
 from ..models.checkpoint import load_models, model_paths
 from .runlog import open_log
 
@@ -17,12 +18,13 @@ class EvalSetup:
     hide: bool = True  # f's region without what the placed query hides from the camera (world.occlusion)
     support: bool = False  # plan with pick and place's support check too (ours; not the paper's planner)
     resume: bool = True  # skip the rows already in <out>/<what>.log.jsonl
+    layout: str = C.LAYOUT  # the tasks' scenes: "dense" (the paper's clutter) or "sparse" (world.scene)
 
     def models(self) -> tuple:
         return load_models(self.checkpoints, self.discriminator)
 
     def log(self, what):
-        settings = {"seed": self.seed, "support": self.support, "hide": self.hide}
+        settings = {"seed": self.seed, "support": self.support, "hide": self.hide, "layout": self.layout}
         return open_log(self.out, what, settings, model_paths(self.checkpoints, self.discriminator), self.resume)
 
     def path(self, name: str) -> str:

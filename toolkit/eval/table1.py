@@ -46,7 +46,7 @@ def table1(setup: EvalSetup, scenes: int = 100, presets: tuple = PRESETS) -> dic
             key = f"{seed}/{p}"
             if key not in log:
                 if task is None:
-                    task = make_task(seed)
+                    task = make_task(seed, layout=setup.layout)
                     problem = Problem.of(task, check_support=setup.support)
                 res = find_placement(problem, parts.preset(p, rel, disc, setup.hide), seed=s)
                 log.add(key, {**judge(task, res, rel, disc, setup.hide), "seconds": res.seconds})

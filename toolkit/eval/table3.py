@@ -39,10 +39,10 @@ def _rates(rows):
     }
 
 
-def _trial(seed, box, name, set_seed, preset, ik):
+def _trial(seed, box, name, set_seed, preset, ik, layout):
     """One Table 3 trial: (object, planned, grasped, placed, reason, set, seed, placement detail)."""
     try:
-        task = make_task(seed, big_box=box, query_name=name, reachable=True)
+        task = make_task(seed, big_box=box, query_name=name, reachable=True, layout=layout)
     except RuntimeError as e:
         return (name, False, False, False, str(e), set_seed, seed, {})
     o = run(task, preset, ik, seed=seed)
@@ -80,7 +80,7 @@ def table3(setup: EvalSetup, sets: int = 1, trials: int = 3, objects: tuple = HE
                 for t in range(trials):
                     seed = set_seed * 100_000 + 70_000 + 100 * HELD_OUT.index(name) + t + (50 if box else 0)
                     if seed not in log:
-                        log.add(seed, _trial(seed, box, name, set_seed, preset, ik))
+                        log.add(seed, _trial(seed, box, name, set_seed, preset, ik, setup.layout))
                     rows.append(tuple(log[seed]))
         _summarise(out, setting, rows, seeds, objects)
     out["paper"] = PAPER_T3

@@ -3,9 +3,23 @@ perceives, and commands parsed into planner goals.
 
 names     a name per segment from its cloud (the category classifier) and its pixels (colour)
 command   "put the red mug left of the box, then ..." -> steps of (query, [(goal, anchor), ...])
+plans     the steps as planning problems, planned one after another on the imagined scene
 """
 
 from .command import Command, CommandError, Step, parse
-from .names import Perceived, perceive
+from .names import Perceived, name_segments, perceive, world_colours
+from .plans import plan_steps, problem_for, steps_of
 
-__all__ = ["Command", "CommandError", "Perceived", "Step", "parse", "perceive"]
+__all__ = [
+    "Command",
+    "CommandError",
+    "Perceived",
+    "Step",
+    "name_segments",
+    "parse",
+    "perceive",
+    "plan_steps",
+    "problem_for",
+    "steps_of",
+    "world_colours",
+]

@@ -16,6 +16,7 @@ import numpy as np
 
 from .. import config as C
 from ..models.classifier import classify
+from ..world.sensing import Sensor
 
 HEIGHT_APART = 0.03  # our choice: two same-named objects are "tall" and "short" when 3 cm apart in height
 GREY_SATURATION = 0.22  # our choice: below this saturation a colour is white, grey or black
@@ -107,3 +108,9 @@ def name_segments(points, labels, colours: dict, rel, clf) -> list:
 def perceive(obs, rel, clf) -> list:
     """Name every visible object of an observation (it must hold the RGB image)."""
     return name_segments(obs.points, obs.labels, segment_colours(obs), rel, clf)
+
+
+def world_colours(world) -> dict:
+    """Each segment's mean colour in an RGB render of the world from the robot's camera."""
+    with Sensor(world) as s:
+        return segment_colours(s.observe(rgb=True))

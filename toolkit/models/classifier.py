@@ -125,12 +125,15 @@ def accuracy(predicted: list, truth: list, groups: list | None = None) -> dict:
     return out
 
 
-def train_classifier(data: str, out: str, relation: str, test: str | None = None, seed: int = 0) -> str:
+def train_classifier(
+    data: str, out: str, relation: str, test: str | None = None, seed: int = 0, threads: int = 2
+) -> str:
     """Train on the object clouds of `data` with the encoder of `relation`; write <out>/classifier.pt
     with its accuracy on `test` and on the held-out objects."""
     from tqdm import tqdm
 
     torch.manual_seed(seed)
+    torch.set_num_threads(threads)
     t0 = time.time()
     rel, _ = checkpoint.load(relation, RelationPrior())
     clouds, cats = dataset_clouds(data)
@@ -157,7 +160,7 @@ def train_classifier(data: str, out: str, relation: str, test: str | None = None
     }  # fmt: skip
     path = os.path.join(out, "classifier.pt")
     checkpoint.save(path, clf, meta)
-    if test:
+    if test and os.path.isdir(test):
         tc, tcat = dataset_clouds(test)
         meta["metrics"]["test_scenes"] = accuracy(classify(rel, clf, tc)[0], tcat)
     hc, hcat, hnames = held_out_clouds()

@@ -32,7 +32,7 @@ class StepOutcome:
     reason: str
     execution: Execution | None = None
     plan: object = None
-    obs: object = None  # what the camera saw before this step
+    problem: object = None  # the step's planning problem, on what the camera saw before it
 
 
 @dataclass
@@ -65,11 +65,11 @@ def run_sequence(world, steps: list, preset: Preset, ik, seed: int = 0, obs=None
             plan = find_placement(problem, preset, seed=seed * 10 + k)
             if not plan.found:
                 why = f"planner: {plan.reason}"
-                out.steps.append(StepOutcome(query, terms, False, False, False, why, None, plan, obs))
+                out.steps.append(StepOutcome(query, terms, False, False, False, why, None, plan, problem))
                 break
             ex = pick_and_place(world, problem, plan, ik)
             reason = ex.reason if ex.planned else f"motion: {ex.reason}"
-            out.steps.append(StepOutcome(query, terms, ex.planned, ex.grasped, ex.placed, reason, ex, plan, obs))
+            out.steps.append(StepOutcome(query, terms, ex.planned, ex.grasped, ex.placed, reason, ex, plan, problem))
             if ex.planned:
                 back_to_observe(world, q_obs, ex)
             if not ex.placed:

@@ -1,8 +1,9 @@
 """A sensed scene saved to disk (`plan --save`) and loaded again (`plan --scene`), checked on load.
 
-The file is a NumPy .npz without pickled objects: the segmented cloud, the camera, and the task's
-query, anchor and goal.  Loading checks every key, shape, dtype and value, and names the file and
-what is wrong when one is off.
+The file is a NumPy .npz without pickled objects: the segmented cloud, the camera, the task's
+query, anchor and goal, and (for naming objects by what the camera saw) each segment's mean
+colour in the RGB image.  Loading checks every key, shape, dtype and value, and names the file
+and what is wrong when one is off.
 """
 
 import os
@@ -25,6 +26,7 @@ KEYS = {
     "width": "int",
     "height": "int",
 }
+OPTIONAL = {"colours": "(M, 4) float: segment id, mean r, g, b"}
 
 
 @dataclass
@@ -35,10 +37,12 @@ class SavedScene:
     query: int
     anchor: int
     goal: tuple
+    colours: dict | None = None  # segment id -> mean RGB (0-1) in the image; None if not saved
 
 
-def save(path, points, labels, camera, query, anchor, goal) -> str:
+def save(path, points, labels, camera, query, anchor, goal, colours: dict | None = None) -> str:
     os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    rows = [(k, *rgb) for k, rgb in sorted((colours or {}).items())]
     np.savez_compressed(
         path,
         points=np.asarray(points, np.float32),
@@ -51,6 +55,7 @@ def save(path, points, labels, camera, query, anchor, goal) -> str:
         cam_R=camera.R,
         width=camera.width,
         height=camera.height,
+        colours=np.array(rows, np.float64).reshape(-1, 4),
     )
     return path
 
@@ -62,11 +67,11 @@ def _fail(path, what):
 def _array(z, path, key, shape, kind):
     x = z[key]
     if kind == "f" and x.dtype.kind not in "f":
-        _fail(path, f"{key} must be {KEYS[key]}, not {x.dtype}")
+        _fail(path, f"{key} must be {(KEYS | OPTIONAL)[key]}, not {x.dtype}")
     if kind == "i" and x.dtype.kind not in "iu":
-        _fail(path, f"{key} must be {KEYS[key]}, not {x.dtype}")
+        _fail(path, f"{key} must be {(KEYS | OPTIONAL)[key]}, not {x.dtype}")
     if shape is not None and (x.ndim != len(shape) or any(s is not None and s != n for s, n in zip(shape, x.shape))):
-        _fail(path, f"{key} must be {KEYS[key]}, not of shape {x.shape}")
+        _fail(path, f"{key} must be {(KEYS | OPTIONAL)[key]}, not of shape {x.shape}")
     if kind == "f" and not np.isfinite(x).all():
         _fail(path, f"{key} holds NaN or infinite values")
     return x
@@ -96,6 +101,10 @@ def load(path) -> SavedScene:
                 int(_array(z, path, k, (), "i")) for k in ("query", "anchor", "width", "height")
             )
             goal = str(z["goal"])
+            colours = None
+            if "colours" in z.files:
+                c = _array(z, path, "colours", (None, 4), "f")
+                colours = {int(r[0]): tuple(float(v) for v in r[1:]) for r in c} or None
         except ValueError as e:
             if str(e).startswith("scene file"):
                 raise
@@ -104,6 +113,5 @@ def load(path) -> SavedScene:
         _fail(path, f"{len(pts)} points but {len(labels)} labels")
     if width < 1 or height < 1:
         _fail(path, f"the camera's image is {width} x {height}")
-    return SavedScene(
-        pts, labels, Camera(K, pos, R, width, height), query, anchor, tuple(g for g in goal.split(",") if g)
-    )
+    goal = tuple(g for g in goal.split(",") if g)
+    return SavedScene(pts, labels, Camera(K, pos, R, width, height), query, anchor, goal, colours)

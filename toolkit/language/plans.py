@@ -1,0 +1,43 @@
+"""A parsed command turned into plans.
+
+    plans = plan_steps(points, labels, camera, command, preset, seed)
+
+Each step is a planning problem over all its terms (planning.Problem with `more`).  Without the
+robot, the steps are planned one after another on the imagined scene: after a step, its query's
+points are moved by the planned motion, Z' = T(Z, x_i (+) delta) (Eq. 2), and the next step sees
+that scene.  With the robot, `robot.arrangement.run_sequence` carries the steps out and senses
+the scene again between them.
+"""
+
+import numpy as np
+
+from ..planning import Preset, Problem, find_placement
+from ..world.transform import motion, transform_scene
+from .command import Command, Step
+
+
+def problem_for(points, labels, camera, step: Step, **kw) -> Problem:
+    """The planning problem of one step: its query, its first term as (goal, anchor), the rest as more."""
+    (goal, anchor), *more = step.terms
+    return Problem(points, labels, step.query, anchor, goal, camera, more=tuple(more), **kw)
+
+
+def steps_of(command: Command) -> list:
+    """The steps as robot.arrangement takes them: [(query, [(goal, anchor), ...]), ...]."""
+    return [(s.query, s.terms) for s in command.steps]
+
+
+def plan_steps(points, labels, camera, command: Command, preset: Preset, seed: int = 0) -> list:
+    """[(problem, result)] per step, each planned on the scene the steps before it leave (imagined);
+    stops after a step that finds no placement."""
+    out = []
+    for k, step in enumerate(command.steps):
+        problem = problem_for(points, labels, camera, step)
+        result = find_placement(problem, preset, seed=seed * 10 + k)
+        out.append((problem, result))
+        if not result.found:
+            break
+        cloud = np.asarray(points)[np.asarray(labels) == step.query]
+        M = motion(result.delta, result.query_centroid, result.o_j)
+        points, labels = transform_scene(points, labels, step.query, cloud @ M[:3, :3].T + M[:3, 3])
+    return out
