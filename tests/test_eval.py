@@ -100,3 +100,30 @@ def test_bench_pointnet_fast_path_scores_as_the_naive_reference():
     out = bench_pointnet(rounds=2)
     assert out["naive_gives_same_scores"] and out["synthetic"]["naive_gives_same_scores"]
     assert out["poses_per_s"] > 0 and out["naive_poses_per_s"] > 0
+
+
+def test_a_stopped_goals_eval_resumes_and_counts_where_a_pose_exists(tmp_path):
+    """eval goals stopped after one scene, run again for two, gives what one run for two gives."""
+    from toolkit.cli import main
+
+    base = ["eval", "goals", "--json"]
+    assert main(base + ["--scenes", "1", "--out", str(tmp_path / "a")]) == 0
+    assert main(base + ["--scenes", "2", "--out", str(tmp_path / "a")]) == 0
+    assert main(base + ["--scenes", "2", "--out", str(tmp_path / "b"), "--no-resume"]) == 0
+    a, b = (json.load(open(tmp_path / d / "goals.json")) for d in "ab")
+    assert a["rows"] == b["rows"] and a["where_a_pose_exists"] == b["where_a_pose_exists"]
+    assert a["scenes_with_a_pose"] == sum(r["exists"] for r in a["rows"]["two_terms"])
+    for r in a["rows"]["two_terms"]:
+        assert len(r["terms"]) == 2 and r["terms"][0][1] != r["terms"][1][1]  # two anchors
+
+
+def test_sequence_eval_counts_steps_as_table3_does(tmp_path):
+    from toolkit.cli import main
+
+    assert main(["eval", "sequence", "--tasks", "1", "--json", "--out", str(tmp_path)]) == 0
+    out = json.load(open(tmp_path / "sequence.json"))
+    row = out["rows"]["2"][0]
+    rates = out["by_length"]["2"]
+    assert rates["tasks"] == 1 and rates["steps_tried"] == len(row["steps"])
+    assert rates["task_placed"] == float(row["success"])
+    assert rates["step_plan"] == np.mean([s["planned"] for s in row["steps"]])

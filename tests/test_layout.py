@@ -91,6 +91,7 @@ LESSON_CHAPTERS = {  # what each lesson teaches, and so may import (the viewer d
     "09": {"world", "models", "planning", "eval"},
     "10": {"world", "models", "planning", "robot"},
     "11": {"world", "models", "planning", "robot"},
+    "12": {"world", "models", "planning", "robot", "language", "eval"},
 }
 
 

@@ -7,6 +7,8 @@ from toolkit.planning import PlannerSettings, Problem, find_placement, parts
 from toolkit.world.tasks import make_task
 from toolkit.world.transform import place, transform_scene
 
+GOAL_TASK = 0  # a two-term task whose pose exists (world.goal_tasks)
+
 
 @pytest.fixture(scope="module")
 def models():
@@ -163,3 +165,39 @@ def test_hiding_lets_f_tell_a_flat_move_from_a_floating_one(models):
             scores[key].append(float(part(ctx, place(ctx.query, ctx.o_j, d), d)[0]))
     m = {k: np.mean(v) for k, v in scores.items()}
     assert m["flat"] > m["flat as seen"] + 0.1 and m["flat"] > 0.6 and m["raised"] < m["flat"] - 0.3, m
+
+
+def test_a_goal_over_two_anchors_holds_on_the_ground_truth():
+    """The planner given two (predicate, anchor) terms finds a pose where both hold after physics."""
+    from toolkit.eval.goals import goal_problem
+    from toolkit.eval.judge import teleport_and_settle
+    from toolkit.world.goal_tasks import make_goal_task
+
+    rel, disc = load_models()
+    task = make_goal_task(GOAL_TASK)
+    assert task.exists and len({a for _, a in task.terms}) == 2
+    res = find_placement(goal_problem(task), parts.preset("full_lf100", rel, disc), seed=0)
+    assert res.found
+    (goal, anchor), *more = task.terms
+    settled = teleport_and_settle(
+        task.world, task.query, anchor, goal, res.delta, res.o_j, res.query_centroid, more=more
+    )
+    assert settled.goal_holds and settled.stable
+
+
+def test_two_terms_are_scored_on_both_anchors():
+    """Every feasible sample of a two-term plan passes eps_rho on both terms, which a one-term plan need not."""
+    from toolkit.eval.goals import goal_problem
+    from toolkit.planning.planner import make_context, score
+    from toolkit.world.goal_tasks import make_goal_task
+
+    rel, disc = load_models()
+    task = make_goal_task(GOAL_TASK)
+    p = parts.preset("full_lf100", rel, disc)
+    both = make_context(goal_problem(task), 0)
+    assert len(both.more) == 1 and not torch.equal(both.more[0].o_j, both.o_j)
+    delta = p.sampler.sample(both, 200)
+    _, _, gp, _, _ = score(both, p, delta, task.obs.camera)
+    first = make_context(goal_problem(task, task.terms[:1]), 0)
+    _, _, gp1, _, _ = score(first, p, delta, task.obs.camera)
+    assert (gp <= gp1 + 1e-6).all()  # the min over more terms can only be lower

@@ -10,6 +10,8 @@ from toolkit.robot.execute import PANDA_HOME, pick_and_place
 from toolkit.world import panda
 from toolkit.world.scene import PANDA_OBSERVE
 
+SEQUENCE_TASK = 0  # a two-step task (world.goal_tasks) the shipped models carry out
+
 
 @pytest.fixture(scope="module")
 def ik():
@@ -462,3 +464,23 @@ def test_the_juice_carton_beside_the_large_box_is_placed_clear_of_its_wall(ik):
     ex = o.execution
     assert o.placed, o.reason
     assert ex.clearance >= PLACE_MARGIN and ex.moved < C.STABLE_DIST
+
+
+def test_a_two_step_arrangement_is_carried_out_and_every_goal_holds(ik):
+    """Two steps executed by the Panda in MuJoCo, the scene sensed again between them; at the end the
+    ground truth holds for both steps' goals."""
+    from toolkit.models import load_models
+    from toolkit.planning import parts
+    from toolkit.robot.arrangement import run_sequence, terms_hold
+    from toolkit.world.goal_tasks import make_sequence_task
+
+    rel, disc = load_models()
+    task = make_sequence_task(SEQUENCE_TASK, 2)
+    q1 = task.steps[0][0]
+    before = task.world.object_pose(q1)[0]
+    out = run_sequence(task.world, task.steps, parts.preset("full_lf100", rel, disc), ik, 0, task.obs)
+    assert [s.placed for s in out.steps] == [True, True], [s.reason for s in out.steps]
+    assert out.success and out.holds_at_end == [True, True]
+    assert np.linalg.norm(task.world.object_pose(q1)[0] - before) > 0.05  # the first object really moved
+    assert all(terms_hold(task.world, q, t) for q, t in task.steps)
+    assert not np.array_equal(out.steps[0].problem.points, out.steps[1].problem.points)  # sensed again
