@@ -3,8 +3,9 @@
 Everything the robot will see and do happens in a MuJoCo simulation.  A kitchen scene is
 composed with dm_control.mjcf: the Franka Panda (from the same URDF placo will use for IK), a
 counter, a cabinet with its top drawer, sometimes a large box, and 3-7 objects made with
-trimesh (mugs, bowls, bottles, boxes, cylinders, cans).  The objects are dropped at random
-poses, on the counter, in the open drawer or stacked, and physics settles them.  A scene that
+trimesh (mugs, bowls, bottles, boxes, cylinders, cans).  The objects are dropped in the paper's
+clutter, beside each other, touching and in stacks, on the counter and in the open drawer, and
+physics settles them.  A scene that
 tips over or slides away is drawn again, so every scene is at rest: the configurations the
 planner must learn to produce.
 """
@@ -23,7 +24,7 @@ def extra(ap):
 
 TRY_THIS = (
     "--objects 7",
-    "A full counter: more objects land on others' flat tops (stacks), the settling "
+    "A full counter: more objects land on others' flat tops (stacks) or against each other, the settling "
     "takes longer, and more draws are thrown away before one settles.",
 )
 
@@ -31,8 +32,11 @@ with Lesson("01_kitchen_world", __doc__, extra=extra, try_this=TRY_THIS) as L:
     # %% build a random scene: the same seed always gives the same scene
     # `random_world` (world/scene.py) draws a SceneSpec (objects and drop poses) from the seed,
     # compiles it into a MuJoCo model, runs physics until every object moves slower than 5 mm/s,
-    # and draws again when an object tipped over, slid more than 6 cm or fell.
-    world = W.random_world(L.args.seed, drawer_open=True, n_objects=L.args.objects)
+    # and draws again when an object tipped over, slid more than 6 cm or fell.  The drop poses
+    # are the paper's clutter (world/clutter.py): objects slid beside others until they touch or
+    # nearly do, and stacked on flat tops; `world_with_stack` takes the first scene from --seed
+    # on that holds a stack.
+    world = W.world_with_stack(L.args.seed, drawer_open=True, n_objects=L.args.objects)
     spec = world.spec
     L.say(f"{world.n_objects} objects: {', '.join(o.family for o in spec.objects)}; drawer open: {spec.drawer_open}")
     L.viewer.step("objects at their drop poses, 2 mm above their supports")

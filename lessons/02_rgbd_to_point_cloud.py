@@ -30,7 +30,7 @@ TRY_THIS = (
 )
 
 with Lesson("02_rgbd_to_point_cloud", __doc__, extra=extra, try_this=TRY_THIS) as L:
-    world = W.random_world(L.args.seed)
+    world = W.world_with_stack(L.args.seed)  # the first scene from --seed on with a stack
     sensor = sensing.Sensor(world)
 
     # %% the three images

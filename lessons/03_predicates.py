@@ -31,7 +31,7 @@ TRY_THIS = (
 )
 
 with Lesson("03_predicates", __doc__, extra=extra, try_this=TRY_THIS) as L:
-    world = W.random_world(L.args.seed)
+    world = W.world_with_stack(L.args.seed)  # the first scene from --seed on with a stack
     with sensing.Sensor(world) as s:
         obs = s.observe(noise=not L.args.no_noise, rng=np.random.default_rng(0))
     L.viewer.mark("the query of a pair (cloud)", (1.0, 0.9, 0.0))

@@ -36,7 +36,7 @@ TRY_THIS = ("--threshold 0.2", "A lower decision threshold: p_rho says yes more 
 
 with Lesson("05_relation_predictor", __doc__, extra=extra, try_this=TRY_THIS) as L:
     rel, _ = load_models()
-    world = W.random_world(5_000 + L.args.seed)
+    world = W.world_with_stack(5_000 + L.args.seed)  # a cluttered scene with a stack
     with sensing.Sensor(world) as s:
         obs = s.observe(noise=True, rng=np.random.default_rng(0))
     pairs = P.visible_pairs(obs.labels, world.n_objects)
@@ -88,5 +88,24 @@ with Lesson("05_relation_predictor", __doc__, extra=extra, try_this=TRY_THIS) as
             L.say(f"{who}: " + ("all nine right" if not wrong else "wrong on " + ", ".join(wrong)))
     for name_, pred in (("learned", learned), ("rules", rules)):
         L.say(f"{name_}: {int((pred[:, :9] != truth[:, :9]).sum())} wrong predicate values of {9 * len(pairs)}")
+
+    # %% the learned model against the rules, predicate by predicate
+    # In clutter the rules fail where clouds mislead them: a cloud that misses an object's far
+    # side, two touching objects whose clouds show a gap, a stacked object's hidden base.
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 2.8))
+    xs = np.arange(9)
+    for k, (name_, pred) in enumerate((("learned p_rho", learned), ("rule baseline", rules))):
+        ax.bar(xs + (k - 0.5) * 0.38, (pred[:, :9] != truth[:, :9]).sum(0), 0.38, label=name_, color=f"C{k}")
+    ax.set_xticks(xs, [p.replace("_", " ") for p in P.PREDICATES[:9]], rotation=30, fontsize=8)
+    ax.set_ylabel(f"wrong, of {len(pairs)} pairs"), ax.legend(fontsize=8), ax.grid(axis="y", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(L.path("errors.png"), dpi=100)
+    plt.close(fig)
+    L.image("wrong answers per predicate on this scene: the learned model against the rules", L.path("errors.png"))
     L.figure("learned: pairs with all nine right (%)", 100 * float((learned[:, :9] == truth[:, :9]).all(1).mean()))
     L.figure("rules: pairs with all nine right (%)", 100 * float((rules[:, :9] == truth[:, :9]).all(1).mean()))

@@ -50,7 +50,7 @@ def test_out_of_view_goal_returns_none_with_reason(models, scene):
     p = parts.preset("no_discriminator", rel, disc)
     p.sampler = FarAway()
     res = find_placement(Problem.of(scene), p, seed=0)  # draws only: a loaded machine plans the same
-    assert res.delta is None and res.reason == "no feasible sample"
+    assert res.delta is None and res.reason.startswith("no feasible sample: of ")
     assert res.iterations and not res.iterations[0].feasible.any()
 
 
@@ -83,7 +83,7 @@ def test_each_preset_runs(models, scene, name):
     res = find_placement(
         Problem.of(scene), parts.preset(name, *models), seed=0, settings=PlannerSettings(iters=2, max_draws=3)
     )
-    assert res.iterations and res.reason in ("ok", "no feasible sample")
+    assert res.iterations and (res.reason == "ok" or res.reason.startswith("no feasible sample"))
     if res.found:
         assert res.placed.shape == (128, 3)
 

@@ -5,7 +5,7 @@ import os
 import sys
 
 from .. import config as C
-from ..models.classifier import train_classifier
+from ..models.classifier import HELD_OUT_TASKS, train_classifier
 from ..models.train import TrainSettings, train, train_thresholds
 from ..options import positive_int, writable_dir
 from ..world import dataset
@@ -75,7 +75,8 @@ def main(a):
     names = ["relation", "discriminator", "edge", "thresholds", "classifier"] if a.model == "all" else [a.model]
     for name in names:
         if name == "classifier":  # on the encoder of <out>/relation.pt
-            train_classifier(a.data, a.out, os.path.join(a.out, "relation.pt"), a.test, a.seed, a.threads)
+            rel_path = os.path.join(a.out, "relation.pt")
+            train_classifier(a.data, a.out, rel_path, a.test, a.seed, a.threads, 3 if C.QUICK else HELD_OUT_TASKS)
             continue
         if name == "edge":  # f with edge negatives too, fine-tuned from the f just trained
             edge = dataclasses.replace(settings, edge_negatives=True, init=os.path.join(a.out, "discriminator.pt"))

@@ -126,10 +126,16 @@ def accuracy(predicted: list, truth: list, groups: list | None = None) -> dict:
 
 
 def train_classifier(
-    data: str, out: str, relation: str, test: str | None = None, seed: int = 0, threads: int = 2
+    data: str,
+    out: str,
+    relation: str,
+    test: str | None = None,
+    seed: int = 0,
+    threads: int = 2,
+    held_out_tasks: int = HELD_OUT_TASKS,
 ) -> str:
     """Train on the object clouds of `data` with the encoder of `relation`; write <out>/classifier.pt
-    with its accuracy on `test` and on the held-out objects."""
+    with its accuracy on `test` and on the held-out objects (sensed in `held_out_tasks` scenes)."""
     from tqdm import tqdm
 
     torch.manual_seed(seed)
@@ -163,7 +169,7 @@ def train_classifier(
     if test and os.path.isdir(test):
         tc, tcat = dataset_clouds(test)
         meta["metrics"]["test_scenes"] = accuracy(classify(rel, clf, tc)[0], tcat)
-    hc, hcat, hnames = held_out_clouds()
+    hc, hcat, hnames = held_out_clouds(held_out_tasks)
     predicted = classify(rel, clf, hc)[0]
     meta["metrics"]["held_out"] = accuracy(predicted, hcat)
     meta["metrics"]["held_out_by_object"] = accuracy(predicted, hcat, hnames)

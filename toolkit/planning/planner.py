@@ -87,7 +87,7 @@ class Iteration:
 @dataclass
 class PlanResult:
     delta: np.ndarray | None  # best feasible delta, or None
-    reason: str  # "ok", "no feasible sample", or the time limit's message
+    reason: str  # "ok", "no feasible sample: <which constraints failed how often>", or the time limit's message
     cost: float
     realism: float
     goal_prob: float
@@ -305,6 +305,26 @@ def _keep(rows, s, mu, std):
     return it, mu, std
 
 
+def why_none(history: list, parts: Preset, s: PlannerSettings) -> str:
+    """Why no sample was feasible: how often each constraint failed, over every sample drawn."""
+    if not history:
+        return "no feasible sample: none drawn"
+    f = np.concatenate([it.realism for it in history])
+    gp = np.concatenate([it.goal_prob for it in history])
+    goal_bad = gp <= s.eps_rho
+    real_bad = np.zeros_like(goal_bad) if getattr(parts.realism, "disabled", False) else f <= s.eps_f
+    other = ~goal_bad & ~real_bad
+
+    def pct(x):
+        return f"{100 * x.mean():.0f}%"
+
+    return (
+        f"no feasible sample: of {len(f)} drawn, the goal (p_rho > eps_rho on every term) failed in {pct(goal_bad)},"
+        f" realism (f > eps_f) in {pct(real_bad)}, and {pct(other)} passed both but lay out of the camera's view,"
+        " out of reach or not held up"
+    )
+
+
 def find_placement(
     problem: Problem, parts: Preset, seed: int = 0, settings: PlannerSettings | None = None
 ) -> PlanResult:
@@ -333,7 +353,7 @@ def find_placement(
         footprint=ctx.footprint,
     )
     if not found:
-        reason = f"time limit of {s.time_limit} s reached (a safety stop)" if stopped else "no feasible sample"
+        reason = f"time limit of {s.time_limit} s reached (a safety stop)" if stopped else why_none(history, parts, s)
         return PlanResult(None, reason, float("inf"), 0.0, 0.0, None, **common)
     top = sorted((c, k, i) for k, it in enumerate(history) for i, c in enumerate(it.cost) if it.feasible[i])[
         : s.n_elite

@@ -279,3 +279,25 @@ def random_world(seed: int, max_tries: int = 20, **kw) -> World:
         if settle(world) and _valid(world) and _stays_put(world):
             return world
     raise RuntimeError(f"scene seed {seed}: no stable scene in {max_tries} draws")
+
+
+def stacks(world: World) -> list:
+    """(upper, lower) pairs of objects where one rests on the other: its base within 1 cm of the
+    other's top, their footprints overlapping."""
+    boxes = [(v.min(0), v.max(0)) for v in (world.object_vertices(k) for k in range(1, world.n_objects + 1))]
+    out = []
+    for i, (lo_i, hi_i) in enumerate(boxes, start=1):
+        for j, (lo_j, hi_j) in enumerate(boxes, start=1):
+            overlap = (lo_i[:2] < hi_j[:2]).all() and (lo_j[:2] < hi_i[:2]).all()
+            if i != j and overlap and abs(lo_i[2] - hi_j[2]) < 0.01:
+                out.append((i, j))
+    return out
+
+
+def world_with_stack(seed: int, tries: int = 50, **kw) -> World:
+    """The first random world from `seed` on (seed, seed + 1, ...) that holds a stack."""
+    for s in range(seed, seed + tries):
+        world = random_world(s, **kw)
+        if stacks(world):
+            return world
+    raise RuntimeError(f"no scene with a stack among seeds {seed} .. {seed + tries - 1}")
