@@ -9,9 +9,9 @@ import argparse
 import signal
 import sys
 
-from . import bench, data, demo, evaluate, lessons, plan, train
+from . import bench, classroom, data, demo, evaluate, lessons, plan, train
 
-COMMANDS = (data, train, evaluate, plan, demo, lessons, bench)
+COMMANDS = (data, train, evaluate, plan, demo, lessons, classroom, bench)
 
 
 def _terminate(signum, frame):

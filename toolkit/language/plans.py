@@ -27,13 +27,13 @@ def steps_of(command: Command) -> list:
     return [(s.query, s.terms) for s in command.steps]
 
 
-def plan_steps(points, labels, camera, command: Command, preset: Preset, seed: int = 0) -> list:
+def plan_steps(points, labels, camera, command: Command, preset: Preset, seed: int = 0, on_iteration=None) -> list:
     """[(problem, result)] per step, each planned on the scene the steps before it leave (imagined);
-    stops after a step that finds no placement."""
+    stops after a step that finds no placement.  on_iteration: the first step's (find_placement)."""
     out = []
     for k, step in enumerate(command.steps):
         problem = problem_for(points, labels, camera, step)
-        result = find_placement(problem, preset, seed=seed * 10 + k)
+        result = find_placement(problem, preset, seed=seed * 10 + k, on_iteration=on_iteration if k == 0 else None)
         out.append((problem, result))
         if not result.found:
             break

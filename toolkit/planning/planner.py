@@ -326,10 +326,11 @@ def why_none(history: list, parts: Preset, s: PlannerSettings) -> str:
 
 
 def find_placement(
-    problem: Problem, parts: Preset, seed: int = 0, settings: PlannerSettings | None = None
+    problem: Problem, parts: Preset, seed: int = 0, settings: PlannerSettings | None = None, on_iteration=None
 ) -> PlanResult:
     """FINDPLACEMENT of Algorithm 1. Returns, of the N_elite lowest-cost feasible deltas seen, the one
     with the lowest re-scored mean cost, or None with the reason. settings: the preset's unless given.
+    on_iteration(k, iteration), if given, sees each iteration as it ends (a viewer drawing as it goes).
     The same problem, parts, settings and seed give the same plan on any machine and any load."""
     s = settings or parts.settings
     check_problem(problem)
@@ -341,6 +342,8 @@ def find_placement(
         if it is None:
             break
         history.append(it)
+        if on_iteration is not None:
+            on_iteration(k, it)
         if stopped:
             break
     found = any(len(it.elites) for it in history)

@@ -43,11 +43,27 @@ def show_plan(viewer, problem, result, name: str = "plan", world=None) -> None:
     elites as the query's cloud placed there, then the final placement (a wireframe of the query's
     mesh when `world` is given). The view frames the anchor and the samples."""
     lab = problem.labels
+    show_iterations(viewer, problem, result.iterations, name)
+    if not result.found:
+        viewer.step(f"no placement: {result.reason}")
+        return
+    viewer.step(f"final placement: f {result.realism:.2f}, goal probability {result.goal_prob:.2f}",
+                framing(np.r_[problem.points[lab == problem.anchor], result.placed]))  # fmt: skip
+    viewer.points(f"{name}/final", result.placed, np.tile(FINAL_RGB, (len(result.placed), 1)), FINAL_SIZE)
+    if world is not None:
+        placed_mesh(viewer, f"{name}/final_mesh", world, problem.query, result.delta, result.query_centroid,
+                    result.o_j)  # fmt: skip
+
+
+def show_iterations(viewer, problem, iterations: list, name: str = "plan") -> None:
+    """A step per CEM iteration: the samples' centroids coloured by cost (grey: rejected) and the
+    elites as the query's cloud placed there."""
+    lab = problem.labels
     q = torch.as_tensor(problem.points[lab == problem.query], dtype=torch.float32)
     q = q[torch.randperm(len(q), generator=torch.Generator().manual_seed(0))[:48]]
     o_j = problem.points[lab == problem.anchor].mean(0)
     plan_legend(viewer)
-    for s, it in enumerate(result.iterations):
+    for s, it in enumerate(iterations):
         centres = o_j + it.samples[:, :3]
         camera = framing(np.r_[problem.points[lab == problem.anchor], centres]) if s == 0 else None
         viewer.step(f"iteration {s}: {len(it.samples)} samples, {int(it.feasible.sum())} feasible, "
@@ -62,15 +78,6 @@ def show_plan(viewer, problem, result, name: str = "plan", world=None) -> None:
         if len(it.elites):
             e = place(q, o_j, it.samples[it.elites]).numpy().reshape(-1, 3)
             viewer.points(f"{name}/iter{s}/elites", e, np.tile(ELITE_RGB, (len(e), 1)), ELITE_SIZE)
-    if not result.found:
-        viewer.step(f"no placement: {result.reason}")
-        return
-    viewer.step(f"final placement: f {result.realism:.2f}, goal probability {result.goal_prob:.2f}",
-                framing(np.r_[problem.points[lab == problem.anchor], result.placed]))  # fmt: skip
-    viewer.points(f"{name}/final", result.placed, np.tile(FINAL_RGB, (len(result.placed), 1)), FINAL_SIZE)
-    if world is not None:
-        placed_mesh(viewer, f"{name}/final_mesh", world, problem.query, result.delta, result.query_centroid,
-                    result.o_j)  # fmt: skip
 
 
 def placed_mesh(viewer, name: str, world, query: int, delta, o_i, o_j, rgb=FINAL_RGB) -> None:

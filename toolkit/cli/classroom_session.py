@@ -1,0 +1,225 @@
+"""The classroom's one scene, one planner and one robot: what the buttons of `classroom` do.
+
+    s = Session(checkpoints)          # the models, loaded once (a warm server)
+    s.new_scene(seed, setting)        # a kitchen, sensed; its objects named by what the camera saw
+    s.start_plan(command, preset, discriminator)   # parse now; plan in a worker thread
+    s.start_execute()                 # the Panda carries the planned steps out, in a worker thread
+
+Each result is a page like the lessons' (viewer.page: legend, steps, Previous/Next, Play),
+kept in memory by number; `status()` says which page is newest, what runs, the parse, the
+messages and the outcome.  One action runs at a time: another asked for meanwhile is refused.
+"""
+
+import threading
+import time
+
+import numpy as np
+import torch
+
+from ..language import CommandError, name_segments, parse, plan_steps, steps_of, world_colours
+from ..models import load_models
+from ..models.classifier import load_classifier
+from ..planning import preset
+from ..planning.parts import EXTRA_PRESETS, PRESETS
+from ..robot import IK
+from ..robot.arrangement import run_sequence
+from ..viewer import Viewer, show_execution, show_plan
+from ..viewer.drawing import above_floor, show_iterations
+from ..world.sensing import Sensor
+from ..world.tasks import make_task
+
+SETTINGS = {"counter": {"drawer_open": False}, "drawer": {"drawer_open": True}, "large box": {"big_box": True}}
+DISCRIMINATORS = ("discriminator.pt", "discriminator_edge.pt")
+HIGHLIGHT_SIZE = 0.012  # our choice: the pointed-at object's points, drawn this large
+
+
+class Busy(RuntimeError):
+    """Another action is running."""
+
+
+class Session:
+    def __init__(self, checkpoints: str | None = None, seed: int = 0):
+        torch.set_num_threads(2)
+        self.checkpoints = checkpoints
+        self.rel, disc = load_models(checkpoints)
+        self.discs = {"discriminator.pt": disc}
+        _, self.clf = load_classifier(checkpoints)
+        self.ik = IK()
+        self.lock = threading.Lock()
+        self.running = None  # what runs now ("planning", "executing"), or None
+        self.pages, self.page_id = {}, 0
+        self.state = {"message": "", "parse": [], "outcome": None, "timing": {}}
+        self.task = self.obs = self.seen = self.command = None
+        self.seed, self.setting = seed, "counter"
+        self.new_scene(seed, "counter")
+
+    # ------------------------------------------------------------ the buttons
+    def new_scene(self, seed: int, setting: str = "counter") -> dict:
+        if setting not in SETTINGS:
+            raise ValueError(f"unknown kitchen setting {setting!r}; choose from {', '.join(SETTINGS)}")
+        with self._claim("making a scene"):
+            self.seed, self.setting = int(seed), setting
+            self.task = make_task(self.seed, reachable=True, **SETTINGS[setting])
+            self.obs, self.command, self.plans = self.task.obs, None, None
+            self._name()
+            self.state.update(message=f"scene {self.seed} ({setting}): " + self._listing(), parse=[], outcome=None)
+            self._page("scene", lambda v: None)
+        return self.status()
+
+    def start_plan(self, text: str, preset_name: str = "full_lf100", discriminator: str = DISCRIMINATORS[0]) -> dict:
+        """Parse at once (a bad command is a message, nothing runs); plan in a worker thread."""
+        if preset_name not in PRESETS + EXTRA_PRESETS:
+            raise ValueError(f"unknown preset {preset_name!r}; choose from {', '.join(PRESETS + EXTRA_PRESETS)}")
+        if discriminator not in DISCRIMINATORS:
+            raise ValueError(f"unknown discriminator {discriminator!r}; choose from {', '.join(DISCRIMINATORS)}")
+        self._refuse_if_busy()
+        try:
+            command = parse(text, self.seen)
+        except CommandError as e:
+            self.state.update(message=str(e), parse=[], outcome=None)
+            return self.status()
+        names = self.names
+        self.state.update(parse=[s.describe(names) for s in command.steps], outcome=None, timing={})
+        parts = preset(preset_name, self.rel, self._disc(discriminator))
+        self._work("planning", lambda: self._plan(command, parts, preset_name))
+        return self.status()
+
+    def start_execute(self) -> dict:
+        if self.command is None:
+            raise ValueError("plan a command first: Execute carries out the last plan")
+        self._refuse_if_busy()
+        self._work("executing", self._execute)
+        return self.status()
+
+    def status(self) -> dict:
+        return {
+            "running": self.running,
+            "page": self.page_id,
+            "seed": self.seed,
+            "setting": self.setting,
+            "objects": [{"segment": p.segment, "name": p.name} for p in self.seen or []],
+            **self.state,
+        }
+
+    # ------------------------------------------------------------ the work
+    @property
+    def names(self) -> dict:
+        return {p.segment: p.name for p in self.seen}
+
+    def _listing(self):
+        return "the robot sees " + ", ".join(p.name for p in self.seen)
+
+    def _name(self):
+        colours = world_colours(self.task.world)
+        self.seen = name_segments(self.obs.points, self.obs.labels, colours, self.rel, self.clf)
+
+    def _disc(self, name):
+        if name not in self.discs:
+            self.discs[name] = load_models(self.checkpoints, name)[1]
+        return self.discs[name]
+
+    def _plan(self, command, parts, preset_name):
+        t0 = time.perf_counter()
+        names, first = self.names, command.steps[0]
+
+        def early(k, it):  # the first iteration drawn as soon as it ends
+            if k == 0 and "first_iteration_s" not in self.state["timing"]:
+                from ..language import problem_for
+
+                problem = problem_for(self.obs.points, self.obs.labels, self.obs.camera, first)
+                self._page("plan", lambda v: show_iterations(v, problem, [it], "plan/step1"))
+                self.state["timing"]["first_iteration_s"] = round(time.perf_counter() - t0, 3)
+
+        plans = plan_steps(self.obs.points, self.obs.labels, self.obs.camera, command, parts, self.seed, early)
+
+        def draw(v):
+            for k, (problem, result) in enumerate(plans, start=1):
+                v.step(f"step {k} of {len(command.steps)}: {command.steps[k - 1].describe(names)}")
+                show_plan(v, problem, result, name=f"plan/step{k}", world=self.task.world)
+
+        self._page("plan", draw)
+        self.state["timing"]["final_s"] = round(time.perf_counter() - t0, 3)
+        found = len(plans) == len(command.steps) and all(r.found for _, r in plans)
+        self.command, self.plans, self.parts = (command if found else None), plans, parts
+        why = "" if found else f"; no pose found for step {len(plans)}: {plans[-1][1].reason}"
+        self.state["message"] = f"planned with {preset_name}: {'every step found' if found else 'not found'}{why}"
+
+    def _execute(self):
+        names, command = self.names, self.command
+        out = run_sequence(self.task.world, steps_of(command), self.parts, self.ik, self.seed, self.obs)
+
+        def draw(v):
+            for k, s in enumerate(out.steps, start=1):
+                v.step(f"step {k}: {command.steps[k - 1].describe(names)}")
+                if s.execution is not None:
+                    show_execution(v, self.task.world, s.execution)
+
+        self._page("execute", draw)
+        self.state["outcome"] = {
+            "steps": [
+                {"placed": s.placed, "planned": s.planned, "grasped": s.grasped, "reason": s.reason,
+                 "goal_holds": bool(s.execution.goal_holds) if s.execution else False,
+                 "moved_cm": None if s.execution is None or np.isnan(s.execution.moved)
+                 else round(100 * float(s.execution.moved), 1)}
+                for s in out.steps
+            ],
+            "every_goal_holds_at_end": out.success,
+        }  # fmt: skip
+        with Sensor(self.task.world) as sensor:  # the scene as the arm left it: the next command plans on it
+            self.obs = sensor.observe(noise=True, rng=np.random.default_rng([self.seed, 9, self.page_id]))
+        self._name()
+        self.command = None
+        self.state["message"] = ("done: every goal holds" if out.success else "done: not every goal holds") + (
+            "; " + self._listing()
+        )
+
+    # ------------------------------------------------------------ pages and threads
+    def _page(self, what, draw):
+        """A new page: the world, the cloud, a hidden highlight layer per named object, then `draw`."""
+        v = Viewer(live=False, title=f"classroom: {what}")
+        v.look_at()
+        v.world(self.task.world, names=self.names)
+        keep = above_floor(self.obs.points)
+        v.cloud("cloud/scene", self.obs.points[keep], self.obs.labels[keep], 0.005, keep=True)
+        for p in self.seen:
+            pts = self.obs.points[self.obs.labels == p.segment]
+            v.points(f"highlight/{p.segment}", pts, np.tile((1.0, 1.0, 0.2), (len(pts), 1)), HIGHLIGHT_SIZE, keep=True)
+        draw(v)
+        if not v.steps:
+            v.step(f"scene {self.seed}: {self._listing()}")
+        self.pages[self.page_id + 1] = v.html(doc=f"Classroom: {what}\n\n{self.state['message']}")
+        self.pages.pop(self.page_id - 4, None)  # keep the last few
+        self.page_id += 1
+
+    def _refuse_if_busy(self):
+        if self.running:
+            raise Busy(f"busy: {self.running} is running; wait until it ends")
+
+    def _claim(self, what):
+        session = self
+
+        class Claim:
+            def __enter__(self):
+                with session.lock:
+                    session._refuse_if_busy()
+                    session.running = what
+
+            def __exit__(self, *exc):
+                session.running = None
+
+        return Claim()
+
+    def _work(self, what, fn):
+        with self.lock:
+            self._refuse_if_busy()
+            self.running = what
+
+        def run():
+            try:
+                fn()
+            except Exception as e:  # the page shows what went wrong; the server goes on
+                self.state["message"] = f"{what} failed: {type(e).__name__}: {e}"
+            finally:
+                self.running = None
+
+        threading.Thread(target=run, daemon=True).start()

@@ -1,0 +1,127 @@
+"""The classroom's page: the 3D view (a lesson-style page in a frame) and beside it the controls.
+
+The frame shows the newest page the session made (scene, plan, execution); the panel holds the
+scene's seed and setting, the objects by the names the robot gave them (pointing at one lights
+it up in the view), the parts to plan with, the command box, the parse, every message and the
+outcome.  The panel asks the server for its status a few times a second.
+"""
+
+import html
+import json
+
+POLL_MS = 300  # our choice: how often the panel asks the server what changed
+
+STYLE = """
+body { margin: 0; display: flex; height: 100vh; font: 14px/1.4 system-ui, sans-serif; color: #222; }
+#view { flex: 1; border: 0; height: 100vh; }
+#panel { width: 360px; padding: 10px 14px; overflow-y: auto; background: #f7f5f0; border-left: 1px solid #ccc; }
+h1 { font-size: 17px; margin: 4px 0 8px; } h2 { font-size: 14px; margin: 14px 0 4px; }
+input[type=text] { width: 100%; box-sizing: border-box; padding: 5px; font-size: 14px; }
+button { margin: 3px 4px 3px 0; padding: 4px 10px; } select, input[type=number] { margin: 2px 0; }
+#objects li { cursor: pointer; padding: 1px 4px; } #objects li:hover { background: #ffe97a; }
+#message { white-space: pre-wrap; padding: 6px; background: #fff; border: 1px solid #ddd; min-height: 2em; }
+#parse { white-space: pre-wrap; font-family: monospace; font-size: 12px; }
+#busy { color: #b45309; font-weight: bold; min-height: 1.2em; }
+.hint { color: #666; font-size: 12px; }
+"""
+
+SCRIPT = """
+const view = document.getElementById("view"), $ = (id) => document.getElementById(id);
+let page = -1, highlighted = null;
+function tp() { try { return view.contentWindow.toolkitPage; } catch (e) { return null; } }
+function light(seg, on) {
+  const t = tp(); if (!t) return;
+  t.viewer.handle_command({type: "set_property", path: "/meshcat/highlight/" + seg, property: "visible", value: on});
+  t.viewer.set_dirty(); highlighted = on ? seg : null;
+}
+view.addEventListener("load", () => {
+  const t = tp(); if (!t) return;
+  for (const o of window.lastObjects || []) light(o.segment, false);
+  t.go(0);
+});
+async function call(url, body) {
+  const post = body !== undefined;
+  const r = await fetch(url, {method: post ? "POST" : "GET", headers: {"Content-Type": "application/json"},
+                              body: post ? JSON.stringify(body) : undefined});
+  const s = await r.json();
+  if (s.error) $("message").textContent = s.error;
+  return s;
+}
+function show(s) {
+  if (s.error) return;
+  $("busy").textContent = s.running ? s.running + " ..." : "";
+  $("seed").value = $("seed").value || s.seed; $("seedShown").textContent = s.seed + " (" + s.setting + ")";
+  $("message").textContent = s.message;
+  $("parse").textContent = s.parse.map((p, i) => "step " + (i + 1) + ": " + p).join("\\n");
+  const t = s.timing || {};
+  $("timing").textContent = t.final_s ? "first iteration drawn after " + t.first_iteration_s +
+    " s, final placement after " + t.final_s + " s" : "";
+  if (JSON.stringify(s.objects) !== JSON.stringify(window.lastObjects)) {
+    window.lastObjects = s.objects;
+    $("objects").innerHTML = "";
+    for (const o of s.objects) {
+      const li = document.createElement("li"); li.textContent = o.name; li.dataset.segment = o.segment;
+      li.onmouseenter = () => light(o.segment, true); li.onmouseleave = () => light(o.segment, false);
+      li.onclick = () => {
+        const c = $("command"); c.value = (c.value ? c.value + " " : "") + "the " + o.name; c.focus();
+      };
+      $("objects").appendChild(li);
+    }
+  }
+  if (s.outcome) {
+    $("outcome").textContent = s.outcome.steps.map((o, i) => "step " + (i + 1) + ": " +
+      (o.placed ? "placed" : "not placed") + ", goal holds after settling: " + o.goal_holds +
+      (o.moved_cm !== null ? ", " + o.moved_cm + " cm from the planned pose" : "") +
+      " (" + o.reason + ")").join("\\n") +
+      "\\nevery goal holds at the end: " + s.outcome.every_goal_holds_at_end;
+  } else $("outcome").textContent = "";
+  if (s.page !== page) { page = s.page; view.src = "/page/" + page; }
+  $("plan").disabled = $("execute").disabled = $("newScene").disabled = !!s.running;
+}
+async function poll() { try { show(await call("/api/status")); } catch (e) {} setTimeout(poll, POLL_MS); }
+$("newScene").onclick = async () =>
+  show(await call("/api/scene", {seed: parseInt($("seed").value || "0"), setting: $("setting").value}));
+$("nextSeed").onclick = () => { $("seed").value = parseInt($("seed").value || "0") + 1; $("newScene").click(); };
+$("plan").onclick = async () => show(await call("/api/plan", {command: $("command").value, preset: $("preset").value,
+                                                              discriminator: $("discriminator").value}));
+$("command").addEventListener("keydown", (e) => { if (e.key === "Enter") $("plan").click(); });
+$("execute").onclick = async () => show(await call("/api/execute", {}));
+$("prev").onclick = () => { const t = tp(); if (t) t.go(Math.max(0, t.current() - 1)); };
+$("next").onclick = () => { const t = tp(); if (t) t.go(Math.min(t.steps.length - 1, t.current() + 1)); };
+poll();
+"""
+
+
+def render(presets: tuple, discriminators: tuple, settings: tuple, example: str) -> str:
+    def options(items):
+        return "".join(f'<option value="{html.escape(i)}">{html.escape(i)}</option>' for i in items)
+
+    return f"""<!DOCTYPE html>
+<html><head><meta charset="utf-8"><title>Semantic placement: classroom</title><style>{STYLE}</style></head>
+<body>
+<iframe id="view" title="the 3D view"></iframe>
+<div id="panel">
+<h1>Semantic placement: classroom</h1>
+<h2>Scene</h2>
+<div>seed <input id="seed" type="number" style="width:6em">
+setting <select id="setting">{options(settings)}</select></div>
+<button id="newScene">New scene</button><button id="nextSeed">Next seed</button>
+<div class="hint">shown: scene <span id="seedShown"></span></div>
+<h2>What the robot sees</h2>
+<div class="hint">point at a name to light the object up; click to add it to the command</div>
+<ul id="objects"></ul>
+<h2>Command</h2>
+<input id="command" type="text" placeholder={json.dumps(example)}>
+<div>planner <select id="preset">{options(presets)}</select>
+f <select id="discriminator">{options(discriminators)}</select></div>
+<button id="plan">Plan</button><button id="execute">Execute</button>
+<span id="busy"></span>
+<h2>Parse</h2><div id="parse"></div>
+<h2>Messages</h2><div id="message"></div>
+<div class="hint" id="timing"></div>
+<h2>Steps</h2><button id="prev">Previous</button><button id="next">Next</button>
+<span class="hint">(or the page's own controls, and Play for the arm)</span>
+<h2>Outcome</h2><div id="outcome" style="white-space: pre-wrap"></div>
+</div>
+<script>{SCRIPT.replace("POLL_MS", str(POLL_MS))}</script>
+</body></html>"""
