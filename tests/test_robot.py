@@ -344,13 +344,13 @@ def test_an_edge_cutting_into_the_carried_object_is_a_hit(ik):
 
 
 def test_goal_slack_allows_for_the_anchors_unseen_back():
-    """Table 3's juice carton "behind" a cookie box (scene 270301): the camera does not see the box's
+    """Table 3's juice carton "behind" a cookie box (sparse-layout scene 270301): the camera does not see the box's
     back, so its cloud ends 1.1 cm short of it. A placement 4 mm behind the true back looks 1.5 cm clear
     on the clouds; goal_slack, taking the far side HIDDEN_FAR further, gives it less than the margin."""
     from toolkit.robot.placements import PLACE_MARGIN, goal_slack
     from toolkit.world.tasks import make_task as eval_scene
 
-    sc = eval_scene(270301, query_name="juice_carton", reachable=True)
+    sc = eval_scene(270301, query_name="juice_carton", reachable=True, layout="sparse")
     pts, lab = sc.obs.points, sc.obs.labels
     anchor, query = pts[lab == sc.anchor], pts[lab == sc.query]
     back = sc.world.object_vertices(sc.anchor)[:, 0].max()
@@ -402,7 +402,7 @@ def test_placements_short_of_the_margin_go_largest_slack_first():
 
 
 def test_a_placement_that_fails_the_goal_on_the_clouds_is_not_executed(ik):
-    """Table 3's large pitcher "in front of" a neighbour (scene 170702): p_rho passes the planner's
+    """Table 3's large pitcher "in front of" a neighbour (sparse-layout scene 170702): p_rho passes the planner's
     first placement, but there the pitcher's box, as seen, overlaps the anchor's in x, and the others
     are out of reach: by_margin leaves it out, and pick and place reports the trial unplanned, the
     pitcher where it stands."""
@@ -412,7 +412,7 @@ def test_a_placement_that_fails_the_goal_on_the_clouds_is_not_executed(ik):
     from toolkit.world.tasks import make_task as eval_scene
     from toolkit.world.transform import motion as placement_motion
 
-    sc = eval_scene(170702, query_name="large_pitcher", reachable=True)
+    sc = eval_scene(170702, query_name="large_pitcher", reachable=True, layout="sparse")
     prob = Problem.of(sc, reach=C.REACH, check_support=True)
     res = find_placement(prob, parts.preset("full_lf100", *load_models()), seed=170702)
     assert res.found and prob.goal == ("in_front_of",)
@@ -432,7 +432,7 @@ def test_a_placement_that_fails_the_goal_on_the_clouds_is_not_executed(ik):
 
 
 def test_a_side_grasped_can_behind_a_tall_pitcher_is_placed_turned(ik):
-    """Table 3's parmesan can "behind" a pitcher (scene 370500): every grasp of the can is from the
+    """Table 3's parmesan can "behind" a pitcher (sparse-layout scene 370500): every grasp of the can is from the
     side, and at each placement as planned that keeps its margins the hand would come down on the
     pitcher. Turned 90 degrees, the hand comes in from the side; the goal still holds with its margin
     on the clouds, and the can is placed."""
@@ -440,7 +440,7 @@ def test_a_side_grasped_can_behind_a_tall_pitcher_is_placed_turned(ik):
     from toolkit.planning import Problem, find_placement, parts
     from toolkit.world.tasks import make_task as eval_scene
 
-    sc = eval_scene(370500, query_name="parmesan_can", reachable=True)
+    sc = eval_scene(370500, query_name="parmesan_can", reachable=True, layout="sparse")
     prob = Problem.of(sc, reach=C.REACH, check_support=True)
     res = find_placement(prob, parts.preset("full_lf100", *load_models()), seed=370500)
     ex = pick_and_place(sc.world, prob, res, ik)
@@ -449,7 +449,7 @@ def test_a_side_grasped_can_behind_a_tall_pitcher_is_placed_turned(ik):
 
 
 def test_the_juice_carton_beside_the_large_box_is_placed_clear_of_its_wall(ik):
-    """Table 3's juice carton "behind" a mustard bottle, with the large box (scene 170352): the planner's
+    """Table 3's juice carton "behind" a mustard bottle, with the large box (sparse-layout scene 170352): the planner's
     fifth placement stands 6 mm from the box's side, where the carton would shift in the hand onto the
     box's top edge and fall. Kept clear of the kitchen's walls, it is placed, and stays."""
     from toolkit.models import load_models
@@ -457,7 +457,7 @@ def test_the_juice_carton_beside_the_large_box_is_placed_clear_of_its_wall(ik):
     from toolkit.robot import run
     from toolkit.world.tasks import make_task as eval_scene
 
-    sc = eval_scene(170352, big_box=True, query_name="juice_carton", reachable=True)
+    sc = eval_scene(170352, big_box=True, query_name="juice_carton", reachable=True, layout="sparse")
     from toolkit.robot.placements import PLACE_MARGIN
 
     o = run(sc, preset("full_lf100", *load_models()), ik, seed=170352)
