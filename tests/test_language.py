@@ -83,15 +83,16 @@ def test_colour_words():
 
 
 def test_a_rendered_scene_gets_the_colours_its_objects_have_and_unique_names():
-    """The held-out objects' colours are known (world.objects): the names read from the rendered image match."""
+    """The held-out objects' colours and categories are known (world.objects, models.classifier): the
+    names read from the rendered image and the clouds match them."""
     truth = {
         "red_mug": "red", "juice_carton": "green", "macaroni_box": "blue", "mustard_bottle": "yellow",
         "sauce_bottle": "red", "cookie_box": "yellow", "parmesan_can": "yellow", "large_pitcher": "blue",
     }  # fmt: skip
-    from toolkit.models.classifier import load_classifier
+    from toolkit.models.classifier import HELD_OUT_CATEGORY, load_classifier
 
     rel, clf = load_classifier()
-    checked = 0
+    checked = right = 0
     for seed in range(3):
         task = make_task(seed)
         colours = world_colours(task.world)
@@ -100,7 +101,8 @@ def test_a_rendered_scene_gets_the_colours_its_objects_have_and_unique_names():
         for p in seen:
             assert p.colour == truth[task.names[p.segment - 1]], (p, task.names[p.segment - 1])
             checked += 1
-    assert checked >= 9
+            right += p.category == HELD_OUT_CATEGORY[task.names[p.segment - 1]]
+    assert checked >= 9 and right >= 0.75 * checked  # the shipped classifier's categories, graded by the truth
 
 
 def test_names_come_from_the_cloud_and_the_image_not_the_simulator():
@@ -115,3 +117,32 @@ def test_names_come_from_the_cloud_and_the_image_not_the_simulator():
     seen = name_segments(points, labels, {1: (0.7, 0.1, 0.1), 2: (0.7, 0.1, 0.1)}, rel, clf)
     assert seen[0].category == seen[1].category
     assert [p.name.split()[0] for p in seen] == ["left", "right"]
+
+
+def test_plan_command_on_a_live_and_a_saved_scene(tmp_path, capsys):
+    """`plan --command` names the objects of task 3, parses and plans; `plan --save` keeps the colours
+    naming needs, so the saved scene takes a command too; a scene saved without them is refused clearly."""
+    import json
+
+    from toolkit.cli import main
+    from toolkit.models.classifier import load_classifier
+    from toolkit.world import scene_file
+
+    path = tmp_path / "s.npz"
+    assert main(["plan", "--seed", "3", "--save", str(path), "--json", "--out", str(tmp_path)]) == 0
+    capsys.readouterr()
+    saved = scene_file.load(str(path))
+    assert saved.colours and set(saved.colours) >= {int(k) for k in np.unique(saved.labels) if k > 0}
+    rel, clf = load_classifier()
+    seen = name_segments(saved.points, saved.labels, saved.colours, rel, clf)
+    cmd = f"put the {seen[0].name} near the {seen[1].name}"
+    assert main(["plan", "--scene", str(path), "--command", cmd, "--json", "--out", str(tmp_path)]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["parse"] == [f"({seen[0].name}, [(near, {seen[1].name})])"]
+    assert out["steps"][0]["query"] == seen[0].segment and out["steps"][0]["terms"] == [[["near"], seen[1].segment]]
+    bare = tmp_path / "bare.npz"
+    scene_file.save(str(bare), saved.points, saved.labels, saved.camera, saved.query, saved.anchor, saved.goal)
+    assert main(["plan", "--scene", str(bare), "--command", cmd, "--out", str(tmp_path)]) == 2
+    assert "keeps no colours" in capsys.readouterr().err
+    assert main(["plan", "--seed", "3", "--command", cmd, "--goal", "near", "--out", str(tmp_path)]) == 2
+    assert "not both" in capsys.readouterr().err

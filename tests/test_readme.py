@@ -40,7 +40,7 @@ def test_readme_has_the_commands():
 
 @pytest.mark.parametrize("cmd", COMMANDS)
 def test_readme_command_runs(cmd, scratch):
-    args = shlex.split(re.sub(r"--scenes \d+", "--scenes 3", cmd))
+    args = shlex.split(re.sub(r"--tasks \d+", "--tasks 1", re.sub(r"--scenes \d+", "--scenes 3", cmd)))
     env = dict(os.environ, TOOLKIT_QUICK="1")
     r = subprocess.run([sys.executable] + args[1:], cwd=scratch, env=env, capture_output=True, text=True, timeout=600)
     assert r.returncode == 0, r.stdout[-1500:] + r.stderr[-1500:]
