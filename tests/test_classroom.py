@@ -139,6 +139,7 @@ def test_a_bad_command_shows_its_message_on_the_page(server, browser):
     page.goto(url)
     page.wait_for_selector("#objects li", timeout=60_000)
     page.fill("#command", "put the cookie box near the mug")
+    page.wait_for_function("() => document.getElementById('understood').textContent.includes('cookie')")  # as typed
     page.click("#plan")
     page.wait_for_function("() => document.getElementById('message').textContent.includes('cookie')")
     text = page.inner_text("#message")

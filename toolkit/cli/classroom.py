@@ -8,6 +8,7 @@ on --port or the next free port after it.  The page (viewer/classroom_page.py) c
     GET  /                the page          GET  /api/status      what runs, the parse, messages
     POST /api/scene       {seed, setting}   POST /api/plan        {command, preset, discriminator}
     POST /api/execute     {}                GET  /page/N          the N-th view (a lesson-style page)
+    POST /api/parse       {command}: the parse as typed, or what is wrong with it
 
 The work happens in classroom_session.Session: one scene, one planner and one robot, one action
 at a time (a second is refused with a message).  The server starts no child processes; it
@@ -76,6 +77,11 @@ def make_app(session: Session):
             self.reply(lambda: session.start_plan(str(b.get("command", "")), b.get("preset", "full_lf100"),
                                                   b.get("discriminator", DISCRIMINATORS[0])))  # fmt: skip
 
+    class Parse(Base):
+        def post(self):
+            b = self.body()
+            self.reply(lambda: session.parse_only(str(b.get("command", ""))))
+
     class Execute(Base):
         def post(self):
             self.reply(session.start_execute)
@@ -88,7 +94,7 @@ def make_app(session: Session):
 
     return tornado.web.Application(
         [(r"/", Index), (r"/api/status", Status), (r"/api/scene", Scene), (r"/api/plan", Plan),
-         (r"/api/execute", Execute), (r"/page/(\d+)", Page)]
+         (r"/api/execute", Execute), (r"/api/parse", Parse), (r"/page/(\d+)", Page)]
     )  # fmt: skip
 
 

@@ -84,6 +84,14 @@ class Session:
         self._work("planning", lambda: self._plan(command, parts, preset_name))
         return self.status()
 
+    def parse_only(self, text: str) -> dict:
+        """The parse of a command as typed, or the message that says what is wrong (nothing runs)."""
+        try:
+            command = parse(text, self.seen)
+        except CommandError as e:
+            return {"parse": [], "problem": str(e)}
+        return {"parse": [s.describe(self.names) for s in command.steps], "problem": None}
+
     def start_execute(self) -> dict:
         if self.command is None:
             raise ValueError("plan a command first: Execute carries out the last plan")

@@ -21,6 +21,7 @@ button { margin: 3px 4px 3px 0; padding: 4px 10px; } select, input[type=number] 
 #objects li { cursor: pointer; padding: 1px 4px; } #objects li:hover { background: #ffe97a; }
 #message { white-space: pre-wrap; padding: 6px; background: #fff; border: 1px solid #ddd; min-height: 2em; }
 #parse { white-space: pre-wrap; font-family: monospace; font-size: 12px; }
+#understood { white-space: pre-wrap; }
 #busy { color: #b45309; font-weight: bold; min-height: 1.2em; }
 .hint { color: #666; font-size: 12px; }
 """
@@ -85,6 +86,14 @@ $("nextSeed").onclick = () => { $("seed").value = parseInt($("seed").value || "0
 $("plan").onclick = async () => show(await call("/api/plan", {command: $("command").value, preset: $("preset").value,
                                                               discriminator: $("discriminator").value}));
 $("command").addEventListener("keydown", (e) => { if (e.key === "Enter") $("plan").click(); });
+let typing = null;  // the parse as it is understood, while the command is typed
+$("command").addEventListener("input", () => {
+  clearTimeout(typing);
+  typing = setTimeout(async () => {
+    const r = await call("/api/parse", {command: $("command").value});
+    $("understood").textContent = r.problem || r.parse.map((p, i) => "step " + (i + 1) + ": " + p).join("\\n");
+  }, 250);
+});
 $("execute").onclick = async () => show(await call("/api/execute", {}));
 $("prev").onclick = () => { const t = tp(); if (t) t.go(Math.max(0, t.current() - 1)); };
 $("next").onclick = () => { const t = tp(); if (t) t.go(Math.min(t.steps.length - 1, t.current() + 1)); };
@@ -114,6 +123,7 @@ setting <select id="setting">{options(settings)}</select></div>
 <input id="command" type="text" placeholder={json.dumps(example)}>
 <div>planner <select id="preset">{options(presets)}</select>
 f <select id="discriminator">{options(discriminators)}</select></div>
+<div class="hint" id="understood"></div>
 <button id="plan">Plan</button><button id="execute">Execute</button>
 <span id="busy"></span>
 <h2>Parse</h2><div id="parse"></div>
