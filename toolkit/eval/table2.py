@@ -66,6 +66,11 @@ def format_table2(out: dict) -> str:
         f"all predicates correct: learned {100 * ac['learned']:.1f}% [69.4], "
         f"baseline {100 * ac['baseline']:.1f}% [58.5] (learned incl. aligned {100 * ac['learned_with_aligned']:.1f}%)"
     )
+    for who in ("learned", "baseline"):
+        conf = out["confusion"][who]
+        lines.append(f"{who} errors: " + ", ".join(
+            f"{p} {c['false_positives']} false + {c['misses']} missed" for p, c in conf.items()
+            if out["f1"][who][p] is not None))  # fmt: skip
     if "thresholds" in out:
         lines.append(
             "learned_tuned: p_rho at the thresholds tuned on validation scenes ("

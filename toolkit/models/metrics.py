@@ -67,9 +67,13 @@ def relation_scores(model, scenes, n_examples=3000, seed=0, tuned=None):
     if tuned is not None:
         preds["learned_tuned"] = prob > tuned
     out = {"examples": int(len(truth)), "f1": {who: {} for who in preds}, "true": {}, "false": {}}
+    out["confusion"] = {who: {} for who in preds}  # per predicate: false positives and misses
     for k, p in enumerate(C.PREDICATES):
         for who, pr in preds.items():
             out["f1"][who][p] = f1(pr[:, k], truth[:, k]) if (who != "baseline" or p != "aligned") else None
+            fp, fn = int((pr[:, k] & ~truth[:, k]).sum()), int((~pr[:, k] & truth[:, k]).sum())
+            out["confusion"][who][p] = {"true_positives": int((pr[:, k] & truth[:, k]).sum()), "false_positives": fp,
+                                        "misses": fn}  # fmt: skip
         out["true"][p] = float(truth[:, k].mean())
         out["false"][p] = 1 - out["true"][p]
     nine = slice(0, 9)  # the baseline has no rule for "aligned": all-correct counts the paper's nine
