@@ -17,7 +17,7 @@ from ..planning import parts
 from ..robot.arrangement import run_sequence
 from ..robot.ik import IK
 from ..world.goal_tasks import make_sequence_task
-from .setup import EvalSetup
+from .setup import EvalSetup, failure_kind
 
 LENGTHS = (2, 3)
 
@@ -76,7 +76,7 @@ def sequence(setup: EvalSetup, tasks: int = 50, lengths: tuple = LENGTHS) -> dic
                 )
             rows[n].append(log[key])
     out = {"tasks_per_length": tasks, "by_length": {str(n): _rates(rows[n]) for n in lengths}}
-    reasons = [s["reason"] for n in lengths for r in rows[n] for s in r["steps"] if not s["placed"]]
+    reasons = [failure_kind(s["reason"]) for n in lengths for r in rows[n] for s in r["steps"] if not s["placed"]]
     out["failures"] = {k: reasons.count(k) for k in sorted(set(reasons))}
     with open(setup.path("sequence.json"), "w") as fh:
         json.dump({**out, "rows": {str(n): rows[n] for n in lengths}}, fh, indent=1)

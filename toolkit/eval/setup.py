@@ -30,3 +30,9 @@ class EvalSetup:
     def path(self, name: str) -> str:
         os.makedirs(self.out, exist_ok=True)
         return os.path.join(self.out, name)
+
+
+def failure_kind(reason: str) -> str:
+    """A failure's reason without its particulars (the planner's percentages, the motion's counts),
+    so that the same failure counts once in a summary."""
+    return reason.split(": of ")[0].split(" (the carried")[0]

@@ -13,7 +13,7 @@ from ..planning import parts
 from ..robot import IK, run
 from ..world.objects import HELD_OUT
 from ..world.tasks import make_task
-from .setup import EvalSetup
+from .setup import EvalSetup, failure_kind
 
 PAPER_T3 = {
     "table": {"plan": 0.95, "grasp": 0.75, "placement": 1.00},
@@ -100,7 +100,7 @@ def _summarise(out, setting, rows, seeds, objects):
     reasons = {}
     for r in rows:
         if not r[3]:
-            reasons[r[4]] = reasons.get(r[4], 0) + 1
+            reasons[failure_kind(r[4])] = reasons.get(failure_kind(r[4]), 0) + 1
     out["failures"][setting] = reasons
 
 
