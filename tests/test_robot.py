@@ -402,10 +402,10 @@ def test_placements_short_of_the_margin_go_largest_slack_first():
 
 
 def test_a_placement_that_fails_the_goal_on_the_clouds_is_not_executed(ik):
-    """Table 3's large pitcher "in front of" a neighbour (sparse-layout scene 170702): p_rho passes the planner's
-    first placement, but there the pitcher's box, as seen, overlaps the anchor's in x, and the others
-    are out of reach: by_margin leaves it out, and pick and place reports the trial unplanned, the
-    pitcher where it stands."""
+    """The large pitcher "in front of" a neighbour (sparse-layout scene 170702), given a plan whose only
+    placement stands level with the anchor in x: p_rho may pass it, but there the pitcher's box, as seen,
+    overlaps the anchor's in x, so by_margin leaves it out and pick and place reports the trial
+    unplanned, the pitcher where it stands."""
     from toolkit.models import load_models
     from toolkit.planning import Problem, find_placement, parts
     from toolkit.robot.placements import PLACE_TRIES, by_margin, goal_slack
@@ -416,14 +416,19 @@ def test_a_placement_that_fails_the_goal_on_the_clouds_is_not_executed(ik):
     prob = Problem.of(sc, reach=C.REACH, check_support=True)
     res = find_placement(prob, parts.preset("full_lf100", *load_models()), seed=170702)
     assert res.found and prob.goal == ("in_front_of",)
+    level = res.delta.copy()
+    level[0] = 0.0  # the pitcher's centre level with the anchor's in x: "in front of" fails on the boxes
+    res.rescored = level[None]
+    for it in res.iterations:  # no other placement to fall back on
+        it.feasible[:] = False
     lab = prob.labels
     cloud, anchor = prob.points[lab == prob.query], prob.points[lab == prob.anchor]
     others = prob.points[(lab != prob.query) & (lab > 0)]
     ranked = res.ranked(PLACE_TRIES)
+    assert len(ranked) == 1
     M = placement_motion(ranked[0], cloud.mean(0), res.o_j)
     assert goal_slack(cloud @ M[:3, :3].T + M[:3, 3], anchor, prob.goal, far=0.0, side=0.0) < 0
-    kept = by_margin(ranked, cloud, others, res.o_j, prob.goal, anchor)
-    assert all(d is not ranked[0] for d in kept) and len(kept) < len(ranked)
+    assert by_margin(ranked, cloud, others, res.o_j, prob.goal, anchor) == []
     b = sc.world.body_ids[prob.query - 1]
     before = sc.world.data.xipos[b].copy()
     ex = pick_and_place(sc.world, prob, res, ik)
