@@ -113,11 +113,12 @@ def test_the_page_loads_draws_plans_and_executes(server, browser):
         before = page.eval_on_selector("#view", "f => f.src")
         page.fill("#command", f"put the {names[0]} {where} the {names[1]}")
         page.click("#plan")
-        page.wait_for_function("() => document.getElementById('message').textContent.startsWith('planned')",
-                               timeout=120_000)  # fmt: skip
+        done = ("() => document.getElementById('busy').textContent === ''"
+                " && document.getElementById('message').textContent.startsWith('planned')"
+                f" && document.getElementById('view').src !== {json.dumps(before)}")  # fmt: skip
+        page.wait_for_function(done, timeout=120_000)  # a new page, and the planner idle again
         pred = {"left of": "left_of", "right of": "right_of", "in front of": "in_front_of", "behind": "behind"}[where]
         assert f"({pred}, {names[1]})" in page.inner_text("#parse")
-        page.wait_for_function(f"() => document.getElementById('view').src !== {json.dumps(before)}")
         _frame_ready(page, 2)
         steps = page.evaluate("() => document.getElementById('view').contentWindow.toolkitPage.steps.length")
         assert steps >= 3  # the iterations and the final placement (or why none), to step through

@@ -10,13 +10,14 @@ kept in memory by number; `status()` says which page is newest, what runs, the p
 messages and the outcome.  One action runs at a time: another asked for meanwhile is refused.
 """
 
+import contextlib
 import threading
 import time
 
 import numpy as np
 import torch
 
-from ..language import CommandError, name_segments, parse, plan_steps, steps_of, world_colours
+from ..language import CommandError, name_segments, parse, plan_steps, problem_for, steps_of, world_colours
 from ..models import load_models
 from ..models.classifier import load_classifier
 from ..planning import preset
@@ -132,8 +133,6 @@ class Session:
 
         def early(k, it):  # the first iteration drawn as soon as it ends
             if k == 0 and "first_iteration_s" not in self.state["timing"]:
-                from ..language import problem_for
-
                 problem = problem_for(self.obs.points, self.obs.labels, self.obs.camera, first)
                 self._page("plan", lambda v: show_iterations(v, problem, [it], "plan/step1"))
                 self.state["timing"]["first_iteration_s"] = round(time.perf_counter() - t0, 3)
@@ -203,19 +202,16 @@ class Session:
         if self.running:
             raise Busy(f"busy: {self.running} is running; wait until it ends")
 
+    @contextlib.contextmanager
     def _claim(self, what):
-        session = self
-
-        class Claim:
-            def __enter__(self):
-                with session.lock:
-                    session._refuse_if_busy()
-                    session.running = what
-
-            def __exit__(self, *exc):
-                session.running = None
-
-        return Claim()
+        """Run `what` in this thread, refused if another action runs."""
+        with self.lock:
+            self._refuse_if_busy()
+            self.running = what
+        try:
+            yield
+        finally:
+            self.running = None
 
     def _work(self, what, fn):
         with self.lock:
