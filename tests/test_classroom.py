@@ -5,7 +5,6 @@ leaves no listener after SIGTERM."""
 
 import json
 import os
-import shutil
 import signal
 import socket
 import subprocess
@@ -15,8 +14,6 @@ import urllib.error
 import urllib.request
 
 import pytest
-
-CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 
 
 def _listening(port, host="127.0.0.1"):
@@ -73,19 +70,6 @@ def _wait_idle(url, timeout=300):
             return s
         time.sleep(0.2)
     raise AssertionError("the classroom stayed busy")
-
-
-@pytest.fixture(scope="module")
-def browser():
-    if CHROMIUM is None:
-        pytest.skip("chromium is not installed (.ci/run installs it)")
-    from playwright.sync_api import sync_playwright
-
-    with sync_playwright() as p:
-        b = p.chromium.launch(executable_path=CHROMIUM,
-                              args=["--no-sandbox", "--use-gl=swiftshader", "--enable-unsafe-swiftshader"])  # fmt: skip
-        yield b
-        b.close()
 
 
 def _frame_ready(page, min_page=1):

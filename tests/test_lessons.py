@@ -7,7 +7,6 @@ import json
 import os
 import pathlib
 import shlex
-import shutil
 import subprocess
 import sys
 
@@ -16,7 +15,6 @@ import pytest
 
 ROOT = pathlib.Path(__file__).parent.parent
 LESSONS = sorted(p.stem for p in (ROOT / "lessons").glob("[0-9][0-9]_*.py"))
-CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 ENV = dict(os.environ, TOOLKIT_QUICK="1")
 
 
@@ -46,19 +44,6 @@ def test_each_try_this_runs(site, lesson, tmp_path):
                         *shlex.split(s["try_this"])], env=ENV, capture_output=True, text=True, timeout=900)  # fmt: skip
     assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
     assert (tmp_path / s["page"]).exists()
-
-
-@pytest.fixture(scope="module")
-def browser():
-    if CHROMIUM is None:
-        pytest.skip("chromium is not installed (.ci/run installs it)")
-    from playwright.sync_api import sync_playwright
-
-    with sync_playwright() as p:
-        b = p.chromium.launch(executable_path=CHROMIUM,
-                              args=["--no-sandbox", "--use-gl=swiftshader", "--enable-unsafe-swiftshader"])  # fmt: skip
-        yield b
-        b.close()
 
 
 def _open(browser, path):
