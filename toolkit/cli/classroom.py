@@ -22,7 +22,7 @@ import sys
 from ..options import port
 from ..planning.parts import EXTRA_PRESETS, PRESETS
 from ..viewer import classroom_page
-from ..viewer.meshcat_viewer import _free_port
+from ..viewer.meshcat_viewer import free_port
 from .classroom_session import DISCRIMINATORS, SETTINGS, Busy, Session
 
 EXAMPLE = "put the red mug left of the yellow box"
@@ -100,7 +100,7 @@ def make_app(session: Session):
 
 def serve(session: Session, start_port: int):
     """Listen on 127.0.0.1 (the next free port from start_port); returns (server, port)."""
-    p = _free_port(start_port)
+    p = free_port(start_port)
     server = make_app(session).listen(p, address="127.0.0.1")
     return server, p
 

@@ -95,7 +95,7 @@ def _caller_line():
     return None
 
 
-def _free_port(start):
+def free_port(start):
     for p in range(start, start + 100):
         with socket.socket() as s:
             try:
@@ -125,7 +125,7 @@ class Viewer:
     def _start_server(self, port):
         import zmq
 
-        web, zport = _free_port(port), _free_port(port + 1000)
+        web, zport = free_port(port), free_port(port + 1000)
         self.proc = subprocess.Popen(
             [
                 sys.executable,

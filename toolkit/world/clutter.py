@@ -75,11 +75,6 @@ class GapModel:
         return best
 
 
-def _radius(obj):
-    lo, hi = obj.mesh.bounds
-    return 0.5 * float(np.hypot(hi[0] - lo[0], hi[1] - lo[1]))
-
-
 def _surface_ok(x, y, z, r, drawer_open, big_box):
     """The footprint (a circle of radius r) lies on the surface at height z, clear of the large box."""
     if z == C.COUNTER_TOP_Z:
@@ -116,7 +111,7 @@ def dense_layout(rng, objs, drawer_open, big_box, region_x, region_y):
     placed = []
     drawer_z = kitchen.drawer_box(True)[2][0]
     for k, obj in enumerate(objs):
-        r = _radius(obj)
+        r = obj.footprint_radius
         for _ in range(TRIES):
             yaw, u = rng.uniform(-np.pi, np.pi), rng.random()
             flats = [p for p in placed if p.flat and p.half_side > STACK_WIDTH * r]

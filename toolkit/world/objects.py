@@ -47,6 +47,12 @@ class ObjectSpec:
         return hi - lo
 
     @property
+    def footprint_radius(self) -> float:
+        """Half the diagonal of the mesh's xy bounding box: a circle that holds its footprint at any yaw."""
+        lo, hi = self.mesh.bounds
+        return 0.5 * float(np.hypot(hi[0] - lo[0], hi[1] - lo[1]))
+
+    @property
     def height(self):
         return float(self.mesh.bounds[1, 2])
 

@@ -166,11 +166,6 @@ def settle(world: World, max_steps: int = SETTLE_MAX_STEPS, min_steps: int = 200
 
 
 # ------------------------------------------------------------------ random scenes
-def _footprint_radius(obj):
-    lo, hi = obj.mesh.bounds
-    return 0.5 * float(np.hypot(hi[0] - lo[0], hi[1] - lo[1]))
-
-
 def sample_spec(
     rng,
     n_objects=None,
@@ -211,7 +206,7 @@ def sparse_layout(rng, n, make, drawer_open, big_box):
     objs, poses, placed = [], [], []  # placed: (x, y, radius, surface_z, top_z, flat, k, half_min)
     for k in range(n):
         obj = make(k)
-        r, yaw = _footprint_radius(obj), rng.uniform(-np.pi, np.pi)
+        r, yaw = obj.footprint_radius, rng.uniform(-np.pi, np.pi)
         for _ in range(40):
             u = rng.random()
             flats = [p for p in placed if p[5] and p[7] > 0.8 * r]  # a support wide enough for this object
