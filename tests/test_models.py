@@ -306,3 +306,32 @@ def test_fine_tune_with_hide_starts_from_the_given_weights(tmp_path):
     for name, w in base.state_dict().items():
         if w.dtype.is_floating_point and w.numel() > 100:
             assert (ck["state_dict"][name] - w).abs().max() < 0.05 < (fresh[name] - w).abs().max()
+
+
+def test_head_stage_keeps_the_encoders_and_fits_p_rho_on_them(tmp_path):
+    """`train head`: e, e_Z and pi stay as the joint run left them; p_rho is trained afresh and
+    fits its training pairs better than the joint run's p_rho did after its few steps."""
+    from toolkit.models import head
+
+    data, out = str(tmp_path / "data"), str(tmp_path / "ck")
+    dataset.generate(data, 3, seed=4, progress=False)
+    joint = train.train("relation", data, out, None, train.TrainSettings(steps=3, seed=0, threads=1))
+    before = checkpoint.read(joint)["state_dict"]
+    path = head.train_head(data, out, steps=300, threads=1)
+    ck = checkpoint.read(path)
+    for name, w in ck["state_dict"].items():
+        same = torch.equal(w, before[name])
+        assert same != name.startswith("p_rho."), name
+    meta = ck["meta"]
+    assert meta["head"]["steps"] == 300 and meta["head"]["moved"] > 0 and meta["steps"] == 3
+    scenes = X.load_scenes(data)
+    index = X.pair_index(scenes)
+    gen = torch.Generator().manual_seed(1)
+    xi, xj, *_, rho, _ = X.relation_batch(scenes, index, gen)
+    new, _ = checkpoint.load(path, RelationPrior())
+    model = RelationPrior()
+    model.load_state_dict(before)
+    with torch.no_grad():
+        loss_new = torch.nn.functional.binary_cross_entropy_with_logits(new.relations(xi, xj), rho)
+        loss_old = torch.nn.functional.binary_cross_entropy_with_logits(model.eval().relations(xi, xj), rho)
+    assert loss_new < 0.7 * loss_old

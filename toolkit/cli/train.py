@@ -1,4 +1,4 @@
-"""`train relation|discriminator|thresholds|all`: the models, trained on the project's own data."""
+"""`train relation|head|discriminator|thresholds|classifier|all`: the models, trained on the project's own data."""
 
 import dataclasses
 import os
@@ -6,18 +6,20 @@ import sys
 
 from .. import config as C
 from ..models.classifier import HELD_OUT_TASKS, train_classifier
+from ..models.head import train_head
 from ..models.train import TrainSettings, train, train_thresholds
 from ..options import positive_int, writable_dir
 from ..world import dataset
 
 
 def add_commands(sub):
-    p = sub.add_parser("train", help="train a model: relation, discriminator, thresholds, all")
+    p = sub.add_parser("train", help="train a model: relation, head, discriminator, thresholds, classifier, all")
     p.add_argument(
         "model",
-        choices=["relation", "discriminator", "thresholds", "classifier", "all"],
-        help="relation: e, e_Z, p_rho and pi; discriminator: f; thresholds: p_rho's decision thresholds;"
-        " classifier: object categories on e(x) (ours); all: these four, and f with edge negatives"
+        choices=["relation", "head", "discriminator", "thresholds", "classifier", "all"],
+        help="relation: e, e_Z, p_rho and pi jointly; head: p_rho again, long, on the frozen e of"
+        " <out>/relation.pt (or --init); discriminator: f; thresholds: p_rho's decision thresholds;"
+        " classifier: object categories on e(x) (ours); all: these five, and f with edge negatives"
         " fine-tuned from f",
     )
     p.add_argument("--data", default="data/train", help="training scenes (a `generate` folder)")
@@ -72,8 +74,12 @@ def main(a):
         hide=a.hide,
         init=a.init,
     )
-    names = ["relation", "discriminator", "edge", "thresholds", "classifier"] if a.model == "all" else [a.model]
-    for name in names:
+    names = ["relation", "head", "discriminator", "edge", "thresholds", "classifier"]
+    for name in names if a.model == "all" else [a.model]:
+        if name == "head":  # p_rho again on the frozen encoder of <out>/relation.pt
+            init = a.init if a.model == "head" else None
+            train_head(a.data, a.out, init, a.test, a.seed, a.threads, settings.steps)
+            continue
         if name == "classifier":  # on the encoder of <out>/relation.pt
             rel_path = os.path.join(a.out, "relation.pt")
             train_classifier(a.data, a.out, rel_path, a.test, a.seed, a.threads, 3 if C.QUICK else HELD_OUT_TASKS)

@@ -7,8 +7,9 @@ steps (judge.py); the ground-truth rules then judge the goal ("successful": the 
 is successful in 84 scenes but stable in 71, so it does not ask for stability), and the centre's
 motion stability.  Ours: "successful_and_stable" asks for both; "successful_and_realistic" asks
 for "found realistic" too, which is how the paper seems to count (in each of its ablation rows,
-successful equals found realistic).  With support (ours), the planner also asks for pick and
-place's support check (planning.seen_scene).
+successful equals found realistic).  Ours too: which tasks have a pose that meets the goal by
+ground truth (world.goal_tasks.pose_exists), and each preset's success on those.  With support
+(ours), the planner also asks for pick and place's support check (planning.seen_scene).
 """
 
 import json
@@ -17,6 +18,7 @@ import sys
 import numpy as np
 
 from ..planning import PRESETS, Problem, find_placement, parts
+from ..world.goal_tasks import pose_exists
 from ..world.tasks import make_task
 from .judge import judge
 from .setup import EvalSetup
@@ -38,10 +40,15 @@ def table1(setup: EvalSetup, scenes: int = 100, presets: tuple = PRESETS) -> dic
 
     rel, disc = setup.models()
     rows, times = {p: [] for p in presets}, {p: [] for p in presets}
+    exists = []
     log = setup.log("table1")  # a stopped run resumes
     for s in tqdm(range(scenes), desc="table1 scenes", file=sys.stderr):
         seed = setup.seed * 100_000 + s
         task = problem = None
+        if f"{seed}/exists" not in log:
+            task = make_task(seed, layout=setup.layout)
+            log.add(f"{seed}/exists", {"exists": pose_exists(task.world, task.query, [(task.goal, task.anchor)])})
+        exists.append(log[f"{seed}/exists"]["exists"])
         for p in presets:
             key = f"{seed}/{p}"
             if key not in log:
@@ -58,6 +65,12 @@ def table1(setup: EvalSetup, scenes: int = 100, presets: tuple = PRESETS) -> dic
         "support": setup.support,
         "variants": {p: {k: float(np.mean([r[k] for r in rows[p]])) for k in KEYS + EXTRA} for p in presets},
         "plan_seconds_median": {p: float(np.median(times[p])) for p in presets},
+        "with_pose": {
+            "tasks": int(sum(exists)),
+            "successful": {
+                p: float(np.mean([r["successful"] for r, e in zip(rows[p], exists) if e] or [np.nan])) for p in presets
+            },
+        },  # fmt: skip
         "paper": {p: dict(zip(KEYS, [v / 100 for v in PAPER_T1[p]])) for p in presets if p in PAPER_T1},
     }
     out["plot"] = plot_table1(out, setup.path("table1.png"))
@@ -79,6 +92,12 @@ def format_table1(out: dict) -> str:
             + "".join(f"{100 * out['variants'][p][k]:>19.0f} [{ref[i]}]" for i, k in enumerate(KEYS))
             + "".join(f"{100 * out['variants'][p][k]:>26.0f}" for k in EXTRA)
         )
+    wp = out["with_pose"]
+    lines.append(
+        f"{wp['tasks']} of {out['scenes']} tasks have a pose that meets the goal by ground truth (ours: counter or open"
+        " drawer, the query's own yaw, a 2 cm grid); successful on those: "
+        + ", ".join(f"{p} {100 * v:.0f}%" for p, v in wp["successful"].items())
+    )
     if any(p not in PAPER_T1 for p in names):
         lines.append("(rows without paper figures are ours, e.g. uniform: a uniform sampler in place of the prior)")
     lines.append(f"bar chart: {out['plot']}")

@@ -2,7 +2,7 @@
 
   e(x) -> h                       object encoder (shared by p_rho and pi)
   e_Z(x_Z) -> h_Z                 scene encoder, points within r of the anchor centroid o_j
-  p_rho(x_i, x_j) -> rho_hat      relation predictor, 10 sigmoid outputs (from e(x_i), e(x_j) and the clouds' gap)
+  p_rho(x_i, x_j) -> rho_hat      relation predictor, 10 sigmoid outputs (from e(x_i), e(x_j) and the clouds' geometry)
   pi(x_i, x_j, Z, rho) -> GMM     MDN pose prior over delta = (dx, dy, dz, dyaw)
   f(x_i (+) delta, Z') -> [0, 1]  scene discriminator on the region around the new centroid
 
@@ -20,7 +20,11 @@ from .. import config as C
 from .pointnet import PointNet2, mlp
 
 EMBED = 128  # our choice: embedding size of e(x)
-GAP_CAP = 4.0  # our choice: p_rho's gap input (in units of NEAR_DIST) is capped at 4 (20 cm)
+GAP_CAP = 4.0  # our choice: p_rho's gap inputs are capped at 4 units: 20 cm coarse (NEAR_DIST) ...
+FINE_GAP = 0.005  # ... and 2 cm fine (in units of 5 mm, where touching is decided)
+CLOSE_RADII = (0.005, 0.01, 0.02)  # our choice: shares of each cloud's points this close to the other cloud
+BOX_CAP, OFFSET_CAP = 4.0, 8.0  # our choice: box separations and the centroid offset (NEAR_DIST units) capped
+PAIR_FEATURES = 20  # the length of pair_features
 MDN_K = 6  # our choice: number of mixture components
 
 
@@ -70,12 +74,30 @@ def contact_region(scene, centers, n=C.SCENE_POINTS_MODEL, gen=None, hidden=None
 
 
 # ------------------------------------------------------------------ relation predictor and prior (trained jointly)
-def cloud_gap(xi, xj):
-    """(B, 1): the two clouds' closest distance, in units of NEAR_DIST and capped at GAP_CAP.  Our
-    addition to p_rho's input (the paper feeds it the two embeddings only): two global embeddings
-    resolve a 5 cm gap poorly, and near and touching are judged by the gap."""
-    d = torch.cdist(xi, xj.expand(xi.shape[0], -1, -1)).amin((1, 2))
-    return (d / C.NEAR_DIST).clamp(max=GAP_CAP).unsqueeze(-1)
+def pair_features(xi, xj):
+    """(B, PAIR_FEATURES): what p_rho sees of the two clouds' geometry beside their embeddings (our
+    addition; the paper feeds it the two embeddings only, and two global embeddings resolve a gap
+    of millimetres poorly). xi (B, N, 3), xj (B or 1, N, 3), both in the anchor frame. In order:
+    the closest distance coarse (NEAR_DIST units) and fine (FINE_GAP units), the share of x_i's
+    points within each CLOSE_RADII of x_j, the box separations lo_i - hi_j and lo_j - hi_i, the
+    centroid offset, the share of x_j's points close to x_i, and the direction of the closest pair."""
+    xj = xj.expand(xi.shape[0], -1, -1)
+    d = torch.cdist(xi, xj)  # (B, Ni, Nj)
+    gap = d.flatten(1).min(1)
+    near_i, near_j = d.amin(2), d.amin(1)
+    share_i = torch.stack([(near_i < r).float().mean(1) for r in CLOSE_RADII], 1)
+    share_j = torch.stack([(near_j < r).float().mean(1) for r in CLOSE_RADII], 1)
+    rows = torch.arange(len(xi))
+    a, b = gap.indices // d.shape[2], gap.indices % d.shape[2]
+    closest = xi[rows, a] - xj[rows, b]
+    closest = closest / (closest.norm(dim=1, keepdim=True) + 1e-6)
+    lo_i, hi_i, lo_j, hi_j = xi.amin(1), xi.amax(1), xj.amin(1), xj.amax(1)
+    n = C.NEAR_DIST
+    return torch.cat([
+        (gap.values / n).clamp(max=GAP_CAP).unsqueeze(-1), (gap.values / FINE_GAP).clamp(max=GAP_CAP).unsqueeze(-1),
+        share_i, ((lo_i - hi_j) / n).clamp(-BOX_CAP, BOX_CAP), ((lo_j - hi_i) / n).clamp(-BOX_CAP, BOX_CAP),
+        ((xi.mean(1) - xj.mean(1)) / n).clamp(-OFFSET_CAP, OFFSET_CAP) / 2, share_j, closest,
+    ], 1)  # fmt: skip
 
 
 class RelationPrior(nn.Module):
@@ -86,7 +108,7 @@ class RelationPrior(nn.Module):
         self.k = k
         self.e = PointNet2(out=embed)
         self.e_z = PointNet2(out=embed, m=(48, 12), radius=(0.08, 0.2))
-        self.p_rho = head([2 * embed + 1, 256, 128, n_pred])  # + the clouds' gap (see cloud_gap)
+        self.p_rho = head([2 * embed + PAIR_FEATURES, 256, 128, n_pred])  # + the clouds' geometry
         self.pi = head([3 * embed + n_pred, 256, 256, k * 9])
 
     def relations(self, xi, xj, hj=None):
@@ -95,8 +117,8 @@ class RelationPrior(nn.Module):
         return self.relations_from_embeddings(self.e(xi), hj.expand(xi.shape[0], -1), xi, xj)
 
     def relations_from_embeddings(self, hi, hj, xi, xj):
-        """Predicate logits from e(x_i), e(x_j) (B, EMBED) and the clouds themselves (for the gap)."""
-        return self.p_rho(torch.cat([hi, hj, cloud_gap(xi, xj)], -1))
+        """Predicate logits from e(x_i), e(x_j) (B, EMBED) and the clouds themselves (pair_features)."""
+        return self.p_rho(torch.cat([hi, hj, pair_features(xi, xj)], -1))
 
     def prior(self, xi_own, xj, xz, rho, hj=None):
         """MDN parameters (log alpha (B,K), mu (B,K,4), log sigma (B,K,4)).

@@ -1,9 +1,11 @@
-"""Training: `python -m toolkit train relation|discriminator|thresholds|all`.
+"""Training: `python -m toolkit train relation|head|discriminator|thresholds|classifier|all`.
 
 relation      e, e_Z, p_rho and pi jointly (BCE on predicates + MDN NLL on delta), as the paper
+head          p_rho again, long, on the frozen encoder of a relation checkpoint (head.py, ours)
 discriminator f, with negatives made online by shifting the query 2-15 cm
 thresholds    p_rho's per-predicate decision thresholds, tuned on the validation scenes (--val)
-all           all three, and f with edge negatives fine-tuned from f (discriminator_edge.pt);
+classifier    object categories on the frozen e(x) (classifier.py, ours)
+all           all five, and f with edge negatives fine-tuned from f (discriminator_edge.pt);
               with --generate N it first makes fresh train/test/validation datasets
 Progress bars, a fixed seed, resumable state every 200 steps, a training-curve PNG,
 and a checkpoint with metadata (config, data, code version, metrics).

@@ -3,7 +3,8 @@ arrangement of steps carried out one after another.
 
     GoalTask       a query and terms [(goal, anchor), ...] that must all hold (`eval goals`)
     SequenceTask   steps [(query, [(goal, anchor), ...]), ...] executed in order (`eval sequence`)
-    pose_exists    whether some pose of the query on the counter meets every term by ground truth
+    pose_exists    whether some pose of the query on the counter or the open drawer's floor meets
+                   every term by ground truth
 
 Scenes are built as the paper's tasks are (held-out objects, world.tasks); queries and anchors
 are visible objects standing on a surface, neither carrying nor carried.  The same seed gives
@@ -24,7 +25,7 @@ from .tasks import reachable_goals
 
 P_NEAR_TERM = 0.5  # our choice: chance a two-term goal's second term is "near" (else a direction)
 GOAL_DRAWS = 8  # our choice: draws of a two-term goal until one can be met
-EXIST_GRID = 0.02  # our choice: pose_exists tries the counter on a 2 cm grid ...
+EXIST_GRID = 0.02  # our choice: pose_exists tries the counter and the open drawer on a 2 cm grid ...
 EXIST_CHECKS = 40  # ... and checks up to 40 of the poses that pass the box rules on exact geometry
 
 
@@ -35,7 +36,7 @@ class GoalTask:
     query: int
     terms: list  # [(goal tuple, anchor id), ...]
     seed: int
-    exists: bool  # pose_exists: some pose on the counter meets every term
+    exists: bool  # pose_exists: some pose on the counter or in the open drawer meets every term
 
 
 @dataclass
@@ -121,21 +122,34 @@ def _box_rules(lo, hi, boxes, terms):
     return ok
 
 
+def _support_shifts(world: W.World, v: np.ndarray) -> np.ndarray:
+    """(M, 3) translations that stand the vertices v (same yaw) on a flat support, on an EXIST_GRID
+    grid: the counter (5 cm in from its edges), and the open drawer's floor (the footprint inside)."""
+    lo, hi = v.min(0), v.max(0)
+    c0, half = (lo + hi) / 2, (hi - lo) / 2
+    rects = [((C.COUNTER_X[0] + 0.05, C.COUNTER_X[1] - 0.05), (C.COUNTER_Y[0] + 0.05, C.COUNTER_Y[1] - 0.05),
+              C.COUNTER_TOP_Z)]  # fmt: skip
+    if world.spec.drawer_open:
+        (x0, x1), (y0, y1), (floor, _) = kitchen.drawer_box(True)
+        rects.append(((x0 + half[0], x1 - half[0]), (y0 + half[1], y1 - half[1]), floor))
+    out = []
+    for (x0, x1), (y0, y1), z in rects:
+        gx, gy = (g.ravel() for g in np.meshgrid(np.arange(x0, x1, EXIST_GRID), np.arange(y0, y1, EXIST_GRID)))
+        out.append(np.c_[gx - c0[0], gy - c0[1], np.full(len(gx), z + 0.001 - lo[2])])
+    return np.concatenate(out)
+
+
 def pose_exists(world: W.World, query: int, terms: list, rng=None) -> bool:
-    """Whether the query, moved on the counter (same yaw, on a EXIST_GRID grid), meets every term by
-    ground truth while touching into no object.  Box rules screen the grid; exact geometry decides.
-    The world is restored."""
+    """Whether the query, moved on the counter or the open drawer's floor (same yaw, on an
+    EXIST_GRID grid), meets every term by ground truth while touching into no object.  Box rules
+    screen the grid; exact geometry decides.  The world is restored."""
     rng = rng or np.random.default_rng(0)
     d = world.data
     saved = d.qpos.copy()
     v = world.object_vertices(query)
     verts = {k: world.object_vertices(k) for k in range(1, world.n_objects + 1)}
     boxes = {k: (x.min(0), x.max(0)) for k, x in verts.items()}
-    xs = np.arange(C.COUNTER_X[0] + 0.05, C.COUNTER_X[1] - 0.05, EXIST_GRID)
-    ys = np.arange(C.COUNTER_Y[0] + 0.05, C.COUNTER_Y[1] - 0.05, EXIST_GRID)
-    gx, gy = (g.ravel() for g in np.meshgrid(xs, ys))
-    c0 = (v.min(0) + v.max(0)) / 2
-    shift = np.c_[gx - c0[0], gy - c0[1], np.full(len(gx), C.COUNTER_TOP_Z + 0.001 - v[:, 2].min())]
+    shift = _support_shifts(world, v)
     lo, hi = v.min(0) + shift, v.max(0) + shift
     others = [k for k in boxes if k != query]
     clear = np.ones(len(lo), bool)
