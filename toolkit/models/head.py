@@ -8,6 +8,7 @@ training pair (HEAD_DRAWS resamplings of each cloud) and for pairs with the quer
 fresh p_rho on them for HEAD_EPOCHS epochs. e, e_Z and pi are kept as they are; the checkpoint is rewritten in place.
 """
 
+import json
 import os
 import sys
 import time
@@ -112,4 +113,5 @@ def train_head(data, out, init=None, test=None, seed=0, threads=2, steps=None):
     if test and os.path.isdir(test):
         meta["metrics"] = metrics.model_metrics("relation", model, test)
         checkpoint.save(path, model, meta)
+    print(json.dumps({"checkpoint": path, "metrics": meta["metrics"], "head_seconds": meta["head"]["seconds"]}))
     return path
