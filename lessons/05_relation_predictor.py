@@ -2,14 +2,18 @@
 
 p_rho reads two object clouds and says which of the ten predicates hold between them.  Both
 clouds go through the shared PointNet++ encoder e, in the anchor's frame (minus its centroid
-o_j); an MLP on [e(x_i), e(x_j), gap] gives ten probabilities, where gap is the clouds' closest
-distance (our addition: two global embeddings resolve a 5 cm gap poorly):
+o_j); an MLP on [e(x_i), e(x_j), g] gives ten probabilities, where g is 20 numbers of the two
+clouds' geometry: their closest distance (in 5 cm and in 5 mm units), how many of each cloud's
+points lie within 5, 10 and 20 mm of the other, their box separations, the centroid offset and
+the direction of the closest pair (our addition, `models/networks.py`, `pair_features`: two
+global embeddings resolve a gap of millimetres poorly):
 
-    rho_hat = sigmoid(MLP([e(x_i - o_j), e(x_j - o_j), gap(x_i, x_j)]))
+    rho_hat = sigmoid(MLP([e(x_i - o_j), e(x_j - o_j), g(x_i, x_j)]))
 
 It is trained with BCE on the scenes' own pairs, and on pairs whose query cloud is moved
-elsewhere as the planner will move it (our addition: models/batches.py, `moved_batch`).  We
-compare its predictions and the rule baseline's with the ground truth on a held-out scene.
+elsewhere as the planner will move it (our addition: models/batches.py, `moved_batch`); the MLP
+is then trained again, longer, on the frozen encoder (`train head`).  We compare its predictions
+and the rule baseline's with the ground truth on a held-out scene.
 """
 
 # %% setup: a held-out scene, sensed with noise

@@ -39,7 +39,7 @@ def test_a_stopped_table1_resumes_to_the_table_a_whole_run_gives(tmp_path):
     assert a["rows"] == b["rows"] and a["variants"] == b["variants"]
     assert a["plot"].endswith("table1.png") and os.path.getsize(a["plot"]) > 10_000  # the bar chart
     lines = (tmp_path / "a" / "table1.log.jsonl").read_text().splitlines()
-    assert len(lines) == 1 + 2 * 2  # settings, then a row per scene and preset
+    assert len(lines) == 1 + 2 * (1 + 2)  # settings, then per scene whether a pose exists and a row per preset
 
 
 def test_pearson_interval_covers_the_true_correlation_as_often_as_it_says():

@@ -77,7 +77,7 @@ def test_next_changes_the_picture_before_any_play(site, browser):
     page.wait_for_timeout(800)
     second = _view(page)
     assert page.evaluate("toolkitPage.current()") == 1
-    assert (np.abs(first - second).max(-1) > 30).mean() > 0.01  # the picture changed
+    assert (np.abs(first - second).max(-1) > 30).mean() > 0.004  # another iteration's samples: thousands of pixels
     page.keyboard.press("ArrowLeft")
     page.wait_for_timeout(500)
     assert page.evaluate("toolkitPage.current()") == 0

@@ -152,7 +152,7 @@ def held_out(tmp_path_factory):
     return str(out)
 
 
-CARD_F1 = {"left_of": 0.938, "right_of": 0.934, "in_front_of": 0.893, "behind": 0.885, "near": 0.951}  # the card's
+CARD_F1 = {"left_of": 0.952, "right_of": 0.952, "in_front_of": 0.927, "behind": 0.937, "near": 0.959}  # the card's
 CARD_MARGIN = 0.9  # 8 scenes (about 160 pairs) against the card's 3,000 pairs: a tenth of slack
 
 

@@ -52,8 +52,8 @@ def table1(setup: EvalSetup, scenes: int = 100, presets: tuple = PRESETS) -> dic
         for p in presets:
             key = f"{seed}/{p}"
             if key not in log:
-                if task is None:
-                    task = make_task(seed, layout=setup.layout)
+                if problem is None:
+                    task = task or make_task(seed, layout=setup.layout)
                     problem = Problem.of(task, check_support=setup.support)
                 res = find_placement(problem, parts.preset(p, rel, disc, setup.hide), seed=s)
                 log.add(key, {**judge(task, res, rel, disc, setup.hide), "seconds": res.seconds})

@@ -5,7 +5,9 @@ are the costly part, but few passes for p_rho. Once e is frozen, p_rho's inputs 
 and pair_features) cost one encoder call per cloud, so this stage computes them once for every
 training pair (HEAD_DRAWS resamplings of each cloud) and for pairs with the query moved elsewhere
 (batches.moved_batch, near and touching masked; HEAD_MOVED per natural example), then trains a
-fresh p_rho on them for HEAD_EPOCHS epochs. e, e_Z and pi are kept as they are; the checkpoint is rewritten in place.
+fresh p_rho on them for HEAD_EPOCHS epochs by plain BCE: unlike the joint run, it does not
+up-weight the positives, so its probabilities are calibrated at 0.5 and it makes fewer false
+positives. e, e_Z and pi are kept as they are; the checkpoint is rewritten in place.
 """
 
 import json
@@ -19,12 +21,13 @@ from torch.nn import functional as F
 from .. import __version__
 from . import batches as X
 from . import checkpoint, metrics
-from .networks import EMBED, PAIR_FEATURES, RelationPrior, head
+from .networks import EMBED, PAIR_FEATURES, RelationPrior, head, pair_features
+from .train import MOVED_WEIGHT
 
 HEAD_DRAWS = 2  # our choice: each training pair's clouds resampled twice
-HEAD_MOVED = 0.4  # our choice: moved pairs, 0.4 per natural example (the joint run's batches: 16 per 64)
-HEAD_MOVED_WEIGHT = 0.5  # ... counting half (train.MOVED_WEIGHT)
-HEAD_EPOCHS = 32  # our choice: 32 passes (about 17,000 steps; more did not help on the validation scenes)
+HEAD_MOVED = 0.4  # our choice: moved pairs, 0.4 per natural example (the joint run's batches: 16 per 64),
+# their BCE counting MOVED_WEIGHT, as in the joint run
+HEAD_EPOCHS = 32  # our choice: 32 passes (about 17,000 steps; 12 did worse on the validation scenes)
 HEAD_BATCH = 256  # our choice
 HEAD_LR = 1e-3  # our choice (AdamW, one-cycle)
 CHUNK = 256  # pairs per encoder call while the inputs are computed
@@ -37,8 +40,6 @@ def head_inputs(model, scenes, index, draws, moved, gen):
     and of `moved` moved pairs."""
     from tqdm import tqdm
 
-    from .networks import pair_features
-
     rows, ys, ws = [], [], []
     chunks = [(d, s0) for d in range(draws) for s0 in range(0, len(index), CHUNK)]
     chunks += [("moved", s0) for s0 in range(0, moved, CHUNK)]
@@ -46,7 +47,7 @@ def head_inputs(model, scenes, index, draws, moved, gen):
     for what, s0 in tqdm(chunks, desc="head inputs", file=sys.stderr):
         if what == "moved":
             xi, xj, rho, mask = X.moved_batch(scenes, [index[i] for i in picks[s0 : s0 + CHUNK]], gen)
-            w = HEAD_MOVED_WEIGHT * mask
+            w = MOVED_WEIGHT * mask
         else:
             xi, xj, *_, rho, _ = X.relation_batch(scenes, index[s0 : s0 + CHUNK], gen)
             w = torch.ones_like(rho)
@@ -57,8 +58,9 @@ def head_inputs(model, scenes, index, draws, moved, gen):
     return torch.cat(rows), torch.cat(ys), torch.cat(ws)
 
 
-def fit_head(inputs, targets, weights, pos_weight, steps, gen):
-    """A fresh p_rho trained by weighted BCE on the precomputed inputs for `steps` batches."""
+def fit_head(inputs, targets, weights, steps, gen):
+    """A fresh p_rho trained by BCE (weighted per example and predicate, positives not up-weighted)
+    on the precomputed inputs for `steps` batches."""
     from tqdm import tqdm
 
     p_rho = head([2 * EMBED + PAIR_FEATURES, 256, 128, targets.shape[1]])
@@ -71,7 +73,7 @@ def fit_head(inputs, targets, weights, pos_weight, steps, gen):
         if step % per_epoch == 0:
             order = torch.randperm(len(inputs), generator=gen)
         i = order[(step % per_epoch) * HEAD_BATCH :][:HEAD_BATCH]
-        bce = F.binary_cross_entropy_with_logits(p_rho(inputs[i]), targets[i], pos_weight=pos_weight, reduction="none")
+        bce = F.binary_cross_entropy_with_logits(p_rho(inputs[i]), targets[i], reduction="none")
         loss = (bce * weights[i]).sum() / weights[i].sum()
         opt.zero_grad()
         loss.backward()
@@ -85,8 +87,6 @@ def fit_head(inputs, targets, weights, pos_weight, steps, gen):
 def train_head(data, out, init=None, test=None, seed=0, threads=2, steps=None):
     """p_rho of the relation checkpoint `init` (default <out>/relation.pt) trained again on the
     scenes in `data` (module docstring); writes <out>/relation.pt with its scores on `test`."""
-    from .train import _pos_weight
-
     torch.manual_seed(seed)
     torch.set_num_threads(threads)
     t0 = time.time()
@@ -101,7 +101,7 @@ def train_head(data, out, init=None, test=None, seed=0, threads=2, steps=None):
     moved = round(HEAD_MOVED * HEAD_DRAWS * len(index)) if with_hulls else 0
     inputs, targets, weights = head_inputs(model, scenes, index, HEAD_DRAWS, moved, gen)
     steps = steps or HEAD_EPOCHS * max(1, len(inputs) // HEAD_BATCH)
-    model.p_rho = fit_head(inputs, targets, weights, _pos_weight(scenes), steps, gen)
+    model.p_rho = fit_head(inputs, targets, weights, steps, gen)
     meta = {k: v for k, v in joint.items() if k != "head"}  # the joint run's settings and data
     meta["metrics"] = {}
     meta["head"] = {"init": init, "steps": steps, "examples": len(inputs), "draws": HEAD_DRAWS,

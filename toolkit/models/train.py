@@ -238,7 +238,7 @@ def train_thresholds(val: str, out: str, threads: int = 2) -> str:
     """Tune p_rho's per-predicate thresholds (thresholds.py) on the validation folder `val` for the
     relation model in `out`, and write them beside it."""
     torch.set_num_threads(threads)
-    rel, _ = checkpoint.load_models(out)
+    rel, _ = checkpoint.load(os.path.join(out, "relation.pt"), RelationPrior())  # f is not needed
     t = thresholds.tune(rel, val)
     path = thresholds.save(out, t, val, 3000)
     print(json.dumps({"thresholds": t, "file": path}))
