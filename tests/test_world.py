@@ -96,3 +96,21 @@ def test_pose_exists_looks_on_the_open_drawers_floor_too():
     assert np.allclose(lo[:, 2], floor + 0.001)
     assert (lo[:, 0] >= x0 - 1e-9).all() and (hi[:, 0] <= x1 + 1e-9).all()
     assert (lo[:, 1] >= y0 - 1e-9).all() and (hi[:, 1] <= y1 + 1e-9).all()
+
+
+def test_a_task_that_names_its_query_has_it_seen_and_standing_free():
+    """Table 3's tasks: in the dense clutter the named object may first be a support (trials 70300,
+    70502: another object stands on it) or hidden (70002); the task redraws the layout until it is
+    seen and stands free."""
+    from toolkit.world import predicates as P
+    from toolkit.world.tasks import REDRAW_STRIDE, make_task
+
+    for seed, name in ((70300, "juice_carton"), (70502, "parmesan_can"), (70002, "sauce_bottle")):
+        task = make_task(seed, query_name=name, reachable=True, layout="dense")
+        assert task.world.spec.seed != 10_000 + seed  # redrawn: the first layout had it under another or hidden
+        assert (task.world.spec.seed - 10_000 - seed) % REDRAW_STRIDE == 0
+        assert task.names[task.query - 1] == name
+        pairs = P.visible_pairs(task.obs.labels, task.world.n_objects)
+        above = [p for p, row in zip(pairs, P.ground_truth(task.world, pairs)) if row[P.INDEX["above"]]]
+        assert task.query in {i for p in pairs for i in p}
+        assert all(task.query not in p for p in above), above

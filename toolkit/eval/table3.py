@@ -1,7 +1,8 @@
 """Table 3 in simulation: each held-out object picked and placed by the Panda, on the counter and
-on the counter with the large box.  A trial is planned (the planner found a placement the arm can
-execute), grasped (the object rose with the hand) and placed (the goal holds after settling and
-the object ended within 5 cm of its planned pose); placement is counted on the grasped trials.
+on the counter with the large box, each seen and standing free (world.tasks.make_task).  A trial
+is planned (the planner found a placement the arm can execute), grasped (the object rose with
+the hand) and placed (the goal holds after settling and the object ended within 5 cm of its
+planned pose); placement is counted on the grasped trials.
 """
 
 import json

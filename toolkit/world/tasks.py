@@ -2,7 +2,8 @@
 
 Scenes hold held-out objects (never seen in training) on the counter or in the open top drawer;
 the query and the anchor are a random visible pair, neither stacked on the other, and the goal a
-random direction from GOALS.  The same seed gives the same task.
+random direction from GOALS.  A task that names its query (Table 3) has that object seen and
+standing free, carrying nothing and carried by nothing.  The same seed gives the same task.
 """
 
 from dataclasses import dataclass
@@ -19,6 +20,8 @@ from .sensing import Observation, Sensor
 GOALS = ("in_front_of", "behind", "left_of", "right_of")
 GOAL_SPOT = 0.15  # our choice: a reachable task asks only for directions whose spot 15 cm from the anchor
 # is on the counter and within REACH (the paper's operator chose commands by prompt)
+QUERY_DRAWS = 10  # our choice: a named query hidden or in a stack redraws the layout, up to 10 times
+REDRAW_STRIDE = 1_000_000  # ... each redraw's world seed this much further on (seeds no other task uses)
 
 
 @dataclass
@@ -66,20 +69,24 @@ def make_task(
         others = [x for x in objects.HELD_OUT if x != query_name]
         names = (query_name,) + tuple(rng.choice(others, min(n, 4) - 1, replace=False))
         drawer_open = False if drawer_open is None else drawer_open
-    world = W.random_world(
-        10_000 + seed,
-        held_out=names,
-        big_box=big_box,
-        n_objects=len(names),
-        drawer_open=drawer_open,
-        layout=layout,
-    )
-    with Sensor(world) as s:
-        obs = s.observe(noise=True, rng=np.random.default_rng([seed, 1]))
-    pairs = P.visible_pairs(obs.labels, world.n_objects)
-    gt = P.ground_truth(world, pairs)
-    supports = {j for (i, j), row in zip(pairs, gt) if row[P.INDEX["above"]]}
-    carried = {i for (i, j), row in zip(pairs, gt) if row[P.INDEX["above"]]}
+    for attempt in range(QUERY_DRAWS if query_name else 1):
+        world = W.random_world(
+            10_000 + seed + REDRAW_STRIDE * attempt,
+            held_out=names,
+            big_box=big_box,
+            n_objects=len(names),
+            drawer_open=drawer_open,
+            layout=layout,
+        )
+        with Sensor(world) as s:
+            obs = s.observe(noise=True, rng=np.random.default_rng([seed, 1]))
+        pairs = P.visible_pairs(obs.labels, world.n_objects)
+        gt = P.ground_truth(world, pairs)
+        supports = {j for (i, j), row in zip(pairs, gt) if row[P.INDEX["above"]]}
+        carried = {i for (i, j), row in zip(pairs, gt) if row[P.INDEX["above"]]}
+        named = {i for i, _ in pairs if query_name and world.spec.objects[i - 1].name == query_name}
+        if not query_name or named - supports - carried:  # the named query seen and standing free
+            break
     cands = [(i, j) for i, j in pairs if i not in supports and j not in carried]
     if not cands:
         cands = pairs
