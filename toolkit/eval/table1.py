@@ -18,7 +18,7 @@ import sys
 import numpy as np
 
 from ..planning import PRESETS, Problem, find_placement, parts
-from ..world.goal_tasks import pose_exists
+from ..world.goal_tasks import EXIST_GRID, pose_exists
 from ..world.tasks import make_task
 from .judge import judge
 from .setup import EvalSetup
@@ -95,7 +95,7 @@ def format_table1(out: dict) -> str:
     wp = out["with_pose"]
     lines.append(
         f"{wp['tasks']} of {out['scenes']} tasks have a pose that meets the goal by ground truth (ours: counter or open"
-        " drawer, the query's own yaw, a 2 cm grid); successful on those: "
+        f" drawer, the query's own yaw, a {100 * EXIST_GRID:.0f} cm grid); successful on those: "
         + ", ".join(f"{p} {100 * v:.0f}%" for p, v in wp["successful"].items())
     )
     if any(p not in PAPER_T1 for p in names):
