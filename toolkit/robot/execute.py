@@ -46,6 +46,7 @@ HEIGHT_STEP = 0.05  # our choice: where the carry height is out of reach, try 5 
 LINE_STEP = 0.025  # our choice: straight-line moves are IK-solved every 2.5 cm
 HOME_SAMPLES = 20  # our choice: the joint-space move home is checked against the scene at 20 configurations
 CLOSE_TIME = 1.5  # our choice: seconds to close (fingers move at FINGER_SPEED, then the force builds)
+GRASPS_KEPT = (8, 32)  # our choice: grasps planned (grasp.plan_grasps), and how many where none of 8 clears the arm
 FRAME_EVERY = 25  # record a viewer frame every 25 physics steps (20 frames per simulated second)
 
 
@@ -343,12 +344,15 @@ def pick_and_place(world, problem: Problem, result: PlanResult, ik, goal: tuple 
     goal = goal or problem.goal
     view = ArmView.of(problem, result)
     q_obs, q_home = world.data.qpos[world.arm_qpos].copy(), np.array(PANDA_HOME)
-    grasps = G.plan_grasps(view.cloud, view.scene, ik, q_home, support_z=view.stand)
-    if not grasps:
-        ex.planned, ex.reason = False, "no collision-free reachable grasp"
-        return ex
     arm, arm_hand = ArmChecker(world), ArmChecker(world, CHECK_LINKS + ("panda_link7",))
-    grasps = reachable_grasps(ik, view, grasps, q_home, arm, arm_hand)
+    for keep in GRASPS_KEPT:  # the best few grasps first; more of them where none of those clears the arm
+        grasps = G.plan_grasps(view.cloud, view.scene, ik, q_home, support_z=view.stand, max_keep=keep)
+        if not grasps:
+            ex.planned, ex.reason = False, "no collision-free reachable grasp"
+            return ex
+        grasps = reachable_grasps(ik, view, grasps, q_home, arm, arm_hand)
+        if grasps:
+            break
     if not grasps:
         ex.planned, ex.reason = False, "no grasp whose approach from home is reachable and clears the scene"
         return ex

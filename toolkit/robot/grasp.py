@@ -2,14 +2,17 @@
 
 Candidates come from top approaches (closing direction at 12 angles in the horizontal plane
 and square to the faces of the top face's tightest rectangle, pads at three depths below the
-top), side approaches (horizontal or tilted, around the direction from the robot and square to
-a face) and, for open containers, rim grasps across the wall.  All are centred on the top
-face's centre (a single view sees the top whole but not the far faces).  Each is kept if the
-width across the fingers fits the opening, the object does not widen at the fingertips, the
-gripper's boxes hold no scene points, and placo reaches both the pregrasp (10 cm back, or 5 cm
-near the edge of reach) and the grasp.  Ranked: top before side, narrow grips, pads near the centroid's
-height.  The TCP frame: z = approach, y = closing direction (the fingers slide along the
-hand's y), x = y cross z.
+top), tilted top approaches (the same closing lines, the hand leaning 20 or 35 degrees to
+either side of them: the wrist then clears a tall neighbour or reaches a far object), side
+approaches (horizontal or tilted, around the direction from the robot and square to a face)
+and, for open containers, rim grasps across the wall.  All are centred on the top face's
+centre (a single view sees the top whole but not the far faces).  Each is kept if the width
+across the fingers fits the opening, the object does not widen at the fingertips, the
+gripper's boxes hold no scene points (nor, for a tilted hand leaning over the top, the
+object's own), and placo reaches both the pregrasp (10 cm back, or 5 cm near the edge of
+reach) and the grasp.  Ranked: top before tilted before side, narrow grips, pads near the
+centroid's height.  The TCP frame: z = approach, y = closing direction (the fingers slide
+along the hand's y), x = y cross z.
 """
 
 from dataclasses import dataclass
@@ -26,16 +29,21 @@ FINGER_BACK = -0.045  # where the fingers meet the hand, in the TCP frame
 HAND_BOX = ((-0.032, -0.104, -0.129), (0.032, 0.104, -0.037))  # the hand's collision mesh, bounds in the TCP frame
 WRIST_BOX = ((-0.044, -0.054, -0.158), (0.044, 0.088, -0.104))  # link7's (fixed to the hand), bounds in the TCP frame
 TOP_DEPTHS = (0.015, 0.03, 0.045)  # our choice: pad centre this far below the top for top grasps
+TILTS = (0.35, 0.6)  # our choice: tilted top approaches lean 20 and 35 degrees off vertical ...
+TILT_CLOSINGS = 4  # ... with the closing line square to the top face's sides or at 4 fixed angles
 SIDE_ANGLES = (-45, -20, 0, 20, 45)  # our choice: side approaches (degrees) around the direction from the robot
 MAX_TAPER = 0.004  # our choice: the object may widen by 4 mm at the fingertips ...
 FINGERTIP = 0.008  # ... over their last 8 mm
+
+
+KIND_SCORE = {"top": 1.0, "tilted": 0.95, "side": 0.9}  # our choice: the ranking's base by kind
 
 
 @dataclass
 class Grasp:
     T: np.ndarray  # (4, 4) TCP pose in the world frame
     width: float  # object width across the fingers (m)
-    kind: str  # "top" or "side"
+    kind: str  # "top", "tilted", "side" or "rim"
     score: float
     collisions: int = 0
     back: float = PREGRASP  # the pregrasp lies this far back along the approach
@@ -67,9 +75,16 @@ def gripper_boxes(width):
     ]
 
 
-def count_collisions(T, width, scene_points):
+def count_collisions(T, width, scene_points, boxes=None):
+    """How many points lie inside the gripper's boxes (all of `gripper_boxes`, or those given)."""
     local = (scene_points - T[:3, 3]) @ T[:3, :3]
-    return int(sum(np.all((local >= lo) & (local <= hi), axis=1).sum() for lo, hi in gripper_boxes(width)))
+    boxes = gripper_boxes(width) if boxes is None else boxes
+    return int(sum(np.all((local >= lo) & (local <= hi), axis=1).sum() for lo, hi in boxes))
+
+
+def hand_on_object(T, cloud):
+    """How many of the object's own points the hand and wrist boxes hold (the fingers straddle it)."""
+    return count_collisions(T, 0.0, cloud, [(np.array(lo), np.array(hi)) for lo, hi in (HAND_BOX, WRIST_BOX)])
 
 
 def _half(y):
@@ -114,6 +129,14 @@ def candidates(cloud, support_z=None):
         for th in [np.pi * k / 12 for k in range(12)] + [face, face + np.pi / 2]:
             closing = np.array([np.cos(th), np.sin(th), 0.0])
             out.append(("top", _frame(np.array([0, 0, -1.0]), closing, np.array([c[0], c[1], z]))))
+    for th in [face, face + np.pi / 2] + [np.pi * k / TILT_CLOSINGS for k in range(TILT_CLOSINGS)]:
+        closing = np.array([np.cos(th), np.sin(th), 0.0])
+        lean = np.array([-closing[1], closing[0], 0.0])  # square to the closing line, in the horizontal plane
+        for tilt in TILTS:
+            for side in (1.0, -1.0):
+                approach = side * np.sin(tilt) * lean + np.array([0, 0, -np.cos(tilt)])
+                z = max(top - TOP_DEPTHS[0], bottom + 0.5 * height)
+                out.append(("tilted", _frame(approach, closing, np.array([c[0], c[1], z]))))
     radial = np.array([c[0], c[1], 0.0])
     radial /= max(np.linalg.norm(radial), 1e-9)
     facing = [
@@ -134,8 +157,10 @@ def candidates(cloud, support_z=None):
             w = max(w, 2 * ring_r)  # a container is straddled across its whole rim
         if w is None or not sound or not (0.005 < w < MAX_OPENING - 2 * MIN_MARGIN):
             continue
-        # prefer top grasps, narrow grips, and a pad close to the centroid's height (less torque)
-        score = (1.0 if kind == "top" else 0.9) - 2.0 * w - 3.0 * abs(T[2, 3] - c[2])
+        if kind == "tilted" and hand_on_object(T, cloud) > 3:
+            continue
+        # prefer top grasps, then tilted ones, narrow grips, and a pad close to the centroid's height (less torque)
+        score = KIND_SCORE[kind] - 2.0 * w - 3.0 * abs(T[2, 3] - c[2])
         grasps.append(Grasp(T, w, kind, score))
     return grasps
 
