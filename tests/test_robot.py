@@ -80,7 +80,7 @@ def test_unreachable_placement_is_reported(ik):
     w, prob = _box_problem()
     cloud = prob.points[prob.labels == 1]
     o_j = prob.points[prob.labels == 2].mean(0)
-    delta = np.array([0.0, 1.5, 0.0, 0.0])  # 1.5 m to the anchor's left: far out of reach
+    delta = np.array([0.30, 0.36, 0.0, 0.0])  # left of the anchor, 47 cm away, but 88 cm from the base: out of reach
     ex = pick_and_place(w, prob, PlanResult(delta, "ok", 0, 1, 1, None, o_j=o_j, query_centroid=cloud.mean(0)), ik)
     assert not ex.planned and "unreachable" in ex.reason
 
@@ -172,7 +172,7 @@ def test_placements_near_a_kitchen_wall_go_after_those_clear_of_it():
 
     g = np.random.default_rng(4)
     cloud = g.uniform(-0.02, 0.02, (200, 3)) + [0.5, 0.3, 0.02]  # a 4 cm cube on the counter
-    anchor = g.uniform(-0.03, 0.03, (300, 3)) + [0.3, -0.3, 0.03]
+    anchor = g.uniform(-0.03, 0.03, (300, 3)) + [0.3, 0.0, 0.03]
     o_j = anchor.mean(0)
     counter = np.c_[g.uniform(0.0, 1.0, 4000), g.uniform(-0.6, 0.6, 4000), np.zeros(4000)]
     side = np.c_[np.full(500, 0.6), g.uniform(-0.1, 0.1, 500), g.uniform(0.0, 0.2, 500)]  # the box's face x = 0.6
@@ -436,21 +436,39 @@ def test_a_placement_that_fails_the_goal_on_the_clouds_is_not_executed(ik):
     assert np.linalg.norm(sc.world.data.xipos[b] - before) < 1e-6  # nothing was executed
 
 
-def test_a_side_grasped_can_behind_a_tall_pitcher_is_placed_turned(ik):
-    """Table 3's parmesan can "behind" a pitcher (sparse-layout scene 370500): every grasp of the can is from the
-    side, and at each placement as planned that keeps its margins the hand would come down on the
-    pitcher. Turned 90 degrees, the hand comes in from the side; the goal still holds with its margin
-    on the clouds, and the can is placed."""
+def _can_behind_the_pitcher():
     from toolkit.models import load_models
     from toolkit.planning import Problem, find_placement, parts
     from toolkit.world.tasks import make_task as eval_scene
 
     sc = eval_scene(370500, query_name="parmesan_can", reachable=True, layout="sparse")
     prob = Problem.of(sc, reach=C.REACH, check_support=True)
-    res = find_placement(prob, parts.preset("full_lf100", *load_models()), seed=370500)
+    return sc, prob, find_placement(prob, parts.preset("full_lf100", *load_models()), seed=370500)
+
+
+def test_a_side_grasped_can_behind_a_tall_pitcher_is_placed_turned(ik, monkeypatch):
+    """Table 3's parmesan can "behind" a pitcher (sparse-layout scene 370500), with the hand kept
+    upright above it (no tilted approaches): every grasp of the can is from the side, and at each
+    placement as planned that keeps its margins the hand would come down on the pitcher. Turned 90
+    degrees, the hand comes in from the side; the goal still holds with its margin on the clouds, and
+    the can is placed."""
+    from toolkit.robot import grasp as G
+
+    monkeypatch.setattr(G, "TILTS", ())
+    sc, prob, res = _can_behind_the_pitcher()
     ex = pick_and_place(sc.world, prob, res, ik)
     assert ex.grasp.kind == "side" and abs(ex.turn) > 0.5
     assert ex.grasped and ex.goal_holds and ex.placed  # judged in MuJoCo after settling
+
+
+def test_a_tilted_hand_places_the_can_behind_the_pitcher_as_planned(ik):
+    """The same can with tilted top approaches: the hand leans 20 degrees away from the pitcher, so
+    the planner's best placement is reached as planned, unturned, and the can is placed."""
+    sc, prob, res = _can_behind_the_pitcher()
+    ex = pick_and_place(sc.world, prob, res, ik)
+    assert ex.grasp.kind == "tilted" and ex.rank == 0 and ex.turn == 0.0
+    assert 15 < np.degrees(np.arccos(-ex.grasp.T[2, 2])) < 25  # the approach 20 degrees off vertical
+    assert ex.grasped and ex.goal_holds and ex.placed
 
 
 def test_the_juice_carton_beside_the_large_box_is_placed_clear_of_its_wall(ik):

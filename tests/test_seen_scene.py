@@ -132,6 +132,20 @@ def test_standing_height_sees_past_a_hidden_bottom():
     assert support.standing_height(obs.points, obs.labels, 3) == pytest.approx(open_bottom, abs=0.006)
 
 
+def test_standing_height_of_a_tall_box_seen_only_at_its_top():
+    """A 24 cm box behind a 21 cm one shows the camera its top 9 cm (as the juice carton behind the
+    large pitcher shows its top 3.5 cm): it still stands on the counter, not where its seen points end."""
+    spec = W.SceneSpec(
+        [box(0.06, 0.06, 0.24, "hidden"), box(0.06, 0.10, 0.21, "front")],
+        np.array([[0.56, -0.05, 0.0, 0.0], [0.48, -0.05, 0.0, 0.0]]),
+    )
+    w = W.build_world(spec)
+    with sensing.Sensor(w) as s:
+        obs = s.observe(noise=True, rng=np.random.default_rng(0))
+    assert obs.points[obs.labels == 1][:, 2].min() > 0.12  # more than 12 cm of it hidden
+    assert abs(support.standing_height(obs.points, obs.labels, 1)) < 0.006
+
+
 def test_on_surface_sets_the_true_bottom_on_the_counter(seen_scene):
     """A placement whose bottom the planner put 1.5 cm into the counter is raised onto it; with 5 cm of
     the object hidden from the camera, its seen bottom ends 5 cm above the counter."""

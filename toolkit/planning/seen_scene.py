@@ -48,7 +48,9 @@ SUPPORT_MIN = 0.15  # our choice: at least 15% of its points over a surface at i
 SUPPORT_OVERHANG = (
     0.1  # our choice: at most 10% of them (and of the ring around them) over a drop, or a spot only the query hid
 )
-MAX_HIDDEN = 0.12  # our choice: a neighbour hides at most 12 cm of an object's foot (5 cm seen on cartons)
+MAX_HIDDEN = 0.20  # our choice: a neighbour hides at most 20 cm of an object's foot (17.5 cm of a juice carton
+# behind the large pitcher seen in Table 3)
+LAYER_SHARE = 0.5  # our choice: the surface is the highest 5 mm layer holding half as many points as the densest
 STAND_RING = 0.05  # our choice: the counter's points within 5 cm around an object give the height it stands at
 SUPPORT_EDGE = 0.015  # our choice: no drop within 1.5 cm of the object's outline (it shifts ~1 cm in the hand)
 FOOT_STEP = 0.005  # our choice: footprint points on a 5 mm grid
@@ -203,8 +205,8 @@ def standing_height(points, labels, query):
     """The height of the surface the query stands on.  A nearer object can hide the query's lowest
     part from the camera, so its seen bottom may lie well above that surface (a juice carton's 5 cm).
     The static scene's points (counter, drawer) around it, no higher than its seen bottom and at most
-    MAX_HIDDEN below it (not the open drawer or the floor below the counter's edge), give the surface,
-    the densest thin layer among them.  Where objects' points lie under the query itself, it stands
+    MAX_HIDDEN below it (not the floor below the counter's edge), give the surface: the highest of
+    the dense thin layers among them.  Where objects' points lie under the query itself, it stands
     on them: its seen bottom."""
     points, labels = np.asarray(points), np.asarray(labels)
     q = points[labels == query]
@@ -218,10 +220,10 @@ def standing_height(points, labels, query):
     floor = z[around & (labels == 0) & (z <= b + 0.01) & (z >= b - MAX_HIDDEN)]  # not the drawer below
     if len(floor) < C.MIN_VISIBLE_POINTS:
         return b
-    # a level surface puts its points in one thin layer (a counter's front face spreads them out):
-    # the densest 5 mm layer
+    # a level surface puts its points in one thin layer (a counter's front face spreads them out); of
+    # the dense layers, the highest (the counter, not the open drawer's floor below its edge)
     counts, edges = np.histogram(floor, bins=np.arange(b - MAX_HIDDEN, b + 0.0101, 0.005))
-    k = int(np.argmax(counts))
+    k = int(np.nonzero(counts >= LAYER_SHARE * counts.max())[0].max())
     return min(b, float(np.median(floor[(floor >= edges[k]) & (floor <= edges[k + 1])])))
 
 

@@ -27,6 +27,7 @@ from scipy.spatial import cKDTree
 
 from .. import config as C
 from ..planning import seen_scene as S
+from ..world import predicates as P
 from ..world.transform import motion, place
 
 PLACE_TRIES = 10  # our choice: the planner's best placements tried, at most (the next when the arm cannot reach one)
@@ -61,7 +62,8 @@ def clearance(placed, others, walls=None):
 
 def goal_slack(placed, anchor, goal, grow=0.0, far=HIDDEN_FAR, side=HIDDEN_SIDE):
     """How far (m) the placed cloud's box clears the anchor cloud's box along each directional goal's
-    axis (the ground-truth rule asks for a gap there), the smallest over the goal; inf if none is
+    axis (the ground-truth rule asks for a gap there), and how far the boxes' centres are inside the
+    rule's range and on its side of the diagonal: the smallest over the goal; inf if none is
     directional. A cloud's box misses the faces turned away from the camera, so each box is taken
     `far` further on its far side (+x: the camera looks along +x), and `side` further on the side
     facing away from the camera in y: "behind" must clear the anchor's unseen back, "in front of"
@@ -84,7 +86,13 @@ def goal_slack(placed, anchor, goal, grow=0.0, far=HIDDEN_FAR, side=HIDDEN_SIDE)
         "in_front_of": lo_j[0] - hi_i[0],
         "behind": lo_i[0] - hi_j[0],
     }
-    return min([float(gaps[p]) for p in goal if p in gaps], default=float("inf"))
+    # the rule's other two conditions, as distances: the boxes' centres within DIRECTION_RANGE, and
+    # on the goal's side of the diagonal (|dy| >= |dx| for left and right)
+    d = np.abs((lo_i + hi_i) / 2 - (lo_j + hi_j) / 2)
+    in_range = P.DIRECTION_RANGE - float(np.hypot(d[0], d[1]))
+    lateral = float(d[1] - d[0]) / np.sqrt(2)
+    side_of = {"left_of": lateral, "right_of": lateral, "in_front_of": -lateral, "behind": -lateral}
+    return min([min(float(gaps[p]), in_range, side_of[p]) for p in goal if p in gaps], default=float("inf"))
 
 
 def by_margin(deltas, cloud, others, o_j, goal, anchor, split=False, walls=None):
