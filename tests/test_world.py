@@ -77,24 +77,28 @@ def test_reachable_goals_leave_out_spots_off_the_counter_or_out_of_reach():
 
 
 def test_pose_exists_looks_on_the_open_drawers_floor_too():
-    """Task 16's anchor stands in the open drawer: the pose that meets its goal lies there, on the
-    drawer's floor, and every drawer candidate's footprint lies inside the drawer."""
+    """Task 15's anchor stands in the open drawer: the pose that meets its goal ("right of") lies
+    there, on the drawer's floor, and every drawer candidate's footprint lies inside the part of the
+    drawer out from under the counter. Task 16 asks for "behind" an object in the drawer: behind it
+    the drawer runs under the counter, where the camera sees nothing, so no pose counts."""
+    from toolkit import config as C
     from toolkit.world import kitchen
     from toolkit.world.goal_tasks import _support_shifts, pose_exists
     from toolkit.world.tasks import make_task
 
-    task = make_task(16, layout="dense")
-    w = task.world
     (x0, x1), (y0, y1), (floor, rim) = kitchen.drawer_box(True)
-    assert w.spec.drawer_open and w.object_vertices(task.anchor)[:, 2].min() < rim
-    assert pose_exists(w, task.query, [(task.goal, task.anchor)])
+    for seed, exists in ((15, True), (16, False)):
+        task = make_task(seed, layout="dense")
+        w = task.world
+        assert w.spec.drawer_open and w.object_vertices(task.anchor)[:, 2].min() < rim
+        assert pose_exists(w, task.query, [(task.goal, task.anchor)]) == exists
     v = w.object_vertices(task.query)
     moved = v[None] + _support_shifts(w, v)[:, None]
     in_drawer = moved[:, :, 2].min(1) < rim
     assert in_drawer.any() and (~in_drawer).any()
     lo, hi = moved[in_drawer].min(1), moved[in_drawer].max(1)
     assert np.allclose(lo[:, 2], floor + 0.001)
-    assert (lo[:, 0] >= x0 - 1e-9).all() and (hi[:, 0] <= x1 + 1e-9).all()
+    assert (lo[:, 0] >= x0 - 1e-9).all() and (hi[:, 0] <= C.COUNTER_X[0] - 0.01 + 1e-9).all()
     assert (lo[:, 1] >= y0 - 1e-9).all() and (hi[:, 1] <= y1 + 1e-9).all()
 
 

@@ -46,7 +46,8 @@ HEIGHT_STEP = 0.05  # our choice: where the carry height is out of reach, try 5 
 LINE_STEP = 0.025  # our choice: straight-line moves are IK-solved every 2.5 cm
 HOME_SAMPLES = 20  # our choice: the joint-space move home is checked against the scene at 20 configurations
 CLOSE_TIME = 1.5  # our choice: seconds to close (fingers move at FINGER_SPEED, then the force builds)
-GRASPS_KEPT = (8, 32)  # our choice: grasps planned (grasp.plan_grasps), and how many where none of 8 clears the arm
+GRASPS_TRIED = 8  # our choice: the motion is sought with the 8 best grasps whose way in clears the arm ...
+GRASPS_PLANNED = (8, 32)  # ... found among the 8 best grasps (grasp.plan_grasps), or the 32 best where none of those
 FRAME_EVERY = 25  # record a viewer frame every 25 physics steps (20 frames per simulated second)
 
 
@@ -278,12 +279,14 @@ def _hold(world, finger, seconds, ex):
     _run(world, np.repeat(q[None], int(seconds / C.TIMESTEP), 0), finger, ex)
 
 
-def reachable_grasps(ik, view, grasps, q_home, arm, arm_hand):
+def reachable_grasps(ik, view, grasps, q_home, arm, arm_hand, limit=None):
     """The grasps (grasp.plan_grasps) whose joint-space move from home to the pregrasp clears the
     scene with the arm and hand, and whose straight line in clears it with the forearm (the hand's
-    boxes were checked there): (grasp, q_pregrasp, approach line) each."""
+    boxes were checked there): (grasp, q_pregrasp, approach line) each, the first `limit` of them."""
     out = []
     for g, q_pre, _ in grasps:
+        if limit is not None and len(out) >= limit:
+            break
         approach = straight_line(ik, q_pre, g.pregrasp(), g.T)
         if (
             approach is not None
@@ -345,12 +348,12 @@ def pick_and_place(world, problem: Problem, result: PlanResult, ik, goal: tuple 
     view = ArmView.of(problem, result)
     q_obs, q_home = world.data.qpos[world.arm_qpos].copy(), np.array(PANDA_HOME)
     arm, arm_hand = ArmChecker(world), ArmChecker(world, CHECK_LINKS + ("panda_link7",))
-    for keep in GRASPS_KEPT:  # the best few grasps first; more of them where none of those clears the arm
+    for keep in GRASPS_PLANNED:  # the best few grasps first; more of them where none of those clears the arm
         grasps = G.plan_grasps(view.cloud, view.scene, ik, q_home, support_z=view.stand, max_keep=keep)
         if not grasps:
             ex.planned, ex.reason = False, "no collision-free reachable grasp"
             return ex
-        grasps = reachable_grasps(ik, view, grasps, q_home, arm, arm_hand)
+        grasps = reachable_grasps(ik, view, grasps, q_home, arm, arm_hand, limit=GRASPS_TRIED)
         if grasps:
             break
     if not grasps:

@@ -124,13 +124,15 @@ def _box_rules(lo, hi, boxes, terms):
 
 def _support_shifts(world: W.World, v: np.ndarray) -> np.ndarray:
     """(M, 3) translations that stand the vertices v (same yaw) on a flat support, on an EXIST_GRID
-    grid: the counter (5 cm in from its edges), and the open drawer's floor (the footprint inside)."""
+    grid: the counter (5 cm in from its edges), and the open drawer's floor where it is out from
+    under the counter (the footprint inside)."""
     lo, hi = v.min(0), v.max(0)
     c0, half = (lo + hi) / 2, (hi - lo) / 2
     rects = [((C.COUNTER_X[0] + 0.05, C.COUNTER_X[1] - 0.05), (C.COUNTER_Y[0] + 0.05, C.COUNTER_Y[1] - 0.05),
               C.COUNTER_TOP_Z)]  # fmt: skip
     if world.spec.drawer_open:
         (x0, x1), (y0, y1), (floor, _) = kitchen.drawer_box(True)
+        x1 = min(x1, C.COUNTER_X[0] - 0.01)  # the part out from under the counter, which the camera sees
         rects.append(((x0 + half[0], x1 - half[0]), (y0 + half[1], y1 - half[1]), floor))
     out = []
     for (x0, x1), (y0, y1), z in rects:
