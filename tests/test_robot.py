@@ -218,6 +218,22 @@ def test_placements_where_the_goal_fails_on_the_clouds_are_left_out():
     assert [tuple(d) for d in by_margin([diagonal], cloud, anchor, o_j, ["left_of"], anchor)] == []
 
 
+def test_goal_slack_counts_the_rules_range_and_diagonal():
+    """The ground-truth "left of" also asks for the centres within DIRECTION_RANGE and |dy| >= |dx|:
+    a cube 40 cm to the anchor's left keeps a slack of 10 cm (the range's), one 52 cm to its left
+    has none, and one 20 cm left and 18 cm behind keeps only the diagonal's 1.4 cm."""
+    from toolkit.robot.placements import goal_slack
+    from toolkit.world.predicates import DIRECTION_RANGE
+
+    g = np.random.default_rng(3)
+    cube = g.uniform(-0.02, 0.02, (200, 3))
+    anchor = cube + [0.5, 0.0, 0.02]
+    at = lambda dx, dy: cube + [0.5 + dx, dy, 0.02]  # noqa: E731
+    assert goal_slack(at(0.0, 0.40), anchor, ["left_of"]) == pytest.approx(DIRECTION_RANGE - 0.40, abs=0.01)
+    assert goal_slack(at(0.0, 0.52), anchor, ["left_of"]) < 0
+    assert goal_slack(at(0.18, 0.20), anchor, ["left_of"]) == pytest.approx(0.02 / np.sqrt(2), abs=0.005)
+
+
 def test_arm_check_counts_scene_points_inside_the_forearm():
     """ArmChecker: points at link5's centre are inside it; the same points moved 40 cm above the arm
     are not; and a different configuration moves the link away from them."""
