@@ -1,7 +1,7 @@
 """Lesson 10: pick and place with the Panda.
 
-Antipodal grasp candidates on the query's cloud (top, side and rim approaches; for a box,
-also square to its faces, found from the top face's tightest rectangle) are filtered by the
+Antipodal grasp candidates on the query's cloud (top, tilted top, side and rim approaches; for
+a box, also square to its faces, found from the top face's tightest rectangle) are filtered by the
 gripper's opening, the shape under the finger pads, collisions with the scene's points and
 placo reachability; placo solves whole-arm IK for pregrasp, grasp, lift,
 carry (above everything in view), standoff and release (2 cm above the planned pose), and
@@ -55,9 +55,11 @@ with Lesson("10_pick_and_place", __doc__, extra=extra, try_this=TRY_THIS) as L:
 
     # %% grasp candidates, drawn as the corners of their gripper boxes (fingers, hand, wrist)
     # Antipodal grasps for a parallel gripper on the query's cloud (robot/grasp.py): top grasps at
-    # 12 angles and square to a box's faces, side grasps around the direction from the robot, rim
-    # grasps on open containers, all centred on the top face. A candidate is kept if its width fits
-    # the 8 cm opening, its boxes hold no scene point and placo reaches its pregrasp and grasp.
+    # 12 angles and square to a box's faces, the same with the hand leaning 20 or 35 degrees (its
+    # wrist then clears a tall neighbour or reaches a far object), side grasps around the direction
+    # from the robot, rim grasps on open containers, all centred on the top face. A candidate is
+    # kept if its width fits the 8 cm opening, its boxes hold no scene point and placo reaches its
+    # pregrasp and grasp.
     cands = G.candidates(cloud, cloud[:, 2].min())
     L.viewer.step(f"{len(cands)} grasp candidates on the query's cloud", framing(cloud, 0.5))
     for k, g in enumerate(cands):
