@@ -487,6 +487,30 @@ def test_a_tilted_hand_places_the_can_behind_the_pitcher_as_planned(ik):
     assert ex.grasped and ex.goal_holds and ex.placed
 
 
+def test_a_box_beyond_a_stack_is_grasped_with_a_grasp_past_the_best_eight(ik):
+    """Table 3's macaroni box 70402 (dense): a sauce bottle stands on a can between the robot and the
+    box, and the forearm meets it on the way in to each of the 8 best grasps; among the 32 best one
+    clears it, and the box is placed."""
+    from toolkit.models import load_models
+    from toolkit.planning import preset
+    from toolkit.robot import grasp as G
+    from toolkit.robot import run
+    from toolkit.robot.arm_check import CHECK_LINKS, ArmChecker
+    from toolkit.robot.execute import GRASPS_PLANNED, ArmView, reachable_grasps
+    from toolkit.robot.pipeline import plan_for_arm
+    from toolkit.world.tasks import make_task as eval_scene
+
+    sc = eval_scene(70402, query_name="macaroni_box", reachable=True, layout="dense")
+    full = preset("full_lf100", *load_models())
+    problem, plan = plan_for_arm(sc, full, seed=70402)
+    view, home = ArmView.of(problem, plan), np.array(PANDA_HOME)
+    arm, arm_hand = ArmChecker(sc.world), ArmChecker(sc.world, CHECK_LINKS + ("panda_link7",))
+    best = G.plan_grasps(view.cloud, view.scene, ik, home, support_z=view.stand, max_keep=GRASPS_PLANNED[0])
+    assert len(best) == GRASPS_PLANNED[0] and reachable_grasps(ik, view, best, home, arm, arm_hand) == []
+    o = run(sc, full, ik, seed=70402)
+    assert o.planned and o.grasped and o.placed, o.reason
+
+
 def test_the_juice_carton_beside_the_large_box_is_placed_clear_of_its_wall(ik):
     """Table 3's juice carton "behind" a mustard bottle, with the large box (sparse-layout scene 170352): the planner's
     fifth placement stands 6 mm from the box's side, where the carton would shift in the hand onto the

@@ -217,7 +217,7 @@ def standing_height(points, labels, query):
         return b  # stacked on another object
     around = np.all((points[:, :2] > lo - STAND_RING) & (points[:, :2] < hi + STAND_RING), axis=1)
     z = points[:, 2]
-    floor = z[around & (labels == 0) & (z <= b + 0.01) & (z >= b - MAX_HIDDEN)]  # not the drawer below
+    floor = z[around & (labels == 0) & (z <= b + 0.01) & (z >= b - MAX_HIDDEN)]  # not the floor below
     if len(floor) < C.MIN_VISIBLE_POINTS:
         return b
     # a level surface puts its points in one thin layer (a counter's front face spreads them out); of

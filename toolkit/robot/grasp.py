@@ -132,10 +132,10 @@ def candidates(cloud, support_z=None):
     for th in [face, face + np.pi / 2] + [np.pi * k / TILT_CLOSINGS for k in range(TILT_CLOSINGS)]:
         closing = np.array([np.cos(th), np.sin(th), 0.0])
         lean = np.array([-closing[1], closing[0], 0.0])  # square to the closing line, in the horizontal plane
+        z = max(top - TOP_DEPTHS[0], bottom + 0.5 * height)
         for tilt in TILTS:
             for side in (1.0, -1.0):
                 approach = side * np.sin(tilt) * lean + np.array([0, 0, -np.cos(tilt)])
-                z = max(top - TOP_DEPTHS[0], bottom + 0.5 * height)
                 out.append(("tilted", _frame(approach, closing, np.array([c[0], c[1], z]))))
     radial = np.array([c[0], c[1], 0.0])
     radial /= max(np.linalg.norm(radial), 1e-9)

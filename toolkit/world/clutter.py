@@ -84,8 +84,7 @@ def _surface_ok(x, y, z, r, drawer_open, big_box):
             ok = ok and not (x0 - r < x < x1 + r and y0 - r < y < y1 + r)
         return ok
     if drawer_open and z == kitchen.drawer_box(True)[2][0]:
-        (x0, x1), (y0, y1), _ = kitchen.drawer_box(True)
-        x1 = min(x1, C.COUNTER_X[0] - 0.01)  # the part of the drawer the camera sees
+        (x0, x1), (y0, y1), _ = kitchen.seen_drawer_box()
         return x0 + r < x < x1 - r and y0 + r < y < y1 - r
     return True  # on top of another object or the large box: checked by the caller
 

@@ -131,8 +131,7 @@ def _support_shifts(world: W.World, v: np.ndarray) -> np.ndarray:
     rects = [((C.COUNTER_X[0] + 0.05, C.COUNTER_X[1] - 0.05), (C.COUNTER_Y[0] + 0.05, C.COUNTER_Y[1] - 0.05),
               C.COUNTER_TOP_Z)]  # fmt: skip
     if world.spec.drawer_open:
-        (x0, x1), (y0, y1), (floor, _) = kitchen.drawer_box(True)
-        x1 = min(x1, C.COUNTER_X[0] - 0.01)  # the part out from under the counter, which the camera sees
+        (x0, x1), (y0, y1), (floor, _) = kitchen.seen_drawer_box()
         rects.append(((x0 + half[0], x1 - half[0]), (y0 + half[1], y1 - half[1]), floor))
     out = []
     for (x0, x1), (y0, y1), z in rects:

@@ -42,6 +42,13 @@ def drawer_box(open_):
     return (x0 + 0.01, x1 - 0.01), (DRAWER_Y[0] + 0.01, DRAWER_Y[1] - 0.01), (DRAWER_TOP_Z - DRAWER_DEPTH, DRAWER_TOP_Z)
 
 
+def seen_drawer_box():
+    """The open drawer's interior (drawer_box) cut to the part out from under the counter, which
+    the camera sees."""
+    (x0, x1), ys, zs = drawer_box(True)
+    return (x0, min(x1, C.COUNTER_X[0] - 0.01)), ys, zs
+
+
 def big_box_box():
     """(x0, x1), (y0, y1), (z_bottom, z_top) of the large box, standing on the counter."""
     (sx, sy, sz), (bx, by) = BIG_BOX_SIZE, BIG_BOX_XY

@@ -211,8 +211,7 @@ def sparse_layout(rng, n, make, drawer_open, big_box):
             u = rng.random()
             flats = [p for p in placed if p[5] and p[7] > 0.8 * r]  # a support wide enough for this object
             if drawer_open and u < P_IN_DRAWER:
-                (x0, x1), (y0, y1), (zf, _) = kitchen.drawer_box(True)
-                x0, x1 = x0, min(x1, C.COUNTER_X[0] - 0.01)  # the visible part of the drawer
+                (x0, x1), (y0, y1), (zf, _) = kitchen.seen_drawer_box()
                 if x1 - x0 < 2 * r or y1 - y0 < 2 * r:
                     continue
                 x, y, z = rng.uniform(x0 + r, x1 - r), rng.uniform(y0 + r, y1 - r), zf
