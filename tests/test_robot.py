@@ -452,38 +452,30 @@ def test_a_placement_that_fails_the_goal_on_the_clouds_is_not_executed(ik):
     assert np.linalg.norm(sc.world.data.xipos[b] - before) < 1e-6  # nothing was executed
 
 
-def _can_behind_the_pitcher():
+def test_the_can_behind_a_tall_pitcher_is_placed_with_the_hand_leaning_or_turned(ik, monkeypatch):
+    """Table 3's parmesan can "behind" a pitcher (sparse-layout scene 370500). With tilted top
+    approaches the hand leans 20 degrees away from the pitcher, so the planner's best placement is
+    reached as planned, unturned. With the hand kept upright (no tilted approaches) every grasp of
+    the can is from the side, and at each placement as planned that keeps its margins the hand would
+    come down on the pitcher: turned 90 degrees, the hand comes in from the side, the goal still
+    holds with its margin on the clouds. Both times the can is placed (judged in MuJoCo after
+    settling)."""
     from toolkit.models import load_models
     from toolkit.planning import Problem, find_placement, parts
+    from toolkit.robot import grasp as G
     from toolkit.world.tasks import make_task as eval_scene
 
-    sc = eval_scene(370500, query_name="parmesan_can", reachable=True, layout="sparse")
+    scene = lambda: eval_scene(370500, query_name="parmesan_can", reachable=True, layout="sparse")  # noqa: E731
+    sc = scene()
     prob = Problem.of(sc, reach=C.REACH, check_support=True)
-    return sc, prob, find_placement(prob, parts.preset("full_lf100", *load_models()), seed=370500)
-
-
-def test_a_side_grasped_can_behind_a_tall_pitcher_is_placed_turned(ik, monkeypatch):
-    """Table 3's parmesan can "behind" a pitcher (sparse-layout scene 370500), with the hand kept
-    upright above it (no tilted approaches): every grasp of the can is from the side, and at each
-    placement as planned that keeps its margins the hand would come down on the pitcher. Turned 90
-    degrees, the hand comes in from the side; the goal still holds with its margin on the clouds, and
-    the can is placed."""
-    from toolkit.robot import grasp as G
-
-    monkeypatch.setattr(G, "TILTS", ())
-    sc, prob, res = _can_behind_the_pitcher()
-    ex = pick_and_place(sc.world, prob, res, ik)
-    assert ex.grasp.kind == "side" and abs(ex.turn) > 0.5
-    assert ex.grasped and ex.goal_holds and ex.placed  # judged in MuJoCo after settling
-
-
-def test_a_tilted_hand_places_the_can_behind_the_pitcher_as_planned(ik):
-    """The same can with tilted top approaches: the hand leans 20 degrees away from the pitcher, so
-    the planner's best placement is reached as planned, unturned, and the can is placed."""
-    sc, prob, res = _can_behind_the_pitcher()
+    res = find_placement(prob, parts.preset("full_lf100", *load_models()), seed=370500)
     ex = pick_and_place(sc.world, prob, res, ik)
     assert ex.grasp.kind == "tilted" and ex.rank == 0 and ex.turn == 0.0
     assert 15 < np.degrees(np.arccos(-ex.grasp.T[2, 2])) < 25  # the approach 20 degrees off vertical
+    assert ex.grasped and ex.goal_holds and ex.placed
+    monkeypatch.setattr(G, "TILTS", ())
+    ex = pick_and_place(scene().world, prob, res, ik)  # the same scene afresh, the same plan
+    assert ex.grasp.kind == "side" and abs(ex.turn) > 0.5
     assert ex.grasped and ex.goal_holds and ex.placed
 
 
@@ -493,8 +485,8 @@ def test_a_box_beyond_a_stack_is_grasped_with_a_grasp_past_the_best_eight(ik):
     clears it, and the box is placed."""
     from toolkit.models import load_models
     from toolkit.planning import preset
+    from toolkit.robot import execute_plan
     from toolkit.robot import grasp as G
-    from toolkit.robot import run
     from toolkit.robot.arm_check import CHECK_LINKS, ArmChecker
     from toolkit.robot.execute import GRASPS_PLANNED, ArmView, reachable_grasps
     from toolkit.robot.pipeline import plan_for_arm
@@ -507,7 +499,7 @@ def test_a_box_beyond_a_stack_is_grasped_with_a_grasp_past_the_best_eight(ik):
     arm, arm_hand = ArmChecker(sc.world), ArmChecker(sc.world, CHECK_LINKS + ("panda_link7",))
     best = G.plan_grasps(view.cloud, view.scene, ik, home, support_z=view.stand, max_keep=GRASPS_PLANNED[0])
     assert len(best) == GRASPS_PLANNED[0] and reachable_grasps(ik, view, best, home, arm, arm_hand) == []
-    o = run(sc, full, ik, seed=70402)
+    o = execute_plan(sc, problem, plan, ik)
     assert o.planned and o.grasped and o.placed, o.reason
 
 
