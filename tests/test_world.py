@@ -81,7 +81,6 @@ def test_pose_exists_looks_on_the_open_drawers_floor_too():
     there, on the drawer's floor, and every drawer candidate's footprint lies inside the part of the
     drawer out from under the counter. Task 16 asks for "behind" an object in the drawer: behind it
     the drawer runs under the counter, where the camera sees nothing, so no pose counts."""
-    from toolkit import config as C
     from toolkit.world import kitchen
     from toolkit.world.goal_tasks import _support_shifts, pose_exists
     from toolkit.world.tasks import make_task
@@ -98,7 +97,7 @@ def test_pose_exists_looks_on_the_open_drawers_floor_too():
     assert in_drawer.any() and (~in_drawer).any()
     lo, hi = moved[in_drawer].min(1), moved[in_drawer].max(1)
     assert np.allclose(lo[:, 2], floor + 0.001)
-    assert (lo[:, 0] >= x0 - 1e-9).all() and (hi[:, 0] <= C.COUNTER_X[0] - 0.01 + 1e-9).all()
+    assert (lo[:, 0] >= x0 - 1e-9).all() and (hi[:, 0] <= kitchen.seen_drawer_box()[0][1] + 1e-9).all()
     assert (lo[:, 1] >= y0 - 1e-9).all() and (hi[:, 1] <= y1 + 1e-9).all()
 
 

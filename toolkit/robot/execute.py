@@ -47,7 +47,7 @@ LINE_STEP = 0.025  # our choice: straight-line moves are IK-solved every 2.5 cm
 HOME_SAMPLES = 20  # our choice: the joint-space move home is checked against the scene at 20 configurations
 CLOSE_TIME = 1.5  # our choice: seconds to close (fingers move at FINGER_SPEED, then the force builds)
 GRASPS_TRIED = 8  # our choice: the motion is sought with the 8 best grasps whose way in clears the arm ...
-GRASPS_PLANNED = (8, 32)  # ... found among the 8 best grasps (grasp.plan_grasps), or the 32 best where none of those
+GRASPS_PLANNED = (8, 32)  # ... found among the 8 best grasps (grasp.ranked_grasps), or the 32 best where none of those
 FRAME_EVERY = 25  # record a viewer frame every 25 physics steps (20 frames per simulated second)
 
 
@@ -348,14 +348,15 @@ def pick_and_place(world, problem: Problem, result: PlanResult, ik, goal: tuple 
     view = ArmView.of(problem, result)
     q_obs, q_home = world.data.qpos[world.arm_qpos].copy(), np.array(PANDA_HOME)
     arm, arm_hand = ArmChecker(world), ArmChecker(world, CHECK_LINKS + ("panda_link7",))
-    for keep in GRASPS_PLANNED:  # the best few grasps first; more of them where none of those clears the arm
-        grasps = G.plan_grasps(view.cloud, view.scene, ik, q_home, support_z=view.stand, max_keep=keep)
-        if not grasps:
-            ex.planned, ex.reason = False, "no collision-free reachable grasp"
-            return ex
-        grasps = reachable_grasps(ik, view, grasps, q_home, arm, arm_hand, limit=GRASPS_TRIED)
-        if grasps:
+    planned, grasps = 0, []  # the best few grasps first; more of them where none of those clears the arm
+    for found in G.ranked_grasps(view.cloud, view.scene, ik, q_home, support_z=view.stand):
+        planned += len(found)
+        grasps += reachable_grasps(ik, view, found, q_home, arm, arm_hand, limit=GRASPS_TRIED - len(grasps))
+        if len(grasps) >= GRASPS_TRIED or planned >= GRASPS_PLANNED[1] or (grasps and planned >= GRASPS_PLANNED[0]):
             break
+    if not planned:
+        ex.planned, ex.reason = False, "no collision-free reachable grasp"
+        return ex
     if not grasps:
         ex.planned, ex.reason = False, "no grasp whose approach from home is reachable and clears the scene"
         return ex

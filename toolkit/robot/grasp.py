@@ -198,10 +198,11 @@ def _rim_grasps(cloud, c, top):
     return out, float(r.max())
 
 
-def plan_grasps(cloud, scene_points, ik, q_seed, support_z=None, max_keep=8):
-    """Collision-free, reachable grasps ranked by score: [(grasp, q_pregrasp, q_grasp)]."""
-    ranked = []
+def ranked_grasps(cloud, scene_points, ik, q_seed, support_z=None):
+    """Collision-free, reachable grasps in the order of their score, a candidate at a time: for each,
+    the list of its hand turns that pass, [(grasp, q_pregrasp, q_grasp)] (empty where none does)."""
     for g in sorted(candidates(cloud, support_z), key=lambda g: -g.score):
+        found = []
         for flip in (False, True):  # a parallel gripper is symmetric about its approach:
             T = g.T.copy()  # both hand turns are kept (the placement may reach only one)
             if flip:
@@ -216,8 +217,17 @@ def plan_grasps(cloud, scene_points, ik, q_seed, support_z=None, max_keep=8):
                 pre = ik.solve_any(gg.pregrasp(), q_seed)
                 at = ik.solve(gg.T, pre.q) if pre.ok else None
                 if at is not None and at.ok:
-                    ranked.append((gg, pre.q, at.q))
+                    found.append((gg, pre.q, at.q))
                     break
+        yield found
+
+
+def plan_grasps(cloud, scene_points, ik, q_seed, support_z=None, max_keep=8):
+    """Collision-free, reachable grasps ranked by score, at least max_keep where there are as many:
+    [(grasp, q_pregrasp, q_grasp)]."""
+    ranked = []
+    for found in ranked_grasps(cloud, scene_points, ik, q_seed, support_z):
+        ranked += found
         if len(ranked) >= max_keep:
             break
     return ranked
