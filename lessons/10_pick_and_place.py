@@ -58,8 +58,8 @@ with Lesson("10_pick_and_place", __doc__, extra=extra, try_this=TRY_THIS) as L:
     # 12 angles and square to a box's faces, the same with the hand leaning 20 or 35 degrees (its
     # wrist then clears a tall neighbour or reaches a far object), side grasps around the direction
     # from the robot, rim grasps on open containers, all centred on the top face. A candidate is
-    # kept if its width fits the 8 cm opening, its boxes hold no scene point and placo reaches its
-    # pregrasp and grasp.
+    # kept if its width fits the 8 cm opening, its boxes hold no scene point (the fingers keep 4 mm
+    # from them: a neighbour's edge shows only a few points) and placo reaches its pregrasp and grasp.
     cands = G.candidates(cloud, cloud[:, 2].min())
     L.viewer.step(f"{len(cands)} grasp candidates on the query's cloud", framing(cloud, 0.5))
     for k, g in enumerate(cands):

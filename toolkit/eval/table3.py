@@ -53,6 +53,8 @@ def _trial(seed, box, name, set_seed, preset, ik, layout):
         if ex is None or ex.rank < 0
         else {  # the placement executed, for tracing failures
             "rank": ex.rank,
+            "grasp": ex.grasp.kind,
+            "grasp_order": ex.grasp.order,  # its place among the grasps found (8 or more: past the best 8)
             "turn_deg": round(float(np.degrees(ex.turn)), 1),
             "clearance_m": _metres(ex.clearance),
             "slack_m": _metres(ex.slack),

@@ -34,6 +34,9 @@ TILT_CLOSINGS = 4  # ... with the closing line square to the top face's sides or
 SIDE_ANGLES = (-45, -20, 0, 20, 45)  # our choice: side approaches (degrees) around the direction from the robot
 MAX_TAPER = 0.004  # our choice: the object may widen by 4 mm at the fingertips ...
 FINGERTIP = 0.008  # ... over their last 8 mm
+FINGER_CLEARANCE = 0.004  # our choice: at the grasp and its pregrasp the fingers keep 4 mm from the
+# scene's points across the approach (a neighbour's edge shows only a few points: the noise allowance
+# alone would let a fingertip come down on it)
 
 
 KIND_SCORE = {"top": 1.0, "tilted": 0.95, "side": 0.9}  # our choice: the ranking's base by kind
@@ -47,6 +50,7 @@ class Grasp:
     score: float
     collisions: int = 0
     back: float = PREGRASP  # the pregrasp lies this far back along the approach
+    order: int = -1  # its place among the grasps ranked_grasps found (0: the best), where it came from there
 
     def pregrasp(self):
         T = self.T.copy()
@@ -64,13 +68,15 @@ def _frame(approach, closing, center):
     return T
 
 
-def gripper_boxes(width):
-    """Boxes (lo, hi) in the TCP frame: the two fingers, the hand and the wrist (link7), whose
-    bounds come from the URDF's collision meshes (`HAND_BOX`, `WRIST_BOX`)."""
+def gripper_boxes(width, clearance=0.0):
+    """Boxes (lo, hi) in the TCP frame: the two fingers (grown by `clearance` across the approach),
+    the hand and the wrist (link7), whose bounds come from the URDF's collision meshes (`HAND_BOX`,
+    `WRIST_BOX`)."""
     half = min(width / 2 + WIDTH_MARGIN, MAX_OPENING / 2)  # fully open when the margin does not fit
+    grow = np.array([clearance, clearance, 0.0])
     return [
-        (np.array([-0.011, half, FINGER_BACK]), np.array([0.011, half + 0.02, 0.01])),
-        (np.array([-0.011, -half - 0.02, FINGER_BACK]), np.array([0.011, -half, 0.01])),
+        (np.array([-0.011, half, FINGER_BACK]) - grow, np.array([0.011, half + 0.02, 0.01]) + grow),
+        (np.array([-0.011, -half - 0.02, FINGER_BACK]) - grow, np.array([0.011, -half, 0.01]) + grow),
         *((np.array(lo), np.array(hi)) for lo, hi in (HAND_BOX, WRIST_BOX)),
     ]
 
@@ -201,6 +207,7 @@ def _rim_grasps(cloud, c, top):
 def ranked_grasps(cloud, scene_points, ik, q_seed, support_z=None):
     """Collision-free, reachable grasps in the order of their score, a candidate at a time: for each,
     the list of its hand turns that pass, [(grasp, q_pregrasp, q_grasp)] (empty where none does)."""
+    n = 0
     for g in sorted(candidates(cloud, support_z), key=lambda g: -g.score):
         found = []
         for flip in (False, True):  # a parallel gripper is symmetric about its approach:
@@ -209,14 +216,16 @@ def ranked_grasps(cloud, scene_points, ik, q_seed, support_z=None):
                 T[:3, :2] *= -1
             for back in PREGRASPS:  # near the edge of reach, a shorter pregrasp
                 gg = Grasp(T, g.width, g.kind, g.score, back=back)
-                gg.collisions = count_collisions(gg.T, gg.width, scene_points) + count_collisions(
-                    gg.pregrasp(), gg.width, scene_points
+                boxes = gripper_boxes(gg.width, FINGER_CLEARANCE)
+                gg.collisions = count_collisions(gg.T, gg.width, scene_points, boxes) + count_collisions(
+                    gg.pregrasp(), gg.width, scene_points, boxes
                 )
                 if gg.collisions > 3:  # our choice: tolerate a few noisy points
                     continue
                 pre = ik.solve_any(gg.pregrasp(), q_seed)
                 at = ik.solve(gg.T, pre.q) if pre.ok else None
                 if at is not None and at.ok:
+                    gg.order, n = n, n + 1
                     found.append((gg, pre.q, at.q))
                     break
         yield found
