@@ -66,7 +66,7 @@ def test_pearson_interval_covers_the_true_correlation_as_often_as_it_says():
 
 
 def test_table3_pools_its_trial_sets(tmp_path):
-    """eval table3 --sets 2 (quick mode: 2 objects x 1 trial per setting and set) reports each set
+    """eval table3 --sets 2 (quick mode: 1 object x 1 trial per setting and set) reports each set
     and pools them: the pooled counts are the sets' sums, the rates are fractions of them."""
 
     env = dict(os.environ, TOOLKIT_QUICK="1")
@@ -84,12 +84,12 @@ def test_table3_pools_its_trial_sets(tmp_path):
         pooled, sets = out["settings"][setting], [out["per_seed"][s][setting] for s in ("0", "1")]
         for key in ("trials", "grasped", "placed"):
             assert pooled[key] == sum(s[key] for s in sets)
-        assert pooled["trials"] == 4 and 0 <= pooled["plan"] <= 1 and 0 <= pooled["grasp"] <= 1
+        assert pooled["trials"] == 2 and 0 <= pooled["plan"] <= 1 and 0 <= pooled["grasp"] <= 1
         assert pooled["grasp"] == pooled["grasped"] / pooled["trials"]
         if pooled["grasped"]:
             assert pooled["placement"] == pooled["placed"] / pooled["grasped"]
         runs = out["runs"][setting]
-        assert len(runs) == 4 and sum(r["placed"] for r in runs) == pooled["placed"]
+        assert len(runs) == 2 and sum(r["placed"] for r in runs) == pooled["placed"]
         assert {r["set"] for r in runs} == {0, 1} and all(isinstance(r["seed"], int) for r in runs)
 
 

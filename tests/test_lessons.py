@@ -38,11 +38,24 @@ def test_every_lesson_writes_its_page_its_figures_and_a_try_this(site, lesson):
 
 
 @pytest.mark.parametrize("lesson", LESSONS)
-def test_each_try_this_runs(site, lesson, tmp_path):
+def test_each_try_this_runs(site, lesson, tmp_path, monkeypatch):
+    """The lesson's script with its "Try this" options, run as `python lessons/<lesson>.py` runs it
+    (as __main__, with those arguments), in this process."""
+    import runpy
+    import signal
+
+    from toolkit import config as C
+
     s = json.loads((site / lesson / "summary.json").read_text())
-    r = subprocess.run([sys.executable, str(ROOT / "lessons" / f"{lesson}.py"), "--headless", "--out", str(tmp_path),
-                        *shlex.split(s["try_this"])], env=ENV, capture_output=True, text=True, timeout=900)  # fmt: skip
-    assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
+    script = str(ROOT / "lessons" / f"{lesson}.py")
+    monkeypatch.setattr(sys, "argv", [script, "--headless", "--out", str(tmp_path), *shlex.split(s["try_this"])])
+    monkeypatch.setattr(C, "QUICK", True)
+    monkeypatch.setenv("TOOLKIT_QUICK", "1")
+    before = signal.getsignal(signal.SIGTERM)
+    try:
+        runpy.run_path(script, run_name="__main__")
+    finally:
+        signal.signal(signal.SIGTERM, before)  # a lesson turns SIGTERM into Ctrl-C for itself
     assert (tmp_path / s["page"]).exists()
 
 

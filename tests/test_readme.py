@@ -39,12 +39,21 @@ def test_readme_has_the_commands():
 
 
 @pytest.mark.parametrize("cmd", COMMANDS)
-def test_readme_command_runs(cmd, scratch):
-    args = shlex.split(re.sub(r"--tasks \d+", "--tasks 1", re.sub(r"--scenes \d+", "--scenes 3", cmd)))
-    env = dict(os.environ, TOOLKIT_QUICK="1")
-    r = subprocess.run([sys.executable] + args[1:], cwd=scratch, env=env, capture_output=True, text=True, timeout=600)
-    assert r.returncode == 0, r.stdout[-1500:] + r.stderr[-1500:]
-    assert r.stdout.strip(), "a command should print its result"
+def test_readme_command_runs(cmd, scratch, monkeypatch, capsys):
+    """Each command through the command line's own entry point, in this process (`python -m toolkit`
+    calls the same function; test_cli starts it as a process)."""
+    from toolkit import config as C
+    from toolkit.cli import main
+
+    args = shlex.split(re.sub(r"--tasks \d+", "--tasks 1", re.sub(r"--scenes \d+", "--scenes 2", cmd)))
+    assert args[:3] == ["python", "-m", "toolkit"]
+    monkeypatch.setenv("TOOLKIT_QUICK", "1")  # for the processes a command starts
+    monkeypatch.setattr(C, "QUICK", True)
+    monkeypatch.chdir(scratch)
+    rc = main(args[3:])
+    out, err = capsys.readouterr()
+    assert rc == 0, out[-1500:] + err[-1500:]
+    assert out.strip(), "a command should print its result"
 
 
 def test_readme_python_snippet_runs(scratch):

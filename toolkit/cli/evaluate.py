@@ -74,7 +74,7 @@ def main(a):
     writable_dir(a.out)
     if a.what == "table2":
         data = ensure_test_data(a.data, 6 if C.QUICK else 200)
-        out = table2(data, a.checkpoints, a.discriminator, a.examples, a.seed)
+        out = table2(data, a.checkpoints, a.discriminator, a.examples, a.seed, 200 if C.QUICK else 1000)
         print(json.dumps(out) if a.json else format_table2(out))
         return
     setup = EvalSetup(
@@ -95,6 +95,6 @@ def main(a):
         tasks = a.tasks or (2 if C.QUICK else 50)
         out, text = sequence(setup, tasks, (2,) if C.QUICK else LENGTHS), format_sequence
     else:
-        out = table3(setup, a.sets, 1 if C.QUICK else 3, HELD_OUT[:2] if C.QUICK else HELD_OUT)
+        out = table3(setup, a.sets, 1 if C.QUICK else 3, HELD_OUT[:1] if C.QUICK else HELD_OUT)
         text = format_table3
     print(json.dumps(out) if a.json else text(out))

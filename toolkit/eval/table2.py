@@ -31,10 +31,16 @@ def ensure_test_data(path: str, scenes: int = 200, workers: int | None = None) -
 
 
 def table2(
-    data: str, checkpoints: str | None = None, discriminator: str | None = None, examples: int = 3000, seed: int = 0
+    data: str,
+    checkpoints: str | None = None,
+    discriminator: str | None = None,
+    examples: int = 3000,
+    seed: int = 0,
+    auc_examples: int = 1000,
 ) -> dict:
     """Table 2 on the held-out scenes in `data`: F1 of p_rho (at 0.5 and at the tuned thresholds)
-    and of the rule baseline, and the discriminator's AUC with and without hiding."""
+    and of the rule baseline on `examples` ordered pairs, and the discriminator's AUC with and
+    without hiding on `auc_examples` placements."""
     if examples < 1:
         raise ValueError(f"--examples must be at least 1, not {examples}")
     torch.set_num_threads(2)
@@ -43,8 +49,9 @@ def table2(
     if not scenes:
         raise ValueError(f"{data!r} holds no scenes")
     out = relation_scores(rel, scenes, examples, seed, tuned=load_thresholds(folder(checkpoints)))
-    out["discriminator"] = discriminator_auc(disc, scenes, seed=seed)
-    out["discriminator_hidden"] = discriminator_auc(disc, scenes, seed=seed, hide=True)  # as the planner shows f
+    out["discriminator"] = discriminator_auc(disc, scenes, auc_examples, seed)
+    # and f as the planner shows it
+    out["discriminator_hidden"] = discriminator_auc(disc, scenes, auc_examples, seed, hide=True)
     out["paper"], out["data"] = PAPER_T2, data
     return out
 

@@ -120,9 +120,9 @@ def discriminator_auc(model, scenes, n=1000, seed=0, hide=False, eps_f=C.EPS_F):
     }
 
 
-def model_metrics(name, model, test_dir, hide=False):
+def model_metrics(name, model, test_dir, hide=False, auc_examples=1000):
     scenes = X.load_scenes(test_dir)
     if name == "relation":
         r = relation_scores(model, scenes)
         return {"examples": r["examples"], "f1": r["f1"]["learned"], "all_correct": r["all_correct"]["learned"]}
-    return {**discriminator_auc(model, scenes, hide=hide), "hide": hide}
+    return {**discriminator_auc(model, scenes, auc_examples, hide=hide), "hide": hide}

@@ -135,6 +135,7 @@ class TrainSettings:
     edge_negatives: bool = False  # discriminator: move EDGE_NEG_SHARE of the negatives past their support's edge (ours)
     hide: bool = False  # discriminator: regions without what the object hides from the camera (ours)
     init: str | None = None  # start from this checkpoint's weights (a fine-tune)
+    auc_examples: int = 1000  # discriminator: placements of the held-out scenes its AUC is measured on
 
 
 def _resume(state_path, steps, model, opt, sched, gen):
@@ -226,7 +227,7 @@ def train(name: str, data: str, out: str, test: str | None = None, settings: Tra
     path = os.path.join(out, f"{stem}.pt")
     checkpoint.save(path, model, meta)  # saved before the metrics: nothing lost if they fail
     if test and os.path.isdir(test):
-        meta["metrics"] = metrics.model_metrics(name, model, test, hide=hide)
+        meta["metrics"] = metrics.model_metrics(name, model, test, hide=hide, auc_examples=s.auc_examples)
         checkpoint.save(path, model, meta)
     if history:
         plot_curve(history, os.path.join(out, f"{stem}_curve.png"), f"{stem} training")
