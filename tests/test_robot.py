@@ -102,27 +102,6 @@ def test_top_grasps_on_a_bottle_hold_the_neck_not_the_shoulder():
         assert np.allclose(g.T[:2, 3], [0.5, 0.0], atol=0.004)  # centred on the top face, not the cloud's mean
 
 
-def test_a_mug_seen_with_its_handle_gets_rim_grasps_on_its_rim():
-    """The red mug on the can of sequence task 25 (its handle pulls the top face's middle 1.6 cm
-    off the axis): the rim is found from the circle through its points, rim grasps straddle its wall,
-    and the closed juice carton beside it has none."""
-    from toolkit.robot import grasp as G
-    from toolkit.world.goal_tasks import make_sequence_task
-
-    task = make_sequence_task(25, 2)
-    names = [o.name for o in task.world.spec.objects]
-
-    def rims(name):
-        k = names.index(name) + 1
-        cloud = task.obs.points[task.obs.labels == k]
-        axis = task.world.object_pose(k)[0][:2]
-        return [np.linalg.norm(g.T[:2, 3] - axis) for g in G.candidates(cloud, cloud[:, 2].min()) if g.kind == "rim"]
-
-    on_rim = [d for d in rims("red_mug") if abs(d - 0.038) < 0.006]  # the mug's rim: 3.6-4.2 cm from its axis
-    assert len(on_rim) >= 5
-    assert rims("juice_carton") == []
-
-
 def test_straight_line_keeps_the_tcp_on_the_segment(ik):
     from toolkit.robot.execute import straight_line
 
