@@ -50,7 +50,7 @@ def table2(
         raise ValueError(f"{data!r} holds no scenes")
     out = relation_scores(rel, scenes, examples, seed, tuned=load_thresholds(folder(checkpoints)))
     out["discriminator"] = discriminator_auc(disc, scenes, auc_examples, seed)
-    # and f as the planner shows it
+    # ... and with each region hiding what its object would hide from the camera, as the planner shows f
     out["discriminator_hidden"] = discriminator_auc(disc, scenes, auc_examples, seed, hide=True)
     out["paper"], out["data"] = PAPER_T2, data
     return out
