@@ -50,6 +50,7 @@ SCENE_POINTS_MODEL = 384  # our choice: points of the 0.5 m region fed to scene 
 SCENE_RADIUS = 0.5  # paper: r = 0.5 m, the scene region around the anchor
 NEG_SHIFT = (0.02, 0.15)  # paper: the discriminator's negatives are moved 2-15 cm
 EPS_F = 0.5  # our choice: realism threshold eps_f (Eq. 3), also where evaluations call a pose realistic
+AUC_EXAMPLES = 1000  # our choice: held-out placements f's ROC AUC is measured on (Table 2, the model card)
 EPS_RHO = 0.8  # our choice: predicate threshold eps_rho (Eq. 4; on 40 validation tasks, eval seed 1: successful
 # in 82.5% as with 0.5, 77.5% with 0.65, and a pose found more often than with either)
 SCENE_KEEP = 3000  # our choice: scene points used by the models (of the 6000 a dataset stores)

@@ -74,7 +74,7 @@ def main(a):
     writable_dir(a.out)
     if a.what == "table2":
         data = ensure_test_data(a.data, 6 if C.QUICK else 200)
-        out = table2(data, a.checkpoints, a.discriminator, a.examples, a.seed, 200 if C.QUICK else 1000)
+        out = table2(data, a.checkpoints, a.discriminator, a.examples, a.seed, 200 if C.QUICK else C.AUC_EXAMPLES)
         print(json.dumps(out) if a.json else format_table2(out))
         return
     setup = EvalSetup(

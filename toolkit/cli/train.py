@@ -73,7 +73,7 @@ def main(a):
         edge_negatives=a.edge_negatives,
         hide=a.hide,
         init=a.init,
-        auc_examples=200 if C.QUICK else 1000,
+        auc_examples=200 if C.QUICK else C.AUC_EXAMPLES,
     )
     names = ["relation", "head", "discriminator", "edge", "thresholds", "classifier"]
     for name in names if a.model == "all" else [a.model]:

@@ -36,7 +36,7 @@ def table2(
     discriminator: str | None = None,
     examples: int = 3000,
     seed: int = 0,
-    auc_examples: int = 1000,
+    auc_examples: int = C.AUC_EXAMPLES,
 ) -> dict:
     """Table 2 on the held-out scenes in `data`: F1 of p_rho (at 0.5 and at the tuned thresholds)
     and of the rule baseline on `examples` ordered pairs, and the discriminator's AUC with and

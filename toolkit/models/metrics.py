@@ -85,7 +85,7 @@ def relation_scores(model, scenes, n_examples=3000, seed=0, tuned=None):
 
 
 @torch.no_grad()
-def discriminator_auc(model, scenes, n=1000, seed=0, hide=False, eps_f=C.EPS_F):
+def discriminator_auc(model, scenes, n=C.AUC_EXAMPLES, seed=0, hide=False, eps_f=C.EPS_F):
     """ROC AUC of f on n real placements of the held-out scenes against 2-15 cm shifted ones (the
     paper's negatives), and (ours) against the same placements moved just past their support's
     edge (`batches.edge_shift`; objects on a stack left out). hide: f sees each region without
@@ -120,7 +120,7 @@ def discriminator_auc(model, scenes, n=1000, seed=0, hide=False, eps_f=C.EPS_F):
     }
 
 
-def model_metrics(name, model, test_dir, hide=False, auc_examples=1000):
+def model_metrics(name, model, test_dir, hide=False, auc_examples=C.AUC_EXAMPLES):
     scenes = X.load_scenes(test_dir)
     if name == "relation":
         r = relation_scores(model, scenes)

@@ -135,7 +135,7 @@ class TrainSettings:
     edge_negatives: bool = False  # discriminator: move EDGE_NEG_SHARE of the negatives past their support's edge (ours)
     hide: bool = False  # discriminator: regions without what the object hides from the camera (ours)
     init: str | None = None  # start from this checkpoint's weights (a fine-tune)
-    auc_examples: int = 1000  # discriminator: placements of the held-out scenes its AUC is measured on
+    auc_examples: int = C.AUC_EXAMPLES  # discriminator: placements of the held-out scenes its AUC is measured on
 
 
 def _resume(state_path, steps, model, opt, sched, gen):
