@@ -12,7 +12,10 @@ global embeddings resolve a gap of millimetres poorly):
 
 It is trained with BCE on the scenes' own pairs, and on pairs whose query cloud is moved
 elsewhere as the planner will move it (our addition: models/batches.py, `moved_batch`); the MLP
-is then trained again, longer, on the frozen encoder (`train head`).  We compare its predictions
+is then trained again, longer, on the frozen encoder (`train head`).  The encoder reads 128 points
+of a cloud, about half of what the camera gives an object, so a seen pair's answer is the mean of
+p_rho over 8 random subsamples of its two clouds: one subsample can miss the few points where
+two objects touch, and the mean over 8 misses them less often.  We compare its predictions
 and the rule baseline's with the ground truth on a held-out scene.
 """
 
@@ -21,6 +24,7 @@ and the rule baseline's with the ground truth on a held-out scene.
 import numpy as np
 import torch
 
+from toolkit import config as C
 from toolkit.models import load_models
 from toolkit.models.networks import resample
 from toolkit.viewer import Lesson
@@ -50,15 +54,19 @@ with Lesson("05_relation_predictor", __doc__, extra=extra, try_this=TRY_THIS) as
     L.viewer.mark("the anchor of a pair (cloud)", (0.0, 0.9, 0.9))
 
     # %% learned predictions for every ordered pair
-    # 128 points of each cloud (a random subsample), in the anchor's frame, one pair at a time.
+    # 128 points of each cloud (a random subsample), in the anchor's frame. A cloud holds about twice
+    # that, so each pair is scored on 8 subsamples at once and p_rho's 8 answers are averaged
+    # (config.RELATION_DRAWS; the planner re-scores its best candidates the same way).
     g = torch.Generator().manual_seed(0)
+    draws = C.RELATION_DRAWS
     prob = []
     with torch.no_grad():
         for i, j in pairs:
             xi, xj = torch.as_tensor(obs.object_cloud(i)), torch.as_tensor(obs.object_cloud(j))
             oj = xj.mean(0)
-            p = torch.sigmoid(rel.relations((resample(xi, 128, g) - oj)[None], (resample(xj, 128, g) - oj)[None]))
-            prob.append(p[0].numpy())
+            sub_i = torch.stack([resample(xi, C.OBJ_POINTS, g) for _ in range(draws)]) - oj  # (8, 128, 3)
+            sub_j = torch.stack([resample(xj, C.OBJ_POINTS, g) for _ in range(draws)]) - oj
+            prob.append(torch.sigmoid(rel.relations(sub_i, sub_j)).mean(0).numpy())
     prob = np.array(prob).reshape(-1, 10)
     learned = prob > L.args.threshold
     rules = P.baseline({k: obs.object_cloud(k) for k in range(1, world.n_objects + 1)}, pairs)

@@ -62,6 +62,7 @@ def refused(r, *words):
         (("bench", "plan", "--scenes", "-3"), ("--scenes",)),
         (("eval", "table2", "--examples", "-5"), ("--examples",)),
         (("eval", "table2", "--examples", "0"), ("--examples",)),
+        (("eval", "table2", "--draws", "0"), ("--draws",)),
         (("eval", "table3", "--sets", "0"), ("--sets",)),
         (("demo", "--port", "70000"), ("--port", "outside")),
         (("demo", "--port", "0"), ("--port", "outside")),

@@ -180,6 +180,24 @@ def test_shipped_checkpoints_reach_their_targets_on_a_small_held_out_set(held_ou
     )
 
 
+def test_p_rho_on_seen_pairs_is_averaged_over_subsamples(held_out):
+    """Two runs with other subsamples agree more closely on the mean over RELATION_DRAWS draws than
+    on a single draw: the mean is what Table 2 scores."""
+    from toolkit import config as C
+    from toolkit.models import metrics
+    from toolkit.models.checkpoint import load_models
+
+    rel, _ = load_models(os.path.join(ROOT, "checkpoints"))
+    scenes = X.load_scenes(held_out)
+    spread = {}
+    for draws in (1, C.RELATION_DRAWS):
+        (a, truth), (b, _) = (metrics.probabilities(rel, scenes, 200, seed, draws) for seed in (0, 1))
+        assert a.shape == truth.shape and a.shape[1] == len(C.PREDICATES) and ((a >= 0) & (a <= 1)).all()
+        spread[draws] = np.abs(a - b).mean()
+    assert spread[C.RELATION_DRAWS] < 0.6 * spread[1], spread
+    assert metrics.relation_scores(rel, scenes, 50, draws=2)["draws"] == 2
+
+
 def test_thresholds_are_the_best_on_their_own_scenes_and_table2_uses_them(held_out, tmp_path):
     from toolkit import config as C
     from toolkit.models import metrics, thresholds

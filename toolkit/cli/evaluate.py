@@ -38,6 +38,12 @@ def add_commands(sub):
         help="another discriminator file (path or name in --checkpoints), e.g. discriminator_edge.pt",
     )
     p.add_argument("--examples", type=positive_int, default=3000, help="table2: ordered pairs scored")
+    p.add_argument(
+        "--draws",
+        type=positive_int,
+        default=C.RELATION_DRAWS,
+        help=f"table2: subsamples of each pair's clouds p_rho is averaged over (default {C.RELATION_DRAWS})",
+    )
     p.add_argument("--scenes", type=positive_int, default=None, help="table1 / fig4 / goals: tasks (default 100)")
     p.add_argument("--tasks", type=positive_int, default=None, help="sequence: tasks of each length (default 50)")
     p.add_argument(
@@ -74,7 +80,8 @@ def main(a):
     writable_dir(a.out)
     if a.what == "table2":
         data = ensure_test_data(a.data, 6 if C.QUICK else 200)
-        out = table2(data, a.checkpoints, a.discriminator, a.examples, a.seed, 200 if C.QUICK else C.AUC_EXAMPLES)
+        auc = 200 if C.QUICK else C.AUC_EXAMPLES
+        out = table2(data, a.checkpoints, a.discriminator, a.examples, a.seed, auc, a.draws)
         print(json.dumps(out) if a.json else format_table2(out))
         return
     setup = EvalSetup(

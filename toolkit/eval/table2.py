@@ -37,18 +37,21 @@ def table2(
     examples: int = 3000,
     seed: int = 0,
     auc_examples: int = C.AUC_EXAMPLES,
+    draws: int = C.RELATION_DRAWS,
 ) -> dict:
-    """Table 2 on the held-out scenes in `data`: F1 of p_rho (at 0.5 and at the tuned thresholds)
-    and of the rule baseline on `examples` ordered pairs, and the discriminator's AUC with and
-    without hiding on `auc_examples` placements."""
+    """Table 2 on the held-out scenes in `data`: F1 of p_rho (at 0.5 and at the tuned thresholds;
+    each pair's mean over `draws` subsamples of its clouds) and of the rule baseline on `examples`
+    ordered pairs, and the discriminator's AUC with and without hiding on `auc_examples` placements."""
     if examples < 1:
         raise ValueError(f"--examples must be at least 1, not {examples}")
+    if draws < 1:
+        raise ValueError(f"--draws must be at least 1, not {draws}")
     torch.set_num_threads(2)
     rel, disc = load_models(checkpoints, discriminator)
     scenes = X.load_scenes(data)  # loaded once for both parts
     if not scenes:
         raise ValueError(f"{data!r} holds no scenes")
-    out = relation_scores(rel, scenes, examples, seed, tuned=load_thresholds(folder(checkpoints)))
+    out = relation_scores(rel, scenes, examples, seed, load_thresholds(folder(checkpoints)), draws)
     out["discriminator"] = discriminator_auc(disc, scenes, auc_examples, seed)
     # ... and with each region hiding what its object would hide from the camera, as the planner shows f
     out["discriminator_hidden"] = discriminator_auc(disc, scenes, auc_examples, seed, hide=True)
@@ -58,7 +61,10 @@ def table2(
 
 def format_table2(out: dict) -> str:
     lines = []
-    lines.append(f"Table 2 on {out['examples']} held-out ordered pairs ({out['data']}); paper in brackets")
+    lines.append(
+        f"Table 2 on {out['examples']} held-out ordered pairs ({out['data']}), p_rho's mean over {out['draws']}"
+        " subsamples of each pair's clouds; paper in brackets"
+    )
     lines.append(f"{'':10s}" + "".join(f"{p[:9]:>10s}" for p in C.PREDICATES))
     for who in [w for w in ("learned", "learned_tuned", "baseline") if w in out["f1"]]:
         row = []

@@ -39,24 +39,28 @@ def f1(pred, true) -> float:
 
 
 @torch.no_grad()
-def probabilities(model, scenes, n_examples=3000, seed=0):
-    """p_rho and the truth on the first n_examples ordered pairs of the scenes (batches.Scene)."""
+def probabilities(model, scenes, n_examples=3000, seed=0, draws=C.RELATION_DRAWS):
+    """p_rho and the truth on the first n_examples ordered pairs of the scenes (batches.Scene).
+    Each pair's probabilities are their mean over `draws` subsamples of its two clouds."""
     index = X.pair_index(scenes)[:n_examples]
     gen = torch.Generator().manual_seed(seed)
     prob, truth = [], []
     for s0 in range(0, len(index), 128):
-        xi, xj, *_, rho, _ = X.relation_batch(scenes, index[s0 : s0 + 128], gen)
-        prob.append(torch.sigmoid(model.relations(xi, xj)).numpy())
+        p = 0
+        for _ in range(draws):
+            xi, xj, *_, rho, _ = X.relation_batch(scenes, index[s0 : s0 + 128], gen)
+            p = p + torch.sigmoid(model.relations(xi, xj)).numpy() / draws
+        prob.append(p)
         truth.append(rho.numpy() > 0.5)
     return np.concatenate(prob), np.concatenate(truth)
 
 
-def relation_scores(model, scenes, n_examples=3000, seed=0, tuned=None):
+def relation_scores(model, scenes, n_examples=3000, seed=0, tuned=None, draws=C.RELATION_DRAWS):
     """Table 2: F1 of p_rho at 0.5 ("learned") and, given tuned thresholds (10,), at those
     ("learned_tuned"), and of the rule baseline, on the first n_examples ordered pairs of the
-    held-out scenes (batches.load_scenes)."""
+    held-out scenes (batches.load_scenes); p_rho averaged over `draws` subsamples of each pair."""
     index = X.pair_index(scenes)[:n_examples]
-    prob, truth = probabilities(model, scenes, n_examples, seed)
+    prob, truth = probabilities(model, scenes, n_examples, seed, draws)
     base = []
     for s, r in index:
         sc = scenes[s]
@@ -66,7 +70,7 @@ def relation_scores(model, scenes, n_examples=3000, seed=0, tuned=None):
     preds = {"learned": prob > 0.5, "baseline": base}
     if tuned is not None:
         preds["learned_tuned"] = prob > tuned
-    out = {"examples": int(len(truth)), "f1": {who: {} for who in preds}, "true": {}, "false": {}}
+    out = {"examples": int(len(truth)), "draws": draws, "f1": {who: {} for who in preds}, "true": {}, "false": {}}
     out["confusion"] = {who: {} for who in preds}  # per predicate: false positives and misses
     for k, p in enumerate(C.PREDICATES):
         for who, pr in preds.items():
