@@ -257,6 +257,24 @@ def test_step_with_standard_input_at_its_end_goes_on(tmp_path):
     assert r.returncode == 0 and "Traceback" not in r.stderr and "standard input ended" in r.stderr
 
 
+def test_the_command_list_answers_without_loading_the_chapters():
+    from toolkit.cli import COMMANDS
+
+    code = (
+        "import contextlib, io, sys\nfrom toolkit.cli import main\n"
+        "for argv in (['--help'], ['nonsense']):\n"
+        "    with contextlib.redirect_stdout(io.StringIO()) as out, contextlib.redirect_stderr(io.StringIO()) as err:\n"
+        "        try:\n            main(argv)\n        except SystemExit as e:\n            rc = e.code\n"
+        "    print(rc, repr(out.getvalue() + err.getvalue()))\n"
+        "print(sorted(m for m in ('torch', 'mujoco', 'trimesh', 'dm_control') if m in sys.modules))"
+    )
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    helped, mistyped, heavy = r.stdout.strip().splitlines()
+    assert helped.startswith("0 ") and all(name in helped for name in COMMANDS), helped
+    assert mistyped.startswith("2 ") and "invalid choice: 'nonsense'" in mistyped, mistyped
+    assert heavy == "[]", heavy
+
+
 def test_help_texts_say_what_each_option_does():
     for cmd in (["demo"], ["plan"], ["eval", "table1"], ["bench", "plan"], ["generate"], ["train", "all"], ["lessons"]):
         r = in_process(*cmd, "--help")

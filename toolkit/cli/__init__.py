@@ -1,17 +1,29 @@
 """python -m toolkit <command>: one command line for the whole toolkit.
 
 Each command's options live in its module (data, train, evaluate, plan, demo, bench) beside the
-code that turns them into explicit arguments for the chapters; nothing below the command line
-sees the parsed options.  Every error reaches the user as one line and a non-zero exit.
+code that turns them into explicit arguments for the chapters, and that module is imported only
+when its command runs; nothing below the command line sees the parsed options.  Every error
+reaches the user as one line and a non-zero exit.
 """
 
 import argparse
+import importlib
 import signal
 import sys
 
-from . import bench, classroom, data, demo, evaluate, lessons, plan, train
-
-COMMANDS = (data, train, evaluate, plan, demo, lessons, classroom, bench)
+# each command, the module (in this package) that defines its options and runs it, and its line in
+# --help; `python -m toolkit --help` and a mistyped command so answer without loading the chapters
+COMMANDS = {
+    "generate": ("data", "generate a dataset of random kitchen scenes"),
+    "inspect": ("data", "summarise a dataset folder: scenes, pairs, how often each predicate holds"),
+    "train": ("train", "train a model: relation, head, discriminator, thresholds, classifier, all"),
+    "eval": ("evaluate", "evaluations: table1, table2, table3, fig4; ours: goals, sequence"),
+    "plan": ("plan", "plan a placement on a task or a saved scene"),
+    "demo": ("demo", "the main job: a kitchen task, sensed, planned, picked and placed, and shown"),
+    "lessons": ("lessons", "run every lesson and the demo, and write a start page (index.html)"),
+    "classroom": ("classroom", "a live page on 127.0.0.1: choose a scene, type a command, plan, execute"),
+    "bench": ("bench", "benchmarks: datagen, pointnet, plan"),
+}
 
 
 def _terminate(signum, frame):
@@ -19,20 +31,31 @@ def _terminate(signum, frame):
     raise KeyboardInterrupt
 
 
-def parser() -> argparse.ArgumentParser:
+def parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The command line: every command's options, or, given `command`, that command's alone (the
+    others listed by name and help line)."""
     ap = argparse.ArgumentParser(
         prog="python -m toolkit",
         description="Semantic placement toolkit (Paxton et al., "
         "CoRL 2021) in MuJoCo: data, training, planning, evaluation, benchmarks, the demo.",
     )
     sub = ap.add_subparsers(dest="command", required=True, metavar="command")
-    for module in COMMANDS:
-        module.add_commands(sub)
+    wanted = None if command is None else COMMANDS.get(command, ("",))[0]  # the module to load
+    loaded = set()
+    for name, (module, help_) in COMMANDS.items():
+        if wanted is None or module == wanted:
+            if module not in loaded:
+                importlib.import_module(f".{module}", __name__).add_commands(sub)
+                loaded.add(module)
+        else:
+            sub.add_parser(name, help=help_)
     return ap
 
 
 def main(argv=None) -> int:
-    a = parser().parse_args(argv)
+    argv = sys.argv[1:] if argv is None else list(argv)
+    command = next((w for w in argv if not w.startswith("-")), None)
+    a = parser(command or "").parse_args(argv)
     before = signal.signal(signal.SIGTERM, _terminate)
     try:
         a.fn(a)

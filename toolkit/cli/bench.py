@@ -7,11 +7,12 @@ from ..eval.bench import bench_datagen, format_bench
 from ..eval.bench_plan import bench_plan
 from ..eval.bench_pointnet import bench_pointnet
 from ..options import positive_int
+from . import COMMANDS
 from .evaluate import NO_HIDE_HELP
 
 
 def add_commands(sub):
-    b = sub.add_parser("bench", help="benchmarks: datagen, pointnet, plan")
+    b = sub.add_parser("bench", help=COMMANDS["bench"][1])
     b.add_argument(
         "what",
         choices=["datagen", "pointnet", "plan", "classroom"],

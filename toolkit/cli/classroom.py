@@ -23,13 +23,14 @@ from ..options import port
 from ..planning.parts import EXTRA_PRESETS, PRESETS
 from ..viewer import classroom_page
 from ..viewer.meshcat_viewer import free_port
+from . import COMMANDS
 from .classroom_session import DISCRIMINATORS, SETTINGS, Busy, Session
 
 EXAMPLE = "put the red mug left of the yellow box"
 
 
 def add_commands(sub):
-    c = sub.add_parser("classroom", help="a live page on 127.0.0.1: choose a scene, type a command, plan, execute")
+    c = sub.add_parser("classroom", help=COMMANDS["classroom"][1])
     c.add_argument("--port", type=port, default=8080, help="the page's port (the next free one from here)")
     c.add_argument("--seed", type=int, default=0, help="the first scene's seed")
     c.add_argument("--checkpoints", default=None, help="the models' folder (default: the shipped checkpoints/)")

@@ -6,12 +6,13 @@ from .. import config as C
 from ..options import positive_int, writable_dir
 from ..world import dataset
 from ..world.scene import LAYOUTS
+from . import COMMANDS
 
 PAPER_PREVALENCE = dict(zip(C.PREDICATES[:9], (0.139, 0.140, 0.046, 0.050, 0.043, 0.043, 0.290, 0.127, 0.056)))
 
 
 def add_commands(sub):
-    g = sub.add_parser("generate", help="generate a dataset of random kitchen scenes")
+    g = sub.add_parser("generate", help=COMMANDS["generate"][1])
     g.add_argument("--scenes", type=positive_int, required=True, help="how many scenes")
     g.add_argument("--out", required=True, help="the dataset folder (a stopped run resumes there)")
     g.add_argument("--seed", type=int, default=0, help="dataset seed (scene s is built from seed (seed, s))")
@@ -26,7 +27,7 @@ def add_commands(sub):
         " sparse: objects dropped apart",
     )
     g.set_defaults(fn=generate)
-    i = sub.add_parser("inspect", help="summarise a dataset folder: scenes, pairs, how often each predicate holds")
+    i = sub.add_parser("inspect", help=COMMANDS["inspect"][1])
     i.add_argument("dir", help="a dataset folder")
     i.add_argument("--json", action="store_true", help="print the summary as JSON")
     i.set_defaults(fn=inspect)

@@ -24,10 +24,11 @@ from ..robot.arrangement import run_sequence
 from ..viewer import Viewer, show_execution, show_plan, show_sensed
 from ..world import predicates as P
 from ..world.tasks import make_task
+from . import COMMANDS
 
 
 def add_commands(sub):
-    d = sub.add_parser("demo", help="the main job: a kitchen task, sensed, planned, picked and placed, and shown")
+    d = sub.add_parser("demo", help=COMMANDS["demo"][1])
     d.add_argument("--out", default="out/demo", help="where demo.html goes")
     d.add_argument("--headless", action="store_true", help="no meshcat server, no waiting: only the page")
     d.add_argument("--step", action="store_true", help="live viewer: wait for Enter between steps")

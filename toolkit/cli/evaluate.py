@@ -15,6 +15,7 @@ from ..planning import PRESETS
 from ..planning.parts import EXTRA_PRESETS, PRESET_HELP
 from ..world.objects import HELD_OUT
 from ..world.scene import LAYOUTS
+from . import COMMANDS
 
 NO_HIDE_HELP = (
     "score f on the scene as it was seen (Eq. 2's T as the paper writes it), not with the points the "
@@ -23,7 +24,7 @@ NO_HIDE_HELP = (
 
 
 def add_commands(sub):
-    p = sub.add_parser("eval", help="evaluations: table1, table2, table3, fig4; ours: goals, sequence")
+    p = sub.add_parser("eval", help=COMMANDS["eval"][1])
     p.add_argument(
         "what",
         choices=["table1", "table2", "table3", "fig4", "goals", "sequence"],

@@ -9,12 +9,13 @@ import sys
 from tqdm import tqdm
 
 from ..options import writable_dir
+from . import COMMANDS
 
 LESSONS = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "lessons")
 
 
 def add_commands(sub):
-    p = sub.add_parser("lessons", help="run every lesson and the demo, and write a start page (index.html)")
+    p = sub.add_parser("lessons", help=COMMANDS["lessons"][1])
     p.add_argument("--out", default="out/lessons", help="where the pages and index.html go")
     p.add_argument("--only", default=None, help="comma-separated lesson numbers, e.g. 01,08 (default: all)")
     p.add_argument("--no-demo", action="store_true", help="leave the demo out")

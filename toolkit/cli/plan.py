@@ -18,11 +18,12 @@ from ..viewer import Viewer, show_plan
 from ..viewer.drawing import above_floor
 from ..world import scene_file
 from ..world.tasks import make_task
+from . import COMMANDS
 from .evaluate import NO_HIDE_HELP
 
 
 def add_commands(sub):
-    p = sub.add_parser("plan", help="plan a placement on a task or a saved scene")
+    p = sub.add_parser("plan", help=COMMANDS["plan"][1])
     p.add_argument("--seed", type=int, default=0, help="task seed (a kitchen with held-out objects) and plan seed")
     p.add_argument("--scene", default=None, help="a saved scene .npz (from --save) instead of --seed")
     p.add_argument("--query", type=segment_id, default=None, help="segment id of the object to move")

@@ -10,10 +10,11 @@ from ..models.head import train_head
 from ..models.train import TrainSettings, train, train_thresholds
 from ..options import positive_int, writable_dir
 from ..world import dataset
+from . import COMMANDS
 
 
 def add_commands(sub):
-    p = sub.add_parser("train", help="train a model: relation, head, discriminator, thresholds, classifier, all")
+    p = sub.add_parser("train", help=COMMANDS["train"][1])
     p.add_argument(
         "model",
         choices=["relation", "head", "discriminator", "thresholds", "classifier", "all"],
