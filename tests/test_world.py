@@ -25,6 +25,16 @@ def test_fk_matches_placo():
         assert np.abs(T[:3, :3] - w.data.site_xmat[sid].reshape(3, 3)).max() < 1e-3
 
 
+def test_building_the_panda_leaves_no_temporary_files(tmp_path, monkeypatch):
+    import tempfile
+
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))  # where MuJoCo's compiled XML is written
+    panda.panda_mjcf_xml.cache_clear()
+    xml = panda.panda_mjcf_xml()
+    assert 'name="panda_link7"' in xml and 'name="tcp"' in xml
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_home_pose_within_limits_and_tracked():
 
     lim = panda.joint_limits()

@@ -104,9 +104,10 @@ def panda_mjcf_xml():
         1,
     )
     model = mujoco.MjModel.from_xml_string(text)
-    path = os.path.join(tempfile.mkdtemp(prefix="panda_"), "panda.xml")
-    mujoco.mj_saveLastXML(path, model)
-    root = ET.parse(path).getroot()
+    with tempfile.TemporaryDirectory(prefix="panda_") as folder:  # MuJoCo writes its XML to a file only
+        path = os.path.join(folder, "panda.xml")
+        mujoco.mj_saveLastXML(path, model)
+        root = ET.parse(path).getroot()
     world = root.find("worldbody")
     _flatten_frames(world)
     # Hand and TCP frames as sites on link7 (URDF: link7 -z 0.107-> link8 -rotz(-pi/4)-> hand -z 0.1034-> tcp)
