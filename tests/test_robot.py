@@ -539,3 +539,18 @@ def test_a_two_step_arrangement_is_carried_out_and_every_goal_holds(ik):
     assert np.linalg.norm(task.world.object_pose(q1)[0] - before) > 0.05  # the first object really moved
     assert all(terms_hold(task.world, q, t) for q, t in task.steps)
     assert not np.array_equal(out.steps[0].problem.points, out.steps[1].problem.points)  # sensed again
+
+
+def test_a_mug_whose_handle_pulls_its_top_face_off_the_axis_is_grasped_on_its_rim():
+    """Sequence task (9, 2)'s red mug: its handle moves the top face's middle off the mug's axis, so
+    the axis is found from the circle through the rim's points; the rim grasps lie on the rim."""
+    from toolkit.robot.grasp import candidates
+    from toolkit.world.goal_tasks import make_sequence_task
+
+    task = make_sequence_task(9, 2)
+    k = next(k for k in range(1, task.world.n_objects + 1) if task.world.spec.objects[k - 1].name == "red_mug")
+    axis = task.world.object_pose(k)[0][:2]
+    v = task.world.object_vertices(k)
+    radius = np.median(np.linalg.norm(v[v[:, 2] > v[:, 2].max() - 0.005, :2] - axis, axis=1))
+    off = [np.linalg.norm(g.T[:2, 3] - axis) - radius for g in candidates(task.obs.object_cloud(k)) if g.kind == "rim"]
+    assert sum(abs(d) < 0.005 for d in off) >= 3, off

@@ -39,6 +39,8 @@ FINGER_CLEARANCE = 0.004  # our choice: at the grasp and its pregrasp the finger
 # alone would let a fingertip come down on it)
 
 
+RIM_FIT_TOL = 0.01  # our choice: rim points more than 1 cm off the fitted circle (a handle) are left out of the fit
+
 KIND_SCORE = {"top": 1.0, "tilted": 0.95, "side": 0.9}  # our choice: the ranking's base by kind
 
 
@@ -183,24 +185,45 @@ def _face_angle(xy):
     return float(angle)
 
 
+def _ring_centre(xy):
+    """The centre of the circle through the rim's points (least squares on x^2 + y^2 = 2ax + 2by + k),
+    fitted again without the points more than RIM_FIT_TOL off it (a handle)."""
+    keep = np.ones(len(xy), bool)
+    for _ in range(2):
+        A = np.c_[2 * xy[keep], np.ones(keep.sum())]
+        (a, b, k), *_ = np.linalg.lstsq(A, (xy[keep] ** 2).sum(1), rcond=None)
+        centre, radius = np.array([a, b]), np.sqrt(max(k + a * a + b * b, 0.0))
+        keep = np.abs(np.linalg.norm(xy - centre, axis=1) - radius) < RIM_FIT_TOL
+        if keep.sum() < 10:
+            break
+    return centre
+
+
 def _rim_grasps(cloud, c, top):
     """Open containers (mugs, pitchers, bowls): top grasps that straddle the rim's wall, and the
-    rim's radius.  A container shows a ring of points near its top with no points near the axis."""
+    rim's radius.  A container shows a ring of points near its top with no points near the axis:
+    the axis through the top face's middle, or, where a handle pulls that middle off it, through
+    the centre of the circle fitted to the ring."""
     ring = cloud[cloud[:, 2] > top - 0.012]
-    r = np.linalg.norm(ring[:, :2] - c[:2], axis=1)
-    if len(ring) < 20 or r.max() < 0.03 or (r < 0.4 * r.max()).mean() > 0.05:
+    if len(ring) < 20:
+        return [], 0.0
+    for centre in (c[:2], _ring_centre(ring[:, :2])):
+        r = np.linalg.norm(ring[:, :2] - centre, axis=1)
+        if r.max() >= 0.03 and (r < 0.4 * r.max()).mean() <= 0.05:
+            break
+    else:
         return [], 0.0
     out = []
     for k in range(8):
         u = np.array([np.cos(np.pi * k / 4), np.sin(np.pi * k / 4), 0.0])
-        near = ring[np.abs((ring[:, :2] - c[:2]) @ np.array([-u[1], u[0]])) < 0.01]
+        near = ring[np.abs((ring[:, :2] - centre) @ np.array([-u[1], u[0]])) < 0.01]
         if len(near) < 3:
             continue
-        reach = ((near[:, :2] - c[:2]) @ u[:2]).max()
+        reach = ((near[:, :2] - centre) @ u[:2]).max()
         if reach < 0.6 * r.max():
             continue
-        center = np.array([*(c[:2] + (reach - 0.004) * u[:2]), top - 0.02])
-        out.append(Grasp(_frame(np.array([0, 0, -1.0]), u, center), 0.012, "rim", 0.6))
+        point = np.array([*(centre + (reach - 0.004) * u[:2]), top - 0.02])
+        out.append(Grasp(_frame(np.array([0, 0, -1.0]), u, point), 0.012, "rim", 0.6))
     return out, float(r.max())
 
 
