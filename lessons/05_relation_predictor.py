@@ -12,11 +12,11 @@ global embeddings resolve a gap of millimetres poorly):
 
 It is trained with BCE on the scenes' own pairs, and on pairs whose query cloud is moved
 elsewhere as the planner will move it (our addition: models/batches.py, `moved_batch`); the MLP
-is then trained again, longer, on the frozen encoder (`train head`).  The encoder reads 128 points
-of a cloud, about half of what the camera gives an object, so a seen pair's answer is the mean of
-p_rho over 8 random subsamples of its two clouds: one subsample can miss the few points where
-two objects touch, and the mean over 8 misses them less often.  We compare its predictions
-and the rule baseline's with the ground truth on a held-out scene.
+is then trained again, longer, on the frozen encoder (`train head`).  The encoder reads 128
+points of a cloud, about half of what the camera gives an object (a median of 234), so a seen
+pair's answer is the mean of p_rho over 8 random subsamples of its two clouds: one subsample can
+miss the few points where two objects touch, and the mean over 8 misses them less often.  We
+compare its predictions and the rule baseline's with the ground truth on a held-out scene.
 """
 
 # %% setup: a held-out scene, sensed with noise

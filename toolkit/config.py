@@ -46,8 +46,8 @@ MIN_VISIBLE_POINTS = 40  # our choice: an object is "visible" with at least 40 c
 
 # ---------------------------------------------------------------- model inputs (models, planning)
 OBJ_POINTS = 128  # our choice: points per object cloud fed to the encoder
-RELATION_DRAWS = 8  # our choice: p_rho on a seen pair is its mean over 8 subsamples of the two clouds (a
-# cloud holds about twice OBJ_POINTS), as the planner re-scores its best candidates (PlannerSettings)
+RELATION_DRAWS = 8  # our choice: p_rho on a seen pair is its mean over 8 subsamples of the two clouds (an
+# object's cloud holds a median of 234 points on the test scenes), as the planner re-scores its best candidates
 SCENE_POINTS_MODEL = 384  # our choice: points of the 0.5 m region fed to scene encoders
 SCENE_RADIUS = 0.5  # paper: r = 0.5 m, the scene region around the anchor
 NEG_SHIFT = (0.02, 0.15)  # paper: the discriminator's negatives are moved 2-15 cm
