@@ -5,8 +5,8 @@ and square to the faces of the top face's tightest rectangle, pads at three dept
 top), tilted top approaches (the same closing lines, the hand leaning 20 or 35 degrees to
 either side of them: the wrist then clears a tall neighbour or reaches a far object), side
 approaches (horizontal or tilted, around the direction from the robot and square to a face)
-and, for open containers, rim grasps across the wall.  All are centred on the top face's
-centre (a single view sees the top whole but not the far faces).  Each is kept if the width
+and, for open containers, rim grasps across the wall, about the rim's axis.  The others are
+centred on the top face's centre (a single view sees the top whole but not the far faces).  Each is kept if the width
 across the fingers fits the opening, the object does not widen at the fingertips, the
 gripper's boxes hold no scene points (nor, for a tilted hand leaning over the top, the
 object's own), and placo reaches both the pregrasp (10 cm back, or 5 cm near the edge of
