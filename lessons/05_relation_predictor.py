@@ -14,9 +14,10 @@ It is trained with BCE on the scenes' own pairs, and on pairs whose query cloud 
 elsewhere as the planner will move it (our addition: models/batches.py, `moved_batch`); the MLP
 is then trained again, longer, on the frozen encoder (`train head`).  The encoder reads 128
 points of a cloud, about half of what the camera gives an object (a median of 234), so a seen
-pair's answer is the mean of p_rho over 8 random subsamples of its two clouds: one subsample can
-miss the few points where two objects touch, and the mean over 8 misses them less often.  We
-compare its predictions and the rule baseline's with the ground truth on a held-out scene.
+pair's answer is the mean of p_rho over 8 random subsamples of its two clouds, and over both
+orders of the pair (p_rho on (x_j, x_i) says "right of" where (x_i, x_j) says "left of"): one
+subsample can miss the few points where two objects touch, and the mean misses them less often.
+We compare its predictions and the rule baseline's with the ground truth on a held-out scene.
 """
 
 # %% setup: a held-out scene, sensed with noise
@@ -24,9 +25,7 @@ compare its predictions and the rule baseline's with the ground truth on a held-
 import numpy as np
 import torch
 
-from toolkit import config as C
 from toolkit.models import load_models
-from toolkit.models.networks import resample
 from toolkit.viewer import Lesson
 from toolkit.viewer.drawing import above_floor
 from toolkit.viewer.meshcat_viewer import framing
@@ -55,19 +54,12 @@ with Lesson("05_relation_predictor", __doc__, extra=extra, try_this=TRY_THIS) as
 
     # %% learned predictions for every ordered pair
     # 128 points of each cloud (a random subsample), in the anchor's frame. A cloud holds about twice
-    # that, so each pair is scored on 8 subsamples at once and p_rho's 8 answers are averaged
-    # (config.RELATION_DRAWS; the planner re-scores its best candidates the same way).
+    # that, so each pair is scored on 8 subsamples, and in both orders: "i left of j" is "j right of
+    # i", so p_rho's answer for (j, i) is read back through the converse predicates. The 16 answers
+    # are averaged (RelationPrior.seen_relations, config.RELATION_DRAWS).
     g = torch.Generator().manual_seed(0)
-    draws = C.RELATION_DRAWS
-    prob = []
-    with torch.no_grad():
-        for i, j in pairs:
-            xi, xj = torch.as_tensor(obs.object_cloud(i)), torch.as_tensor(obs.object_cloud(j))
-            oj = xj.mean(0)
-            sub_i = torch.stack([resample(xi, C.OBJ_POINTS, g) for _ in range(draws)]) - oj  # (8, 128, 3)
-            sub_j = torch.stack([resample(xj, C.OBJ_POINTS, g) for _ in range(draws)]) - oj
-            prob.append(torch.sigmoid(rel.relations(sub_i, sub_j)).mean(0).numpy())
-    prob = np.array(prob).reshape(-1, 10)
+    clouds = [(torch.as_tensor(obs.object_cloud(i)), torch.as_tensor(obs.object_cloud(j))) for i, j in pairs]
+    prob = rel.seen_relations(clouds, g).numpy()
     learned = prob > L.args.threshold
     rules = P.baseline({k: obs.object_cloud(k) for k in range(1, world.n_objects + 1)}, pairs)
 

@@ -182,7 +182,7 @@ def test_shipped_checkpoints_reach_their_targets_on_a_small_held_out_set(held_ou
 
 def test_p_rho_on_seen_pairs_is_averaged_over_subsamples(held_out):
     """Two runs with other subsamples agree more closely on the mean over RELATION_DRAWS draws than
-    on a single draw: the mean is what Table 2 scores."""
+    on a single draw (the mean is what Table 2 scores), and a pair's reverse gets the converse answers."""
     from toolkit import config as C
     from toolkit.models import metrics
     from toolkit.models.checkpoint import load_models
@@ -196,6 +196,12 @@ def test_p_rho_on_seen_pairs_is_averaged_over_subsamples(held_out):
         spread[draws] = np.abs(a - b).mean()
     assert spread[C.RELATION_DRAWS] < 0.6 * spread[1], spread
     assert metrics.relation_scores(rel, scenes, 50, draws=2)["draws"] == 2
+    # both orders are scored: a pair and its reverse get the converse answers
+    sc = scenes[0]
+    i, j = sc.pairs[0]
+    both = rel.seen_relations([(sc.objects[i], sc.objects[j]), (sc.objects[j], sc.objects[i])]).numpy()
+    converse = [C.PREDICATES.index(p) for p in C.CONVERSE]
+    assert np.abs(both[0][converse] - both[1]).max() < 0.15, both
 
 
 def test_thresholds_are_the_best_on_their_own_scenes_and_table2_uses_them(held_out, tmp_path):

@@ -38,6 +38,8 @@ PREDICATES = (
     "centered",
     "aligned",
 )
+# the predicate that holds of (j, i) wherever each holds of (i, j), in PREDICATES' order
+CONVERSE = ("right_of", "left_of", "behind", "in_front_of", "below", "above", "near", "touching", "centered", "aligned")
 NEAR_DIST = 0.05  # paper: near is 5 cm
 BASE_CENTERED = 0.002  # paper: the rule baseline's centred is 2 mm ...
 BASE_TOUCH = 0.0025  # ... touching 2.5 mm ...
@@ -47,7 +49,7 @@ MIN_VISIBLE_POINTS = 40  # our choice: an object is "visible" with at least 40 c
 # ---------------------------------------------------------------- model inputs (models, planning)
 OBJ_POINTS = 128  # our choice: points per object cloud fed to the encoder
 RELATION_DRAWS = 8  # our choice: p_rho on a seen pair is its mean over 8 subsamples of the two clouds (an
-# object's cloud holds a median of 234 points on the test scenes), as the planner re-scores its best candidates
+# object's cloud holds a median of 234 points on the test scenes) and over both orders of the pair (CONVERSE)
 SCENE_POINTS_MODEL = 384  # our choice: points of the 0.5 m region fed to scene encoders
 SCENE_RADIUS = 0.5  # paper: r = 0.5 m, the scene region around the anchor
 NEG_SHIFT = (0.02, 0.15)  # paper: the discriminator's negatives are moved 2-15 cm

@@ -40,25 +40,23 @@ def f1(pred, true) -> float:
 
 @torch.no_grad()
 def probabilities(model, scenes, n_examples=3000, seed=0, draws=C.RELATION_DRAWS):
-    """p_rho and the truth on the first n_examples ordered pairs of the scenes (batches.Scene).
-    Each pair's probabilities are their mean over `draws` subsamples of its two clouds."""
+    """p_rho and the truth on the first n_examples ordered pairs of the scenes (batches.Scene):
+    each pair's mean over `draws` subsamples of its clouds and both its orders (seen_relations)."""
     index = X.pair_index(scenes)[:n_examples]
     gen = torch.Generator().manual_seed(seed)
     prob, truth = [], []
-    for s0 in range(0, len(index), 128):
-        p = 0
-        for _ in range(draws):
-            xi, xj, *_, rho, _ = X.relation_batch(scenes, index[s0 : s0 + 128], gen)
-            p = p + torch.sigmoid(model.relations(xi, xj)).numpy() / draws
-        prob.append(p)
-        truth.append(rho.numpy() > 0.5)
+    for s0 in range(0, len(index), 64):
+        rows = index[s0 : s0 + 64]
+        clouds = [tuple(scenes[s].objects[k] for k in scenes[s].pairs[r]) for s, r in rows]
+        prob.append(model.seen_relations(clouds, gen, draws).numpy())
+        truth.append(np.array([scenes[s].predicates[r] for s, r in rows]) > 0.5)
     return np.concatenate(prob), np.concatenate(truth)
 
 
 def relation_scores(model, scenes, n_examples=3000, seed=0, tuned=None, draws=C.RELATION_DRAWS):
     """Table 2: F1 of p_rho at 0.5 ("learned") and, given tuned thresholds (10,), at those
     ("learned_tuned"), and of the rule baseline, on the first n_examples ordered pairs of the
-    held-out scenes (batches.load_scenes); p_rho averaged over `draws` subsamples of each pair."""
+    held-out scenes (batches.load_scenes); p_rho on `draws` subsamples of each pair, both orders."""
     index = X.pair_index(scenes)[:n_examples]
     prob, truth = probabilities(model, scenes, n_examples, seed, draws)
     base = []

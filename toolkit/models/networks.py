@@ -100,6 +100,9 @@ def pair_features(xi, xj):
     ], 1)  # fmt: skip
 
 
+CONVERSE = [C.PREDICATES.index(p) for p in C.CONVERSE]  # column k of (j, i) answers predicate k of (i, j)
+
+
 class RelationPrior(nn.Module):
     """e, e_Z, p_rho and pi of the paper, trained jointly (BCE + MDN negative log-likelihood)."""
 
@@ -115,6 +118,21 @@ class RelationPrior(nn.Module):
         """Predicate logits. xi, xj: (B, N, 3) in the anchor frame (minus o_j). hj: cached e(xj)."""
         hj = self.e(xj) if hj is None else hj
         return self.relations_from_embeddings(self.e(xi), hj.expand(xi.shape[0], -1), xi, xj)
+
+    @torch.no_grad()
+    def seen_relations(self, pairs, gen=None, draws=C.RELATION_DRAWS):
+        """Predicate probabilities (P, 10) of seen pairs: `pairs` is a list of two whole clouds (x_i,
+        x_j), (N, 3) tensors of any size in the world frame. Each pair is scored on `draws` random
+        subsamples of the two clouds in each of its two orders, (x_i, x_j) and (x_j, x_i) with the
+        converse predicates read back (left_of of (i, j) is right_of of (j, i)); the mean is returned."""
+        xi, xj = [], []
+        for a, b in pairs:
+            oa, ob = a.mean(0), b.mean(0)
+            for _ in range(draws):  # each order on subsamples of its own, in its own anchor's frame
+                xi += [resample(a, C.OBJ_POINTS, gen) - ob, resample(b, C.OBJ_POINTS, gen) - oa]
+                xj += [resample(b, C.OBJ_POINTS, gen) - ob, resample(a, C.OBJ_POINTS, gen) - oa]
+        p = torch.sigmoid(self.relations(torch.stack(xi), torch.stack(xj))).view(len(pairs), draws, 2, -1)
+        return ((p[:, :, 0] + p[:, :, 1][..., CONVERSE]) / 2).mean(1)
 
     def relations_from_embeddings(self, hi, hj, xi, xj):
         """Predicate logits from e(x_i), e(x_j) (B, EMBED) and the clouds themselves (pair_features)."""
