@@ -199,6 +199,13 @@ def _ring_centre(xy):
     return centre
 
 
+def _hollow(ring, centre):
+    """The ring's radii about the vertical axis through `centre`, where that axis is hollow (at most
+    5% of the ring's points within 0.4 of its radius, which is at least 3 cm); else None."""
+    r = np.linalg.norm(ring[:, :2] - centre, axis=1)
+    return r if r.max() >= 0.03 and (r < 0.4 * r.max()).mean() <= 0.05 else None
+
+
 def _rim_grasps(cloud, c, top):
     """Open containers (mugs, pitchers, bowls): top grasps that straddle the rim's wall, and the
     rim's radius.  A container shows a ring of points near its top with no points near the axis:
@@ -207,11 +214,12 @@ def _rim_grasps(cloud, c, top):
     ring = cloud[cloud[:, 2] > top - 0.012]
     if len(ring) < 20:
         return [], 0.0
-    for centre in (c[:2], _ring_centre(ring[:, :2])):
-        r = np.linalg.norm(ring[:, :2] - centre, axis=1)
-        if r.max() >= 0.03 and (r < 0.4 * r.max()).mean() <= 0.05:
-            break
-    else:
+    centre = c[:2]
+    r = _hollow(ring, centre)
+    if r is None:  # a handle can pull the top face's middle off the axis
+        centre = _ring_centre(ring[:, :2])
+        r = _hollow(ring, centre)
+    if r is None:
         return [], 0.0
     out = []
     for k in range(8):
