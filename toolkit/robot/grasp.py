@@ -6,11 +6,11 @@ top), tilted top approaches (the same closing lines, the hand leaning 20 or 35 d
 either side of them: the wrist then clears a tall neighbour or reaches a far object), side
 approaches (horizontal or tilted, around the direction from the robot and square to a face)
 and, for open containers, rim grasps across the wall, about the rim's axis.  The others are
-centred on the top face's centre (a single view sees the top whole but not the far faces).  Each is kept if the width
-across the fingers fits the opening, the object does not widen at the fingertips, the
-gripper's boxes hold no scene points (nor, for a tilted hand leaning over the top, the
-object's own), and placo reaches both the pregrasp (10 cm back, or 5 cm near the edge of
-reach) and the grasp.  Ranked: top before tilted before side, narrow grips, pads near the
+centred on the top face's centre (a single view sees the top whole but not the far faces).
+Each is kept if the width across the fingers fits the opening, the object does not widen at
+the fingertips, the gripper's boxes hold no scene points (nor, for a tilted hand leaning over
+the top, the object's own), and placo reaches both the pregrasp (10 cm back, or 5 cm near the
+edge of reach) and the grasp.  Ranked: top before tilted before side, narrow grips, pads near the
 centroid's height.  The TCP frame: z = approach, y = closing direction (the fingers slide
 along the hand's y), x = y cross z.
 """
