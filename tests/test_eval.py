@@ -6,6 +6,7 @@ import subprocess
 import sys
 
 import numpy as np
+import pytest
 
 
 def test_run_log_keeps_whole_rows_and_sets_aside_another_setup(tmp_path):
@@ -38,6 +39,12 @@ def test_a_stopped_table1_resumes_to_the_table_a_whole_run_gives(tmp_path):
     assert a["scenes"] == b["scenes"] == 2
     assert a["rows"] == b["rows"] and a["variants"] == b["variants"]
     assert a["plot"].endswith("table1.png") and os.path.getsize(a["plot"]) > 10_000  # the bar chart
+    wp = a["with_pose"]  # the columns again on the tasks where a pose meets the goal by ground truth
+    assert wp["exists"] == b["with_pose"]["exists"] and wp["tasks"] == sum(wp["exists"])
+    for p, rows in a["rows"].items():
+        kept = [r["successful"] for r, e in zip(rows, wp["exists"]) if e]
+        got = wp["variants"][p]["successful"]
+        assert got == pytest.approx(np.mean(kept)) if kept else np.isnan(got)
     lines = (tmp_path / "a" / "table1.log.jsonl").read_text().splitlines()
     assert len(lines) == 1 + 2 * (1 + 2)  # settings, then per scene whether a pose exists and a row per preset
 

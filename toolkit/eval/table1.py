@@ -8,7 +8,7 @@ is successful in 84 scenes but stable in 71, so it does not ask for stability), 
 motion stability.  Ours: "successful_and_stable" asks for both; "successful_and_realistic" asks
 for "found realistic" too, which is how the paper seems to count (in each of its ablation rows,
 successful equals found realistic).  Ours too: which tasks have a pose that meets the goal by
-ground truth (world.goal_tasks.pose_exists), and each preset's success on those.  With support
+ground truth (world.goal_tasks.pose_exists), and each preset's four columns on those.  With support
 (ours), the planner also asks for pick and place's support check (planning.seen_scene).
 """
 
@@ -63,20 +63,24 @@ def table1(setup: EvalSetup, scenes: int = 100, presets: tuple = PRESETS) -> dic
     out = {
         "scenes": scenes,
         "support": setup.support,
-        "variants": {p: {k: float(np.mean([r[k] for r in rows[p]])) for k in KEYS + EXTRA} for p in presets},
+        "variants": {p: _means(rows[p]) for p in presets},
         "plan_seconds_median": {p: float(np.median(times[p])) for p in presets},
         "with_pose": {
             "tasks": int(sum(exists)),
-            "successful": {
-                p: float(np.mean([r["successful"] for r, e in zip(rows[p], exists) if e] or [np.nan])) for p in presets
-            },
-        },  # fmt: skip
+            "exists": exists,  # per task, in the rows' order
+            "variants": {p: _means([r for r, e in zip(rows[p], exists) if e]) for p in presets},
+        },
         "paper": {p: dict(zip(KEYS, [v / 100 for v in PAPER_T1[p]])) for p in presets if p in PAPER_T1},
     }
     out["plot"] = plot_table1(out, setup.path("table1.png"))
     with open(setup.path("table1.json"), "w") as fh:
         json.dump({**out, "rows": rows}, fh, indent=1)
     return out
+
+
+def _means(rows: list) -> dict:
+    """Each column's share of the rows (NaN where there are none)."""
+    return {k: float(np.mean([r[k] for r in rows])) if rows else float("nan") for k in KEYS + EXTRA}
 
 
 def format_table1(out: dict) -> str:
@@ -94,10 +98,11 @@ def format_table1(out: dict) -> str:
         )
     wp = out["with_pose"]
     lines.append(
-        f"{wp['tasks']} of {out['scenes']} tasks have a pose that meets the goal by ground truth (ours: counter or open"
-        f" drawer, the query's own yaw, a {100 * EXIST_GRID:.0f} cm grid); successful on those: "
-        + ", ".join(f"{p} {100 * v:.0f}%" for p, v in wp["successful"].items())
+        f"on the {wp['tasks']} of {out['scenes']} tasks with a pose that meets the goal by ground truth (ours: the"
+        f" counter or the open drawer's seen floor, the query's own yaw, a {100 * EXIST_GRID:.0f} cm grid), % of those:"
     )
+    for p in names:
+        lines.append(f"{p:18s}" + "".join(f"{100 * wp['variants'][p][k]:>26.0f}" for k in KEYS + EXTRA))
     if any(p not in PAPER_T1 for p in names):
         lines.append("(rows without paper figures are ours, e.g. uniform: a uniform sampler in place of the prior)")
     lines.append(f"bar chart: {out['plot']}")
