@@ -102,6 +102,34 @@ def test_top_grasps_on_a_bottle_hold_the_neck_not_the_shoulder():
         assert np.allclose(g.T[:2, 3], [0.5, 0.0], atol=0.004)  # centred on the top face, not the cloud's mean
 
 
+@pytest.mark.parametrize("yaw", [0.0, 2.0])
+def test_rim_grasps_sit_on_the_mugs_rim_and_one_grasp_takes_its_handle(yaw):
+    """A red mug seen from above, turned: the rim grasps lie on its rim (within 3 mm of the wall's
+    middle, though the handle pulls the top face's middle 1 cm off the axis), none where the handle
+    sticks out, and one grasp closes across the handle, halfway out along it."""
+    from toolkit.robot import grasp as G
+    from toolkit.world import objects
+
+    mug = objects.make_held_out("red_mug").mesh
+    pts, faces = mug.sample(20000, return_index=True, seed=0)
+    seen = pts[mug.face_normals[faces][:, 2] > -0.2]  # faces a top camera sees
+    R = np.array([[np.cos(yaw), -np.sin(yaw), 0], [np.sin(yaw), np.cos(yaw), 0], [0, 0, 1]])
+    at = np.array([0.5, 0.1, 0.0])
+    grasps = G.candidates(seen @ R.T + at, 0.0)
+    handle_dir = R[:2, 0]  # objects._handle: the handle is on the mesh's +x side
+    rim = [g for g in grasps if g.kind == "rim"]
+    assert len(rim) >= 4
+    for g in rim:
+        out = g.T[:2, 3] - at[:2]
+        assert abs(np.linalg.norm(out) - (0.04 - 0.003)) < 0.003  # objects: radius 4 cm, wall 6 mm
+        side = abs(handle_dir[0] * out[1] - handle_dir[1] * out[0])
+        assert out @ handle_dir < 0 or side > 0.009 + 0.011  # the outer finger clears the 18 mm handle
+    (h,) = [g for g in grasps if g.kind == "handle"]
+    out = h.T[:2, 3] - at[:2]
+    assert 0.045 < out @ handle_dir < 0.065 and abs(handle_dir[0] * out[1] - handle_dir[1] * out[0]) < 0.004
+    assert abs(h.T[:2, 1] @ handle_dir) < 0.05 and h.width < 0.03  # closing across the handle
+
+
 def test_straight_line_keeps_the_tcp_on_the_segment(ik):
     from toolkit.robot.execute import straight_line
 

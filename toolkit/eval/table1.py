@@ -18,7 +18,7 @@ import sys
 import numpy as np
 
 from ..planning import PRESETS, Problem, find_placement, parts
-from ..world.goal_tasks import EXIST_GRID, pose_exists
+from ..world.goal_tasks import EXIST_GRID, EXIST_YAWS, pose_exists
 from ..world.tasks import make_task
 from .judge import judge
 from .setup import EvalSetup
@@ -85,24 +85,26 @@ def _means(rows: list) -> dict:
 
 def format_table1(out: dict) -> str:
     names = list(out["variants"])
+    n = max(18, *(len(p) + 1 for p in names))  # the name column fits the longest name
     lines = [
         f"Table 1 on {out['scenes']} scenes (ours [paper], % of scenes)",
-        f"{'variant':18s}" + "".join(f"{k:>26s}" for k in KEYS + EXTRA),
+        f"{'variant':{n}s}" + "".join(f"{k:>26s}" for k in KEYS + EXTRA),
     ]
     for p in names:
         ref = [f"{v:>3d}" for v in PAPER_T1[p]] if p in PAPER_T1 else ["  -"] * 4
         lines.append(
-            f"{p:18s}"
+            f"{p:{n}s}"
             + "".join(f"{100 * out['variants'][p][k]:>19.0f} [{ref[i]}]" for i, k in enumerate(KEYS))
             + "".join(f"{100 * out['variants'][p][k]:>26.0f}" for k in EXTRA)
         )
     wp = out["with_pose"]
     lines.append(
         f"on the {wp['tasks']} of {out['scenes']} tasks with a pose that meets the goal by ground truth (ours: the"
-        f" counter or the open drawer's seen floor, the query's own yaw, a {100 * EXIST_GRID:.0f} cm grid), % of those:"
+        f" counter or the open drawer's seen floor, {EXIST_YAWS} turns of the query, a {100 * EXIST_GRID:.0f} cm grid),"
+        " % of those:"
     )
     for p in names:
-        lines.append(f"{p:18s}" + "".join(f"{100 * wp['variants'][p][k]:>26.0f}" for k in KEYS + EXTRA))
+        lines.append(f"{p:{n}s}" + "".join(f"{100 * wp['variants'][p][k]:>26.0f}" for k in KEYS + EXTRA))
     if any(p not in PAPER_T1 for p in names):
         lines.append("(rows without paper figures are ours, e.g. uniform: a uniform sampler in place of the prior)")
     lines.append(f"bar chart: {out['plot']}")

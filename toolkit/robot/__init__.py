@@ -1,6 +1,6 @@
 """Chapter 4, the robot: the Panda picks the query and places it where the planner said.
 
-grasp        antipodal grasps on the query's cloud (top, side and rim approaches)
+grasp        antipodal grasps on the query's cloud (top, tilted, side, rim and handle approaches)
 ik           whole-arm inverse kinematics with placo, on the URDF MuJoCo simulates
 trajectory   jerk-limited joint trajectories with ruckig
 arm_check    the arm's links against the scene's points

@@ -5,13 +5,14 @@ and square to the faces of the top face's tightest rectangle, pads at three dept
 top), tilted top approaches (the same closing lines, the hand leaning 20 or 35 degrees to
 either side of them: the wrist then clears a tall neighbour or reaches a far object), side
 approaches (horizontal or tilted, around the direction from the robot and square to a face)
-and, for open containers, rim grasps across the wall, about the rim's axis.  The others are
+and, for open containers, rim grasps across the wall, on the circle fitted to the rim, and one
+across a handle.  The others are
 centred on the top face's centre (a single view sees the top whole but not the far faces).
 Each is kept if the width across the fingers fits the opening, the object does not widen at
 the fingertips, the gripper's boxes hold no scene points (nor, for a tilted hand leaning over
 the top, the object's own), and placo reaches both the pregrasp (10 cm back, or 5 cm near the
-edge of reach) and the grasp.  Ranked: top before tilted before side, narrow grips, pads near the
-centroid's height.  The TCP frame: z = approach, y = closing direction (the fingers slide
+edge of reach) and the grasp.  Ranked: top before tilted before side, then rim and handle; narrow
+grips, pads near the centroid's height.  The TCP frame: z = approach, y = closing direction (the fingers slide
 along the hand's y), x = y cross z.
 """
 
@@ -40,8 +41,12 @@ FINGER_CLEARANCE = 0.004  # our choice: at the grasp and its pregrasp the finger
 
 
 RIM_FIT_TOL = 0.01  # our choice: rim points more than 1 cm off the fitted circle (a handle) are left out of the fit
+RIM_SPOT = 0.01  # our choice: a rim grasp needs the wall seen within 1 cm of its spot on the circle ...
+RIM_SEEN = 3  # ... by at least 3 points
+HANDLE_CLEAR = 0.015  # our choice: the outer finger (22 mm wide) of a rim grasp passes 4 mm clear of a handle's points
 
-KIND_SCORE = {"top": 1.0, "tilted": 0.95, "side": 0.9}  # our choice: the ranking's base by kind
+# our choice: the ranking's base by kind
+KIND_SCORE = {"top": 1.0, "tilted": 0.95, "side": 0.9, "rim": 0.6, "handle": 0.55}
 
 
 @dataclass
@@ -185,18 +190,18 @@ def _face_angle(xy):
     return float(angle)
 
 
-def _ring_centre(xy):
-    """The centre of the circle through the rim's points (least squares on x^2 + y^2 = 2ax + 2by + k),
-    fitted again without the points more than RIM_FIT_TOL off it (a handle)."""
+def _ring_circle(xy):
+    """The circle through the rim's points, (centre, radius): least squares on x^2 + y^2 = 2ax + 2by
+    + k, fitted again without the points more than RIM_FIT_TOL off it (a handle)."""
     keep = np.ones(len(xy), bool)
-    for _ in range(2):
+    for _ in range(3):
         A = np.c_[2 * xy[keep], np.ones(keep.sum())]
         (a, b, k), *_ = np.linalg.lstsq(A, (xy[keep] ** 2).sum(1), rcond=None)
-        centre, radius = np.array([a, b]), np.sqrt(max(k + a * a + b * b, 0.0))
+        centre, radius = np.array([a, b]), float(np.sqrt(max(k + a * a + b * b, 0.0)))
         keep = np.abs(np.linalg.norm(xy - centre, axis=1) - radius) < RIM_FIT_TOL
         if keep.sum() < 10:
             break
-    return centre
+    return centre, radius
 
 
 def _hollow(ring, centre):
@@ -207,31 +212,41 @@ def _hollow(ring, centre):
 
 
 def _rim_grasps(cloud, c, top):
-    """Open containers (mugs, pitchers, bowls): top grasps that straddle the rim's wall, and the
-    rim's radius.  A container shows a ring of points near its top with no points near the axis:
-    the axis through the top face's middle, or, where a handle pulls that middle off it, through
-    the centre of the circle fitted to the ring."""
+    """Open containers (mugs, pitchers, bowls): top grasps that straddle the rim's wall, one across
+    a handle, and the rim's radius.  A container shows a ring of points near its top with no points
+    near the axis.  The rim grasps sit on the circle fitted to the ring (a handle and a one-sided
+    view pull the top face's middle off the axis), at 8 angles, where the wall is seen (RIM_SEEN
+    points within RIM_SPOT of the spot) and the outer finger clears any handle (HANDLE_CLEAR).  A handle (RIM_SEEN ring
+    points more than RIM_FIT_TOL outside the circle) is taken from above, the fingers closing
+    across it halfway out."""
     ring = cloud[cloud[:, 2] > top - 0.012]
     if len(ring) < 20:
         return [], 0.0
-    centre = c[:2]
+    centre, radius = _ring_circle(ring[:, :2])
     r = _hollow(ring, centre)
-    if r is None:  # a handle can pull the top face's middle off the axis
-        centre = _ring_centre(ring[:, :2])
-        r = _hollow(ring, centre)
     if r is None:
         return [], 0.0
+    rel = ring[:, :2] - centre
+    outside = np.linalg.norm(rel, axis=1) > radius + RIM_FIT_TOL  # a handle's points
     out = []
     for k in range(8):
         u = np.array([np.cos(np.pi * k / 4), np.sin(np.pi * k / 4), 0.0])
-        near = ring[np.abs((ring[:, :2] - centre) @ np.array([-u[1], u[0]])) < 0.01]
-        if len(near) < 3:
+        spot = centre + radius * u[:2]
+        seen = np.linalg.norm(ring[:, :2] - spot, axis=1) < RIM_SPOT
+        ahead = (np.abs(rel @ np.array([-u[1], u[0]])) < HANDLE_CLEAR) & (rel @ u[:2] > 0)
+        if seen.sum() < RIM_SEEN or (ahead & outside).any():
             continue
-        reach = ((near[:, :2] - centre) @ u[:2]).max()
-        if reach < 0.6 * r.max():
-            continue
-        point = np.array([*(centre + (reach - 0.004) * u[:2]), top - 0.02])
-        out.append(Grasp(_frame(np.array([0, 0, -1.0]), u, point), 0.012, "rim", 0.6))
+        point = np.array([*spot, top - 0.02])
+        out.append(Grasp(_frame(np.array([0, 0, -1.0]), u, point), 0.012, "rim", KIND_SCORE["rim"]))
+    if outside.sum() >= RIM_SEEN:
+        h = rel[outside]
+        u = h.mean(0) / np.linalg.norm(h.mean(0))  # the handle's direction from the axis
+        across = np.array([-u[1], u[0]])
+        spot = centre + 0.5 * (radius + (h @ u).max()) * u
+        width = 2 * np.abs((h - (spot - centre)) @ across).max()
+        if width < MAX_OPENING - 2 * MIN_MARGIN:
+            T = _frame(np.array([0, 0, -1.0]), np.r_[across, 0.0], np.array([*spot, top - 0.02]))
+            out.append(Grasp(T, width, "handle", KIND_SCORE["handle"]))
     return out, float(r.max())
 
 

@@ -3,8 +3,8 @@ arrangement of steps carried out one after another.
 
     GoalTask       a query and terms [(goal, anchor), ...] that must all hold (`eval goals`)
     SequenceTask   steps [(query, [(goal, anchor), ...]), ...] executed in order (`eval sequence`)
-    pose_exists    whether some pose of the query on the counter or the open drawer's floor meets
-                   every term by ground truth
+    pose_exists    whether some pose of the query on the counter or the open drawer's floor, at
+                   any of EXIST_YAWS turns, meets every term by ground truth
 
 Scenes are built as the paper's tasks are (held-out objects, world.tasks); queries and anchors
 are visible objects standing on a surface, neither carrying nor carried.  The same seed gives
@@ -26,7 +26,8 @@ from .tasks import reachable_goals
 P_NEAR_TERM = 0.5  # our choice: chance a two-term goal's second term is "near" (else a direction)
 GOAL_DRAWS = 8  # our choice: draws of a two-term goal until one can be met
 EXIST_GRID = 0.02  # our choice: pose_exists tries the counter and the open drawer on a 2 cm grid ...
-EXIST_CHECKS = 40  # ... and checks up to 40 of the poses that pass the box rules on exact geometry
+EXIST_CHECKS = 40  # ... and checks up to 40 of the poses that pass the box rules on exact geometry ...
+EXIST_YAWS = 12  # ... at the query's own yaw and turned in 30-degree steps (the planner turns it too)
 
 
 @dataclass
@@ -123,7 +124,7 @@ def _box_rules(lo, hi, boxes, terms):
 
 
 def _support_shifts(world: W.World, v: np.ndarray) -> np.ndarray:
-    """(M, 3) translations that stand the vertices v (same yaw) on a flat support, on an EXIST_GRID
+    """(M, 3) translations that stand the vertices v (as they are turned) on a flat support, on an EXIST_GRID
     grid: the counter (5 cm in from its edges), and the open drawer's floor where it is out from
     under the counter (the footprint inside)."""
     lo, hi = v.min(0), v.max(0)
@@ -140,39 +141,53 @@ def _support_shifts(world: W.World, v: np.ndarray) -> np.ndarray:
     return np.concatenate(out)
 
 
+def _turned(world: W.World, query: int, yaw: float) -> tuple:
+    """The query's vertices and its body's qpos (position, quaternion w-x-y-z) turned by `yaw`
+    about the vertical through its body origin."""
+    from scipy.spatial.transform import Rotation
+
+    adr = world.object_qpos_adr(query)
+    pos, quat = world.data.qpos[adr : adr + 3].copy(), world.data.qpos[adr + 3 : adr + 7].copy()
+    Rz = Rotation.from_euler("z", yaw)
+    v = Rz.apply(world.object_vertices(query) - pos) + pos
+    x, y, z, w = (Rz * Rotation.from_quat(np.r_[quat[1:], quat[0]])).as_quat()
+    return v, pos, np.array([w, x, y, z])
+
+
 def pose_exists(world: W.World, query: int, terms: list, rng=None) -> bool:
-    """Whether the query, moved on the counter or the open drawer's floor (same yaw, on an
-    EXIST_GRID grid), meets every term by ground truth while touching into no object.  Box rules
-    screen the grid; exact geometry decides.  The world is restored."""
+    """Whether the query, moved on the counter or the open drawer's floor (its own yaw or turned in
+    EXIST_YAWS steps, on an EXIST_GRID grid), meets every term by ground truth while touching into
+    no object.  Box rules screen the grid; exact geometry decides.  The world is restored."""
     rng = rng or np.random.default_rng(0)
     d = world.data
     saved = d.qpos.copy()
-    v = world.object_vertices(query)
-    verts = {k: world.object_vertices(k) for k in range(1, world.n_objects + 1)}
-    boxes = {k: (x.min(0), x.max(0)) for k, x in verts.items()}
-    shift = _support_shifts(world, v)
-    lo, hi = v.min(0) + shift, v.max(0) + shift
+    boxes = {k: (x.min(0), x.max(0)) for k, x in ((k, world.object_vertices(k)) for k in range(1, world.n_objects + 1))}
     others = [k for k in boxes if k != query]
-    clear = np.ones(len(lo), bool)
-    for k in others:  # footprint boxes overlapping another object's: not a free pose
-        olo, ohi = boxes[k]
-        clear &= ~((lo[:, 0] < ohi[0]) & (olo[0] < hi[:, 0]) & (lo[:, 1] < ohi[1]) & (olo[1] < hi[:, 1]))
-    if world.spec.big_box:
-        (x0, x1), (y0, y1), _ = kitchen.big_box_box()
-        clear &= ~((lo[:, 0] < x1) & (x0 < hi[:, 0]) & (lo[:, 1] < y1) & (y0 < hi[:, 1]))
-    cand = np.nonzero(clear)[0]
-    cand = cand[_box_rules(lo[cand], hi[cand], boxes, terms)]
-    found = False
     adr = world.object_qpos_adr(query)
-    start = d.qpos[adr : adr + 3].copy()
-    for m in rng.permutation(cand)[:EXIST_CHECKS]:
-        d.qpos[adr : adr + 3] = start + shift[m]
+    found = False
+    for yaw in 2 * np.pi * np.arange(EXIST_YAWS) / EXIST_YAWS:
+        v, start, quat = _turned(world, query, yaw)
+        shift = _support_shifts(world, v)
+        lo, hi = v.min(0) + shift, v.max(0) + shift
+        clear = np.ones(len(lo), bool)
+        for k in others:  # footprint boxes overlapping another object's: not a free pose
+            olo, ohi = boxes[k]
+            clear &= ~((lo[:, 0] < ohi[0]) & (olo[0] < hi[:, 0]) & (lo[:, 1] < ohi[1]) & (olo[1] < hi[:, 1]))
+        if world.spec.big_box:
+            (x0, x1), (y0, y1), _ = kitchen.big_box_box()
+            clear &= ~((lo[:, 0] < x1) & (x0 < hi[:, 0]) & (lo[:, 1] < y1) & (y0 < hi[:, 1]))
+        cand = np.nonzero(clear)[0]
+        cand = cand[_box_rules(lo[cand], hi[cand], boxes, terms)]
+        for m in rng.permutation(cand)[:EXIST_CHECKS]:
+            d.qpos[adr : adr + 3], d.qpos[adr + 3 : adr + 7] = start + shift[m], quat
+            mujoco.mj_forward(world.model, d)
+            truth = P.ground_truth(world, [(query, a) for _, a in terms])
+            holds = all(row[P.INDEX[g]] for row, (goal, _) in zip(truth, terms) for g in goal)
+            if holds and all(P.surface_gap(world, query, k) > 0 for k in others):
+                found = True
+                break
+        d.qpos[:] = saved
         mujoco.mj_forward(world.model, d)
-        truth = P.ground_truth(world, [(query, a) for _, a in terms])
-        holds = all(row[P.INDEX[g]] for row, (goal, _) in zip(truth, terms) for g in goal)
-        if holds and all(P.surface_gap(world, query, k) > 0 for k in others):
-            found = True
+        if found:
             break
-    d.qpos[:] = saved
-    mujoco.mj_forward(world.model, d)
     return found
