@@ -1,6 +1,6 @@
 """Lesson 10: pick and place with the Panda.
 
-Antipodal grasp candidates on the query's cloud (top, tilted top, side and rim approaches; for
+Antipodal grasp candidates on the query's cloud (top, tilted top, side, rim and handle approaches; for
 a box, also square to its faces, found from the top face's tightest rectangle) are filtered by the
 gripper's opening, the shape under the finger pads, collisions with the scene's points and
 placo reachability; placo solves whole-arm IK for pregrasp, grasp, lift,
@@ -41,7 +41,7 @@ def extra(ap):
 
 
 TRY_THIS = ("--query large_pitcher", "A hollow pitcher: its top is a rim, so the grasps are rim grasps across the "
-            "wall and side grasps; the carry clears the other objects by more, since the pitcher is tall.")  # fmt: skip
+            "wall, one across its handle and side grasps; the carry clears the other objects by more, since the pitcher is tall.")  # fmt: skip
 
 with Lesson("10_pick_and_place", __doc__, extra=extra, try_this=TRY_THIS) as L:
     rel, disc = load_models()
@@ -57,9 +57,10 @@ with Lesson("10_pick_and_place", __doc__, extra=extra, try_this=TRY_THIS) as L:
     # Antipodal grasps for a parallel gripper on the query's cloud (robot/grasp.py): top grasps at
     # 12 angles and square to a box's faces, the same with the hand leaning 20 or 35 degrees (its
     # wrist then clears a tall neighbour or reaches a far object), side grasps around the direction
-    # from the robot, rim grasps on open containers, all centred on the top face. A candidate is
-    # kept if its width fits the 8 cm opening, its boxes hold no scene point (the fingers keep 4 mm
-    # from them: a neighbour's edge shows only a few points) and placo reaches its pregrasp and grasp.
+    # from the robot, all centred on the top face; on open containers, rim grasps on the circle
+    # fitted to the rim and one across a handle. A candidate is kept if its width fits the 8 cm
+    # opening, its boxes hold no scene point (the fingers keep 4 mm from them: a neighbour's edge
+    # shows only a few points) and placo reaches its pregrasp and grasp.
     cands = G.candidates(cloud, cloud[:, 2].min())
     L.viewer.step(f"{len(cands)} grasp candidates on the query's cloud", framing(cloud, 0.5))
     for k, g in enumerate(cands):

@@ -257,21 +257,24 @@ def test_step_with_standard_input_at_its_end_goes_on(tmp_path):
     assert r.returncode == 0 and "Traceback" not in r.stderr and "standard input ended" in r.stderr
 
 
-def test_the_command_list_answers_without_loading_the_chapters():
+def test_the_command_list_and_every_commands_help_answer_without_loading_the_chapters():
+    """`--help`, a mistyped command and each command's `--help` load no model, simulator or mesh code."""
     from toolkit.cli import COMMANDS
 
     code = (
         "import contextlib, io, sys\nfrom toolkit.cli import main\n"
-        "for argv in (['--help'], ['nonsense']):\n"
+        f"for argv in [['--help'], ['nonsense']] + [[c, '--help'] for c in {list(COMMANDS)!r}]:\n"
         "    with contextlib.redirect_stdout(io.StringIO()) as out, contextlib.redirect_stderr(io.StringIO()) as err:\n"
         "        try:\n            main(argv)\n        except SystemExit as e:\n            rc = e.code\n"
         "    print(rc, repr(out.getvalue() + err.getvalue()))\n"
-        "print(sorted(m for m in ('torch', 'mujoco', 'trimesh', 'dm_control') if m in sys.modules))"
+        "print(sorted(m for m in ('torch', 'mujoco', 'trimesh', 'dm_control', 'meshcat', 'placo') if m in sys.modules))"
     )
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
-    helped, mistyped, heavy = r.stdout.strip().splitlines()
+    helped, mistyped, *commands, heavy = r.stdout.strip().splitlines()
     assert helped.startswith("0 ") and all(name in helped for name in COMMANDS), helped
     assert mistyped.startswith("2 ") and "invalid choice: 'nonsense'" in mistyped, mistyped
+    for name, line in zip(COMMANDS, commands, strict=True):
+        assert line.startswith("0 ") and f"python -m toolkit {name}" in line, line
     assert heavy == "[]", heavy
 
 

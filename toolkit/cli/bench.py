@@ -3,9 +3,6 @@
 import json
 
 from .. import config as C
-from ..eval.bench import bench_datagen, format_bench
-from ..eval.bench_plan import bench_plan
-from ..eval.bench_pointnet import bench_pointnet
 from ..options import positive_int
 from . import COMMANDS
 from .evaluate import NO_HIDE_HELP
@@ -29,6 +26,10 @@ def add_commands(sub):
 
 
 def main(a):
+    from ..eval.bench import bench_datagen, format_bench
+    from ..eval.bench_plan import bench_plan
+    from ..eval.bench_pointnet import bench_pointnet
+
     if a.what == "datagen":
         res = bench_datagen(a.scenes or (4 if C.QUICK else 40))
     elif a.what == "pointnet":

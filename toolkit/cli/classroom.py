@@ -18,13 +18,14 @@ stops on Ctrl-C and SIGTERM.
 import json
 import signal
 import sys
+from typing import TYPE_CHECKING
 
 from ..options import port
-from ..planning.parts import EXTRA_PRESETS, PRESETS
-from ..viewer import classroom_page
-from ..viewer.meshcat_viewer import free_port
+from ..planning.settings import EXTRA_PRESETS, PRESETS
 from . import COMMANDS
-from .classroom_session import DISCRIMINATORS, SETTINGS, Busy, Session
+
+if TYPE_CHECKING:
+    from .classroom_session import Session
 
 EXAMPLE = "put the red mug left of the yellow box"
 
@@ -37,8 +38,11 @@ def add_commands(sub):
     c.set_defaults(fn=main)
 
 
-def make_app(session: Session):
+def make_app(session: "Session"):
     import tornado.web
+
+    from ..viewer import classroom_page
+    from .classroom_session import DISCRIMINATORS, SETTINGS, Busy
 
     class Base(tornado.web.RequestHandler):
         def reply(self, fn):
@@ -99,8 +103,10 @@ def make_app(session: Session):
     )  # fmt: skip
 
 
-def serve(session: Session, start_port: int):
+def serve(session: "Session", start_port: int):
     """Listen on 127.0.0.1 (the next free port from start_port); returns (server, port)."""
+    from ..viewer.meshcat_viewer import free_port
+
     p = free_port(start_port)
     server = make_app(session).listen(p, address="127.0.0.1")
     return server, p
@@ -108,6 +114,8 @@ def serve(session: Session, start_port: int):
 
 def main(a):
     import tornado.ioloop
+
+    from .classroom_session import Session
 
     print("loading the models and the first scene ...", file=sys.stderr)
     session = Session(a.checkpoints, a.seed)
@@ -138,6 +146,8 @@ def bench(scenes: int, checkpoints: str | None = None) -> dict:
 
     import numpy as np
     import tornado.ioloop
+
+    from .classroom_session import Session
 
     session, box, ready = Session(checkpoints, 0), {}, threading.Event()
 

@@ -4,8 +4,6 @@ import json
 
 from .. import config as C
 from ..options import positive_int, writable_dir
-from ..world import dataset
-from ..world.scene import LAYOUTS
 from . import COMMANDS
 
 PAPER_PREVALENCE = dict(zip(C.PREDICATES[:9], (0.139, 0.140, 0.046, 0.050, 0.043, 0.043, 0.290, 0.127, 0.056)))
@@ -21,7 +19,7 @@ def add_commands(sub):
     g.add_argument("--no-noise", action="store_true", help="turn the sensor noise model off")
     g.add_argument(
         "--layout",
-        choices=LAYOUTS,
+        choices=C.LAYOUTS,
         default=C.LAYOUT,
         help="dense: the paper's clutter, objects beside, touching and on each other (default);"
         " sparse: objects dropped apart",
@@ -34,6 +32,8 @@ def add_commands(sub):
 
 
 def generate(a):
+    from ..world import dataset
+
     writable_dir(a.out)
     dataset.generate(
         a.out,
@@ -49,6 +49,8 @@ def generate(a):
 
 
 def inspect(a):
+    from ..world import dataset
+
     info = dataset.inspect(a.dir)
     info["paper_prevalence"] = PAPER_PREVALENCE
     if a.json:

@@ -12,18 +12,7 @@ import os
 import sys
 import time
 
-import torch
-
-from ..language import name_segments, parse, steps_of, world_colours
-from ..models import load_models
-from ..models.classifier import load_classifier
 from ..options import port, writable_dir
-from ..planning import preset
-from ..robot import IK, execute_plan, plan_for_arm
-from ..robot.arrangement import run_sequence
-from ..viewer import Viewer, show_execution, show_plan, show_sensed
-from ..world import predicates as P
-from ..world.tasks import make_task
 from . import COMMANDS
 
 
@@ -49,6 +38,15 @@ def add_commands(sub):
 
 
 def main(a):
+    import torch
+
+    from ..models import load_models
+    from ..planning import preset
+    from ..robot import IK, execute_plan, plan_for_arm
+    from ..viewer import Viewer, show_execution, show_plan, show_sensed
+    from ..world import predicates as P
+    from ..world.tasks import make_task
+
     torch.set_num_threads(2)
     t0 = time.time()
     writable_dir(a.out)
@@ -91,6 +89,14 @@ def main(a):
 
 def _main_command(a, say, rel, disc, t0):
     """demo --command: name what the camera sees, parse, and carry the steps out in turn."""
+    from ..language import name_segments, parse, steps_of, world_colours
+    from ..models.classifier import load_classifier
+    from ..planning import preset
+    from ..robot import IK
+    from ..robot.arrangement import run_sequence
+    from ..viewer import Viewer, show_execution, show_plan, show_sensed
+    from ..world.tasks import make_task
+
     _, clf = load_classifier(a.checkpoints)
     task = make_task(a.seed)
     seen = name_segments(task.obs.points, task.obs.labels, world_colours(task.world), rel, clf)

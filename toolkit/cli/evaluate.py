@@ -3,18 +3,8 @@
 import json
 
 from .. import config as C
-from ..eval.fig4 import fig4, format_fig4
-from ..eval.goals import format_goals, goals
-from ..eval.sequence import LENGTHS, format_sequence, sequence
-from ..eval.setup import EvalSetup
-from ..eval.table1 import format_table1, table1
-from ..eval.table2 import ensure_test_data, format_table2, table2
-from ..eval.table3 import format_table3, table3
 from ..options import positive_int, writable_dir
-from ..planning import PRESETS
-from ..planning.parts import EXTRA_PRESETS, PRESET_HELP
-from ..world.objects import HELD_OUT
-from ..world.scene import LAYOUTS
+from ..planning.settings import EXTRA_PRESETS, PRESET_HELP, PRESETS
 from . import COMMANDS
 
 NO_HIDE_HELP = (
@@ -49,7 +39,7 @@ def add_commands(sub):
     p.add_argument("--tasks", type=positive_int, default=None, help="sequence: tasks of each length (default 50)")
     p.add_argument(
         "--layout",
-        choices=LAYOUTS,
+        choices=C.LAYOUTS,
         default=C.LAYOUT,
         help="the tasks' scenes: dense (the paper's clutter, default) or sparse (objects apart)",
     )
@@ -78,6 +68,15 @@ def add_commands(sub):
 
 
 def main(a):
+    from ..eval.fig4 import fig4, format_fig4
+    from ..eval.goals import format_goals, goals
+    from ..eval.sequence import LENGTHS, format_sequence, sequence
+    from ..eval.setup import EvalSetup
+    from ..eval.table1 import format_table1, table1
+    from ..eval.table2 import ensure_test_data, format_table2, table2
+    from ..eval.table3 import format_table3, table3
+    from ..world.objects import HELD_OUT
+
     writable_dir(a.out)
     if a.what == "table2":
         data = ensure_test_data(a.data, 6 if C.QUICK else 200)

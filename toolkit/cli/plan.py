@@ -5,19 +5,8 @@ import json
 import os
 import sys
 
-import torch
-
-from ..eval.judge import judge, teleport_and_settle
-from ..language import name_segments, parse, plan_steps, world_colours
-from ..models import load_models
-from ..models.classifier import load_classifier
 from ..options import port, segment_id, writable_dir, writable_file
-from ..planning import Problem, find_placement, preset
-from ..planning.parts import PRESET_HELP
-from ..viewer import Viewer, show_plan
-from ..viewer.drawing import above_floor
-from ..world import scene_file
-from ..world.tasks import make_task
+from ..planning.settings import PRESET_HELP
 from . import COMMANDS
 from .evaluate import NO_HIDE_HELP
 
@@ -59,6 +48,11 @@ def add_commands(sub):
 def _problem(a):
     """The problem (and the task, for --seed; and the segments' colours) with --query, --anchor and
     --goal applied."""
+    from ..language import world_colours
+    from ..planning import Problem
+    from ..world import scene_file
+    from ..world.tasks import make_task
+
     task = None
     if a.scene:
         s = scene_file.load(a.scene)
@@ -79,6 +73,9 @@ def _problem(a):
 
 def _commanded(a, problem, colours, rel, parts):
     """--command: the perceived names, the parse, and a plan per step (on the imagined scene)."""
+    from ..language import name_segments, parse, plan_steps
+    from ..models.classifier import load_classifier
+
     if any(x is not None for x in (a.query, a.anchor, a.goal)):
         raise ValueError("give either --command or --query/--anchor/--goal, not both")
     if colours is None:
@@ -100,7 +97,15 @@ def _result_json(result) -> dict:
 
 
 def main(a):
+    import torch
+
+    from ..eval.judge import judge
+    from ..models import load_models
+    from ..planning import find_placement, preset
     from ..planning.planner import check_problem
+    from ..viewer import Viewer, show_plan
+    from ..viewer.drawing import above_floor
+    from ..world import scene_file
 
     torch.set_num_threads(2)
     writable_dir(a.out)
@@ -156,6 +161,10 @@ def _print(a, out):
 
 def _main_command(a, problem, task, colours, rel, disc, parts):
     """plan --command: every step planned in turn on the imagined scene, and shown."""
+    from ..eval.judge import teleport_and_settle
+    from ..viewer import Viewer, show_plan
+    from ..viewer.drawing import above_floor
+
     seen, command, plans = _commanded(a, problem, colours, rel, parts)
     names = {p.segment: p.name for p in seen}
     if not a.json:

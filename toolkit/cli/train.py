@@ -5,11 +5,7 @@ import os
 import sys
 
 from .. import config as C
-from ..models.classifier import HELD_OUT_TASKS, train_classifier
-from ..models.head import train_head
-from ..models.train import TrainSettings, train, train_thresholds
 from ..options import positive_int, writable_dir
-from ..world import dataset
 from . import COMMANDS
 
 
@@ -60,6 +56,11 @@ def add_commands(sub):
 
 
 def main(a):
+    from ..models.classifier import HELD_OUT_TASKS, train_classifier
+    from ..models.head import train_head
+    from ..models.train import TrainSettings, train, train_thresholds
+    from ..world import dataset
+
     writable_dir(a.out)
     workers = os.cpu_count() or 1
     if a.generate:

@@ -11,7 +11,15 @@ stats        bootstrap intervals
 bench*       benchmarks: data generation, PointNet++ speed, plan time
 """
 
-from .judge import judge, teleport_and_settle
-from .setup import EvalSetup
-
 __all__ = ["EvalSetup", "judge", "teleport_and_settle"]
+
+
+def __getattr__(name):
+    """The chapter's names, each module loaded on first use (`python -m toolkit <command> --help`
+    then loads no model, simulator or renderer)."""
+    if name not in __all__:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    from .judge import judge, teleport_and_settle  # noqa: F401 (returned below)
+    from .setup import EvalSetup  # noqa: F401 (returned below)
+
+    return locals()[name]

@@ -9,11 +9,6 @@
 The rigid motion x_i (+) delta and Eq. 2's T are world.transform's `place` and `transform_scene`.
 """
 
-from ..world.transform import motion, place, transform_scene
-from .parts import PRESETS, Preset, preset
-from .planner import PlanResult, Problem, find_placement, make_context, score
-from .settings import PlannerSettings
-
 __all__ = [
     "PRESETS",
     "PlanResult",
@@ -28,3 +23,16 @@ __all__ = [
     "score",
     "transform_scene",
 ]
+
+
+def __getattr__(name):
+    """The chapter's names, each module loaded on first use (`python -m toolkit <command> --help`
+    then loads no model, simulator or renderer)."""
+    if name not in __all__:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    from ..world.transform import motion, place, transform_scene  # noqa: F401 (returned below)
+    from .parts import PRESETS, Preset, preset  # noqa: F401 (returned below)
+    from .planner import PlanResult, Problem, find_placement, make_context, score  # noqa: F401 (returned below)
+    from .settings import PlannerSettings  # noqa: F401 (returned below)
+
+    return locals()[name]

@@ -16,7 +16,7 @@ from .. import config as C
 from ..models.networks import contact_region, local_region, mdn_log_prob, mdn_sample
 from ..world import predicates as P
 from ..world.occlusion import hidden_by
-from .settings import PlannerSettings
+from .settings import EXTRA_PRESETS, PRESETS, PlannerSettings
 
 UNIFORM_BOX = (0.35, 0.35, 0.15, np.pi)  # our choice: the uniform sampler's box around the anchor (m, m, m, rad)
 
@@ -144,14 +144,6 @@ class Preset:
     realism: object
     predicates: object
     settings: PlannerSettings = field(default_factory=PlannerSettings)
-
-
-PRESETS = ("full_lf100", "full_lf1", "no_discriminator", "mean_only", "mdn_prior")
-EXTRA_PRESETS = ("uniform", "uniform_no_discriminator", "rules")  # ours, beyond the paper's rows
-PRESET_HELP = (
-    "full_lf100 (the paper's full model, lambda_f 100), full_lf1, no_discriminator, mean_only, mdn_prior"
-    " (Table 1's rows); ours: uniform (no prior), uniform_no_discriminator, rules (the rule baseline as p_rho)"
-)
 
 
 def preset(

@@ -5,12 +5,21 @@
 
 A plan is a function of the problem, the parts, these settings and the seed: each iteration
 stops after `max_draws` rounds of rejection sampling, never on the clock.  `time_limit` is a
-separate safety stop, off by default; when it fires, the result says so.
+separate safety stop, off by default; when it fires, the result says so.  The presets' names
+(Table 1's rows and ours) are here too, so the command line lists them without loading a model.
 """
 
 from dataclasses import dataclass
 
 from .. import config as C
+
+# Table 1's rows by name (parts.preset builds each from its parts)
+PRESETS = ("full_lf100", "full_lf1", "no_discriminator", "mean_only", "mdn_prior")
+EXTRA_PRESETS = ("uniform", "uniform_no_discriminator", "rules")  # ours, beyond the paper's rows
+PRESET_HELP = (
+    "full_lf100 (the paper's full model, lambda_f 100), full_lf1, no_discriminator, mean_only, mdn_prior"
+    " (Table 1's rows); ours: uniform (no prior), uniform_no_discriminator, rules (the rule baseline as p_rho)"
+)
 
 
 @dataclass(frozen=True)

@@ -7,10 +7,6 @@
     server           meshcat's bridge on 127.0.0.1, run as the viewer's own child process
 """
 
-from .drawing import show_execution, show_plan, show_sensed
-from .lesson import Lesson, save_png
-from .meshcat_viewer import PALETTE, Viewer, score_colors, segment_colors
-
 __all__ = [
     "PALETTE",
     "Lesson",
@@ -22,3 +18,15 @@ __all__ = [
     "show_plan",
     "show_sensed",
 ]
+
+
+def __getattr__(name):
+    """The chapter's names, each module loaded on first use (`python -m toolkit <command> --help`
+    then loads no model, simulator or renderer)."""
+    if name not in __all__:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    from .drawing import show_execution, show_plan, show_sensed  # noqa: F401 (returned below)
+    from .lesson import Lesson, save_png  # noqa: F401 (returned below)
+    from .meshcat_viewer import PALETTE, Viewer, score_colors, segment_colors  # noqa: F401 (returned below)
+
+    return locals()[name]

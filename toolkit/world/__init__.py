@@ -12,10 +12,6 @@ sees, and the predicates that hold between objects.
     dataset      shards of generated scenes for training
 """
 
-from .scene import SceneSpec, World, build_world, random_world, settle
-from .sensing import Camera, Observation, Sensor
-from .tasks import Task, make_task
-
 __all__ = [
     "Camera",
     "Observation",
@@ -28,3 +24,15 @@ __all__ = [
     "random_world",
     "settle",
 ]
+
+
+def __getattr__(name):
+    """The chapter's names, each module loaded on first use (`python -m toolkit <command> --help`
+    then loads no model, simulator or renderer)."""
+    if name not in __all__:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    from .scene import SceneSpec, World, build_world, random_world, settle  # noqa: F401 (returned below)
+    from .sensing import Camera, Observation, Sensor  # noqa: F401 (returned below)
+    from .tasks import Task, make_task  # noqa: F401 (returned below)
+
+    return locals()[name]

@@ -128,10 +128,9 @@ def _check_folder(out):
 
 def _check_args(scenes, workers, families, layout):
     from . import objects
-    from .scene import LAYOUTS
 
-    if layout not in LAYOUTS:
-        raise ValueError(f"unknown scene layout {layout!r}; choose from {', '.join(LAYOUTS)}")
+    if layout not in C.LAYOUTS:
+        raise ValueError(f"unknown scene layout {layout!r}; choose from {', '.join(C.LAYOUTS)}")
     if scenes <= 0:
         raise ValueError("--scenes must be a positive number of scenes")
     if workers <= 0:

@@ -2,7 +2,7 @@
 
 SceneSpec (what to build) -> build_world (compile) -> settle (physics until
 at rest).  sample_spec draws a random SceneSpec from a seed, in one of two
-layouts (LAYOUTS); a scene that does not settle is resampled with the next
+layouts (config.LAYOUTS); a scene that does not settle is resampled with the next
 sub-seed.
 """
 
@@ -26,7 +26,6 @@ SETTLE_MAX_STEPS = 1500  # our choice: settle for up to 3 s
 SETTLE_VEL = 0.005  # our choice: settled when all objects move slower than 5 mm/s
 PLACE_REGION_X = (0.32, 0.78)  # our choice: where objects are dropped on the counter
 PLACE_REGION_Y = (-0.45, 0.45)
-LAYOUTS = ("dense", "sparse")  # how objects are dropped: the paper's clutter, or apart
 
 
 @dataclass
@@ -181,8 +180,8 @@ def sample_spec(
     for f in families:
         if f not in objects.FAMILIES:
             raise ValueError(f"unknown object family {f!r}; choose from {', '.join(objects.FAMILIES)}")
-    if layout not in LAYOUTS:
-        raise ValueError(f"unknown scene layout {layout!r}; choose from {', '.join(LAYOUTS)}")
+    if layout not in C.LAYOUTS:
+        raise ValueError(f"unknown scene layout {layout!r}; choose from {', '.join(C.LAYOUTS)}")
     n = int(n_objects or rng.integers(C.MIN_OBJECTS, C.MAX_OBJECTS + 1))
     drawer_open = bool(rng.random() < P_DRAWER_OPEN) if drawer_open is None else drawer_open
     big_box = bool(rng.random() < 0.25) if big_box is None else big_box  # our choice: 1 in 4 scenes
