@@ -41,7 +41,8 @@ def extra(ap):
 
 
 TRY_THIS = ("--query large_pitcher", "A hollow pitcher: its top is a rim, so the grasps are rim grasps across the "
-            "wall, one across its handle and side grasps; the carry clears the other objects by more, since the pitcher is tall.")  # fmt: skip
+            "wall (upright and leaning), one across its handle and side grasps; the carry clears the other "
+            "objects by more, since the pitcher is tall.")  # fmt: skip
 
 with Lesson("10_pick_and_place", __doc__, extra=extra, try_this=TRY_THIS) as L:
     rel, disc = load_models()

@@ -104,9 +104,9 @@ def test_top_grasps_on_a_bottle_hold_the_neck_not_the_shoulder():
 
 @pytest.mark.parametrize("yaw", [0.0, 2.0])
 def test_rim_grasps_sit_on_the_mugs_rim_and_one_grasp_takes_its_handle(yaw):
-    """A red mug seen from above, turned: the rim grasps lie on its rim (within 3 mm of the wall's
-    middle, though the handle pulls the top face's middle 1 cm off the axis), none where the handle
-    sticks out, and one grasp closes across the handle, halfway out along it."""
+    """A red mug seen from above, turned: the rim grasps, upright and leaning, lie on its rim (within
+    3 mm of the wall's middle, though the handle pulls the top face's middle 1 cm off the axis), none
+    where the handle sticks out, and one grasp closes across the handle, halfway out along it."""
     from toolkit.robot import grasp as G
     from toolkit.world import objects
 
@@ -117,8 +117,10 @@ def test_rim_grasps_sit_on_the_mugs_rim_and_one_grasp_takes_its_handle(yaw):
     at = np.array([0.5, 0.1, 0.0])
     grasps = G.candidates(seen @ R.T + at, 0.0)
     handle_dir = R[:2, 0]  # objects._handle: the handle is on the mesh's +x side
-    rim = [g for g in grasps if g.kind == "rim"]
-    assert len(rim) >= 4
+    rim = [g for g in grasps if g.kind in ("rim", "tilted_rim")]
+    assert sum(g.kind == "rim" for g in rim) >= 4
+    leans = {round(np.degrees(np.arccos(-g.T[2, 2]))) for g in rim}
+    assert {0, 20} <= leans <= {0, 20, 35}  # upright, and leaning as tilted top grasps do (grasp.TILTS)
     for g in rim:
         out = g.T[:2, 3] - at[:2]
         assert abs(np.linalg.norm(out) - (0.04 - 0.003)) < 0.003  # objects: radius 4 cm, wall 6 mm
@@ -580,5 +582,6 @@ def test_a_mug_whose_handle_pulls_its_top_face_off_the_axis_is_grasped_on_its_ri
     axis = task.world.object_pose(k)[0][:2]
     v = task.world.object_vertices(k)
     radius = np.median(np.linalg.norm(v[v[:, 2] > v[:, 2].max() - 0.005, :2] - axis, axis=1))
-    off = [np.linalg.norm(g.T[:2, 3] - axis) - radius for g in candidates(task.obs.object_cloud(k)) if g.kind == "rim"]
-    assert sum(abs(d) < 0.005 for d in off) >= 3, off
+    rim = [g for g in candidates(task.obs.object_cloud(k)) if g.kind in ("rim", "tilted_rim")]
+    off = [np.linalg.norm(g.T[:2, 3] - axis) - radius for g in rim]
+    assert len(off) >= 3 and all(abs(d) < 0.005 for d in off), off

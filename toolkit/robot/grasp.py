@@ -5,13 +5,13 @@ and square to the faces of the top face's tightest rectangle, pads at three dept
 top), tilted top approaches (the same closing lines, the hand leaning 20 or 35 degrees to
 either side of them: the wrist then clears a tall neighbour or reaches a far object), side
 approaches (horizontal or tilted, around the direction from the robot and square to a face)
-and, for open containers, rim grasps across the wall, on the circle fitted to the rim, and one
-across a handle.  The others are
+and, for open containers, rim grasps across the wall, on the circle fitted to the rim (upright
+or leaning), and one across a handle.  The others are
 centred on the top face's centre (a single view sees the top whole but not the far faces).
 Each is kept if the width across the fingers fits the opening, the object does not widen at
 the fingertips, the gripper's boxes hold no scene points (nor, for a tilted hand leaning over
 the top, the object's own), and placo reaches both the pregrasp (10 cm back, or 5 cm near the
-edge of reach) and the grasp.  Ranked: top before tilted before side, then rim and handle; narrow
+edge of reach) and the grasp.  Ranked: top before tilted before side, then rim, leaning rim and handle; narrow
 grips, pads near the centroid's height.  The TCP frame: z = approach, y = closing direction (the fingers slide
 along the hand's y), x = y cross z.
 """
@@ -46,14 +46,14 @@ RIM_SEEN = 3  # ... by at least 3 points
 HANDLE_CLEAR = 0.015  # our choice: the outer finger (22 mm wide) of a rim grasp passes 4 mm clear of a handle's points
 
 # our choice: the ranking's base by kind
-KIND_SCORE = {"top": 1.0, "tilted": 0.95, "side": 0.9, "rim": 0.6, "handle": 0.55}
+KIND_SCORE = {"top": 1.0, "tilted": 0.95, "side": 0.9, "rim": 0.6, "tilted_rim": 0.58, "handle": 0.55}
 
 
 @dataclass
 class Grasp:
     T: np.ndarray  # (4, 4) TCP pose in the world frame
     width: float  # object width across the fingers (m)
-    kind: str  # "top", "tilted", "side" or "rim"
+    kind: str  # a key of KIND_SCORE: "top", "tilted", "side", "rim", "tilted_rim" or "handle"
     score: float
     collisions: int = 0
     back: float = PREGRASP  # the pregrasp lies this far back along the approach
@@ -216,9 +216,10 @@ def _rim_grasps(cloud, c, top):
     a handle, and the rim's radius.  A container shows a ring of points near its top with no points
     near the axis.  The rim grasps sit on the circle fitted to the ring (a handle and a one-sided
     view pull the top face's middle off the axis), at 8 angles, where the wall is seen (RIM_SEEN
-    points within RIM_SPOT of the spot) and the outer finger clears any handle (HANDLE_CLEAR).  A handle (RIM_SEEN ring
-    points more than RIM_FIT_TOL outside the circle) is taken from above, the fingers closing
-    across it halfway out."""
+    points within RIM_SPOT of the spot) and the outer finger clears any handle (HANDLE_CLEAR); each
+    also with the hand leaning by TILTS to either side (its body then clears a taller neighbour).
+    A handle (RIM_SEEN ring points more than RIM_FIT_TOL outside the circle) is taken from above,
+    the fingers closing across it halfway out."""
     ring = cloud[cloud[:, 2] > top - 0.012]
     if len(ring) < 20:
         return [], 0.0
@@ -238,6 +239,12 @@ def _rim_grasps(cloud, c, top):
             continue
         point = np.array([*spot, top - 0.02])
         out.append(Grasp(_frame(np.array([0, 0, -1.0]), u, point), 0.012, "rim", KIND_SCORE["rim"]))
+        lean = np.array([-u[1], u[0], 0.0])  # the hand leans square to the closing line, as a tilted top grasp
+        for tilt in TILTS:
+            for side in (1.0, -1.0):
+                T = _frame(side * np.sin(tilt) * lean + np.array([0, 0, -np.cos(tilt)]), u, point)
+                if hand_on_object(T, cloud) <= 3:
+                    out.append(Grasp(T, 0.012, "tilted_rim", KIND_SCORE["tilted_rim"]))
     if outside.sum() >= RIM_SEEN:
         h = rel[outside]
         u = h.mean(0) / np.linalg.norm(h.mean(0))  # the handle's direction from the axis
