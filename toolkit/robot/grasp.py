@@ -5,15 +5,14 @@ and square to the faces of the top face's tightest rectangle, pads at three dept
 top), tilted top approaches (the same closing lines, the hand leaning 20 or 35 degrees to
 either side of them: the wrist then clears a tall neighbour or reaches a far object), side
 approaches (horizontal or tilted, around the direction from the robot and square to a face)
-and, for open containers, rim grasps across the wall, on the circle fitted to the rim (upright
-or leaning), and one across a handle.  The others are
-centred on the top face's centre (a single view sees the top whole but not the far faces).
-Each is kept if the width across the fingers fits the opening, the object does not widen at
-the fingertips, the gripper's boxes hold no scene points (nor, for a tilted hand leaning over
-the top, the object's own), and placo reaches both the pregrasp (10 cm back, or 5 cm near the
-edge of reach) and the grasp.  Ranked: top before tilted before side, then rim, leaning rim and handle; narrow
-grips, pads near the centroid's height.  The TCP frame: z = approach, y = closing direction (the fingers slide
-along the hand's y), x = y cross z.
+and, for open containers, rim grasps across the wall on the circle fitted to the rim (upright
+or leaning) and one across a handle.  The others are centred on the top face's centre (a single
+view sees the top whole but not the far faces).  Each is kept if the width across the fingers
+fits the opening, the object does not widen at the fingertips, the gripper's boxes hold no scene
+points (nor, for a leaning hand, the object's own), and placo reaches both the pregrasp (10 cm
+back, or 5 cm near the edge of reach) and the grasp.  Ranked: top before tilted before side, then
+rim, leaning rim and handle; narrow grips, pads near the centroid's height.  The TCP frame: z =
+approach, y = closing direction (the fingers slide along the hand's y), x = y cross z.
 """
 
 from dataclasses import dataclass
@@ -163,7 +162,7 @@ def candidates(cloud, support_z=None):
             approach = r * np.cos(tilt) + np.array([0, 0, -np.sin(tilt)])
             z = max(bottom + 0.5 * height, bottom + 0.03)
             out.append(("side", _frame(approach, np.cross([0, 0, 1.0], r), np.array([c[0], c[1], z]))))
-    grasps, ring_r = _rim_grasps(cloud, c, top)
+    grasps, ring_r = _rim_grasps(cloud, top)
     for kind, T in out:
         w, sound = _width(cloud, T)
         if w is not None and ring_r > 0:
@@ -211,7 +210,7 @@ def _hollow(ring, centre):
     return r if r.max() >= 0.03 and (r < 0.4 * r.max()).mean() <= 0.05 else None
 
 
-def _rim_grasps(cloud, c, top):
+def _rim_grasps(cloud, top):
     """Open containers (mugs, pitchers, bowls): top grasps that straddle the rim's wall, one across
     a handle, and the rim's radius.  A container shows a ring of points near its top with no points
     near the axis.  The rim grasps sit on the circle fitted to the ring (a handle and a one-sided

@@ -154,6 +154,23 @@ def _turned(world: W.World, query: int, yaw: float) -> tuple:
     return v, pos, np.array([w, x, y, z])
 
 
+def _screened(world: W.World, v: np.ndarray, boxes: dict, query: int, terms: list) -> tuple:
+    """The grid's translations of the query's vertices v (_support_shifts), and the indices of those
+    whose footprint box overlaps no other object's (nor the large box's) and that meet every term by
+    the box rules."""
+    shift = _support_shifts(world, v)
+    lo, hi = v.min(0) + shift, v.max(0) + shift
+    clear = np.ones(len(lo), bool)
+    for k, (olo, ohi) in boxes.items():  # footprint boxes overlapping another object's: not a free pose
+        if k != query:
+            clear &= ~((lo[:, 0] < ohi[0]) & (olo[0] < hi[:, 0]) & (lo[:, 1] < ohi[1]) & (olo[1] < hi[:, 1]))
+    if world.spec.big_box:
+        (x0, x1), (y0, y1), _ = kitchen.big_box_box()
+        clear &= ~((lo[:, 0] < x1) & (x0 < hi[:, 0]) & (lo[:, 1] < y1) & (y0 < hi[:, 1]))
+    cand = np.nonzero(clear)[0]
+    return shift, cand[_box_rules(lo[cand], hi[cand], boxes, terms)]
+
+
 def pose_exists(world: W.World, query: int, terms: list, rng=None) -> bool:
     """Whether the query, moved on the counter or the open drawer's floor (its own yaw or turned in
     EXIST_YAWS steps, on an EXIST_GRID grid), meets every term by ground truth while touching into
@@ -161,23 +178,14 @@ def pose_exists(world: W.World, query: int, terms: list, rng=None) -> bool:
     rng = rng or np.random.default_rng(0)
     d = world.data
     saved = d.qpos.copy()
-    boxes = {k: (x.min(0), x.max(0)) for k, x in ((k, world.object_vertices(k)) for k in range(1, world.n_objects + 1))}
+    verts = {k: world.object_vertices(k) for k in range(1, world.n_objects + 1)}
+    boxes = {k: (x.min(0), x.max(0)) for k, x in verts.items()}
     others = [k for k in boxes if k != query]
     adr = world.object_qpos_adr(query)
     found = False
     for yaw in 2 * np.pi * np.arange(EXIST_YAWS) / EXIST_YAWS:
         v, start, quat = _turned(world, query, yaw)
-        shift = _support_shifts(world, v)
-        lo, hi = v.min(0) + shift, v.max(0) + shift
-        clear = np.ones(len(lo), bool)
-        for k in others:  # footprint boxes overlapping another object's: not a free pose
-            olo, ohi = boxes[k]
-            clear &= ~((lo[:, 0] < ohi[0]) & (olo[0] < hi[:, 0]) & (lo[:, 1] < ohi[1]) & (olo[1] < hi[:, 1]))
-        if world.spec.big_box:
-            (x0, x1), (y0, y1), _ = kitchen.big_box_box()
-            clear &= ~((lo[:, 0] < x1) & (x0 < hi[:, 0]) & (lo[:, 1] < y1) & (y0 < hi[:, 1]))
-        cand = np.nonzero(clear)[0]
-        cand = cand[_box_rules(lo[cand], hi[cand], boxes, terms)]
+        shift, cand = _screened(world, v, boxes, query, terms)
         for m in rng.permutation(cand)[:EXIST_CHECKS]:
             d.qpos[adr : adr + 3], d.qpos[adr + 3 : adr + 7] = start + shift[m], quat
             mujoco.mj_forward(world.model, d)
