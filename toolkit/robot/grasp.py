@@ -40,6 +40,7 @@ FINGER_CLEARANCE = 0.004  # our choice: at the grasp and its pregrasp the finger
 
 
 RIM_FIT_TOL = 0.01  # our choice: rim points more than 1 cm off the fitted circle (a handle) are left out of the fit
+RIM_ANGLES = 16  # our choice: rim grasps at 16 angles around the rim
 RIM_SPOT = 0.01  # our choice: a rim grasp needs the wall seen within 1 cm of its spot on the circle ...
 RIM_SEEN = 3  # ... by at least 3 points
 HANDLE_CLEAR = 0.015  # our choice: the outer finger (22 mm wide) of a rim grasp passes 4 mm clear of a handle's points
@@ -214,7 +215,7 @@ def _rim_grasps(cloud, top):
     """Open containers (mugs, pitchers, bowls): top grasps that straddle the rim's wall, one across
     a handle, and the rim's radius.  A container shows a ring of points near its top with no points
     near the axis.  The rim grasps sit on the circle fitted to the ring (a handle and a one-sided
-    view pull the top face's middle off the axis), at 8 angles, where the wall is seen (RIM_SEEN
+    view pull the top face's middle off the axis), at RIM_ANGLES angles, where the wall is seen (RIM_SEEN
     points within RIM_SPOT of the spot) and the outer finger clears any handle (HANDLE_CLEAR); each
     also with the hand leaning by TILTS to either side (its body then clears a taller neighbour).
     A handle (RIM_SEEN ring points more than RIM_FIT_TOL outside the circle) is taken from above,
@@ -229,8 +230,9 @@ def _rim_grasps(cloud, top):
     rel = ring[:, :2] - centre
     outside = np.linalg.norm(rel, axis=1) > radius + RIM_FIT_TOL  # a handle's points
     out = []
-    for k in range(8):
-        u = np.array([np.cos(np.pi * k / 4), np.sin(np.pi * k / 4), 0.0])
+    for k in range(RIM_ANGLES):
+        a = 2 * np.pi * k / RIM_ANGLES
+        u = np.array([np.cos(a), np.sin(a), 0.0])
         spot = centre + radius * u[:2]
         seen = np.linalg.norm(ring[:, :2] - spot, axis=1) < RIM_SPOT
         ahead = (np.abs(rel @ np.array([-u[1], u[0]])) < HANDLE_CLEAR) & (rel @ u[:2] > 0)
