@@ -2,7 +2,8 @@
 
 Each command's options live in its module (data, train, evaluate, plan, demo, bench) beside the
 code that turns them into explicit arguments for the chapters, and that module is imported only
-when its command runs; nothing below the command line sees the parsed options.  Every error
+when its command runs; it imports the chapters inside the functions that run the command, so
+`--help` answers at once.  Nothing below the command line sees the parsed options.  Every error
 reaches the user as one line and a non-zero exit.
 """
 
