@@ -45,8 +45,20 @@ def test_a_stopped_table1_resumes_to_the_table_a_whole_run_gives(tmp_path):
         kept = [r["successful"] for r, e in zip(rows, wp["exists"]) if e]
         got = wp["variants"][p]["successful"]
         assert got == pytest.approx(np.mean(kept)) if kept else np.isnan(got)
+    drawer, counter = a["by_anchor"]["drawer"], a["by_anchor"]["counter"]  # where the anchors stand
+    assert drawer["tasks"] + counter["tasks"] == 2 and drawer["with_pose"] + counter["with_pose"] == wp["tasks"]
+    for p, rows in a["rows"].items():
+        assert drawer["successful"][p] + counter["successful"][p] == sum(r["successful"] for r in rows)
     lines = (tmp_path / "a" / "table1.log.jsonl").read_text().splitlines()
     assert len(lines) == 1 + 2 * (1 + 2)  # settings, then per scene whether a pose exists and a row per preset
+
+
+def test_table1_tells_an_anchor_in_the_open_drawer_from_one_on_the_counter():
+    """Task 15's anchor stands in the open drawer (test_world), task 7's on the counter."""
+    from toolkit.eval.table1 import anchor_in_drawer
+    from toolkit.world.tasks import make_task
+
+    assert anchor_in_drawer(make_task(15)) and not anchor_in_drawer(make_task(7))
 
 
 def test_pearson_interval_covers_the_true_correlation_as_often_as_it_says():

@@ -8,8 +8,10 @@ is successful in 84 scenes but stable in 71, so it does not ask for stability), 
 motion stability.  Ours: "successful_and_stable" asks for both; "successful_and_realistic" asks
 for "found realistic" too, which is how the paper seems to count (in each of its ablation rows,
 successful equals found realistic).  Ours too: which tasks have a pose that meets the goal by
-ground truth (world.goal_tasks.pose_exists), and each preset's four columns on those.  With support
-(ours), the planner also asks for pick and place's support check (planning.seen_scene).
+ground truth (world.goal_tasks.pose_exists), each preset's four columns on those, and the tasks,
+those with a pose and the successful ones by where the anchor stands (in the open drawer or on
+the counter).  With support (ours), the planner also asks for pick and place's support check
+(planning.seen_scene).
 """
 
 import json
@@ -18,6 +20,7 @@ import sys
 import numpy as np
 
 from ..planning import PRESETS, Problem, find_placement, parts
+from ..world import kitchen
 from ..world.goal_tasks import EXIST_GRID, EXIST_YAWS, pose_exists
 from ..world.tasks import make_task
 from .judge import judge
@@ -40,15 +43,19 @@ def table1(setup: EvalSetup, scenes: int = 100, presets: tuple = PRESETS) -> dic
 
     rel, disc = setup.models()
     rows, times = {p: [] for p in presets}, {p: [] for p in presets}
-    exists = []
+    exists, in_drawer = [], []
     log = setup.log("table1")  # a stopped run resumes
     for s in tqdm(range(scenes), desc="table1 scenes", file=sys.stderr):
         seed = setup.seed * 100_000 + s
         task = problem = None
         if f"{seed}/exists" not in log:
             task = make_task(seed, layout=setup.layout)
-            log.add(f"{seed}/exists", {"exists": pose_exists(task.world, task.query, [(task.goal, task.anchor)])})
+            log.add(f"{seed}/exists", {
+                "exists": pose_exists(task.world, task.query, [(task.goal, task.anchor)]),
+                "anchor_in_drawer": anchor_in_drawer(task),
+            })  # fmt: skip
         exists.append(log[f"{seed}/exists"]["exists"])
+        in_drawer.append(log[f"{seed}/exists"].get("anchor_in_drawer"))  # None where the log's row lacks it
         for p in presets:
             key = f"{seed}/{p}"
             if key not in log:
@@ -70,11 +77,33 @@ def table1(setup: EvalSetup, scenes: int = 100, presets: tuple = PRESETS) -> dic
             "exists": exists,  # per task, in the rows' order
             "variants": {p: _means([r for r, e in zip(rows[p], exists) if e]) for p in presets},
         },
+        "by_anchor": _by_anchor(rows, exists, in_drawer),
         "paper": {p: dict(zip(KEYS, [v / 100 for v in PAPER_T1[p]])) for p in presets if p in PAPER_T1},
     }
     out["plot"] = plot_table1(out, setup.path("table1.png"))
     with open(setup.path("table1.json"), "w") as fh:
         json.dump({**out, "rows": rows}, fh, indent=1)
+    return out
+
+
+def anchor_in_drawer(task) -> bool:
+    """Whether the task's anchor stands in the open drawer (its base below the drawer's rim)."""
+    return bool(task.world.object_vertices(task.anchor)[:, 2].min() < kitchen.drawer_box(True)[2][1])
+
+
+def _by_anchor(rows: dict, exists: list, in_drawer: list) -> dict | None:
+    """Tasks, tasks with a pose and each preset's successful count, by where the anchor stands (the
+    open drawer or the counter); None where the log does not say."""
+    if any(d is None for d in in_drawer):
+        return None
+    out = {}
+    for place, want in (("drawer", True), ("counter", False)):
+        idx = [k for k, d in enumerate(in_drawer) if d == want]
+        out[place] = {
+            "tasks": len(idx),
+            "with_pose": int(sum(exists[k] for k in idx)),
+            "successful": {p: int(sum(r[k]["successful"] for k in idx)) for p, r in rows.items()},
+        }
     return out
 
 
@@ -105,6 +134,11 @@ def format_table1(out: dict) -> str:
     )
     for p in names:
         lines.append(f"{p:{n}s}" + "".join(f"{100 * wp['variants'][p][k]:>26.0f}" for k in KEYS + EXTRA))
+    if out.get("by_anchor"):
+        for place, b in out["by_anchor"].items():
+            where = "in the open drawer" if place == "drawer" else "on the counter"
+            done = ", ".join(f"{p} {n}" for p, n in b["successful"].items())
+            lines.append(f"anchor {where}: {b['tasks']} tasks, {b['with_pose']} with a pose; successful: {done}")
     if any(p not in PAPER_T1 for p in names):
         lines.append("(rows without paper figures are ours, e.g. uniform: a uniform sampler in place of the prior)")
     lines.append(f"bar chart: {out['plot']}")
