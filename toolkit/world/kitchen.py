@@ -11,8 +11,8 @@ from .. import config as C
 
 COUNTER_THICK = 0.04  # our choice: the counter's slab (m)
 CABINET_HEIGHT = 0.8  # our choice: the cabinet under the counter
-DRAWER_Y = (-0.55, -0.22)  # our choice: the top drawer sits to the robot's right
-DRAWER_OPEN_X = (0.02, 0.40)  # our choice: the open drawer pulled toward the robot (x range of its box)
+DRAWER_Y = (-0.58, -0.10)  # our choice: the top drawer sits to the robot's right, 48 cm wide
+DRAWER_OPEN_X = (-0.08, 0.30)  # our choice: the open drawer pulled toward the robot, 31 cm of it out from the counter
 DRAWER_CLOSED_X = (0.27, 0.65)
 DRAWER_DEPTH = 0.11  # our choice: interior depth of the drawer (m)
 DRAWER_TOP_Z = -0.06  # our choice: top rim of the drawer, below the counter top
