@@ -27,6 +27,14 @@ GRIP_SQUEEZE = 0.02  # our choice: closing aims 2 cm past contact, so each finge
 MIN_OBJECTS, MAX_OBJECTS = 3, 7  # paper: 3 to 7 objects
 LAYOUT = "dense"  # paper: dense clutter, including stacks (world.clutter); "sparse" drops objects apart
 LAYOUTS = ("dense", "sparse")  # how objects are dropped: the paper's clutter, or apart (world.scene)
+
+
+def check_layout(layout: str) -> None:
+    """A clear error for a layout name not in LAYOUTS."""
+    if layout not in LAYOUTS:
+        raise ValueError(f"unknown scene layout {layout!r}; choose from {', '.join(LAYOUTS)}")
+
+
 PREDICATES = (
     "left_of",
     "right_of",

@@ -129,8 +129,7 @@ def _check_folder(out):
 def _check_args(scenes, workers, families, layout):
     from . import objects
 
-    if layout not in C.LAYOUTS:
-        raise ValueError(f"unknown scene layout {layout!r}; choose from {', '.join(C.LAYOUTS)}")
+    C.check_layout(layout)
     if scenes <= 0:
         raise ValueError("--scenes must be a positive number of scenes")
     if workers <= 0:

@@ -180,8 +180,7 @@ def sample_spec(
     for f in families:
         if f not in objects.FAMILIES:
             raise ValueError(f"unknown object family {f!r}; choose from {', '.join(objects.FAMILIES)}")
-    if layout not in C.LAYOUTS:
-        raise ValueError(f"unknown scene layout {layout!r}; choose from {', '.join(C.LAYOUTS)}")
+    C.check_layout(layout)
     n = int(n_objects or rng.integers(C.MIN_OBJECTS, C.MAX_OBJECTS + 1))
     drawer_open = bool(rng.random() < P_DRAWER_OPEN) if drawer_open is None else drawer_open
     big_box = bool(rng.random() < 0.25) if big_box is None else big_box  # our choice: 1 in 4 scenes
