@@ -90,21 +90,21 @@ def test_pose_exists_looks_on_the_open_drawers_floor_too(monkeypatch):
     """Task 15's anchor stands in the open drawer: the pose that meets its goal ("right of") lies
     there, on the drawer's floor, and every drawer candidate's footprint lies inside the part of the
     drawer out from under the counter. Task 21 asks for "behind" an object in the drawer: behind it
-    the drawer runs under the counter, where the camera sees nothing, so no pose counts. Task 16's
+    the drawer runs under the counter, where the camera sees nothing, so no pose counts. Task 57's
     query fits behind its anchor in the drawer only turned: at its own yaw alone, no pose counts."""
     from toolkit.world import goal_tasks, kitchen
     from toolkit.world.goal_tasks import _support_shifts, pose_exists
     from toolkit.world.tasks import make_task
 
     (x0, x1), (y0, y1), (floor, rim) = kitchen.drawer_box(True)
-    for seed, exists in ((16, True), (21, False), (15, True)):
+    for seed, exists in ((57, True), (21, False), (15, True)):
         task = make_task(seed, layout="dense")
         w = task.world
         assert w.spec.drawer_open and w.object_vertices(task.anchor)[:, 2].min() < rim
         before = w.data.qpos.copy()
         assert pose_exists(w, task.query, [(task.goal, task.anchor)]) == exists
         assert np.array_equal(w.data.qpos, before)  # the world is restored
-        if seed == 16:
+        if seed == 57:
             monkeypatch.setattr(goal_tasks, "EXIST_YAWS", 1)
             assert not pose_exists(w, task.query, [(task.goal, task.anchor)])
             monkeypatch.undo()
