@@ -487,8 +487,8 @@ def test_the_can_behind_a_tall_pitcher_is_placed_with_the_hand_leaning_or_turned
     approaches the hand leans 20 degrees away from the pitcher, so the planner's best placement is
     reached as planned, unturned. With the hand kept upright (no tilted approaches) every grasp of
     the can is from the side, and a placement is reached turned 45 degrees, the hand coming in from
-    the side, the goal still holding with its margin on the clouds. Both times the can is placed (judged in MuJoCo after
-    settling)."""
+    the side, the goal still holding with its margin on the clouds. Both times the can is placed
+    (judged in MuJoCo after settling)."""
     from toolkit.models import load_models
     from toolkit.planning import Problem, find_placement, parts
     from toolkit.robot import grasp as G
