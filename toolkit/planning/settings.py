@@ -13,24 +13,27 @@ from dataclasses import dataclass
 
 from .. import config as C
 
-# Table 1's rows by name, then ours; parts.preset builds each from its parts.  The note of a name
-# goes into the command line's help.
-PRESET_NOTES = {
+# The presets by name, each with the note that goes into the command line's help; parts.preset
+# builds each from its parts.
+PRESET_NOTES = {  # Table 1's rows
     "full_lf100": "the paper's full model, lambda_f 100",
     "full_lf1": "",
     "no_discriminator": "",
     "mean_only": "",
     "mdn_prior": "",
-    "uniform": "no prior",  # ours from here on
+}
+EXTRA_PRESET_NOTES = {  # ours
+    "uniform": "no prior",
     "uniform_no_discriminator": "",
     "rules": "the rule baseline as p_rho",
 }
-PRESETS = tuple(PRESET_NOTES)[:5]
-EXTRA_PRESETS = tuple(PRESET_NOTES)[5:]
+PRESETS = tuple(PRESET_NOTES)
+EXTRA_PRESETS = tuple(EXTRA_PRESET_NOTES)
 
 
 def _listed(names):
-    return ", ".join(f"{n} ({PRESET_NOTES[n]})" if PRESET_NOTES[n] else n for n in names)
+    notes = PRESET_NOTES | EXTRA_PRESET_NOTES
+    return ", ".join(f"{n} ({notes[n]})" if notes[n] else n for n in names)
 
 
 PRESET_HELP = f"{_listed(PRESETS)} (Table 1's rows); ours: {_listed(EXTRA_PRESETS)}"
