@@ -152,7 +152,8 @@ def held_out(tmp_path_factory):
     return str(out)
 
 
-CARD_F1 = {"left_of": 0.952, "right_of": 0.952, "in_front_of": 0.927, "behind": 0.937, "near": 0.959}  # the card's
+CARD_F1 = {"left_of": 0.953, "right_of": 0.953, "in_front_of": 0.943, "behind": 0.943, "near": 0.971}  # the card's
+CARD_AUC = {"discriminator.pt": 0.915, "discriminator_edge.pt": 0.918}  # the card's, against 2-15 cm shifts
 CARD_MARGIN = 0.9  # 8 scenes (about 160 pairs) against the card's 3,000 pairs: a tenth of slack
 
 
@@ -169,15 +170,34 @@ def test_shipped_checkpoints_reach_their_targets_on_a_small_held_out_set(held_ou
     assert r["all_correct"]["learned"] > r["all_correct"]["baseline"]
     for p in ("left_of", "right_of", "in_front_of", "behind", "near"):  # the predicates with enough positives here
         assert r["f1"]["learned"][p] >= CARD_MARGIN * CARD_F1[p], (p, r["f1"]["learned"][p])
+    # touching's errors by the gap the camera shows add up to its confusion counts
+    by_gap, conf = r["touching_by_seen_gap"], r["confusion"]["learned"]["touching"]
+    assert sum(c["false_positives"] for c in by_gap.values()) == conf["false_positives"]
+    assert sum(c["misses"] for c in by_gap.values()) == conf["misses"]
+    assert sum(c["true"] + c["false"] for c in by_gap.values()) == r["examples"]
     d = metrics.discriminator_auc(disc, scenes, n=400)
-    assert d["auc"] >= CARD_MARGIN * 0.932, d
+    assert d["auc"] >= CARD_MARGIN * CARD_AUC["discriminator.pt"], d
     _, disc_edge = load_models(os.path.join(ROOT, "checkpoints"), "discriminator_edge.pt")
     e = metrics.discriminator_auc(disc_edge, scenes, n=400)  # trained with edge negatives too (ours)
-    assert e["auc"] >= CARD_MARGIN * 0.933 and e["auc_edge"] > d["auc_edge"] and e["edge_rejected"] > d["edge_rejected"]
+    assert e["auc"] >= CARD_MARGIN * CARD_AUC["discriminator_edge.pt"]
+    assert e["auc_edge"] > d["auc_edge"] and e["edge_rejected"] > d["edge_rejected"]
     assert (
         checkpoint.read(os.path.join(ROOT, "checkpoints", "discriminator_edge.pt"))["meta"]["edge_share"]
         == train.EDGE_NEG_SHARE
     )
+
+
+def test_errors_are_counted_in_the_band_of_their_seen_gap():
+    from toolkit.models.metrics import errors_by_seen_gap
+
+    gaps = np.array([0.001, 0.005, 0.007, 0.03, 0.2])  # a band holds its lower edge: 5 mm is in 5-10 mm
+    true = np.array([1, 1, 0, 1, 0], bool)
+    pred = np.array([1, 0, 1, 0, 0], bool)
+    out = errors_by_seen_gap(pred, true, gaps, bins=(0.005, 0.01, 0.02, 0.05))
+    assert list(out) == ["<5mm", "5-10mm", "10-20mm", "20-50mm", ">50mm"]
+    assert out["<5mm"] == {"true": 1, "false": 0, "false_positives": 0, "misses": 0}
+    assert out["5-10mm"] == {"true": 1, "false": 1, "false_positives": 1, "misses": 1}
+    assert out["20-50mm"]["misses"] == 1 and out[">50mm"] == {"true": 0, "false": 1, "false_positives": 0, "misses": 0}
 
 
 def test_p_rho_on_seen_pairs_is_averaged_over_subsamples(held_out):

@@ -38,6 +38,39 @@ def f1(pred, true) -> float:
     return float(2 * tp / denom) if denom else float("nan")
 
 
+SEEN_GAP_BINS = (0.005, 0.01, 0.02, 0.05)  # our choice: the bands (m) of the seen clouds' closest distance
+# in which Table 2 counts touching's errors
+
+
+def seen_gaps(scenes, index) -> np.ndarray:
+    """The closest distance (m) between the two whole clouds of each ordered pair in `index`: what the
+    camera shows of a gap (two touching objects' clouds stand millimetres apart, more where the contact
+    is hidden from the camera)."""
+    out = []
+    for s, r in index:
+        i, j = scenes[s].pairs[r]
+        out.append(float(torch.cdist(scenes[s].objects[i], scenes[s].objects[j]).min()))
+    return np.array(out)
+
+
+def errors_by_seen_gap(pred, true, gaps, bins=SEEN_GAP_BINS) -> dict:
+    """Per band of the seen gap ("<5mm", "5-10mm", ..., ">50mm"): the pairs where the predicate is
+    true and false, and the false positives and misses among them."""
+    mm = [round(b * 1000) for b in bins]
+    names = [f"<{mm[0]}mm"] + [f"{a}-{b}mm" for a, b in zip(mm[:-1], mm[1:])] + [f">{mm[-1]}mm"]
+    band_of = np.searchsorted(np.asarray(bins), gaps, side="right")  # 0 .. len(bins)
+    out = {}
+    for n, name in enumerate(names):
+        band = band_of == n
+        out[name] = {
+            "true": int((band & true).sum()),
+            "false": int((band & ~true).sum()),
+            "false_positives": int((band & pred & ~true).sum()),
+            "misses": int((band & ~pred & true).sum()),
+        }
+    return out
+
+
 @torch.no_grad()
 def probabilities(model, scenes, n_examples=3000, seed=0, draws=C.RELATION_DRAWS):
     """p_rho and the truth on the first n_examples ordered pairs of the scenes (batches.Scene):
@@ -81,6 +114,8 @@ def relation_scores(model, scenes, n_examples=3000, seed=0, tuned=None, draws=C.
     nine = slice(0, 9)  # the baseline has no rule for "aligned": all-correct counts the paper's nine
     out["all_correct"] = {who: float((pr[:, nine] == truth[:, nine]).all(1).mean()) for who, pr in preds.items()}
     out["all_correct"]["learned_with_aligned"] = float((preds["learned"] == truth).all(1).mean())
+    k = C.PREDICATES.index("touching")  # where the learned model errs on touching, by the gap the camera shows
+    out["touching_by_seen_gap"] = errors_by_seen_gap(preds["learned"][:, k], truth[:, k], seen_gaps(scenes, index))
     if tuned is not None:
         out["thresholds"] = dict(zip(C.PREDICATES, map(float, tuned)))
     return out
