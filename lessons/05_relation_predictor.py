@@ -17,7 +17,8 @@ points of a cloud, about half of what the camera gives an object (a median of 23
 pair's answer is the mean of p_rho over 8 random subsamples of its two clouds, and over both
 orders of the pair (p_rho on (x_j, x_i) says "right of" where (x_i, x_j) says "left of"): one
 subsample can miss the few points where two objects touch, and the mean misses them less often.
-We compare its predictions and the rule baseline's with the ground truth on a held-out scene.
+We compare its predictions and the rule baseline's with the ground truth on a held-out scene,
+then look at why touching is the hardest of the ten: what the camera shows of a gap.
 """
 
 # %% setup: a held-out scene, sensed with noise
@@ -113,3 +114,40 @@ with Lesson("05_relation_predictor", __doc__, extra=extra, try_this=TRY_THIS) as
     L.image("wrong answers per predicate on this scene: the learned model against the rules", L.path("errors.png"))
     L.figure("learned: pairs with all nine right (%)", 100 * float((learned[:, :9] == truth[:, :9]).all(1).mean()))
     L.figure("rules: pairs with all nine right (%)", 100 * float((rules[:, :9] == truth[:, :9]).all(1).mean()))
+
+    # %% why touching is the hard one: what the camera shows of a gap
+    # Touching means a surface gap under 2 mm, but the seen clouds of two touching objects stand a
+    # few millimetres apart (the camera samples each surface every few millimetres), more where they
+    # meet behind or under what is seen; objects a centimetre apart look much the same. Each dot is
+    # an ordered pair of this scene and of a few more held-out ones: the closest distance between
+    # its two clouds against p_rho's touching probability. `python -m toolkit eval table2` counts
+    # the errors in these bands over 3,000 held-out pairs.
+    k = P.PREDICATES.index("touching")
+    gaps, p_touch, t_touch = [], [], []
+    for n in range(2 if L.quick else 8):
+        w = world if n == 0 else W.world_with_stack(5_000 + L.args.seed + 100 * n)
+        with sensing.Sensor(w) as s:
+            o = s.observe(noise=True, rng=np.random.default_rng(n))
+        ps = P.visible_pairs(o.labels, w.n_objects)
+        cs = [(torch.as_tensor(o.object_cloud(i)), torch.as_tensor(o.object_cloud(j))) for i, j in ps]
+        gaps += [1000 * float(torch.cdist(a, b).min()) for a, b in cs]
+        p_touch += list(rel.seen_relations(cs, g).numpy()[:, k])
+        t_touch += list(P.ground_truth(w, ps)[:, k] > 0.5)
+    gaps, p_touch, t_touch = np.array(gaps), np.array(p_touch), np.array(t_touch)
+    fig, ax = plt.subplots(figsize=(7, 2.8))
+    for yes, colour, label in ((True, "C3", "touching (ground truth)"), (False, "C0", "not touching")):
+        ax.scatter(np.maximum(gaps[t_touch == yes], 1), p_touch[t_touch == yes], s=14, color=colour, label=label)
+    ax.axhline(L.args.threshold, color="0.5", lw=1, ls="--")
+    ax.axvspan(5, 20, color="0.9", zorder=0)
+    ax.set_xscale("log"), ax.set_xlabel("closest distance between the two seen clouds (mm)")
+    ax.set_ylabel("p_rho: touching"), ax.legend(fontsize=8), ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(L.path("touching.png"), dpi=100)
+    plt.close(fig)
+    L.image(
+        f"touching against the seen gap, {len(gaps)} pairs of {2 if L.quick else 8} scenes: the grey band (5-20 mm)"
+        " holds touching pairs and pairs a little apart alike; the dashed line is the decision threshold",
+        L.path("touching.png"),
+    )
+    wrong = (p_touch > L.args.threshold) != t_touch
+    L.figure("touching: pairs p_rho gets wrong", f"{int(wrong.sum())} of {len(gaps)}")

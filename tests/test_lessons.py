@@ -37,6 +37,13 @@ def test_every_lesson_writes_its_page_its_figures_and_a_try_this(site, lesson):
     assert "Try this" in text and shlex.split(s["try_this"])[0] in text
 
 
+def test_lesson_05_plots_touching_against_the_seen_gap(site):
+    s = json.loads((site / "05_relation_predictor" / "summary.json").read_text())
+    wrong, of = s["figures"]["touching: pairs p_rho gets wrong"].split(" of ")
+    assert 0 <= int(wrong) <= int(of) and int(of) > 20  # the pairs of the quick mode's two scenes
+    assert (site / "05_relation_predictor" / "touching.png").stat().st_size > 10_000
+
+
 @pytest.mark.parametrize("lesson", LESSONS)
 def test_each_try_this_runs(site, lesson, tmp_path, monkeypatch):
     """The lesson's script with its "Try this" options, run as `python lessons/<lesson>.py` runs it
