@@ -352,6 +352,20 @@ def test_fine_tune_with_hide_starts_from_the_given_weights(tmp_path):
             assert (ck["state_dict"][name] - w).abs().max() < 0.05 < (fresh[name] - w).abs().max()
 
 
+def test_train_head_reads_its_own_scenes_where_given(tmp_path):
+    """`train head --head-data B`: the head is fitted on B's scenes, the joint run's on --data."""
+    from toolkit.cli import main
+
+    joint_data, head_data, out = (str(tmp_path / n) for n in ("joint", "head", "ck"))
+    dataset.generate(joint_data, 2, seed=4, progress=False)
+    dataset.generate(head_data, 3, seed=5, progress=False)
+    train.train("relation", joint_data, out, None, train.TrainSettings(steps=2, seed=0, threads=1))
+    assert 0 == main(["train", "head", "--data", joint_data, "--head-data", head_data, "--out", out, "--test", "none",
+          "--steps", "5", "--threads", "1"])  # fmt: skip
+    meta = checkpoint.read(os.path.join(out, "relation.pt"))["meta"]
+    assert meta["head"]["data"] == head_data and meta["data"]["dir"] == joint_data
+
+
 def test_head_stage_keeps_the_encoders_and_fits_p_rho_on_them(tmp_path):
     """`train head`: e, e_Z and pi stay as the joint run left them; p_rho is trained afresh and
     fits its training pairs better than the joint run's p_rho did after its few steps."""
@@ -368,6 +382,7 @@ def test_head_stage_keeps_the_encoders_and_fits_p_rho_on_them(tmp_path):
         assert same != name.startswith("p_rho."), name
     meta = ck["meta"]
     assert meta["head"]["steps"] == 300 and meta["head"]["moved"] > 0 and meta["steps"] == 3
+    assert meta["head"]["data"] == data
     scenes = X.load_scenes(data)
     index = X.pair_index(scenes)
     gen = torch.Generator().manual_seed(1)

@@ -20,6 +20,12 @@ def add_commands(sub):
         " fine-tuned from f",
     )
     p.add_argument("--data", default="data/train", help="training scenes (a `generate` folder)")
+    p.add_argument(
+        "--head-data",
+        default=None,
+        metavar="DIR",
+        help="head: its training scenes (default --data); the shipped head reads data/train5k, twice the joint run's",
+    )
     p.add_argument("--test", default="data/test", help="held-out scenes for the metrics in the checkpoint")
     p.add_argument("--val", default="data/val", help="validation scenes for the thresholds (seed 3)")
     p.add_argument("--out", default="checkpoints", help="where the checkpoints go")
@@ -81,7 +87,7 @@ def main(a):
     for name in names if a.model == "all" else [a.model]:
         if name == "head":  # p_rho again on the frozen encoder of <out>/relation.pt
             init = a.init if a.model == "head" else None
-            train_head(a.data, a.out, init, a.test, a.seed, a.threads, settings.steps)
+            train_head(a.head_data or a.data, a.out, init, a.test, a.seed, a.threads, settings.steps)
             continue
         if name == "classifier":  # on the encoder of <out>/relation.pt
             rel_path = os.path.join(a.out, "relation.pt")
