@@ -122,6 +122,8 @@ with Lesson("05_relation_predictor", __doc__, extra=extra, try_this=TRY_THIS) as
     # an ordered pair of this scene and of a few more held-out ones: the closest distance between
     # its two clouds against p_rho's touching probability. `python -m toolkit eval table2` counts
     # the errors in these bands over 3,000 held-out pairs.
+    from toolkit.models.metrics import seen_gap
+
     k = P.PREDICATES.index("touching")
     gaps, p_touch, t_touch = [], [], []
     for n in range(2 if L.quick else 8):
@@ -130,7 +132,7 @@ with Lesson("05_relation_predictor", __doc__, extra=extra, try_this=TRY_THIS) as
             o = s.observe(noise=True, rng=np.random.default_rng(n))
         ps = P.visible_pairs(o.labels, w.n_objects)
         cs = [(torch.as_tensor(o.object_cloud(i)), torch.as_tensor(o.object_cloud(j))) for i, j in ps]
-        gaps += [1000 * float(torch.cdist(a, b).min()) for a, b in cs]
+        gaps += [1000 * seen_gap(a, b) for a, b in cs]
         p_touch += list(rel.seen_relations(cs, g).numpy()[:, k])
         t_touch += list(P.ground_truth(w, ps)[:, k] > 0.5)
     gaps, p_touch, t_touch = np.array(gaps), np.array(p_touch), np.array(t_touch)

@@ -42,15 +42,15 @@ SEEN_GAP_BINS = (0.005, 0.01, 0.02, 0.05)  # our choice: the bands (m) of the se
 # in which Table 2 counts touching's errors
 
 
+def seen_gap(xi, xj) -> float:
+    """The closest distance (m) between two whole clouds: what the camera shows of a gap (two touching
+    objects' clouds stand millimetres apart, more where the contact is hidden from the camera)."""
+    return float(torch.cdist(torch.as_tensor(xi), torch.as_tensor(xj)).min())
+
+
 def seen_gaps(scenes, index) -> np.ndarray:
-    """The closest distance (m) between the two whole clouds of each ordered pair in `index`: what the
-    camera shows of a gap (two touching objects' clouds stand millimetres apart, more where the contact
-    is hidden from the camera)."""
-    out = []
-    for s, r in index:
-        i, j = scenes[s].pairs[r]
-        out.append(float(torch.cdist(scenes[s].objects[i], scenes[s].objects[j]).min()))
-    return np.array(out)
+    """seen_gap of each ordered pair in `index` of the scenes (batches.Scene)."""
+    return np.array([seen_gap(*(scenes[s].objects[k] for k in scenes[s].pairs[r])) for s, r in index])
 
 
 def errors_by_seen_gap(pred, true, gaps, bins=SEEN_GAP_BINS) -> dict:
