@@ -21,6 +21,11 @@ def positive_int(text):
     return _whole(text, "a whole number", lambda n: n >= 1, lambda n: f"must be at least 1, not {n}")
 
 
+def count(text):
+    """A whole number of at least 0 (how many times to try again)."""
+    return _whole(text, "a whole number", lambda n: n >= 0, lambda n: f"must be 0 or more, not {n}")
+
+
 def segment_id(text):
     """An object's segment id (1, 2, ...; 0 is the kitchen itself)."""
     return _whole(text, "a segment id", lambda n: n >= 1,

@@ -3,7 +3,7 @@
 import json
 
 from .. import config as C
-from ..options import positive_int, writable_dir
+from ..options import count, positive_int, writable_dir
 from ..planning.settings import EXTRA_PRESETS, PRESET_HELP, PRESETS
 from . import COMMANDS
 
@@ -58,6 +58,13 @@ def add_commands(sub):
     p.add_argument(
         "--sets", type=positive_int, default=1, help="table3: this many trial sets (seeds seed, seed+1, ...), pooled"
     )
+    p.add_argument(
+        "--replans",
+        type=count,
+        default=None,
+        help="table3 / sequence: how often a trial or step may plan again where a plan gives the arm nothing"
+        " to execute (default: robot.pipeline.REPLANS; 0: one plan)",
+    )
     p.add_argument("--no-hide", action="store_true", help="table1 / fig4 / table3: " + NO_HIDE_HELP)
     p.add_argument(
         "--no-resume",
@@ -75,6 +82,7 @@ def main(a):
     from ..eval.table1 import format_table1, table1
     from ..eval.table2 import ensure_test_data, format_table2, table2
     from ..eval.table3 import format_table3, table3
+    from ..robot.pipeline import REPLANS
     from ..world.objects import HELD_OUT
 
     writable_dir(a.out)
@@ -88,6 +96,7 @@ def main(a):
         a.out, a.seed, a.checkpoints, a.discriminator, not a.no_hide, a.support, not a.no_resume, a.layout
     )
     scenes = a.scenes or (5 if C.QUICK else 100)
+    replans = REPLANS if a.replans is None else a.replans
     if a.what == "table1":
         presets = tuple(a.preset.split(",")) if a.preset else PRESETS
         for p in presets:
@@ -100,8 +109,8 @@ def main(a):
         out, text = goals(setup, scenes), format_goals
     elif a.what == "sequence":
         tasks = a.tasks or (2 if C.QUICK else 50)
-        out, text = sequence(setup, tasks, (2,) if C.QUICK else LENGTHS), format_sequence
+        out, text = sequence(setup, tasks, (2,) if C.QUICK else LENGTHS, replans), format_sequence
     else:
-        out = table3(setup, a.sets, 1 if C.QUICK else 3, HELD_OUT[:1] if C.QUICK else HELD_OUT)
+        out = table3(setup, a.sets, 1 if C.QUICK else 3, HELD_OUT[:1] if C.QUICK else HELD_OUT, replans)
         text = format_table3
     print(json.dumps(out) if a.json else text(out))

@@ -16,6 +16,7 @@ import sys
 from ..planning import parts
 from ..robot.arrangement import run_sequence
 from ..robot.ik import IK
+from ..robot.pipeline import REPLANS
 from ..world.goal_tasks import make_sequence_task
 from .setup import EvalSetup, failure_kind
 
@@ -54,13 +55,14 @@ def _rates(rows) -> dict:
     }
 
 
-def sequence(setup: EvalSetup, tasks: int = 50, lengths: tuple = LENGTHS) -> dict:
-    """`tasks` tasks of each length, executed; writes sequence.json."""
+def sequence(setup: EvalSetup, tasks: int = 50, lengths: tuple = LENGTHS, replans: int = REPLANS) -> dict:
+    """`tasks` tasks of each length, executed (a step planning again at most `replans` times where a
+    plan gives the arm nothing to execute); writes sequence.json."""
     from tqdm import tqdm
 
     rel, disc = setup.models()
     ik = IK()
-    log = setup.log("sequence")  # a stopped run resumes
+    log = setup.log("sequence", replans=replans)  # a stopped run resumes
     rows = {n: [] for n in lengths}
     for n in lengths:
         for t in tqdm(range(tasks), desc=f"{n}-step tasks", file=sys.stderr):
@@ -68,14 +70,13 @@ def sequence(setup: EvalSetup, tasks: int = 50, lengths: tuple = LENGTHS) -> dic
             key = f"{seed}/{n}"
             if key not in log:
                 task = make_sequence_task(seed, n, setup.layout)
-                out = run_sequence(
-                    task.world, task.steps, parts.preset("full_lf100", rel, disc, setup.hide), ik, seed, task.obs
-                )
+                full = parts.preset("full_lf100", rel, disc, setup.hide)
+                out = run_sequence(task.world, task.steps, full, ik, seed, task.obs, replans)
                 log.add(
                     key, {**_row(out, n), "task": [[q, [[list(g), a] for g, a in terms]] for q, terms in task.steps]}
                 )
             rows[n].append(log[key])
-    out = {"tasks_per_length": tasks, "by_length": {str(n): _rates(rows[n]) for n in lengths}}
+    out = {"tasks_per_length": tasks, "replans": replans, "by_length": {str(n): _rates(rows[n]) for n in lengths}}
     reasons = [failure_kind(s["reason"]) for n in lengths for r in rows[n] for s in r["steps"] if not s["placed"]]
     out["failures"] = {k: reasons.count(k) for k in sorted(set(reasons))}
     with open(setup.path("sequence.json"), "w") as fh:
@@ -85,7 +86,8 @@ def sequence(setup: EvalSetup, tasks: int = 50, lengths: tuple = LENGTHS) -> dic
 
 def format_sequence(out: dict) -> str:
     lines = [
-        f"Arrangements in sequence, {out['tasks_per_length']} tasks a length (% ; Table 3's counting per step)",
+        f"Arrangements in sequence, {out['tasks_per_length']} tasks a length (% ; Table 3's counting per step;"
+        f" a step plans again at most {out['replans']} times where a plan gives the arm nothing to execute)",
         f"{'steps':>6s} {'step plan':>10s} {'grasp':>7s} {'placement':>10s} {'task planned':>13s}"
         f" {'task placed':>12s} {'placed of planned':>18s}",
     ]

@@ -23,8 +23,9 @@ class EvalSetup:
     def models(self) -> tuple:
         return load_models(self.checkpoints, self.discriminator)
 
-    def log(self, what):
-        settings = {"seed": self.seed, "support": self.support, "hide": self.hide, "layout": self.layout}
+    def log(self, what, **more):
+        """<out>/<what>.log.jsonl, kept only for the same settings (these and `more`), code and models."""
+        settings = {"seed": self.seed, "support": self.support, "hide": self.hide, "layout": self.layout, **more}
         return open_log(self.out, what, settings, model_paths(self.checkpoints, self.discriminator), self.resume)
 
     def path(self, name: str) -> str:

@@ -1,7 +1,8 @@
 """Table 3 in simulation: each held-out object picked and placed by the Panda, on the counter and
 on the counter with the large box, each seen and standing free (world.tasks.make_task).  A trial
-is planned (the planner found a placement the arm can execute), grasped (the object rose with
-the hand) and placed (the goal holds after settling and the object ended within 5 cm of its
+is planned (the planner found a placement the arm can execute, planning again at most `replans`
+times where a plan gives the arm nothing to execute: robot.pipeline), grasped (the object rose
+with the hand) and placed (the goal holds after settling and the object ended within 5 cm of its
 planned pose); placement is counted on the grasped trials.
 """
 
@@ -12,6 +13,7 @@ import numpy as np
 
 from ..planning import parts
 from ..robot import IK, run
+from ..robot.pipeline import REPLANS
 from ..world.objects import HELD_OUT
 from ..world.tasks import make_task
 from .setup import EvalSetup, failure_kind
@@ -37,18 +39,20 @@ def _rates(rows):
         "trials": len(rows),
         "grasped": len(grasped),
         "placed": int(sum(r[3] for r in rows)),
+        "replanned": int(sum(r[7].get("plans", 1) > 1 for r in rows)),  # trials that planned again ...
+        "planned_on_replan": int(sum(r[7].get("plans", 1) > 1 and r[1] for r in rows)),  # ... and were then planned
     }
 
 
-def _trial(seed, box, name, set_seed, preset, ik, layout):
+def _trial(seed, box, name, set_seed, preset, ik, layout, replans):
     """One Table 3 trial: (object, planned, grasped, placed, reason, set, seed, placement detail)."""
     try:
         task = make_task(seed, big_box=box, query_name=name, reachable=True, layout=layout)
     except RuntimeError as e:
         return (name, False, False, False, str(e), set_seed, seed, {})
-    o = run(task, preset, ik, seed=seed)
+    o = run(task, preset, ik, seed=seed, replans=replans)
     ex = o.execution
-    detail = (
+    detail = {"plans": o.plans} | (
         {}
         if ex is None or ex.rank < 0
         else {  # the placement executed, for tracing failures
@@ -64,10 +68,11 @@ def _trial(seed, box, name, set_seed, preset, ik, layout):
     return (name, bool(o.planned), bool(o.grasped), bool(o.placed), o.reason, set_seed, seed, detail)
 
 
-def table3(setup: EvalSetup, sets: int = 1, trials: int = 3, objects: tuple = HELD_OUT) -> dict:
+def table3(setup: EvalSetup, sets: int = 1, trials: int = 3, objects: tuple = HELD_OUT, replans: int = REPLANS) -> dict:
     """Table 3 in simulation: each held-out object as the query, `trials` trials, two settings (the
     counter, the counter with the large box); `sets` trial sets (seeds seed .. seed + sets - 1),
-    each reported and all pooled.  Writes table3.json."""
+    each reported and all pooled; replans: how often a trial may plan again (0: one plan, as the
+    paper's planner).  Writes table3.json."""
     from tqdm import tqdm
 
     rel, disc = setup.models()
@@ -75,7 +80,8 @@ def table3(setup: EvalSetup, sets: int = 1, trials: int = 3, objects: tuple = HE
     ik = IK()
     seeds = list(range(setup.seed, setup.seed + sets))
     out = {"settings": {}, "per_object": {}, "failures": {}, "seeds": seeds, "per_seed": {}, "runs": {}}
-    log = setup.log("table3")  # a stopped run resumes
+    out["replans"] = replans
+    log = setup.log("table3", replans=replans)  # a stopped run resumes
     for setting, box in (("table", False), ("table_with_box", True)):
         rows = []
         for set_seed in seeds:
@@ -83,7 +89,7 @@ def table3(setup: EvalSetup, sets: int = 1, trials: int = 3, objects: tuple = HE
                 for t in range(trials):
                     seed = set_seed * 100_000 + 70_000 + 100 * HELD_OUT.index(name) + t + (50 if box else 0)
                     if seed not in log:
-                        log.add(seed, _trial(seed, box, name, set_seed, preset, ik, setup.layout))
+                        log.add(seed, _trial(seed, box, name, set_seed, preset, ik, setup.layout, replans))
                     rows.append(tuple(log[seed]))
         _summarise(out, setting, rows, seeds, objects)
     out["paper"] = PAPER_T3
@@ -109,6 +115,7 @@ def _summarise(out, setting, rows, seeds, objects):
 
 def format_table3(out: dict) -> str:
     lines = ["Table 3 in simulation (ours [paper]); placement is conditioned on a successful grasp"]
+    lines.append(f"  a trial plans again at most {out['replans']} times where a plan gives the arm nothing to execute")
     if len(out["seeds"]) > 1:
         for set_seed, per in out["per_seed"].items():
             lines.append(
@@ -126,5 +133,8 @@ def format_table3(out: dict) -> str:
             f"[{100 * ref['grasp']:.0f}]  placement {100 * v['placement']:5.1f}% [{100 * ref['placement']:.0f}]"
             f"  ({v['trials']} trials)"
         )
-        lines.append(f"    failures: {out['failures'][setting]}")
+        lines.append(
+            f"    planned again: {v['replanned']} trials, {v['planned_on_replan']} of them then planned;"
+            f"  failures: {out['failures'][setting]}"
+        )
     return "\n".join(lines)

@@ -4,9 +4,10 @@
 
 steps: [(query, [(goal, anchor), ...]), ...].  Before each step the camera senses the scene
 again, as the steps before left it; the step is planned on that cloud (within reach, held up by
-what the camera saw, every term at once), picked and placed, and the arm goes back to its
-observing pose.  At the end the ground truth judges every step's terms once more: a later
-placement may have pushed an earlier object out of its goal.
+what the camera saw, every term at once; planned again where a plan gives the arm nothing to
+execute, pipeline.plan_and_pick), picked and placed, and the arm goes back to its observing pose.
+At the end the ground truth judges every step's terms once more: a later placement may have pushed
+an earlier object out of its goal.
 """
 
 from dataclasses import dataclass, field
@@ -14,10 +15,11 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .. import config as C
-from ..planning import Preset, Problem, find_placement
+from ..planning import Preset, Problem
 from ..world import predicates as P
 from ..world.sensing import Sensor
-from .execute import Execution, back_to_observe, pick_and_place
+from .execute import Execution, back_to_observe
+from .pipeline import REPLANS, plan_and_pick
 
 SENSE_SEED = 5  # our choice: the sensor noise of step k's view is seeded (seed, SENSE_SEED, k)
 
@@ -52,8 +54,11 @@ def terms_hold(world, query: int, terms: list) -> bool:
     return bool(all(row[P.INDEX[g]] for row, (goal, _) in zip(truth, terms) for g in goal))
 
 
-def run_sequence(world, steps: list, preset: Preset, ik, seed: int = 0, obs=None) -> SequenceOutcome:
-    """Sense, plan, pick and place each step in turn; obs: the first view, if already sensed."""
+def run_sequence(
+    world, steps: list, preset: Preset, ik, seed: int = 0, obs=None, replans: int = REPLANS
+) -> SequenceOutcome:
+    """Sense, plan, pick and place each step in turn; obs: the first view, if already sensed;
+    replans: how often a step may plan again (pipeline.plan_and_pick)."""
     out = SequenceOutcome()
     q_obs = world.data.qpos[world.arm_qpos].copy()
     with Sensor(world) as sensor:
@@ -62,12 +67,11 @@ def run_sequence(world, steps: list, preset: Preset, ik, seed: int = 0, obs=None
                 obs = sensor.observe(noise=True, rng=np.random.default_rng([seed, SENSE_SEED, k]))
             (goal, anchor), *more = terms
             problem = Problem(obs.points, obs.labels, query, anchor, goal, obs.camera, C.REACH, True, more=tuple(more))
-            plan = find_placement(problem, preset, seed=seed * 10 + k)
-            if not plan.found:
+            plan, ex, _ = plan_and_pick(world, problem, preset, ik, seed * 10 + k, replans=replans)
+            if ex is None:
                 why = f"planner: {plan.reason}"
                 out.steps.append(StepOutcome(query, terms, False, False, False, why, None, plan, problem))
                 break
-            ex = pick_and_place(world, problem, plan, ik)
             reason = ex.reason if ex.planned else f"motion: {ex.reason}"
             out.steps.append(StepOutcome(query, terms, ex.planned, ex.grasped, ex.placed, reason, ex, plan, problem))
             if ex.planned:

@@ -67,6 +67,7 @@ class Execution:
     clearance: float = float("nan")  # its clearance from the other objects' points (m) ...
     slack: float = float("nan")  # ... and the goal's slack on the clouds (m), at its executed height
     turn: float = 0.0  # how far (rad) it was turned from the planned yaw (turned_placements)
+    no_placement: bool = False  # grasps were found, but no placement of the plan the arm can reach with one
 
 
 @dataclass
@@ -364,7 +365,7 @@ def pick_and_place(world, problem: Problem, result: PlanResult, ik, goal: tuple 
         ik, view, grasps, placement_order(result, view, goal), q_home, arm, arm_hand
     )
     if chosen is None:
-        ex.planned, ex.reason = False, _unreachable(counts)
+        ex.planned, ex.no_placement, ex.reason = False, True, _unreachable(counts)
         return ex
     placed = view.cloud @ chosen.M[:3, :3].T + chosen.M[:3, 3]
     ex.clearance, ex.slack = clearance(placed, view.others, view.walls), goal_slack(placed, view.anchor, goal)

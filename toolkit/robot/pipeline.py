@@ -2,10 +2,15 @@
 
     problem, plan = plan_for_arm(task, preset, seed)      # Algorithm 1, within reach, held up
     outcome = execute_plan(task, problem, plan, ik)       # the Panda picks and places in MuJoCo
-    outcome = run(task, preset, ik, seed)                 # both
+    outcome = run(task, preset, ik, seed)                 # both, planning again where the arm has nothing to do
 
-Used by `python -m toolkit demo`, lesson 11 and Table 3.  The viewer draws the stages from what
-these return; nothing here draws.
+Where a plan gives the arm nothing it can execute (the planner found no feasible sample, or the arm
+reaches none of its placements with any grasp), `plan_and_pick` plans again with fresh draws, at
+most REPLANS times; the world is untouched until a motion runs, so every try sees the same scene.
+Where no grasp is found, planning again cannot help (the grasps do not depend on the plan).
+
+Used by `python -m toolkit demo`, lesson 11, Table 3 and the arrangements in sequence.  The viewer
+draws the stages from what these return; nothing here draws.
 """
 
 import time
@@ -18,6 +23,9 @@ from ..planning.settings import PlannerSettings
 from ..world.tasks import Task
 from .execute import Execution, pick_and_place
 
+REPLANS = 2  # our choice: plan again at most twice where a plan gives the arm nothing to execute
+REPLAN_SEEDS = 1000  # try k (0, 1, 2) plans with seed + 1000 k: its own draws, the same for the same seed
+
 
 @dataclass
 class TaskOutcome:
@@ -28,6 +36,7 @@ class TaskOutcome:
     seconds: float
     plan: PlanResult | None = None
     execution: Execution | None = None
+    plans: int = 1  # how many plans were made (1 + the times it planned again)
 
 
 def plan_for_arm(task: Task, preset: Preset, seed: int = 0, settings: PlannerSettings | None = None) -> tuple:
@@ -55,8 +64,34 @@ def execute_plan(task: Task, problem: Problem, plan: PlanResult, ik, seconds: fl
     )
 
 
-def run(task: Task, preset: Preset, ik, seed: int = 0, settings: PlannerSettings | None = None) -> TaskOutcome:
-    """Plan and execute task.goal for task.query relative to task.anchor."""
+def nothing_to_execute(plan: PlanResult, ex: Execution | None) -> bool:
+    """The plan gave the arm nothing it can execute: no feasible sample, or grasps but no placement
+    the arm reaches with one of them. A fresh plan may do better in both cases."""
+    return not plan.found or (ex is not None and ex.no_placement)
+
+
+def plan_and_pick(world, problem: Problem, preset: Preset, ik, seed: int = 0, settings=None, replans: int = REPLANS):
+    """Plan, then pick and place; where the plan gives the arm nothing to execute, plan again with
+    seed + REPLAN_SEEDS k (k = 1 .. replans). Returns (plan, execution or None, plans made): the
+    last plan tried, and its execution (None where the planner found nothing)."""
+    for k in range(replans + 1):
+        plan = find_placement(problem, preset, seed=seed + REPLAN_SEEDS * k, settings=settings)
+        ex = pick_and_place(world, problem, plan, ik) if plan.found else None
+        if not nothing_to_execute(plan, ex):
+            break
+    return plan, ex, k + 1
+
+
+def run(
+    task: Task, preset: Preset, ik, seed: int = 0, settings: PlannerSettings | None = None, replans: int = REPLANS
+) -> TaskOutcome:
+    """Plan and execute task.goal for task.query relative to task.anchor, planning again (at most
+    `replans` times) where a plan gives the arm nothing to execute."""
     t0 = time.perf_counter()
-    problem, plan = plan_for_arm(task, preset, seed, settings)
-    return execute_plan(task, problem, plan, ik, time.perf_counter() - t0)
+    problem = Problem.of(task, reach=C.REACH, check_support=True)
+    plan, ex, plans = plan_and_pick(task.world, problem, preset, ik, seed, settings, replans)
+    seconds = time.perf_counter() - t0
+    if ex is None:
+        return TaskOutcome(False, False, False, f"planner: {plan.reason}", seconds, plan, plans=plans)
+    reason = ex.reason if ex.planned else f"motion: {ex.reason}"
+    return TaskOutcome(ex.planned, ex.grasped, ex.placed, reason, seconds, plan, ex, plans)
