@@ -64,6 +64,7 @@ def refused(r, *words):
         (("eval", "table2", "--examples", "0"), ("--examples",)),
         (("eval", "table2", "--draws", "0"), ("--draws",)),
         (("eval", "table3", "--sets", "0"), ("--sets",)),
+        (("eval", "table3", "--replans", "-1"), ("--replans", "0 or more")),
         (("demo", "--port", "70000"), ("--port", "outside")),
         (("demo", "--port", "0"), ("--port", "outside")),
         (("eval", "table1", "--preset", "full_lf100,nonsense"), ("unknown preset", "nonsense")),

@@ -110,6 +110,9 @@ def test_table3_pools_its_trial_sets(tmp_path):
         runs = out["runs"][setting]
         assert len(runs) == 2 and sum(r["placed"] for r in runs) == pooled["placed"]
         assert {r["set"] for r in runs} == {0, 1} and all(isinstance(r["seed"], int) for r in runs)
+        plans = [r["placement"]["plans"] for r in runs]
+        assert all(0 <= n <= out["replans"] + 1 for n in plans) and out["replans"] == 2
+        assert pooled["replanned"] == sum(n > 1 for n in plans) >= pooled["planned_on_replan"]
 
 
 def test_bench_pointnet_fast_path_scores_as_the_naive_reference():
@@ -146,3 +149,18 @@ def test_sequence_eval_counts_steps_as_table3_does(tmp_path):
     assert rates["tasks"] == 1 and rates["steps_tried"] == len(row["steps"])
     assert rates["task_placed"] == float(row["success"])
     assert rates["step_plan"] == np.mean([s["planned"] for s in row["steps"]])
+
+
+def test_fig4_counts_stable_poses_over_the_planned_scenes_and_over_all(tmp_path, capsys):
+    """eval fig4 gives the paper's count (stable poses among the scenes where the planner found one)
+    beside the count over every scene, from the same scenes."""
+    from toolkit.cli import main
+
+    assert main(["eval", "fig4", "--scenes", "3", "--json", "--out", str(tmp_path)]) == 0
+    out = json.loads(capsys.readouterr().out)
+    points = json.load(open(tmp_path / "fig4_points.json"))
+    assert out["planned_n"] == len(points["planned"]) and out["scenes"] == len(points["samples"]) == 3
+    stable = round(out["stable_found"] * out["scenes"])
+    assert out["planned_n"] == 0 or out["stable_of_planned"] == stable / out["planned_n"]
+    assert out["stable_and_predicates_of_planned"] <= out["stable_of_planned"]
+    assert out["paper"]["stable_of_planned"] == 0.95

@@ -550,6 +550,26 @@ def test_the_juice_carton_beside_the_large_box_is_placed_clear_of_its_wall(ik):
     assert ex.clearance >= PLACE_MARGIN and ex.moved < C.STABLE_DIST
 
 
+def test_a_plan_the_arm_cannot_execute_is_made_again(ik):
+    """Table 3's juice carton 70300 (dense): with one plan, the carton in the hand would meet the
+    scene on the way to every placement with every grasp, and nothing moves; planning again with
+    fresh draws (the third plan) gives a placement the arm executes, and the carton is placed."""
+    from toolkit.models import load_models
+    from toolkit.planning import preset
+    from toolkit.robot import run
+    from toolkit.world.tasks import make_task as eval_scene
+
+    full = preset("full_lf100", *load_models())
+    sc = eval_scene(70300, query_name="juice_carton", reachable=True, layout="dense")
+    before = sc.world.data.qpos.copy()
+    once = run(sc, full, ik, seed=70300, replans=0)
+    assert once.plans == 1 and not once.planned and once.execution.no_placement, once.reason
+    assert "carried object would hit the scene" in once.reason
+    assert np.array_equal(sc.world.data.qpos, before)  # nothing ran
+    o = run(sc, full, ik, seed=70300)
+    assert o.plans == 3 and o.planned and o.placed, o.reason
+
+
 def test_a_two_step_arrangement_is_carried_out_and_every_goal_holds(ik):
     """Two steps executed by the Panda in MuJoCo, the scene sensed again between them; at the end the
     ground truth holds for both steps' goals."""

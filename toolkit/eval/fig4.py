@@ -5,6 +5,10 @@ settled (judge.py); Pearson's r between the distance moved and f, for the sample
 planned poses (the paper drops outliers moved 0.5 m or more, and so do we).  Ours beside it: the
 planned poses' f as Table 1's judge scores them, bootstrap intervals of each r, Spearman's rank
 correlation.
+
+How often a stable pose is found is counted two ways: over the scenes where the planner found a
+pose (the paper's 95% and 90%: "we only test scenes where the planner was initially confident that
+it could find a solution"), and over every scene.
 """
 
 import json
@@ -79,16 +83,18 @@ def fig4(setup: EvalSetup, scenes: int = 100) -> dict:
         "scenes": n,
         "support": setup.support,
         **correlations(S, Pl, np.array(judged_f)),
-        "stable_found": found_stable / n,
+        "stable_found": found_stable / n,  # over every scene
         "stable_and_predicates": found_both / n,
         "planned_n": len(planned),
+        "stable_of_planned": found_stable / len(planned) if planned else float("nan"),  # the paper's count
+        "stable_and_predicates_of_planned": found_both / len(planned) if planned else float("nan"),
         "paper": {
             "r_samples": -0.147,
             "p_samples": 0.161,
             "r_planned": -0.278,
             "p_planned": 0.006,
-            "stable_found": 0.95,
-            "stable_and_predicates": 0.90,
+            "stable_of_planned": 0.95,
+            "stable_and_predicates_of_planned": 0.90,
         },
     }
     out["plot"] = plot_fig4(S[S[:, 0] < 0.5], Pl[Pl[:, 0] < 0.5], out, setup.path("fig4.png"))
@@ -164,8 +170,10 @@ def format_fig4(out: dict) -> str:
             "95% interval {:.3f} to {:.3f})".format(*o["ci_planned_judged"]),
             f"Spearman's rank correlation: samples {o['spearman_samples']:.3f}, planned {o['spearman_planned']:.3f}; "
             f"{o['fell']} of {o['planned_n']} planned poses moved 0.5 m or more (left out, as the paper does)",
-            f"stable pose found in {100 * o['stable_found']:.0f}% [95], and predicates too in "
-            f"{100 * o['stable_and_predicates']:.0f}% [90]",
+            f"of the {o['planned_n']} scenes where the planner found a pose (the paper's count): stable "
+            f"{100 * o['stable_of_planned']:.1f}% [95], and predicates too "
+            f"{100 * o['stable_and_predicates_of_planned']:.1f}% [90]; of all {n} scenes: "
+            f"{100 * o['stable_found']:.0f}% and {100 * o['stable_and_predicates']:.0f}%",
             f"scatter plot: {o['plot']}",
         ]
     )

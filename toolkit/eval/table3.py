@@ -39,8 +39,8 @@ def _rates(rows):
         "trials": len(rows),
         "grasped": len(grasped),
         "placed": int(sum(r[3] for r in rows)),
-        "replanned": int(sum(r[7].get("plans", 1) > 1 for r in rows)),  # trials that planned again ...
-        "planned_on_replan": int(sum(r[7].get("plans", 1) > 1 and r[1] for r in rows)),  # ... and were then planned
+        "replanned": int(sum(r[7]["plans"] > 1 for r in rows)),  # trials that planned again ...
+        "planned_on_replan": int(sum(r[7]["plans"] > 1 and r[1] for r in rows)),  # ... and were then planned
     }
 
 
@@ -49,7 +49,7 @@ def _trial(seed, box, name, set_seed, preset, ik, layout, replans):
     try:
         task = make_task(seed, big_box=box, query_name=name, reachable=True, layout=layout)
     except RuntimeError as e:
-        return (name, False, False, False, str(e), set_seed, seed, {})
+        return (name, False, False, False, str(e), set_seed, seed, {"plans": 0})  # no task, no plan
     o = run(task, preset, ik, seed=seed, replans=replans)
     ex = o.execution
     detail = {"plans": o.plans} | (
