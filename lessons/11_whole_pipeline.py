@@ -3,16 +3,16 @@
     python lessons/11_whole_pipeline.py --goal left_of --seed 3
 
 Everything the lessons before built, end to end: sense the kitchen (lesson 02), plan a
-placement the arm can reach and the seen scene holds up (lessons 05-08, `robot.plan_for_arm`),
-grasp, carry and place the object with the Panda (lesson 10), and measure the outcome by physics
-and the ground-truth rules.  Each stage is a step; the last replays the arm in simulated time
-(use the speed control to slow it down).
+placement the arm can reach and the seen scene holds up (lessons 05-08; planned again where the
+arm can reach none of it, `robot.run`), grasp, carry and place the object with the Panda (lesson
+10), and measure the outcome by physics and the ground-truth rules.  Each stage is a step; the
+last replays the arm in simulated time (use the speed control to slow it down).
 """
 
 # %% setup: a task the training data never saw
 from toolkit.models import load_models
 from toolkit.planning import parts
-from toolkit.robot import IK, execute_plan, plan_for_arm
+from toolkit.robot import IK, run
 from toolkit.viewer import Lesson, show_execution, show_plan, show_sensed
 from toolkit.world.tasks import make_task
 
@@ -34,19 +34,22 @@ with Lesson("11_whole_pipeline", __doc__, extra=extra, try_this=TRY_THIS) as L:
     L.viewer.task(names, task.query, task.anchor, task.goal)
     L.say(f"task: {L.viewer.goal}")
 
-    # %% sense and plan for the arm
+    # %% sense, plan for the arm, pick and place, then measure
     # The planner's problem asks for placements within the arm's reach (config.REACH) and held up
     # by what the camera saw (planning/seen_scene.py); its result carries the ranked placements,
-    # the seen scene and the query's footprint, which execution uses as they are.
-    problem, plan = plan_for_arm(task, parts.preset("full_lf100", rel, disc), seed=L.args.seed)
-    show_sensed(L.viewer, problem)
-    show_plan(L.viewer, problem, plan, name="pipeline/plan", world=task.world)
+    # the seen scene and the query's footprint, which execution uses as they are.  The arm tries
+    # the placements in robot/placements.py's order, with a grasp it can reach; where it can reach
+    # none, the pipeline plans again with fresh draws (robot/pipeline.py, at most REPLANS times).
+    # The outcome is judged after the object settles: the goal by the ground-truth rules, and
+    # whether it ended within 5 cm of where the plan put it.
+    def draw(problem, plan, k):
+        if k == 0:
+            show_sensed(L.viewer, problem)
+        else:
+            L.say(f"plan {k} gave the arm nothing to execute: planning again with fresh draws (plan {k + 1})")
+        show_plan(L.viewer, problem, plan, name=f"pipeline/plan{'' if k == 0 else k + 1}", world=task.world)
 
-    # %% pick and place, then measure
-    # The arm tries the planner's placements in robot/placements.py's order, with a grasp it can
-    # reach; the outcome is judged after the object settles: the goal by the ground-truth rules,
-    # and whether it ended within 5 cm of where the plan put it.
-    out = execute_plan(task, problem, plan, IK(), plan.seconds)
+    out = run(task, parts.preset("full_lf100", rel, disc), IK(), seed=L.args.seed, on_plan=draw)
     if out.execution is not None:
         show_execution(L.viewer, task.world, out.execution)
     L.say(f"outcome: {out.reason}")
@@ -54,3 +57,4 @@ with Lesson("11_whole_pipeline", __doc__, extra=extra, try_this=TRY_THIS) as L:
     L.figure("planned", out.planned)
     L.figure("grasped", out.grasped)
     L.figure("pipeline seconds", out.seconds)
+    L.figure("plans made", out.plans)

@@ -172,7 +172,8 @@ def test_json_output_is_json_alone(tmp_path):
     r = toolkit("demo", "--headless", "--json", "--out", str(tmp_path))
     assert r.returncode == 0, r.stderr[-1500:]
     out = json.loads(r.stdout)  # stdout holds the JSON alone; the narration went to stderr
-    assert set(out) == {"planned", "grasped", "placed"} and "task:" in r.stderr
+    assert set(out) == {"planned", "grasped", "placed", "plans"} and "task:" in r.stderr
+    assert out["plans"] >= 1
     r = toolkit("plan", "--scene", SCENE, "--json", "--out", str(tmp_path))
     assert r.returncode == 0 and json.loads(r.stdout)["found"] in (True, False)
 

@@ -1,10 +1,11 @@
 """`demo`: the whole pipeline on a kitchen task, shown step by step.
 
 Sense the scene (segmented RGB-D cloud), pick a query, an anchor and a goal, plan the placement
-(Algorithm 1), grasp, move and place with the Panda in MuJoCo, and measure the outcome by
-physics.  The page (always) goes into --out; --step waits between steps in the live viewer;
---json prints {"planned", "grasped", "placed"} alone on stdout.  With --command, the objects are
-named by what the camera sees and the command's steps are carried out one after another.
+(Algorithm 1; again with fresh draws where the arm can reach none of it), grasp, move and place
+with the Panda in MuJoCo, and measure the outcome by physics.  The page (always) goes into --out;
+--step waits between steps in the live viewer; --json prints {"planned", "grasped", "placed",
+"plans"} alone on stdout.  With --command, the objects are named by what the camera sees and the
+command's steps are carried out one after another.
 """
 
 import json
@@ -42,7 +43,7 @@ def main(a):
 
     from ..models import load_models
     from ..planning import preset
-    from ..robot import IK, execute_plan, plan_for_arm
+    from ..robot import IK, run
     from ..viewer import Viewer, show_execution, show_plan, show_sensed
     from ..world import predicates as P
     from ..world.tasks import make_task
@@ -70,19 +71,25 @@ def main(a):
         v.task(dict(enumerate(task.names, start=1)), task.query, task.anchor, task.goal)
         q, an = task.names[task.query - 1], task.names[task.anchor - 1]
         say(f"task: put the {q} (segment {task.query}) {' and '.join(task.goal)} the {an} (segment {task.anchor})")
-        problem, plan = plan_for_arm(task, preset("full_lf100", rel, disc), seed=a.seed)
-        show_sensed(v, problem)
-        show_plan(v, problem, plan, name="pipeline/plan", world=task.world)
-        out = execute_plan(task, problem, plan, IK(), plan.seconds)
+
+        def draw(problem, plan, k):  # each plan, before the arm tries it
+            if k == 0:
+                show_sensed(v, problem)
+            else:
+                say(f"plan {k} gave the arm nothing to execute: planning again with fresh draws")
+            show_plan(v, problem, plan, name=f"pipeline/plan{'' if k == 0 else k + 1}", world=task.world)
+
+        out = run(task, preset("full_lf100", rel, disc), IK(), seed=a.seed, on_plan=draw)
         if out.execution is not None:
             show_execution(v, task.world, out.execution)
         v.step(f"outcome: planned {out.planned}, grasped {out.grasped}, placed {out.placed}")
         v.world(task.world, "final", keep=False)
         page = v.save_html(os.path.join(a.out, "demo.html"), doc=__doc__)
     if a.json:
-        print(json.dumps({"planned": out.planned, "grasped": out.grasped, "placed": out.placed}))
+        print(json.dumps({"planned": out.planned, "grasped": out.grasped, "placed": out.placed, "plans": out.plans}))
     else:
         print(f"planned: {out.planned}, grasped: {out.grasped}, placed: {out.placed} ({out.reason})")
+        print(f"plans made: {out.plans}")
         print(f"page: {page}")
         print(f"demo took {time.time() - t0:.1f} s")
 

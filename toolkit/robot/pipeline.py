@@ -2,15 +2,16 @@
 
     problem, plan = plan_for_arm(task, preset, seed)      # Algorithm 1, within reach, held up
     outcome = execute_plan(task, problem, plan, ik)       # the Panda picks and places in MuJoCo
-    outcome = run(task, preset, ik, seed)                 # both, planning again where the arm has nothing to do
+    outcome = run(task, preset, ik, seed, on_plan=draw)   # both, planning again where the arm has nothing to do
 
 Where a plan gives the arm nothing it can execute (the planner found no feasible sample, or the arm
 reaches none of its placements with any grasp), `plan_and_pick` plans again with fresh draws, at
-most REPLANS times; the world is untouched until a motion runs, so every try sees the same scene.
-Where no grasp is found, planning again cannot help (the grasps do not depend on the plan).
+most REPLANS times, and shows each plan to `on_plan` (a viewer's drawing) before the arm tries
+it.  The world is untouched until a motion runs, so every try sees the same scene.  Where no grasp
+is found, planning again cannot help (the grasps do not depend on the plan).
 
 Used by `python -m toolkit demo`, lesson 11, Table 3 and the arrangements in sequence.  The viewer
-draws the stages from what these return; nothing here draws.
+draws the stages from what these return and show; nothing here draws.
 """
 
 import time
@@ -49,19 +50,8 @@ def plan_for_arm(task: Task, preset: Preset, seed: int = 0, settings: PlannerSet
 def execute_plan(task: Task, problem: Problem, plan: PlanResult, ik, seconds: float = 0.0) -> TaskOutcome:
     """Pick and place as planned, measured; seconds: time already spent (planning)."""
     t0 = time.perf_counter()
-    if not plan.found:
-        return TaskOutcome(False, False, False, f"planner: {plan.reason}", seconds, plan)
-    ex = pick_and_place(task.world, problem, plan, ik)
-    ok = ex.planned
-    return TaskOutcome(
-        ok,
-        ex.grasped,
-        ex.placed,
-        ex.reason if ok else f"motion: {ex.reason}",
-        seconds + time.perf_counter() - t0,
-        plan,
-        ex,
-    )
+    ex = pick_and_place(task.world, problem, plan, ik) if plan.found else None
+    return task_outcome(plan, ex, seconds + time.perf_counter() - t0)
 
 
 def nothing_to_execute(plan: PlanResult, ex: Execution | None) -> bool:
@@ -70,28 +60,44 @@ def nothing_to_execute(plan: PlanResult, ex: Execution | None) -> bool:
     return not plan.found or (ex is not None and ex.no_placement)
 
 
-def plan_and_pick(world, problem: Problem, preset: Preset, ik, seed: int = 0, settings=None, replans: int = REPLANS):
+def plan_and_pick(
+    world, problem: Problem, preset: Preset, ik, seed: int = 0, settings=None, replans: int = REPLANS, on_plan=None
+):
     """Plan, then pick and place; where the plan gives the arm nothing to execute, plan again with
-    seed + REPLAN_SEEDS k (k = 1 .. replans). Returns (plan, execution or None, plans made): the
-    last plan tried, and its execution (None where the planner found nothing)."""
+    seed + REPLAN_SEEDS k (k = 1 .. replans). on_plan(problem, plan, k), if given, sees each plan before the
+    arm tries it (a viewer draws it). Returns (the last plan, its execution or None where the
+    planner found nothing, how many plans were made)."""
     for k in range(replans + 1):
         plan = find_placement(problem, preset, seed=seed + REPLAN_SEEDS * k, settings=settings)
+        if on_plan is not None:
+            on_plan(problem, plan, k)
         ex = pick_and_place(world, problem, plan, ik) if plan.found else None
         if not nothing_to_execute(plan, ex):
             break
     return plan, ex, k + 1
 
 
-def run(
-    task: Task, preset: Preset, ik, seed: int = 0, settings: PlannerSettings | None = None, replans: int = REPLANS
-) -> TaskOutcome:
-    """Plan and execute task.goal for task.query relative to task.anchor, planning again (at most
-    `replans` times) where a plan gives the arm nothing to execute."""
-    t0 = time.perf_counter()
-    problem = Problem.of(task, reach=C.REACH, check_support=True)
-    plan, ex, plans = plan_and_pick(task.world, problem, preset, ik, seed, settings, replans)
-    seconds = time.perf_counter() - t0
+def task_outcome(plan: PlanResult, ex: Execution | None, seconds: float, plans: int = 1) -> TaskOutcome:
+    """The TaskOutcome of a plan and its execution (None: the planner found nothing)."""
     if ex is None:
         return TaskOutcome(False, False, False, f"planner: {plan.reason}", seconds, plan, plans=plans)
     reason = ex.reason if ex.planned else f"motion: {ex.reason}"
     return TaskOutcome(ex.planned, ex.grasped, ex.placed, reason, seconds, plan, ex, plans)
+
+
+def run(
+    task: Task,
+    preset: Preset,
+    ik,
+    seed: int = 0,
+    settings: PlannerSettings | None = None,
+    replans: int = REPLANS,
+    on_plan=None,
+) -> TaskOutcome:
+    """Plan and execute task.goal for task.query relative to task.anchor, planning again (at most
+    `replans` times) where a plan gives the arm nothing to execute; on_plan(problem, plan, k), if
+    given, sees each plan before the arm tries it."""
+    t0 = time.perf_counter()
+    problem = Problem.of(task, reach=C.REACH, check_support=True)
+    plan, ex, plans = plan_and_pick(task.world, problem, preset, ik, seed, settings, replans, on_plan)
+    return task_outcome(plan, ex, time.perf_counter() - t0, plans)
