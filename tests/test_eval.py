@@ -8,6 +8,8 @@ import sys
 import numpy as np
 import pytest
 
+from toolkit import config as C
+
 
 def test_run_log_keeps_whole_rows_and_sets_aside_another_setup(tmp_path):
     from toolkit.eval.runlog import RunLog
@@ -151,16 +153,20 @@ def test_sequence_eval_counts_steps_as_table3_does(tmp_path):
     assert rates["step_plan"] == np.mean([s["planned"] for s in row["steps"]])
 
 
-def test_fig4_counts_stable_poses_over_the_planned_scenes_and_over_all(tmp_path, capsys):
-    """eval fig4 gives the paper's count (stable poses among the scenes where the planner found one)
-    beside the count over every scene, from the same scenes."""
+def test_fig4_counts_stable_poses_where_the_planner_was_confident_with_a_pose_and_over_all(tmp_path, capsys):
+    """eval fig4 counts stable poses among the scenes where the planner was confident (its pose's f
+    above eps_f), among those with a pose and among all, from the same scenes."""
     from toolkit.cli import main
+    from toolkit.eval.fig4 import stable_counts
 
     assert main(["eval", "fig4", "--scenes", "3", "--json", "--out", str(tmp_path)]) == 0
     out = json.loads(capsys.readouterr().out)
     points = json.load(open(tmp_path / "fig4_points.json"))
     assert out["planned_n"] == len(points["planned"]) and out["scenes"] == len(points["samples"]) == 3
-    stable = round(out["stable_found"] * out["scenes"])
-    assert out["planned_n"] == 0 or out["stable_of_planned"] == stable / out["planned_n"]
-    assert out["stable_and_predicates_of_planned"] <= out["stable_of_planned"]
-    assert out["paper"]["stable_of_planned"] == 0.95
+    assert out["confident_n"] == sum(f > C.EPS_F for _, f in points["planned"])
+    assert out["paper"]["stable_of_confident"] == 0.95
+    # the counting itself, on outcomes (confident, stable, stable and the goal holds)
+    c = stable_counts([(True, True, True), (True, False, False), (False, True, False), (False, False, False)], 5)
+    assert c["confident_n"] == 2 and c["stable_of_confident"] == 0.5 and c["stable_and_predicates_of_confident"] == 0.5
+    assert c["stable_of_planned"] == 0.5 and c["stable_and_predicates_of_planned"] == 0.25
+    assert c["stable_found"] == 2 / 5 and c["stable_and_predicates"] == 1 / 5

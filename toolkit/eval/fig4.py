@@ -6,9 +6,10 @@ planned poses (the paper drops outliers moved 0.5 m or more, and so do we).  Our
 planned poses' f as Table 1's judge scores them, bootstrap intervals of each r, Spearman's rank
 correlation.
 
-How often a stable pose is found is counted two ways: over the scenes where the planner found a
-pose (the paper's 95% and 90%: "we only test scenes where the planner was initially confident that
-it could find a solution"), and over every scene.
+How often a stable pose is found is counted three ways: over the scenes where the planner was
+confident in its pose (its re-scored f above eps_f: our reading of the paper's 95% and 90%, "we
+only test scenes where the planner was initially confident that it could find a solution"), over
+those where it found a pose at all, and over every scene.
 """
 
 import json
@@ -54,8 +55,7 @@ def fig4(setup: EvalSetup, scenes: int = 100) -> dict:
     n = scenes
     rel, disc = setup.models()
     full = parts.preset("full_lf100", rel, disc, setup.hide)
-    samples, planned, judged_f = [], [], []
-    found_stable = found_both = 0
+    samples, planned, judged_f, outcomes = [], [], [], []
     log = setup.log("fig4")  # a stopped run resumes
     for s in tqdm(range(n), desc="fig4 scenes", file=sys.stderr):
         seed = setup.seed * 100_000 + 50_000 + s
@@ -66,8 +66,9 @@ def fig4(setup: EvalSetup, scenes: int = 100) -> dict:
         if row["planned"] is not None:
             planned.append(tuple(row["planned"]))
             judged_f.append(row["judged"])
-            found_stable += row["stable"]
-            found_both += row["stable"] and row["goal_holds"]
+            outcomes.append(
+                (row["planned"][1] > full.settings.eps_f, row["stable"], row["stable"] and row["goal_holds"])
+            )
     S, Pl = np.array(samples), np.array(planned).reshape(-1, 2)
     with open(setup.path("fig4_points.json"), "w") as fh:  # every point, outliers included
         json.dump(
@@ -83,22 +84,36 @@ def fig4(setup: EvalSetup, scenes: int = 100) -> dict:
         "scenes": n,
         "support": setup.support,
         **correlations(S, Pl, np.array(judged_f)),
-        "stable_found": found_stable / n,  # over every scene
-        "stable_and_predicates": found_both / n,
         "planned_n": len(planned),
-        "stable_of_planned": found_stable / len(planned) if planned else float("nan"),  # the paper's count
-        "stable_and_predicates_of_planned": found_both / len(planned) if planned else float("nan"),
+        **stable_counts(outcomes, n),
         "paper": {
             "r_samples": -0.147,
             "p_samples": 0.161,
             "r_planned": -0.278,
             "p_planned": 0.006,
-            "stable_of_planned": 0.95,
-            "stable_and_predicates_of_planned": 0.90,
+            "stable_of_confident": 0.95,
+            "stable_and_predicates_of_confident": 0.90,
         },
     }
     out["plot"] = plot_fig4(S[S[:, 0] < 0.5], Pl[Pl[:, 0] < 0.5], out, setup.path("fig4.png"))
     return out
+
+
+def stable_counts(outcomes, scenes) -> dict:
+    """outcomes: (confident, stable, stable and the goal holds) for each scene with a planned pose.
+    The shares of stable poses (and of those meeting the goal too) among the confident scenes, among
+    every planned one, and among all `scenes`."""
+    share = lambda rows, k: sum(r[k] for r in rows) / len(rows) if rows else float("nan")  # noqa: E731
+    confident = [r for r in outcomes if r[0]]
+    return {
+        "confident_n": len(confident),
+        "stable_of_confident": share(confident, 1),  # our reading of the paper's count
+        "stable_and_predicates_of_confident": share(confident, 2),
+        "stable_of_planned": share(outcomes, 1),
+        "stable_and_predicates_of_planned": share(outcomes, 2),
+        "stable_found": sum(r[1] for r in outcomes) / scenes,  # over every scene
+        "stable_and_predicates": sum(r[2] for r in outcomes) / scenes,
+    }
 
 
 def _pearson(x, y):
@@ -170,10 +185,11 @@ def format_fig4(out: dict) -> str:
             "95% interval {:.3f} to {:.3f})".format(*o["ci_planned_judged"]),
             f"Spearman's rank correlation: samples {o['spearman_samples']:.3f}, planned {o['spearman_planned']:.3f}; "
             f"{o['fell']} of {o['planned_n']} planned poses moved 0.5 m or more (left out, as the paper does)",
-            f"of the {o['planned_n']} scenes where the planner found a pose (the paper's count): stable "
-            f"{100 * o['stable_of_planned']:.1f}% [95], and predicates too "
-            f"{100 * o['stable_and_predicates_of_planned']:.1f}% [90]; of all {n} scenes: "
-            f"{100 * o['stable_found']:.0f}% and {100 * o['stable_and_predicates']:.0f}%",
+            f"stable pose (and predicates too): of the {o['confident_n']} scenes where the planner was confident"
+            f" (its pose's f > eps_f) {100 * o['stable_of_confident']:.1f}% [95] ("
+            f"{100 * o['stable_and_predicates_of_confident']:.1f}% [90]); of the {o['planned_n']} with a pose "
+            f"{100 * o['stable_of_planned']:.1f}% ({100 * o['stable_and_predicates_of_planned']:.1f}%); of all "
+            f"{n} scenes {100 * o['stable_found']:.0f}% ({100 * o['stable_and_predicates']:.0f}%)",
             f"scatter plot: {o['plot']}",
         ]
     )
