@@ -165,8 +165,37 @@ def test_fig4_counts_stable_poses_where_the_planner_was_confident_with_a_pose_an
     assert out["planned_n"] == len(points["planned"]) and out["scenes"] == len(points["samples"]) == 3
     assert out["confident_n"] == sum(f > C.EPS_F for _, f in points["planned"])
     assert out["paper"]["stable_of_confident"] == 0.95
+    moved = out["planned_n"] - round(out["stable_found"] * out["scenes"])  # planned poses that moved
+    assert sum(out["why_moved"].values()) == moved >= sum(out["why_moved_confident"].values())
     # the counting itself, on outcomes (confident, stable, stable and the goal holds)
     c = stable_counts([(True, True, True), (True, False, False), (False, True, False), (False, False, False)], 5)
     assert c["confident_n"] == 2 and c["stable_of_confident"] == 0.5 and c["stable_and_predicates_of_confident"] == 0.5
     assert c["stable_of_planned"] == 0.5 and c["stable_and_predicates_of_planned"] == 0.25
     assert c["stable_found"] == 2 / 5 and c["stable_and_predicates"] == 1 / 5
+
+
+def test_the_judge_says_why_a_pose_moved_from_the_ground_truth_at_the_pose():
+    """Two boxes on the counter (box size s: 6 cm): box 1 set 2 cm into box 2, 2 cm into the
+    counter, or half past the counter's side edge is told apart at the pose, before physics runs;
+    a query the camera saw short is said to be so first."""
+    import mujoco
+    from helpers import two_box_world
+
+    from toolkit.eval.judge import Settled, teleport_and_settle, why_moved
+
+    w = two_box_world((0.5, 0.15, 0.0), (0.55, -0.05, 0.0))
+    mujoco.mj_forward(w.model, w.data)
+    o_i, o_j = w.data.xipos[w.body_ids[0]].copy(), w.data.xipos[w.body_ids[1]].copy()
+
+    def at(target):  # box 1's centre to `target`
+        return teleport_and_settle(w, 1, 2, ("near",), np.array([*(np.asarray(target) - o_j), 0.0]), o_j, o_i)
+
+    into_box = at(o_j + [0.04, 0.0, 0.0])
+    assert 0.015 < into_box.into_objects < 0.025 and why_moved(into_box, 0.0) == "into another object"
+    sunk = at(o_i + [0.0, 0.0, -0.02])
+    assert 0.015 < sunk.into_kitchen < 0.025 and sunk.into_objects == 0 and why_moved(sunk, 0.0) == "into the kitchen"
+    edge = at([0.5, C.COUNTER_Y[1], o_i[2] + 0.001])
+    assert edge.past_edge and not edge.stable and why_moved(edge, 0.0) == "past the counter's edge"
+    assert not at(o_i + [0.0, 0.0, 0.001]).past_edge
+    assert why_moved(Settled(False, 0.3, False, 0.05, 0.05, True), 0.03) == "seen short"
+    assert why_moved(Settled(False, 0.3, False), 0.0) == "other"

@@ -9,7 +9,9 @@ correlation.
 How often a stable pose is found is counted three ways: over the scenes where the planner was
 confident in its pose (its re-scored f above eps_f: our reading of the paper's 95% and 90%, "we
 only test scenes where the planner was initially confident that it could find a solution"), over
-those where it found a pose at all, and over every scene.
+those where it found a pose at all, and over every scene.  For each planned pose that moved, the
+ground truth at the pose says why (judge.why_moved): the camera saw the query short, or the pose
+was set into another object, into the kitchen, or past the counter's edge.
 """
 
 import json
@@ -20,9 +22,15 @@ from scipy.stats import pearsonr, spearmanr
 
 from ..planning import Problem, find_placement, make_context, parts, score
 from ..world.tasks import make_task
-from .judge import judged, settle_plan, teleport_and_settle
+from .judge import judged, settle_plan, teleport_and_settle, why_moved
 from .setup import EvalSetup
 from .stats import pearson_interval
+
+
+def seen_short(task) -> float:
+    """How far (m) above the query's lowest point its cloud ends: the part the camera did not see."""
+    cloud = task.obs.points[task.obs.labels == task.query]
+    return float(cloud[:, 2].min() - task.world.object_vertices(task.query)[:, 2].min())
 
 
 def _row(task, s, full, rel, disc, setup):
@@ -42,8 +50,9 @@ def _row(task, s, full, rel, disc, setup):
             planned=[o.moved, res.realism],
             stable=bool(o.stable),
             goal_holds=bool(o.goal_holds),
-            judged=float(judged(task, res.delta, rel, disc, setup.hide)[0][0]),
-        )  # ours: f from fresh draws
+            judged=float(judged(task, res.delta, rel, disc, setup.hide)[0][0]),  # ours: f from fresh draws
+            why=None if o.stable else why_moved(o, seen_short(task)),  # ours: what physics did not keep
+        )
     return row
 
 
@@ -56,6 +65,7 @@ def fig4(setup: EvalSetup, scenes: int = 100) -> dict:
     rel, disc = setup.models()
     full = parts.preset("full_lf100", rel, disc, setup.hide)
     samples, planned, judged_f, outcomes = [], [], [], []
+    why, why_confident = {}, {}  # why the planned poses that moved did, by ground truth (judge.why_moved)
     log = setup.log("fig4")  # a stopped run resumes
     for s in tqdm(range(n), desc="fig4 scenes", file=sys.stderr):
         seed = setup.seed * 100_000 + 50_000 + s
@@ -86,6 +96,8 @@ def fig4(setup: EvalSetup, scenes: int = 100) -> dict:
         **correlations(S, Pl, np.array(judged_f)),
         "planned_n": len(planned),
         **stable_counts(outcomes, n),
+        "why_moved": why,
+        "why_moved_confident": why_confident,
         "paper": {
             "r_samples": -0.147,
             "p_samples": 0.161,
@@ -190,6 +202,8 @@ def format_fig4(out: dict) -> str:
             f"{100 * o['stable_and_predicates_of_confident']:.1f}% [90]); of the {o['planned_n']} with a pose "
             f"{100 * o['stable_of_planned']:.1f}% ({100 * o['stable_and_predicates_of_planned']:.1f}%); of all "
             f"{n} scenes {100 * o['stable_found']:.0f}% ({100 * o['stable_and_predicates']:.0f}%)",
+            "why the planned poses that moved did (ground truth at the pose; where the planner was confident): "
+            + ", ".join(f"{k} {v} ({o['why_moved_confident'].get(k, 0)})" for k, v in sorted(o["why_moved"].items())),
             f"scatter plot: {o['plot']}",
         ]
     )

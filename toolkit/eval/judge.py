@@ -17,6 +17,8 @@ from ..world.tasks import Task
 from ..world.transform import body_pose_after
 
 JUDGE_DRAWS = 8  # our choice: evaluations judge realism by f's mean over 8 fresh contexts
+SET_INTO = 0.01  # our choice: a pose more than 1 cm deep in another object or the kitchen is set into it
+SEEN_SHORT = 0.02  # our choice: a query whose cloud ends 2 cm or more above its lowest point was seen short
 
 
 @dataclass
@@ -24,6 +26,48 @@ class Settled:
     goal_holds: bool  # ground-truth goal predicates hold after settling
     moved: float  # how far the object's centre moved after placement (m)
     stable: bool  # moved < STABLE_DIST (paper: 5 cm)
+    # at the pose, before physics ran (ground truth, to say why a pose moved):
+    into_objects: float = 0.0  # how deep (m) it lay in the other objects (the deepest contact)
+    into_kitchen: float = 0.0  # ... and in the kitchen (counter, drawer, walls)
+    past_edge: bool = False  # part of it stood past the counter's edge (in x or y, at the counter's height)
+
+
+def contact_depths(world, body) -> tuple:
+    """How deep (m) `body` lies in the other objects and in the kitchen (body 0), from the contacts
+    of the state as it is: the deepest contact of each, 0 where there is none."""
+    m, d = world.model, world.data
+    objects, kitchen = 0.0, 0.0
+    for c in d.contact[: d.ncon]:
+        b1, b2 = m.geom_bodyid[c.geom1], m.geom_bodyid[c.geom2]
+        if body not in (b1, b2):
+            continue
+        other = b2 if b1 == body else b1
+        if other == 0:
+            kitchen = max(kitchen, -float(c.dist))
+        elif other in world.body_ids:
+            objects = max(objects, -float(c.dist))
+    return objects, kitchen
+
+
+def past_counter_edge(v) -> bool:
+    """Vertices v (n, 3) of an object standing at the counter's height reach past its edges."""
+    (x0, x1), (y0, y1) = C.COUNTER_X, C.COUNTER_Y
+    at_counter = v[:, 2].min() > C.COUNTER_TOP_Z - 0.03
+    return bool(at_counter and (v[:, 0].min() < x0 or v[:, 0].max() > x1 or v[:, 1].min() < y0 or v[:, 1].max() > y1))
+
+
+def why_moved(s: Settled, seen_short: float) -> str:
+    """Why a pose that moved did, by ground truth at the pose: the camera saw the query short (its
+    cloud ended `seen_short` m above its lowest point, so the plan set the seen part on the surface and
+    the rest in it), or the pose was set into another object, into the kitchen, or past the counter's
+    edge; "other" where none of these holds (f called a pose realistic that physics did not keep)."""
+    if seen_short >= SEEN_SHORT:
+        return "seen short"
+    if s.into_objects > SET_INTO:
+        return "into another object"
+    if s.into_kitchen > SET_INTO:
+        return "into the kitchen"
+    return "past the counter's edge" if s.past_edge else "other"
 
 
 def teleport_and_settle(
@@ -40,6 +84,8 @@ def teleport_and_settle(
     d.qvel[:] = 0
     mujoco.mj_forward(m, d)
     start = d.xipos[b].copy()
+    into = contact_depths(world, b)
+    edge = past_counter_edge(world.object_vertices(query))
     mujoco.mj_step(m, d, steps)
     mujoco.mj_forward(m, d)
     moved = float(np.linalg.norm(d.xipos[b] - start))
@@ -48,7 +94,7 @@ def teleport_and_settle(
     holds = bool(all(row[P.INDEX[g]] for row, (gs, _) in zip(truth, terms) for g in gs))
     d.qpos[:], d.qvel[:], d.time = saved
     mujoco.mj_forward(m, d)
-    return Settled(holds, moved, moved < C.STABLE_DIST)
+    return Settled(holds, moved, moved < C.STABLE_DIST, *into, edge)
 
 
 def settle_plan(task: Task, result: PlanResult) -> Settled:
