@@ -36,4 +36,4 @@ class EvalSetup:
 def failure_kind(reason: str) -> str:
     """A failure's reason without its particulars (the planner's percentages, the motion's counts),
     so that the same failure counts once in a summary."""
-    return reason.split(": of ")[0].split(" (the carried")[0]
+    return reason.split(": of ")[0].split(" (the ")[0]
