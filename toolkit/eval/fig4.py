@@ -76,9 +76,12 @@ def fig4(setup: EvalSetup, scenes: int = 100) -> dict:
         if row["planned"] is not None:
             planned.append(tuple(row["planned"]))
             judged_f.append(row["judged"])
-            outcomes.append(
-                (row["planned"][1] > full.settings.eps_f, row["stable"], row["stable"] and row["goal_holds"])
-            )
+            confident = row["planned"][1] > full.settings.eps_f
+            outcomes.append((confident, row["stable"], row["stable"] and row["goal_holds"]))
+            if not row["stable"]:
+                why[row["why"]] = why.get(row["why"], 0) + 1
+                if confident:
+                    why_confident[row["why"]] = why_confident.get(row["why"], 0) + 1
     S, Pl = np.array(samples), np.array(planned).reshape(-1, 2)
     with open(setup.path("fig4_points.json"), "w") as fh:  # every point, outliers included
         json.dump(

@@ -134,7 +134,7 @@ def format_table3(out: dict) -> str:
             f"  ({v['trials']} trials)"
         )
         lines.append(
-            f"    planned again: {v['replanned']} trials, {v['planned_on_replan']} of them then planned;"
+            f"    trials planned again: {v['replanned']}, of them then planned: {v['planned_on_replan']};"
             f"  failures: {out['failures'][setting]}"
         )
     return "\n".join(lines)
