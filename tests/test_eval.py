@@ -168,10 +168,12 @@ def test_fig4_counts_stable_poses_where_the_planner_was_confident_with_a_pose_an
     moved = out["planned_n"] - round(out["stable_found"] * out["scenes"])  # planned poses that moved
     assert sum(out["why_moved"].values()) == moved >= sum(out["why_moved_confident"].values())
     # the counting itself, on outcomes (confident, stable, stable and the goal holds)
-    c = stable_counts([(True, True, True), (True, False, False), (False, True, False), (False, False, False)], 5)
+    rows = [(True, True, True, None), (True, False, False, "seen short"), (False, True, False, None)]
+    c = stable_counts(rows + [(False, False, False, "other")], 5)
     assert c["confident_n"] == 2 and c["stable_of_confident"] == 0.5 and c["stable_and_predicates_of_confident"] == 0.5
     assert c["stable_of_planned"] == 0.5 and c["stable_and_predicates_of_planned"] == 0.25
     assert c["stable_found"] == 2 / 5 and c["stable_and_predicates"] == 1 / 5
+    assert c["why_moved"] == {"other": 1, "seen short": 1} and c["why_moved_confident"] == {"seen short": 1}
 
 
 def test_the_judge_says_why_a_pose_moved_from_the_ground_truth_at_the_pose():

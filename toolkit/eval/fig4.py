@@ -65,7 +65,6 @@ def fig4(setup: EvalSetup, scenes: int = 100) -> dict:
     rel, disc = setup.models()
     full = parts.preset("full_lf100", rel, disc, setup.hide)
     samples, planned, judged_f, outcomes = [], [], [], []
-    why, why_confident = {}, {}  # why the planned poses that moved did, by ground truth (judge.why_moved)
     log = setup.log("fig4")  # a stopped run resumes
     for s in tqdm(range(n), desc="fig4 scenes", file=sys.stderr):
         seed = setup.seed * 100_000 + 50_000 + s
@@ -77,11 +76,7 @@ def fig4(setup: EvalSetup, scenes: int = 100) -> dict:
             planned.append(tuple(row["planned"]))
             judged_f.append(row["judged"])
             confident = row["planned"][1] > full.settings.eps_f
-            outcomes.append((confident, row["stable"], row["stable"] and row["goal_holds"]))
-            if not row["stable"]:
-                why[row["why"]] = why.get(row["why"], 0) + 1
-                if confident:
-                    why_confident[row["why"]] = why_confident.get(row["why"], 0) + 1
+            outcomes.append((confident, row["stable"], row["stable"] and row["goal_holds"], row["why"]))
     S, Pl = np.array(samples), np.array(planned).reshape(-1, 2)
     with open(setup.path("fig4_points.json"), "w") as fh:  # every point, outliers included
         json.dump(
@@ -99,8 +94,6 @@ def fig4(setup: EvalSetup, scenes: int = 100) -> dict:
         **correlations(S, Pl, np.array(judged_f)),
         "planned_n": len(planned),
         **stable_counts(outcomes, n),
-        "why_moved": why,
-        "why_moved_confident": why_confident,
         "paper": {
             "r_samples": -0.147,
             "p_samples": 0.161,
@@ -115,10 +108,12 @@ def fig4(setup: EvalSetup, scenes: int = 100) -> dict:
 
 
 def stable_counts(outcomes, scenes) -> dict:
-    """outcomes: (confident, stable, stable and the goal holds) for each scene with a planned pose.
-    The shares of stable poses (and of those meeting the goal too) among the confident scenes, among
-    every planned one, and among all `scenes`."""
+    """outcomes: (confident, stable, stable and the goal holds, why it moved or None) for each scene
+    with a planned pose. The shares of stable poses (and of those meeting the goal too) among the
+    confident scenes, among every planned one, and among all `scenes`; and how many of the poses
+    that moved did so for each reason (judge.why_moved), of all and of the confident ones."""
     share = lambda rows, k: sum(r[k] for r in rows) / len(rows) if rows else float("nan")  # noqa: E731
+    tally = lambda rows: {w: sum(r[3] == w for r in rows) for w in sorted({r[3] for r in rows})}  # noqa: E731
     confident = [r for r in outcomes if r[0]]
     return {
         "confident_n": len(confident),
@@ -128,6 +123,8 @@ def stable_counts(outcomes, scenes) -> dict:
         "stable_and_predicates_of_planned": share(outcomes, 2),
         "stable_found": sum(r[1] for r in outcomes) / scenes,  # over every scene
         "stable_and_predicates": sum(r[2] for r in outcomes) / scenes,
+        "why_moved": tally([r for r in outcomes if not r[1]]),
+        "why_moved_confident": tally([r for r in confident if not r[1]]),
     }
 
 
