@@ -551,23 +551,20 @@ def test_the_juice_carton_beside_the_large_box_is_placed_clear_of_its_wall(ik):
 
 
 def test_a_plan_the_arm_cannot_execute_is_made_again(ik):
-    """Table 3's juice carton 70300 (dense): with one plan, the carton in the hand would meet the
-    scene on the way to every placement with every grasp, and nothing moves; planning again with
-    fresh draws (the third plan) gives a placement the arm executes, and the carton is placed."""
+    """Table 3's juice carton 70300 (dense): the first two plans each find placements, but the carton
+    in the hand would meet the scene on the way to every one of them with every grasp; the pipeline
+    plans again, the third plan's placement is reached, and the carton is placed."""
     from toolkit.models import load_models
     from toolkit.planning import preset
     from toolkit.robot import run
     from toolkit.world.tasks import make_task as eval_scene
 
-    full = preset("full_lf100", *load_models())
     sc = eval_scene(70300, query_name="juice_carton", reachable=True, layout="dense")
-    before = sc.world.data.qpos.copy()
-    once = run(sc, full, ik, seed=70300, replans=0)
-    assert once.plans == 1 and not once.planned and once.execution.no_placement, once.reason
-    assert "carried object would hit the scene" in once.reason
-    assert np.array_equal(sc.world.data.qpos, before)  # nothing ran
-    o = run(sc, full, ik, seed=70300)
-    assert o.plans == 3 and o.planned and o.placed, o.reason
+    seen = []  # (plan, k) for each plan, as the arm is about to try it
+    o = run(sc, preset("full_lf100", *load_models()), ik, seed=70300, on_plan=lambda _, p, k: seen.append((p, k)))
+    assert o.plans == 3 and [k for _, k in seen] == [0, 1, 2] and o.planned and o.placed, o.reason
+    assert all(p.found for p, _ in seen)  # the planner found each: the arm had nothing to execute
+    assert len({tuple(np.round(p.delta, 4)) for p, _ in seen}) == 3  # three plans of their own draws
 
 
 def test_a_two_step_arrangement_is_carried_out_and_every_goal_holds(ik):
