@@ -64,9 +64,9 @@ def plan_and_pick(
     world, problem: Problem, preset: Preset, ik, seed: int = 0, settings=None, replans: int = REPLANS, on_plan=None
 ):
     """Plan, then pick and place; where the plan gives the arm nothing to execute, plan again with
-    seed + REPLAN_SEEDS k (k = 1 .. replans). on_plan(problem, plan, k), if given, sees each plan before the
-    arm tries it (a viewer draws it). Returns (the last plan, its execution or None where the
-    planner found nothing, how many plans were made)."""
+    seed + REPLAN_SEEDS k (k = 1 .. replans). on_plan(problem, plan, k), if given, sees each plan
+    before the arm tries it (a viewer draws it). Returns (the last plan, its execution or None
+    where the planner found nothing, how many plans were made)."""
     for k in range(replans + 1):
         plan = find_placement(problem, preset, seed=seed + REPLAN_SEEDS * k, settings=settings)
         if on_plan is not None:
