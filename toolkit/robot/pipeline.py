@@ -40,10 +40,14 @@ class TaskOutcome:
     plans: int = 1  # how many plans were made (1 + the times it planned again)
 
 
+def arm_problem(task: Task) -> Problem:
+    """The planning problem for the arm: placements within REACH, held up by what the camera saw."""
+    return Problem.of(task, reach=C.REACH, check_support=True)
+
+
 def plan_for_arm(task: Task, preset: Preset, seed: int = 0, settings: PlannerSettings | None = None) -> tuple:
-    """The planning problem for the arm (placements within REACH, held up by what the camera saw)
-    and the planner's result on it."""
-    problem = Problem.of(task, reach=C.REACH, check_support=True)
+    """The planning problem for the arm (arm_problem) and the planner's result on it."""
+    problem = arm_problem(task)
     return problem, find_placement(problem, preset, seed=seed, settings=settings)
 
 
@@ -98,6 +102,6 @@ def run(
     `replans` times) where a plan gives the arm nothing to execute; on_plan(problem, plan, k), if
     given, sees each plan before the arm tries it."""
     t0 = time.perf_counter()
-    problem = Problem.of(task, reach=C.REACH, check_support=True)
+    problem = arm_problem(task)
     plan, ex, plans = plan_and_pick(task.world, problem, preset, ik, seed, settings, replans, on_plan)
     return task_outcome(plan, ex, time.perf_counter() - t0, plans)
