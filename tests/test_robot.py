@@ -325,6 +325,54 @@ def test_top_grasps_close_square_to_a_turned_cartons_faces(deg):
         assert min(off, 90 - off) < 2.0 and g.width < G.MAX_OPENING - 2 * G.MIN_MARGIN
 
 
+def _seen_from_above(mesh, deg, at, n=6000):
+    """Points on the faces of `mesh` a camera above sees, turned by `deg` about z and moved to `at`."""
+    import trimesh
+
+    pts, faces = trimesh.sample.sample_surface(mesh, n, seed=0)
+    seen = pts[mesh.face_normals[faces][:, 2] > -0.2]
+    th = np.deg2rad(deg)
+    R = np.array([[np.cos(th), -np.sin(th), 0], [np.sin(th), np.cos(th), 0], [0, 0, 1]])
+    return seen @ R.T + np.asarray(at, float)
+
+
+def test_top_grasps_on_a_long_box_never_close_across_its_faces_at_a_slant():
+    """A 12 x 4.5 cm macaroni box turned 30 degrees: a closing line at a slant spans less than the
+    opening but would meet the box's edges, so every top, tilted and side grasp closes within
+    10 degrees of square to a face; a round can keeps the 12 fixed closing angles."""
+    from toolkit.robot import grasp as G
+    from toolkit.world import objects
+
+    box = _seen_from_above(objects.make_held_out("macaroni_box").mesh, 30, (0.5, 0.1, 0.0))
+    kept = [g for g in G.candidates(box, 0.0) if g.kind in ("top", "tilted", "side")]
+    assert kept
+    for g in kept:
+        off = (np.rad2deg(np.arctan2(g.T[1, 1], g.T[0, 1])) - 30) % 90
+        assert min(off, 90 - off) <= 10.0 + 1e-6
+    can = _seen_from_above(objects.make_held_out("parmesan_can").mesh, 30, (0.5, 0.1, 0.0))
+    angles = {
+        round(np.rad2deg(np.arctan2(g.T[1, 1], g.T[0, 1])) % 180) for g in G.candidates(can, 0.0) if g.kind == "top"
+    }
+    assert len(angles) >= 12
+
+
+def test_a_box_beside_a_taller_neighbour_is_taken_off_centre_away_from_it():
+    """A 16 x 6 cm cookie box with a taller box standing 11 cm from its centre, along the line the
+    fingers close on: the hand (21 cm along that line) meets the neighbour at every centred top
+    grasp, and a top grasp shifted along the face away from the neighbour clears it."""
+    from toolkit.robot import grasp as G
+    from toolkit.world import objects
+
+    box = _seen_from_above(objects.make_held_out("cookie_box").mesh, 0, (0.5, 0.0, 0.0))  # long side along x
+    tall = objects._box(0.08, 0.06, 0.26)
+    neighbour = _seen_from_above(tall, 0, (0.55, 0.11, 0.0))  # beyond the box's +y face, toward its +x end
+    clear = [g for g in G.candidates(box, 0.0) if G.count_collisions(g.T, g.width, neighbour) <= 3]
+    centred = [g for g in G.candidates(box, 0.0) if g.kind == "top"]
+    assert centred and all(G.count_collisions(g.T, g.width, neighbour) > 3 for g in centred)
+    shifted = [g for g in clear if g.kind == "shifted"]
+    assert shifted and all(g.T[0, 3] < 0.5 - 0.015 for g in shifted)  # off the centre, away from the neighbour
+
+
 def test_carried_object_must_clear_the_scene(ik):
     """carried_clear: a 4 cm cube held at the TCP and carried 20 cm along x is blocked by points in
     its way, not by points 15 cm to its side."""

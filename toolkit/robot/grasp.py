@@ -1,18 +1,21 @@
 """Antipodal grasps for the Panda's parallel gripper on a segmented object cloud.
 
-Candidates come from top approaches (closing direction at 12 angles in the horizontal plane
-and square to the faces of the top face's tightest rectangle, pads at three depths below the
-top), tilted top approaches (the same closing lines, the hand leaning 20 or 35 degrees to
-either side of them: the wrist then clears a tall neighbour or reaches a far object), side
-approaches (horizontal or tilted, around the direction from the robot and square to a face)
-and, for open containers, rim grasps across the wall on the circle fitted to the rim (upright
-or leaning) and one across a handle.  The others are centred on the top face's centre (a single
-view sees the top whole but not the far faces).  Each is kept if the width across the fingers
-fits the opening, the object does not widen at the fingertips, the gripper's boxes hold no scene
-points (nor, for a leaning hand, the object's own), and placo reaches both the pregrasp (10 cm
+Candidates come from top approaches (closing direction at 12 angles in the horizontal plane and
+square to the faces of the top face's tightest rectangle, pads at three depths below the top),
+shifted top approaches (square to the faces, 2 or 4 cm off the top face's centre along the face the
+pads press on: the hand then clears a tall neighbour beside it), tilted top approaches (the same
+closing lines, the hand leaning 20 or 35 degrees to either side of them: the wrist then clears a
+tall neighbour or reaches a far object), side approaches (horizontal or tilted, up to 90 degrees
+around the direction from the robot, and square to a face) and, for open containers, rim grasps
+across the wall on the circle fitted to the rim (upright or leaning) and one across a handle.  The
+others are centred on the top face's centre (a single view sees the top whole but not the far
+faces).  Each is kept if the width across the fingers fits the opening, the fingers close square to a
+box's faces, the object does not widen at the fingertips, the gripper's boxes hold no scene points
+(nor, for a leaning or side approach, the object's own), and placo reaches both the pregrasp (10 cm
 back, or 5 cm near the edge of reach) and the grasp.  Ranked: top before tilted before side, then
-rim, leaning rim and handle; narrow grips, pads near the centroid's height.  The TCP frame: z =
-approach, y = closing direction (the fingers slide along the hand's y), x = y cross z.
+rim, leaning rim and handle; narrow grips, pads near the centroid (in height and, for a shifted
+grasp, across).  The TCP frame: z = approach, y = closing direction (the fingers slide along the
+hand's y), x = y cross z.
 """
 
 from dataclasses import dataclass
@@ -31,9 +34,17 @@ WRIST_BOX = ((-0.044, -0.054, -0.158), (0.044, 0.088, -0.104))  # link7's (fixed
 TOP_DEPTHS = (0.015, 0.03, 0.045)  # our choice: pad centre this far below the top for top grasps
 TILTS = (0.35, 0.6)  # our choice: tilted top approaches lean 20 and 35 degrees off vertical ...
 TILT_CLOSINGS = 4  # ... with the closing line square to the top face's sides or at 4 fixed angles
-SIDE_ANGLES = (-45, -20, 0, 20, 45)  # our choice: side approaches (degrees) around the direction from the robot
+SIDE_ANGLES = (-90, -67, -45, -20, 0, 20, 45, 67, 90)  # our choice: side approaches (deg) around the robot's direction
+TOP_SHIFTS = (0.02, 0.04)  # our choice: top grasps also this far off the top face's centre along the hand's narrow
+# side (x), either way, where the fingers stay on the face: the hand then clears a tall neighbour there
+SHIFT_EDGE = 0.02  # ... the shifted pad's centre stays this far inside the top face's end
+SHIFT_COST = 3.0  # ... and its score drops by this much a metre of shift (the grip takes more torque)
 MAX_TAPER = 0.004  # our choice: the object may widen by 4 mm at the fingertips ...
 FINGERTIP = 0.008  # ... over their last 8 mm
+PAD_HALF = 0.011  # the finger pad's half width, across the closing line (the URDF's finger box)
+BOXY = 1.5  # our choice: a top face is a box's when its bounding rectangle turned 45 degrees off its
+# tightest one is 1.5 times as large (seen: the cookie and macaroni boxes 1.7-1.8, round tops 1.0-1.4) ...
+SQUARE_TOL = np.deg2rad(10)  # ... and the fingers then close within 10 degrees of square to its faces
 FINGER_CLEARANCE = 0.004  # our choice: at the grasp and its pregrasp the fingers keep 4 mm from the
 # scene's points across the approach (a neighbour's edge shows only a few points: the noise allowance
 # alone would let a fingertip come down on it)
@@ -46,14 +57,14 @@ RIM_SEEN = 3  # ... by at least 3 points
 HANDLE_CLEAR = 0.015  # our choice: the outer finger (22 mm wide) of a rim grasp passes 4 mm clear of a handle's points
 
 # our choice: the ranking's base by kind
-KIND_SCORE = {"top": 1.0, "tilted": 0.95, "side": 0.9, "rim": 0.6, "tilted_rim": 0.58, "handle": 0.55}
+KIND_SCORE = {"top": 1.0, "shifted": 1.0, "tilted": 0.95, "side": 0.9, "rim": 0.6, "tilted_rim": 0.58, "handle": 0.55}
 
 
 @dataclass
 class Grasp:
     T: np.ndarray  # (4, 4) TCP pose in the world frame
     width: float  # object width across the fingers (m)
-    kind: str  # a key of KIND_SCORE: "top", "tilted", "side", "rim", "tilted_rim" or "handle"
+    kind: str  # a key of KIND_SCORE: "top", "shifted", "tilted", "side", "rim", "tilted_rim" or "handle"
     score: float
     collisions: int = 0
     back: float = PREGRASP  # the pregrasp lies this far back along the approach
@@ -82,8 +93,8 @@ def gripper_boxes(width, clearance=0.0):
     half = min(width / 2 + WIDTH_MARGIN, MAX_OPENING / 2)  # fully open when the margin does not fit
     grow = np.array([clearance, clearance, 0.0])
     return [
-        (np.array([-0.011, half, FINGER_BACK]) - grow, np.array([0.011, half + 0.02, 0.01]) + grow),
-        (np.array([-0.011, -half - 0.02, FINGER_BACK]) - grow, np.array([0.011, -half, 0.01]) + grow),
+        (np.array([-PAD_HALF, half, FINGER_BACK]) - grow, np.array([PAD_HALF, half + 0.02, 0.01]) + grow),
+        (np.array([-PAD_HALF, -half - 0.02, FINGER_BACK]) - grow, np.array([PAD_HALF, -half, 0.01]) + grow),
         *((np.array(lo), np.array(hi)) for lo, hi in (HAND_BOX, WRIST_BOX)),
     ]
 
@@ -137,11 +148,21 @@ def candidates(cloud, support_z=None):
     # 7.5 degrees spans 7.9 cm), so the faces' directions, from the top face's tightest rectangle, join
     # the fixed angles
     face = _face_angle(lid[:, :2])
+    boxy = _rectangle_area(lid[:, :2], face + np.pi / 4) > BOXY * _rectangle_area(lid[:, :2], face)
     for depth in TOP_DEPTHS:
         z = max(top - depth, bottom + 0.5 * height)
         for th in [np.pi * k / 12 for k in range(12)] + [face, face + np.pi / 2]:
             closing = np.array([np.cos(th), np.sin(th), 0.0])
             out.append(("top", _frame(np.array([0, 0, -1.0]), closing, np.array([c[0], c[1], z]))))
+    for th in (face, face + np.pi / 2):  # off-centre top grasps, square to the faces
+        closing = np.array([np.cos(th), np.sin(th), 0.0])
+        along = np.array([-closing[1], closing[0]])  # the hand's x: along the face the pads press on
+        u = (lid[:, :2] - c[:2]) @ along
+        for shift in [s for d in TOP_SHIFTS for s in (d, -d)]:
+            if np.percentile(u, 3) + SHIFT_EDGE <= shift <= np.percentile(u, 97) - SHIFT_EDGE:
+                z = max(top - TOP_DEPTHS[0], bottom + 0.5 * height)
+                centre = np.array([*(c[:2] + shift * along), z])
+                out.append(("shifted", _frame(np.array([0, 0, -1.0]), closing, centre)))
     for th in [face, face + np.pi / 2] + [np.pi * k / TILT_CLOSINGS for k in range(TILT_CLOSINGS)]:
         closing = np.array([np.cos(th), np.sin(th), 0.0])
         lean = np.array([-closing[1], closing[0], 0.0])  # square to the closing line, in the horizontal plane
@@ -170,24 +191,34 @@ def candidates(cloud, support_z=None):
             w = max(w, 2 * ring_r)  # a container is straddled across its whole rim
         if w is None or not sound or not (0.005 < w < MAX_OPENING - 2 * MIN_MARGIN):
             continue
-        if kind == "tilted" and hand_on_object(T, cloud) > 3:
+        if not _square_to_faces(T, face, boxy):  # across a box's faces at a slant, a pad meets an edge
             continue
-        # prefer top grasps, then tilted ones, narrow grips, and a pad close to the centroid's height (less torque)
-        score = KIND_SCORE[kind] - 2.0 * w - 3.0 * abs(T[2, 3] - c[2])
+        if kind in ("tilted", "side") and hand_on_object(T, cloud) > 3:  # the hand would push the object
+            continue
+        # prefer top grasps, then tilted ones, narrow grips, and a pad close to the centroid (less torque)
+        score = KIND_SCORE[kind] - 2.0 * w - 3.0 * abs(T[2, 3] - c[2]) - SHIFT_COST * np.linalg.norm(T[:2, 3] - c[:2])
         grasps.append(Grasp(T, w, kind, score))
     return grasps
 
 
+def _rectangle_area(xy, th):
+    """The area of the rectangle with sides along th and th + 90 degrees around the points (2nd-98th
+    percentiles, for sensor noise)."""
+    u = xy @ np.array([[np.cos(th), -np.sin(th)], [np.sin(th), np.cos(th)]])
+    return float(np.prod(np.percentile(u, 98, 0) - np.percentile(u, 2, 0)))
+
+
 def _face_angle(xy):
     """The direction (radians, in [0, pi/2)) of the sides of the tightest rectangle around the top
-    face's points (2nd-98th percentiles, for sensor noise), searched in 1-degree steps."""
-    best, angle = np.inf, 0.0
-    for th in np.deg2rad(np.arange(0, 90, 1)):
-        u = xy @ np.array([[np.cos(th), -np.sin(th)], [np.sin(th), np.cos(th)]])
-        lo, hi = np.percentile(u, 2, 0), np.percentile(u, 98, 0)
-        if np.prod(hi - lo) < best:
-            best, angle = np.prod(hi - lo), th
-    return float(angle)
+    face's points, searched in 1-degree steps."""
+    return float(min(np.deg2rad(np.arange(0, 90, 1)), key=lambda th: _rectangle_area(xy, th)))
+
+
+def _square_to_faces(T, face, boxy):
+    """Whether grasp T's closing line is square to a box's faces (within SQUARE_TOL); always where
+    the top face is not a box's."""
+    off = (np.arctan2(T[1, 1], T[0, 1]) - face) % (np.pi / 2)
+    return not boxy or min(off, np.pi / 2 - off) <= SQUARE_TOL
 
 
 def _ring_circle(xy):
