@@ -2,10 +2,11 @@
 between placo IK waypoints; the fingers close on the object and hold it by friction alone;
 the object is released 2 cm above its planned pose and left to settle.  Outcomes are measured.
 
-waypoints: observe -> home -> pregrasp -> grasp | close | lift -> carry (above the placement, clear
-of the scene) -> standoff (10 cm above the placement) -> release (2 cm above, paper) | open |
-retreat -> depart (straight up to the carry height) -> home.  From pregrasp to depart the TCP
-moves along straight lines, and then, where the arm can, straight to above home.
+waypoints: observe -> home -> (above the pregrasp, where the way from home would pass through the
+scene) -> pregrasp -> grasp | close | lift -> carry (above the placement, clear of the scene) ->
+standoff (10 cm above the placement) -> release (2 cm above, paper) | open | retreat -> depart
+(straight up to the carry height) -> home.  From pregrasp to depart the TCP moves along straight
+lines, and then, where the arm can, straight to above home.
 
 `pick_and_place` takes the planner's result as it is: its ranked placements, the seen scene and
 the query's footprint.  It chooses a grasp whose approach from home clears the scene, then the
@@ -45,6 +46,8 @@ STANDOFF = 0.10  # our choice: a standoff 10 cm above the planned placement
 HEIGHT_STEP = 0.05  # our choice: where the carry height is out of reach, try 5 cm lower each time
 LINE_STEP = 0.025  # our choice: straight-line moves are IK-solved every 2.5 cm
 HOME_SAMPLES = 20  # our choice: the joint-space move home is checked against the scene at 20 configurations
+ENTRY_ABOVE = 0.15  # our choice: where the move from home to a pregrasp meets the scene, go by way of the TCP
+# 15 cm above the highest point in view, over the pregrasp
 CLOSE_TIME = 1.5  # our choice: seconds to close (fingers move at FINGER_SPEED, then the force builds)
 GRASPS_TRIED = 8  # our choice: the motion is sought with the 8 best grasps whose way in clears the arm ...
 GRASPS_PLANNED = (8, 32)  # ... found among the 8 best grasps (grasp.ranked_grasps), or the 32 best where none of those
@@ -128,6 +131,7 @@ class Motion:
     M: np.ndarray  # M(delta), 4x4
     grasp: G.Grasp
     q_pre: np.ndarray
+    entry: list  # joint waypoints from home to q_pre: [q_pre], or by way of above the pregrasp (entry_path)
     waypoints: dict
     lines: dict
     home_line: list
@@ -280,21 +284,35 @@ def _hold(world, finger, seconds, ex):
     _run(world, np.repeat(q[None], int(seconds / C.TIMESTEP), 0), finger, ex)
 
 
+def entry_path(ik, view, g, q_pre, q_home, arm_hand):
+    """Joint waypoints from home to the pregrasp that clear the scene with the arm and hand, ending
+    at the pregrasp: the joint-space move straight there, or, where that passes through the scene,
+    a joint-space move to ENTRY_ABOVE above the highest point in view, over the pregrasp, and a
+    straight line down to it. None where neither clears."""
+    if arm_hand.clear(np.linspace(q_home, q_pre, HOME_SAMPLES), view.raised):
+        return [q_pre]
+    T_pre = g.pregrasp()
+    T_up = T_pre.copy()
+    T_up[2, 3] = max(T_pre[2, 3], np.percentile(view.scene[:, 2], 99.9) + ENTRY_ABOVE)
+    up = ik.solve_any(T_up, q_home)
+    if not up.ok or not arm_hand.clear(np.linspace(q_home, up.q, HOME_SAMPLES), view.raised):
+        return None
+    down = straight_line(ik, up.q, T_up, T_pre)
+    return [up.q] + down if down is not None and arm_hand.clear(down, view.raised) else None
+
+
 def reachable_grasps(ik, view, grasps, q_home, arm, arm_hand, limit=None):
-    """The grasps (grasp.plan_grasps) whose joint-space move from home to the pregrasp clears the
-    scene with the arm and hand, and whose straight line in clears it with the forearm (the hand's
-    boxes were checked there): (grasp, q_pregrasp, approach line) each, the first `limit` of them."""
+    """The grasps (grasp.plan_grasps) with a way from home to the pregrasp that clears the scene
+    with the arm and hand (entry_path), and whose straight line in clears it with the forearm (the
+    hand's boxes were checked there): (grasp, entry, approach line) each, the first `limit` of them."""
     out = []
     for g, q_pre, _ in grasps:
         if limit is not None and len(out) >= limit:
             break
-        approach = straight_line(ik, q_pre, g.pregrasp(), g.T)
-        if (
-            approach is not None
-            and arm_hand.clear(np.linspace(q_home, q_pre, HOME_SAMPLES), view.raised)
-            and arm.clear(approach, view.raised)
-        ):
-            out.append((g, q_pre, approach))
+        entry = entry_path(ik, view, g, q_pre, q_home, arm_hand)
+        approach = straight_line(ik, entry[-1], g.pregrasp(), g.T) if entry is not None else None
+        if approach is not None and arm.clear(approach, view.raised):
+            out.append((g, entry, approach))
     return out
 
 
@@ -307,7 +325,7 @@ def first_motion(ik, view, grasps, order, q_home, arm, arm_hand):
         counts["tried"] += 1
         M = motion(delta, view.cloud.mean(0), view.o_j)
         after = np.concatenate([view.scene, view.cloud @ M[:3, :3].T + M[:3, 3]])  # the object stands there after
-        for g, q_pre, approach in grasps:
+        for g, entry, approach in grasps:
             if not hand_clear(M @ g.T, g.width, view.scene):
                 counts["hand"] += 1
                 continue
@@ -325,7 +343,7 @@ def first_motion(ik, view, grasps, order, q_home, arm, arm_hand):
             if not arm_hand.clear(arc, after):
                 counts["arm"] += 1  # ... or on the way home
                 continue
-            return Motion(delta, M, g, q_pre, sol, lines, home_line), rank, turn, counts
+            return Motion(delta, M, g, entry[-1], entry, sol, lines, home_line), rank, turn, counts
     return None, -1, 0.0, counts
 
 
@@ -386,7 +404,7 @@ def run_motion(world, ik, query, m: Motion, q_obs, q_home, ex: Execution) -> np.
     com0 = world.data.xipos[b].copy()
     # --- pick
     world.data.ctrl[7:9] = OPEN
-    _run(world, chain([q_obs, q_home, m.q_pre] + lines["approach"]).q, OPEN, ex)
+    _run(world, chain([q_obs, q_home] + m.entry + lines["approach"]).q, OPEN, ex)
     _hold(world, CLOSED, CLOSE_TIME, ex)  # close the fingers
     tcp0 = _tcp(world)
     _run(world, chain([sol["grasp"]] + lines["lift"]).q, CLOSED, ex)
