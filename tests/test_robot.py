@@ -556,26 +556,35 @@ def test_the_can_behind_a_tall_pitcher_is_placed_with_the_hand_leaning_or_turned
     assert ex.grasped and ex.goal_holds and ex.placed
 
 
-def test_a_box_beyond_a_stack_is_grasped_with_a_grasp_past_the_best_eight(ik):
-    """Table 3's macaroni box 70402 (dense): a sauce bottle stands on a can between the robot and the
-    box, and the forearm meets it on the way in to each of the 8 best grasps; among the 32 best one
-    clears it, and the box is placed."""
+def test_a_mug_among_neighbours_is_reached_by_way_of_above_its_pregrasp(ik):
+    """Table 3's red mug 270201 (dense): for some of its grasps the joint-space move from home to the
+    pregrasp meets a neighbour. execute.entry_path then goes by way of a point above the pregrasp:
+    every configuration on that way is clear of the scene, it starts ENTRY_ABOVE over the highest
+    point in view and ends at the pregrasp; and the mug is placed."""
     from toolkit.models import load_models
     from toolkit.planning import preset
     from toolkit.robot import execute_plan
     from toolkit.robot import grasp as G
     from toolkit.robot.arm_check import CHECK_LINKS, ArmChecker
-    from toolkit.robot.execute import GRASPS_PLANNED, ArmView, reachable_grasps
+    from toolkit.robot.execute import ENTRY_ABOVE, GRASPS_PLANNED, HOME_SAMPLES, ArmView, entry_path
     from toolkit.robot.pipeline import plan_for_arm
     from toolkit.world.tasks import make_task as eval_scene
 
-    sc = eval_scene(70402, query_name="macaroni_box", reachable=True, layout="dense")
+    sc = eval_scene(270201, query_name="red_mug", reachable=True, layout="dense")
     full = preset("full_lf100", *load_models())
-    problem, plan = plan_for_arm(sc, full, seed=70402)
+    problem, plan = plan_for_arm(sc, full, seed=270201)
     view, home = ArmView.of(problem, plan), np.array(PANDA_HOME)
-    arm, arm_hand = ArmChecker(sc.world), ArmChecker(sc.world, CHECK_LINKS + ("panda_link7",))
+    arm_hand = ArmChecker(sc.world, CHECK_LINKS + ("panda_link7",))
     best = G.plan_grasps(view.cloud, view.scene, ik, home, support_z=view.stand, max_keep=GRASPS_PLANNED[0])
-    assert len(best) == GRASPS_PLANNED[0] and reachable_grasps(ik, view, best, home, arm, arm_hand) == []
+    blocked = [(g, q) for g, q, _ in best if not arm_hand.clear(np.linspace(home, q, HOME_SAMPLES), view.raised)]
+    assert blocked
+    routes = [(g, entry_path(ik, view, g, q, home, arm_hand)) for g, q in blocked]
+    routes = [(g, r) for g, r in routes if r is not None]
+    assert routes
+    for g, route in routes:
+        assert len(route) > 1 and arm_hand.clear(route, view.raised)
+        assert ik.fk(route[0])[2, 3] >= np.percentile(view.scene[:, 2], 99.9) + ENTRY_ABOVE - 0.005
+        assert np.linalg.norm(ik.fk(route[-1])[:3, 3] - g.pregrasp()[:3, 3]) < 0.005
     o = execute_plan(sc, problem, plan, ik)
     assert o.planned and o.grasped and o.placed, o.reason
 
