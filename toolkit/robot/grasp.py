@@ -186,12 +186,12 @@ def candidates(cloud, support_z=None):
             out.append(("side", _frame(approach, np.cross([0, 0, 1.0], r), np.array([c[0], c[1], z]))))
     grasps, ring_r = _rim_grasps(cloud, top)
     for kind, T in out:
+        if not _square_to_faces(T, face, boxy):  # across a box's faces at a slant, a pad meets an edge
+            continue
         w, sound = _width(cloud, T)
         if w is not None and ring_r > 0:
             w = max(w, 2 * ring_r)  # a container is straddled across its whole rim
         if w is None or not sound or not (0.005 < w < MAX_OPENING - 2 * MIN_MARGIN):
-            continue
-        if not _square_to_faces(T, face, boxy):  # across a box's faces at a slant, a pad meets an edge
             continue
         if kind in ("tilted", "side") and hand_on_object(T, cloud) > 3:  # the hand would push the object
             continue
