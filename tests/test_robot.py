@@ -55,6 +55,28 @@ def test_ruckig_respects_limits_and_reaches_target():
     assert np.abs(tr.qd[-1]).max() < 1e-6
 
 
+def test_segments_are_straight_in_joint_space_and_the_arm_tracks_them():
+    """A ruckig segment is phase-synchronised: every sample lies on the straight line in joint space
+    between its ends (the line the collision checks sample). Executed in MuJoCo (execute._run, with
+    the velocity feed-forward) the arm stays within 5 mrad of it on every joint throughout."""
+    from helpers import two_box_world
+
+    from toolkit.robot.execute import FRAME_EVERY, Execution, _run
+    from toolkit.world import scene as S
+
+    a, b = np.array(PANDA_HOME), np.array([1.07, 1.17, -0.29, -1.08, -1.07, 1.94, -0.22])  # a far side pregrasp
+    tr = trajectory.chain([a, b])
+    s = (tr.q - a) @ (b - a) / ((b - a) @ (b - a))
+    assert np.abs(tr.q - (a + s[:, None] * (b - a))).max() < 1e-6 and np.all(np.diff(s) >= -1e-9)
+    w = two_box_world((0.3, -0.4, 0.0), (0.35, -0.55, 0.0))  # out of the arm's way
+    S.set_robot(w, a)
+    ex = Execution()
+    _run(w, tr, 0.04, ex)
+    executed = np.array(ex.frames)[:, w.arm_qpos]
+    assert len(executed) == len(tr.q[::FRAME_EVERY])
+    assert np.abs(executed - tr.q[::FRAME_EVERY]).max() < 5e-3
+
+
 def _box_problem():
     from helpers import two_box_world
 
@@ -373,6 +395,51 @@ def test_a_box_beside_a_taller_neighbour_is_taken_off_centre_away_from_it():
     assert shifted and all(g.T[0, 3] < 0.5 - 0.015 for g in shifted)  # off the centre, away from the neighbour
 
 
+def test_side_grasps_stop_the_hand_short_of_the_objects_near_side():
+    """A 12 x 4.5 cm macaroni box seen from above, long side toward the robot: a side grasp centred
+    on it would put the hand's face 2 cm into its near end, so side grasps along its length are
+    backed off along their approach until the face is SIDE_GAP short of it; a 22 cm box would need
+    more than SIDE_BACK and gets no side grasp along its length."""
+    from toolkit.robot import grasp as G
+    from toolkit.world import objects
+
+    def side_along(cloud):
+        return [g for g in G.candidates(cloud, 0.0) if g.kind == "side" and abs(g.T[0, 2]) > 0.95]
+
+    box = _seen_from_above(objects.make_held_out("macaroni_box").mesh, 0, (0.5, 0.0, 0.0))
+    if np.ptp(box[:, 0]) < np.ptp(box[:, 1]):  # the long side along x, toward the robot
+        box = _seen_from_above(objects.make_held_out("macaroni_box").mesh, 90, (0.5, 0.0, 0.0))
+    near = box[:, 0].min()
+    along = side_along(box)
+    assert along
+    for g in along:
+        face = g.T[:3, 3] + G.HAND_BOX[1][2] * g.T[:3, 2]  # the hand's face, on its axis
+        assert abs((near - face[0]) - G.SIDE_GAP) < 0.004
+        assert G.hand_on_object(g.T, box) <= 3
+    long_box = _seen_from_above(objects._box(0.22, 0.05, 0.1), 0, (0.5, 0.0, 0.0))
+    assert not side_along(long_box)
+
+
+def test_the_hand_on_its_way_in_must_clear_the_object_itself(ik):
+    """execute.hand_clear_along: the gripper's boxes at every configuration of a path. A move of the
+    hand pointing down whose middle passes through a can's cloud is refused; the same move with the
+    can 30 cm aside is clear."""
+    from toolkit.robot.execute import hand_clear_along
+
+    T0, T1 = np.eye(4), np.eye(4)
+    T0[:3, :3] = T1[:3, :3] = np.diag([1.0, -1.0, -1.0])  # pointing down
+    T0[:3, 3], T1[:3, 3] = (0.45, -0.2, 0.25), (0.45, 0.2, 0.25)
+    qs = [ik.solve_any(T0, np.array(PANDA_HOME)).q]
+    qs.append(ik.solve(T1, qs[0]).q)
+    path = np.linspace(qs[0], qs[1], 20)
+    mid = ik.fk(path[10])[:3, 3]
+    g = np.random.default_rng(0)
+    th = g.uniform(0, 2 * np.pi, 800)
+    can = np.c_[0.03 * np.cos(th), 0.03 * np.sin(th), g.uniform(0.04, 0.12, 800)] + mid  # where the hand passes
+    assert not hand_clear_along(ik, path, 0.06, can)
+    assert hand_clear_along(ik, path, 0.06, can + (0.3, 0.0, 0.0))
+
+
 def test_carried_object_must_clear_the_scene(ik):
     """carried_clear: a 4 cm cube held at the TCP and carried 20 cm along x is blocked by points in
     its way, not by points 15 cm to its side."""
@@ -534,9 +601,10 @@ def test_the_can_behind_a_tall_pitcher_is_placed_with_the_hand_leaning_or_turned
     """Table 3's parmesan can "behind" a pitcher (sparse-layout scene 370500). With tilted top
     approaches the hand leans 20 degrees away from the pitcher, so the planner's best placement is
     reached as planned, unturned. With the hand kept upright (no tilted approaches) every grasp of
-    the can is from the side, and a placement is reached turned 45 degrees, the hand coming in from
-    the side, the goal still holding with its margin on the clouds. Both times the can is placed
-    (judged in MuJoCo after settling)."""
+    the can is from the side: a placement is reached unturned with the hand coming in from far round
+    the can, and with the side approaches kept within 45 degrees of the robot's direction it is
+    reached turned 45 degrees, the goal still holding with its margin on the clouds. Each time the
+    can is placed (judged in MuJoCo after settling)."""
     from toolkit.models import load_models
     from toolkit.planning import Problem, find_placement, parts
     from toolkit.robot import grasp as G
@@ -552,6 +620,10 @@ def test_the_can_behind_a_tall_pitcher_is_placed_with_the_hand_leaning_or_turned
     assert ex.grasped and ex.goal_holds and ex.placed
     monkeypatch.setattr(G, "TILTS", ())
     ex = pick_and_place(scene().world, prob, res, ik)  # the same scene afresh, the same plan
+    assert ex.grasp.kind == "side" and ex.turn == 0.0
+    assert ex.grasped and ex.goal_holds and ex.placed
+    monkeypatch.setattr(G, "SIDE_ANGLES", (-45, -20, 0, 20, 45))
+    ex = pick_and_place(scene().world, prob, res, ik)
     assert ex.grasp.kind == "side" and abs(ex.turn) > 0.5
     assert ex.grasped and ex.goal_holds and ex.placed
 

@@ -22,13 +22,14 @@ from scipy.spatial import Delaunay, cKDTree
 
 from .. import config as C
 from ..planning.planner import PlanResult, Problem, seen_for
+from ..world import panda
 from ..world import predicates as P
 from ..world.transform import motion
 from . import grasp as G
 from .arm_check import CHECK_LINKS, PLACE_CLEAR, ArmChecker
 from .grasp import PREGRASP
 from .placements import clearance, goal_slack, placement_order, with_unseen_back
-from .trajectory import chain
+from .trajectory import Trajectory, chain, limits
 
 PANDA_HOME = (0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785)  # the standard Franka ready pose
 OPEN, CLOSED = 0.04, -C.GRIP_SQUEEZE  # finger targets: fully open; past contact, so the grip force is ~ constant
@@ -51,6 +52,7 @@ ENTRY_ABOVE = 0.15  # our choice: where the move from home to a pregrasp meets t
 CLOSE_TIME = 1.5  # our choice: seconds to close (fingers move at FINGER_SPEED, then the force builds)
 GRASPS_TRIED = 8  # our choice: the motion is sought with the 8 best grasps whose way in clears the arm ...
 GRASPS_PLANNED = (8, 32)  # ... found among the 8 best grasps (grasp.ranked_grasps), or the 32 best where none of those
+TRACK_LEAD = np.array(panda.PANDA_KV) / np.array(panda.PANDA_KP)  # velocity feed-forward (s), see _run
 FRAME_EVERY = 25  # record a viewer frame every 25 physics steps (20 frames per simulated second)
 
 
@@ -264,11 +266,14 @@ def hand_clear(T_place, width, scene):
     return True
 
 
-def _run(world, q_traj, finger, ex, record=True):
-    """Track a joint trajectory; the finger command moves toward `finger` at FINGER_SPEED."""
+def _run(world, traj, finger, ex, record=True):
+    """Track a joint trajectory (positions and velocities); the finger command moves toward `finger`
+    at FINGER_SPEED. MuJoCo's position actuator pushes kp (target - q) - kv q', which lags a moving
+    target; a target led by TRACK_LEAD q'_des makes it kp (q_des - q) + kv (q'_des - q'), so the arm
+    follows the very path that was checked against the scene."""
     step = FINGER_SPEED * C.TIMESTEP
-    for n, q in enumerate(q_traj):
-        world.data.ctrl[:7] = q
+    for n, (q, qd) in enumerate(zip(traj.q, traj.qd)):
+        world.data.ctrl[:7] = q + TRACK_LEAD * qd
         world.data.ctrl[7:9] += np.clip(finger - world.data.ctrl[7:9], -step, step)
         mujoco.mj_step(world.model, world.data)
         if record and n % FRAME_EVERY == 0:
@@ -280,25 +285,37 @@ def _tcp(world):
 
 
 def _hold(world, finger, seconds, ex):
-    q = world.data.ctrl[:7].copy()
-    _run(world, np.repeat(q[None], int(seconds / C.TIMESTEP), 0), finger, ex)
+    q = np.repeat(world.data.ctrl[None, :7], int(seconds / C.TIMESTEP), 0)
+    _run(world, Trajectory(np.arange(len(q)) * C.TIMESTEP, q, np.zeros_like(q), np.zeros_like(q), limits()), finger, ex)
+
+
+def hand_clear_along(ik, qs, width, points, allowed=PLACE_CLEAR):
+    """The open gripper's boxes (grasp.gripper_boxes) hold at most `allowed` of the points at every
+    configuration of qs (the arm's links are ArmChecker's)."""
+    boxes = G.gripper_boxes(width)
+    return all(G.count_collisions(ik.fk(q), width, points, boxes) <= allowed for q in qs)
 
 
 def entry_path(ik, view, g, q_pre, q_home, arm_hand):
-    """Joint waypoints from home to the pregrasp that clear the scene with the arm and hand, ending
-    at the pregrasp: the joint-space move straight there, or, where that passes through the scene,
-    a joint-space move to ENTRY_ABOVE above the highest point in view, over the pregrasp, and a
-    straight line down to it. None where neither clears."""
-    if arm_hand.clear(np.linspace(q_home, q_pre, HOME_SAMPLES), view.raised):
+    """Joint waypoints from home to the pregrasp that clear the scene with the arm and hand, and the
+    object itself with the hand, ending at the pregrasp: the joint-space move straight there, or,
+    where that passes through them, a joint-space move to ENTRY_ABOVE above the highest point in
+    view, over the pregrasp, and a straight line down to it. None where neither clears."""
+    seen = np.concatenate([view.raised, view.cloud])
+
+    def clear(qs):
+        return arm_hand.clear(qs, view.raised) and hand_clear_along(ik, qs, g.width, seen)
+
+    if clear(np.linspace(q_home, q_pre, HOME_SAMPLES)):
         return [q_pre]
     T_pre = g.pregrasp()
     T_up = T_pre.copy()
     T_up[2, 3] = max(T_pre[2, 3], np.percentile(view.scene[:, 2], 99.9) + ENTRY_ABOVE)
     up = ik.solve_any(T_up, q_home)
-    if not up.ok or not arm_hand.clear(np.linspace(q_home, up.q, HOME_SAMPLES), view.raised):
+    if not up.ok or not clear(np.linspace(q_home, up.q, HOME_SAMPLES)):
         return None
     down = straight_line(ik, up.q, T_up, T_pre)
-    return [up.q] + down if down is not None and arm_hand.clear(down, view.raised) else None
+    return [up.q] + down if down is not None and clear(down) else None
 
 
 def reachable_grasps(ik, view, grasps, q_home, arm, arm_hand, limit=None):
@@ -404,29 +421,29 @@ def run_motion(world, ik, query, m: Motion, q_obs, q_home, ex: Execution) -> np.
     com0 = world.data.xipos[b].copy()
     # --- pick
     world.data.ctrl[7:9] = OPEN
-    _run(world, chain([q_obs, q_home] + m.entry + lines["approach"]).q, OPEN, ex)
+    _run(world, chain([q_obs, q_home] + m.entry + lines["approach"]), OPEN, ex)
     _hold(world, CLOSED, CLOSE_TIME, ex)  # close the fingers
     tcp0 = _tcp(world)
-    _run(world, chain([sol["grasp"]] + lines["lift"]).q, CLOSED, ex)
+    _run(world, chain([sol["grasp"]] + lines["lift"]), CLOSED, ex)
     tcp1, com1 = _tcp(world), world.data.xipos[b].copy()
     lift = ik.fk(sol["lift"])[2, 3] - ik.fk(sol["grasp"])[2, 3]  # the planned lift, LIFT_MIN or more
     ex.grasped = bool(com1[2] - com0[2] > 0.5 * lift and np.linalg.norm((com1 - com0) - (tcp1 - tcp0)) < 0.03)
     if not ex.grasped:
         ex.reason = "the object was not lifted with the hand"
-        _run(world, chain([sol["lift"], q_home]).q, OPEN, ex)
+        _run(world, chain([sol["lift"], q_home]), OPEN, ex)
         return com0
     # --- place
-    _run(world, chain([sol["lift"]] + lines["carry"] + lines["standoff"] + lines["release"]).q, CLOSED, ex)
+    _run(world, chain([sol["lift"]] + lines["carry"] + lines["standoff"] + lines["release"]), CLOSED, ex)
     world.data.ctrl[7:9] = world.data.qpos[world.finger_qpos]  # release the squeeze at once (a gripper's
     _hold(world, OPEN, 0.8, ex)  # stop), then open: 2 cm above the pose
-    _run(world, chain([sol["release"]] + lines["retreat"] + lines["depart"] + m.home_line + [q_home]).q, OPEN, ex)
+    _run(world, chain([sol["release"]] + lines["retreat"] + lines["depart"] + m.home_line + [q_home]), OPEN, ex)
     _hold(world, OPEN, C.EVAL_SETTLE_STEPS * C.TIMESTEP, ex)  # let it settle
     return com0
 
 
 def back_to_observe(world, q_obs, ex: Execution) -> None:
     """From home back to the observing pose, the way the motion came, so the camera sees the scene again."""
-    _run(world, chain([np.array(PANDA_HOME), np.asarray(q_obs, float)]).q, OPEN, ex)
+    _run(world, chain([np.array(PANDA_HOME), np.asarray(q_obs, float)]), OPEN, ex)
 
 
 def measure(world, problem: Problem, goal: tuple, M, com0, ex: Execution) -> None:

@@ -6,7 +6,8 @@ shifted top approaches (square to the faces, 2 or 4 cm off the top face's centre
 pads press on: the hand then clears a tall neighbour beside it), tilted top approaches (the same
 closing lines, the hand leaning 20 or 35 degrees to either side of them: the wrist then clears a
 tall neighbour or reaches a far object), side approaches (horizontal or tilted, up to 90 degrees
-around the direction from the robot, and square to a face) and, for open containers, rim grasps
+around the direction from the robot, and square to a face, backed off along the approach where the
+hand would meet the object's near side) and, for open containers, rim grasps
 across the wall on the circle fitted to the rim (upright or leaning) and one across a handle.  The
 others are centred on the top face's centre (a single view sees the top whole but not the far
 faces).  Each is kept if the width across the fingers fits the opening, the fingers close square to a
@@ -35,6 +36,8 @@ TOP_DEPTHS = (0.015, 0.03, 0.045)  # our choice: pad centre this far below the t
 TILTS = (0.35, 0.6)  # our choice: tilted top approaches lean 20 and 35 degrees off vertical ...
 TILT_CLOSINGS = 4  # ... with the closing line square to the top face's sides or at 4 fixed angles
 SIDE_ANGLES = (-90, -67, -45, -20, 0, 20, 45, 67, 90)  # our choice: side approaches (deg) around the robot's direction
+SIDE_GAP = 0.003  # our choice: a side grasp's hand stops this far short of the object's near side, ...
+SIDE_BACK = 0.03  # ... its TCP backed off the centre along the approach by at most this much (the pads stay on it)
 TOP_SHIFTS = (0.02, 0.04)  # our choice: top grasps also this far off the top face's centre along the hand's narrow
 # side (x), either way, where the fingers stay on the face: the hand then clears a tall neighbour there
 SHIFT_EDGE = 0.02  # ... the shifted pad's centre stays this far inside the top face's end
@@ -111,6 +114,26 @@ def hand_on_object(T, cloud):
     return count_collisions(T, 0.0, cloud, [(np.array(lo), np.array(hi)) for lo, hi in (HAND_BOX, WRIST_BOX)])
 
 
+def _backed_off(T, cloud):
+    """A side grasp moved back along its approach until the hand's face is SIDE_GAP short of the
+    object's near side (the pads then hold the object nearer that side); None where that takes the
+    TCP more than SIDE_BACK from the centre."""
+    local = (cloud - T[:3, 3]) @ T[:3, :3]
+    lo, hi = np.array(HAND_BOX)
+    ahead = local[np.all((local[:, :2] >= lo[:2]) & (local[:, :2] <= hi[:2]), axis=1), 2]
+    if len(ahead) == 0:
+        return T
+    near = np.sort(ahead)[min(3, len(ahead) - 1)]  # the near side, past the sensor's few outliers
+    back = hi[2] + SIDE_GAP - near
+    if back <= 0:
+        return T
+    if back > SIDE_BACK:
+        return None
+    T = T.copy()
+    T[:3, 3] -= back * T[:3, 2]
+    return T
+
+
 def _half(y):
     """The farther side's distance from the closing line's centre, ignoring the two farthest
     points (the sensor's outliers) but not the few points a thin rim leaves."""
@@ -183,7 +206,9 @@ def candidates(cloud, support_z=None):
         for tilt in (0.0, 0.35):  # horizontal and slightly downward
             approach = r * np.cos(tilt) + np.array([0, 0, -np.sin(tilt)])
             z = max(bottom + 0.5 * height, bottom + 0.03)
-            out.append(("side", _frame(approach, np.cross([0, 0, 1.0], r), np.array([c[0], c[1], z]))))
+            T = _backed_off(_frame(approach, np.cross([0, 0, 1.0], r), np.array([c[0], c[1], z])), cloud)
+            if T is not None:
+                out.append(("side", T))
     grasps, ring_r = _rim_grasps(cloud, top)
     for kind, T in out:
         if not _square_to_faces(T, face, boxy):  # across a box's faces at a slant, a pad meets an edge

@@ -36,7 +36,8 @@ def limits(scale=TRAJ_SCALE):
 
 
 def segment(q0, q1, dt=0.002, scale=TRAJ_SCALE):
-    """One ruckig segment from rest at q0 to rest at q1, sampled every dt."""
+    """One ruckig segment from rest at q0 to rest at q1, sampled every dt: phase-synchronised, so
+    the path is the straight line in joint space that the collision checks sample."""
     import ruckig
 
     v, a, j = limits(scale)
@@ -45,6 +46,7 @@ def segment(q0, q1, dt=0.002, scale=TRAJ_SCALE):
     inp.current_velocity = inp.current_acceleration = [0.0] * 7
     inp.target_velocity = inp.target_acceleration = [0.0] * 7
     inp.max_velocity, inp.max_acceleration, inp.max_jerk = list(v), list(a), list(j)
+    inp.synchronization = ruckig.Synchronization.Phase  # every joint on one profile: a straight line in joint space
     traj = ruckig.Trajectory(7)
     res = ruckig.Ruckig(7).calculate(inp, traj)
     if res not in (ruckig.Result.Working, ruckig.Result.Finished):
