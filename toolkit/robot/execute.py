@@ -1,6 +1,7 @@
 """Pick and place executed by the Panda in MuJoCo: the actuators track ruckig trajectories
-between placo IK waypoints; the fingers close on the object and hold it by friction alone;
-the object is released 2 cm above its planned pose and left to settle.  Outcomes are measured.
+between placo IK waypoints; the fingers, opened just wider than the object, close on it and hold it
+by friction alone; the object is released 2 cm above its planned pose and left to settle.  Outcomes
+are measured.
 
 waypoints: observe -> home -> (above the pregrasp, where the way from home would pass through the
 scene) -> pregrasp -> grasp | close | lift -> carry (above the placement, clear of the scene) ->
@@ -32,7 +33,7 @@ from .placements import clearance, goal_slack, placement_order, with_unseen_back
 from .trajectory import Trajectory, chain, limits
 
 PANDA_HOME = (0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785)  # the standard Franka ready pose
-OPEN, CLOSED = 0.04, -C.GRIP_SQUEEZE  # finger targets: fully open; past contact, so the grip force is ~ constant
+OPEN, CLOSED = 0.04, -C.GRIP_SQUEEZE  # finger targets: fully open (home); past contact, so the grip force is ~ constant
 FINGER_SPEED = 0.05  # our choice: finger speed limit (m/s), as the Franka Hand's
 LIFT = 0.10  # our choice: lift at least 10 cm after grasping ...
 LIFT_MIN = 0.05  # ... or 5 cm far from the base, where the arm cannot lift 10 cm straight up
@@ -47,6 +48,8 @@ STANDOFF = 0.10  # our choice: a standoff 10 cm above the planned placement
 HEIGHT_STEP = 0.05  # our choice: where the carry height is out of reach, try 5 cm lower each time
 LINE_STEP = 0.025  # our choice: straight-line moves are IK-solved every 2.5 cm
 HOME_SAMPLES = 20  # our choice: the joint-space move home is checked against the scene at 20 configurations
+HAND_STEP = 0.01  # our choice: on a joint-space move the hand is checked every 0.01 rad (1 cm at 1 m)
+HAND_REACH = 0.21  # the gripper's boxes lie within 21 cm of the TCP
 ENTRY_ABOVE = 0.15  # our choice: where the move from home to a pregrasp meets the scene, go by way of the TCP
 # 15 cm above the highest point in view, over the pregrasp
 CLOSE_TIME = 1.5  # our choice: seconds to close (fingers move at FINGER_SPEED, then the force builds)
@@ -290,10 +293,19 @@ def _hold(world, finger, seconds, ex):
 
 
 def hand_clear_along(ik, qs, width, points, allowed=PLACE_CLEAR):
-    """The open gripper's boxes (grasp.gripper_boxes) hold at most `allowed` of the points at every
-    configuration of qs (the arm's links are ArmChecker's)."""
-    boxes = G.gripper_boxes(width)
-    return all(G.count_collisions(ik.fk(q), width, points, boxes) <= allowed for q in qs)
+    """The open gripper's boxes (grasp.gripper_boxes, the fingers FINGER_CLEARANCE wider) hold at
+    most `allowed` of the points all along the joint-space path through qs, checked every HAND_STEP
+    radians of the joint that moves most (the arm's links are ArmChecker's)."""
+    boxes = G.gripper_boxes(width, G.FINGER_CLEARANCE)
+    tree = cKDTree(points)
+    for q0, q1 in zip(qs[:-1], qs[1:]):
+        n = int(np.ceil(np.abs(np.subtract(q1, q0)).max() / HAND_STEP)) + 1
+        for q in np.linspace(q0, q1, max(n, 2)):
+            T = ik.fk(q)
+            near = points[tree.query_ball_point(T[:3, 3], HAND_REACH)]
+            if len(near) > allowed and G.count_collisions(T, width, near, boxes) > allowed:
+                return False
+    return True
 
 
 def entry_path(ik, view, g, q_pre, q_home, arm_hand):
@@ -303,32 +315,34 @@ def entry_path(ik, view, g, q_pre, q_home, arm_hand):
     view, over the pregrasp, and a straight line down to it. None where neither clears."""
     seen = np.concatenate([view.raised, view.cloud])
 
-    def clear(qs):
-        return arm_hand.clear(qs, view.raised) and hand_clear_along(ik, qs, g.width, seen)
+    def clear(waypoints, arm_at):  # the hand along the joint-space path through waypoints, the arm at arm_at
+        return arm_hand.clear(arm_at, view.raised) and hand_clear_along(ik, waypoints, g.width, seen)
 
-    if clear(np.linspace(q_home, q_pre, HOME_SAMPLES)):
+    if clear([q_home, q_pre], np.linspace(q_home, q_pre, HOME_SAMPLES)):
         return [q_pre]
     T_pre = g.pregrasp()
     T_up = T_pre.copy()
     T_up[2, 3] = max(T_pre[2, 3], np.percentile(view.scene[:, 2], 99.9) + ENTRY_ABOVE)
     up = ik.solve_any(T_up, q_home)
-    if not up.ok or not clear(np.linspace(q_home, up.q, HOME_SAMPLES)):
+    if not up.ok or not clear([q_home, up.q], np.linspace(q_home, up.q, HOME_SAMPLES)):
         return None
     down = straight_line(ik, up.q, T_up, T_pre)
-    return [up.q] + down if down is not None and clear(down) else None
+    return [up.q] + down if down is not None and clear([up.q] + down, down) else None
 
 
 def reachable_grasps(ik, view, grasps, q_home, arm, arm_hand, limit=None):
     """The grasps (grasp.plan_grasps) with a way from home to the pregrasp that clears the scene
-    with the arm and hand (entry_path), and whose straight line in clears it with the forearm (the
-    hand's boxes were checked there): (grasp, entry, approach line) each, the first `limit` of them."""
+    with the arm and hand (entry_path), and whose straight line in clears it with the hand all along
+    and with the forearm: (grasp, entry, approach line) each, the first `limit` of them."""
     out = []
     for g, q_pre, _ in grasps:
         if limit is not None and len(out) >= limit:
             break
         entry = entry_path(ik, view, g, q_pre, q_home, arm_hand)
         approach = straight_line(ik, entry[-1], g.pregrasp(), g.T) if entry is not None else None
-        if approach is not None and arm.clear(approach, view.raised):
+        if approach is None or not hand_clear_along(ik, approach, g.width, view.scene):
+            continue
+        if arm.clear(approach, view.raised):
             out.append((g, entry, approach))
     return out
 
@@ -420,8 +434,8 @@ def run_motion(world, ik, query, m: Motion, q_obs, q_home, ex: Execution) -> np.
     b = world.body_ids[query - 1]
     com0 = world.data.xipos[b].copy()
     # --- pick
-    world.data.ctrl[7:9] = OPEN
-    _run(world, chain([q_obs, q_home] + m.entry + lines["approach"]), OPEN, ex)
+    wide = G.opening(m.grasp.width)  # the fingers opened just wider than the object, as every check assumes
+    _run(world, chain([q_obs, q_home] + m.entry + lines["approach"]), wide, ex)
     _hold(world, CLOSED, CLOSE_TIME, ex)  # close the fingers
     tcp0 = _tcp(world)
     _run(world, chain([sol["grasp"]] + lines["lift"]), CLOSED, ex)
@@ -430,13 +444,13 @@ def run_motion(world, ik, query, m: Motion, q_obs, q_home, ex: Execution) -> np.
     ex.grasped = bool(com1[2] - com0[2] > 0.5 * lift and np.linalg.norm((com1 - com0) - (tcp1 - tcp0)) < 0.03)
     if not ex.grasped:
         ex.reason = "the object was not lifted with the hand"
-        _run(world, chain([sol["lift"], q_home]), OPEN, ex)
+        _run(world, chain([sol["lift"], q_home]), wide, ex)
         return com0
     # --- place
     _run(world, chain([sol["lift"]] + lines["carry"] + lines["standoff"] + lines["release"]), CLOSED, ex)
     world.data.ctrl[7:9] = world.data.qpos[world.finger_qpos]  # release the squeeze at once (a gripper's
-    _hold(world, OPEN, 0.8, ex)  # stop), then open: 2 cm above the pose
-    _run(world, chain([sol["release"]] + lines["retreat"] + lines["depart"] + m.home_line + [q_home]), OPEN, ex)
+    _hold(world, wide, 0.8, ex)  # stop), then open: 2 cm above the pose
+    _run(world, chain([sol["release"]] + lines["retreat"] + lines["depart"] + m.home_line + [q_home]), wide, ex)
     _hold(world, OPEN, C.EVAL_SETTLE_STEPS * C.TIMESTEP, ex)  # let it settle
     return com0
 

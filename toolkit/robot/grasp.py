@@ -89,11 +89,17 @@ def _frame(approach, closing, center):
     return T
 
 
+def opening(width):
+    """Each finger's travel for a grasp of this width, as the gripper is opened for it: the object's
+    half width and WIDTH_MARGIN, or fully open where that does not fit."""
+    return min(width / 2 + WIDTH_MARGIN, MAX_OPENING / 2)
+
+
 def gripper_boxes(width, clearance=0.0):
     """Boxes (lo, hi) in the TCP frame: the two fingers (grown by `clearance` across the approach),
     the hand and the wrist (link7), whose bounds come from the URDF's collision meshes (`HAND_BOX`,
-    `WRIST_BOX`)."""
-    half = min(width / 2 + WIDTH_MARGIN, MAX_OPENING / 2)  # fully open when the margin does not fit
+    `WRIST_BOX`), the fingers opened for an object of this width (`opening`)."""
+    half = opening(width)
     grow = np.array([clearance, clearance, 0.0])
     return [
         (np.array([-PAD_HALF, half, FINGER_BACK]) - grow, np.array([PAD_HALF, half + 0.02, 0.01]) + grow),

@@ -1,7 +1,7 @@
 """Jerk-limited joint trajectories with ruckig, chained state to state between waypoints.
 
 (The community build's intermediate waypoints call a remote service, so each pair of
-consecutive waypoints is its own time-optimal, phase-synchronised segment at rest to rest.)
+consecutive waypoints is its own time-optimal segment at rest to rest, straight in joint space.)
 """
 
 from dataclasses import dataclass
@@ -36,25 +36,32 @@ def limits(scale=TRAJ_SCALE):
 
 
 def segment(q0, q1, dt=0.002, scale=TRAJ_SCALE):
-    """One ruckig segment from rest at q0 to rest at q1, sampled every dt: phase-synchronised, so
-    the path is the straight line in joint space that the collision checks sample."""
+    """One segment from rest at q0 to rest at q1, sampled every dt, along the straight line in joint
+    space that the collision checks sample: ruckig's time-optimal profile of the path parameter
+    s (0 to 1), its limits the tightest of the joints' (joint i moves s * (q1 - q0)_i)."""
     import ruckig
 
+    q0, d = np.asarray(q0, float), np.asarray(q1, float) - np.asarray(q0, float)
     v, a, j = limits(scale)
-    inp = ruckig.InputParameter(7)
-    inp.current_position, inp.target_position = list(q0), list(q1)
-    inp.current_velocity = inp.current_acceleration = [0.0] * 7
-    inp.target_velocity = inp.target_acceleration = [0.0] * 7
-    inp.max_velocity, inp.max_acceleration, inp.max_jerk = list(v), list(a), list(j)
-    inp.synchronization = ruckig.Synchronization.Phase  # every joint on one profile: a straight line in joint space
-    traj = ruckig.Trajectory(7)
-    res = ruckig.Ruckig(7).calculate(inp, traj)
+    moving = np.abs(d) > 1e-12
+    if not moving.any():
+        z = np.zeros((1, 7))
+        return np.zeros(1), q0[None], z, z.copy()
+    inp = ruckig.InputParameter(1)
+    inp.current_position, inp.target_position = [0.0], [1.0]
+    inp.current_velocity = inp.current_acceleration = [0.0]
+    inp.target_velocity = inp.target_acceleration = [0.0]
+    inp.max_velocity, inp.max_acceleration, inp.max_jerk = (
+        [float(np.min(x[moving] / np.abs(d[moving])))] for x in (v, a, j)
+    )
+    traj = ruckig.Trajectory(1)
+    res = ruckig.Ruckig(1).calculate(inp, traj)
     if res not in (ruckig.Result.Working, ruckig.Result.Finished):
         raise RuntimeError(f"ruckig could not plan the segment: {res}")
     ts = np.arange(0.0, traj.duration + dt, dt)
     ts[-1] = min(ts[-1], traj.duration)
-    samples = [traj.at_time(float(t)) for t in ts]
-    return ts, np.array([s[0] for s in samples]), np.array([s[1] for s in samples]), np.array([s[2] for s in samples])
+    s, sd, sdd = (np.array(x)[:, 0] for x in zip(*(traj.at_time(float(t)) for t in ts)))
+    return ts, q0 + s[:, None] * d, sd[:, None] * d, sdd[:, None] * d
 
 
 def chain(waypoints, dt=0.002, scale=TRAJ_SCALE):
