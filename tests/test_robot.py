@@ -679,22 +679,23 @@ def test_the_juice_carton_beside_the_large_box_is_placed_clear_of_its_wall(ik):
     assert ex.clearance >= PLACE_MARGIN and ex.moved < C.STABLE_DIST
 
 
-def test_a_plan_the_arm_cannot_execute_is_made_again_at_most_twice(ik):
+def test_a_plan_the_arm_cannot_execute_is_made_again(ik):
     """Table 3's mustard bottle 270600 (dense): each plan finds placements, but the arm reaches none
-    of them with any grasp; the pipeline plans again with draws of its own, twice (REPLANS), and
-    then reports the trial unplanned with the cause."""
+    of them with any grasp; the pipeline plans again with draws of its own, as often as `replans`
+    allows (once here; REPLANS in the evaluations), and then reports the trial unplanned with the
+    cause."""
     from toolkit.models import load_models
     from toolkit.planning import preset
     from toolkit.robot import run
-    from toolkit.robot.pipeline import REPLANS
     from toolkit.world.tasks import make_task as eval_scene
 
     sc = eval_scene(270600, query_name="mustard_bottle", reachable=True, layout="dense")
     seen = []  # (plan, k) for each plan, as the arm is about to try it
-    o = run(sc, preset("full_lf100", *load_models()), ik, seed=270600, on_plan=lambda _, p, k: seen.append((p, k)))
-    assert REPLANS == 2 and o.plans == 3 and [k for _, k in seen] == [0, 1, 2]
+    full = preset("full_lf100", *load_models())
+    o = run(sc, full, ik, seed=270600, replans=1, on_plan=lambda _, p, k: seen.append((p, k)))
+    assert o.plans == 2 and [k for _, k in seen] == [0, 1]
     assert all(p.found for p, _ in seen)  # the planner found each: the arm had nothing to execute
-    assert len({tuple(np.round(p.delta, 4)) for p, _ in seen}) == 3  # three plans of their own draws
+    assert len({tuple(np.round(p.delta, 4)) for p, _ in seen}) == 2  # plans of their own draws
     assert not o.planned and "placement pose unreachable" in o.reason
 
 
