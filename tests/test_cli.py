@@ -65,6 +65,7 @@ def refused(r, *words):
         (("eval", "table2", "--draws", "0"), ("--draws",)),
         (("eval", "table3", "--sets", "0"), ("--sets",)),
         (("eval", "table3", "--replans", "-1"), ("--replans", "0 or more")),
+        (("lessons", "--jobs", "0"), ("--jobs", "at least 1")),
         (("demo", "--port", "70000"), ("--port", "outside")),
         (("demo", "--port", "0"), ("--port", "outside")),
         (("eval", "table1", "--preset", "full_lf100,nonsense"), ("unknown preset", "nonsense")),

@@ -5,10 +5,11 @@ import json
 import os
 import subprocess
 import sys
+from concurrent.futures import ThreadPoolExecutor
 
 from tqdm import tqdm
 
-from ..options import writable_dir
+from ..options import positive_int, writable_dir
 from . import COMMANDS
 
 LESSONS = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "lessons")
@@ -19,14 +20,15 @@ def add_commands(sub):
     p.add_argument("--out", default="out/lessons", help="where the pages and index.html go")
     p.add_argument("--only", default=None, help="comma-separated lesson numbers, e.g. 01,08 (default: all)")
     p.add_argument("--no-demo", action="store_true", help="leave the demo out")
+    p.add_argument("--jobs", type=positive_int, default=2, help="lessons run at once, each its own process (default 2)")
     p.set_defaults(fn=main)
 
 
-def _run(cmd, folder):
+def _run(cmd, folder, env=None):
     """Run one lesson (or the demo) into `folder`, its output kept in log.txt; its return code."""
     os.makedirs(folder, exist_ok=True)
     with open(os.path.join(folder, "log.txt"), "w") as log:
-        return subprocess.run(cmd, stdout=log, stderr=subprocess.STDOUT).returncode
+        return subprocess.run(cmd, stdout=log, stderr=subprocess.STDOUT, env=env).returncode
 
 
 def main(a):
@@ -35,10 +37,22 @@ def main(a):
     if a.only:
         wanted = set(a.only.split(","))
         names = [n for n in names if n[:2] in wanted]
-    cards = []
-    for name in tqdm(names, desc="lessons", file=sys.stderr):
+    # several at once: each process keeps to one thread, so they share the cores instead of crowding them
+    env = dict(os.environ, OMP_NUM_THREADS="1") if a.jobs > 1 else None
+
+    def one(name):
         folder = os.path.join(a.out, name)
-        rc = _run([sys.executable, os.path.join(LESSONS, name + ".py"), "--headless", "--out", folder], folder)
+        cmd = [sys.executable, os.path.join(LESSONS, name + ".py"), "--headless", "--out", folder]
+        return name, folder, _run(cmd, folder, env)
+
+    done = {}
+    with ThreadPoolExecutor(a.jobs) as pool, tqdm(total=len(names), desc="lessons", file=sys.stderr) as bar:
+        for name, folder, rc in pool.map(one, names):
+            done[name] = (folder, rc)
+            bar.update()
+    cards = []
+    for name in names:
+        folder, rc = done[name]
         summary = os.path.join(folder, "summary.json")
         if rc != 0 or not os.path.exists(summary):
             raise RuntimeError(f"lesson {name} failed (exit {rc}); its output is in {os.path.join(folder, 'log.txt')}")
