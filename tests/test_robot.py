@@ -436,8 +436,8 @@ def test_the_hand_on_its_way_in_must_clear_the_object_itself(ik):
     g = np.random.default_rng(0)
     th = g.uniform(0, 2 * np.pi, 800)
     can = np.c_[0.03 * np.cos(th), 0.03 * np.sin(th), g.uniform(0.04, 0.12, 800)] + mid  # where the hand passes
-    assert not hand_clear_along(ik, path, 0.06, can)
-    assert hand_clear_along(ik, path, 0.06, can + (0.3, 0.0, 0.0))
+    assert not hand_clear_along(ik, path, 0.06, cKDTree(can))
+    assert hand_clear_along(ik, path, 0.06, cKDTree(can + (0.3, 0.0, 0.0)))
 
 
 def test_carried_object_must_clear_the_scene(ik):

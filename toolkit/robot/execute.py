@@ -97,6 +97,8 @@ class ArmView:
     stand: float  # the height of the surface the query stands on
     hidden: float  # how much of the query's foot the camera did not see
     carry_z: float  # the carried object's bottom goes this high
+    scene_tree: cKDTree  # the scene's points, for the hand on its approach line ...
+    way_in_tree: cKDTree  # ... and the raised ones with the query's own, for the hand on its way in
 
     @staticmethod
     def of(problem: Problem, result: PlanResult) -> "ArmView":
@@ -125,6 +127,8 @@ class ArmView:
             stand,
             cloud[:, 2].min() - stand,
             np.percentile(scene[:, 2], 99.9) + CARRY_CLEARANCE,
+            cKDTree(scene),
+            cKDTree(np.concatenate([raised, cloud])),
         )
 
 
@@ -135,11 +139,14 @@ class Motion:
     delta: np.ndarray
     M: np.ndarray  # M(delta), 4x4
     grasp: G.Grasp
-    q_pre: np.ndarray
-    entry: list  # joint waypoints from home to q_pre: [q_pre], or by way of above the pregrasp (entry_path)
+    entry: list  # joint waypoints from home to the pregrasp: [q_pre], or by way of above it (entry_path)
     waypoints: dict
     lines: dict
     home_line: list
+
+    @property
+    def q_pre(self) -> np.ndarray:
+        return self.entry[-1]
 
 
 def straight_line(ik, q0, T0, T1, step=LINE_STEP):
@@ -292,12 +299,12 @@ def _hold(world, finger, seconds, ex):
     _run(world, Trajectory(np.arange(len(q)) * C.TIMESTEP, q, np.zeros_like(q), np.zeros_like(q), limits()), finger, ex)
 
 
-def hand_clear_along(ik, qs, width, points, allowed=PLACE_CLEAR):
+def hand_clear_along(ik, qs, width, tree: cKDTree, allowed=PLACE_CLEAR):
     """The open gripper's boxes (grasp.gripper_boxes, the fingers FINGER_CLEARANCE wider) hold at
-    most `allowed` of the points all along the joint-space path through qs, checked every HAND_STEP
-    radians of the joint that moves most (the arm's links are ArmChecker's)."""
+    most `allowed` of the tree's points all along the joint-space path through qs, checked every
+    HAND_STEP radians of the joint that moves most (the arm's links are ArmChecker's)."""
     boxes = G.gripper_boxes(width, G.FINGER_CLEARANCE)
-    tree = cKDTree(points)
+    points = tree.data
     for q0, q1 in zip(qs[:-1], qs[1:]):
         n = int(np.ceil(np.abs(np.subtract(q1, q0)).max() / HAND_STEP)) + 1
         for q in np.linspace(q0, q1, max(n, 2)):
@@ -313,10 +320,9 @@ def entry_path(ik, view, g, q_pre, q_home, arm_hand):
     object itself with the hand, ending at the pregrasp: the joint-space move straight there, or,
     where that passes through them, a joint-space move to ENTRY_ABOVE above the highest point in
     view, over the pregrasp, and a straight line down to it. None where neither clears."""
-    seen = np.concatenate([view.raised, view.cloud])
 
     def clear(waypoints, arm_at):  # the hand along the joint-space path through waypoints, the arm at arm_at
-        return arm_hand.clear(arm_at, view.raised) and hand_clear_along(ik, waypoints, g.width, seen)
+        return arm_hand.clear(arm_at, view.raised) and hand_clear_along(ik, waypoints, g.width, view.way_in_tree)
 
     if clear([q_home, q_pre], np.linspace(q_home, q_pre, HOME_SAMPLES)):
         return [q_pre]
@@ -340,7 +346,7 @@ def reachable_grasps(ik, view, grasps, q_home, arm, arm_hand, limit=None):
             break
         entry = entry_path(ik, view, g, q_pre, q_home, arm_hand)
         approach = straight_line(ik, entry[-1], g.pregrasp(), g.T) if entry is not None else None
-        if approach is None or not hand_clear_along(ik, approach, g.width, view.scene):
+        if approach is None or not hand_clear_along(ik, approach, g.width, view.scene_tree):
             continue
         if arm.clear(approach, view.raised):
             out.append((g, entry, approach))
@@ -374,7 +380,7 @@ def first_motion(ik, view, grasps, order, q_home, arm, arm_hand):
             if not arm_hand.clear(arc, after):
                 counts["arm"] += 1  # ... or on the way home
                 continue
-            return Motion(delta, M, g, entry[-1], entry, sol, lines, home_line), rank, turn, counts
+            return Motion(delta, M, g, entry, sol, lines, home_line), rank, turn, counts
     return None, -1, 0.0, counts
 
 

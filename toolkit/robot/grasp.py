@@ -178,6 +178,7 @@ def candidates(cloud, support_z=None):
     # the fixed angles
     face = _face_angle(lid[:, :2])
     boxy = _rectangle_area(lid[:, :2], face + np.pi / 4) > BOXY * _rectangle_area(lid[:, :2], face)
+    shallow = max(top - TOP_DEPTHS[0], bottom + 0.5 * height)  # the shifted and tilted grasps' pad height
     for depth in TOP_DEPTHS:
         z = max(top - depth, bottom + 0.5 * height)
         for th in [np.pi * k / 12 for k in range(12)] + [face, face + np.pi / 2]:
@@ -189,17 +190,15 @@ def candidates(cloud, support_z=None):
         u = (lid[:, :2] - c[:2]) @ along
         for shift in [s for d in TOP_SHIFTS for s in (d, -d)]:
             if np.percentile(u, 3) + SHIFT_EDGE <= shift <= np.percentile(u, 97) - SHIFT_EDGE:
-                z = max(top - TOP_DEPTHS[0], bottom + 0.5 * height)
-                centre = np.array([*(c[:2] + shift * along), z])
+                centre = np.array([*(c[:2] + shift * along), shallow])
                 out.append(("shifted", _frame(np.array([0, 0, -1.0]), closing, centre)))
     for th in [face, face + np.pi / 2] + [np.pi * k / TILT_CLOSINGS for k in range(TILT_CLOSINGS)]:
         closing = np.array([np.cos(th), np.sin(th), 0.0])
         lean = np.array([-closing[1], closing[0], 0.0])  # square to the closing line, in the horizontal plane
-        z = max(top - TOP_DEPTHS[0], bottom + 0.5 * height)
         for tilt in TILTS:
             for side in (1.0, -1.0):
                 approach = side * np.sin(tilt) * lean + np.array([0, 0, -np.cos(tilt)])
-                out.append(("tilted", _frame(approach, closing, np.array([c[0], c[1], z]))))
+                out.append(("tilted", _frame(approach, closing, np.array([c[0], c[1], shallow]))))
     radial = np.array([c[0], c[1], 0.0])
     radial /= max(np.linalg.norm(radial), 1e-9)
     facing = [
