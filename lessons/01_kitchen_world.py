@@ -13,8 +13,8 @@ planner must learn to produce.
 # %% setup
 import numpy as np
 
-from toolkit.viewer import Lesson
-from toolkit.viewer.meshcat_viewer import framing
+from toolkit.lesson import Lesson
+from toolkit.viewer import framing
 from toolkit.world import scene as W
 
 

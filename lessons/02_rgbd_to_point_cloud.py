@@ -14,7 +14,8 @@ We compare it with the cloud rendered with one object removed, and with the sens
 # %% setup
 import numpy as np
 
-from toolkit.viewer import Lesson, save_png, segment_colors
+from toolkit.lesson import Lesson
+from toolkit.viewer import save_png, segment_colors
 from toolkit.viewer.drawing import above_floor
 from toolkit.world import scene as W
 from toolkit.world import sensing

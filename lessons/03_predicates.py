@@ -12,9 +12,9 @@ show a gap.  We list where the two disagree and show those pairs.
 # %% setup
 import numpy as np
 
-from toolkit.viewer import Lesson
+from toolkit.lesson import Lesson
+from toolkit.viewer import framing
 from toolkit.viewer.drawing import above_floor
-from toolkit.viewer.meshcat_viewer import framing
 from toolkit.world import predicates as P
 from toolkit.world import scene as W
 from toolkit.world import sensing

@@ -16,9 +16,9 @@ only, and in the discriminator's sparse scene region many of the padded form's s
 import numpy as np
 import torch
 
+from toolkit.lesson import Lesson
 from toolkit.models.pointnet import ball_pairs, ball_query, farthest_point_sample
-from toolkit.viewer import PALETTE, Lesson
-from toolkit.viewer.meshcat_viewer import framing
+from toolkit.viewer import PALETTE, framing
 from toolkit.world import scene as W
 from toolkit.world import sensing
 

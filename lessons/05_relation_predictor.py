@@ -26,10 +26,10 @@ then look at why touching is the hardest of the ten: what the camera shows of a 
 import numpy as np
 import torch
 
+from toolkit.lesson import Lesson
 from toolkit.models import load_models
-from toolkit.viewer import Lesson
+from toolkit.viewer import framing
 from toolkit.viewer.drawing import above_floor
-from toolkit.viewer.meshcat_viewer import framing
 from toolkit.world import predicates as P
 from toolkit.world import scene as W
 from toolkit.world import sensing

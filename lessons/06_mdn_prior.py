@@ -16,11 +16,11 @@ with each component's mean as a large dot of the same colour.
 import numpy as np
 import torch
 
+from toolkit.lesson import Lesson
 from toolkit.models import load_models
 from toolkit.planning import Problem, make_context, parts
-from toolkit.viewer import PALETTE, Lesson
+from toolkit.viewer import PALETTE, framing
 from toolkit.viewer.drawing import above_floor
-from toolkit.viewer.meshcat_viewer import framing
 from toolkit.world.tasks import make_task
 
 

@@ -18,11 +18,11 @@ import numpy as np
 import torch
 
 from toolkit import config as C
+from toolkit.lesson import Lesson
 from toolkit.models import batches as X
 from toolkit.models import load_models
 from toolkit.planning import Problem, make_context, parts, place
-from toolkit.viewer import Lesson, score_colors
-from toolkit.viewer.meshcat_viewer import framing
+from toolkit.viewer import framing, score_colors
 from toolkit.world.occlusion import hidden_by
 from toolkit.world.tasks import make_task
 

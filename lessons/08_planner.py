@@ -18,9 +18,10 @@ clouds are the elites, the magenta wireframe is the final placement.
 import numpy as np
 
 from toolkit.eval.judge import settle_plan
+from toolkit.lesson import Lesson
 from toolkit.models import load_models
 from toolkit.planning import Problem, find_placement, parts
-from toolkit.viewer import Lesson, show_plan
+from toolkit.viewer import show_plan
 from toolkit.viewer.drawing import above_floor
 from toolkit.world.tasks import make_task
 

@@ -19,10 +19,10 @@ import numpy as np
 from tqdm import tqdm
 
 from toolkit.eval.judge import judge
+from toolkit.lesson import Lesson
 from toolkit.models import load_models
 from toolkit.planning import PRESETS, Problem, find_placement, parts
-from toolkit.viewer import PALETTE, Lesson
-from toolkit.viewer.meshcat_viewer import framing
+from toolkit.viewer import PALETTE, framing
 from toolkit.world.tasks import make_task
 
 

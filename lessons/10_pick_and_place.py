@@ -27,12 +27,13 @@ import numpy as np
 import torch
 
 from toolkit import config as C
+from toolkit.lesson import Lesson
 from toolkit.models import load_models
 from toolkit.planning import Problem, find_placement, parts, place, seen_scene
 from toolkit.robot import IK, pick_and_place
 from toolkit.robot import grasp as G
-from toolkit.viewer import Lesson, show_execution
-from toolkit.viewer.meshcat_viewer import framing
+from toolkit.robot import hand as H
+from toolkit.viewer import framing, show_execution
 from toolkit.world.tasks import make_task
 
 
@@ -55,7 +56,7 @@ with Lesson("10_pick_and_place", __doc__, extra=extra, try_this=TRY_THIS) as L:
     cloud = prob.points[prob.labels == prob.query]
 
     # %% grasp candidates, drawn as the corners of their gripper boxes (fingers, hand, wrist)
-    # Antipodal grasps for a parallel gripper on the query's cloud (robot/grasp.py): top grasps at
+    # Antipodal grasps for a parallel gripper on the query's cloud (robot/grasp.py, robot/rims.py): top grasps at
     # 12 angles and square to a box's faces, the same with the hand leaning 20 or 35 degrees (its
     # wrist then clears a tall neighbour or reaches a far object), side grasps around the direction
     # from the robot, all centred on the top face; on open containers, rim grasps on the circle
@@ -66,13 +67,14 @@ with Lesson("10_pick_and_place", __doc__, extra=extra, try_this=TRY_THIS) as L:
     L.viewer.step(f"{len(cands)} grasp candidates on the query's cloud", framing(cloud, 0.5))
     for k, g in enumerate(cands):
         pts = np.concatenate(
-            [np.stack(np.meshgrid(*zip(lo, hi)), -1).reshape(-1, 3) for lo, hi in G.gripper_boxes(g.width)]
+            [np.stack(np.meshgrid(*zip(lo, hi)), -1).reshape(-1, 3) for lo, hi in H.gripper_boxes(g.width)]
         )
-        L.viewer.points(f"grasps/{k}", pts @ g.T[:3, :3].T + g.T[:3, 3], np.tile([0.1, 0.6, 1.0], (len(pts), 1)), 0.008)
+        X = g.X_WG  # the grasp pose: the TCP frame G in the world W
+        L.viewer.points(f"grasps/{k}", pts @ X[:3, :3].T + X[:3, 3], np.tile([0.1, 0.6, 1.0], (len(pts), 1)), 0.008)
 
     # %% plan the placement, then the motion, then run it in MuJoCo
     # The planner is asked for placements within reach and held up by the seen scene; pick and
-    # place then takes its ranked placements as they are (robot/execute.py): the first one whose
+    # place then takes its ranked placements as they are (robot/pick_place.py): the first one whose
     # grasp, carry, standoff, release and way home all clear the scene is executed, the actuators
     # tracking ruckig trajectories between placo waypoints, and physics measures the outcome.
     result = find_placement(prob, parts.preset("full_lf100", rel, disc), seed=L.args.seed)

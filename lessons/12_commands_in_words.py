@@ -16,12 +16,13 @@ import numpy as np
 
 from toolkit.eval.judge import teleport_and_settle
 from toolkit.language import CommandError, parse, perceive, problem_for, steps_of
+from toolkit.lesson import Lesson
 from toolkit.models import load_models
 from toolkit.models.classifier import load_classifier
 from toolkit.planning import find_placement, parts
 from toolkit.robot import IK
 from toolkit.robot.arrangement import run_sequence
-from toolkit.viewer import Lesson, show_execution, show_plan
+from toolkit.viewer import show_execution, show_plan
 from toolkit.world.sensing import Sensor
 from toolkit.world.tasks import make_task
 

@@ -1,6 +1,7 @@
 """The package's layout: chapters import only the chapters before them, and lessons only what they teach.
 
-    world <- models <- planning <- robot <- language <- eval <- cli;   the viewer observes world .. robot
+    world <- models <- planning <- robot <- language <- eval <- cli;   the viewer observes world .. robot;
+    the lesson runner (toolkit/lesson.py) uses the viewer
 
 Read from the import statements themselves (ast), so a new import that breaks the order fails here.
 """
@@ -15,13 +16,33 @@ PKG = ROOT / "toolkit"
 ORDER = ["world", "models", "planning", "robot", "language", "eval", "cli"]
 ALLOWED = {c: set(ORDER[: i + 1]) for i, c in enumerate(ORDER)}  # a chapter imports itself and those before
 ALLOWED["viewer"] = {"world", "models", "planning", "robot", "viewer"}  # the viewer observes; only cli imports it
-ALLOWED["cli"] |= {"viewer"}
-SHARED = {None, "config", "options", "__version__", "__init__", "__main__"}  # the top: shared by all
+ALLOWED["lesson"] = {"world", "viewer", "lesson"}  # the lesson runner: options, the viewer, the page
+ALLOWED["cli"] |= {"viewer", "lesson"}
+SHARED = {None, "config", "options", "exports", "__version__", "__init__", "__main__"}  # the top: shared by all
 SOURCES = sorted(PKG.rglob("*.py"))
 
 
+def _resolve(package: list, module: str, level: int) -> str:
+    """A relative import's dotted name, from the importing file's package."""
+    return ".".join(package[: len(package) - level + 1] + ([module] if module else [])) if level else module
+
+
+def _exported(node, package: list) -> list:
+    """The modules an `exports(__name__, {module: names})` table names (toolkit/exports.py), dotted."""
+    if not (isinstance(node, ast.Call) and getattr(node.func, "id", None) == "exports" and len(node.args) == 2):
+        return []
+    out = []
+    for key, names in zip(node.args[1].keys, node.args[1].values):
+        module = key.value  # "ik": the package's own module; "..world.transform": its parent's
+        dotted = _resolve(package, module.lstrip("."), max(1, len(module) - len(module.lstrip("."))))
+        out += [f"{dotted}.{n.value}" for n in names.elts]
+    return out
+
+
 def imports(path: pathlib.Path, module_level: bool = False) -> list:
-    """The toolkit names a file imports, dotted ("toolkit.world.scene", "toolkit.config"), relative ones resolved."""
+    """The toolkit names a file imports, dotted ("toolkit.world.scene", "toolkit.config"), relative ones
+    resolved, with the names a chapter's `exports` table loads; module_level: only the imports run
+    when the module loads (not those inside functions, nor the exports' lazy ones)."""
     package = list(path.relative_to(ROOT).with_suffix("").parts[:-1])
     tree = ast.parse(path.read_text())
     out = []
@@ -29,11 +50,11 @@ def imports(path: pathlib.Path, module_level: bool = False) -> list:
         if isinstance(node, ast.Import):
             out += [a.name for a in node.names if a.name.startswith("toolkit")]
         elif isinstance(node, ast.ImportFrom):
-            mod = node.module or ""
-            if node.level:
-                mod = ".".join(package[: len(package) - node.level + 1] + ([mod] if mod else []))
+            mod = _resolve(package, node.module or "", node.level)
             if mod.startswith("toolkit"):
                 out += [f"{mod}.{a.name}" for a in node.names]  # a name or a submodule of mod
+        else:
+            out += _exported(node, package)
     return out
 
 
@@ -54,7 +75,8 @@ def test_chapters_import_only_earlier_chapters(path):
 
 
 def test_no_import_cycle_between_modules():
-    """Module-level imports between the toolkit's modules form no cycle (lazy imports inside functions break none)."""
+    """Imports between the toolkit's modules form no cycle: neither those run when a module loads, nor
+    those inside functions or in a chapter's exports table (a cycle made lazy is still a cycle)."""
     names = {".".join(p.relative_to(ROOT).with_suffix("").parts).removesuffix(".__init__"): p for p in SOURCES}
 
     def module(dotted):  # "toolkit.world.scene.SceneSpec" -> "toolkit.world.scene"
@@ -62,7 +84,7 @@ def test_no_import_cycle_between_modules():
             dotted = dotted.rpartition(".")[0]
         return dotted
 
-    graph = {n: {module(m) for m in imports(p, module_level=True)} - {n, "toolkit", ""} for n, p in names.items()}
+    graph = {n: {module(m) for m in imports(p)} - {n, "toolkit", ""} for n, p in names.items()}
     graph = {n: {d for d in deps if not n.startswith(d + ".")} for n, deps in graph.items()}  # a package's own __init__
     done, stack = set(), []
 
@@ -97,6 +119,6 @@ LESSON_CHAPTERS = {  # what each lesson teaches, and so may import (the viewer d
 
 @pytest.mark.parametrize("path", sorted((ROOT / "lessons").glob("[0-9][0-9]_*.py")), ids=lambda p: p.name)
 def test_lessons_import_only_the_chapters_they_teach(path):
-    allowed = LESSON_CHAPTERS[path.name[:2]] | {"viewer"} | SHARED
+    allowed = LESSON_CHAPTERS[path.name[:2]] | {"viewer", "lesson"} | SHARED
     for m in imports(path):
         assert chapter(m) in allowed, f"{path.name} imports {m}"

@@ -33,7 +33,7 @@ def recorded_page(path, steps=3):
     for n in range(steps):
         v.step(f"step {n}")
         v.cloud(f"cloud/{n}", obs.points[keep], obs.labels[keep], size=0.012)
-    v.save_html(str(path))
+    viewer.save(v.recording(), str(path))
     return v, obs
 
 

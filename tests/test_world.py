@@ -1,9 +1,9 @@
 import numpy as np
 import pytest
 
-from toolkit.robot.execute import PANDA_HOME
 from toolkit.world import panda
 from toolkit.world import scene as W
+from toolkit.world.panda import PANDA_HOME
 from toolkit.world.scene import PANDA_OBSERVE
 from toolkit.world.tasks import GOALS, reachable_goals
 

@@ -24,7 +24,7 @@ from ..planning import preset
 from ..planning.parts import EXTRA_PRESETS, PRESETS
 from ..robot import IK
 from ..robot.arrangement import run_sequence
-from ..viewer import Viewer, show_execution, show_plan
+from ..viewer import Viewer, render, show_execution, show_plan
 from ..viewer.drawing import above_floor, show_iterations
 from ..world.sensing import Sensor
 from ..world.tasks import make_task
@@ -194,7 +194,7 @@ class Session:
         draw(v)
         if not v.steps:
             v.step(f"scene {self.seed}: {self._listing()}")
-        self.pages[self.page_id + 1] = v.html(doc=f"Classroom: {what}\n\n{self.state['message']}")
+        self.pages[self.page_id + 1] = render(v.recording(), doc=f"Classroom: {what}\n\n{self.state['message']}")
         self.pages.pop(self.page_id - 4, None)  # keep the last few
         self.page_id += 1
 

@@ -43,8 +43,8 @@ def main(a):
 
     from ..models import load_models
     from ..planning import preset
-    from ..robot import IK, run
-    from ..viewer import Viewer, show_execution, show_plan, show_sensed
+    from ..robot import IK, run_task
+    from ..viewer import Viewer, save, show_execution, show_plan, show_sensed
     from ..world import predicates as P
     from ..world.tasks import make_task
 
@@ -79,12 +79,12 @@ def main(a):
                 say(f"plan {k} gave the arm nothing to execute: planning again with fresh draws")
             show_plan(v, problem, plan, name=f"pipeline/plan{'' if k == 0 else k + 1}", world=task.world)
 
-        out = run(task, preset("full_lf100", rel, disc), IK(), seed=a.seed, on_plan=draw)
+        out = run_task(task, preset("full_lf100", rel, disc), IK(), seed=a.seed, on_plan=draw)
         if out.execution is not None:
             show_execution(v, task.world, out.execution)
         v.step(f"outcome: planned {out.planned}, grasped {out.grasped}, placed {out.placed}")
         v.world(task.world, "final", keep=False)
-        page = v.save_html(os.path.join(a.out, "demo.html"), doc=__doc__)
+        page = save(v.recording(), os.path.join(a.out, "demo.html"), doc=__doc__)
     if a.json:
         print(json.dumps({"planned": out.planned, "grasped": out.grasped, "placed": out.placed, "plans": out.plans}))
     else:
@@ -101,7 +101,7 @@ def _main_command(a, say, rel, disc, t0):
     from ..planning import preset
     from ..robot import IK
     from ..robot.arrangement import run_sequence
-    from ..viewer import Viewer, show_execution, show_plan, show_sensed
+    from ..viewer import Viewer, save, show_execution, show_plan, show_sensed
     from ..world.tasks import make_task
 
     _, clf = load_classifier(a.checkpoints)
@@ -126,7 +126,7 @@ def _main_command(a, say, rel, disc, t0):
             v.step(f"step {k}: planned {s.planned}, grasped {s.grasped}, placed {s.placed} ({s.reason})")
         v.step(f"every goal holds at the end: {out.success}")
         v.world(task.world, "final", keep=False)
-        page = v.save_html(os.path.join(a.out, "demo.html"), doc=__doc__)
+        page = save(v.recording(), os.path.join(a.out, "demo.html"), doc=__doc__)
     result = {
         "command": a.command,
         "parse": [s.describe(names) for s in command.steps],

@@ -103,7 +103,7 @@ def main(a):
     from ..models import load_models
     from ..planning import find_placement, preset
     from ..planning.planner import check_problem
-    from ..viewer import Viewer, show_plan
+    from ..viewer import Viewer, save, show_plan
     from ..viewer.drawing import above_floor
     from ..world import scene_file
 
@@ -146,7 +146,7 @@ def main(a):
         keep = above_floor(problem.points)
         v.cloud("cloud/scene", problem.points[keep], problem.labels[keep], 0.005, keep=True)
         show_plan(v, problem, result, world=None if task is None else task.world)
-        out["page"] = v.save_html(os.path.join(a.out, "plan.html"), doc=__doc__)
+        out["page"] = save(v.recording(), os.path.join(a.out, "plan.html"), doc=__doc__)
     _print(a, out)
     print(f"planned in {result.seconds:.2f} s", file=sys.stderr)
 
@@ -162,7 +162,7 @@ def _print(a, out):
 def _main_command(a, problem, task, colours, rel, disc, parts):
     """plan --command: every step planned in turn on the imagined scene, and shown."""
     from ..eval.judge import teleport_and_settle
-    from ..viewer import Viewer, show_plan
+    from ..viewer import Viewer, save, show_plan
     from ..viewer.drawing import above_floor
 
     seen, command, plans = _commanded(a, problem, colours, rel, parts)
@@ -198,5 +198,5 @@ def _main_command(a, problem, task, colours, rel, disc, parts):
         for k, (prob, result) in enumerate(plans, start=1):
             v.step(f"step {k} of {len(command.steps)}: {command.steps[k - 1].describe(names)}")
             show_plan(v, prob, result, name=f"plan/step{k}", world=None if task is None else task.world)
-        out["page"] = v.save_html(os.path.join(a.out, "plan.html"), doc=__doc__)
+        out["page"] = save(v.recording(), os.path.join(a.out, "plan.html"), doc=__doc__)
     _print(a, out)

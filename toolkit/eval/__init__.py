@@ -11,15 +11,12 @@ stats        bootstrap intervals
 bench*       benchmarks: data generation, PointNet++ speed, plan time
 """
 
-__all__ = ["EvalSetup", "judge", "teleport_and_settle"]
+from ..exports import exports
 
-
-def __getattr__(name):
-    """The chapter's names, each module loaded on first use (`python -m toolkit <command> --help`
-    then loads no model, simulator or renderer)."""
-    if name not in __all__:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    from .judge import judge, teleport_and_settle  # noqa: F401 (returned below)
-    from .setup import EvalSetup  # noqa: F401 (returned below)
-
-    return locals()[name]
+__all__, __getattr__ = exports(
+    __name__,
+    {
+        "judge": ("judge", "teleport_and_settle"),
+        "setup": ("EvalSetup",),
+    },
+)

@@ -79,8 +79,7 @@ def teleport_and_settle(
     saved = (d.qpos.copy(), d.qvel.copy(), d.time)
     b = world.body_ids[query - 1]
     pos, quat = body_pose_after(delta, d.xpos[b], d.xquat[b], cloud_centroid, o_j)
-    a = world.object_qpos_adr(query)
-    d.qpos[a : a + 3], d.qpos[a + 3 : a + 7] = pos, quat
+    world.set_object_pose(query, pos, quat, forward=False)
     d.qvel[:] = 0
     mujoco.mj_forward(m, d)
     start = d.xipos[b].copy()
@@ -90,8 +89,7 @@ def teleport_and_settle(
     mujoco.mj_forward(m, d)
     moved = float(np.linalg.norm(d.xipos[b] - start))
     terms = [(goal, anchor)] + list(more)
-    truth = P.ground_truth(world, [(query, a) for _, a in terms])
-    holds = bool(all(row[P.INDEX[g]] for row, (gs, _) in zip(truth, terms) for g in gs))
+    holds = P.goal_holds(world, query, terms)
     d.qpos[:], d.qvel[:], d.time = saved
     mujoco.mj_forward(m, d)
     return Settled(holds, moved, moved < C.STABLE_DIST, *into, edge)

@@ -12,7 +12,7 @@ import sys
 import numpy as np
 
 from ..planning import parts
-from ..robot import IK, run
+from ..robot import IK, run_task
 from ..robot.pipeline import REPLANS
 from ..world.objects import HELD_OUT
 from ..world.tasks import make_task
@@ -50,7 +50,7 @@ def _trial(seed, box, name, set_seed, preset, ik, layout, replans):
         task = make_task(seed, big_box=box, query_name=name, reachable=True, layout=layout)
     except RuntimeError as e:
         return (name, False, False, False, str(e), set_seed, seed, {"plans": 0})  # no task, no plan
-    o = run(task, preset, ik, seed=seed, replans=replans)
+    o = run_task(task, preset, ik, seed=seed, replans=replans)
     ex = o.execution
     detail = {"plans": o.plans} | (
         {}

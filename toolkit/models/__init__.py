@@ -10,16 +10,13 @@ metrics      F1, ROC AUC and the scores the model card and Table 2 report
 checkpoint   save and load (weights_only), and load_models for the shipped ones
 """
 
-__all__ = ["Discriminator", "PointNet2", "RelationPrior", "load_models", "mdn_log_prob", "mdn_sample", "model_paths"]
+from ..exports import exports
 
-
-def __getattr__(name):
-    """The chapter's names, each module loaded on first use (`python -m toolkit <command> --help`
-    then loads no model, simulator or renderer)."""
-    if name not in __all__:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    from .checkpoint import load_models, model_paths  # noqa: F401 (returned below)
-    from .networks import Discriminator, RelationPrior, mdn_log_prob, mdn_sample  # noqa: F401 (returned below)
-    from .pointnet import PointNet2  # noqa: F401 (returned below)
-
-    return locals()[name]
+__all__, __getattr__ = exports(
+    __name__,
+    {
+        "checkpoint": ("load_models", "model_paths"),
+        "networks": ("Discriminator", "RelationPrior", "mdn_log_prob", "mdn_sample"),
+        "pointnet": ("PointNet2",),
+    },
+)

@@ -9,30 +9,14 @@
 The rigid motion x_i (+) delta and Eq. 2's T are world.transform's `place` and `transform_scene`.
 """
 
-__all__ = [
-    "PRESETS",
-    "PlanResult",
-    "PlannerSettings",
-    "Preset",
-    "Problem",
-    "find_placement",
-    "make_context",
-    "motion",
-    "place",
-    "preset",
-    "score",
-    "transform_scene",
-]
+from ..exports import exports
 
-
-def __getattr__(name):
-    """The chapter's names, each module loaded on first use (`python -m toolkit <command> --help`
-    then loads no model, simulator or renderer)."""
-    if name not in __all__:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    from ..world.transform import motion, place, transform_scene  # noqa: F401 (returned below)
-    from .parts import PRESETS, Preset, preset  # noqa: F401 (returned below)
-    from .planner import PlanResult, Problem, find_placement, make_context, score  # noqa: F401 (returned below)
-    from .settings import PlannerSettings  # noqa: F401 (returned below)
-
-    return locals()[name]
+__all__, __getattr__ = exports(
+    __name__,
+    {
+        "..world.transform": ("motion", "place", "transform_scene"),
+        "parts": ("PRESETS", "Preset", "preset"),
+        "planner": ("PlanResult", "Problem", "find_placement", "make_context", "score"),
+        "settings": ("PlannerSettings",),
+    },
+)

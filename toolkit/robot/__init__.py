@@ -1,24 +1,32 @@
 """Chapter 4, the robot: the Panda picks the query and places it where the planner said.
 
-grasp        antipodal grasps on the query's cloud (top, tilted, side, rim and handle approaches)
+settings     MotionSettings: every choice of the chapter, one frozen dataclass passed in
+hand         the Panda hand as boxes in the TCP frame, and the points they hold
+grasp        antipodal grasps on the query's cloud (top, shifted, tilted, side); rims: rim and handle grasps
 ik           whole-arm inverse kinematics with placo, on the URDF MuJoCo simulates
 trajectory   jerk-limited joint trajectories with ruckig
-arm_check    the arm's links against the scene's points
+clearance    every collision check: the hand, the arm's links and the carried object against the cloud
 placements   the order the planner's placements are tried in by the arm
-execute      pick_and_place: waypoints, motion in MuJoCo, the measured outcome
+motion       the waypoints, the straight lines between them, the search for a grasp and a placement
+controller   a motion run in MuJoCo: the actuators track it, the fingers close and open
+pick_place   pick_and_place: the grasp and placement chosen, the motion run, the outcome measured
 pipeline     plan for the arm, execute, measure: one task end to end
+arrangement  steps carried out in turn, the scene sensed again before each
+
+Poses are 4x4 matrices named in the monogram notation of Tedrake's Robotic Manipulation: X_AB is
+frame B's pose in frame A, so X_AC = X_AB X_BC.  W is the world, G the gripper's TCP (hand.py says
+its axes); the placement's M(delta) moves the object in W, so the TCP that sets it down is at
+X_WGplace = M X_WG.
 """
 
-__all__ = ["IK", "Execution", "TaskOutcome", "execute_plan", "pick_and_place", "plan_for_arm", "run"]
+from ..exports import exports
 
-
-def __getattr__(name):
-    """The chapter's names, each module loaded on first use (`python -m toolkit <command> --help`
-    then loads no model, simulator or renderer)."""
-    if name not in __all__:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    from .execute import Execution, pick_and_place  # noqa: F401 (returned below)
-    from .ik import IK  # noqa: F401 (returned below)
-    from .pipeline import TaskOutcome, execute_plan, plan_for_arm, run  # noqa: F401 (returned below)
-
-    return locals()[name]
+__all__, __getattr__ = exports(
+    __name__,
+    {
+        "ik": ("IK",),
+        "pick_place": ("Execution", "pick_and_place"),
+        "settings": ("MOTION", "MotionSettings"),
+        "pipeline": ("TaskOutcome", "execute_plan", "plan_for_arm", "run_task"),
+    },
+)

@@ -16,9 +16,10 @@ import numpy as np
 
 from .. import config as C
 from ..planning import Preset, Problem
-from ..world import predicates as P
+from ..world.predicates import goal_holds
 from ..world.sensing import Sensor
-from .execute import Execution, back_to_observe
+from .controller import back_to_observe
+from .pick_place import Execution
 from .pipeline import REPLANS, plan_and_pick
 
 SENSE_SEED = 5  # our choice: the sensor noise of step k's view is seeded (seed, SENSE_SEED, k)
@@ -48,12 +49,6 @@ class SequenceOutcome:
         return bool(self.holds_at_end) and all(self.holds_at_end) and all(s.placed for s in self.steps)
 
 
-def terms_hold(world, query: int, terms: list) -> bool:
-    """Every (goal, anchor) term of a step holds now, by ground truth."""
-    truth = P.ground_truth(world, [(query, a) for _, a in terms])
-    return bool(all(row[P.INDEX[g]] for row, (goal, _) in zip(truth, terms) for g in goal))
-
-
 def run_sequence(
     world, steps: list, preset: Preset, ik, seed: int = 0, obs=None, replans: int = REPLANS
 ) -> SequenceOutcome:
@@ -75,9 +70,9 @@ def run_sequence(
             reason = ex.reason if ex.planned else f"motion: {ex.reason}"
             out.steps.append(StepOutcome(query, terms, ex.planned, ex.grasped, ex.placed, reason, ex, plan, problem))
             if ex.planned:
-                back_to_observe(world, q_obs, ex)
+                back_to_observe(world, q_obs, ex.frames)
             if not ex.placed:
                 break
     if len(out.steps) == len(steps) and all(s.placed for s in out.steps):
-        out.holds_at_end = [terms_hold(world, q, t) for q, t in steps]
+        out.holds_at_end = [goal_holds(world, q, t) for q, t in steps]
     return out

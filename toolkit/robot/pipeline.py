@@ -2,7 +2,7 @@
 
     problem, plan = plan_for_arm(task, preset, seed)      # Algorithm 1, within reach, held up
     outcome = execute_plan(task, problem, plan, ik)       # the Panda picks and places in MuJoCo
-    outcome = run(task, preset, ik, seed, on_plan=draw)   # both, planning again where the arm has nothing to do
+    outcome = run_task(task, preset, ik, seed, on_plan=draw)   # both, planning again where the arm has nothing to do
 
 Where a plan gives the arm nothing it can execute (the planner found no feasible sample, or the arm
 reaches none of its placements with any grasp), `plan_and_pick` plans again with fresh draws, at
@@ -22,7 +22,8 @@ from ..planning import Preset, Problem, find_placement
 from ..planning.planner import PlanResult
 from ..planning.settings import PlannerSettings
 from ..world.tasks import Task
-from .execute import Execution, pick_and_place
+from .pick_place import Execution, pick_and_place
+from .settings import MOTION, MotionSettings
 
 REPLANS = 2  # our choice: plan again at most twice where a plan gives the arm nothing to execute
 REPLAN_SEEDS = 1000  # try k (0, 1, 2) plans with seed + 1000 k: its own draws, the same for the same seed
@@ -51,10 +52,12 @@ def plan_for_arm(task: Task, preset: Preset, seed: int = 0, settings: PlannerSet
     return problem, find_placement(problem, preset, seed=seed, settings=settings)
 
 
-def execute_plan(task: Task, problem: Problem, plan: PlanResult, ik, seconds: float = 0.0) -> TaskOutcome:
+def execute_plan(
+    task: Task, problem: Problem, plan: PlanResult, ik, seconds: float = 0.0, motion: MotionSettings = MOTION
+) -> TaskOutcome:
     """Pick and place as planned, measured; seconds: time already spent (planning)."""
     t0 = time.perf_counter()
-    ex = pick_and_place(task.world, problem, plan, ik) if plan.found else None
+    ex = pick_and_place(task.world, problem, plan, ik, s=motion) if plan.found else None
     return task_outcome(plan, ex, seconds + time.perf_counter() - t0)
 
 
@@ -65,7 +68,15 @@ def nothing_to_execute(plan: PlanResult, ex: Execution | None) -> bool:
 
 
 def plan_and_pick(
-    world, problem: Problem, preset: Preset, ik, seed: int = 0, settings=None, replans: int = REPLANS, on_plan=None
+    world,
+    problem: Problem,
+    preset: Preset,
+    ik,
+    seed: int = 0,
+    settings=None,
+    replans: int = REPLANS,
+    on_plan=None,
+    motion: MotionSettings = MOTION,
 ):
     """Plan, then pick and place; where the plan gives the arm nothing to execute, plan again with
     seed + REPLAN_SEEDS k (k = 1 .. replans). on_plan(problem, plan, k), if given, sees each plan
@@ -75,7 +86,7 @@ def plan_and_pick(
         plan = find_placement(problem, preset, seed=seed + REPLAN_SEEDS * k, settings=settings)
         if on_plan is not None:
             on_plan(problem, plan, k)
-        ex = pick_and_place(world, problem, plan, ik) if plan.found else None
+        ex = pick_and_place(world, problem, plan, ik, s=motion) if plan.found else None
         if not nothing_to_execute(plan, ex):
             break
     return plan, ex, k + 1
@@ -89,7 +100,7 @@ def task_outcome(plan: PlanResult, ex: Execution | None, seconds: float, plans: 
     return TaskOutcome(ex.planned, ex.grasped, ex.placed, reason, seconds, plan, ex, plans)
 
 
-def run(
+def run_task(
     task: Task,
     preset: Preset,
     ik,
@@ -97,11 +108,12 @@ def run(
     settings: PlannerSettings | None = None,
     replans: int = REPLANS,
     on_plan=None,
+    motion: MotionSettings = MOTION,
 ) -> TaskOutcome:
     """Plan and execute task.goal for task.query relative to task.anchor, planning again (at most
     `replans` times) where a plan gives the arm nothing to execute; on_plan(problem, plan, k), if
     given, sees each plan before the arm tries it."""
     t0 = time.perf_counter()
     problem = arm_problem(task)
-    plan, ex, plans = plan_and_pick(task.world, problem, preset, ik, seed, settings, replans, on_plan)
+    plan, ex, plans = plan_and_pick(task.world, problem, preset, ik, seed, settings, replans, on_plan, motion)
     return task_outcome(plan, ex, time.perf_counter() - t0, plans)

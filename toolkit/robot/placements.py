@@ -170,7 +170,7 @@ def placement_order(result, view, goal):
         ranked, view.cloud, view.others, result.o_j, goal, view.anchor, split=True, walls=view.walls
     )
     as_planned = lambda ds: (
-        (S.on_surface(view.seen, d, view.foot, o_i, result.o_j, view.hidden), rank_of(d), 0.0)  # noqa: E731
+        (S.on_surface(view.seen, d, view.foot, o_i, result.o_j, view.unseen_foot), rank_of(d), 0.0)  # noqa: E731
         for d in ds
     )
     return itertools.chain(
@@ -185,7 +185,7 @@ def placement_order(result, view, goal):
             view.seen,
             view.foot,
             view.ring,
-            view.hidden,
+            view.unseen_foot,
             view.walls,
         ),
         as_planned(close + rest),

@@ -1,32 +1,24 @@
 """The viewer (it only observes): meshcat scenes drawn from what the chapters return, live on
-127.0.0.1 or recorded into one self-contained HTML page, and the lesson framework.
+127.0.0.1 or recorded into one self-contained HTML page.
 
-    meshcat_viewer   Viewer: layers, steps, animation, the exported page; colour schemes
+    meshcat_viewer   Viewer: layers, steps, animation; it records
+    recording        Recording: what a page shows (steps, narration, legend, the scene's commands); framing
+    page             the page: render(recording) and save(recording, path)
     drawing          the sensed cloud, the planner's iterations, the arm's motion
-    lesson           Lesson: the options and the page every lesson shares
+    colours          colour schemes, and pictures saved as PNG
+    classroom_page   the classroom's page
     server           meshcat's bridge on 127.0.0.1, run as the viewer's own child process
 """
 
-__all__ = [
-    "PALETTE",
-    "Lesson",
-    "Viewer",
-    "save_png",
-    "score_colors",
-    "segment_colors",
-    "show_execution",
-    "show_plan",
-    "show_sensed",
-]
+from ..exports import exports
 
-
-def __getattr__(name):
-    """The chapter's names, each module loaded on first use (`python -m toolkit <command> --help`
-    then loads no model, simulator or renderer)."""
-    if name not in __all__:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    from .drawing import show_execution, show_plan, show_sensed  # noqa: F401 (returned below)
-    from .lesson import Lesson, save_png  # noqa: F401 (returned below)
-    from .meshcat_viewer import PALETTE, Viewer, score_colors, segment_colors  # noqa: F401 (returned below)
-
-    return locals()[name]
+__all__, __getattr__ = exports(
+    __name__,
+    {
+        "drawing": ("show_execution", "show_plan", "show_sensed"),
+        "colours": ("PALETTE", "save_png", "score_colors", "segment_colors"),
+        "meshcat_viewer": ("Viewer",),
+        "page": ("render", "save"),
+        "recording": ("OVERVIEW", "Recording", "framing"),
+    },
+)

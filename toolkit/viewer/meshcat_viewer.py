@@ -4,8 +4,9 @@ Two forms of playback:
   live      a meshcat server we start on 127.0.0.1 (our own subprocess, stopped by its pid);
             with step=True the viewer waits for Enter between steps;
   recorded  every step is a stretch of meshcat's animation timeline (STEP_SECONDS, or as long as
-            the motion recorded in it, in simulated time); `save_html` writes one self-contained
-            page (page.py) with the text, the legend and the steps beside the 3D view.
+            the motion recorded in it, in simulated time); `recording()` hands them to page.py,
+            which writes one self-contained page with the text, the legend and the steps beside
+            the 3D view.
 The same commands feed both, so the page shows what the live view showed.  Layers have stable
 paths ("world/kitchen", "cloud/scene", "plan/iter0/samples", ...) to toggle in meshcat's controls.
 A step can frame what it is about (a camera pose) and carry narration and pictures.
@@ -18,7 +19,6 @@ import signal
 import socket
 import subprocess
 import sys
-from dataclasses import dataclass, field
 
 import numpy as np
 import umsgpack
@@ -29,61 +29,8 @@ from meshcat.commands import Delete, SetAnimation, SetObject, SetProperty, SetTr
 from meshcat.path import Path
 from meshcat.servers.tree import SceneTree, find_node
 
-FPS = 20  # animation frames per second of page time: one recorded motion frame is 1/20 s of simulation
-STEP_SECONDS = 1.0  # our choice: a step without motion holds the page for 1 s when played
-OVERVIEW = ((0.05, -1.0, 1.25), (0.5, 0.0, 0.0))  # our choice: the camera (eye, target) that shows the whole kitchen
-
-PALETTE = np.array(
-    [
-        [0.62, 0.62, 0.62],
-        [0.90, 0.10, 0.10],
-        [0.10, 0.45, 0.95],
-        [0.10, 0.75, 0.20],
-        [0.95, 0.60, 0.05],
-        [0.60, 0.20, 0.85],
-        [0.05, 0.80, 0.80],
-        [0.95, 0.30, 0.65],
-        [0.55, 0.35, 0.10],
-        [0.70, 0.80, 0.10],
-    ]
-)
-
-
-def segment_colors(labels) -> np.ndarray:
-    """RGB in [0, 1] per point: grey for the static scene (0), a palette colour per object id."""
-    labels = np.asarray(labels)
-    return PALETTE[np.where(labels <= 0, 0, (labels - 1) % (len(PALETTE) - 1) + 1)]
-
-
-def score_colors(scores) -> np.ndarray:
-    """Red (low) -> yellow -> green (high) for scores in [0, 1]."""
-    s = np.clip(np.asarray(scores, float), 0, 1)[:, None]
-    return np.concatenate([np.clip(2 - 2 * s, 0, 1), np.clip(2 * s, 0, 1), 0.1 * np.ones_like(s)], 1)
-
-
-def css(rgb) -> str:
-    """An (r, g, b) in [0, 1] as a CSS colour."""
-    return "#" + "".join(f"{int(round(255 * float(c))):02x}" for c in list(rgb)[:3])
-
-
-def framing(points, distance: float | None = None) -> tuple:
-    """A camera (eye, target) that frames points (N, 3) from the robot's side and above."""
-    pts = np.asarray(points, float).reshape(-1, 3)
-    lo, hi = pts.min(0), pts.max(0)
-    target = (lo + hi) / 2
-    d = distance or max(0.3, 1.2 * float(np.linalg.norm(hi - lo)))
-    view = np.array([-0.25, -0.75, 0.8])  # from the robot's right, in front and above, as OVERVIEW
-    return tuple(target + d * view / np.linalg.norm(view)), tuple(target)
-
-
-@dataclass
-class Step:
-    title: str
-    first: int  # first animation frame
-    frames: int  # how many frames it holds
-    camera: tuple | None = None  # (eye, target) it frames, or None to keep the view
-    notes: list = field(default_factory=list)  # narration and pictures: ("text", str) or ("image", caption, b64 png)
-    origin: int | None = None  # the line of the lesson script that made it (pages group steps by cell)
+from .colours import PALETTE, css, segment_colors
+from .recording import FPS, OVERVIEW, STEP_SECONDS, Recording, Step
 
 
 def _caller_line():
@@ -390,20 +337,10 @@ class Viewer:
                     out.append(base64.b64encode(blob).decode())
         return out
 
-    def html(self, doc="", source=None, figures=None, try_this=None):
-        """The recorded session as one self-contained HTML page (page.py): the 3D view, and beside it
-        the text (doc, the lesson's cells from `source`, each step's narration), the figures, a
-        "try this" (command, what to look for) and the legend."""
-        from .page import render
-
-        return render(self, doc=doc, source=source, figures=figures or {}, try_this=try_this)
-
-    def save_html(self, path: str, **kw) -> str:
-        os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-        text = self.html(**kw)
-        with open(path, "w") as f:
-            f.write(text)
-        return path
+    def recording(self) -> Recording:
+        """What the page shows: the title, the goal, the narration, the steps, the legend and every
+        command of the recorded scene."""
+        return Recording(self.title, self.goal, list(self.intro), list(self.steps), dict(self.legend), self.commands())
 
 
 def _clip():

@@ -1,4 +1,4 @@
-"""A recorded Viewer as one self-contained page: the 3D view, and beside it the text that teaches.
+"""A recording (recording.py) as one self-contained page: the 3D view, and beside it the text that teaches.
 
 The text column holds the lesson's docstring, then each `# %%` cell of the lesson script (its
 comment as prose, its code, and the steps it drew with their narration and pictures), then the
@@ -13,7 +13,7 @@ import json
 import os
 import re
 
-from .meshcat_viewer import FPS, OVERVIEW
+from .recording import FPS, OVERVIEW, Recording
 
 STYLE = """
 body{margin:0;font:15px/1.5 Georgia,serif;color:#222;display:flex;height:100vh;overflow:hidden}
@@ -128,23 +128,23 @@ def _step_card(k, step):
             f"{html.escape(step.title)}</b>{''.join(notes)}</div>")  # fmt: skip
 
 
-def _text(viewer, doc, source, figures, try_this=None):
-    title, _, rest = (doc or viewer.title).strip().partition("\n")
+def _text(rec: Recording, doc, source, figures, try_this=None):
+    title, _, rest = (doc or rec.title).strip().partition("\n")
     parts = [f"<h1>{html.escape(title)}</h1>"]
-    if viewer.goal:
-        parts.append(f'<p id="goal">The task: {html.escape(viewer.goal)}.</p>')
+    if rec.goal:
+        parts.append(f'<p id="goal">The task: {html.escape(rec.goal)}.</p>')
     parts.append(_prose(rest))
-    parts += [f"<p>{html.escape(n[1])}</p>" for n in viewer.intro if n[0] == "text"]
+    parts += [f"<p>{html.escape(n[1])}</p>" for n in rec.intro if n[0] == "text"]
     placed = set()
     for name, prose, code, first, last in cells(source) if source else []:
-        mine = [k for k, s in enumerate(viewer.steps) if s.origin is not None and first <= s.origin < last]
+        mine = [k for k, s in enumerate(rec.steps) if s.origin is not None and first <= s.origin < last]
         parts.append(f"<h2>{html.escape(name)}</h2>{_prose(prose)}<pre>{html.escape(code)}</pre>")
-        parts += [_step_card(k, viewer.steps[k]) for k in mine]
+        parts += [_step_card(k, rec.steps[k]) for k in mine]
         placed |= set(mine)
-    rest_steps = [k for k in range(len(viewer.steps)) if k not in placed]
+    rest_steps = [k for k in range(len(rec.steps)) if k not in placed]
     if rest_steps:
         parts.append("<h2>Steps</h2>" if source else "")
-        parts += [_step_card(k, viewer.steps[k]) for k in rest_steps]
+        parts += [_step_card(k, rec.steps[k]) for k in rest_steps]
     if figures:
         rows = "".join(
             f"<tr><td>{html.escape(k)}</td><td><b>{html.escape(_fmt(v))}</b></td></tr>" for k, v in figures.items()
@@ -160,9 +160,9 @@ def _fmt(v):
     return f"{v:.4g}" if isinstance(v, float) else str(v)
 
 
-def _legend(viewer):
+def _legend(rec: Recording):
     rows = []
-    for label, (colour, style) in viewer.legend.items():
+    for label, (colour, style) in rec.legend.items():
         if style == "bar":
             lo, hi, words = colour.split("|")
             rows.append(f'<div>{html.escape(label)}: {html.escape(words.split(",")[0])}<span class="bar" '
@@ -174,10 +174,10 @@ def _legend(viewer):
     return f'<div id="legend"><b>Legend</b>{"".join(rows)}</div>' if rows else ""
 
 
-def _steps_js(viewer):
+def _steps_js(rec: Recording):
     """Each step's title, start time (s) and camera (eye, target): its own, or the last one framed before it."""
     camera, out = OVERVIEW, []
-    for s in viewer.steps:
+    for s in rec.steps:
         camera = s.camera or camera
         out.append(
             {
@@ -186,15 +186,17 @@ def _steps_js(viewer):
                 "camera": [[float(x) for x in camera[0]], [float(x) for x in camera[1]]],
             }
         )
-    return out or [{"title": viewer.title, "t": 0.0, "camera": [list(OVERVIEW[0]), list(OVERVIEW[1])]}]
+    return out or [{"title": rec.title, "t": 0.0, "camera": [list(OVERVIEW[0]), list(OVERVIEW[1])]}]
 
 
-def render(viewer, doc="", source=None, figures=None, try_this=None) -> str:
-    """The page for a recorded Viewer (see the module's docstring)."""
+def render(rec: Recording, doc="", source=None, figures=None, try_this=None) -> str:
+    """The page for a recording: the 3D view, and beside it the text (doc, the lesson's cells from
+    `source`, each step's narration), the figures, a "try this" (command, what to look for) and the
+    legend (see the module's docstring)."""
     from meshcat.servers.zmqserver import VIEWER_ROOT
 
-    commands = viewer.commands()
-    steps = _steps_js(viewer)
+    commands = rec.commands
+    steps = _steps_js(rec)
     with open(os.path.join(VIEWER_ROOT, "main.min.js")) as fh:
         js = fh.read()
     controls = ('<div id="controls"><button onclick="go(current-1)">&#9664; Previous</button>'
@@ -203,9 +205,18 @@ def render(viewer, doc="", source=None, figures=None, try_this=None) -> str:
                 'speed <select id="speed"><option value="0.25">0.25x</option><option value="0.5">0.5x</option>'
                 '<option value="1" selected>1x</option><option value="2">2x</option></select></div>')  # fmt: skip
     return f"""<!DOCTYPE html>
-<html><head><meta charset="utf-8"><title>{html.escape(viewer.title)}</title><style>{STYLE}</style></head>
-<body><div id="text">{_text(viewer, doc, source, figures or {}, try_this)}</div>
-<div id="view"><div id="meshcat-pane"></div>{_legend(viewer)}{controls}</div>
+<html><head><meta charset="utf-8"><title>{html.escape(rec.title)}</title><style>{STYLE}</style></head>
+<body><div id="text">{_text(rec, doc, source, figures or {}, try_this)}</div>
+<div id="view"><div id="meshcat-pane"></div>{_legend(rec)}{controls}</div>
 <script>{js}</script>
 <script>var FPS = {FPS}; var COMMANDS = {json.dumps(commands)}; var STEPS = {json.dumps(steps)};
 {SCRIPT}</script></body></html>"""
+
+
+def save(rec: Recording, path: str, **kw) -> str:
+    """Write the page for a recording to `path` (its folder made if missing); kw: render's. Returns the path."""
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    text = render(rec, **kw)
+    with open(path, "w") as f:
+        f.write(text)
+    return path

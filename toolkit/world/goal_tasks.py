@@ -181,17 +181,13 @@ def pose_exists(world: W.World, query: int, terms: list, rng=None) -> bool:
     verts = {k: world.object_vertices(k) for k in range(1, world.n_objects + 1)}
     boxes = {k: (x.min(0), x.max(0)) for k, x in verts.items()}
     others = [k for k in boxes if k != query]
-    adr = world.object_qpos_adr(query)
     found = False
     for yaw in 2 * np.pi * np.arange(EXIST_YAWS) / EXIST_YAWS:
         v, start, quat = _turned(world, query, yaw)
         shift, cand = _screened(world, v, boxes, query, terms)
         for m in rng.permutation(cand)[:EXIST_CHECKS]:
-            d.qpos[adr : adr + 3], d.qpos[adr + 3 : adr + 7] = start + shift[m], quat
-            mujoco.mj_forward(world.model, d)
-            truth = P.ground_truth(world, [(query, a) for _, a in terms])
-            holds = all(row[P.INDEX[g]] for row, (goal, _) in zip(truth, terms) for g in goal)
-            if holds and all(P.surface_gap(world, query, k) > 0 for k in others):
+            world.set_object_pose(query, start + shift[m], quat)
+            if P.goal_holds(world, query, terms) and all(P.surface_gap(world, query, k) > 0 for k in others):
                 found = True
                 break
         d.qpos[:] = saved

@@ -16,6 +16,7 @@ import numpy as np
 
 from .. import config
 
+PANDA_HOME = (0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785)  # the standard Franka ready pose
 PANDA_KP = (4500, 4500, 3500, 3500, 2000, 2000, 2000)  # our choice: position gains (N m / rad)
 PANDA_KV = (450, 450, 350, 350, 200, 200, 200)  # our choice: damping gains
 FINGER_KP = 1500.0  # our choice: finger position gain (N / m)

@@ -88,6 +88,13 @@ def ground_truth(world, pairs: list) -> np.ndarray:
     return out
 
 
+def goal_holds(world, query: int, terms) -> bool:
+    """Every (goal, anchor) term holds now for the query, by ground truth: each goal's predicates of
+    (query, anchor)."""
+    truth = ground_truth(world, [(query, a) for _, a in terms])
+    return bool(all(row[INDEX[p]] for row, (goal, _) in zip(truth, terms) for p in goal))
+
+
 def baseline(clouds: dict, pairs: list) -> np.ndarray:
     """(P, 10) rule-based predicates from segmented point clouds only (dict id -> (N, 3))."""
     boxes, trees = {}, {}

@@ -68,6 +68,14 @@ class World:
         p, R = self.object_pose(k)
         return self.spec.objects[k - 1].mesh.convex_hull.vertices @ R.T + p
 
+    def set_object_pose(self, k: int, pos, quat, forward: bool = True) -> None:
+        """Put object k (1-based) at pos (3,) with orientation quat (w, x, y, z) in the world frame;
+        forward: recompute the positions (mj_forward) so the poses read back at once."""
+        a = self.object_qpos_adr(k)
+        self.data.qpos[a : a + 3], self.data.qpos[a + 3 : a + 7] = pos, quat
+        if forward:
+            mujoco.mj_forward(self.model, self.data)
+
     def object_qpos_adr(self, k):
         j = self.model.body_jntadr[self.body_ids[k - 1]]
         return self.model.jnt_qposadr[j]

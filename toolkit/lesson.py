@@ -1,4 +1,5 @@
-"""The lesson framework: every lesson (and the demo) takes --out, --headless, --step, --port, --seed.
+"""The lesson runner: every lesson takes --out, --headless, --step, --port, --seed, records its steps
+in a viewer and writes its page, thumbnail and summary when it ends (stopped early too).
 
     with Lesson("01_kitchen_world", __doc__) as L:
         L.viewer.step("...")        # one animation frame per step
@@ -13,9 +14,11 @@ import signal
 import sys
 import time
 
-from .. import config
-from ..options import port, writable_dir
-from .meshcat_viewer import Viewer
+from . import config
+from .options import port, writable_dir
+from .viewer import page
+from .viewer.colours import save_png
+from .viewer.meshcat_viewer import Viewer
 
 
 def _terminate(signum, frame):
@@ -88,11 +91,11 @@ class Lesson:
         try:
             script = getattr(sys.modules.get("__main__"), "__file__", None)
             source = open(script).read() if script and script.endswith(".py") else None
-            page = self.viewer.save_html(self.path(f"{self.name}.html"), doc=self.doc, source=source,
-                                         figures=self.figures, try_this=self._try(script))  # fmt: skip
+            rec, path = self.viewer.recording(), self.path(f"{self.name}.html")
+            saved = page.save(rec, path, doc=self.doc, source=source, figures=self.figures, try_this=self._try(script))
             self._thumbnail()
             self._summary()
-            print(f"page: {page} ({os.path.getsize(page) / 1e6:.1f} MB, {self.viewer.n_frames} frames)")
+            print(f"page: {saved} ({os.path.getsize(saved) / 1e6:.1f} MB, {self.viewer.n_frames} frames)")
             print(f"took {time.time() - self.t0:.1f} s" + (" (quick mode)" if self.quick else ""))
             for k, v in self.figures.items():
                 print(f"{k}: {v:.4g}" if isinstance(v, float) else f"{k}: {v}")
@@ -108,7 +111,7 @@ class Lesson:
         world = getattr(self.viewer, "first_world", None)
         if world is None:
             return
-        from ..world.sensing import Sensor
+        from .world.sensing import Sensor
 
         with Sensor(world) as s:
             save_png(self.path("thumbnail.png"), s.observe(rgb=True).rgb)
@@ -131,19 +134,3 @@ class Lesson:
                        "seconds": round(time.time() - self.t0, 1), "page": f"{self.name}.html",
                        "try_this": self.try_this[0] if self.try_this else None,
                        "thumbnail": os.path.exists(self.path("thumbnail.png"))}, fh)  # fmt: skip
-
-
-def save_png(path: str, image) -> str:
-    """RGB uint8 or a float map (saved with a colour map) as PNG."""
-    import cv2
-    import numpy as np
-
-    if image.dtype != np.uint8:
-        x = np.asarray(image, float)
-        valid = x > 0
-        lo, hi = (x[valid].min(), x[valid].max()) if valid.any() else (0, 1)
-        x = np.where(valid, (x - lo) / max(hi - lo, 1e-9), 0)
-        image = cv2.applyColorMap((255 * x).astype(np.uint8), cv2.COLORMAP_VIRIDIS)[..., ::-1]
-        image[~valid] = 0
-    cv2.imwrite(path, np.ascontiguousarray(image[..., ::-1]) if image.ndim == 3 else image)
-    return path

@@ -1,0 +1,81 @@
+"""The controller: a chosen motion run by the Panda in MuJoCo.
+
+The arm's position actuators track ruckig trajectories (trajectory.py) through the motion's
+waypoints; the fingers, opened just wider than the object, close on it and hold it by friction
+alone; the object is released 2 cm above its planned pose and left to settle.  Every FRAME_EVERY
+physics steps a frame (qpos) is recorded for the viewer.
+"""
+
+import mujoco
+import numpy as np
+
+from .. import config as C
+from ..world import panda
+from .hand import OPEN, opening
+from .motion import Motion
+from .settings import MOTION, MotionSettings
+from .trajectory import Trajectory, chain, limits
+
+CLOSED = -C.GRIP_SQUEEZE  # the finger target when closing: past contact, so the grip force is ~ constant
+TRACK_LEAD = np.array(panda.PANDA_KV) / np.array(panda.PANDA_KP)  # velocity feed-forward (s), see track
+FRAME_EVERY = 25  # record a viewer frame every 25 physics steps (20 frames per simulated second)
+
+
+def track(world, traj: Trajectory, finger, frames: list, s: MotionSettings = MOTION, record=True) -> None:
+    """Track a joint trajectory (positions and velocities); the finger command moves toward `finger`
+    at s.finger_speed. MuJoCo's position actuator pushes kp (target - q) - kv q', which lags a moving
+    target; a target led by TRACK_LEAD q'_des makes it kp (q_des - q) + kv (q'_des - q'), so the arm
+    follows the very path that was checked against the scene.  Frames are appended to `frames`."""
+    step = s.finger_speed * C.TIMESTEP
+    for n, (q, qd) in enumerate(zip(traj.q, traj.qd)):
+        world.data.ctrl[:7] = q + TRACK_LEAD * qd
+        world.data.ctrl[7:9] += np.clip(finger - world.data.ctrl[7:9], -step, step)
+        mujoco.mj_step(world.model, world.data)
+        if record and n % FRAME_EVERY == 0:
+            frames.append(world.data.qpos.copy())
+
+
+def hold(world, finger, seconds, frames: list, s: MotionSettings = MOTION) -> None:
+    """Keep the arm where it is commanded for `seconds` while the fingers move toward `finger`."""
+    q = np.repeat(world.data.ctrl[None, :7], int(seconds / C.TIMESTEP), 0)
+    traj = Trajectory(np.arange(len(q)) * C.TIMESTEP, q, np.zeros_like(q), np.zeros_like(q), limits())
+    track(world, traj, finger, frames, s)
+
+
+def tcp_position(world) -> np.ndarray:
+    return world.data.site_xpos[world.model.site("panda/tcp").id].copy()
+
+
+def run_motion(world, ik, query: int, m: Motion, q_obs, q_home, frames: list, s: MotionSettings = MOTION) -> tuple:
+    """Track the chosen motion in MuJoCo, recording frames: pick, and where the object rose with the
+    hand (at least s.lifted_fraction of the planned lift, moving as the hand did within
+    s.lift_follow), place.  Returns (grasped, the object's centre of mass before the pick)."""
+    wp, lines = m.waypoints, m.lines
+    b = world.body_ids[query - 1]
+    com0 = world.data.xipos[b].copy()
+    # --- pick
+    wide = opening(m.grasp.width, s)  # the fingers opened just wider than the object, as every check assumes
+    track(world, chain([q_obs, q_home] + m.entry + lines["approach"]), wide, frames, s)
+    hold(world, CLOSED, s.close_time, frames, s)  # close the fingers
+    tcp0 = tcp_position(world)
+    track(world, chain([wp["grasp"]] + lines["lift"]), CLOSED, frames, s)
+    tcp1, com1 = tcp_position(world), world.data.xipos[b].copy()
+    lift = ik.fk(wp["lift"])[2, 3] - ik.fk(wp["grasp"])[2, 3]  # the planned lift, s.lift_min or more
+    rose = com1[2] - com0[2] > s.lifted_fraction * lift
+    grasped = bool(rose and np.linalg.norm((com1 - com0) - (tcp1 - tcp0)) < s.lift_follow)
+    if not grasped:
+        track(world, chain([wp["lift"], q_home]), wide, frames, s)
+        return False, com0
+    # --- place
+    track(world, chain([wp["lift"]] + lines["carry"] + lines["standoff"] + lines["release"]), CLOSED, frames, s)
+    world.data.ctrl[7:9] = world.data.qpos[world.finger_qpos]  # release the squeeze at once (a gripper's
+    hold(world, wide, s.release_hold, frames, s)  # stop), then open: 2 cm above the pose
+    back = [wp["release"]] + lines["retreat"] + lines["depart"] + m.home_line + [q_home]
+    track(world, chain(back), wide, frames, s)
+    hold(world, OPEN, C.EVAL_SETTLE_STEPS * C.TIMESTEP, frames, s)  # let it settle
+    return True, com0
+
+
+def back_to_observe(world, q_obs, frames: list, s: MotionSettings = MOTION) -> None:
+    """From home back to the observing pose, the way the motion came, so the camera sees the scene again."""
+    track(world, chain([np.array(panda.PANDA_HOME), np.asarray(q_obs, float)]), OPEN, frames, s)
