@@ -32,7 +32,7 @@ from toolkit.viewer import framing
 from toolkit.viewer.drawing import above_floor
 from toolkit.world import predicates as P
 from toolkit.world import scene as W
-from toolkit.world import sensing
+from toolkit.world import seeds, sensing
 
 
 def extra(ap):
@@ -44,7 +44,7 @@ TRY_THIS = ("--threshold 0.2", "A lower decision threshold: p_rho says yes more 
 
 with Lesson("05_relation_predictor", __doc__, extra=extra, try_this=TRY_THIS) as L:
     rel, _ = load_models()
-    world = W.world_with_stack(5_000 + L.args.seed)  # a cluttered scene with a stack
+    world = W.world_with_stack(seeds.LESSON05_WORLDS + L.args.seed)  # a cluttered scene with a stack
     with sensing.Sensor(world) as s:
         obs = s.observe(noise=True, rng=np.random.default_rng(0))
     pairs = P.visible_pairs(obs.labels, world.n_objects)
@@ -127,7 +127,7 @@ with Lesson("05_relation_predictor", __doc__, extra=extra, try_this=TRY_THIS) as
     k = P.PREDICATES.index("touching")
     gaps, p_touch, t_touch = [], [], []
     for n in range(2 if L.quick else 8):
-        w = world if n == 0 else W.world_with_stack(5_000 + L.args.seed + 100 * n)
+        w = world if n == 0 else W.world_with_stack(seeds.LESSON05_WORLDS + L.args.seed + 100 * n)
         with sensing.Sensor(w) as s:
             o = s.observe(noise=True, rng=np.random.default_rng(n))
         ps = P.visible_pairs(o.labels, w.n_objects)

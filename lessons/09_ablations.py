@@ -23,6 +23,7 @@ from toolkit.lesson import Lesson
 from toolkit.models import load_models
 from toolkit.planning import PRESETS, Problem, find_placement, parts
 from toolkit.viewer import PALETTE, framing
+from toolkit.world import seeds
 from toolkit.world.tasks import make_task
 
 
@@ -51,7 +52,7 @@ with Lesson("09_ablations", __doc__, extra=extra, try_this=TRY_THIS) as L:
     rows = {p: [] for p in presets}
     first = {}
     for s in tqdm(range(n), desc="tasks", file=sys.stderr):
-        task = make_task(20_000 + L.args.seed * 100 + s)
+        task = make_task(seeds.LESSON09_TASKS + L.args.seed * 100 + s)
         if s == 0:
             anchor = task.obs.points[task.obs.labels == task.anchor]
             L.viewer.world(task.world)

@@ -15,6 +15,7 @@ from toolkit.models import load_models
 from toolkit.planning import parts
 from toolkit.robot import IK, run_task
 from toolkit.viewer import show_execution, show_plan, show_sensed
+from toolkit.world import seeds
 from toolkit.world.tasks import make_task
 
 
@@ -28,7 +29,7 @@ TRY_THIS = ("--goal behind", "Behind the anchor is farther from the robot: the p
 
 with Lesson("11_whole_pipeline", __doc__, extra=extra, try_this=TRY_THIS) as L:
     rel, disc = load_models()
-    task = make_task(30_000 + L.args.seed)
+    task = make_task(seeds.LESSON11_TASKS + L.args.seed)
     task.goal = tuple(L.args.goal.split(","))
     names = dict(enumerate(task.names, start=1))
     L.viewer.world(task.world)

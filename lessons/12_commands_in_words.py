@@ -23,6 +23,7 @@ from toolkit.planning import find_placement, parts
 from toolkit.robot import IK
 from toolkit.robot.arrangement import run_sequence
 from toolkit.viewer import show_execution, show_plan
+from toolkit.world import seeds
 from toolkit.world.sensing import Sensor
 from toolkit.world.tasks import make_task
 
@@ -49,7 +50,7 @@ with Lesson("12_commands_in_words", __doc__, extra=extra, try_this=TRY_THIS) as 
     rel, disc = load_models()
     _, clf = load_classifier()
     for s in range(50):
-        task = make_task(40_000 + L.args.seed * 50 + s)
+        task = make_task(seeds.LESSON12_TASKS + L.args.seed * 50 + s)
         if task.world.n_objects >= 4:
             break
     L.viewer.world(task.world)

@@ -134,3 +134,48 @@ def test_a_task_that_names_its_query_has_it_seen_and_standing_free():
         above = [p for p, row in zip(pairs, P.ground_truth(task.world, pairs)) if row[P.INDEX["above"]]]
         assert task.query in {i for p in pairs for i in p}
         assert all(task.query not in p for p in above), above
+
+
+def test_no_two_seed_spaces_share_a_seed():
+    """world/seeds.py at the sizes the README's figures use (evaluation seeds 0-3, 100 tasks each,
+    Table 3's trial sets 0-3, the README's datasets, lessons' seeds 0-9): no task seed and no world
+    seed is used by two spaces, and no dataset scene is built from a task's world seed."""
+    from toolkit.models.classifier import HELD_OUT_TASKS
+    from toolkit.world import seeds
+    from toolkit.world.objects import HELD_OUT
+    from toolkit.world.tasks import QUERY_DRAWS
+
+    n = 100
+    tasks = {
+        "evaluation tasks": {seeds.eval_task(e, k) for e in range(4) for k in range(n)},
+        "Figure 4's tasks": {seeds.eval_task(e, k, seeds.FIG4_TASKS) for e in range(4) for k in range(n)},
+        "Table 3's trials": {
+            seeds.table3_trial(e, i, t, box)
+            for e in range(4)
+            for i in range(len(HELD_OUT))
+            for t in range(3)
+            for box in (False, True)
+        },  # fmt: skip
+        "the classifier's tasks": {seeds.CLASSIFIER_TASKS + k for k in range(HELD_OUT_TASKS)},
+        "benchmark tasks": {seeds.BENCH_TASKS + k for k in range(20)},
+        "lessons' tasks": {
+            b + 100 * e + k
+            for b in (seeds.LESSON09_TASKS, seeds.LESSON11_TASKS, seeds.LESSON12_TASKS)
+            for e in range(10)
+            for k in range(50)
+        },  # fmt: skip
+    }
+    worlds = {
+        name: {seeds.task_world(s, r) for s in space for r in range(QUERY_DRAWS)} for name, space in tasks.items()
+    }
+    # goal_tasks: task seed s tries scene seeds 20 s + t (t < 20), its sequences 20 s + t + 7
+    worlds["goal tasks"] = {seeds.goal_world(20 * s + t + d) for s in tasks["evaluation tasks"] for t in range(20)
+                            for d in (0, 7)}  # fmt: skip
+    worlds["lesson 05's scenes"] = set(range(seeds.LESSON05_WORLDS, seeds.LESSON05_WORLDS + 500))
+    for seed, size in ((seeds.DATA_TRAIN, 5000), (seeds.DATA_TEST, 200), (seeds.DATA_VAL, 200)):  # dataset.generate's
+        worlds[f"dataset seed {seed}"] = {seeds.dataset_world(seed, i) for i in range(size)}
+    for spaces in (tasks, worlds):
+        names = list(spaces)
+        for i, a in enumerate(names):
+            for b in names[i + 1 :]:
+                assert not spaces[a] & spaces[b], f"{a} and {b} share seeds {sorted(spaces[a] & spaces[b])[:5]}"

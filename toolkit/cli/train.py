@@ -65,7 +65,7 @@ def main(a):
     from ..models.classifier import HELD_OUT_TASKS, train_classifier
     from ..models.head import train_head
     from ..models.train import TrainSettings, train, train_thresholds
-    from ..world import dataset
+    from ..world import dataset, seeds
 
     writable_dir(a.out)
     workers = os.cpu_count() or 1
@@ -101,6 +101,6 @@ def main(a):
             train(name, a.data, a.out, a.test, settings)
             continue
         if not os.path.isdir(a.val) or not any(n.startswith("shard_") for n in os.listdir(a.val)):
-            print(f"generating validation scenes in {a.val} (seed 3)", file=sys.stderr)
-            dataset.generate(a.val, 6 if C.QUICK else 200, seed=3, workers=workers)
+            print(f"generating validation scenes in {a.val} (seed {seeds.DATA_VAL})", file=sys.stderr)
+            dataset.generate(a.val, 6 if C.QUICK else 200, seed=seeds.DATA_VAL, workers=workers)
         train_thresholds(a.val, a.out, a.threads)

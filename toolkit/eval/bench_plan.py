@@ -5,6 +5,7 @@ import torch
 
 from ..models import load_models
 from ..planning import Problem, find_placement, preset
+from ..world import seeds
 from ..world.tasks import make_task
 
 
@@ -13,7 +14,7 @@ def bench_plan(scenes: int = 20, hide: bool = True, checkpoints: str | None = No
     torch.set_num_threads(2)
     rel, disc = load_models(checkpoints)
     full = preset("full_lf100", rel, disc, hide)
-    problems = [Problem.of(make_task(900_000 + s)) for s in range(scenes)]
+    problems = [Problem.of(make_task(seeds.BENCH_TASKS + s)) for s in range(scenes)]
     find_placement(problems[0], full, seed=0)  # warm-up
     times, found = [], 0
     for s, problem in enumerate(problems):

@@ -21,6 +21,7 @@ import numpy as np
 from scipy.stats import pearsonr, spearmanr
 
 from ..planning import Problem, find_placement, make_context, parts, score
+from ..world import seeds
 from ..world.tasks import make_task
 from .judge import judged, settle_plan, teleport_and_settle, why_moved
 from .setup import EvalSetup
@@ -67,7 +68,7 @@ def fig4(setup: EvalSetup, scenes: int = 100) -> dict:
     samples, planned, judged_f, outcomes = [], [], [], []
     log = setup.log("fig4")  # a stopped run resumes
     for s in tqdm(range(n), desc="fig4 scenes", file=sys.stderr):
-        seed = setup.seed * 100_000 + 50_000 + s
+        seed = seeds.eval_task(setup.seed, s, seeds.FIG4_TASKS)
         if seed not in log:
             log.add(seed, _row(make_task(seed, layout=setup.layout), s, full, rel, disc, setup))
         row = log[seed]

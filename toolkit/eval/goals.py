@@ -22,6 +22,7 @@ import torch
 from .. import config as C
 from ..planning import Problem, find_placement, parts
 from ..planning.planner import rescore
+from ..world import seeds
 from ..world.goal_tasks import GoalTask, make_goal_task
 from .judge import JUDGE_DRAWS, teleport_and_settle
 from .setup import EvalSetup
@@ -65,7 +66,7 @@ def goals(setup: EvalSetup, scenes: int = 100) -> dict:
     rows = {p: [] for p in PLANNERS}
     exists, times = [], {p: [] for p in PLANNERS}
     for s in tqdm(range(scenes), desc="goals scenes", file=sys.stderr):
-        seed = setup.seed * 100_000 + s
+        seed = seeds.eval_task(setup.seed, s)
         task = None
         for p in PLANNERS:
             key = f"{seed}/{p}"

@@ -17,6 +17,7 @@ from ..planning import parts
 from ..robot.arrangement import run_sequence
 from ..robot.ik import IK
 from ..robot.pipeline import REPLANS
+from ..world import seeds
 from ..world.goal_tasks import make_sequence_task
 from .setup import EvalSetup, failure_kind
 
@@ -66,7 +67,7 @@ def sequence(setup: EvalSetup, tasks: int = 50, lengths: tuple = LENGTHS, replan
     rows = {n: [] for n in lengths}
     for n in lengths:
         for t in tqdm(range(tasks), desc=f"{n}-step tasks", file=sys.stderr):
-            seed = setup.seed * 100_000 + t
+            seed = seeds.eval_task(setup.seed, t)
             key = f"{seed}/{n}"
             if key not in log:
                 task = make_sequence_task(seed, n, setup.layout)

@@ -20,7 +20,7 @@ import sys
 import numpy as np
 
 from ..planning import PRESETS, Problem, find_placement, parts
-from ..world import kitchen
+from ..world import kitchen, seeds
 from ..world.goal_tasks import EXIST_GRID, EXIST_YAWS, pose_exists
 from ..world.tasks import make_task
 from .judge import judge
@@ -46,7 +46,7 @@ def table1(setup: EvalSetup, scenes: int = 100, presets: tuple = PRESETS) -> dic
     exists, in_drawer = [], []
     log = setup.log("table1")  # a stopped run resumes
     for s in tqdm(range(scenes), desc="table1 scenes", file=sys.stderr):
-        seed = setup.seed * 100_000 + s
+        seed = seeds.eval_task(setup.seed, s)
         task = problem = None
         if f"{seed}/exists" not in log:
             task = make_task(seed, layout=setup.layout)

@@ -13,7 +13,7 @@ from ..models import batches as X
 from ..models.checkpoint import folder, load_models
 from ..models.metrics import discriminator_auc, relation_scores
 from ..models.thresholds import load as load_thresholds
-from ..world import dataset
+from ..world import dataset, seeds
 
 PAPER_T2 = {
     "learned": dict(zip(C.PREDICATES[:9], (0.92, 0.93, 0.74, 0.65, 0.90, 0.92, 0.88, 0.90, 0.70))),
@@ -23,10 +23,10 @@ PAPER_T2 = {
 
 
 def ensure_test_data(path: str, scenes: int = 200, workers: int | None = None) -> str:
-    """The held-out test scenes (seed 2), generated first where the folder holds none."""
+    """The held-out test scenes (seeds.DATA_TEST), generated first where the folder holds none."""
     if not os.path.isdir(path) or not any(n.startswith("shard_") for n in os.listdir(path)):
-        print(f"generating held-out test scenes in {path} (seed 2)", file=sys.stderr)
-        dataset.generate(path, scenes, seed=2, workers=workers or os.cpu_count() or 1)
+        print(f"generating held-out test scenes in {path} (seed {seeds.DATA_TEST})", file=sys.stderr)
+        dataset.generate(path, scenes, seed=seeds.DATA_TEST, workers=workers or os.cpu_count() or 1)
     return path
 
 

@@ -87,7 +87,7 @@ def table3(setup: EvalSetup, sets: int = 1, trials: int = 3, objects: tuple = HE
         for set_seed in seeds:
             for name in tqdm(objects, desc=f"table3 {setting} seed {set_seed}", file=sys.stderr):
                 for t in range(trials):
-                    seed = set_seed * 100_000 + 70_000 + 100 * HELD_OUT.index(name) + t + (50 if box else 0)
+                    seed = seeds.table3_trial(set_seed, HELD_OUT.index(name), t, box)
                     if seed not in log:
                         log.add(seed, _trial(seed, box, name, set_seed, preset, ik, setup.layout, replans))
                     rows.append(tuple(log[seed]))

@@ -100,11 +100,12 @@ def dataset_clouds(folder: str) -> tuple:
 def held_out_clouds(tasks: int = HELD_OUT_TASKS) -> tuple:
     """Clouds of the eight held-out objects as sensed in task scenes (seeds apart from the
     evaluations'), and each one's category by shape."""
+    from ..world import seeds
     from ..world.tasks import make_task
 
     clouds, cats, names = [], [], []
     for s in range(tasks):
-        task = make_task(900_000 + s)
+        task = make_task(seeds.CLASSIFIER_TASKS + s)
         for k, name in enumerate(task.names, start=1):
             x = task.obs.object_cloud(k)
             if len(x) >= C.MIN_VISIBLE_POINTS:

@@ -63,9 +63,9 @@ def scene_record(world, obs, rng):
 def make_scene(seed, index, noise=True, families=None, layout=C.LAYOUT):
     """Build, settle, sense and label scene `index` of dataset `seed`."""
     from . import scene as W
-    from . import sensing
+    from . import seeds, sensing
 
-    scene_seed = int(np.random.default_rng([seed, index]).integers(2**31))
+    scene_seed = seeds.dataset_world(seed, index)
     kw = {"families": tuple(families)} if families else {}
     world = W.random_world(scene_seed, layout=layout, **kw)
     with sensing.Sensor(world) as sensor:

@@ -17,7 +17,7 @@ import mujoco
 import numpy as np
 
 from .. import config as C
-from . import kitchen, objects
+from . import kitchen, objects, seeds
 from . import predicates as P
 from . import scene as W
 from .sensing import Observation, Sensor
@@ -51,7 +51,9 @@ class SequenceTask:
 def _scene(seed, n_objects, drawer_open, layout):
     rng = np.random.default_rng([seed, 91])
     names = tuple(rng.choice(objects.HELD_OUT, n_objects, replace=False))
-    world = W.random_world(20_000 + seed, held_out=names, n_objects=n_objects, drawer_open=drawer_open, layout=layout)
+    world = W.random_world(
+        seeds.goal_world(seed), held_out=names, n_objects=n_objects, drawer_open=drawer_open, layout=layout
+    )
     with Sensor(world) as s:
         obs = s.observe(noise=True, rng=np.random.default_rng([seed, 1]))
     pairs = P.visible_pairs(obs.labels, world.n_objects)

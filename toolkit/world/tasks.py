@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import config as C
-from . import objects
+from . import objects, seeds
 from . import predicates as P
 from . import scene as W
 from .scene import World
@@ -21,7 +21,6 @@ GOALS = ("in_front_of", "behind", "left_of", "right_of")
 GOAL_SPOT = 0.15  # our choice: a reachable task asks only for directions whose spot 15 cm from the anchor
 # is on the counter and within REACH (the paper's operator chose commands by prompt)
 QUERY_DRAWS = 10  # our choice: a named query hidden or in a stack redraws the layout, up to 10 times
-REDRAW_STRIDE = 1_000_000  # ... each redraw's world seed this much further on (seeds no other task uses)
 
 
 @dataclass
@@ -71,7 +70,7 @@ def make_task(
         drawer_open = False if drawer_open is None else drawer_open
     for attempt in range(QUERY_DRAWS if query_name else 1):
         world = W.random_world(
-            10_000 + seed + REDRAW_STRIDE * attempt,
+            seeds.task_world(seed, attempt),
             held_out=names,
             big_box=big_box,
             n_objects=len(names),
