@@ -33,7 +33,7 @@ with Lesson("01_kitchen_world", __doc__, extra=extra, try_this=TRY_THIS) as L:
     # `random_world` (world/scene.py) draws a SceneSpec (objects and drop poses) from the seed,
     # compiles it into a MuJoCo model, runs physics until every object moves slower than 5 mm/s,
     # and draws again when an object tipped over, slid more than 6 cm or fell.  The drop poses
-    # are the paper's clutter (world/clutter.py): objects slid beside others until they touch or
+    # are the paper's clutter (world/layouts.py): objects slid beside others until they touch or
     # nearly do, and stacked on flat tops; `world_with_stack` takes the first scene from --seed
     # on that holds a stack.
     world = W.world_with_stack(L.args.seed, drawer_open=True, n_objects=L.args.objects)

@@ -25,8 +25,8 @@ GRIP_SQUEEZE = 0.02  # our choice: closing aims 2 cm past contact, so each finge
 
 # ---------------------------------------------------------------- scenes and predicates
 MIN_OBJECTS, MAX_OBJECTS = 3, 7  # paper: 3 to 7 objects
-LAYOUT = "dense"  # paper: dense clutter, including stacks (world.clutter); "sparse" drops objects apart
-LAYOUTS = ("dense", "sparse")  # how objects are dropped: the paper's clutter, or apart (world.scene)
+LAYOUT = "dense"  # paper: dense clutter, including stacks (world.layouts); "sparse" drops objects apart
+LAYOUTS = ("dense", "sparse")  # how objects are dropped: the paper's clutter, or apart (world.layouts)
 
 
 def check_layout(layout: str) -> None:

@@ -18,7 +18,7 @@ class EvalSetup:
     hide: bool = True  # f's region without what the placed query hides from the camera (world.occlusion)
     support: bool = False  # plan with pick and place's support check too (ours; not the paper's planner)
     resume: bool = True  # skip the rows already in <out>/<what>.log.jsonl
-    layout: str = C.LAYOUT  # the tasks' scenes: "dense" (the paper's clutter) or "sparse" (world.scene)
+    layout: str = C.LAYOUT  # the tasks' scenes: "dense" (the paper's clutter) or "sparse" (world.layouts)
 
     def models(self) -> tuple:
         return load_models(self.checkpoints, self.discriminator)

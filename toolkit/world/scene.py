@@ -13,19 +13,14 @@ import numpy as np
 from dm_control import mjcf
 
 from .. import config as C
-from . import clutter, kitchen, objects, panda
+from . import kitchen, layouts, objects, panda
 
 PANDA_OBSERVE = (2.8, 0.3, 0.0, -1.6, 0.0, 1.8, 0.785)  # our choice: arm folded behind the base, out of the camera view
 CAMERA_TARGET = (0.47, -0.1, -0.05)
 CAMERA_FOVY = 54.0
 P_DRAWER_OPEN = 0.5  # our choice: how often the top drawer is open
-P_IN_DRAWER = 0.25  # our choice: chance an object goes in an open drawer
-P_STACK = 0.2  # our choice: chance an object is stacked on a flat-topped one
-P_STACK_CENTERED = 0.5  # our choice: chance a stack is exactly centred
 SETTLE_MAX_STEPS = 1500  # our choice: settle for up to 3 s
 SETTLE_VEL = 0.005  # our choice: settled when all objects move slower than 5 mm/s
-PLACE_REGION_X = (0.32, 0.78)  # our choice: where objects are dropped on the counter
-PLACE_REGION_Y = (-0.45, 0.45)
 
 
 @dataclass
@@ -183,8 +178,8 @@ def sample_spec(
     seed=0,
     layout=C.LAYOUT,
 ):
-    """Draw object models and their drop poses, by `layout`: "dense" (the paper's clutter, see
-    clutter.py) or "sparse" (objects dropped apart, fewer stacks)."""
+    """Draw object models and their drop poses, by `layout` (layouts.py): "dense" (the paper's
+    clutter) or "sparse" (objects dropped apart, fewer stacks)."""
     for f in families:
         if f not in objects.FAMILIES:
             raise ValueError(f"unknown object family {f!r}; choose from {', '.join(objects.FAMILIES)}")
@@ -200,53 +195,11 @@ def sample_spec(
         return objects.make_object(families[rng.integers(len(families))], rng)
 
     if layout == "sparse":
-        objs, poses = sparse_layout(rng, n, make, drawer_open, big_box)
+        objs, poses = layouts.sparse_layout(rng, n, make, drawer_open, big_box)
     else:
         objs = [make(k) for k in range(n)]
-        objs, poses = clutter.dense_layout(rng, objs, drawer_open, big_box, PLACE_REGION_X, PLACE_REGION_Y)
+        objs, poses = layouts.dense_layout(rng, objs, drawer_open, big_box)
     return SceneSpec(objs, poses, drawer_open, big_box, seed)
-
-
-def sparse_layout(rng, n, make, drawer_open, big_box):
-    """Objects apart from each other on the counter, in the drawer and in stacks: (objects, poses)."""
-    objs, poses, placed = [], [], []  # placed: (x, y, radius, surface_z, top_z, flat, k, half_min)
-    for k in range(n):
-        obj = make(k)
-        r, yaw = obj.footprint_radius, rng.uniform(-np.pi, np.pi)
-        for _ in range(40):
-            u = rng.random()
-            flats = [p for p in placed if p[5] and p[7] > 0.8 * r]  # a support wide enough for this object
-            if drawer_open and u < P_IN_DRAWER:
-                (x0, x1), (y0, y1), (zf, _) = kitchen.seen_drawer_box()
-                if x1 - x0 < 2 * r or y1 - y0 < 2 * r:
-                    continue
-                x, y, z = rng.uniform(x0 + r, x1 - r), rng.uniform(y0 + r, y1 - r), zf
-            elif flats and u < P_IN_DRAWER + P_STACK:
-                s = flats[rng.integers(len(flats))]
-                jitter = 0.0 if rng.random() < P_STACK_CENTERED else 0.3 * s[2]
-                x, y, z = s[0] + rng.uniform(-jitter, jitter), s[1] + rng.uniform(-jitter, jitter), s[4]
-                if any(p[3] == z and np.hypot(p[0] - x, p[1] - y) < p[2] + r for p in placed):
-                    continue
-            else:
-                x, y = rng.uniform(*PLACE_REGION_X), rng.uniform(*PLACE_REGION_Y)
-                z = C.COUNTER_TOP_Z
-                if big_box:
-                    (x0, x1), (y0, y1), (_, top) = kitchen.big_box_box()
-                    if x0 - r < x < x1 + r and y0 - r < y < y1 + r:
-                        if x0 + r < x < x1 - r and y0 + r < y < y1 - r:
-                            z = top  # on top of the big box
-                        else:
-                            continue
-            if any(abs(p[3] - z) < 1e-6 and np.hypot(p[0] - x, p[1] - y) < p[2] + r + 0.005 for p in placed):
-                continue
-            if z != C.COUNTER_TOP_Z and z < C.COUNTER_TOP_Z and obj.height > kitchen.DRAWER_DEPTH + 0.15:
-                continue
-            half_min = 0.5 * float(min(obj.extents[:2]))
-            placed.append((x, y, r, z, z + obj.height, obj.family in objects.FLAT_TOPPED, k, half_min))
-            objs.append(obj)
-            poses.append((x, y, z + 0.002, yaw))
-            break
-    return objs, np.array(poses, float).reshape(-1, 4)
 
 
 def _valid(world):
