@@ -1,7 +1,8 @@
 """The package's layout: chapters import only the chapters before them, and lessons only what they teach.
 
     world <- models <- planning <- robot <- language <- eval <- cli;   the viewer observes world .. robot;
-    the lesson runner (toolkit/lesson.py) uses the viewer
+    the lesson runner (toolkit/lesson.py) uses the viewer; the classroom (toolkit/classroom/) uses
+    every chapter but eval and cli
 
 Read from the import statements themselves (ast), so a new import that breaks the order fails here.
 """
@@ -17,7 +18,8 @@ ORDER = ["world", "models", "planning", "robot", "language", "eval", "cli"]
 ALLOWED = {c: set(ORDER[: i + 1]) for i, c in enumerate(ORDER)}  # a chapter imports itself and those before
 ALLOWED["viewer"] = {"world", "models", "planning", "robot", "viewer"}  # the viewer observes; only cli imports it
 ALLOWED["lesson"] = {"world", "viewer", "lesson"}  # the lesson runner: options, the viewer, the page
-ALLOWED["cli"] |= {"viewer", "lesson"}
+ALLOWED["classroom"] = {"world", "models", "planning", "robot", "language", "viewer", "classroom"}  # the class's page
+ALLOWED["cli"] |= {"viewer", "lesson", "classroom"}
 SHARED = {None, "config", "options", "exports", "__version__", "__init__", "__main__"}  # the top: shared by all
 SOURCES = sorted(PKG.rglob("*.py"))
 

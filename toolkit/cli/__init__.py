@@ -15,15 +15,15 @@ import sys
 # each command, the module (in this package) that defines its options and runs it, and its line in
 # --help; `python -m toolkit --help` and a mistyped command so answer without loading the chapters
 COMMANDS = {
-    "generate": ("data",),
-    "inspect": ("data",),
-    "train": ("train",),
-    "eval": ("evaluate",),
-    "plan": ("plan",),
-    "demo": ("demo",),
+    "generate": ("data", "generate a dataset of random kitchen scenes"),
+    "inspect": ("data", "summarise a dataset folder: scenes, pairs, how often each predicate holds"),
+    "train": ("train", "train a model: relation, head, discriminator, thresholds, classifier, all"),
+    "eval": ("evaluate", "evaluations: table1, table2, table3, fig4; ours: goals, sequence"),
+    "plan": ("plan", "plan a placement on a task or a saved scene"),
+    "demo": ("demo", "the main job: a kitchen task, sensed, planned, picked and placed, and shown"),
     "lessons": ("lessons", "run every lesson and the demo, and write a start page (index.html)"),
-    "classroom": ("classroom",),
-    "bench": ("bench",),
+    "classroom": ("classroom", "a live page on 127.0.0.1: choose a scene, type a command, plan, execute"),
+    "bench": ("bench", "benchmarks: datagen, pointnet, plan, classroom"),
 }
 
 

@@ -5,7 +5,7 @@ import json
 from .. import config as C
 from ..options import positive_int
 from . import COMMANDS
-from .evaluate import NO_HIDE_HELP
+from .shared import add_models, add_no_hide
 
 
 def add_commands(sub):
@@ -20,8 +20,8 @@ def add_commands(sub):
     b.add_argument(
         "--scenes", type=positive_int, default=None, help="datagen / plan / classroom: scenes (default 40 / 20 / 10)"
     )
-    b.add_argument("--checkpoints", default=None, help="plan: the models' folder (default: the shipped checkpoints/)")
-    b.add_argument("--no-hide", action="store_true", help="plan: " + NO_HIDE_HELP)
+    add_models(b, which="plan: ")
+    add_no_hide(b, "plan: ")
     b.set_defaults(fn=main)
 
 
@@ -35,7 +35,7 @@ def main(a):
     elif a.what == "pointnet":
         res = bench_pointnet(2 if C.QUICK else 7)
     elif a.what == "classroom":
-        from .classroom import bench
+        from ..classroom.bench import bench
 
         res = bench(a.scenes or (2 if C.QUICK else 10), a.checkpoints)
         if not a.json:

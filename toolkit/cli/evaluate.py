@@ -6,11 +6,7 @@ from .. import config as C
 from ..options import count, positive_int, writable_dir
 from ..planning.settings import EXTRA_PRESETS, PRESET_HELP, PRESETS
 from . import COMMANDS
-
-NO_HIDE_HELP = (
-    "score f on the scene as it was seen (Eq. 2's T as the paper writes it), not with the points the "
-    "placed query would hide from the camera left out (world/occlusion.py)"
-)
+from .shared import add_models, add_no_hide
 
 
 def add_commands(sub):
@@ -22,12 +18,7 @@ def add_commands(sub):
     )
     p.add_argument("--json", action="store_true", help="print the result as JSON (progress goes to stderr)")
     p.add_argument("--data", default="data/test", help="table2: held-out scenes; generated with seed 2 if missing")
-    p.add_argument("--checkpoints", default=None, help="the models' folder (default: the shipped checkpoints/)")
-    p.add_argument(
-        "--discriminator",
-        default=None,
-        help="another discriminator file (path or name in --checkpoints), e.g. discriminator_edge.pt",
-    )
+    add_models(p, discriminator=True)
     p.add_argument("--examples", type=positive_int, default=3000, help="table2: ordered pairs scored")
     p.add_argument(
         "--draws",
@@ -65,7 +56,7 @@ def add_commands(sub):
         help="table3 / sequence: how often a trial or step may plan again where a plan gives the arm nothing"
         " to execute (default: robot.pipeline.REPLANS; 0: one plan)",
     )
-    p.add_argument("--no-hide", action="store_true", help="table1 / fig4 / table3: " + NO_HIDE_HELP)
+    add_no_hide(p, "table1 / fig4 / table3: ")
     p.add_argument(
         "--no-resume",
         action="store_true",

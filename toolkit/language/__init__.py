@@ -13,6 +13,6 @@ __all__, __getattr__ = exports(
     {
         "command": ("Command", "CommandError", "Step", "parse"),
         "names": ("Perceived", "name_segments", "perceive", "world_colours"),
-        "plans": ("plan_steps", "problem_for", "steps_of"),
+        "plans": ("one_step", "plan_steps", "problem_for", "steps_of"),
     },
 )

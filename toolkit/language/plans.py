@@ -12,6 +12,7 @@ the scene again between them.
 import numpy as np
 
 from ..planning import Preset, Problem, find_placement
+from ..robot.arrangement import step_seed
 from ..world.transform import motion, transform_scene
 from .command import Command, Step
 
@@ -20,6 +21,12 @@ def problem_for(points, labels, camera, step: Step, **kw) -> Problem:
     """The planning problem of one step: its query, its first term as (goal, anchor), the rest as more."""
     (goal, anchor), *more = step.terms
     return Problem(points, labels, step.query, anchor, goal, camera, more=tuple(more), **kw)
+
+
+def one_step(query: int, anchor: int, goal: tuple) -> Command:
+    """A goal as a command of one step: put the query `goal` the anchor."""
+    text = f"put {query} {' and '.join(goal)} {anchor}"
+    return Command(text, [Step(query, [(tuple(goal), anchor)], text)])
 
 
 def steps_of(command: Command) -> list:
@@ -33,7 +40,7 @@ def plan_steps(points, labels, camera, command: Command, preset: Preset, seed: i
     out = []
     for k, step in enumerate(command.steps):
         problem = problem_for(points, labels, camera, step)
-        result = find_placement(problem, preset, seed=seed * 10 + k, on_iteration=on_iteration if k == 0 else None)
+        result = find_placement(problem, preset, seed=step_seed(seed, k), on_iteration=on_iteration if k == 0 else None)
         out.append((problem, result))
         if not result.found:
             break

@@ -36,6 +36,7 @@ class StepOutcome:
     execution: Execution | None = None
     plan: object = None
     problem: object = None  # the step's planning problem, on what the camera saw before it
+    plans: int = 1  # how many plans were made (1 + the times it planned again)
 
 
 @dataclass
@@ -49,11 +50,20 @@ class SequenceOutcome:
         return bool(self.holds_at_end) and all(self.holds_at_end) and all(s.placed for s in self.steps)
 
 
+def _outcome(query, terms, plan, ex, problem, plans) -> StepOutcome:
+    if ex is None:
+        return StepOutcome(query, terms, False, False, False, f"planner: {plan.reason}", None, plan, problem, plans)
+    reason = ex.reason if ex.planned else f"motion: {ex.reason}"
+    return StepOutcome(query, terms, ex.planned, ex.grasped, ex.placed, reason, ex, plan, problem, plans)
+
+
 def run_sequence(
-    world, steps: list, preset: Preset, ik, seed: int = 0, obs=None, replans: int = REPLANS
+    world, steps: list, preset: Preset, ik, seed: int = 0, obs=None, replans: int = REPLANS, on_plan=None, on_step=None
 ) -> SequenceOutcome:
     """Sense, plan, pick and place each step in turn; obs: the first view, if already sensed;
-    replans: how often a step may plan again (pipeline.plan_and_pick)."""
+    replans: how often a step may plan again (pipeline.plan_and_pick); step k plans with seed
+    step_seed(seed, k).  on_plan(k, problem, plan, try), if given, sees each plan of step k before
+    the arm tries it; on_step(k, outcome) each step once it is done (a viewer draws them)."""
     out = SequenceOutcome()
     q_obs = world.data.qpos[world.arm_qpos].copy()
     with Sensor(world) as sensor:
@@ -62,17 +72,22 @@ def run_sequence(
                 obs = sensor.observe(noise=True, rng=np.random.default_rng([seed, SENSE_SEED, k]))
             (goal, anchor), *more = terms
             problem = Problem(obs.points, obs.labels, query, anchor, goal, obs.camera, C.REACH, True, more=tuple(more))
-            plan, ex, _ = plan_and_pick(world, problem, preset, ik, seed * 10 + k, replans=replans)
-            if ex is None:
-                why = f"planner: {plan.reason}"
-                out.steps.append(StepOutcome(query, terms, False, False, False, why, None, plan, problem))
-                break
-            reason = ex.reason if ex.planned else f"motion: {ex.reason}"
-            out.steps.append(StepOutcome(query, terms, ex.planned, ex.grasped, ex.placed, reason, ex, plan, problem))
-            if ex.planned:
+            shown = None if on_plan is None else (lambda p, plan, t, k=k: on_plan(k, p, plan, t))
+            plan, ex, plans = plan_and_pick(
+                world, problem, preset, ik, step_seed(seed, k), replans=replans, on_plan=shown
+            )
+            out.steps.append(_outcome(query, terms, plan, ex, problem, plans))
+            if on_step is not None:
+                on_step(k, out.steps[-1])
+            if ex is not None and ex.planned:
                 back_to_observe(world, q_obs, ex.frames)
-            if not ex.placed:
+            if not out.steps[-1].placed:
                 break
     if len(out.steps) == len(steps) and all(s.placed for s in out.steps):
         out.holds_at_end = [goal_holds(world, q, t) for q, t in steps]
     return out
+
+
+def step_seed(seed: int, k: int) -> int:
+    """The plan seed of step k: seed * 10 + k (its own draws, the same for the same seed)."""
+    return seed * 10 + k

@@ -8,7 +8,8 @@ import torch
 
 from .. import config as C
 from ..world.transform import motion, place
-from .meshcat_viewer import OVERVIEW, framing, score_colors
+from .colours import score_colors
+from .recording import OVERVIEW, framing
 
 
 def above_floor(points) -> np.ndarray:

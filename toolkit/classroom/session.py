@@ -1,4 +1,4 @@
-"""The classroom's one scene, one planner and one robot: what the buttons of `classroom` do.
+"""The classroom's one scene, one planner and one robot: what the buttons of the classroom's page do.
 
     s = Session(checkpoints)          # the models, loaded once (a warm server)
     s.new_scene(seed, setting)        # a kitchen, sensed; its objects named by what the camera saw

@@ -1,0 +1,48 @@
+"""The options several commands share, each declared once."""
+
+from ..options import port
+
+CHECKPOINTS_HELP = "the models' folder (default: the shipped checkpoints/)"
+DISCRIMINATOR_HELP = "another discriminator file (path or name in --checkpoints), e.g. discriminator_edge.pt"
+NO_HIDE_HELP = (
+    "score f on the scene as it was seen (Eq. 2's T as the paper writes it), not with the points the "
+    "placed query would hide from the camera left out (world/occlusion.py)"
+)
+
+
+def add_models(p, discriminator: bool = False, which: str = "") -> None:
+    """--checkpoints (and --discriminator); which: the sub-commands they apply to, as a help prefix."""
+    p.add_argument("--checkpoints", default=None, help=which + CHECKPOINTS_HELP)
+    if discriminator:
+        p.add_argument("--discriminator", default=None, help=which + DISCRIMINATOR_HELP)
+
+
+def add_no_hide(p, which: str = "") -> None:
+    p.add_argument("--no-hide", action="store_true", help=which + NO_HIDE_HELP)
+
+
+def add_live_viewer(p) -> None:
+    """--step and --port: the live meshcat view on 127.0.0.1."""
+    p.add_argument("--step", action="store_true", help="live viewer on 127.0.0.1: wait for Enter between steps")
+    p.add_argument("--port", type=port, default=7000, help="the live viewer's port (the next free one from here)")
+
+
+def add_goal_or_command(p, goal_help: str, command_help: str) -> None:
+    """--goal and --command: a goal in predicates, or a command in words (a goal is a one-step command)."""
+    p.add_argument("--goal", default=None, help=goal_help)
+    p.add_argument("--command", default=None, help=command_help)
+
+
+def goal_of(text: str | None) -> tuple | None:
+    """--goal's predicates, checked: None where no goal was given."""
+    from ..world import predicates as P
+
+    if text is None:
+        return None
+    goal = tuple(g.strip() for g in text.split(",") if g.strip())
+    for g in goal:
+        if g not in P.INDEX:
+            raise ValueError(f"unknown predicate {g!r}; choose from {', '.join(P.PREDICATES)}")
+    if not goal:
+        raise ValueError(f"the goal is empty; give one or more of {', '.join(P.PREDICATES)}")
+    return goal
