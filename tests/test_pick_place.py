@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from toolkit import config as C
-from toolkit.planning.planner import PlanResult, Problem
+from toolkit.planning.problem import PlanResult, Problem
 from toolkit.robot import ik as IKm
 from toolkit.robot.pick_place import pick_and_place
 from toolkit.robot.settings import MOTION

@@ -56,12 +56,7 @@ def _command(a, task, rel):
 def main(a):
     import torch
 
-    from ..language import steps_of
     from ..models import load_models
-    from ..planning import preset
-    from ..robot import IK
-    from ..robot.arrangement import run_sequence
-    from ..viewer import Viewer, save, show_execution, show_plan, show_sensed
     from ..world.tasks import make_task
 
     torch.set_num_threads(2)
@@ -77,6 +72,20 @@ def main(a):
     if seen is not None:
         say("the robot sees: " + ", ".join(p.name for p in seen))
     say("task:\n" + command.describe(names))
+    out, page = _carried_out(a, task, command, names, (rel, disc), say)
+    _report(a, command, names, out, page, t0)
+
+
+def _carried_out(a, task, command, names, models, say) -> tuple:
+    """The command's steps carried out by the Panda (robot.arrangement), each plan, execution and
+    outcome drawn as it comes; returns (the SequenceOutcome, the page's path)."""
+    from ..language import steps_of
+    from ..planning import preset
+    from ..robot import IK
+    from ..robot.arrangement import run_sequence
+    from ..viewer import Viewer, save, show_execution, show_plan, show_sensed
+
+    n = len(command.steps)
     with Viewer(live=not a.headless, port=a.port, step=a.step, title=f"demo: {a.command or command.text}") as v:
         v.look_at()
         v.world(task.world)
@@ -84,9 +93,9 @@ def main(a):
         v.task(names, first.query, first.terms[0][1], first.terms[0][0])
 
         def drawn_plan(k, problem, plan, tries):  # each plan, before the arm tries it
-            if len(command.steps) > 1 and tries == 0:
-                v.step(f"step {k + 1} of {len(command.steps)}: {command.steps[k].describe(names)}")
             if tries == 0:
+                if n > 1:
+                    v.step(f"step {k + 1} of {n}: {command.steps[k].describe(names)}")
                 show_sensed(v, problem, name=f"pipeline/cloud{k + 1}")
             else:
                 say(f"plan {tries} gave the arm nothing to execute: planning again with fresh draws")
@@ -99,14 +108,13 @@ def main(a):
                 show_execution(v, task.world, s.execution)
             v.step(f"step {k + 1}: planned {s.planned}, grasped {s.grasped}, placed {s.placed} ({s.reason})")
 
-        ik, full = IK(), preset("full_lf100", rel, disc)
+        full = preset("full_lf100", *models)
         out = run_sequence(
-            task.world, steps_of(command), full, ik, a.seed, task.obs, on_plan=drawn_plan, on_step=drawn_step
+            task.world, steps_of(command), full, IK(), a.seed, task.obs, on_plan=drawn_plan, on_step=drawn_step
         )
         v.step(f"every goal holds at the end: {out.success}")
         v.world(task.world, "final", keep=False)
-        page = save(v.recording(), os.path.join(a.out, "demo.html"), doc=__doc__)
-    _report(a, command, names, out, page, t0)
+        return out, save(v.recording(), os.path.join(a.out, "demo.html"), doc=__doc__)
 
 
 def _report(a, command, names, out, page, t0) -> None:

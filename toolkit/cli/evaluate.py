@@ -39,6 +39,12 @@ def add_commands(sub):
         default=None,
         help=f"table1: these presets (comma-separated) instead of the paper's five; {PRESET_HELP}",
     )
+    _sizes_and_seeds(p)
+    p.set_defaults(fn=main)
+
+
+def _sizes_and_seeds(p):
+    """The options of where results go, their seeds, trial sets and resuming."""
     p.add_argument("--out", default="out/eval", help="where the JSON, the plot and the run log go")
     p.add_argument("--seed", type=int, default=0, help="evaluation seed")
     p.add_argument(
@@ -62,7 +68,6 @@ def add_commands(sub):
         action="store_true",
         help="table1 / fig4 / table3 / goals / sequence: start afresh instead of resuming from <out>/<what>.log.jsonl",
     )
-    p.set_defaults(fn=main)
 
 
 def main(a):

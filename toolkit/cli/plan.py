@@ -67,7 +67,7 @@ def _command(a, problem, task, colours, rel):
     their segment ids)."""
     from ..language import name_segments, one_step, parse
     from ..models.classifier import load_classifier
-    from ..planning.planner import check_problem
+    from ..planning.problem import check_problem
 
     if a.command is None:
         check_problem(problem)

@@ -11,7 +11,8 @@ import torch
 
 from .. import config as C
 from ..planning import parts
-from ..planning.planner import PlanResult, Problem, rescore
+from ..planning.planner import rescore
+from ..planning.problem import PlanResult, Problem
 from ..world import predicates as P
 from ..world.tasks import Task
 from ..world.transform import body_pose_after

@@ -126,6 +126,23 @@ def accuracy(predicted: list, truth: list, groups: list | None = None) -> dict:
     return out
 
 
+def _fit(h, ext, y, gen) -> "CategoryClassifier":
+    """The classifier fitted to encodings h (and cloud extents) with categories y, EPOCHS epochs."""
+    from tqdm import tqdm
+
+    clf = CategoryClassifier()
+    opt = torch.optim.AdamW(clf.parameters(), lr=2e-3, weight_decay=1e-4)
+    for _ in tqdm(range(EPOCHS), desc="train classifier", file=sys.stderr):
+        clf.train()
+        for idx in torch.randperm(len(y), generator=gen).split(256):
+            loss = F.cross_entropy(clf(h[idx], ext[idx]), y[idx])
+            opt.zero_grad()
+            loss.backward()
+            opt.step()
+    clf.eval()
+    return clf
+
+
 def train_classifier(
     data: str,
     out: str,
@@ -150,16 +167,7 @@ def train_classifier(
     hs, ext = zip(*[features(rel, clouds, gen) for _ in tqdm(range(DRAWS), desc="encode clouds", file=sys.stderr)])
     h, ext = torch.cat(hs), torch.cat(ext)
     y = torch.tensor([CATEGORIES.index(c) for c in cats] * DRAWS)
-    clf = CategoryClassifier()
-    opt = torch.optim.AdamW(clf.parameters(), lr=2e-3, weight_decay=1e-4)
-    for _ in tqdm(range(EPOCHS), desc="train classifier", file=sys.stderr):
-        clf.train()
-        for idx in torch.randperm(len(y), generator=gen).split(256):
-            loss = F.cross_entropy(clf(h[idx], ext[idx]), y[idx])
-            opt.zero_grad()
-            loss.backward()
-            opt.step()
-    clf.eval()
+    clf = _fit(h, ext, y, gen)
     meta = {
         "model": "classifier", "categories": list(CATEGORIES), "epochs": EPOCHS, "draws": DRAWS, "seed": seed,
         "relation": relation, "data": {"dir": data, "clouds": len(clouds), **dataset.read_meta(data)},

@@ -3,7 +3,8 @@
 
     settings     PlannerSettings: B, N_elite, iterations, thresholds, lambdas, draws
     parts        the swappable parts (samplers, realism scorers, predicate scorers) and Table 1's presets
-    planner      Problem -> find_placement -> PlanResult, every iteration kept
+    problem      Problem (what Algorithm 1 takes) and PlanResult (what it returns, every iteration kept)
+    planner      Algorithm 1: find_placement(problem, preset, seed) -> PlanResult
     seen_scene   what the camera saw holding a placement up (the support check pick and place asks for)
 
 The rigid motion x_i (+) delta and Eq. 2's T are world.transform's `place` and `transform_scene`.
@@ -16,7 +17,8 @@ __all__, __getattr__ = exports(
     {
         "..world.transform": ("motion", "place", "transform_scene"),
         "parts": ("PRESETS", "Preset", "preset"),
-        "planner": ("PlanResult", "Problem", "find_placement", "make_context", "score"),
+        "planner": ("find_placement", "make_context", "score"),
+        "problem": ("PlanResult", "Problem"),
         "settings": ("PlannerSettings",),
     },
 )

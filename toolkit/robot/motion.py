@@ -15,7 +15,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 from scipy.spatial.transform import Rotation, Slerp
 
-from ..planning.planner import PlanResult, Problem, seen_for
+from ..planning.problem import PlanResult, Problem, seen_for
 from ..world.transform import motion
 from .clearance import carried_clear, hand_clear, hand_clear_along
 from .grasp import Grasp

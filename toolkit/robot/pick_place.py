@@ -16,7 +16,7 @@ import mujoco
 import numpy as np
 
 from .. import config as C
-from ..planning.planner import PlanResult, Problem
+from ..planning.problem import PlanResult, Problem
 from ..world import panda
 from ..world.predicates import goal_holds
 from . import grasp as G

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 from .. import config as C
 from ..planning import Preset, Problem, find_placement
-from ..planning.planner import PlanResult
+from ..planning.problem import PlanResult
 from ..planning.settings import PlannerSettings
 from ..world.tasks import Task
 from .pick_place import Execution, pick_and_place

@@ -50,6 +50,20 @@ def reachable_goals(anchor_centroid) -> tuple:
     return tuple(out) or GOALS
 
 
+def _candidates(world, pairs, supports, carried, query_name, seed) -> list:
+    """The (query, anchor) pairs a task may draw: seen, the query carrying nothing and the anchor
+    resting on nothing (any seen pair where none is); with query_name, the pairs of that object."""
+    cands = [(i, j) for i, j in pairs if i not in supports and j not in carried] or pairs
+    if not cands:
+        raise RuntimeError(f"eval scene {seed}: fewer than two visible objects")
+    if query_name:
+        named = lambda ps: [(i, j) for i, j in ps if world.spec.objects[i - 1].name == query_name]  # noqa: E731
+        cands = named(cands) or named(pairs)
+        if not cands:
+            raise RuntimeError(f"eval scene {seed}: the {query_name} is not visible")
+    return cands
+
+
 def make_task(
     seed: int,
     big_box: bool = False,
@@ -86,17 +100,7 @@ def make_task(
         named = {i for i, _ in pairs if query_name and world.spec.objects[i - 1].name == query_name}
         if not query_name or named - supports - carried:  # the named query seen and standing free
             break
-    cands = [(i, j) for i, j in pairs if i not in supports and j not in carried]
-    if not cands:
-        cands = pairs
-    if not cands:
-        raise RuntimeError(f"eval scene {seed}: fewer than two visible objects")
-    if query_name:
-        cands = [(i, j) for i, j in cands if world.spec.objects[i - 1].name == query_name] or [
-            (i, j) for i, j in pairs if world.spec.objects[i - 1].name == query_name
-        ]
-        if not cands:
-            raise RuntimeError(f"eval scene {seed}: the {query_name} is not visible")
+    cands = _candidates(world, pairs, supports, carried, query_name, seed)
     i, j = cands[rng.integers(len(cands))]
     goals = reachable_goals(obs.points[obs.labels == j].mean(0)) if reachable else GOALS
     goal = (goals[rng.integers(len(goals))],)
