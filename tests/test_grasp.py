@@ -42,7 +42,7 @@ def test_rim_grasps_sit_on_the_mugs_rim_and_one_grasp_takes_its_handle(yaw):
     rim = [g for g in grasps if g.kind in ("rim", "tilted_rim")]
     assert sum(g.kind == "rim" for g in rim) >= 4
     leans = {round(np.degrees(np.arccos(-g.X_WG[2, 2]))) for g in rim}
-    assert {0, 20} <= leans <= {0, 20, 35}  # upright, and leaning as tilted top grasps do (grasp.TILTS)
+    assert {0, 20} <= leans <= {0, 20, 35}  # upright, and leaning as tilted top grasps do (MotionSettings.tilts)
     for g in rim:
         out = g.X_WG[:2, 3] - at[:2]
         assert abs(np.linalg.norm(out) - (0.04 - 0.003)) < 0.003  # objects: radius 4 cm, wall 6 mm
@@ -130,8 +130,8 @@ def test_a_box_beside_a_taller_neighbour_is_taken_off_centre_away_from_it():
 def test_side_grasps_stop_the_hand_short_of_the_objects_near_side():
     """A 12 x 4.5 cm macaroni box seen from above, long side toward the robot: a side grasp centred
     on it would put the hand's face 2 cm into its near end, so side grasps along its length are
-    backed off along their approach until the face is SIDE_GAP short of it; a 22 cm box would need
-    more than SIDE_BACK and gets no side grasp along its length."""
+    backed off along their approach until the face is side_gap short of it; a 22 cm box would need
+    more than side_back and gets no side grasp along its length."""
     from toolkit.robot import grasp as G
     from toolkit.world import objects
 

@@ -74,7 +74,7 @@ def test_segments_are_straight_in_joint_space_and_the_arm_tracks_them():
 def test_a_mug_among_neighbours_is_reached_by_way_of_above_its_pregrasp(ik):
     """Table 3's red mug 270201 (dense): for some of its grasps the joint-space move from home to the
     pregrasp meets a neighbour. motion.entry_path then goes by way of a point above the pregrasp:
-    every configuration on that way is clear of the scene, it starts ENTRY_ABOVE over the highest
+    every configuration on that way is clear of the scene, it starts entry_above over the highest
     point in view and ends at the pregrasp; and the mug is placed."""
     from toolkit.models import load_models
     from toolkit.planning import preset

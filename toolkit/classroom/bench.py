@@ -20,14 +20,14 @@ def _start(session) -> dict:
     """The server on its own thread and loop: {"server", "port", "loop"}."""
     box, ready = {}, threading.Event()
 
-    def run():
+    def serve_forever():
         asyncio.set_event_loop(asyncio.new_event_loop())
         box["server"], box["port"] = serve(session, 8480)
         box["loop"] = tornado.ioloop.IOLoop.current()
         ready.set()
         box["loop"].start()
 
-    threading.Thread(target=run, daemon=True).start()
+    threading.Thread(target=serve_forever, daemon=True).start()
     ready.wait()
     return box
 

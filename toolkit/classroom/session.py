@@ -218,7 +218,7 @@ class Session:
             self._refuse_if_busy()
             self.running = what
 
-        def run():
+        def in_worker():
             try:
                 fn()
             except Exception as e:  # the page shows what went wrong; the server goes on
@@ -226,4 +226,4 @@ class Session:
             finally:
                 self.running = None
 
-        threading.Thread(target=run, daemon=True).start()
+        threading.Thread(target=in_worker, daemon=True).start()

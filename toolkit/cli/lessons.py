@@ -24,7 +24,7 @@ def add_commands(sub):
     p.set_defaults(fn=main)
 
 
-def _run(cmd, folder, env=None):
+def _run_lesson(cmd, folder, env=None):
     """Run one lesson (or the demo) into `folder`, its output kept in log.txt; its return code."""
     os.makedirs(folder, exist_ok=True)
     with open(os.path.join(folder, "log.txt"), "w") as log:
@@ -43,7 +43,7 @@ def main(a):
     def one(name):
         folder = os.path.join(a.out, name)
         cmd = [sys.executable, os.path.join(LESSONS, name + ".py"), "--headless", "--out", folder]
-        return name, folder, _run(cmd, folder, env)
+        return name, folder, _run_lesson(cmd, folder, env)
 
     done = {}
     with ThreadPoolExecutor(a.jobs) as pool, tqdm(total=len(names), desc="lessons", file=sys.stderr) as bar:
@@ -60,7 +60,7 @@ def main(a):
             cards.append((name, json.load(fh)))
     if not a.no_demo:
         folder = os.path.join(a.out, "demo")
-        rc = _run([sys.executable, "-m", "toolkit", "demo", "--headless", "--out", folder], folder)
+        rc = _run_lesson([sys.executable, "-m", "toolkit", "demo", "--headless", "--out", folder], folder)
         if rc != 0:
             raise RuntimeError(f"the demo failed (exit {rc}); its output is in {os.path.join(folder, 'log.txt')}")
     path = os.path.join(a.out, "index.html")
