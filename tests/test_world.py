@@ -123,12 +123,15 @@ def test_a_task_that_names_its_query_has_it_seen_and_standing_free():
     70502: another object stands on it) or hidden (70002); the task redraws the layout until it is
     seen and stands free."""
     from toolkit.world import predicates as P
-    from toolkit.world.tasks import REDRAW_STRIDE, make_task
+    from toolkit.world import seeds
+    from toolkit.world.tasks import make_task
 
     for seed, name in ((70300, "juice_carton"), (70502, "parmesan_can"), (70002, "sauce_bottle")):
         task = make_task(seed, query_name=name, reachable=True, layout="dense")
-        assert task.world.spec.seed != 10_000 + seed  # redrawn: the first layout had it under another or hidden
-        assert (task.world.spec.seed - 10_000 - seed) % REDRAW_STRIDE == 0
+        assert task.world.spec.seed != seeds.task_world(
+            seed
+        )  # redrawn: the first layout had it under another or hidden
+        assert (task.world.spec.seed - seeds.task_world(seed)) % seeds.TASK_REDRAW == 0
         assert task.names[task.query - 1] == name
         pairs = P.visible_pairs(task.obs.labels, task.world.n_objects)
         above = [p for p, row in zip(pairs, P.ground_truth(task.world, pairs)) if row[P.INDEX["above"]]]

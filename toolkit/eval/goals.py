@@ -41,9 +41,9 @@ def judge_goal(task: GoalTask, result, rel, disc, hide: bool = True) -> dict:
     """Table 1's columns for one plan, on every term of the task."""
     if not result.found:
         return {k: False for k in KEYS} | {"moved": None}
-    seeds = [task.seed * 31 + 100_003 + k for k in range(JUDGE_DRAWS)]  # not the planner's seeds
+    draws = [task.seed * 31 + 100_003 + k for k in range(JUDGE_DRAWS)]  # not the planner's seeds
     delta = torch.as_tensor(result.delta, dtype=torch.float32)[None]
-    _, f, gp, _ = rescore(goal_problem(task), parts.preset("full_lf100", rel, disc, hide), delta, seeds)
+    _, f, gp, _ = rescore(goal_problem(task), parts.preset("full_lf100", rel, disc, hide), delta, draws)
     (goal, anchor), *more = task.terms
     out = teleport_and_settle(
         task.world, task.query, anchor, goal, result.delta, result.o_j, result.query_centroid, more=more

@@ -15,6 +15,7 @@ from ..planning import parts
 from ..robot import IK, run_task
 from ..robot.pipeline import REPLANS
 from ..world.objects import HELD_OUT
+from ..world.seeds import table3_trial
 from ..world.tasks import make_task
 from .setup import EvalSetup, failure_kind
 
@@ -87,7 +88,7 @@ def table3(setup: EvalSetup, sets: int = 1, trials: int = 3, objects: tuple = HE
         for set_seed in seeds:
             for name in tqdm(objects, desc=f"table3 {setting} seed {set_seed}", file=sys.stderr):
                 for t in range(trials):
-                    seed = seeds.table3_trial(set_seed, HELD_OUT.index(name), t, box)
+                    seed = table3_trial(set_seed, HELD_OUT.index(name), t, box)
                     if seed not in log:
                         log.add(seed, _trial(seed, box, name, set_seed, preset, ik, setup.layout, replans))
                     rows.append(tuple(log[seed]))

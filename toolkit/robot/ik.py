@@ -43,6 +43,7 @@ class IK:
         self.lim = panda.joint_limits()
 
     def fk(self, q, frame: str = "panda_hand_tcp") -> np.ndarray:
+        """X_WF at arm configuration q: the frame's pose in the world (the TCP's, X_WG, by default)."""
         self.set_q(q)
         return self.robot.get_T_world_frame(frame)
 
@@ -54,31 +55,31 @@ class IK:
     def q(self):
         return np.array([self.robot.get_joint(n) for n in panda.ARM_JOINTS])
 
-    def solve(self, T_target: np.ndarray, q_seed, iters: int = 200) -> IKResult:
-        """q with FK(q) = T_target (tcp frame), starting from q_seed; None if unreachable."""
+    def solve(self, X_WG: np.ndarray, q_seed, iters: int = 200) -> IKResult:
+        """q with FK(q) = X_WG (the TCP's pose in the world), starting from q_seed; None if unreachable."""
         self.set_q(np.clip(q_seed, self.lim[:, 0] + 1e-3, self.lim[:, 1] - 1e-3))
-        self.task.T_world_frame = T_target
+        self.task.T_world_frame = X_WG
         for _ in range(iters):
             self.solver.solve(True)
             self.robot.update_kinematics()
-            pe, re = self.error(T_target)
+            pe, re = self.error(X_WG)
             if pe < 1e-4 and re < 1e-3:
                 break
-        pe, re = self.error(T_target)
+        pe, re = self.error(X_WG)
         q = self.q()
         inside = np.all(q >= self.lim[:, 0] - 1e-6) and np.all(q <= self.lim[:, 1] + 1e-6)
         return IKResult(q if (pe < POS_TOL and re < ROT_TOL and inside) else None, pe, re)
 
-    def solve_any(self, T_target: np.ndarray, q_seed) -> IKResult:
+    def solve_any(self, X_WG: np.ndarray, q_seed) -> IKResult:
         """solve() from q_seed and, where that fails or ends within IK_LIMIT_MARGIN of a joint limit (a
         far, low target from home often does, and no straight line can start from such a pose), also
         from q_seed with the base joint turned to face the target; the solution farther from its limits."""
-        r = self.solve(T_target, q_seed)
+        r = self.solve(X_WG, q_seed)
         if r.ok and self.margin(r.q) >= IK_LIMIT_MARGIN:
             return r
         turned = np.array(q_seed, float)
-        turned[0] = np.clip(np.arctan2(T_target[1, 3], T_target[0, 3]), self.lim[0, 0], self.lim[0, 1])
-        r2 = self.solve(T_target, turned)
+        turned[0] = np.clip(np.arctan2(X_WG[1, 3], X_WG[0, 3]), self.lim[0, 0], self.lim[0, 1])
+        r2 = self.solve(X_WG, turned)
         if not r.ok or (r2.ok and self.margin(r2.q) > self.margin(r.q)):
             return r2
         return r
@@ -87,8 +88,8 @@ class IK:
         """The smallest distance (rad) of q to a joint limit."""
         return float(np.min(np.minimum(q - self.lim[:, 0], self.lim[:, 1] - q)))
 
-    def error(self, T_target):
-        T = self.robot.get_T_world_frame("panda_hand_tcp")
-        pe = float(np.linalg.norm(T[:3, 3] - T_target[:3, 3]))
-        c = (np.trace(T[:3, :3].T @ T_target[:3, :3]) - 1) / 2
+    def error(self, X_WG):
+        X = self.robot.get_T_world_frame("panda_hand_tcp")
+        pe = float(np.linalg.norm(X[:3, 3] - X_WG[:3, 3]))
+        c = (np.trace(X[:3, :3].T @ X_WG[:3, :3]) - 1) / 2
         return pe, float(np.arccos(np.clip(c, -1, 1)))
