@@ -133,7 +133,8 @@ def test_a_plan_the_arm_cannot_execute_is_made_again(ik):
     """Table 3's mustard bottle 270600 (dense): each plan finds placements, but the arm reaches none
     of them with any grasp; the pipeline plans again with draws of its own, as often as `replans`
     allows (once here; REPLANS in the evaluations), and then reports the trial unplanned with the
-    cause."""
+    cause. The arm tries its two best grasps here (MotionSettings; eight in the evaluations): the same
+    refusal, a quarter of the search."""
     from toolkit.models import load_models
     from toolkit.planning import preset
     from toolkit.robot import run_task
@@ -142,7 +143,8 @@ def test_a_plan_the_arm_cannot_execute_is_made_again(ik):
     sc = eval_scene(270600, query_name="mustard_bottle", reachable=True, layout="dense")
     seen = []  # (plan, k) for each plan, as the arm is about to try it
     full = preset("full_lf100", *load_models())
-    o = run_task(sc, full, ik, seed=270600, replans=1, on_plan=lambda _, p, k: seen.append((p, k)))
+    two = dataclasses.replace(MOTION, grasps_tried=2, grasps_planned=(2, 8))
+    o = run_task(sc, full, ik, seed=270600, replans=1, on_plan=lambda _, p, k: seen.append((p, k)), motion=two)
     assert o.plans == 2 and [k for _, k in seen] == [0, 1]
     assert all(p.found for p, _ in seen)  # the planner found each: the arm had nothing to execute
     assert len({tuple(np.round(p.delta, 4)) for p, _ in seen}) == 2  # plans of their own draws

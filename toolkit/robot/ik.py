@@ -5,6 +5,7 @@ of placo's QP; the base is fixed and the fingers are masked.  A target that cann
 reached within 5 mm and 3 degrees is reported (None and the residual), not forced.
 """
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -89,7 +90,10 @@ class IK:
         return float(np.min(np.minimum(q - self.lim[:, 0], self.lim[:, 1] - q)))
 
     def error(self, X_WG):
+        """(position error in m, rotation error in rad) of the TCP now against X_WG: |p - p*| and the
+        angle of R^T R* (arccos((trace - 1) / 2)), in plain float arithmetic (this runs every solver step)."""
         X = self.robot.get_T_world_frame("panda_hand_tcp")
-        pe = float(np.linalg.norm(X[:3, 3] - X_WG[:3, 3]))
-        c = (np.trace(X[:3, :3].T @ X_WG[:3, :3]) - 1) / 2
-        return pe, float(np.arccos(np.clip(c, -1, 1)))
+        d = X[:3, 3] - X_WG[:3, 3]
+        R = X[:3, :3].T @ X_WG[:3, :3]
+        c = (R[0, 0] + R[1, 1] + R[2, 2] - 1) / 2
+        return math.sqrt(d.dot(d)), float(np.arccos(min(1.0, max(-1.0, float(c)))))
