@@ -1,12 +1,38 @@
 import os
 import shutil
+import sys
 
 import pytest
+from background import BACKGROUND, LESSONS_SITE, ONE_THREAD
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 os.environ.setdefault("TOOLKIT_QUICK", "1")
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
+IN_BACKGROUND = {"site"}  # the fixtures whose work runs in the background (background.py)
+
+
+def _waits(item) -> bool:
+    return bool(IN_BACKGROUND & set(getattr(item, "fixturenames", ())))
+
+
+def pytest_collection_modifyitems(session, config, items):
+    """The tests that wait on a background run go last, so the others run while it works."""
+    items[:] = [i for i in items if not _waits(i)] + [i for i in items if _waits(i)]
+
+
+def pytest_collection_finish(session):
+    """Start the background runs the collected tests need: every lesson (quick, headless, and each
+    with its Try this) and the demo, through `python -m toolkit lessons`, one process at a time."""
+    if any(_waits(i) for i in session.items):
+        cmd = [sys.executable, "-m", "toolkit", "lessons", "--out", LESSONS_SITE, "--jobs", "1", "--try-this"]
+        BACKGROUND.add("lessons", cmd, ONE_THREAD)
+        BACKGROUND.start()
+
+
+def pytest_sessionfinish(session, exitstatus):
+    BACKGROUND.stop()
+    shutil.rmtree(LESSONS_SITE, ignore_errors=True)
 
 
 @pytest.fixture(scope="module")

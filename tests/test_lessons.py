@@ -4,27 +4,24 @@ with the system Chromium): Next changes the picture before any Play, the text an
 page, every link of the start page opens a page that draws, and the planner's step k shows iteration k."""
 
 import json
-import os
 import pathlib
 import shlex
-import subprocess
-import sys
 
 import numpy as np
 import pytest
+from background import BACKGROUND, LESSONS_SITE
 
 ROOT = pathlib.Path(__file__).parent.parent
 LESSONS = sorted(p.stem for p in (ROOT / "lessons").glob("[0-9][0-9]_*.py"))
-ENV = dict(os.environ, TOOLKIT_QUICK="1")
 
 
 @pytest.fixture(scope="module")
-def site(tmp_path_factory):
-    out = tmp_path_factory.mktemp("lessons")
-    r = subprocess.run([sys.executable, "-m", "toolkit", "lessons", "--out", str(out)], env=ENV, capture_output=True,
-                       text=True, timeout=1500)  # fmt: skip
-    assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
-    return out
+def site():
+    """Every lesson's page and its Try this's, and the demo's: `python -m toolkit lessons --try-this`,
+    run in the background from the session's start (conftest.py)."""
+    rc, log = BACKGROUND.result("lessons")
+    assert rc == 0, log[-3000:]
+    return pathlib.Path(LESSONS_SITE)
 
 
 @pytest.mark.parametrize("lesson", LESSONS)
@@ -45,35 +42,34 @@ def test_lesson_05_plots_touching_against_the_seen_gap(site):
 
 
 @pytest.mark.parametrize("lesson", LESSONS)
-def test_each_try_this_runs(site, lesson, tmp_path, monkeypatch):
-    """The lesson's script with its "Try this" options, run as `python lessons/<lesson>.py` runs it
-    (as __main__, with those arguments), in this process."""
-    import runpy
-    import signal
-
-    from toolkit import config as C
-
+def test_each_try_this_runs(site, lesson):
+    """The lesson's script with its "Try this" options, run as `python lessons/<lesson>.py <options>`,
+    writes its page and its figures."""
     s = json.loads((site / lesson / "summary.json").read_text())
-    script = str(ROOT / "lessons" / f"{lesson}.py")
-    monkeypatch.setattr(sys, "argv", [script, "--headless", "--out", str(tmp_path), *shlex.split(s["try_this"])])
-    monkeypatch.setattr(C, "QUICK", True)
-    monkeypatch.setenv("TOOLKIT_QUICK", "1")
-    before = signal.getsignal(signal.SIGTERM)
-    try:
-        runpy.run_path(script, run_name="__main__")
-    finally:
-        signal.signal(signal.SIGTERM, before)  # a lesson turns SIGTERM into Ctrl-C for itself
-    assert (tmp_path / s["page"]).exists()
+    tried = json.loads((site / lesson / "try_this" / "summary.json").read_text())
+    assert (site / lesson / "try_this" / tried["page"]).stat().st_size > 100_000
+    assert tried["name"] == s["name"] and tried["figures"]
 
 
-def _open(browser, path):
+def _load(browser, path):
+    """A page opened on a lesson's file, and the list its script errors go into."""
     page = browser.new_page(viewport={"width": 1200, "height": 800})
     errors = []
     page.on("pageerror", lambda e: errors.append(str(e)))
-    page.goto(f"file://{path}")
+    page.goto(f"file://{path}", wait_until="commit")
+    return page, errors
+
+
+def _ready(page, errors):
+    """Wait until the page's script has set up the view and drawn it; no script error on the way."""
     page.wait_for_function("window.toolkitPage !== undefined", timeout=60_000)
     page.wait_for_timeout(800)
     assert not errors, errors
+
+
+def _open(browser, path):
+    page, errors = _load(browser, path)
+    _ready(page, errors)
     return page
 
 
@@ -119,8 +115,9 @@ def test_every_link_of_the_start_page_opens_a_page_that_draws(site, browser):
     links = index.eval_on_selector_all("a.card", "els => els.map(e => e.getAttribute('href'))")
     assert len(links) == len(LESSONS) + 1 and "demo/demo.html" in links
     assert index.locator("img").count() >= len(LESSONS) - 1  # thumbnails
-    for href in links:
-        page = _open(browser, site / href)
+    pages = [(href, _load(browser, site / href)) for href in links]  # all loading at once
+    for href, (page, errors) in pages:
+        _ready(page, errors)
         assert _draws(_view(page)), href
         page.close()
 

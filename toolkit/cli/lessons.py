@@ -1,8 +1,11 @@
-"""`lessons`: run every lesson (headless) and the demo, and write a start page linking their pages."""
+"""`lessons`: run every lesson (headless) and the demo, and write a start page linking their pages.
+With --try-this each lesson also runs with its "Try this" options, into <out>/<lesson>/try_this/:
+an instructor checks every variant a class will run."""
 
 import html
 import json
 import os
+import shlex
 import subprocess
 import sys
 from concurrent.futures import ThreadPoolExecutor
@@ -21,6 +24,9 @@ def add_commands(sub):
     p.add_argument("--only", default=None, help="comma-separated lesson numbers, e.g. 01,08 (default: all)")
     p.add_argument("--no-demo", action="store_true", help="leave the demo out")
     p.add_argument("--jobs", type=positive_int, default=2, help="lessons run at once, each its own process (default 2)")
+    p.add_argument(
+        "--try-this", action="store_true", help="also run each lesson with its Try this options (<lesson>/try_this)"
+    )
     p.set_defaults(fn=main)
 
 
@@ -29,6 +35,14 @@ def _run_lesson(cmd, folder, env=None):
     os.makedirs(folder, exist_ok=True)
     with open(os.path.join(folder, "log.txt"), "w") as log:
         return subprocess.run(cmd, stdout=log, stderr=subprocess.STDOUT, env=env).returncode
+
+
+def _try_this(script, folder, env) -> int:
+    """The lesson run again with the "Try this" options its summary names, into folder/try_this."""
+    with open(os.path.join(folder, "summary.json")) as fh:
+        options = shlex.split(json.load(fh)["try_this"] or "")[2:]  # after "python lessons/<lesson>.py"
+    there = os.path.join(folder, "try_this")
+    return _run_lesson([sys.executable, script, "--headless", "--out", there, *options], there, env)
 
 
 def main(a):
@@ -42,20 +56,23 @@ def main(a):
 
     def one(name):
         folder = os.path.join(a.out, name)
-        cmd = [sys.executable, os.path.join(LESSONS, name + ".py"), "--headless", "--out", folder]
-        return name, folder, _run_lesson(cmd, folder, env)
+        script = os.path.join(LESSONS, name + ".py")
+        rc, log = _run_lesson([sys.executable, script, "--headless", "--out", folder], folder, env), folder
+        if rc == 0 and a.try_this:
+            rc, log = _try_this(script, folder, env), os.path.join(folder, "try_this")
+        return name, folder, rc, os.path.join(log, "log.txt")
 
     done = {}
     with ThreadPoolExecutor(a.jobs) as pool, tqdm(total=len(names), desc="lessons", file=sys.stderr) as bar:
-        for name, folder, rc in pool.map(one, names):
-            done[name] = (folder, rc)
+        for name, folder, rc, log in pool.map(one, names):
+            done[name] = (folder, rc, log)
             bar.update()
     cards = []
     for name in names:
-        folder, rc = done[name]
+        folder, rc, log = done[name]
         summary = os.path.join(folder, "summary.json")
         if rc != 0 or not os.path.exists(summary):
-            raise RuntimeError(f"lesson {name} failed (exit {rc}); its output is in {os.path.join(folder, 'log.txt')}")
+            raise RuntimeError(f"lesson {name} failed (exit {rc}); its output is in {log}")
         with open(summary) as fh:
             cards.append((name, json.load(fh)))
     if not a.no_demo:
