@@ -59,8 +59,7 @@ with Lesson("03_predicates", __doc__, extra=extra, try_this=TRY_THIS) as L:
         i, j = pairs[n]
         L.say(f"disagree on {P.PREDICATES[p]}({i}, {j}): truth {bool(gt[n, p])}, baseline {bool(base[n, p])}")
         both = np.r_[obs.object_cloud(i), obs.object_cloud(j)]
-        L.viewer.step(f"{P.PREDICATES[p]}({i},{j}): truth {bool(gt[n, p])}, baseline {bool(base[n, p])}",
-                      framing(both))  # fmt: skip
+        L.viewer.step(f"{P.PREDICATES[p]}({i},{j}): truth {bool(gt[n, p])}, baseline {bool(base[n, p])}", framing(both))
         L.viewer.points(
             f"disagree/{n}_{p}/query",
             obs.object_cloud(i),

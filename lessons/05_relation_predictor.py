@@ -39,8 +39,11 @@ def extra(ap):
     ap.add_argument("--threshold", type=float, default=0.5, help="p_rho's decision threshold")
 
 
-TRY_THIS = ("--threshold 0.2", "A lower decision threshold: p_rho says yes more often, so its misses turn into "
-            "false positives; watch near and aligned, whose probabilities sit closest to the boundary.")  # fmt: skip
+TRY_THIS = (
+    "--threshold 0.2",
+    "A lower decision threshold: p_rho says yes more often, so its misses turn into "
+    "false positives; watch near and aligned, whose probabilities sit closest to the boundary.",
+)
 
 with Lesson("05_relation_predictor", __doc__, extra=extra, try_this=TRY_THIS) as L:
     rel, _ = load_models()

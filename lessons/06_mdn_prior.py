@@ -28,8 +28,11 @@ def extra(ap):
     ap.add_argument("--goals", default="right_of,behind", help="comma-separated goals, one step each")
 
 
-TRY_THIS = ("--goals left_of,in_front_of", "Other directions: the mixture moves to the anchor's other sides; a "
-            "component whose side is off the counter or hidden keeps little weight.")  # fmt: skip
+TRY_THIS = (
+    "--goals left_of,in_front_of",
+    "Other directions: the mixture moves to the anchor's other sides; a "
+    "component whose side is off the counter or hidden keeps little weight.",
+)
 
 with Lesson("06_mdn_prior", __doc__, extra=extra, try_this=TRY_THIS) as L:
     rel, disc = load_models()
@@ -53,8 +56,10 @@ with Lesson("06_mdn_prior", __doc__, extra=extra, try_this=TRY_THIS) as L:
         comp = torch.multinomial(la.exp(), n, replacement=True, generator=ctx.gen)
         d = mu[comp] + torch.randn(n, 4, generator=ctx.gen) * ls[comp].exp()
         centres = (ctx.o_j + d[:, :3]).numpy()
-        L.viewer.step(f"{n} samples of pi for {goal}: the query's centroid, a colour per component",
-                      framing(np.r_[centres, ctx.anchor.numpy()]))  # fmt: skip
+        L.viewer.step(
+            f"{n} samples of pi for {goal}: the query's centroid, a colour per component",
+            framing(np.r_[centres, ctx.anchor.numpy()]),
+        )
         L.viewer.points(f"prior/{goal}/samples", centres, PALETTE[1 + comp.numpy() % 9], 0.01)
         means = (ctx.o_j + mu[:, :3]).numpy()
         L.viewer.points(f"prior/{goal}/means", means, PALETTE[1 + np.arange(len(mu)) % 9], 0.035)

@@ -31,9 +31,12 @@ def extra(ap):
     ap.add_argument("--discriminator", default=None, help="another discriminator file, e.g. discriminator_edge.pt")
 
 
-TRY_THIS = ("--discriminator discriminator_edge.pt", "The discriminator trained with edge negatives too: the map "
-            "turns red where a placement would hang over the counter's edge or the drawer's, and the placements "
-            "past the edge score near 0.")  # fmt: skip
+TRY_THIS = (
+    "--discriminator discriminator_edge.pt",
+    "The discriminator trained with edge negatives too: the map "
+    "turns red where a placement would hang over the counter's edge or the drawer's, and the placements "
+    "past the edge score near 0.",
+)
 
 with Lesson("07_discriminator", __doc__, extra=extra, try_this=TRY_THIS) as L:
     rel, disc = load_models(discriminator=L.args.discriminator)
@@ -60,8 +63,10 @@ with Lesson("07_discriminator", __doc__, extra=extra, try_this=TRY_THIS) as L:
         ).numpy()
 
     scores = realism_map(f)
-    L.viewer.step(f"realism map: {len(deltas)} placements of the query around the anchor, coloured by f",
-                  framing((ctx.o_j + deltas[:, :3]).numpy()))  # fmt: skip
+    L.viewer.step(
+        f"realism map: {len(deltas)} placements of the query around the anchor, coloured by f",
+        framing((ctx.o_j + deltas[:, :3]).numpy()),
+    )
     L.viewer.points("realism/map", (ctx.o_j + deltas[:, :3]).numpy(), score_colors(scores), 0.02)
 
     # %% ours: f leaves out the scene points the placed query would hide from the camera

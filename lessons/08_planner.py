@@ -62,16 +62,20 @@ with Lesson("08_planner", __doc__, extra=extra, try_this=TRY_THIS) as L:
     result = find_placement(problem, preset, seed=L.args.seed)
     show_plan(L.viewer, problem, result, world=task.world)
     for s, it in enumerate(result.iterations):
-        L.say(f"iteration {s}: {len(it.samples)} drawn, {int(it.feasible.sum())} feasible, "
-              f"best cost {np.min(it.cost):.3f}, the Gaussian's spread {np.round(it.std, 3).tolist()}")  # fmt: skip
+        L.say(
+            f"iteration {s}: {len(it.samples)} drawn, {int(it.feasible.sum())} feasible, "
+            f"best cost {np.min(it.cost):.3f}, the Gaussian's spread {np.round(it.std, 3).tolist()}"
+        )
 
     # %% the answer: the best of the elites, re-scored
     # One score of f is noisy (it sees random subsamples of the query and of the scene), and the
     # lowest of hundreds of noisy costs is biased toward lucky draws. So the N_elite best feasible
     # candidates are scored again in 8 fresh contexts, and the best mean cost wins among those
     # whose mean goal probability still passes eps_rho.
-    L.say(f"result: {result.reason}; cost {result.cost:.3f}, f {result.realism:.2f}, "
-          f"goal probability {result.goal_prob:.2f}, {len(result.iterations)} iterations")  # fmt: skip
+    L.say(
+        f"result: {result.reason}; cost {result.cost:.3f}, f {result.realism:.2f}, "
+        f"goal probability {result.goal_prob:.2f}, {len(result.iterations)} iterations"
+    )
 
     # %% does it hold in physics?
     # The judge moves the simulated query to the planned pose, runs 500 physics steps and asks the

@@ -32,9 +32,12 @@ def extra(ap):
     ap.add_argument("--scenes", type=int, default=None, help="tasks to plan (default 4; 2 in quick mode)")
 
 
-TRY_THIS = ("--presets full_lf100,no_discriminator --scenes 8", "Only the full model and the planner without the "
-            "discriminator, on more tasks: their success stays close, but without f far fewer placements are "
-            "judged realistic, and the ones that fall or sink are among them.")  # fmt: skip
+TRY_THIS = (
+    "--presets full_lf100,no_discriminator --scenes 8",
+    "Only the full model and the planner without the "
+    "discriminator, on more tasks: their success stays close, but without f far fewer placements are "
+    "judged realistic, and the ones that fall or sink are among them.",
+)
 
 with Lesson("09_ablations", __doc__, extra=extra, try_this=TRY_THIS) as L:
     rel, disc = load_models()

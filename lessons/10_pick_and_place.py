@@ -41,9 +41,12 @@ def extra(ap):
     ap.add_argument("--query", default="sauce_bottle", help="the held-out object to pick and place")
 
 
-TRY_THIS = ("--query large_pitcher", "A hollow pitcher: its top is a rim, so the grasps are rim grasps across the "
-            "wall (upright and leaning), one across its handle and side grasps; the carry clears the other "
-            "objects by more, since the pitcher is tall.")  # fmt: skip
+TRY_THIS = (
+    "--query large_pitcher",
+    "A hollow pitcher: its top is a rim, so the grasps are rim grasps across the "
+    "wall (upright and leaning), one across its handle and side grasps; the carry clears the other "
+    "objects by more, since the pitcher is tall.",
+)
 
 with Lesson("10_pick_and_place", __doc__, extra=extra, try_this=TRY_THIS) as L:
     rel, disc = load_models()
@@ -86,8 +89,10 @@ with Lesson("10_pick_and_place", __doc__, extra=extra, try_this=TRY_THIS) as L:
         moved = [place(f, result.o_j, torch.as_tensor(first), o_i=result.query_centroid) for f in result.footprint]
         held = seen_scene.held_up(result.seen, *moved).numpy()  # the footprint and the ring around it
         centres = result.o_j + first[:, :3]
-        L.viewer.step(f"support check: {held.sum()} of {len(held)} first samples held up by the seen scene (green)",
-                      framing(centres))  # fmt: skip
+        L.viewer.step(
+            f"support check: {held.sum()} of {len(held)} first samples held up by the seen scene (green)",
+            framing(centres),
+        )
         L.viewer.mark("a sample the seen scene holds up", (0.1, 0.8, 0.2))
         L.viewer.mark("a sample it refuses", (0.9, 0.1, 0.1))
         L.viewer.points("support/held", centres[held], np.tile([0.1, 0.8, 0.2], (int(held.sum()), 1)), 0.012)

@@ -23,9 +23,12 @@ def extra(ap):
     ap.add_argument("--goal", default="in_front_of", help="comma-separated predicates")
 
 
-TRY_THIS = ("--goal behind", "Behind the anchor is farther from the robot: the planner keeps placements within "
-            "72 cm of its base, the arm carries the object higher over the anchor, and a tall anchor can leave no "
-            "reachable placement (the outcome then says why).")  # fmt: skip
+TRY_THIS = (
+    "--goal behind",
+    "Behind the anchor is farther from the robot: the planner keeps placements within "
+    "72 cm of its base, the arm carries the object higher over the anchor, and a tall anchor can leave no "
+    "reachable placement (the outcome then says why).",
+)
 
 with Lesson("11_whole_pipeline", __doc__, extra=extra, try_this=TRY_THIS) as L:
     rel, disc = load_models()

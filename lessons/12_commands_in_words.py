@@ -64,9 +64,20 @@ with Lesson("12_commands_in_words", __doc__, extra=extra, try_this=TRY_THIS) as 
         obs = sensor.observe(rgb=True, noise=True, rng=np.random.default_rng([task.seed, 1]))
     seen = perceive(obs, rel, clf)
     names = {p.segment: p.name for p in seen}
-    L.table("What the robot calls each object", ["segment", "name", "category p", "mean colour", "simulator's name"],
-            [[p.segment, p.name, f"{p.confidence:.2f}", "#" + "".join(f"{int(255 * c):02x}" for c in p.rgb),
-              task.names[p.segment - 1]] for p in seen])  # fmt: skip
+    L.table(
+        "What the robot calls each object",
+        ["segment", "name", "category p", "mean colour", "simulator's name"],
+        [
+            [
+                p.segment,
+                p.name,
+                f"{p.confidence:.2f}",
+                "#" + "".join(f"{int(255 * c):02x}" for c in p.rgb),
+                task.names[p.segment - 1],
+            ]
+            for p in seen
+        ],
+    )
     L.viewer.step("the objects, named by what the camera saw: " + ", ".join(names.values()))
     L.viewer.cloud("named/cloud", obs.points, obs.labels, 0.005)
 
@@ -83,8 +94,11 @@ with Lesson("12_commands_in_words", __doc__, extra=extra, try_this=TRY_THIS) as 
         L.figure("parsed", False)
         command = None
     if command is not None:
-        L.table("The parse, step by step", ["step", "(query, [(predicate, anchor), ...])"],
-                [[k, s.describe(names)] for k, s in enumerate(command.steps, start=1)])  # fmt: skip
+        L.table(
+            "The parse, step by step",
+            ["step", "(query, [(predicate, anchor), ...])"],
+            [[k, s.describe(names)] for k, s in enumerate(command.steps, start=1)],
+        )
         L.figure("parsed", True)
         L.figure("steps", len(command.steps))
         first = command.steps[0]
@@ -101,8 +115,9 @@ with Lesson("12_commands_in_words", __doc__, extra=extra, try_this=TRY_THIS) as 
         L.figure("first step found", result.found)
         if result.found:
             (goal, anchor), *more = first.terms
-            settled = teleport_and_settle(task.world, first.query, anchor, goal, result.delta, result.o_j,
-                                          result.query_centroid, more=more)  # fmt: skip
+            settled = teleport_and_settle(
+                task.world, first.query, anchor, goal, result.delta, result.o_j, result.query_centroid, more=more
+            )
             L.say(
                 f"after 500 physics steps every term holds: {settled.goal_holds} (moved {100 * settled.moved:.1f} cm)"
             )

@@ -38,8 +38,13 @@ def _listen_addresses(port):
 
 @pytest.fixture(scope="module")
 def server():
-    proc = subprocess.Popen([sys.executable, "-m", "toolkit", "classroom", "--port", "8470"], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True, env=dict(os.environ, TOOLKIT_QUICK="1"))  # fmt: skip
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "toolkit", "classroom", "--port", "8470"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env=dict(os.environ, TOOLKIT_QUICK="1"),
+    )
     url, t0 = None, time.time()
     while url is None and time.time() - t0 < 300:
         line = proc.stdout.readline()
@@ -97,9 +102,11 @@ def test_the_page_loads_draws_plans_and_executes(server, browser):
         before = page.eval_on_selector("#view", "f => f.src")
         page.fill("#command", f"put the {names[0]} {where} the {names[1]}")
         page.click("#plan")
-        done = ("() => document.getElementById('busy').textContent === ''"
-                " && document.getElementById('message').textContent.startsWith('planned')"
-                f" && document.getElementById('view').src !== {json.dumps(before)}")  # fmt: skip
+        done = (
+            "() => document.getElementById('busy').textContent === ''"
+            " && document.getElementById('message').textContent.startsWith('planned')"
+            f" && document.getElementById('view').src !== {json.dumps(before)}"
+        )
         page.wait_for_function(done, timeout=120_000)  # a new page, and the planner idle again
         pred = {"left of": "left_of", "right of": "right_of", "in front of": "in_front_of", "behind": "behind"}[where]
         assert f"({pred}, {names[1]})" in page.inner_text("#parse")
@@ -112,8 +119,9 @@ def test_the_page_loads_draws_plans_and_executes(server, browser):
             break
     assert found, page.inner_text("#message")
     page.click("#execute")
-    page.wait_for_function("() => document.getElementById('outcome').textContent.includes('every goal holds')",
-                           timeout=300_000)  # fmt: skip
+    page.wait_for_function(
+        "() => document.getElementById('outcome').textContent.includes('every goal holds')", timeout=300_000
+    )
     assert "goal holds after settling" in page.inner_text("#outcome")
 
 

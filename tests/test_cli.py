@@ -19,8 +19,15 @@ SCENE = str(ROOT / "scenes" / "kitchen_seed3.npz")
 
 def toolkit(*args, cwd=None, timeout=600, **kw):
     env = dict(os.environ, TOOLKIT_QUICK="1")
-    return subprocess.run([sys.executable, "-m", "toolkit", *args], capture_output=True, text=True,
-                          timeout=timeout, cwd=cwd, env=env, **kw)  # fmt: skip
+    return subprocess.run(
+        [sys.executable, "-m", "toolkit", *args],
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+        cwd=cwd,
+        env=env,
+        **kw,
+    )
 
 
 class Result:
@@ -147,8 +154,18 @@ def test_outputs_under_a_file_are_refused_before_any_work(args, tmp_path):
 
 def test_a_lesson_refuses_an_output_under_a_file(tmp_path):
     (tmp_path / "afile").write_text("x")
-    r = subprocess.run([sys.executable, str(ROOT / "lessons" / "01_kitchen_world.py"), "--headless", "--out",
-                        str(tmp_path / "afile" / "o")], capture_output=True, text=True, timeout=120)  # fmt: skip
+    r = subprocess.run(
+        [
+            sys.executable,
+            str(ROOT / "lessons" / "01_kitchen_world.py"),
+            "--headless",
+            "--out",
+            str(tmp_path / "afile" / "o"),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert r.returncode == 2 and "Traceback" not in r.stderr and "cannot write" in r.stderr
 
 
@@ -182,14 +199,16 @@ def test_json_output_is_json_alone(tmp_path):
 def test_checkpoints_are_found_from_any_folder(tmp_path):
     r = toolkit("plan", "--scene", SCENE, "--json", "--out", str(tmp_path / "p"), cwd=tmp_path)
     assert r.returncode == 0, r.stderr[-800:]
-    r = toolkit("plan", "--scene", SCENE, "--json", "--checkpoints", str(tmp_path / "nowhere"),
-                "--out", str(tmp_path / "p"))  # fmt: skip
+    r = toolkit(
+        "plan", "--scene", SCENE, "--json", "--checkpoints", str(tmp_path / "nowhere"), "--out", str(tmp_path / "p")
+    )
     refused(r, "not found", "nowhere")
 
 
 def test_the_same_seed_plans_the_same_on_a_busy_machine(tmp_path):
-    """`plan` twice, once alone and once beside two processes spinning on both cores: the same JSON."""
-    args = ("plan", "--seed", "3", "--goal", "right_of", "--json")
+    """`plan` twice on a saved scene, once alone and once beside two processes spinning on both
+    cores: the same JSON."""
+    args = ("plan", "--scene", SCENE, "--seed", "3", "--goal", "right_of", "--json")
     alone = toolkit(*args, "--out", str(tmp_path / "a"))
     spin = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(2)]
     try:
@@ -214,8 +233,14 @@ def _listening(pid_ports):
 
 def _live(cmd, tmp_path):
     """Start a live command with --step (waiting at its first Enter) and read the viewer's port."""
-    proc = subprocess.Popen(cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            env=dict(os.environ, TOOLKIT_QUICK="1"))  # fmt: skip
+    proc = subprocess.Popen(
+        cmd,
+        stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env=dict(os.environ, TOOLKIT_QUICK="1"),
+    )
     port = None
     t0 = time.time()
     while time.time() - t0 < 300 and port is None:
@@ -231,8 +256,11 @@ def _live(cmd, tmp_path):
 
 @pytest.mark.parametrize("kind", ["lesson", "plan"])
 def test_sigterm_leaves_no_listener(kind, tmp_path):
-    cmd = [sys.executable, str(ROOT / "lessons" / "03_predicates.py")] if kind == "lesson" else \
-        [sys.executable, "-m", "toolkit", "plan", "--scene", SCENE]  # fmt: skip
+    cmd = (
+        [sys.executable, str(ROOT / "lessons" / "03_predicates.py")]
+        if kind == "lesson"
+        else [sys.executable, "-m", "toolkit", "plan", "--scene", SCENE]
+    )
     proc, port = _live(cmd + ["--step", "--port", "7450", "--out", str(tmp_path)], tmp_path)
     proc.send_signal(signal.SIGTERM)
     proc.wait(60)
@@ -243,8 +271,18 @@ def test_sigterm_leaves_no_listener(kind, tmp_path):
 
 
 def test_a_killed_parent_takes_its_server_with_it(tmp_path):
-    proc, port = _live([sys.executable, str(ROOT / "lessons" / "01_kitchen_world.py"), "--step", "--port", "7470",
-                        "--out", str(tmp_path)], tmp_path)  # fmt: skip
+    proc, port = _live(
+        [
+            sys.executable,
+            str(ROOT / "lessons" / "01_kitchen_world.py"),
+            "--step",
+            "--port",
+            "7470",
+            "--out",
+            str(tmp_path),
+        ],
+        tmp_path,
+    )
     proc.kill()  # no handler runs: the server notices that its parent is gone
     proc.wait(30)
     t0 = time.time()
@@ -254,9 +292,22 @@ def test_a_killed_parent_takes_its_server_with_it(tmp_path):
 
 
 def test_step_with_standard_input_at_its_end_goes_on(tmp_path):
-    r = subprocess.run([sys.executable, str(ROOT / "lessons" / "01_kitchen_world.py"), "--step", "--port", "7490",
-                        "--out", str(tmp_path)], stdin=subprocess.DEVNULL, capture_output=True, text=True,
-                       timeout=300, env=dict(os.environ, TOOLKIT_QUICK="1"))  # fmt: skip
+    r = subprocess.run(
+        [
+            sys.executable,
+            str(ROOT / "lessons" / "01_kitchen_world.py"),
+            "--step",
+            "--port",
+            "7490",
+            "--out",
+            str(tmp_path),
+        ],
+        stdin=subprocess.DEVNULL,
+        capture_output=True,
+        text=True,
+        timeout=300,
+        env=dict(os.environ, TOOLKIT_QUICK="1"),
+    )
     assert r.returncode == 0 and "Traceback" not in r.stderr and "standard input ended" in r.stderr
 
 

@@ -86,9 +86,15 @@ def test_a_rendered_scene_gets_the_colours_its_objects_have_and_unique_names():
     """The held-out objects' colours and categories are known (world.objects, models.classifier): the
     names read from the rendered image and the clouds match them."""
     truth = {
-        "red_mug": "red", "juice_carton": "green", "macaroni_box": "blue", "mustard_bottle": "yellow",
-        "sauce_bottle": "red", "cookie_box": "yellow", "parmesan_can": "yellow", "large_pitcher": "blue",
-    }  # fmt: skip
+        "red_mug": "red",
+        "juice_carton": "green",
+        "macaroni_box": "blue",
+        "mustard_bottle": "yellow",
+        "sauce_bottle": "red",
+        "cookie_box": "yellow",
+        "parmesan_can": "yellow",
+        "large_pitcher": "blue",
+    }
     from toolkit.models.classifier import HELD_OUT_CATEGORY, load_classifier
 
     rel, clf = load_classifier()

@@ -194,8 +194,24 @@ def test_train_head_reads_its_own_scenes_where_given(tmp_path):
     dataset.generate(joint_data, 2, seed=4, progress=False)
     dataset.generate(head_data, 3, seed=5, progress=False)
     train.train("relation", joint_data, out, None, train.TrainSettings(steps=2, seed=0, threads=1))
-    assert 0 == main(["train", "head", "--data", joint_data, "--head-data", head_data, "--out", out, "--test", "none",
-          "--steps", "5", "--threads", "1"])  # fmt: skip
+    assert 0 == main(
+        [
+            "train",
+            "head",
+            "--data",
+            joint_data,
+            "--head-data",
+            head_data,
+            "--out",
+            out,
+            "--test",
+            "none",
+            "--steps",
+            "5",
+            "--threads",
+            "1",
+        ]
+    )
     meta = checkpoint.read(os.path.join(out, "relation.pt"))["meta"]
     assert meta["head"]["data"] == head_data and meta["data"]["dir"] == joint_data
 

@@ -58,8 +58,9 @@ def test_browser_shows_the_scene(tmp_path):
     _, obs = recorded_page(tmp_path / "p.html", steps=1)
     colours = (255 * np.array([o.rgba[:3] for o in W.random_world(2).spec.objects])).astype(int)
     with sync_playwright() as p:
-        b = p.chromium.launch(executable_path=CHROMIUM,
-                              args=["--no-sandbox", "--use-gl=swiftshader", "--enable-unsafe-swiftshader"])  # fmt: skip
+        b = p.chromium.launch(
+            executable_path=CHROMIUM, args=["--no-sandbox", "--use-gl=swiftshader", "--enable-unsafe-swiftshader"]
+        )
         page = b.new_page(viewport={"width": 1200, "height": 800})
         page.goto(f"file://{tmp_path / 'p.html'}")
         page.wait_for_function("window.toolkitPage !== undefined", timeout=60_000)

@@ -158,7 +158,7 @@ def test_no_two_seed_spaces_share_a_seed():
             for i in range(len(HELD_OUT))
             for t in range(3)
             for box in (False, True)
-        },  # fmt: skip
+        },
         "the classifier's tasks": {seeds.CLASSIFIER_TASKS + k for k in range(HELD_OUT_TASKS)},
         "benchmark tasks": {seeds.BENCH_TASKS + k for k in range(20)},
         "lessons' tasks": {
@@ -166,14 +166,15 @@ def test_no_two_seed_spaces_share_a_seed():
             for b in (seeds.LESSON09_TASKS, seeds.LESSON11_TASKS, seeds.LESSON12_TASKS)
             for e in range(10)
             for k in range(50)
-        },  # fmt: skip
+        },
     }
     worlds = {
         name: {seeds.task_world(s, r) for s in space for r in range(QUERY_DRAWS)} for name, space in tasks.items()
     }
     # goal_tasks: task seed s tries scene seeds 20 s + t (t < 20), its sequences 20 s + t + 7
-    worlds["goal tasks"] = {seeds.goal_world(20 * s + t + d) for s in tasks["evaluation tasks"] for t in range(20)
-                            for d in (0, 7)}  # fmt: skip
+    worlds["goal tasks"] = {
+        seeds.goal_world(20 * s + t + d) for s in tasks["evaluation tasks"] for t in range(20) for d in (0, 7)
+    }
     worlds["lesson 05's scenes"] = set(range(seeds.LESSON05_WORLDS, seeds.LESSON05_WORLDS + 500))
     for seed, size in ((seeds.DATA_TRAIN, 5000), (seeds.DATA_TEST, 200), (seeds.DATA_VAL, 200)):  # dataset.generate's
         worlds[f"dataset seed {seed}"] = {seeds.dataset_world(seed, i) for i in range(size)}

@@ -130,7 +130,16 @@ class Lesson:
         first = rest.strip().split("\n\n")[0].replace("\n", " ")
         figures = {k: (v if isinstance(v, (int, float, str, bool)) else str(v)) for k, v in self.figures.items()}
         with open(self.path("summary.json"), "w") as fh:
-            json.dump({"name": self.name, "title": title, "summary": first, "figures": figures,
-                       "seconds": round(time.time() - self.t0, 1), "page": f"{self.name}.html",
-                       "try_this": self.try_this[0] if self.try_this else None,
-                       "thumbnail": os.path.exists(self.path("thumbnail.png"))}, fh)  # fmt: skip
+            json.dump(
+                {
+                    "name": self.name,
+                    "title": title,
+                    "summary": first,
+                    "figures": figures,
+                    "seconds": round(time.time() - self.t0, 1),
+                    "page": f"{self.name}.html",
+                    "try_this": self.try_this[0] if self.try_this else None,
+                    "thumbnail": os.path.exists(self.path("thumbnail.png")),
+                },
+                fh,
+            )

@@ -28,14 +28,22 @@ def count(text):
 
 def segment_id(text):
     """An object's segment id (1, 2, ...; 0 is the kitchen itself)."""
-    return _whole(text, "a segment id", lambda n: n >= 1,
-                  lambda n: f"{n} is not an object: objects are segments 1, 2, ... (0 is the kitchen)")  # fmt: skip
+    return _whole(
+        text,
+        "a segment id",
+        lambda n: n >= 1,
+        lambda n: f"{n} is not an object: objects are segments 1, 2, ... (0 is the kitchen)",
+    )
 
 
 def port(text):
     """A TCP port for the viewer's server (the next free one from here is used)."""
-    return _whole(text, "a port number", lambda n: 1024 <= n <= 64535,
-                  lambda n: f"{n} is outside 1024-64535 (the viewer uses it and the port 1000 above it)")  # fmt: skip
+    return _whole(
+        text,
+        "a port number",
+        lambda n: 1024 <= n <= 64535,
+        lambda n: f"{n} is outside 1024-64535 (the viewer uses it and the port 1000 above it)",
+    )
 
 
 def writable_dir(path):

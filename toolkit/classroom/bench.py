@@ -47,8 +47,13 @@ def _timed(call, s: int) -> dict:
             break
         time.sleep(0.01)
     found = "every step found" in st["message"]
-    return {"command": command, "seen_first_s": first, "seen_final_s": time.perf_counter() - t0,
-            **st["timing"], "found": found}  # fmt: skip
+    return {
+        "command": command,
+        "seen_first_s": first,
+        "seen_final_s": time.perf_counter() - t0,
+        **st["timing"],
+        "found": found,
+    }
 
 
 def bench(scenes: int, checkpoints: str | None = None) -> dict:
@@ -67,6 +72,12 @@ def bench(scenes: int, checkpoints: str | None = None) -> dict:
     def med(k):
         return float(np.median([r[k] for r in rows if r.get(k) is not None]))
 
-    return {"scenes": scenes, "first_iteration_s_median": med("first_iteration_s"), "final_s_median": med("final_s"),
-            "seen_first_s_median": med("seen_first_s"), "seen_final_s_median": med("seen_final_s"),
-            "first_iteration_s_max": max(r.get("first_iteration_s", 0) for r in rows), "rows": rows}  # fmt: skip
+    return {
+        "scenes": scenes,
+        "first_iteration_s_median": med("first_iteration_s"),
+        "final_s_median": med("final_s"),
+        "seen_first_s_median": med("seen_first_s"),
+        "seen_final_s_median": med("seen_final_s"),
+        "first_iteration_s_max": max(r.get("first_iteration_s", 0) for r in rows),
+        "rows": rows,
+    }

@@ -164,14 +164,20 @@ class Session:
         self._page("execute", draw)
         self.state["outcome"] = {
             "steps": [
-                {"placed": s.placed, "planned": s.planned, "grasped": s.grasped, "reason": s.reason,
-                 "goal_holds": bool(s.execution.goal_holds) if s.execution else False,
-                 "moved_cm": None if s.execution is None or np.isnan(s.execution.moved)
-                 else round(100 * float(s.execution.moved), 1)}
+                {
+                    "placed": s.placed,
+                    "planned": s.planned,
+                    "grasped": s.grasped,
+                    "reason": s.reason,
+                    "goal_holds": bool(s.execution.goal_holds) if s.execution else False,
+                    "moved_cm": None
+                    if s.execution is None or np.isnan(s.execution.moved)
+                    else round(100 * float(s.execution.moved), 1),
+                }
                 for s in out.steps
             ],
             "every_goal_holds_at_end": out.success,
-        }  # fmt: skip
+        }
         with Sensor(self.task.world) as sensor:  # the scene as the arm left it: the next command plans on it
             self.obs = sensor.observe(noise=True, rng=np.random.default_rng([self.seed, 9, self.page_id]))
         self._name()

@@ -39,10 +39,12 @@ def main(a):
 
         res = bench(a.scenes or (2 if C.QUICK else 10), a.checkpoints)
         if not a.json:
-            print(f"classroom, {res['scenes']} commands from a warm server: first iteration drawn after"
-                  f" {res['first_iteration_s_median']:.2f} s (median; max {res['first_iteration_s_max']:.2f} s),"
-                  f" final placement after {res['final_s_median']:.2f} s; seen by the page after"
-                  f" {res['seen_first_s_median']:.2f} s and {res['seen_final_s_median']:.2f} s")  # fmt: skip
+            print(
+                f"classroom, {res['scenes']} commands from a warm server: first iteration drawn after"
+                f" {res['first_iteration_s_median']:.2f} s (median; max {res['first_iteration_s_max']:.2f} s),"
+                f" final placement after {res['final_s_median']:.2f} s; seen by the page after"
+                f" {res['seen_first_s_median']:.2f} s and {res['seen_final_s_median']:.2f} s"
+            )
             return
     else:
         res = bench_plan(a.scenes or (3 if C.QUICK else 20), not a.no_hide, a.checkpoints)

@@ -93,13 +93,17 @@ def start_page(cards, demo=True) -> str:
         figures = list(s["figures"].items())
         key = f"{html.escape(figures[0][0])}: <b>{html.escape(_fmt(figures[0][1]))}</b>" if figures else ""
         thumb = f'<img src="{name}/thumbnail.png" alt="">' if s.get("thumbnail") else ""
-        items.append(f'<a class="card" href="{name}/{s["page"]}">{thumb}<h2>{html.escape(s["title"])}</h2>'
-                     f'<p>{html.escape(s["summary"])}</p><p class="fig">{key}</p>'
-                     f'<p class="t">{s["seconds"]:.0f} s to run</p></a>')  # fmt: skip
+        items.append(
+            f'<a class="card" href="{name}/{s["page"]}">{thumb}<h2>{html.escape(s["title"])}</h2>'
+            f'<p>{html.escape(s["summary"])}</p><p class="fig">{key}</p>'
+            f'<p class="t">{s["seconds"]:.0f} s to run</p></a>'
+        )
     if demo:
-        items.append('<a class="card" href="demo/demo.html"><h2>The demo: the whole job</h2><p>A kitchen task '
-                     "sensed, planned, picked and placed by the Panda, measured by physics: "
-                     "<code>python -m toolkit demo</code>.</p></a>")  # fmt: skip
+        items.append(
+            '<a class="card" href="demo/demo.html"><h2>The demo: the whole job</h2><p>A kitchen task '
+            "sensed, planned, picked and placed by the Panda, measured by physics: "
+            "<code>python -m toolkit demo</code>.</p></a>"
+        )
     return f"""<!DOCTYPE html><html><head><meta charset="utf-8"><title>Semantic placement: the lessons</title>
 <style>body{{font:15px/1.45 Georgia,serif;margin:24px;background:#fbfaf7;color:#222}}
 .grid{{display:grid;grid-template-columns:repeat(auto-fill,minmax(300px,1fr));gap:16px}}

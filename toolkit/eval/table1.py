@@ -50,10 +50,13 @@ def table1(setup: EvalSetup, scenes: int = 100, presets: tuple = PRESETS) -> dic
         task = problem = None
         if f"{seed}/exists" not in log:
             task = make_task(seed, layout=setup.layout)
-            log.add(f"{seed}/exists", {
-                "exists": pose_exists(task.world, task.query, [(task.goal, task.anchor)]),
-                "anchor_in_drawer": anchor_in_drawer(task),
-            })  # fmt: skip
+            log.add(
+                f"{seed}/exists",
+                {
+                    "exists": pose_exists(task.world, task.query, [(task.goal, task.anchor)]),
+                    "anchor_in_drawer": anchor_in_drawer(task),
+                },
+            )
         exists.append(log[f"{seed}/exists"]["exists"])
         in_drawer.append(log[f"{seed}/exists"].get("anchor_in_drawer"))  # None where the log's row lacks it
         for p in presets:

@@ -81,13 +81,22 @@ def format_table2(out: dict) -> str:
     )
     for who in ("learned", "baseline"):
         conf = out["confusion"][who]
-        lines.append(f"{who} errors: " + ", ".join(
-            f"{p} {c['false_positives']} false + {c['misses']} missed" for p, c in conf.items()
-            if out["f1"][who][p] is not None))  # fmt: skip
+        lines.append(
+            f"{who} errors: "
+            + ", ".join(
+                f"{p} {c['false_positives']} false + {c['misses']} missed"
+                for p, c in conf.items()
+                if out["f1"][who][p] is not None
+            )
+        )
     if "touching_by_seen_gap" in out:
-        lines.append("learned touching by the seen clouds' closest distance, true / false pairs: false + missed: "
-                     + ", ".join(f"{band} {c['true']} / {c['false']}: {c['false_positives']} + {c['misses']}"
-                                 for band, c in out["touching_by_seen_gap"].items()))  # fmt: skip
+        lines.append(
+            "learned touching by the seen clouds' closest distance, true / false pairs: false + missed: "
+            + ", ".join(
+                f"{band} {c['true']} / {c['false']}: {c['false_positives']} + {c['misses']}"
+                for band, c in out["touching_by_seen_gap"].items()
+            )
+        )
     if "thresholds" in out:
         lines.append(
             "learned_tuned: p_rho at the thresholds tuned on validation scenes ("

@@ -48,9 +48,13 @@ class CategoryClassifier(nn.Module):
     def __init__(self, embed=EMBED, hidden=HIDDEN, n=len(CATEGORIES)):
         super().__init__()
         self.mlp = nn.Sequential(
-            nn.Linear(embed + 3, hidden), nn.ReLU(), nn.Dropout(0.1), nn.Linear(hidden, hidden), nn.ReLU(),
+            nn.Linear(embed + 3, hidden),
+            nn.ReLU(),
+            nn.Dropout(0.1),
+            nn.Linear(hidden, hidden),
+            nn.ReLU(),
             nn.Linear(hidden, n),
-        )  # fmt: skip
+        )
 
     def forward(self, h, ext):
         return self.mlp(torch.cat([h, ext * 10.0], -1))  # extents in decimetres
@@ -169,10 +173,16 @@ def train_classifier(
     y = torch.tensor([CATEGORIES.index(c) for c in cats] * DRAWS)
     clf = _fit(h, ext, y, gen)
     meta = {
-        "model": "classifier", "categories": list(CATEGORIES), "epochs": EPOCHS, "draws": DRAWS, "seed": seed,
-        "relation": relation, "data": {"dir": data, "clouds": len(clouds), **dataset.read_meta(data)},
-        "train_seconds": round(time.time() - t0, 1), "metrics": {},
-    }  # fmt: skip
+        "model": "classifier",
+        "categories": list(CATEGORIES),
+        "epochs": EPOCHS,
+        "draws": DRAWS,
+        "seed": seed,
+        "relation": relation,
+        "data": {"dir": data, "clouds": len(clouds), **dataset.read_meta(data)},
+        "train_seconds": round(time.time() - t0, 1),
+        "metrics": {},
+    }
     path = os.path.join(out, "classifier.pt")
     checkpoint.save(path, clf, meta)
     if test and os.path.isdir(test):

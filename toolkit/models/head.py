@@ -104,9 +104,19 @@ def train_head(data, out, init=None, test=None, seed=0, threads=2, steps=None):
     model.p_rho = fit_head(inputs, targets, weights, steps, gen)
     meta = {k: v for k, v in joint.items() if k != "head"}  # the joint run's settings and data
     meta["metrics"] = {}
-    meta["head"] = {"init": init, "data": data, "steps": steps, "examples": len(inputs), "draws": HEAD_DRAWS,
-                    "moved": moved, "batch": HEAD_BATCH, "lr": HEAD_LR, "seed": seed,
-                    "seconds": round(time.time() - t0, 1), "code_version": __version__}  # fmt: skip
+    meta["head"] = {
+        "init": init,
+        "data": data,
+        "steps": steps,
+        "examples": len(inputs),
+        "draws": HEAD_DRAWS,
+        "moved": moved,
+        "batch": HEAD_BATCH,
+        "lr": HEAD_LR,
+        "seed": seed,
+        "seconds": round(time.time() - t0, 1),
+        "code_version": __version__,
+    }
     os.makedirs(out, exist_ok=True)
     path = os.path.join(out, "relation.pt")
     checkpoint.save(path, model, meta)

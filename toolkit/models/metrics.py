@@ -107,8 +107,11 @@ def relation_scores(model, scenes, n_examples=3000, seed=0, tuned=None, draws=C.
         for who, pr in preds.items():
             out["f1"][who][p] = f1(pr[:, k], truth[:, k]) if (who != "baseline" or p != "aligned") else None
             fp, fn = int((pr[:, k] & ~truth[:, k]).sum()), int((~pr[:, k] & truth[:, k]).sum())
-            out["confusion"][who][p] = {"true_positives": int((pr[:, k] & truth[:, k]).sum()), "false_positives": fp,
-                                        "misses": fn}  # fmt: skip
+            out["confusion"][who][p] = {
+                "true_positives": int((pr[:, k] & truth[:, k]).sum()),
+                "false_positives": fp,
+                "misses": fn,
+            }
         out["true"][p] = float(truth[:, k].mean())
         out["false"][p] = 1 - out["true"][p]
     nine = slice(0, 9)  # the baseline has no rule for "aligned": all-correct counts the paper's nine

@@ -180,13 +180,26 @@ def _loop(name, model, batches, steps, start, history, pos_weight, opt, sched, s
 def _meta(name, steps, s, edge_share, hide, data, scenes, seconds):
     """What a checkpoint records of its run: the settings, the data, the time, the model's sizes."""
     return {
-        "model": name, "steps": steps, "edge_share": edge_share, "hide": hide, "init": s.init,
-        "batch": TRAIN_BATCH, "lr": TRAIN_LR, "seed": s.seed,
+        "model": name,
+        "steps": steps,
+        "edge_share": edge_share,
+        "hide": hide,
+        "init": s.init,
+        "batch": TRAIN_BATCH,
+        "lr": TRAIN_LR,
+        "seed": s.seed,
         "data": {"dir": data, "scenes": len(scenes), **dataset.read_meta(data)},
-        "train_seconds": round(seconds, 1), "code_version": __version__, "metrics": {},
-        "config": {"OBJ_POINTS": C.OBJ_POINTS, "SCENE_POINTS_MODEL": C.SCENE_POINTS_MODEL,
-                   "SCENE_RADIUS": C.SCENE_RADIUS, "EMBED": EMBED, "MDN_K": MDN_K},
-    }  # fmt: skip
+        "train_seconds": round(seconds, 1),
+        "code_version": __version__,
+        "metrics": {},
+        "config": {
+            "OBJ_POINTS": C.OBJ_POINTS,
+            "SCENE_POINTS_MODEL": C.SCENE_POINTS_MODEL,
+            "SCENE_RADIUS": C.SCENE_RADIUS,
+            "EMBED": EMBED,
+            "MDN_K": MDN_K,
+        },
+    }
 
 
 def train(name: str, data: str, out: str, test: str | None = None, settings: TrainSettings = TrainSettings()) -> str:
@@ -215,9 +228,16 @@ def train(name: str, data: str, out: str, test: str | None = None, settings: Tra
     start, history, before = _resume(state_path, steps, model, opt, sched, gen) if s.resume else (0, [], 0.0)
 
     def save_state(step):
-        state = {"model": model.state_dict(), "opt": opt.state_dict(), "sched": sched.state_dict(),
-                 "gen": gen.get_state(), "step": step, "steps": steps, "history": json.dumps(history),
-                 "seconds": before + time.time() - t0}  # fmt: skip
+        state = {
+            "model": model.state_dict(),
+            "opt": opt.state_dict(),
+            "sched": sched.state_dict(),
+            "gen": gen.get_state(),
+            "step": step,
+            "steps": steps,
+            "history": json.dumps(history),
+            "seconds": before + time.time() - t0,
+        }
         torch.save(state, state_path)
 
     hide = name == "discriminator" and s.hide

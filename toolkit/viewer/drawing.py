@@ -26,8 +26,10 @@ REJECTED_RGB = (0.35, 0.35, 0.35)
 def show_sensed(viewer, problem, name: str = "pipeline/cloud") -> None:
     """A step with the segmented cloud the planner sees."""
     keep = above_floor(problem.points)
-    viewer.step(f"sensed: the segmented cloud the planner sees; goal {', '.join(problem.goal)}"
-                f" (query {problem.query}, anchor {problem.anchor})")  # fmt: skip
+    viewer.step(
+        f"sensed: the segmented cloud the planner sees; goal {', '.join(problem.goal)}"
+        f" (query {problem.query}, anchor {problem.anchor})"
+    )
     viewer.cloud(name, problem.points[keep], problem.labels[keep], 0.005)
 
 
@@ -48,12 +50,13 @@ def show_plan(viewer, problem, result, name: str = "plan", world=None) -> None:
     if not result.found:
         viewer.step(f"no placement: {result.reason}")
         return
-    viewer.step(f"final placement: f {result.realism:.2f}, goal probability {result.goal_prob:.2f}",
-                framing(np.r_[problem.points[lab == problem.anchor], result.placed]))  # fmt: skip
+    viewer.step(
+        f"final placement: f {result.realism:.2f}, goal probability {result.goal_prob:.2f}",
+        framing(np.r_[problem.points[lab == problem.anchor], result.placed]),
+    )
     viewer.points(f"{name}/final", result.placed, np.tile(FINAL_RGB, (len(result.placed), 1)), FINAL_SIZE)
     if world is not None:
-        placed_mesh(viewer, f"{name}/final_mesh", world, problem.query, result.delta, result.query_centroid,
-                    result.o_j)  # fmt: skip
+        placed_mesh(viewer, f"{name}/final_mesh", world, problem.query, result.delta, result.query_centroid, result.o_j)
 
 
 def show_iterations(viewer, problem, iterations: list, name: str = "plan") -> None:
@@ -67,8 +70,10 @@ def show_iterations(viewer, problem, iterations: list, name: str = "plan") -> No
     for s, it in enumerate(iterations):
         centres = o_j + it.samples[:, :3]
         camera = framing(np.r_[problem.points[lab == problem.anchor], centres]) if s == 0 else None
-        viewer.step(f"iteration {s}: {len(it.samples)} samples, {int(it.feasible.sum())} feasible, "
-                    f"{len(it.elites)} elites", camera)  # fmt: skip
+        viewer.step(
+            f"iteration {s}: {len(it.samples)} samples, {int(it.feasible.sum())} feasible, {len(it.elites)} elites",
+            camera,
+        )
         finite = np.isfinite(it.cost)
         good = np.zeros(len(it.cost))
         if finite.any():
@@ -96,8 +101,13 @@ def show_execution(viewer, world, ex, name: str = "world") -> None:
     """A step with the arm's recorded motion (in simulated time), and which placement it used."""
     if not ex.frames:
         return
-    fallback = "" if ex.rank == 0 and not ex.turn else (
-        f"; the best placement was out of reach or blocked for the hand or arm, the planner's #{ex.rank + 1} used"
-        + (f", turned {np.degrees(ex.turn):+.0f} degrees" if ex.turn else ""))  # fmt: skip
+    fallback = (
+        ""
+        if ex.rank == 0 and not ex.turn
+        else (
+            f"; the best placement was out of reach or blocked for the hand or arm, the planner's #{ex.rank + 1} used"
+            + (f", turned {np.degrees(ex.turn):+.0f} degrees" if ex.turn else "")
+        )
+    )
     viewer.step(f"pick and place ({ex.grasp.kind} grasp): {ex.reason}{fallback}", OVERVIEW)
     viewer.animate_world(world, ex.frames, name)

@@ -168,17 +168,23 @@ class Viewer:
     def camera_commands(eye, target):
         """The two meshcat commands that put the camera at `eye` looking at `target` (world frame)."""
         e = np.subtract(eye, target)
-        return [SetTransform(tf.translation_matrix(target), Path(("Cameras", "default"))),
-                SetProperty("position", [float(e[0]), float(e[2]), float(-e[1])],
-                            Path(("Cameras", "default", "rotated", "<object>")))]  # fmt: skip
+        return [
+            SetTransform(tf.translation_matrix(target), Path(("Cameras", "default"))),
+            SetProperty(
+                "position",
+                [float(e[0]), float(e[2]), float(-e[1])],
+                Path(("Cameras", "default", "rotated", "<object>")),
+            ),
+        ]
 
     # ------------------------------------------------------------ drawing toolkit data
     def points(self, name: str, xyz, rgb, size: float = 0.006, keep: bool = False) -> None:
         xyz = np.asarray(xyz, np.float32)
         if len(xyz) == 0:
             return
-        self.set_object(name, g.PointsGeometry(xyz.T, np.asarray(rgb, np.float32).T), g.PointsMaterial(size=size),
-                        keep=keep)  # fmt: skip
+        self.set_object(
+            name, g.PointsGeometry(xyz.T, np.asarray(rgb, np.float32).T), g.PointsMaterial(size=size), keep=keep
+        )
 
     def cloud(self, name: str, xyz, labels, size: float = 0.006, keep: bool = False) -> None:
         """A point cloud coloured by segment: each object in its mesh's colour (once world() has drawn
@@ -249,8 +255,9 @@ class Viewer:
         import mujoco
 
         saved = world.data.qpos.copy()
-        moving = [gi for gi in range(world.model.ngeom)
-                  if world.geom_label[gi] != 0 and world.model.geom_type[gi] in (6, 7)]  # fmt: skip
+        moving = [
+            gi for gi in range(world.model.ngeom) if world.geom_label[gi] != 0 and world.model.geom_type[gi] in (6, 7)
+        ]
         start = self.steps[-1].first
         for f, q in enumerate(qpos_frames):
             world.data.qpos[:] = q
@@ -289,8 +296,9 @@ class Viewer:
 
     def table(self, caption, header, rows):
         """A table kept with the current step and shown in the page."""
-        (self.steps[-1].notes if self.steps else self.intro).append(("table", caption, list(header),
-                                                                        [list(r) for r in rows]))  # fmt: skip
+        (self.steps[-1].notes if self.steps else self.intro).append(
+            ("table", caption, list(header), [list(r) for r in rows])
+        )
 
     def image(self, caption: str, png_path: str) -> None:
         """A picture (a PNG file) kept with the current step and shown in the page."""

@@ -122,10 +122,14 @@ def _step_card(k, step):
             body = "".join("<tr>" + "".join(f"<td>{html.escape(_fmt(c))}</td>" for c in r) + "</tr>" for r in note[3])
             notes.append(f'<table class="figs"><caption>{html.escape(note[1])}</caption><tr>{head}</tr>{body}</table>')
         else:
-            notes.append(f'<p><img alt="{html.escape(note[1])}" src="data:image/png;base64,{note[2]}"><br>'
-                         f"<small>{html.escape(note[1])}</small></p>")  # fmt: skip
-    return (f'<div class="step" id="step{k}" data-k="{k}" onclick="go({k})"><b>step {k + 1}: '
-            f"{html.escape(step.title)}</b>{''.join(notes)}</div>")  # fmt: skip
+            notes.append(
+                f'<p><img alt="{html.escape(note[1])}" src="data:image/png;base64,{note[2]}"><br>'
+                f"<small>{html.escape(note[1])}</small></p>"
+            )
+    return (
+        f'<div class="step" id="step{k}" data-k="{k}" onclick="go({k})"><b>step {k + 1}: '
+        f"{html.escape(step.title)}</b>{''.join(notes)}</div>"
+    )
 
 
 def _text(rec: Recording, doc, source, figures, try_this=None):
@@ -165,9 +169,11 @@ def _legend(rec: Recording):
     for label, (colour, style) in rec.legend.items():
         if style == "bar":
             lo, hi, words = colour.split("|")
-            rows.append(f'<div>{html.escape(label)}: {html.escape(words.split(",")[0])}<span class="bar" '
-                        f'style="background:linear-gradient(90deg,{lo},#f0e000,{hi})"></span>'
-                        f"{html.escape(words.split(',')[1])}</div>")  # fmt: skip
+            rows.append(
+                f'<div>{html.escape(label)}: {html.escape(words.split(",")[0])}<span class="bar" '
+                f'style="background:linear-gradient(90deg,{lo},#f0e000,{hi})"></span>'
+                f"{html.escape(words.split(',')[1])}</div>"
+            )
         else:
             border = f"border-color:{colour}" if style == "wire" else f"background:{colour}"
             rows.append(f'<div><span class="sw {style}" style="{border}"></span>{html.escape(label)}</div>')
@@ -199,11 +205,13 @@ def render(rec: Recording, doc="", source=None, figures=None, try_this=None) -> 
     steps = _steps_js(rec)
     with open(os.path.join(VIEWER_ROOT, "main.min.js")) as fh:
         js = fh.read()
-    controls = ('<div id="controls"><button onclick="go(current-1)">&#9664; Previous</button>'
-                '<button onclick="go(current+1)">Next &#9654;</button><span id="label"></span>'
-                '<button onclick="play()">Play</button><button onclick="pause()">Pause</button>'
-                'speed <select id="speed"><option value="0.25">0.25x</option><option value="0.5">0.5x</option>'
-                '<option value="1" selected>1x</option><option value="2">2x</option></select></div>')  # fmt: skip
+    controls = (
+        '<div id="controls"><button onclick="go(current-1)">&#9664; Previous</button>'
+        '<button onclick="go(current+1)">Next &#9654;</button><span id="label"></span>'
+        '<button onclick="play()">Play</button><button onclick="pause()">Pause</button>'
+        'speed <select id="speed"><option value="0.25">0.25x</option><option value="0.5">0.5x</option>'
+        '<option value="1" selected>1x</option><option value="2">2x</option></select></div>'
+    )
     return f"""<!DOCTYPE html>
 <html><head><meta charset="utf-8"><title>{html.escape(rec.title)}</title><style>{STYLE}</style></head>
 <body><div id="text">{_text(rec, doc, source, figures or {}, try_this)}</div>

@@ -131,8 +131,13 @@ def _support_shifts(world: W.World, v: np.ndarray) -> np.ndarray:
     under the counter (the footprint inside)."""
     lo, hi = v.min(0), v.max(0)
     c0, half = (lo + hi) / 2, (hi - lo) / 2
-    rects = [((C.COUNTER_X[0] + 0.05, C.COUNTER_X[1] - 0.05), (C.COUNTER_Y[0] + 0.05, C.COUNTER_Y[1] - 0.05),
-              C.COUNTER_TOP_Z)]  # fmt: skip
+    rects = [
+        (
+            (C.COUNTER_X[0] + 0.05, C.COUNTER_X[1] - 0.05),
+            (C.COUNTER_Y[0] + 0.05, C.COUNTER_Y[1] - 0.05),
+            C.COUNTER_TOP_Z,
+        )
+    ]
     if world.spec.drawer_open:
         (x0, x1), (y0, y1), (floor, _) = kitchen.seen_drawer_box()
         rects.append(((x0 + half[0], x1 - half[0]), (y0 + half[1], y1 - half[1]), floor))
