@@ -3,6 +3,7 @@ one clear line, before any work."""
 
 import argparse
 import os
+import socket
 
 
 def _whole(text, what, ok, why):
@@ -66,3 +67,15 @@ def writable_file(path):
         raise ValueError(f"cannot write the file {path!r}: it is a folder")
     writable_dir(os.path.dirname(os.path.abspath(path)))
     return path
+
+
+def free_port(start: int) -> int:
+    """The first port from `start` on (100 tried) that 127.0.0.1 can listen on."""
+    for p in range(start, start + 100):
+        with socket.socket() as s:
+            try:
+                s.bind(("127.0.0.1", p))
+                return p
+            except OSError:
+                continue
+    raise RuntimeError(f"no free port from {start}")

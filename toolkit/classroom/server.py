@@ -15,9 +15,9 @@ import json
 
 import tornado.web
 
+from ..options import free_port
 from ..planning.settings import EXTRA_PRESETS, PRESETS
 from ..viewer import classroom_page
-from ..viewer.meshcat_viewer import free_port
 from .session import DISCRIMINATORS, SETTINGS, Busy
 
 EXAMPLE = "put the red mug left of the yellow box"

@@ -103,6 +103,12 @@ def format_table2(out: dict) -> str:
             + ", ".join(f"{p} {t:.2f}" for p, t in out["thresholds"].items())
             + f"); all correct {100 * ac['learned_tuned']:.1f}%"
         )
+    return "\n".join(lines + _discriminator_lines(out))
+
+
+def _discriminator_lines(out: dict) -> list:
+    """Table 2's lines on f: its ROC AUC against shifted placements and against the edge ones."""
+    lines = []
     d = out["discriminator"]
     lines.append(f"discriminator ROC AUC {d['auc']:.3f} on {d['examples']} real vs 2-15 cm shifted placements")
     lines.append(
@@ -114,5 +120,4 @@ def format_table2(out: dict) -> str:
         f"  with the points each placement would hide left out, as the planner shows f (ours): AUC {d['auc']:.3f},"
         f" {d['auc_edge']:.3f} against the edge placements ({100 * d['edge_rejected']:.0f}% rejected)"
     )
-
-    return "\n".join(lines)
+    return lines

@@ -202,6 +202,16 @@ def _meta(name, steps, s, edge_share, hide, data, scenes, seconds):
     }
 
 
+def _scenes(data: str) -> list:
+    """The training scenes of the dataset folder `data` (a clear error now, not after training,
+    where it holds none or its meta.json is off)."""
+    scenes = [X.to_scene(r) for r in dataset.load(data)]
+    if not scenes:
+        raise ValueError(f"{data!r} holds no scenes")
+    dataset.read_meta(data)
+    return scenes
+
+
 def train(name: str, data: str, out: str, test: str | None = None, settings: TrainSettings = TrainSettings()) -> str:
     """Train `name` ("relation" or "discriminator") on the dataset folder `data`; write <out>/<name>.pt
     (<out>/discriminator_edge.pt with edge negatives; with its scores on the held-out folder `test`,
@@ -210,10 +220,7 @@ def train(name: str, data: str, out: str, test: str | None = None, settings: Tra
     torch.manual_seed(s.seed)
     torch.set_num_threads(s.threads)
     t0 = time.time()
-    scenes = [X.to_scene(r) for r in dataset.load(data)]
-    if not scenes:
-        raise ValueError(f"{data!r} holds no scenes")
-    dataset.read_meta(data)  # a clear error now, not after training, when meta.json is off
+    scenes = _scenes(data)
     steps = s.steps or (FINETUNE_STEPS if s.init else TRAIN_STEPS[name])
     model = RelationPrior() if name == "relation" else Discriminator()
     if s.init:

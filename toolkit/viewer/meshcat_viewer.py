@@ -16,7 +16,6 @@ import base64
 import inspect
 import os
 import signal
-import socket
 import subprocess
 import sys
 
@@ -29,6 +28,7 @@ from meshcat.commands import Delete, SetAnimation, SetObject, SetProperty, SetTr
 from meshcat.path import Path
 from meshcat.servers.tree import SceneTree, find_node
 
+from ..options import free_port
 from .colours import PALETTE, css, segment_colors
 from .recording import FPS, OVERVIEW, STEP_SECONDS, Recording, Step
 
@@ -40,17 +40,6 @@ def _caller_line():
         if os.path.abspath(frame.filename) == main:
             return frame.lineno
     return None
-
-
-def free_port(start):
-    for p in range(start, start + 100):
-        with socket.socket() as s:
-            try:
-                s.bind(("127.0.0.1", p))
-                return p
-            except OSError:
-                continue
-    raise RuntimeError(f"no free port from {start}")
 
 
 class Viewer:
