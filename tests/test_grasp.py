@@ -166,3 +166,23 @@ def test_a_mug_whose_handle_pulls_its_top_face_off_the_axis_is_grasped_on_its_ri
     rim = [g for g in candidates(task.obs.object_cloud(k)) if g.kind in ("rim", "tilted_rim")]
     off = [np.linalg.norm(g.X_WG[:2, 3] - axis) - radius for g in rim]
     assert len(off) >= 3 and all(abs(d) < 0.005 for d in off), off
+
+
+def test_the_grasps_follow_the_motion_settings_they_are_given():
+    """MotionSettings passed in, not module constants patched: without tilts no grasp leans, with the
+    side approaches kept within 20 degrees none comes from further round, and the defaults hold both."""
+    import dataclasses
+
+    from toolkit.robot import grasp as G
+    from toolkit.robot.settings import MOTION
+    from toolkit.world import objects
+
+    can = _seen_from_above(objects.make_held_out("parmesan_can").mesh, 0, (0.5, 0.1, 0.0))
+    kinds = lambda s: {g.kind for g in G.candidates(can, 0.0, s)}  # noqa: E731
+    assert "tilted" in kinds(MOTION) and "tilted" not in kinds(dataclasses.replace(MOTION, tilts=()))
+    narrow = dataclasses.replace(MOTION, side_angles=(-20, 0, 20))
+    radial = np.arctan2(0.1, 0.5)
+    for g in G.candidates(can, 0.0, narrow):
+        if g.kind == "side":
+            off = np.degrees(np.arctan2(g.X_WG[1, 2], g.X_WG[0, 2]) - radial)
+            assert abs((off + 180) % 360 - 180) <= 20.5  # about the top face's centre, within a degree of (0.5, 0.1)

@@ -10,7 +10,7 @@ planner's own settings are `planning.PlannerSettings`.
 import os
 
 # the quick mode (TOOLKIT_QUICK=1, used by the tests): read only by the command line and the
-# lesson framework, which pass smaller sizes down as arguments
+# lesson runner (toolkit/lesson.py), which pass smaller sizes down as arguments
 QUICK = os.environ.get("TOOLKIT_QUICK", "") not in ("", "0")
 
 # ---------------------------------------------------------------- the kitchen (world, models, robot, eval)
