@@ -1,8 +1,10 @@
-"""The classroom page in a real browser (Playwright with the system Chromium): it loads and draws,
-a typed command plans and shows its parse, a bad command shows its message, Execute ends with the
-outcome; a second action while one runs is refused; the server listens on 127.0.0.1 only and
-leaves no listener after SIGTERM."""
+"""The classroom page in a real browser (Playwright with the system Chromium): it loads from the
+printed token URL and draws, a typed command plans and shows its parse, a bad command shows its
+message, Execute ends with the outcome; a second action while one runs is refused.  The server
+answers only its own Host, Origin and token, reads only bounded JSON bodies field by field,
+cancels, listens on 127.0.0.1 only and ends cleanly on SIGTERM, mid-plan included."""
 
+import http.client
 import json
 import os
 import signal
@@ -10,8 +12,7 @@ import socket
 import subprocess
 import sys
 import time
-import urllib.error
-import urllib.request
+from urllib.parse import urlsplit
 
 import pytest
 
@@ -38,6 +39,7 @@ def _listen_addresses(port):
 
 @pytest.fixture(scope="module")
 def server():
+    """(process, base URL, token, the URL it printed): one classroom for the module's tests."""
     proc = subprocess.Popen(
         [sys.executable, "-m", "toolkit", "classroom", "--port", "8470"],
         stdout=subprocess.PIPE,
@@ -45,32 +47,44 @@ def server():
         text=True,
         env=dict(os.environ, TOOLKIT_QUICK="1"),
     )
-    url, t0 = None, time.time()
-    while url is None and time.time() - t0 < 300:
+    printed, t0 = None, time.time()
+    while printed is None and time.time() - t0 < 300:
         line = proc.stdout.readline()
         assert line or proc.poll() is None, proc.stderr.read()[-2000:]
-        if line.startswith("classroom: http://127.0.0.1:"):
-            url = line.split()[1]
-    yield proc, url
+        printed = line.split()[1] if line.startswith("classroom: ") else None
+    parts = urlsplit(printed)
+    assert parts.netloc.startswith("127.0.0.1:") and parts.query.startswith("token=")
+    yield proc, f"http://{parts.netloc}/", parts.query.removeprefix("token="), printed
     if proc.poll() is None:
         proc.kill()
         proc.wait()
 
 
-def _post(url, body):
-    req = urllib.request.Request(url, json.dumps(body).encode(), {"Content-Type": "application/json"})
-    try:
-        with urllib.request.urlopen(req) as r:
-            return r.status, json.loads(r.read())
-    except urllib.error.HTTPError as e:
-        return e.code, json.loads(e.read())
+def _request(base, method, path, body=None, headers=None):
+    """(status, reply as JSON or text): one request with exactly these headers (Host included)."""
+    netloc = urlsplit(base).netloc
+    conn = http.client.HTTPConnection(netloc, timeout=60)
+    data = body if isinstance(body, bytes) or body is None else json.dumps(body).encode()
+    conn.request(method, "/" + path, data, {"Host": netloc, **(headers or {})})
+    r = conn.getresponse()
+    text = r.read().decode()
+    conn.close()
+    is_json = r.getheader("Content-Type", "").startswith("application/json")
+    return r.status, json.loads(text) if is_json else text
 
 
-def _wait_idle(url, timeout=300):
+def _post(base, token, path, body):
+    return _request(base, "POST", path, body, {"X-Token": token, "Content-Type": "application/json"})
+
+
+def _status(base, token):
+    return _request(base, "GET", "api/status", headers={"X-Token": token})[1]
+
+
+def _wait_idle(base, token, timeout=300):
     t0 = time.time()
     while time.time() - t0 < timeout:
-        with urllib.request.urlopen(url + "api/status") as r:
-            s = json.loads(r.read())
+        s = _status(base, token)
         if not s["running"]:
             return s
         time.sleep(0.2)
@@ -80,14 +94,14 @@ def _wait_idle(url, timeout=300):
 def _frame_ready(page, min_page=1):
     page.wait_for_function(
         "(n) => { const f = document.getElementById('view'); const t = f.contentWindow && f.contentWindow.toolkitPage;"
-        " return t && f.src.endsWith('/page/' + n) || (t && +f.src.split('/').pop() >= n); }",
+        " return t && +new URL(f.src).pathname.split('/').pop() >= n; }",
         arg=min_page,
         timeout=120_000,
     )
 
 
 def test_the_page_loads_draws_plans_and_executes(server, browser):
-    _, url = server
+    url = server[3]
     page = browser.new_page()
     page.goto(url)
     page.wait_for_selector("#objects li", timeout=60_000)
@@ -126,8 +140,8 @@ def test_the_page_loads_draws_plans_and_executes(server, browser):
 
 
 def test_a_bad_command_shows_its_message_on_the_page(server, browser):
-    _, url = server
-    _wait_idle(url)
+    _, base, token, url = server
+    _wait_idle(base, token)
     page = browser.new_page()
     page.goto(url)
     page.wait_for_selector("#objects li", timeout=60_000)
@@ -140,24 +154,107 @@ def test_a_bad_command_shows_its_message_on_the_page(server, browser):
 
 
 def test_a_second_action_while_one_runs_is_refused(server):
-    _, url = server
-    s = _wait_idle(url)
+    _, base, token, _ = server
+    s = _wait_idle(base, token)
     names = [o["name"] for o in s["objects"]]
-    code, first = _post(url + "api/plan", {"command": f"put the {names[0]} behind the {names[1]}"})
-    code2, second = _post(url + "api/scene", {"seed": 1})
+    code, first = _post(base, token, "api/plan", {"command": f"put the {names[0]} behind the {names[1]}"})
+    code2, second = _post(base, token, "api/scene", {"seed": 1})
     assert code == 200 and first["running"] == "planning"
     assert code2 == 409 and second["error"].startswith("busy: planning is running")
-    _wait_idle(url)
-    code3, bad = _post(url + "api/scene", {"seed": 1, "setting": "attic"})
-    assert code3 == 400 and "unknown kitchen setting" in bad["error"]
+    _wait_idle(base, token)
+    code3, bad = _post(base, token, "api/scene", {"seed": 1, "setting": "attic"})
+    assert code3 == 400 and "unknown setting" in bad["error"]
 
 
-def test_listens_on_loopback_only_and_sigterm_leaves_no_listener(server):
-    proc, url = server
-    port = int(url.rsplit(":", 1)[1].strip("/"))
+def test_the_printed_url_answers_the_page_and_nothing_answers_without_its_token(server):
+    _, base, token, url = server
+    code, text = _request(base, "GET", "?token=" + token)
+    assert code == 200 and "<title>Semantic placement: classroom</title>" in text  # the page itself, no redirect
+    for path, headers in (("", {}), ("api/status", {}), ("api/status", {"X-Token": token[:-1] + "x"})):
+        code, reply = _request(base, "GET", path, headers=headers)
+        assert code == 403 and "token" in reply["error"], (path, reply)
+    assert _request(base, "GET", "api/status", headers={"X-Token": token})[0] == 200
+    code, _ = _request(base, "GET", "page/1", headers={"Cookie": "toolkit_token=" + token})
+    assert code in (200, 404)  # the page's frames carry the cookie the page was given
+
+
+@pytest.mark.parametrize("host", ["evil.example", "evil.example:{port}", "127.0.0.2:{port}", "localhost:1"])
+def test_a_foreign_or_rebinding_host_is_refused(server, host):
+    _, base, token, _ = server
+    port = urlsplit(base).port
+    code, reply = _request(base, "GET", "api/status", headers={"Host": host.format(port=port), "X-Token": token})
+    assert code == 403 and "answers only at" in reply["error"]
+    assert _request(base, "GET", "api/status", headers={"Host": f"localhost:{port}", "X-Token": token})[0] == 200
+
+
+@pytest.mark.parametrize(
+    "headers, body, code, message",
+    [
+        ({"Origin": "http://evil.example"}, {"seed": 2}, 403, "another web page"),
+        ({"Origin": "http://127.0.0.1:1"}, {"seed": 2}, 403, "another web page"),
+        ({"Content-Type": "text/plain"}, b'{"seed": 2}', 415, "application/json"),
+        ({"Content-Type": "application/x-www-form-urlencoded"}, b"seed=2", 415, "application/json"),
+        ({}, b'{"seed": 2, "pad": "' + b"x" * 70_000 + b'"}', 413, "at most 65536"),
+        ({}, b"not json", 400, "not JSON"),
+        ({}, b"[1, 2]", 400, "a JSON object"),
+        ({}, b'"seed"', 400, "a JSON object"),
+        ({}, {"seed": 1.7}, 400, "whole number from 0 to 2147483647"),
+        ({}, {"seed": True}, 400, "whole number"),
+        ({}, {"seed": -1}, 400, "whole number"),
+        ({}, {"seed": 2**31}, 400, "whole number"),
+        ({}, {"seed": 1e30}, 400, "whole number"),
+        ({}, {"seed": None}, 400, "whole number"),
+        ({}, {"seed": [1]}, 400, "whole number"),
+        ({}, {"seed": 2, "setting": ["drawer"]}, 400, "unknown setting"),
+        ({}, {"seed": 2, "colour": "red"}, 400, "unknown field 'colour'"),
+    ],
+)
+def test_a_refused_scene_request_says_why_and_leaves_the_session_as_it_was(server, headers, body, code, message):
+    _, base, token, _ = server
+    before = _wait_idle(base, token)
+    sent = {"X-Token": token, "Content-Type": "application/json", **headers}
+    got, reply = _request(base, "POST", "api/scene", body, sent)
+    assert got == code and message in reply["error"], reply
+    after = _status(base, token)
+    assert (after["seed"], after["setting"], after["page"]) == (before["seed"], before["setting"], before["page"])
+
+
+def test_commands_are_bounded_in_length_and_steps(server):
+    _, base, token, _ = server
+    _wait_idle(base, token)
+    code, reply = _post(base, token, "api/plan", {"command": "put the mug left of the box " * 20})
+    assert code == 400 and "at most 500" in reply["error"]
+    for text, why in (("then", "has no step"), ("; ; ;", "has no step"), ("then then then", "has no step")):
+        assert why in _post(base, token, "api/parse", {"command": text})[1]["problem"]
+    names = [o["name"] for o in _status(base, token)["objects"]]
+    six = " then ".join(f"put the {names[0]} left of the {names[1]}" for _ in range(6))
+    assert "at most 5 steps" in _post(base, token, "api/parse", {"command": six})[1]["problem"]
+    code, reply = _post(base, token, "api/plan", {"command": six})
+    assert code == 200 and reply["running"] is None and "at most 5 steps" in reply["message"]
+
+
+def test_cancel_stops_a_running_plan(server):
+    _, base, token, _ = server
+    names = [o["name"] for o in _wait_idle(base, token)["objects"]]
+    where = ("left of", "behind", "right of", "in front of", "left of")
+    five = " then ".join(f"put the {names[0]} {w} the {names[1]}" for w in where)
+    assert _post(base, token, "api/plan", {"command": five})[1]["running"] == "planning"
+    code, reply = _post(base, token, "api/cancel", {})
+    assert code == 200 and reply["message"].startswith("cancelling")
+    assert _wait_idle(base, token, timeout=30)["message"] == "planning cancelled"
+    code, reply = _post(base, token, "api/cancel", {})
+    assert code == 400 and "nothing to cancel" in reply["error"]
+
+
+def test_listens_on_loopback_only_and_sigterm_mid_plan_ends_it_cleanly(server):
+    proc, base, token, _ = server
+    port = urlsplit(base).port
     addrs = _listen_addresses(port)
     assert addrs and all(a in ("0100007F", "00000000000000000000000001000000") for a in addrs), addrs
+    names = [o["name"] for o in _wait_idle(base, token)["objects"]]
+    _post(base, token, "api/plan", {"command": f"put the {names[0]} behind the {names[1]}"})
     proc.send_signal(signal.SIGTERM)
-    assert proc.wait(60) == 0
+    assert proc.wait(60) == 130
+    assert "terminate called" not in proc.stderr.read()
     time.sleep(0.3)
     assert not _listening(port)

@@ -20,7 +20,16 @@ ALLOWED["viewer"] = {"world", "models", "planning", "robot", "viewer"}  # the vi
 ALLOWED["lesson"] = {"world", "viewer", "lesson"}  # the lesson runner: options, the viewer, the page
 ALLOWED["classroom"] = {"world", "models", "planning", "robot", "language", "viewer", "classroom"}  # the class's page
 ALLOWED["cli"] |= {"viewer", "lesson", "classroom"}
-SHARED = {None, "config", "options", "exports", "__version__", "__init__", "__main__"}  # the top: shared by all
+SHARED = {
+    None,
+    "config",
+    "options",
+    "trust",
+    "exports",
+    "__version__",
+    "__init__",
+    "__main__",
+}  # the top: shared by all
 SOURCES = sorted(PKG.rglob("*.py"))
 
 

@@ -1,4 +1,5 @@
 import base64
+import http.client
 import json
 import os
 import re
@@ -73,6 +74,19 @@ def test_browser_shows_the_scene(tmp_path):
     assert found >= 2, "the objects' colours are missing from the screenshot"
 
 
+def _upgrade(port, host, origin, path="/"):
+    """The status of a websocket handshake (or a GET of `path`) with this Host and Origin."""
+    conn = http.client.HTTPConnection("127.0.0.1", port, timeout=10)
+    headers = {"Host": host, "Connection": "Upgrade", "Upgrade": "websocket", "Sec-WebSocket-Version": "13"}
+    headers["Sec-WebSocket-Key"] = base64.b64encode(os.urandom(16)).decode()
+    if origin is not None:
+        headers["Origin"] = origin
+    conn.request("GET", path, headers=headers if path == "/" else {"Host": host})
+    status = conn.getresponse().status
+    conn.close()
+    return status
+
+
 def test_live_server_starts_on_loopback_and_stops(tmp_path):
     v = viewer.Viewer(live=True, port=7311)
     pid = v.proc.pid
@@ -83,6 +97,11 @@ def test_live_server_starts_on_loopback_and_stops(tmp_path):
     local = [l[1] for l in listen if l[3] == "0A" and int(l[1].split(":")[1], 16) == port]
     assert local and all(a.split(":")[0] == "0100007F" for a in local)  # 127.0.0.1 only
     v.points("p", np.zeros((3, 3)), np.ones((3, 3)))
+    here = f"127.0.0.1:{port}"
+    assert _upgrade(port, here, f"http://{here}") == 101  # the page's own websocket
+    assert _upgrade(port, here, "http://evil.example") == 403  # another site's page
+    assert _upgrade(port, f"evil.example:{port}", f"http://evil.example:{port}") == 403  # a rebinding page
+    assert _upgrade(port, "evil.example", None, path="/static/") == 403
     v.close()
     time.sleep(0.2)
     assert not os.path.exists(f"/proc/{pid}") or open(f"/proc/{pid}/stat").read().split()[2] == "Z"

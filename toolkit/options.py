@@ -17,14 +17,40 @@ def _whole(text, what, ok, why):
     return n
 
 
+MAX_SEED = 2**31 - 1  # seeds 0 .. 2^31 - 1: every seed a 32-bit generator takes
+MAX_SCENES = 10**6  # our choice: scenes one `generate` makes (about 40 GB, two days on 2 cores)
+MAX_TASKS = 10**4  # our choice: tasks, scenes or trial sets of one evaluation (days on 2 cores)
+MAX_COUNT = 10**7  # our choice: any other count (examples, draws, steps)
+
+
+def _in_range(low, high, what):
+    """The argparse type of a whole number from low to high, its range said when refused."""
+
+    def check(text):
+        return _whole(text, what, lambda n: low <= n <= high, lambda n: f"must be from {low} to {high}, not {n}")
+
+    check.__name__ = what.replace(" ", "_")
+    return check
+
+
+seed = _in_range(0, MAX_SEED, "a seed")
+scenes = _in_range(1, MAX_SCENES, "a number of scenes")
+tasks = _in_range(1, MAX_TASKS, "a number of tasks")
+
+
 def positive_int(text):
-    """A whole number of at least 1 (scenes, examples, sets, workers, steps)."""
-    return _whole(text, "a whole number", lambda n: n >= 1, lambda n: f"must be at least 1, not {n}")
+    """A whole number from 1 to MAX_COUNT (examples, draws, steps, threads)."""
+    return _in_range(1, MAX_COUNT, "a whole number")(text)
+
+
+def workers(text):
+    """Worker processes: from 1 to this machine's cores."""
+    return _in_range(1, os.cpu_count() or 1, "a number of workers")(text)
 
 
 def count(text):
-    """A whole number of at least 0 (how many times to try again)."""
-    return _whole(text, "a whole number", lambda n: n >= 0, lambda n: f"must be 0 or more, not {n}")
+    """A whole number from 0 to 100 (how many times to try again)."""
+    return _in_range(0, 100, "a whole number")(text)
 
 
 def segment_id(text):
@@ -69,12 +95,13 @@ def writable_file(path):
     return path
 
 
-def free_port(start: int) -> int:
-    """The first port from `start` on (100 tried) that 127.0.0.1 can listen on."""
+def free_port(start: int, address: str = "127.0.0.1") -> int:
+    """The first port from `start` on (100 tried) that `address` can listen on."""
+    family = socket.AF_INET6 if ":" in address else socket.AF_INET
     for p in range(start, start + 100):
-        with socket.socket() as s:
+        with socket.socket(family) as s:
             try:
-                s.bind(("127.0.0.1", p))
+                s.bind((address, p))
                 return p
             except OSError:
                 continue

@@ -10,19 +10,20 @@ import urllib.request
 import numpy as np
 import tornado.ioloop
 
+from ..trust import new_token
 from .server import serve
 from .session import Session
 
 DIRECTIONS = ("left of", "in front of", "right of", "behind")  # the commands' relations, scene by scene
 
 
-def _start(session) -> dict:
+def _start(session, token: str) -> dict:
     """The server on its own thread and loop: {"server", "port", "loop"}."""
     box, ready = {}, threading.Event()
 
     def serve_forever():
         asyncio.set_event_loop(asyncio.new_event_loop())
-        box["server"], box["port"] = serve(session, 8480)
+        box["server"], box["port"] = serve(session, 8480, token)
         box["loop"] = tornado.ioloop.IOLoop.current()
         ready.set()
         box["loop"].start()
@@ -58,12 +59,14 @@ def _timed(call, s: int) -> dict:
 
 def bench(scenes: int, checkpoints: str | None = None) -> dict:
     """The medians over `scenes` scenes (and each scene's row)."""
-    box = _start(Session(checkpoints, 0))
+    token = new_token()
+    box = _start(Session(checkpoints, 0), token)
     url = f"http://127.0.0.1:{box['port']}/api/"
 
     def call(path, body=None):
         data = None if body is None else json.dumps(body).encode()
-        with urllib.request.urlopen(urllib.request.Request(url + path, data)) as r:
+        headers = {"X-Token": token, "Content-Type": "application/json"}
+        with urllib.request.urlopen(urllib.request.Request(url + path, data, headers)) as r:
             return json.loads(r.read())
 
     rows = [_timed(call, s) for s in range(scenes)]

@@ -1,29 +1,64 @@
 """The classroom's web server: one tornado application (tornado comes with meshcat; no other web
-framework) on 127.0.0.1, on the port asked for or the next free one after it.  The page
-(viewer/classroom_page.py) calls:
+framework) on 127.0.0.1 (or the address asked for), on the port asked for or the next free one.
+The page (viewer/classroom_page.py) calls:
 
-    GET  /                the page          GET  /api/status      what runs, the parse, messages
+    GET  /?token=T        the page          GET  /api/status      what runs, the parse, messages
     POST /api/scene       {seed, setting}   POST /api/plan        {command, preset, discriminator}
-    POST /api/execute     {}                GET  /page/N          the N-th view (a lesson-style page)
-    POST /api/parse       {command}: the parse as typed, or what is wrong with it
+    POST /api/execute     {}                POST /api/cancel      {}: stop the plan or execution
+    POST /api/parse       {command}         GET  /page/N          the N-th view (a lesson-style page)
 
-The work happens in session.Session: one scene, one planner and one robot, one action at a time (a
-second is refused with a message).  The server starts no child processes.
+Who may call (toolkit/trust.py): every request must name this server in its `Host` (a
+DNS-rebinding page cannot), a browser's POST must come from this server's own page (`Origin`),
+and every call must carry the server's token: the `?token=` of the printed URL, which the page
+keeps as a cookie (SameSite=Strict, so another site's requests never carry it) and sends as the
+`X-Token` header.  POST bodies are `application/json` only, checked field by field (fields.py).
+
+The work happens in session.Session: one scene, one planner and one robot, one action at a time
+(a second is refused with a message).  The server starts no child processes.
 """
 
 import json
 
 import tornado.web
 
+from ..language.command import MAX_CHARS
 from ..options import free_port
 from ..planning.settings import EXTRA_PRESETS, PRESETS
+from ..trust import host_allowed, local_hosts, origin_allowed, token_matches
 from ..viewer import classroom_page
+from . import fields
 from .session import DISCRIMINATORS, SETTINGS, Busy
 
 EXAMPLE = "put the red mug left of the yellow box"
+COOKIE = "toolkit_token"
+CLOSE_ABOVE = 1024 * 1024  # our choice: a body this large is not read at all (the connection is closed)
 
 
-class Base(tornado.web.RequestHandler):
+class Guarded(tornado.web.RequestHandler):
+    """Host, token, Origin and Content-Type checked before any handler runs."""
+
+    def prepare(self):
+        s = self.application.settings
+        if not host_allowed(self.request.host, s["hosts"]):
+            self._refuse(403, "this server answers only at " + ", ".join(sorted(s["hosts"])))
+        given = self.get_query_argument("token", None) or self.request.headers.get("X-Token") or self.get_cookie(COOKIE)
+        if not token_matches(given, s["token"]):
+            self._refuse(403, "open the URL the classroom printed: it carries the token")
+        if self.request.method == "POST":
+            if not origin_allowed(self.request.headers.get("Origin"), s["hosts"]):
+                self._refuse(403, "requests from another web page are refused")
+            kind = self.request.headers.get("Content-Type", "").split(";")[0].strip().lower()
+            if kind != "application/json":
+                self._refuse(415, "send the body as application/json")
+            if len(self.request.body) > fields.MAX_BODY:
+                self._refuse(413, f"the body is {len(self.request.body)} bytes; at most {fields.MAX_BODY} are read")
+
+    def _refuse(self, code, message):
+        self.set_status(code)
+        self.set_header("Content-Type", "application/json")
+        self.finish(json.dumps({"error": message}))
+        raise tornado.web.Finish()
+
     @property
     def session(self):
         return self.application.settings["session"]
@@ -40,48 +75,48 @@ class Base(tornado.web.RequestHandler):
         self.set_header("Content-Type", "application/json")
         self.write(json.dumps(out))
 
-    def body(self):
-        try:
-            return json.loads(self.request.body or b"{}")
-        except json.JSONDecodeError:
-            raise ValueError("the request's body is not JSON") from None
+    def fields(self, call):
+        return fields.read(call, self.request.body)
 
 
-class Index(tornado.web.RequestHandler):
+class Index(Guarded):
     def get(self):
-        self.write(classroom_page.render(PRESETS + EXTRA_PRESETS, DISCRIMINATORS, tuple(SETTINGS), EXAMPLE))
+        token = self.application.settings["token"]
+        self.set_cookie(COOKIE, token, httponly=True, samesite="Strict")
+        self.write(classroom_page.render(PRESETS + EXTRA_PRESETS, DISCRIMINATORS, tuple(SETTINGS), EXAMPLE, MAX_CHARS))
 
 
-class Status(Base):
+class Status(Guarded):
     def get(self):
         self.reply(self.session.status)
 
 
-class Scene(Base):
+class Scene(Guarded):
     def post(self):
-        b = self.body()
-        self.reply(lambda: self.session.new_scene(int(b.get("seed", 0)), b.get("setting", "counter")))
+        self.reply(lambda: self.session.new_scene(**self.fields("scene")))
 
 
-class Plan(Base):
+class Plan(Guarded):
     def post(self):
-        b = self.body()
-        command, planner = str(b.get("command", "")), b.get("preset", "full_lf100")
-        self.reply(lambda: self.session.start_plan(command, planner, b.get("discriminator", DISCRIMINATORS[0])))
+        self.reply(lambda: self.session.start_plan(**self.fields("plan")))
 
 
-class Parse(Base):
+class Parse(Guarded):
     def post(self):
-        b = self.body()
-        self.reply(lambda: self.session.parse_only(str(b.get("command", ""))))
+        self.reply(lambda: self.session.parse_only(**self.fields("parse")))
 
 
-class Execute(Base):
+class Execute(Guarded):
     def post(self):
-        self.reply(self.session.start_execute)
+        self.reply(lambda: self.session.start_execute(**self.fields("execute")))
 
 
-class Page(Base):
+class Cancel(Guarded):
+    def post(self):
+        self.reply(lambda: self.session.cancel(**self.fields("cancel")))
+
+
+class Page(Guarded):
     def get(self, n):
         if int(n) not in self.session.pages:
             raise tornado.web.HTTPError(404)
@@ -94,17 +129,24 @@ ROUTES = [
     (r"/api/scene", Scene),
     (r"/api/plan", Plan),
     (r"/api/execute", Execute),
+    (r"/api/cancel", Cancel),
     (r"/api/parse", Parse),
-    (r"/page/(\d+)", Page),
+    (r"/page/(\d{1,9})", Page),
 ]
 
 
-def make_app(session) -> tornado.web.Application:
-    return tornado.web.Application(ROUTES, session=session)
+def make_app(session, token: str, hosts: frozenset) -> tornado.web.Application:
+    return tornado.web.Application(ROUTES, session=session, token=token, hosts=hosts)
 
 
-def serve(session, start_port: int):
-    """Listen on 127.0.0.1 (the next free port from start_port); returns (server, port)."""
-    p = free_port(start_port)
-    server = make_app(session).listen(p, address="127.0.0.1")
+def serve(session, start_port: int, token: str, address: str = "127.0.0.1"):
+    """Listen on `address` (the next free port from start_port); returns (server, port)."""
+    p = free_port(start_port, address)
+    app = make_app(session, token, local_hosts(p, address))
+    server = app.listen(p, address=address, max_body_size=CLOSE_ABOVE)
     return server, p
+
+
+def url(address: str, port: int, token: str) -> str:
+    host = f"[{address}]" if ":" in address else address
+    return f"http://{host}:{port}/?token={token}"

@@ -4,10 +4,13 @@
     s.new_scene(seed, setting)        # a kitchen, sensed; its objects named by what the camera saw
     s.start_plan(command, preset, discriminator)   # parse now; plan in a worker thread
     s.start_execute()                 # the Panda carries the planned steps out, in a worker thread
+    s.cancel()                        # the running plan or execution stops at its next iteration or step
+    s.close()                         # cancel and wait for the worker (the server's last act)
 
 Each result is a page like the lessons' (viewer.page: legend, steps, Previous/Next, Play),
 kept in memory by number; `status()` says which page is newest, what runs, the parse, the
 messages and the outcome.  One action runs at a time: another asked for meanwhile is refused.
+A refused action leaves the session as it was.
 """
 
 import contextlib
@@ -20,7 +23,7 @@ import torch
 from ..language import CommandError, name_segments, parse, plan_steps, problem_for, steps_of, world_colours
 from ..models import load_models
 from ..models.classifier import load_classifier
-from ..planning import preset
+from ..planning import preset as make_preset
 from ..planning.parts import EXTRA_PRESETS, PRESETS
 from ..robot import IK
 from ..robot.arrangement import run_sequence
@@ -38,6 +41,10 @@ class Busy(RuntimeError):
     """Another action is running."""
 
 
+class Cancelled(Exception):
+    """The running action was cancelled (raised between its iterations or steps)."""
+
+
 class Session:
     def __init__(self, checkpoints: str | None = None, seed: int = 0):
         torch.set_num_threads(2)
@@ -48,6 +55,7 @@ class Session:
         self.ik = IK()
         self.lock = threading.Lock()
         self.running = None  # what runs now ("planning", "executing"), or None
+        self.stop, self.worker = threading.Event(), None  # Cancel's flag; the thread that works
         self.pages, self.page_id = {}, 0
         self.state = {"message": "", "parse": [], "outcome": None, "timing": {}}
         self.task = self.obs = self.seen = self.command = None
@@ -59,16 +67,17 @@ class Session:
         if setting not in SETTINGS:
             raise ValueError(f"unknown kitchen setting {setting!r}; choose from {', '.join(SETTINGS)}")
         with self._claim("making a scene"):
-            self.seed, self.setting = int(seed), setting
-            self.task = make_task(self.seed, reachable=True, **SETTINGS[setting])
-            self.obs, self.command, self.plans = self.task.obs, None, None
+            task = make_task(int(seed), reachable=True, **SETTINGS[setting])
+            self.seed, self.setting, self.task = int(seed), setting, task
+            self.obs, self.command, self.plans = task.obs, None, None
             self._name()
             self.state.update(message=f"scene {self.seed} ({setting}): " + self._listing(), parse=[], outcome=None)
             self._page("scene", lambda v: None)
         return self.status()
 
-    def start_plan(self, text: str, preset_name: str = "full_lf100", discriminator: str = DISCRIMINATORS[0]) -> dict:
+    def start_plan(self, command: str, preset: str = "full_lf100", discriminator: str = DISCRIMINATORS[0]) -> dict:
         """Parse at once (a bad command is a message, nothing runs); plan in a worker thread."""
+        text, preset_name = command, preset
         if preset_name not in PRESETS + EXTRA_PRESETS:
             raise ValueError(f"unknown preset {preset_name!r}; choose from {', '.join(PRESETS + EXTRA_PRESETS)}")
         if discriminator not in DISCRIMINATORS:
@@ -81,14 +90,14 @@ class Session:
             return self.status()
         names = self.names
         self.state.update(parse=[s.describe(names) for s in command.steps], outcome=None, timing={})
-        parts = preset(preset_name, self.rel, self._disc(discriminator))
+        parts = make_preset(preset_name, self.rel, self._disc(discriminator))
         self._work("planning", lambda: self._plan(command, parts, preset_name))
         return self.status()
 
-    def parse_only(self, text: str) -> dict:
+    def parse_only(self, command: str) -> dict:
         """The parse of a command as typed, or the message that says what is wrong (nothing runs)."""
         try:
-            command = parse(text, self.seen)
+            command = parse(command, self.seen)
         except CommandError as e:
             return {"parse": [], "problem": str(e)}
         return {"parse": [s.describe(self.names) for s in command.steps], "problem": None}
@@ -99,6 +108,20 @@ class Session:
         self._refuse_if_busy()
         self._work("executing", self._execute)
         return self.status()
+
+    def cancel(self) -> dict:
+        """Stop the running plan or execution at its next CEM iteration or step."""
+        if self.running not in ("planning", "executing"):
+            raise ValueError("nothing to cancel: no plan or execution is running")
+        self.stop.set()
+        self.state["message"] = f"cancelling {self.running} ..."
+        return self.status()
+
+    def close(self, timeout: float = 60.0):
+        """Cancel what runs and wait (up to `timeout` s) for the worker thread to end."""
+        self.stop.set()
+        if self.worker is not None:
+            self.worker.join(timeout)
 
     def status(self) -> dict:
         return {
@@ -118,6 +141,13 @@ class Session:
     def _listing(self):
         return "the robot sees " + ", ".join(p.name for p in self.seen)
 
+    def _sense(self):
+        """The scene as the arm left it, sensed again: the next command plans on it."""
+        with Sensor(self.task.world) as sensor:
+            self.obs = sensor.observe(noise=True, rng=np.random.default_rng([self.seed, 9, self.page_id]))
+        self._name()
+        self.command = None
+
     def _name(self):
         colours = world_colours(self.task.world)
         self.seen = name_segments(self.obs.points, self.obs.labels, colours, self.rel, self.clf)
@@ -131,8 +161,10 @@ class Session:
         t0 = time.perf_counter()
         names, first = self.names, command.steps[0]
 
-        def early(k, it):  # the first iteration drawn as soon as it ends
-            if k == 0 and "first_iteration_s" not in self.state["timing"]:
+        def early(step, k, it):  # a Cancel takes effect here; the first iteration drawn as it ends
+            if self.stop.is_set():
+                raise Cancelled
+            if step == 0 and "first_iteration_s" not in self.state["timing"]:
                 problem = problem_for(self.obs.points, self.obs.labels, self.obs.camera, first)
                 self._page("plan", lambda v: show_iterations(v, problem, [it], "plan/step1"))
                 self.state["timing"]["first_iteration_s"] = round(time.perf_counter() - t0, 3)
@@ -153,7 +185,25 @@ class Session:
 
     def _execute(self):
         names, command = self.names, self.command
-        out = run_sequence(self.task.world, steps_of(command), self.parts, self.ik, self.seed, self.obs)
+
+        def between(*_):  # a Cancel takes effect before the arm tries a plan and after each step
+            if self.stop.is_set():
+                raise Cancelled
+
+        try:
+            out = run_sequence(
+                self.task.world,
+                steps_of(command),
+                self.parts,
+                self.ik,
+                self.seed,
+                self.obs,
+                on_plan=between,
+                on_step=between,
+            )
+        except Cancelled:
+            self._sense()
+            raise
 
         def draw(v):
             for k, s in enumerate(out.steps, start=1):
@@ -178,10 +228,7 @@ class Session:
             ],
             "every_goal_holds_at_end": out.success,
         }
-        with Sensor(self.task.world) as sensor:  # the scene as the arm left it: the next command plans on it
-            self.obs = sensor.observe(noise=True, rng=np.random.default_rng([self.seed, 9, self.page_id]))
-        self._name()
-        self.command = None
+        self._sense()
         self.state["message"] = ("done: every goal holds" if out.success else "done: not every goal holds") + (
             "; " + self._listing()
         )
@@ -223,13 +270,17 @@ class Session:
         with self.lock:
             self._refuse_if_busy()
             self.running = what
+            self.stop.clear()
 
         def in_worker():
             try:
                 fn()
+            except Cancelled:
+                self.state["message"] = f"{what} cancelled"
             except Exception as e:  # the page shows what went wrong; the server goes on
                 self.state["message"] = f"{what} failed: {type(e).__name__}: {e}"
             finally:
                 self.running = None
 
-        threading.Thread(target=in_worker, daemon=True).start()
+        self.worker = threading.Thread(target=in_worker, daemon=True)
+        self.worker.start()

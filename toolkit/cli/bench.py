@@ -3,7 +3,7 @@
 import json
 
 from .. import config as C
-from ..options import positive_int
+from ..options import tasks
 from . import COMMANDS
 from .shared import add_models, add_no_hide
 
@@ -18,7 +18,7 @@ def add_commands(sub):
     )
     b.add_argument("--json", action="store_true", help="print the figures as JSON")
     b.add_argument(
-        "--scenes", type=positive_int, default=None, help="datagen / plan / classroom: scenes (default 40 / 20 / 10)"
+        "--scenes", type=tasks, default=None, help="datagen / plan / classroom: scenes (default 40 / 20 / 10)"
     )
     add_models(b, which="plan: ")
     add_no_hide(b, "plan: ")

@@ -1,23 +1,46 @@
 """`classroom`: a live page for a class: choose a scene, type a command, watch the plan, run the arm.
 
-    python -m toolkit classroom            # prints http://127.0.0.1:PORT/
+    python -m toolkit classroom                    # prints http://127.0.0.1:PORT/?token=...
+    python -m toolkit classroom --host 10.0.0.5    # a lab network: students open the printed URL
 
-The server (toolkit/classroom/server.py) listens on 127.0.0.1 only, on --port or the next free port
-after it, and stops on Ctrl-C and SIGTERM.
+The server (toolkit/classroom/server.py) listens on 127.0.0.1, or on the --host address asked for,
+on --port or the next free port after it.  It answers only requests that carry its token (in the
+printed URL) and name it in their Host.  It stops on Ctrl-C and SIGTERM: a running plan or
+execution is cancelled and waited for, and the command exits 130.
 """
 
+import ipaddress
 import signal
 import sys
 
-from ..options import port
+from ..options import port, seed
 from . import COMMANDS
 from .shared import add_models
+
+
+def host_address(text):
+    """An IP address of this machine to serve on; 0.0.0.0 and :: (every interface) are refused."""
+    try:
+        ip = ipaddress.ip_address(text)
+    except ValueError:
+        raise ValueError(
+            f"--host {text!r} is not an IP address (e.g. 127.0.0.1 or this machine's lab address)"
+        ) from None
+    if ip.is_unspecified:
+        raise ValueError(f"--host {text} would serve on every network; name the one address the class uses")
+    return str(ip)
 
 
 def add_commands(sub):
     c = sub.add_parser("classroom", help=COMMANDS["classroom"][1])
     c.add_argument("--port", type=port, default=8080, help="the page's port (the next free one from here)")
-    c.add_argument("--seed", type=int, default=0, help="the first scene's seed")
+    c.add_argument(
+        "--host",
+        default="127.0.0.1",
+        metavar="ADDR",
+        help="the address to serve on (default 127.0.0.1: this machine only; a lab address lets students in)",
+    )
+    c.add_argument("--seed", type=seed, default=0, help="the first scene's seed")
     add_models(c)
     c.set_defaults(fn=main)
 
@@ -25,13 +48,17 @@ def add_commands(sub):
 def main(a):
     import tornado.ioloop
 
-    from ..classroom.server import serve
+    from ..classroom.server import serve, url
     from ..classroom.session import Session
+    from ..trust import new_token
 
+    address = host_address(a.host)
     print("loading the models and the first scene ...", file=sys.stderr)
     session = Session(a.checkpoints, a.seed)
-    server, p = serve(session, a.port)
-    print(f"classroom: http://127.0.0.1:{p}/  (Ctrl-C to stop)", flush=True)
+    token = new_token()
+    server, p = serve(session, a.port, token, address)
+    print(f"classroom: {url(address, p, token)}", flush=True)
+    print("(open that URL in a browser; Ctrl-C to stop)", file=sys.stderr)
     loop = tornado.ioloop.IOLoop.current()
 
     def stop(*_):
@@ -43,4 +70,6 @@ def main(a):
         loop.start()
     finally:
         server.stop()
+        session.close()
     print("classroom stopped", file=sys.stderr)
+    raise KeyboardInterrupt  # stopped by a signal: the command line exits 130

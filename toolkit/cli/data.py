@@ -3,7 +3,7 @@
 import json
 
 from .. import config as C
-from ..options import positive_int, writable_dir
+from ..options import scenes, seed, workers, writable_dir
 from . import COMMANDS
 
 PAPER_PREVALENCE = dict(zip(C.PREDICATES[:9], (0.139, 0.140, 0.046, 0.050, 0.043, 0.043, 0.290, 0.127, 0.056)))
@@ -11,10 +11,10 @@ PAPER_PREVALENCE = dict(zip(C.PREDICATES[:9], (0.139, 0.140, 0.046, 0.050, 0.043
 
 def add_commands(sub):
     g = sub.add_parser("generate", help=COMMANDS["generate"][1])
-    g.add_argument("--scenes", type=positive_int, required=True, help="how many scenes")
+    g.add_argument("--scenes", type=scenes, required=True, help="how many scenes")
     g.add_argument("--out", required=True, help="the dataset folder (a stopped run resumes there)")
-    g.add_argument("--seed", type=int, default=0, help="dataset seed (scene s is built from seed (seed, s))")
-    g.add_argument("--workers", type=positive_int, default=1, help="worker processes")
+    g.add_argument("--seed", type=seed, default=0, help="dataset seed (scene s is built from seed (seed, s))")
+    g.add_argument("--workers", type=workers, default=1, help="worker processes")
     g.add_argument("--families", default=None, help="comma-separated training families (default: all)")
     g.add_argument("--no-noise", action="store_true", help="turn the sensor noise model off")
     g.add_argument(

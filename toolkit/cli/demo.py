@@ -13,7 +13,7 @@ import os
 import sys
 import time
 
-from ..options import writable_dir
+from ..options import seed, writable_dir
 from . import COMMANDS
 from .shared import add_goal_or_command, add_live_viewer, add_models, goal_of
 
@@ -23,7 +23,7 @@ def add_commands(sub):
     d.add_argument("--out", default="out/demo", help="where demo.html goes")
     d.add_argument("--headless", action="store_true", help="no meshcat server, no waiting: only the page")
     add_live_viewer(d)
-    d.add_argument("--seed", type=int, default=0, help="task seed (and plan seed)")
+    d.add_argument("--seed", type=seed, default=0, help="task seed (and plan seed)")
     d.add_argument(
         "--json",
         action="store_true",

@@ -3,7 +3,7 @@
 import json
 
 from .. import config as C
-from ..options import count, positive_int, writable_dir
+from ..options import count, positive_int, seed, tasks, writable_dir
 from ..planning.settings import EXTRA_PRESETS, PRESET_HELP, PRESETS
 from . import COMMANDS
 from .shared import add_models, add_no_hide
@@ -26,8 +26,8 @@ def add_commands(sub):
         default=C.RELATION_DRAWS,
         help=f"table2: subsamples of each pair's clouds p_rho is averaged over (default {C.RELATION_DRAWS})",
     )
-    p.add_argument("--scenes", type=positive_int, default=None, help="table1 / fig4 / goals: tasks (default 100)")
-    p.add_argument("--tasks", type=positive_int, default=None, help="sequence: tasks of each length (default 50)")
+    p.add_argument("--scenes", type=tasks, default=None, help="table1 / fig4 / goals: tasks (default 100)")
+    p.add_argument("--tasks", type=tasks, default=None, help="sequence: tasks of each length (default 50)")
     p.add_argument(
         "--layout",
         choices=C.LAYOUTS,
@@ -46,14 +46,14 @@ def add_commands(sub):
 def _sizes_and_seeds(p):
     """The options of where results go, their seeds, trial sets and resuming."""
     p.add_argument("--out", default="out/eval", help="where the JSON, the plot and the run log go")
-    p.add_argument("--seed", type=int, default=0, help="evaluation seed")
+    p.add_argument("--seed", type=seed, default=0, help="evaluation seed")
     p.add_argument(
         "--support",
         action="store_true",
         help="table1 / fig4: plan with pick and place's support check (ours, planning/seen_scene.py)",
     )
     p.add_argument(
-        "--sets", type=positive_int, default=1, help="table3: this many trial sets (seeds seed, seed+1, ...), pooled"
+        "--sets", type=tasks, default=1, help="table3: this many trial sets (seeds seed, seed+1, ...), pooled"
     )
     p.add_argument(
         "--replans",

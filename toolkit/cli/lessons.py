@@ -12,7 +12,7 @@ from concurrent.futures import ThreadPoolExecutor
 
 from tqdm import tqdm
 
-from ..options import positive_int, writable_dir
+from ..options import workers, writable_dir
 from . import COMMANDS
 
 LESSONS = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "lessons")
@@ -23,7 +23,7 @@ def add_commands(sub):
     p.add_argument("--out", default="out/lessons", help="where the pages and index.html go")
     p.add_argument("--only", default=None, help="comma-separated lesson numbers, e.g. 01,08 (default: all)")
     p.add_argument("--no-demo", action="store_true", help="leave the demo out")
-    p.add_argument("--jobs", type=positive_int, default=2, help="lessons run at once, each its own process (default 2)")
+    p.add_argument("--jobs", type=workers, default=2, help="lessons run at once, each its own process (default 2)")
     p.add_argument(
         "--try-this", action="store_true", help="also run each lesson with its Try this options (<lesson>/try_this)"
     )

@@ -9,7 +9,7 @@ import json
 import os
 import sys
 
-from ..options import segment_id, writable_dir, writable_file
+from ..options import seed, segment_id, writable_dir, writable_file
 from ..planning.settings import PRESET_HELP
 from . import COMMANDS
 from .shared import add_goal_or_command, add_live_viewer, add_models, add_no_hide, goal_of
@@ -17,7 +17,7 @@ from .shared import add_goal_or_command, add_live_viewer, add_models, add_no_hid
 
 def add_commands(sub):
     p = sub.add_parser("plan", help=COMMANDS["plan"][1])
-    p.add_argument("--seed", type=int, default=0, help="task seed (a kitchen with held-out objects) and plan seed")
+    p.add_argument("--seed", type=seed, default=0, help="task seed (a kitchen with held-out objects) and plan seed")
     p.add_argument("--scene", default=None, help="a saved scene .npz (from --save) instead of --seed")
     p.add_argument("--query", type=segment_id, default=None, help="segment id of the object to move")
     p.add_argument("--anchor", type=segment_id, default=None, help="segment id of the reference object")

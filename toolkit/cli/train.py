@@ -5,7 +5,7 @@ import os
 import sys
 
 from .. import config as C
-from ..options import positive_int, writable_dir
+from ..options import positive_int, scenes, seed, writable_dir
 from . import COMMANDS
 
 
@@ -30,11 +30,11 @@ def add_commands(sub):
     p.add_argument("--val", default="data/val", help="validation scenes for the thresholds (seed 3)")
     p.add_argument("--out", default="checkpoints", help="where the checkpoints go")
     p.add_argument("--steps", type=positive_int, default=None, help="optimisation steps (default: the shipped runs')")
-    p.add_argument("--seed", type=int, default=0, help="training seed")
+    p.add_argument("--seed", type=seed, default=0, help="training seed")
     p.add_argument("--threads", type=positive_int, default=2, help="torch threads")
     p.add_argument(
         "--generate",
-        type=positive_int,
+        type=scenes,
         default=None,
         metavar="N",
         help="first generate N fresh training scenes (and N/12, from 50 to 200, test and validation ones)",
@@ -71,8 +71,8 @@ def main(a):
     workers = os.cpu_count() or 1
     if a.generate:
         held = min(200, max(50, a.generate // 12))
-        for folder, n, seed in ((a.data, a.generate, 1), (a.test, held, 2), (a.val, held, 3)):
-            dataset.generate(folder, n, seed=seed, workers=workers)
+        for folder, n, data_seed in ((a.data, a.generate, 1), (a.test, held, 2), (a.val, held, 3)):
+            dataset.generate(folder, n, seed=data_seed, workers=workers)
     settings = TrainSettings(
         steps=a.steps or (5 if C.QUICK else None),
         seed=a.seed,

@@ -43,6 +43,8 @@ COLOUR_SYNONYMS = {"gray": "grey", "violet": "purple", "cyan": "teal", "turquois
 VERBS = ("put", "place", "move", "set", "stand", "bring", "position", "arrange", "please")
 ARTICLES = ("the", "a", "an", "one", "object", "thing")
 STEP_BREAK = re.compile(r"\s*(?:,\s*)?(?:and\s+)?\bthen\b\s*|\s*;\s*|\s*(?:,\s*)?(?:and\s+)?after that\s*")
+MAX_CHARS = 500  # our choice: a command longer than this is refused (a class types sentences, not essays)
+MAX_STEPS = 5  # our choice: steps planned for one command (each plans for about a second)
 _PHRASES = sorted(((tuple(p.split()), pred) for pred, ps in RELATIONS.items() for p in ps), key=lambda x: -len(x[0]))
 _CATEGORY = {w: c for c, ws in CATEGORY_WORDS.items() for w in ws}
 
@@ -78,7 +80,7 @@ def listing(seen) -> str:
 
 
 def _tokens(text):
-    text = re.sub(r"[^a-z0-9,' ]", " ", text.lower().replace("-", " "))
+    text = re.sub(r"[^\w,' ]", " ", text.lower().replace("-", " ").replace("_", " "))
     return re.sub(r"\s*,\s*", " , ", text).split()
 
 
@@ -161,8 +163,15 @@ def parse(text: str, seen: list) -> Command:
         raise CommandError(f"The command is empty; for example 'put the red mug left of the box'. {listing(seen)}")
     if not seen:
         raise CommandError("The robot sees no objects to name in this scene.")
+    if len(text) > MAX_CHARS:
+        raise CommandError(f"The command is {len(text)} characters long; at most {MAX_CHARS} are read.")
+    parts = [p for p in STEP_BREAK.split(text.lower()) if p.strip(" ,")]
+    if not parts:
+        raise CommandError(f"The command {text.strip()!r} has no step; say what to put where. {listing(seen)}")
+    if len(parts) > MAX_STEPS:
+        raise CommandError(f"The command has {len(parts)} steps; at most {MAX_STEPS} steps are planned at once.")
     out, previous = Command(text), None
-    for part in (p for p in STEP_BREAK.split(text.lower()) if p.strip(" ,")):
+    for part in parts:
         step = parse_step(part, seen, previous)
         out.steps.append(step)
         previous = step.query

@@ -36,11 +36,13 @@ def steps_of(command: Command) -> list:
 
 def plan_steps(points, labels, camera, command: Command, preset: Preset, seed: int = 0, on_iteration=None) -> list:
     """[(problem, result)] per step, each planned on the scene the steps before it leave (imagined);
-    stops after a step that finds no placement.  on_iteration: the first step's (find_placement)."""
+    stops after a step that finds no placement.  on_iteration(step, k, iteration), if given, sees
+    each CEM iteration of each step as it ends (find_placement's on_iteration, with the step's index)."""
     out = []
     for k, step in enumerate(command.steps):
         problem = problem_for(points, labels, camera, step)
-        result = find_placement(problem, preset, seed=step_seed(seed, k), on_iteration=on_iteration if k == 0 else None)
+        seen = None if on_iteration is None else (lambda i, it, k=k: on_iteration(k, i, it))
+        result = find_placement(problem, preset, seed=step_seed(seed, k), on_iteration=seen)
         out.append((problem, result))
         if not result.found:
             break

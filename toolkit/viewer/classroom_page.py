@@ -28,6 +28,7 @@ button { margin: 3px 4px 3px 0; padding: 4px 10px; } select, input[type=number] 
 
 SCRIPT = """
 const view = document.getElementById("view"), $ = (id) => document.getElementById(id);
+const TOKEN = new URLSearchParams(location.search).get("token") || "";  // the server's, from its URL
 let page = -1, highlighted = null;
 function tp() { try { return view.contentWindow.toolkitPage; } catch (e) { return null; } }
 function light(seg, on) {
@@ -42,8 +43,8 @@ view.addEventListener("load", () => {
 });
 async function call(url, body) {
   const post = body !== undefined;
-  const r = await fetch(url, {method: post ? "POST" : "GET", headers: {"Content-Type": "application/json"},
-                              body: post ? JSON.stringify(body) : undefined});
+  const r = await fetch(url, {method: post ? "POST" : "GET", body: post ? JSON.stringify(body) : undefined,
+                              headers: {"Content-Type": "application/json", "X-Token": TOKEN}});
   const s = await r.json();
   if (s.error) $("message").textContent = s.error;
   return s;
@@ -76,8 +77,9 @@ function show(s) {
       " (" + o.reason + ")").join("\\n") +
       "\\nevery goal holds at the end: " + s.outcome.every_goal_holds_at_end;
   } else $("outcome").textContent = "";
-  if (s.page !== page) { page = s.page; view.src = "/page/" + page; }
+  if (s.page !== page) { page = s.page; view.src = "/page/" + page + "?token=" + encodeURIComponent(TOKEN); }
   $("plan").disabled = $("execute").disabled = $("newScene").disabled = !!s.running;
+  $("cancel").disabled = !s.running || s.running === "making a scene";
 }
 async function poll() { try { show(await call("/api/status")); } catch (e) {} setTimeout(poll, POLL_MS); }
 $("newScene").onclick = async () =>
@@ -95,13 +97,14 @@ $("command").addEventListener("input", () => {
   }, 250);
 });
 $("execute").onclick = async () => show(await call("/api/execute", {}));
+$("cancel").onclick = async () => show(await call("/api/cancel", {}));
 $("prev").onclick = () => { const t = tp(); if (t) t.go(Math.max(0, t.current() - 1)); };
 $("next").onclick = () => { const t = tp(); if (t) t.go(Math.min(t.steps.length - 1, t.current() + 1)); };
 poll();
 """
 
 
-def render(presets: tuple, discriminators: tuple, settings: tuple, example: str) -> str:
+def render(presets: tuple, discriminators: tuple, settings: tuple, example: str, max_chars: int) -> str:
     def options(items):
         return "".join(f'<option value="{html.escape(i)}">{html.escape(i)}</option>' for i in items)
 
@@ -120,11 +123,11 @@ setting <select id="setting">{options(settings)}</select></div>
 <div class="hint">point at a name to light the object up; click to add it to the command</div>
 <ul id="objects"></ul>
 <h2>Command</h2>
-<input id="command" type="text" placeholder={json.dumps(example)}>
+<input id="command" type="text" maxlength="{max_chars}" placeholder={json.dumps(example)}>
 <div>planner <select id="preset">{options(presets)}</select>
 f <select id="discriminator">{options(discriminators)}</select></div>
 <div class="hint" id="understood"></div>
-<button id="plan">Plan</button><button id="execute">Execute</button>
+<button id="plan">Plan</button><button id="execute">Execute</button><button id="cancel" disabled>Cancel</button>
 <span id="busy"></span>
 <h2>Parse</h2><div id="parse"></div>
 <h2>Messages</h2><div id="message"></div>
