@@ -63,16 +63,16 @@ def refused(r, *words):
 @pytest.mark.parametrize(
     "args, words",
     [
-        (("eval", "table1", "--scenes", "0"), ("--scenes", "at least 1")),
-        (("eval", "table1", "--scenes", "-3"), ("--scenes", "at least 1")),
+        (("eval", "table1", "--scenes", "0"), ("--scenes", "from 1 to 10000")),
+        (("eval", "table1", "--scenes", "-3"), ("--scenes", "from 1 to 10000")),
         (("eval", "fig4", "--scenes", "-3"), ("--scenes",)),
         (("bench", "plan", "--scenes", "-3"), ("--scenes",)),
         (("eval", "table2", "--examples", "-5"), ("--examples",)),
         (("eval", "table2", "--examples", "0"), ("--examples",)),
         (("eval", "table2", "--draws", "0"), ("--draws",)),
         (("eval", "table3", "--sets", "0"), ("--sets",)),
-        (("eval", "table3", "--replans", "-1"), ("--replans", "0 or more")),
-        (("lessons", "--jobs", "0"), ("--jobs", "at least 1")),
+        (("eval", "table3", "--replans", "-1"), ("--replans", "from 0 to 100")),
+        (("lessons", "--jobs", "0"), ("--jobs", "from 1 to")),
         (("demo", "--port", "70000"), ("--port", "outside")),
         (("demo", "--port", "0"), ("--port", "outside")),
         (("eval", "table1", "--preset", "full_lf100,nonsense"), ("unknown preset", "nonsense")),
@@ -108,6 +108,10 @@ def _scene_files(tmp_path):
     files["nan.npz"] = "NaN"
     np.savez(tmp_path / "shape.npz", **{**good, "cam_R": np.eye(4)})
     files["shape.npz"] = "cam_R"
+    np.savez(tmp_path / "zero_camera.npz", **{**good, "cam_K": np.zeros((3, 3))})
+    files["zero_camera.npz"] = "cam_K is not a camera matrix"
+    np.savez(tmp_path / "skew.npz", **{**good, "cam_R": 2 * good["cam_R"]})
+    files["skew.npz"] = "cam_R is not a rotation"
     return files
 
 

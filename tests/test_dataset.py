@@ -61,7 +61,7 @@ def _main(*args):
 
 def test_bad_arguments_give_clear_errors(tmp_path):
     for args, msg in [
-        (("--scenes", "0", "--out", str(tmp_path / "x")), "must be at least 1"),
+        (("--scenes", "0", "--out", str(tmp_path / "x")), "must be from 1 to 1000000"),
         (("--scenes", "2", "--out", "/proc/nope/ds"), "cannot write"),
         (("--scenes", "2", "--out", str(tmp_path / "y"), "--families", "teapot"), "unknown object family"),
         (("--scenes", "2", "--out", str(tmp_path / "z"), "--families", "red_mug"), "held-out"),

@@ -1,6 +1,7 @@
 """`generate` and `inspect`: datasets of random kitchen scenes."""
 
 import json
+import sys
 
 from .. import config as C
 from ..options import scenes, seed, workers, writable_dir
@@ -56,6 +57,12 @@ def inspect(a):
     if a.json:
         print(json.dumps(info))
         return
+    if not info["complete"]:
+        print(
+            f"incomplete: {info['scenes']} of the {info['scenes_asked']} scenes asked for; run the same"
+            " `generate` command again to finish it",
+            file=sys.stderr,
+        )
     print(f"{info['scenes']} scenes, {info['pairs']} ordered pairs (paper's held-out data in brackets)")
     for p, v in info["prevalence"].items():
         ref = f" [{100 * PAPER_PREVALENCE[p]:4.1f}%]" if p in PAPER_PREVALENCE else ""

@@ -30,11 +30,48 @@ def add_commands(sub):
     p.set_defaults(fn=main)
 
 
+RUNNING = set()  # the lessons' processes now running, stopped (by their ids) if `lessons` is stopped
+
+
 def _run_lesson(cmd, folder, env=None):
     """Run one lesson (or the demo) into `folder`, its output kept in log.txt; its return code."""
     os.makedirs(folder, exist_ok=True)
     with open(os.path.join(folder, "log.txt"), "w") as log:
-        return subprocess.run(cmd, stdout=log, stderr=subprocess.STDOUT, env=env).returncode
+        proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=env)
+        RUNNING.add(proc)
+        try:
+            return proc.wait()
+        except BaseException:  # stopped while waiting in this thread (the demo): the child stops too
+            _stop_running()
+            raise
+        finally:
+            RUNNING.discard(proc)
+
+
+def _stop_running():
+    """Stop every lesson still running (SIGTERM, then SIGKILL after 10 s) and wait for each."""
+    for proc in list(RUNNING):
+        proc.terminate()
+    for proc in list(RUNNING):
+        try:
+            proc.wait(10)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
+
+
+def _chosen(names, only):
+    """The lessons --only names (e.g. "01,08"), each of which must exist."""
+    if not only:
+        return names
+    wanted = [w.strip() for w in only.split(",") if w.strip()]
+    unknown = [w for w in wanted if w not in {n[:2] for n in names}]
+    if unknown or not wanted:
+        raise ValueError(
+            f"--only {only!r}: no lesson {', '.join(unknown) or 'named'};"
+            f" the lessons are {names[0][:2]} to {names[-1][:2]}"
+        )
+    return [n for n in names if n[:2] in wanted]
 
 
 def _try_this(script, folder, env) -> int:
@@ -48,9 +85,7 @@ def _try_this(script, folder, env) -> int:
 def main(a):
     writable_dir(a.out)
     names = sorted(f[:-3] for f in os.listdir(LESSONS) if f[:2].isdigit() and f.endswith(".py"))
-    if a.only:
-        wanted = set(a.only.split(","))
-        names = [n for n in names if n[:2] in wanted]
+    names = _chosen(names, a.only)
     # several at once: each process keeps to one thread, so they share the cores instead of crowding them
     env = dict(os.environ, OMP_NUM_THREADS="1") if a.jobs > 1 else None
 
@@ -64,9 +99,14 @@ def main(a):
 
     done = {}
     with ThreadPoolExecutor(a.jobs) as pool, tqdm(total=len(names), desc="lessons", file=sys.stderr) as bar:
-        for name, folder, rc, log in pool.map(one, names):
-            done[name] = (folder, rc, log)
-            bar.update()
+        try:
+            for name, folder, rc, log in pool.map(one, names):
+                done[name] = (folder, rc, log)
+                bar.update()
+        except BaseException:  # stopped (Ctrl-C, SIGTERM): the lessons running stop first
+            pool.shutdown(wait=False, cancel_futures=True)
+            _stop_running()
+            raise
     cards = []
     for name in names:
         folder, rc, log = done[name]

@@ -64,8 +64,8 @@ def add_commands(sub):
 def main(a):
     from ..models.classifier import HELD_OUT_TASKS, train_classifier
     from ..models.head import train_head
-    from ..models.train import TrainSettings, train, train_thresholds
-    from ..world import dataset, seeds
+    from ..models.train import TrainSettings, train
+    from ..world import dataset
 
     writable_dir(a.out)
     workers = os.cpu_count() or 1
@@ -100,7 +100,18 @@ def main(a):
         if name != "thresholds":
             train(name, a.data, a.out, a.test, settings)
             continue
-        if not os.path.isdir(a.val) or not any(n.startswith("shard_") for n in os.listdir(a.val)):
-            print(f"generating validation scenes in {a.val} (seed {seeds.DATA_VAL})", file=sys.stderr)
-            dataset.generate(a.val, 6 if C.QUICK else 200, seed=seeds.DATA_VAL, workers=workers)
-        train_thresholds(a.val, a.out, a.threads)
+        _thresholds(a, workers)
+
+
+def _thresholds(a, workers):
+    """p_rho's thresholds on --val (generated first where it holds no scenes) for <out>/relation.pt."""
+    from ..models.train import train_thresholds
+    from ..world import dataset, seeds
+
+    rel = os.path.join(a.out, "relation.pt")
+    if not os.path.exists(rel):
+        raise FileNotFoundError(f"{rel!r} is missing: the thresholds tune it; train it first (`train relation`)")
+    if not os.path.isdir(a.val) or not any(n.startswith("shard_") for n in os.listdir(a.val)):
+        print(f"generating validation scenes in {a.val} (seed {seeds.DATA_VAL})", file=sys.stderr)
+        dataset.generate(a.val, 6 if C.QUICK else 200, seed=seeds.DATA_VAL, workers=workers)
+    train_thresholds(a.val, a.out, a.threads)

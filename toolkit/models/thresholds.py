@@ -44,5 +44,15 @@ def load(folder):
     path = os.path.join(folder, FILE)
     if not os.path.exists(path):
         return None
-    t = json.load(open(path))["thresholds"]
-    return np.array([t[p] for p in C.PREDICATES])
+    again = "; run `python -m toolkit train thresholds` to write it anew"
+    try:
+        with open(path) as fh:
+            t = json.load(fh)["thresholds"]
+        values = np.array([t[p] for p in C.PREDICATES], dtype=float)
+    except (json.JSONDecodeError, UnicodeDecodeError) as e:
+        raise ValueError(f"{path!r} is not valid JSON ({e}){again}") from None
+    except (KeyError, TypeError, ValueError):
+        raise ValueError(f"{path!r} does not hold a threshold for each of {', '.join(C.PREDICATES)}{again}") from None
+    if not np.all((values > 0) & (values < 1)):
+        raise ValueError(f"{path!r} holds thresholds outside 0 to 1{again}")
+    return values

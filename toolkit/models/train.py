@@ -142,11 +142,17 @@ def _resume(state_path, steps, model, opt, sched, gen):
     """(first step, history, seconds spent) of a stopped run of the same length, its state restored."""
     if not os.path.exists(state_path):
         return 0, [], 0.0
-    st = torch.load(state_path, weights_only=True)
-    if st["steps"] != steps:
-        return 0, [], 0.0
-    model.load_state_dict(st["model"]), opt.load_state_dict(st["opt"]), sched.load_state_dict(st["sched"])
-    gen.set_state(st["gen"])
+    try:
+        st = torch.load(state_path, weights_only=True)
+        if st["steps"] != steps:
+            return 0, [], 0.0
+        model.load_state_dict(st["model"]), opt.load_state_dict(st["opt"]), sched.load_state_dict(st["sched"])
+        gen.set_state(st["gen"])
+    except Exception as e:  # a damaged file: torch and pickle raise many kinds
+        raise ValueError(
+            f"the resume state {state_path!r} cannot be read ({type(e).__name__}); delete it, or run again"
+            " with --no-resume to start afresh"
+        ) from None
     print(f"resuming at step {st['step']}", file=sys.stderr)
     return st["step"], json.loads(st["history"]), float(st.get("seconds", 0.0))
 
@@ -245,7 +251,8 @@ def train(name: str, data: str, out: str, test: str | None = None, settings: Tra
             "history": json.dumps(history),
             "seconds": before + time.time() - t0,
         }
-        torch.save(state, state_path)
+        torch.save(state, state_path + ".tmp")  # then renamed: a run stopped while writing keeps the old state
+        os.replace(state_path + ".tmp", state_path)
 
     hide = name == "discriminator" and s.hide
     batches = _batches(name, scenes, gen, edge_share, hide)

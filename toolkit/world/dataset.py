@@ -79,11 +79,22 @@ def _shard_path(out, n):
     return os.path.join(out, f"shard_{n:05d}.npz")
 
 
+_PARENT = None  # in a pool's worker: the process id of the `generate` that started it
+
+
+def _watch_parent(pid):
+    global _PARENT
+    _PARENT = pid
+
+
 def write_shard(args):
-    """Worker: generate one shard and rename it into place. Returns its scene count."""
+    """Worker: generate one shard and rename it into place. Returns its scene count.  A worker
+    whose `generate` is gone (killed) stops before its next scene."""
     out, seed, n, first, count, noise, families, layout = args
     recs = {}
     for s in range(first, first + count):
+        if _PARENT is not None and os.getppid() != _PARENT:
+            os._exit(1)
         for key, val in make_scene(seed, s, noise, families, layout).items():
             recs[f"{s:07d}/{key}"] = val
     tmp = os.path.join(out, f".tmp_shard_{n:05d}_{os.getpid()}.npz")
@@ -93,10 +104,13 @@ def write_shard(args):
 
 
 def shard_ok(path, first, count):
-    """Whether the shard file at `path` opens and holds scenes first .. first + count - 1."""
+    """Whether the shard file at `path` holds scenes first .. first + count - 1, every array of
+    which reads back whole (each zip member's CRC-32 is checked as it is read)."""
     try:
         with np.load(path) as z:
             have = {int(k.split("/", 1)[0]) for k in z.files}
+            for k in z.files:
+                z[k]
     except (OSError, ValueError, EOFError, zipfile.BadZipFile, KeyError):
         return False
     return have == set(range(first, first + count))
@@ -117,6 +131,9 @@ def read_meta(folder: str) -> dict:
 
 
 def _check_folder(out):
+    """`out` can be written, and is new, empty or a dataset already (a run to resume)."""
+    if os.path.isdir(out) and os.listdir(out) and not os.path.exists(os.path.join(out, "meta.json")):
+        raise ValueError(f"{out!r} holds other files and no meta.json: it is not a dataset; name a new folder")
     try:
         os.makedirs(out, exist_ok=True)
         probe = os.path.join(out, ".write_test")
@@ -198,7 +215,7 @@ def generate(
         for j in jobs:
             bar.update(write_shard(j))
     else:
-        with mp.get_context("spawn").Pool(workers) as pool:
+        with mp.get_context("spawn").Pool(workers, _watch_parent, (os.getpid(),)) as pool:
             for c in pool.imap_unordered(write_shard, jobs):
                 bar.update(c)
     bar.close()
@@ -233,11 +250,14 @@ def load(folder: str, limit: int | None = None) -> list:
 def inspect(folder: str) -> dict:
     """Scene and pair counts and the prevalence of every predicate (Table 2's bottom rows)."""
     scenes = load(folder)
+    meta = read_meta(folder)
     if not scenes:
         raise ValueError(f"{folder!r} holds no shards")
     labels = np.concatenate([s["predicates"] for s in scenes]).astype(bool)
     return {
         "scenes": len(scenes),
+        "scenes_asked": meta["scenes"],
+        "complete": len(scenes) == meta["scenes"],
         "pairs": int(len(labels)),
         "prevalence": {p: float(labels[:, i].mean()) if len(labels) else 0.0 for i, p in enumerate(C.PREDICATES)},
         "objects_per_scene": float(np.mean([len(s["families"]) for s in scenes])),

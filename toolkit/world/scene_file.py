@@ -77,6 +77,14 @@ def _array(z, path, key, shape, kind):
     return x
 
 
+def _check_camera(path, K, R):
+    """A pinhole K (positive focal lengths, last row 0 0 1) and a rotation R (R R^T = I, det R = 1)."""
+    if not (K[0, 0] > 0 and K[1, 1] > 0 and np.allclose(K[2], (0, 0, 1))):
+        _fail(path, f"cam_K is not a camera matrix (focal lengths {K[0, 0]:g}, {K[1, 1]:g}; last row {K[2].tolist()})")
+    if not (np.allclose(R @ R.T, np.eye(3), atol=1e-4) and np.linalg.det(R) > 0):
+        _fail(path, "cam_R is not a rotation (R R^T must be the identity and det R = 1)")
+
+
 def load(path) -> SavedScene:
     """The scene in `path`, checked (see the module's docstring)."""
     try:
@@ -113,5 +121,6 @@ def load(path) -> SavedScene:
         _fail(path, f"{len(pts)} points but {len(labels)} labels")
     if width < 1 or height < 1:
         _fail(path, f"the camera's image is {width} x {height}")
+    _check_camera(path, K, R)
     goal = tuple(g for g in goal.split(",") if g)
     return SavedScene(pts, labels, Camera(K, pos, R, width, height), query, anchor, goal, colours)
