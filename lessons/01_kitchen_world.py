@@ -38,16 +38,16 @@ with Lesson("01_kitchen_world", __doc__, extra=extra, try_this=TRY_THIS) as L:
     # on that holds a stack.
     world = W.world_with_stack(L.args.seed, drawer_open=True, n_objects=L.args.objects)
     spec = world.spec
-    L.say(f"{world.n_objects} objects: {', '.join(o.family for o in spec.objects)}; drawer open: {spec.drawer_open}")
     L.viewer.step("objects at their drop poses, 2 mm above their supports")
+    L.say(f"{world.n_objects} objects: {', '.join(o.family for o in spec.objects)}; drawer open: {spec.drawer_open}")
     L.viewer.world(W.build_world(spec), "dropped", keep=False)
 
     # %% after settling
     # MuJoCo steps the scene at 2 ms; the objects fall the last 2 mm, settle into contact, and
     # those on a stack come to rest on the object below.
     moved = [np.linalg.norm(world.object_pose(k)[0][:2] - spec.poses[k - 1, :2]) for k in range(1, world.n_objects + 1)]
-    L.say(f"settled after {world.data.time:.2f} s of simulated time")
     L.viewer.step("after settling", framing(np.array([world.object_pose(k)[0] for k in range(1, world.n_objects + 1)])))
+    L.say(f"settled after {world.data.time:.2g} s of simulated time")
     L.viewer.world(world, "settled", keep=False)
 
     # %% the settled scene stays put: 500 more steps
@@ -58,6 +58,7 @@ with Lesson("01_kitchen_world", __doc__, extra=extra, try_this=TRY_THIS) as L:
     after = np.array([world.object_pose(k)[0] for k in range(1, world.n_objects + 1)])
     drift = float(np.linalg.norm(after - before, axis=1).max())
     L.viewer.step("500 steps later")
+    L.say(f"the largest drift over those 500 steps: {1000 * drift:.2g} mm")
     L.viewer.world(world, "later", keep=False)
     L.figure("largest drift over 500 steps (mm)", 1000 * drift)
     L.figure("largest horizontal move while settling (mm)", 1000 * float(max(moved)))

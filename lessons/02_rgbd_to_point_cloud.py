@@ -44,6 +44,7 @@ with Lesson("02_rgbd_to_point_cloud", __doc__, extra=extra, try_this=TRY_THIS) a
     for k, obj in enumerate(world.spec.objects, start=1):
         seg_rgb[obs.seg == k] = obj.rgba[:3]
     save_png(L.path("segmentation.png"), (255 * seg_rgb).astype(np.uint8))
+    L.thumbnail((255 * seg_rgb).astype(np.uint8))  # the start page shows the segmentation
     L.viewer.step("the camera's view: RGB, depth and segmentation")
     L.viewer.world(world, keep=False)  # the meshes in this step only: the clouds below are what the robot has
     for name in ("rgb", "depth", "segmentation"):

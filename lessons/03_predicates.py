@@ -13,7 +13,7 @@ show a gap.  We list where the two disagree and show those pairs.
 import numpy as np
 
 from toolkit.lesson import Lesson
-from toolkit.viewer import framing
+from toolkit.viewer import framing, spotlight
 from toolkit.viewer.drawing import above_floor
 from toolkit.world import predicates as P
 from toolkit.world import scene as W
@@ -44,6 +44,7 @@ with Lesson("03_predicates", __doc__, extra=extra, try_this=TRY_THIS) as L:
     # gap into the ten booleans; it is fed the exact meshes (ground truth) or the clouds (baseline).
     gt = P.ground_truth(world, pairs)
     base = P.baseline({k: obs.object_cloud(k) for k in range(1, world.n_objects + 1)}, pairs)
+    L.viewer.step("the whole cloud: every visible pair and what holds by ground truth")
     for (i, j), row in zip(pairs, gt):
         true = [p for p, v in zip(P.PREDICATES, row) if v]
         if true:
@@ -52,14 +53,18 @@ with Lesson("03_predicates", __doc__, extra=extra, try_this=TRY_THIS) as L:
     # %% the pairs where they disagree
     # Each step frames one pair: the query's cloud in yellow, the anchor's in cyan.
     wrong = [(n, p) for n in range(len(pairs)) for p in range(9) if gt[n, p] != base[n, p]]
-    L.viewer.step("the whole cloud")
+    if wrong:  # the start page's picture: the first pair they disagree on, query yellow and anchor cyan
+        with sensing.Sensor(world) as s:
+            seen = s.observe(rgb=True)
+        i, j = pairs[wrong[0][0]]
+        L.thumbnail(spotlight(seen.rgb, seen.seg, {i: (1.0, 0.9, 0.1), j: (0.1, 0.9, 1.0)}))
     keep = above_floor(obs.points)
     L.viewer.cloud("cloud/scene", obs.points[keep], obs.labels[keep])
     for n, p in wrong[: 3 if L.quick else 12]:
         i, j = pairs[n]
-        L.say(f"disagree on {P.PREDICATES[p]}({i}, {j}): truth {bool(gt[n, p])}, baseline {bool(base[n, p])}")
         both = np.r_[obs.object_cloud(i), obs.object_cloud(j)]
         L.viewer.step(f"{P.PREDICATES[p]}({i},{j}): truth {bool(gt[n, p])}, baseline {bool(base[n, p])}", framing(both))
+        L.say(f"disagree on {P.PREDICATES[p]}({i}, {j}): truth {bool(gt[n, p])}, baseline {bool(base[n, p])}")
         L.viewer.points(
             f"disagree/{n}_{p}/query",
             obs.object_cloud(i),

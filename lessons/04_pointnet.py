@@ -18,7 +18,7 @@ import torch
 
 from toolkit.lesson import Lesson
 from toolkit.models.pointnet import ball_pairs, ball_query, farthest_point_sample
-from toolkit.viewer import PALETTE, framing
+from toolkit.viewer import PALETTE, crop, framing, spotlight
 from toolkit.world import scene as W
 from toolkit.world import sensing
 
@@ -38,6 +38,9 @@ with Lesson("04_pointnet", __doc__, extra=extra, try_this=TRY_THIS) as L:
     with sensing.Sensor(world) as s:
         obs = s.observe(noise=True, rng=np.random.default_rng(0))
     k = int(np.argmax(np.bincount(obs.labels[obs.labels > 0])))  # the best-seen object
+    with sensing.Sensor(world) as s:  # the start page's picture: that object, close up
+        seen = s.observe(rgb=True)
+    L.thumbnail(crop(spotlight(seen.rgb, seen.seg, {k: (1.0, 0.2, 0.2)}, dim=0.7), seen.seg == k))
     cloud = torch.as_tensor(obs.object_cloud(k))[None]
     L.say(f"object {k} ({world.spec.objects[k - 1].family}): {cloud.shape[1]} points")
     L.viewer.step("the scene, and the object whose cloud we read")

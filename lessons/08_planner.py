@@ -23,6 +23,7 @@ from toolkit.models import load_models
 from toolkit.planning import Problem, find_placement, parts
 from toolkit.viewer import show_plan
 from toolkit.viewer.drawing import above_floor
+from toolkit.world.predicates import outcome_text
 from toolkit.world.tasks import make_task
 
 
@@ -64,7 +65,7 @@ with Lesson("08_planner", __doc__, extra=extra, try_this=TRY_THIS) as L:
     for s, it in enumerate(result.iterations):
         L.say(
             f"iteration {s}: {len(it.samples)} drawn, {int(it.feasible.sum())} feasible, "
-            f"best cost {np.min(it.cost):.3f}, the Gaussian's spread {np.round(it.std, 3).tolist()}"
+            f"best cost {np.min(it.cost):.3g}, the Gaussian's spread ({', '.join(f'{v:.2g}' for v in it.std)})"
         )
 
     # %% the answer: the best of the elites, re-scored
@@ -73,7 +74,7 @@ with Lesson("08_planner", __doc__, extra=extra, try_this=TRY_THIS) as L:
     # candidates are scored again in 8 fresh contexts, and the best mean cost wins among those
     # whose mean goal probability still passes eps_rho.
     L.say(
-        f"result: {result.reason}; cost {result.cost:.3f}, f {result.realism:.2f}, "
+        f"result: {result.reason}; cost {result.cost:.3g}, f {result.realism:.2f}, "
         f"goal probability {result.goal_prob:.2f}, {len(result.iterations)} iterations"
     )
 
@@ -82,7 +83,7 @@ with Lesson("08_planner", __doc__, extra=extra, try_this=TRY_THIS) as L:
     # ground-truth rules whether the goal holds and how far the object moved (eval/judge.py).
     if result.found:
         out = settle_plan(task, result)
-        L.say(f"after 500 physics steps: goal holds {out.goal_holds}, moved {100 * out.moved:.1f} cm")
+        L.say(f"after 500 physics steps: {outcome_text(out.goal_holds, out.moved)}")
         L.figure("goal holds after 500 physics steps", out.goal_holds)
         L.figure("object moved after placement (cm)", 100 * out.moved)
     L.figure("draws (rounds of B samples)", sum(int(np.ceil(len(it.samples) / 100)) for it in result.iterations))

@@ -18,7 +18,7 @@ import sys
 import numpy as np
 from tqdm import tqdm
 
-from toolkit.eval.judge import judge
+from toolkit.eval.judge import judge, outcome
 from toolkit.lesson import Lesson
 from toolkit.models import load_models
 from toolkit.planning import PRESETS, Problem, find_placement, parts
@@ -26,14 +26,16 @@ from toolkit.viewer import PALETTE, framing
 from toolkit.world import seeds
 from toolkit.world.tasks import make_task
 
+FULL = "full_lf100"  # the row the others are compared with
+
 
 def extra(ap):
     ap.add_argument("--presets", default=",".join(PRESETS) + ",full_lf100_edge_f", help="comma-separated rows")
-    ap.add_argument("--scenes", type=int, default=None, help="tasks to plan (default 4; 2 in quick mode)")
+    ap.add_argument("--scenes", type=int, default=None, help="tasks to plan (default 24; 3 in quick mode)")
 
 
 TRY_THIS = (
-    "--presets full_lf100,no_discriminator --scenes 8",
+    "--presets full_lf100,no_discriminator --scenes 40",
     "Only the full model and the planner without the "
     "discriminator, on more tasks: their success stays close, but without f far fewer placements are "
     "judged realistic, and the ones that fall or sink are among them.",
@@ -42,7 +44,7 @@ TRY_THIS = (
 with Lesson("09_ablations", __doc__, extra=extra, try_this=TRY_THIS) as L:
     rel, disc = load_models()
     _, disc_edge = load_models(discriminator="discriminator_edge.pt")
-    n = min(L.args.scenes or 4, 2 if L.quick else 100)
+    n = min(L.args.scenes or 24, 3 if L.quick else 100)
     presets = {}
     for p in L.args.presets.split(","):
         presets[p] = (
@@ -50,34 +52,59 @@ with Lesson("09_ablations", __doc__, extra=extra, try_this=TRY_THIS) as L:
         )
 
     # %% every preset on the same tasks
-    # Each row plans the same task with the same seed; the first task's placements are all drawn
-    # in one step, a colour per preset, so the differences can be seen at a glance.
+    # Each row plans the same task with the same seed, and physics judges each placement.
     rows = {p: [] for p in presets}
-    first = {}
+    shown = None  # the first task where the full model succeeds and an ablation does not
+    all_fail = []  # the tasks where every row fails
     for s in tqdm(range(n), desc="tasks", file=sys.stderr):
         task = make_task(seeds.LESSON09_TASKS + L.args.seed * 100 + s)
-        if s == 0:
-            anchor = task.obs.points[task.obs.labels == task.anchor]
-            L.viewer.world(task.world)
-            L.viewer.task(dict(enumerate(task.names, start=1)), task.query, task.anchor, task.goal)
-        for p, preset in presets.items():
-            res = find_placement(Problem.of(task), preset, seed=s)
-            j = judge(task, res, rel, disc)
-            rows[p].append(j)
-            if s == 0 and res.found:
-                first[p] = (res.placed, j)
-    placed = [x for x, _ in first.values()]
-    L.viewer.step("the first task: where each preset puts the query", framing(np.concatenate(placed + [anchor])))
-    for k, (p, (x, j)) in enumerate(first.items()):
-        L.viewer.points(f"ablation/{p}", x, np.tile(PALETTE[1 + k % 9], (len(x), 1)), 0.011)
-        L.viewer.mark(f"{p}'s placement", PALETTE[1 + k % 9])
-        L.say(f"{p}: f {j['realism']:.2f}, moved {100 * j['moved']:.1f} cm, successful {j['successful']}")
+        plans = {p: find_placement(Problem.of(task), preset, seed=s) for p, preset in presets.items()}
+        judged = {p: judge(task, plans[p], rel, disc) for p in presets}
+        for p in presets:
+            rows[p].append(judged[p])
+        wins = judged[FULL]["successful"] if FULL in judged else False
+        if shown is None and wins and any(not j["successful"] for j in judged.values()):
+            shown = (s, task, plans, judged)
+        if not any(j["successful"] for j in judged.values()):
+            all_fail.append((s, judged))
+
+    # %% where the rows part
+    # The task drawn is chosen by a rule, not by hand: the first task where the full model's
+    # placement succeeds and some other row's does not.  Each row's placement has its colour.
+    if shown is None:
+        L.viewer.step(f"no task of these {n} where {FULL} succeeds and another row fails")
+        L.say("Every row did as well as the full model on every task here: try more tasks (--scenes).")
+    else:
+        s, task, plans, judged = shown
+        anchor = task.obs.points[task.obs.labels == task.anchor]
+        L.viewer.world(task.world)
+        L.viewer.task(dict(enumerate(task.names, start=1)), task.query, task.anchor, task.goal)
+        placed = [r.placed for r in plans.values() if r.found]
+        L.viewer.step(
+            f"task {s}: {FULL} succeeds, {', '.join(p for p, j in judged.items() if not j['successful'])} not",
+            framing(np.concatenate(placed + [anchor])),
+        )
+        for k, (p, r) in enumerate(plans.items()):
+            if r.found:
+                L.viewer.points(f"ablation/{p}", r.placed, np.tile(PALETTE[1 + k % 9], (len(r.placed), 1)), 0.011)
+                L.viewer.mark(f"{p}'s placement", PALETTE[1 + k % 9])
+            L.say(f"{p}: {'no pose found' if not r.found else outcome(judged[p])}")
+    if all_fail:
+        s, judged = all_fail[0]
+        L.say(
+            f"Every row fails on {len(all_fail)} of the {n} tasks; on task {s}: "
+            + "; ".join(f"{p} {outcome(j)}" for p, j in judged.items())
+        )
 
     # %% the table
-    # Table 1's four columns, as fractions of these tasks (`eval table1` runs 100).
+    # Table 1's four columns, as fractions of these tasks (`eval table1` runs 100), each with its
+    # standard error: two rows differ beyond their noise when their gap is larger than about
+    # twice the errors combined.
     keys = ("found_predicates", "found_realistic", "successful", "stable")
     table = [[p] + [float(np.mean([r[k] for r in rows[p]])) for k in keys] for p in presets]
+    se = [[p] + [f"{np.std([r[k] for r in rows[p]]) / np.sqrt(n):.2g}" for k in keys] for p in presets]
     L.viewer.step(f"Table 1 on {n} tasks")
     L.table(f"Table 1's columns on {n} tasks", ["preset", *keys], table)
+    L.table("their standard errors", ["preset", *keys], se)
     for p, *vals in table:
         L.figure(f"{p} successful", vals[2])

@@ -81,7 +81,8 @@ with Lesson("10_pick_and_place", __doc__, extra=extra, try_this=TRY_THIS) as L:
     # grasp, carry, standoff, release and way home all clear the scene is executed, the actuators
     # tracking ruckig trajectories between placo waypoints, and physics measures the outcome.
     result = find_placement(prob, parts.preset("full_lf100", rel, disc), seed=L.args.seed)
-    L.say(f"placement: {result.reason}")
+    if not result.found:
+        L.say(f"placement: {result.reason}")
     if result.found:
         ex = pick_and_place(scene.world, prob, result, ik)
         # which of the prior's first samples would the seen scene hold up?  (green: yes, red: no)
@@ -98,11 +99,12 @@ with Lesson("10_pick_and_place", __doc__, extra=extra, try_this=TRY_THIS) as L:
         L.viewer.points("support/held", centres[held], np.tile([0.1, 0.8, 0.2], (int(held.sum()), 1)), 0.012)
         L.viewer.points("support/refused", centres[~held], np.tile([0.9, 0.1, 0.1], (int((~held).sum()), 1)), 0.012)
         L.say(f"support check: {held.sum()} of {len(held)} first-iteration samples held up and clear of the scene")
+        L.say(f"placement: {result.reason}")
+        show_execution(L.viewer, scene.world, ex)
         L.say(f"motion: {ex.reason}; grasp {ex.grasp.kind if ex.grasp else None}")
         if ex.delta is not None and not np.allclose(ex.delta, result.delta):
             L.say("  (the best placement was out of reach or blocked for the hand or arm: the next one was used)")
         for name, q in ex.waypoints.items():
-            L.say(f"  waypoint {name:9s} q = {np.round(q, 2).tolist()}")
-        show_execution(L.viewer, scene.world, ex)
+            L.say(f"  waypoint {name:9s} q = ({', '.join(f'{v:.2f}' for v in q)})")
         L.figure("grasped", ex.grasped)
         L.figure("placed (goal holds, within 5 cm of the plan)", ex.placed)

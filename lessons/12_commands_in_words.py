@@ -24,6 +24,7 @@ from toolkit.robot import IK
 from toolkit.robot.arrangement import run_sequence
 from toolkit.viewer import show_execution, show_plan
 from toolkit.world import seeds
+from toolkit.world.predicates import outcome_text
 from toolkit.world.sensing import Sensor
 from toolkit.world.tasks import make_task
 
@@ -53,7 +54,6 @@ with Lesson("12_commands_in_words", __doc__, extra=extra, try_this=TRY_THIS) as 
         task = make_task(seeds.LESSON12_TASKS + L.args.seed * 50 + s)
         if task.world.n_objects >= 4:
             break
-    L.viewer.world(task.world)
 
     # %% names from what the camera saw
     # The category is the classifier's answer on the segment's cloud; the colour is the mean of
@@ -78,6 +78,7 @@ with Lesson("12_commands_in_words", __doc__, extra=extra, try_this=TRY_THIS) as 
             for p in seen
         ],
     )
+    L.viewer.world(task.world, names=names)  # the legend says the robot's names, not the simulator's
     L.viewer.step("the objects, named by what the camera saw: " + ", ".join(names.values()))
     L.viewer.cloud("named/cloud", obs.points, obs.labels, 0.005)
 
@@ -118,9 +119,7 @@ with Lesson("12_commands_in_words", __doc__, extra=extra, try_this=TRY_THIS) as 
             settled = teleport_and_settle(
                 task.world, first.query, anchor, goal, result.delta, result.o_j, result.query_centroid, more=more
             )
-            L.say(
-                f"after 500 physics steps every term holds: {settled.goal_holds} (moved {100 * settled.moved:.1f} cm)"
-            )
+            L.say(f"after 500 physics steps: {outcome_text(settled.goal_holds, settled.moved)} (every term judged)")
             L.figure("every term holds", settled.goal_holds)
 
     # %% the steps in sequence, with the robot

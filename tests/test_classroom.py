@@ -73,18 +73,22 @@ def _request(base, method, path, body=None, headers=None):
     return r.status, json.loads(text) if is_json else text
 
 
-def _post(base, token, path, body):
-    return _request(base, "POST", path, body, {"X-Token": token, "Content-Type": "application/json"})
+STUDENT = "student-of-the-tests"  # the session these tests drive through the API (a browser's is its cookie)
 
 
-def _status(base, token):
-    return _request(base, "GET", "api/status", headers={"X-Token": token})[1]
+def _post(base, token, path, body, student=STUDENT):
+    headers = {"X-Token": token, "X-Student": student, "Content-Type": "application/json"}
+    return _request(base, "POST", path, body, headers)
 
 
-def _wait_idle(base, token, timeout=300):
+def _status(base, token, student=STUDENT):
+    return _request(base, "GET", "api/status", headers={"X-Token": token, "X-Student": student})[1]
+
+
+def _wait_idle(base, token, timeout=300, student=STUDENT):
     t0 = time.time()
     while time.time() - t0 < timeout:
-        s = _status(base, token)
+        s = _status(base, token, student)
         if not s["running"]:
             return s
         time.sleep(0.2)
@@ -100,7 +104,9 @@ def _frame_ready(page, min_page=1):
     )
 
 
-def test_the_page_loads_draws_plans_and_executes(server, browser):
+def test_the_page_loads_draws_and_its_checked_example_plans_and_executes(server, browser):
+    """The page proposes a command it has carried out on a copy of the scene; typed in, it plans, its
+    parse is shown, and Execute ends with every goal holding."""
     url = server[3]
     page = browser.new_page()
     page.goto(url)
@@ -108,35 +114,66 @@ def test_the_page_loads_draws_plans_and_executes(server, browser):
     _frame_ready(page)
     frame = page.frame_locator("#view")
     assert frame.locator("canvas").count() >= 1  # meshcat drew into its canvas
-    names = page.locator("#objects li").all_inner_texts()
-    assert len(names) >= 2
+    assert len(page.locator("#objects li").all_inner_texts()) >= 2
     page.locator("#objects li").first.hover()  # lights the object up: no error in the page
-    found = False
-    for where in ("left of", "right of", "in front of", "behind"):  # a direction with a pose, as a class would try
-        before = page.eval_on_selector("#view", "f => f.src")
-        page.fill("#command", f"put the {names[0]} {where} the {names[1]}")
-        page.click("#plan")
-        done = (
-            "() => document.getElementById('busy').textContent === ''"
-            " && document.getElementById('message').textContent.startsWith('planned')"
-            f" && document.getElementById('view').src !== {json.dumps(before)}"
-        )
-        page.wait_for_function(done, timeout=120_000)  # a new page, and the planner idle again
-        pred = {"left of": "left_of", "right of": "right_of", "in front of": "in_front_of", "behind": "behind"}[where]
-        assert f"({pred}, {names[1]})" in page.inner_text("#parse")
-        _frame_ready(page, 2)
-        steps = page.evaluate("() => document.getElementById('view').contentWindow.toolkitPage.steps.length")
-        assert steps >= 3  # the iterations and the final placement (or why none), to step through
-        page.click("#next")
-        if "every step found" in page.inner_text("#message"):
-            found = True
-            break
-    assert found, page.inner_text("#message")
+    page.wait_for_function("() => !document.getElementById('useExample').disabled", timeout=300_000)
+    assert page.inner_text("#exampleWhy").startswith("checked"), page.inner_text("#exampleWhy")
+    page.click("#useExample")
+    example = page.input_value("#command")
+    assert example.startswith("put the ")
+    before = page.eval_on_selector("#view", "f => f.src")
+    page.click("#plan")
+    page.wait_for_function(
+        "(before) => document.getElementById('busy').textContent === ''"
+        " && document.getElementById('message').textContent.startsWith('planned')"
+        " && document.getElementById('view').src !== before",
+        arg=before,
+        timeout=120_000,
+    )
+    assert "every step found" in page.inner_text("#message")
+    assert page.inner_text("#parse").startswith("step 1: (")
+    _frame_ready(page, 2)
     page.click("#execute")
     page.wait_for_function(
         "() => document.getElementById('outcome').textContent.includes('every goal holds')", timeout=300_000
     )
-    assert "goal holds after settling" in page.inner_text("#outcome")
+    outcome = page.inner_text("#outcome")
+    assert "after settling: goal holds" in outcome and "every goal holds at the end: true" in outcome, outcome
+
+
+def test_two_students_keep_their_own_scene_and_plan_and_a_refusal_stays_visible(server, browser):
+    """Two browsers, two sessions: one makes a scene and plans, the other's page does not change; the
+    other's refused Execute keeps its message on the page; a plan opens at its final placement."""
+    url = server[3]
+    a, b = browser.new_page(), browser.new_page()
+    for p in (a, b):
+        p.goto(url)
+        p.wait_for_selector("#objects li", timeout=120_000)
+        _frame_ready(p)
+    b_seed, b_src = b.inner_text("#seedShown"), b.eval_on_selector("#view", "f => f.src")
+    a.fill("#seed", "7")
+    a.click("#newScene")
+    a.wait_for_function("() => document.getElementById('seedShown').textContent.startsWith('7 ')", timeout=120_000)
+    a.wait_for_function("() => document.getElementById('busy').textContent === ''", timeout=120_000)
+    names = a.locator("#objects li").all_inner_texts()
+    a.fill("#command", f"put the {names[0]} behind the {names[1]}")
+    a.click("#plan")
+    b.click("#execute")  # b has planned nothing: refused
+    a.wait_for_function(
+        "() => document.getElementById('busy').textContent === ''"
+        " && document.getElementById('message').textContent.startsWith('planned')",
+        timeout=120_000,
+    )
+    a.wait_for_function(
+        "() => { const t = document.getElementById('view').contentWindow.toolkitPage;"
+        " return t && t.steps.length > 2 && t.current() === t.steps.length - 1; }",
+        timeout=60_000,
+    )
+    shown = a.frame_locator("#view").locator("#narration, .step.current, body").first.inner_text()
+    assert "final" in shown.lower() or "no pose" in shown.lower() or "placement" in shown.lower(), shown[:300]
+    assert b.inner_text("#notice").startswith("plan a command first")  # still there, many polls later
+    assert (b.inner_text("#seedShown"), b.eval_on_selector("#view", "f => f.src")) == (b_seed, b_src)
+    assert not b.inner_text("#parse")
 
 
 def test_a_bad_command_shows_its_message_on_the_page(server, browser):
@@ -173,7 +210,9 @@ def test_the_printed_url_answers_the_page_and_nothing_answers_without_its_token(
     for path, headers in (("", {}), ("api/status", {}), ("api/status", {"X-Token": token[:-1] + "x"})):
         code, reply = _request(base, "GET", path, headers=headers)
         assert code == 403 and "token" in reply["error"], (path, reply)
-    assert _request(base, "GET", "api/status", headers={"X-Token": token})[0] == 200
+    assert _request(base, "GET", "api/status", headers={"X-Token": token, "X-Student": STUDENT})[0] == 200
+    code, reply = _request(base, "GET", "api/status", headers={"X-Token": token})
+    assert code == 400 and "open the classroom's page first" in reply["error"]
     code, _ = _request(base, "GET", "page/1", headers={"Cookie": "toolkit_token=" + token})
     assert code in (200, 404)  # the page's frames carry the cookie the page was given
 
@@ -184,7 +223,8 @@ def test_a_foreign_or_rebinding_host_is_refused(server, host):
     port = urlsplit(base).port
     code, reply = _request(base, "GET", "api/status", headers={"Host": host.format(port=port), "X-Token": token})
     assert code == 403 and "answers only at" in reply["error"]
-    assert _request(base, "GET", "api/status", headers={"Host": f"localhost:{port}", "X-Token": token})[0] == 200
+    local = {"Host": f"localhost:{port}", "X-Token": token, "X-Student": STUDENT}
+    assert _request(base, "GET", "api/status", headers=local)[0] == 200
 
 
 @pytest.mark.parametrize(
@@ -212,7 +252,7 @@ def test_a_foreign_or_rebinding_host_is_refused(server, host):
 def test_a_refused_scene_request_says_why_and_leaves_the_session_as_it_was(server, headers, body, code, message):
     _, base, token, _ = server
     before = _wait_idle(base, token)
-    sent = {"X-Token": token, "Content-Type": "application/json", **headers}
+    sent = {"X-Token": token, "X-Student": STUDENT, "Content-Type": "application/json", **headers}
     got, reply = _request(base, "POST", "api/scene", body, sent)
     assert got == code and message in reply["error"], reply
     after = _status(base, token)

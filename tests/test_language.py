@@ -146,6 +146,12 @@ def test_plan_command_on_a_live_and_a_saved_scene(tmp_path, capsys):
     out = json.loads(capsys.readouterr().out)
     assert out["parse"] == [f"({seen[0].name}, [(near, {seen[1].name})])"]
     assert out["steps"][0]["query"] == seen[0].segment and out["steps"][0]["terms"] == [[["near"], seen[1].segment]]
+    polite = f"Could you put the {seen[0].name} a bit closer to the {seen[1].name}, please?"
+    assert main(["plan", "--scene", str(path), "--command", polite, "--json", "--out", str(tmp_path)]) == 0
+    assert json.loads(capsys.readouterr().out)["understood"] is True
+    assert main(["plan", "--scene", str(path), "--command", "put them on the table", "--json"]) == 2
+    refused = capsys.readouterr()
+    assert json.loads(refused.out)["understood"] is False and "more than one object" in refused.err
     bare = tmp_path / "bare.npz"
     scene_file.save(str(bare), saved.points, saved.labels, saved.camera, saved.query, saved.anchor, saved.goal)
     assert main(["plan", "--scene", str(bare), "--command", cmd, "--out", str(tmp_path)]) == 2

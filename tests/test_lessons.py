@@ -114,11 +114,20 @@ def test_every_link_of_the_start_page_opens_a_page_that_draws(site, browser):
     index = _open_plain(browser, site / "index.html")
     links = index.eval_on_selector_all("a.card", "els => els.map(e => e.getAttribute('href'))")
     assert len(links) == len(LESSONS) + 1 and "demo/demo.html" in links
-    assert index.locator("img").count() >= len(LESSONS) - 1  # thumbnails
+    thumbs = index.eval_on_selector_all("a.card img", "els => els.map(e => e.getAttribute('src'))")
+    assert len(thumbs) == len(links)  # every card has its picture, and each its own
+    assert len({(site / t).read_bytes() for t in thumbs}) == len(thumbs)
+    summaries = index.eval_on_selector_all("a.card p:first-of-type", "els => els.map(e => e.textContent)")
+    assert all(s and not s.lstrip().startswith("python ") for s in summaries), summaries
     pages = [(href, _load(browser, site / href)) for href in links]  # all loading at once
     for href, (page, errors) in pages:
         _ready(page, errors)
         assert _draws(_view(page)), href
+        top, title_at = page.evaluate(
+            "() => { const t = document.getElementById('text'); return [t.scrollTop,"
+            " t.querySelector('h1').getBoundingClientRect().top]; }"
+        )
+        assert top == 0 and 0 <= title_at < 80, (href, top, title_at)  # the page opens at its title
         page.close()
 
 
@@ -140,3 +149,46 @@ def test_the_planners_step_k_shows_iteration_k(site, browser):
             var node = toolkitPage.viewer.scene_tree.find(["meshcat", "plan", "iter" + j, "samples"]);
             return node.object.visible; }})""")
         assert shown == [j == n for j in range(len(iters))], (k, shown)
+
+
+def _cards(site, lesson):
+    """[(title, narration)] of a lesson page's step cards, in order."""
+    import html
+    import re
+
+    s = json.loads((site / lesson / "summary.json").read_text())
+    text = (site / lesson / s["page"]).read_text()
+    found = re.findall(r'<div class="step" id="step\d+"[^>]*><b>step \d+: (.*?)</b>(.*?)</div>', text, re.S)
+    return [(html.unescape(t), html.unescape(re.sub(r"<[^>]+>", " ", n))) for t, n in found]
+
+
+def _card(cards, starts):
+    return next(n for t, n in cards if t.startswith(starts))
+
+
+def test_each_narration_sits_with_the_step_it_describes(site):
+    c01 = _cards(site, "01_kitchen_world")
+    assert "objects:" in _card(c01, "objects at their drop poses") and "settled after" not in c01[0][1]
+    assert "settled after" in _card(c01, "after settling")
+    assert "largest drift" in _card(c01, "500 steps later")
+    c03 = _cards(site, "03_predicates")
+    assert "->" in _card(c03, "the whole cloud")
+    pairs = [(t, n) for t, n in c03 if ": truth" in t]
+    assert pairs
+    for title, notes in pairs:  # "left_of(2,3): truth True, ..." narrated as "disagree on left_of(2, 3): ..."
+        name, ij = title.split(":")[0].rstrip(")").split("(")
+        assert f"disagree on {name}({ij.replace(',', ', ')})" in notes, (title, notes)
+        assert notes.count("disagree on") == 1
+    c10 = _cards(site, "10_pick_and_place")
+    assert "placement:" in _card(c10, "support check") and "motion:" not in _card(c10, "support check")
+    assert "motion:" in _card(c10, "pick and place") and "waypoint" in _card(c10, "pick and place")
+
+
+def test_numbers_in_the_narration_have_two_or_three_significant_digits(site):
+    import re
+
+    for lesson in LESSONS:
+        for title, notes in _cards(site, lesson):
+            numbers = re.findall(r"\d+\.\d+", title + notes)
+            long = [x for x in numbers if len(x.replace(".", "").lstrip("0")) > 3]
+            assert not long, (lesson, title, long)

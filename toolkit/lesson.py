@@ -14,6 +14,8 @@ import signal
 import sys
 import time
 
+import numpy as np
+
 from . import config
 from .options import port, writable_dir
 from .viewer import page
@@ -106,8 +108,15 @@ class Lesson:
             raise SystemExit(130) from None
         return False
 
+    def thumbnail(self, rgb) -> None:
+        """The start page's picture of this lesson (an RGB uint8 image), instead of the camera's view."""
+        self.thumb = np.asarray(rgb, dtype=np.uint8)
+
     def _thumbnail(self):
-        """<out>/thumbnail.png: the robot camera's view of the lesson's first world, for the start page."""
+        """<out>/thumbnail.png: the picture the lesson chose, else the robot camera's view of its first world."""
+        if getattr(self, "thumb", None) is not None:
+            save_png(self.path("thumbnail.png"), self.thumb)
+            return
         world = getattr(self.viewer, "first_world", None)
         if world is None:
             return
@@ -127,7 +136,8 @@ class Lesson:
         import json
 
         title, _, rest = self.doc.strip().partition("\n")
-        first = rest.strip().split("\n\n")[0].replace("\n", " ")
+        paragraphs = [p.strip() for p in rest.strip("\n").split("\n\n") if p.strip() and not p.startswith("    ")]
+        first = paragraphs[0].replace("\n", " ") if paragraphs else ""
         figures = {k: (v if isinstance(v, (int, float, str, bool)) else str(v)) for k, v in self.figures.items()}
         with open(self.path("summary.json"), "w") as fh:
             json.dump(

@@ -13,8 +13,10 @@ and every call must carry the server's token: the `?token=` of the printed URL, 
 keeps as a cookie (SameSite=Strict, so another site's requests never carry it) and sends as the
 `X-Token` header.  POST bodies are `application/json` only, checked field by field (fields.py).
 
-The work happens in session.Session: one scene, one planner and one robot, one action at a time
-(a second is refused with a message).  The server starts no child processes.
+Each browser is a student with a session of its own (room.Room): the page's `toolkit_student`
+cookie (or an `X-Student` header) names it.  A session runs one action at a time (a second is
+refused with a message); the room runs as many at once as the machine has cores, and the rest
+wait their turn, each told its place.  The server starts no child processes.
 """
 
 import json
@@ -24,13 +26,14 @@ import tornado.web
 from ..language.command import MAX_CHARS
 from ..options import free_port
 from ..planning.settings import EXTRA_PRESETS, PRESETS
-from ..trust import host_allowed, local_hosts, origin_allowed, token_matches
+from ..trust import host_allowed, local_hosts, new_token, origin_allowed, token_matches
 from ..viewer import classroom_page
 from . import fields
 from .session import DISCRIMINATORS, SETTINGS, Busy
 
 EXAMPLE = "put the red mug left of the yellow box"
 COOKIE = "toolkit_token"
+STUDENT = "toolkit_student"
 CLOSE_ABOVE = 1024 * 1024  # our choice: a body this large is not read at all (the connection is closed)
 
 
@@ -61,7 +64,8 @@ class Guarded(tornado.web.RequestHandler):
 
     @property
     def session(self):
-        return self.application.settings["session"]
+        student = self.request.headers.get("X-Student") or self.get_cookie(STUDENT)
+        return self.application.settings["room"].session(student)
 
     def reply(self, fn):
         try:
@@ -83,12 +87,14 @@ class Index(Guarded):
     def get(self):
         token = self.application.settings["token"]
         self.set_cookie(COOKIE, token, httponly=True, samesite="Strict")
+        if not self.get_cookie(STUDENT):
+            self.set_cookie(STUDENT, new_token(), httponly=True, samesite="Strict")
         self.write(classroom_page.render(PRESETS + EXTRA_PRESETS, DISCRIMINATORS, tuple(SETTINGS), EXAMPLE, MAX_CHARS))
 
 
 class Status(Guarded):
     def get(self):
-        self.reply(self.session.status)
+        self.reply(lambda: self.session.status())
 
 
 class Scene(Guarded):
@@ -118,9 +124,13 @@ class Cancel(Guarded):
 
 class Page(Guarded):
     def get(self, n):
-        if int(n) not in self.session.pages:
+        try:
+            pages = self.session.pages
+        except (ValueError, RuntimeError):
+            raise tornado.web.HTTPError(404) from None
+        if int(n) not in pages:
             raise tornado.web.HTTPError(404)
-        self.write(self.session.pages[int(n)])
+        self.write(pages[int(n)])
 
 
 ROUTES = [
@@ -135,14 +145,14 @@ ROUTES = [
 ]
 
 
-def make_app(session, token: str, hosts: frozenset) -> tornado.web.Application:
-    return tornado.web.Application(ROUTES, session=session, token=token, hosts=hosts)
+def make_app(room, token: str, hosts: frozenset) -> tornado.web.Application:
+    return tornado.web.Application(ROUTES, room=room, token=token, hosts=hosts)
 
 
-def serve(session, start_port: int, token: str, address: str = "127.0.0.1"):
+def serve(room, start_port: int, token: str, address: str = "127.0.0.1"):
     """Listen on `address` (the next free port from start_port); returns (server, port)."""
     p = free_port(start_port, address)
-    app = make_app(session, token, local_hosts(p, address))
+    app = make_app(room, token, local_hosts(p, address))
     server = app.listen(p, address=address, max_body_size=CLOSE_ABOVE)
     return server, p
 

@@ -1,6 +1,6 @@
-"""The classroom's one scene, one planner and one robot: what the buttons of the classroom's page do.
+"""One student's scene, planner and robot: what the buttons of the classroom's page do.
 
-    s = Session(checkpoints)          # the models, loaded once (a warm server)
+    s = Session(models, queue, seed)  # room.Models (shared), room.Queue; the first scene is made
     s.new_scene(seed, setting)        # a kitchen, sensed; its objects named by what the camera saw
     s.start_plan(command, preset, discriminator)   # parse now; plan in a worker thread
     s.start_execute()                 # the Panda carries the planned steps out, in a worker thread
@@ -8,29 +8,28 @@
     s.close()                         # cancel and wait for the worker (the server's last act)
 
 Each result is a page like the lessons' (viewer.page: legend, steps, Previous/Next, Play),
-kept in memory by number; `status()` says which page is newest, what runs, the parse, the
-messages and the outcome.  One action runs at a time: another asked for meanwhile is refused.
-A refused action leaves the session as it was.
+kept in memory by number; `status()` says which page is newest, what runs (or its place in the
+queue), the parse, the messages and the outcome.  Every action runs in the session's worker
+thread once the queue gives it a turn; one action of a session at a time: another asked for
+meanwhile is refused, and a refused action leaves the session as it was.
 """
 
-import contextlib
 import threading
 import time
 
 import numpy as np
-import torch
 
 from ..language import CommandError, name_segments, parse, plan_steps, problem_for, steps_of, world_colours
-from ..models import load_models
-from ..models.classifier import load_classifier
 from ..planning import preset as make_preset
 from ..planning.parts import EXTRA_PRESETS, PRESETS
 from ..robot import IK
 from ..robot.arrangement import run_sequence
 from ..viewer import Viewer, render, show_execution, show_plan
 from ..viewer.drawing import above_floor, show_iterations
+from ..world.predicates import outcome_text
 from ..world.sensing import Sensor
 from ..world.tasks import make_task
+from .example import check_example
 
 SETTINGS = {"counter": {"drawer_open": False}, "drawer": {"drawer_open": True}, "large box": {"big_box": True}}
 DISCRIMINATORS = ("discriminator.pt", "discriminator_edge.pt")
@@ -46,33 +45,25 @@ class Cancelled(Exception):
 
 
 class Session:
-    def __init__(self, checkpoints: str | None = None, seed: int = 0):
-        torch.set_num_threads(2)
-        self.checkpoints = checkpoints
-        self.rel, disc = load_models(checkpoints)
-        self.discs = {"discriminator.pt": disc}
-        _, self.clf = load_classifier(checkpoints)
-        self.ik = IK()
+    def __init__(self, models, queue, seed: int = 0):
+        self.models, self.queue, self.ik = models, queue, None  # the IK solver is made on the first Execute
         self.lock = threading.Lock()
         self.running = None  # what runs now ("planning", "executing"), or None
         self.stop, self.worker = threading.Event(), None  # Cancel's flag; the thread that works
-        self.pages, self.page_id = {}, 0
+        self.pages, self.page_id, self.view = {}, 0, None  # view: what the newest page shows
         self.state = {"message": "", "parse": [], "outcome": None, "timing": {}}
-        self.task = self.obs = self.seen = self.command = None
+        self.task = self.obs = self.command = None
+        self.seen = []
         self.seed, self.setting = seed, "counter"
+        self.example, self.scene_no, self.closing = None, 0, threading.Event()  # the proposed command
         self.new_scene(seed, "counter")
 
     # ------------------------------------------------------------ the buttons
     def new_scene(self, seed: int, setting: str = "counter") -> dict:
+        """Make, sense and name a kitchen in the worker; the old scene stays until the new one is made."""
         if setting not in SETTINGS:
             raise ValueError(f"unknown kitchen setting {setting!r}; choose from {', '.join(SETTINGS)}")
-        with self._claim("making a scene"):
-            task = make_task(int(seed), reachable=True, **SETTINGS[setting])
-            self.seed, self.setting, self.task = int(seed), setting, task
-            self.obs, self.command, self.plans = task.obs, None, None
-            self._name()
-            self.state.update(message=f"scene {self.seed} ({setting}): " + self._listing(), parse=[], outcome=None)
-            self._page("scene", lambda v: None)
+        self._work("making a scene", lambda: self._make_scene(int(seed), setting))
         return self.status()
 
     def start_plan(self, command: str, preset: str = "full_lf100", discriminator: str = DISCRIMINATORS[0]) -> dict:
@@ -90,7 +81,7 @@ class Session:
             return self.status()
         names = self.names
         self.state.update(parse=[s.describe(names) for s in command.steps], outcome=None, timing={})
-        parts = make_preset(preset_name, self.rel, self._disc(discriminator))
+        parts = make_preset(preset_name, self.models.rel, self.models.disc(discriminator))
         self._work("planning", lambda: self._plan(command, parts, preset_name))
         return self.status()
 
@@ -120,12 +111,16 @@ class Session:
     def close(self, timeout: float = 60.0):
         """Cancel what runs and wait (up to `timeout` s) for the worker thread to end."""
         self.stop.set()
+        self.closing.set()
         if self.worker is not None:
             self.worker.join(timeout)
 
     def status(self) -> dict:
         return {
             "running": self.running,
+            "queue_place": self.queue.place(self),
+            "view": self.view,
+            "example": self.example,
             "page": self.page_id,
             "seed": self.seed,
             "setting": self.setting,
@@ -148,17 +143,43 @@ class Session:
         self._name()
         self.command = None
 
+    def _make_scene(self, seed, setting):
+        task = make_task(seed, reachable=True, **SETTINGS[setting])
+        colours = world_colours(task.world)
+        seen = name_segments(task.obs.points, task.obs.labels, colours, self.models.rel, self.models.clf)
+        self.seed, self.setting, self.task, self.obs, self.seen = seed, setting, task, task.obs, seen
+        self.command, self.plans = None, None
+        self.state.update(message=f"scene {self.seed} ({setting}): " + self._listing(), parse=[], outcome=None)
+        self._page("scene", lambda v: None)
+        self._check_example()
+
+    def _check_example(self):
+        """In a thread of its own (a turn of the queue): an example command checked on a copy of the
+        new scene (example.py); shown when ready, unless another scene was made meanwhile."""
+        self.scene_no += 1
+        mine, seed, setting, seen = self.scene_no, self.seed, self.setting, list(self.seen)
+        self.example = {"checking": True}
+
+        def run():
+            try:
+                with self.queue.turn(object(), self.closing):
+                    found = check_example(seed, SETTINGS[setting], seen, self.models, self.closing)
+                answer = {"command": found.command, "checked": found.checked, "why": found.why}
+            except InterruptedError:
+                return
+            except Exception as e:  # the page says so; the session goes on
+                answer = {"command": "", "checked": False, "why": f"no example: {type(e).__name__}: {e}"}
+            if self.scene_no == mine:
+                self.example = answer
+
+        threading.Thread(target=run, daemon=True).start()
+
     def _name(self):
         colours = world_colours(self.task.world)
-        self.seen = name_segments(self.obs.points, self.obs.labels, colours, self.rel, self.clf)
-
-    def _disc(self, name):
-        if name not in self.discs:
-            self.discs[name] = load_models(self.checkpoints, name)[1]
-        return self.discs[name]
+        self.seen = name_segments(self.obs.points, self.obs.labels, colours, self.models.rel, self.models.clf)
 
     def _plan(self, command, parts, preset_name):
-        t0 = time.perf_counter()
+        t0 = self.asked  # the times a student waits: from the click, the queue included
         names, first = self.names, command.steps[0]
 
         def early(step, k, it):  # a Cancel takes effect here; the first iteration drawn as it ends
@@ -184,7 +205,8 @@ class Session:
         self.state["message"] = f"planned with {preset_name}: {'every step found' if found else 'not found'}{why}"
 
     def _execute(self):
-        names, command = self.names, self.command
+        names, command, t0 = self.names, self.command, time.perf_counter()
+        self.ik = self.ik or IK()
 
         def between(*_):  # a Cancel takes effect before the arm tries a plan and after each step
             if self.stop.is_set():
@@ -223,12 +245,16 @@ class Session:
                     "moved_cm": None
                     if s.execution is None or np.isnan(s.execution.moved)
                     else round(100 * float(s.execution.moved), 1),
+                    "settled": "not placed"
+                    if s.execution is None
+                    else outcome_text(bool(s.execution.goal_holds), float(s.execution.moved)),
                 }
                 for s in out.steps
             ],
             "every_goal_holds_at_end": out.success,
         }
         self._sense()
+        self.state["timing"]["execute_s"] = round(time.perf_counter() - t0, 3)
         self.state["message"] = ("done: every goal holds" if out.success else "done: not every goal holds") + (
             "; " + self._listing()
         )
@@ -249,33 +275,26 @@ class Session:
             v.step(f"scene {self.seed}: {self._listing()}")
         self.pages[self.page_id + 1] = render(v.recording(), doc=f"Classroom: {what}\n\n{self.state['message']}")
         self.pages.pop(self.page_id - 4, None)  # keep the last few
-        self.page_id += 1
+        self.page_id, self.view = self.page_id + 1, what
 
     def _refuse_if_busy(self):
         if self.running:
             raise Busy(f"busy: {self.running} is running; wait until it ends")
 
-    @contextlib.contextmanager
-    def _claim(self, what):
-        """Run `what` in this thread, refused if another action runs."""
-        with self.lock:
-            self._refuse_if_busy()
-            self.running = what
-        try:
-            yield
-        finally:
-            self.running = None
-
     def _work(self, what, fn):
+        """Run fn in the session's worker thread once the queue gives this session a turn."""
         with self.lock:
             self._refuse_if_busy()
-            self.running = what
+            self.running, self.asked = what, time.perf_counter()
             self.stop.clear()
+            self.state.update(message=f"{what} ...", timing={})
 
         def in_worker():
             try:
-                fn()
-            except Cancelled:
+                with self.queue.turn(self, self.stop):
+                    self.state["timing"]["waited_s"] = round(time.perf_counter() - self.asked, 3)
+                    fn()
+            except (Cancelled, InterruptedError):
                 self.state["message"] = f"{what} cancelled"
             except Exception as e:  # the page shows what went wrong; the server goes on
                 self.state["message"] = f"{what} failed: {type(e).__name__}: {e}"

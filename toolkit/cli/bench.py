@@ -1,9 +1,9 @@
-"""`bench datagen|pointnet|plan`: speed figures, printed (never asserted by the tests)."""
+"""`bench datagen|pointnet|plan|classroom`: speed figures, printed (never asserted by the tests)."""
 
 import json
 
 from .. import config as C
-from ..options import tasks
+from ..options import positive_int, tasks
 from . import COMMANDS
 from .shared import add_models, add_no_hide
 
@@ -14,11 +14,15 @@ def add_commands(sub):
         "what",
         choices=["datagen", "pointnet", "plan", "classroom"],
         help="datagen: scenes/s; pointnet: discriminator poses/s against a naive reference; plan: plan time;"
-        " classroom: a typed command's time to its first drawn iteration and to its final placement",
+        " classroom: a typed command's time to its first drawn iteration and to its final placement, and"
+        " Execute's",
     )
     b.add_argument("--json", action="store_true", help="print the figures as JSON")
     b.add_argument(
         "--scenes", type=tasks, default=None, help="datagen / plan / classroom: scenes (default 40 / 20 / 10)"
+    )
+    b.add_argument(
+        "--students", type=positive_int, default=1, help="classroom: also this many students at once (e.g. 8)"
     )
     add_models(b, which="plan: ")
     add_no_hide(b, "plan: ")
@@ -37,15 +41,29 @@ def main(a):
     elif a.what == "classroom":
         from ..classroom.bench import bench
 
-        res = bench(a.scenes or (2 if C.QUICK else 10), a.checkpoints)
+        res = bench(a.scenes or (2 if C.QUICK else 5), a.checkpoints, a.students)
         if not a.json:
-            print(
-                f"classroom, {res['scenes']} commands from a warm server: first iteration drawn after"
-                f" {res['first_iteration_s_median']:.2f} s (median; max {res['first_iteration_s_max']:.2f} s),"
-                f" final placement after {res['final_s_median']:.2f} s; seen by the page after"
-                f" {res['seen_first_s_median']:.2f} s and {res['seen_final_s_median']:.2f} s"
-            )
+            print(_classroom_text(res))
             return
     else:
         res = bench_plan(a.scenes or (3 if C.QUICK else 20), not a.no_hide, a.checkpoints)
     print(json.dumps(res) if a.json else format_bench(a.what, res))
+
+
+def _classroom_text(res) -> str:
+    def s(v):
+        return "-" if v is None else f"{v:.2f} s"
+
+    text = (
+        f"classroom, {res['scenes']} commands from a warm server, one student: first iteration drawn after"
+        f" {s(res['first_iteration_s_median'])} (median; max {s(res['first_iteration_s_max'])}), final placement"
+        f" after {s(res['final_s_median'])}; Execute {s(res['execute_s'])} (median of {res['executed']}),"
+        f" every goal held in {res['every_goal_holds']}"
+    )
+    if "students" in res:
+        text += (
+            f"\n{res['students']} students at once on {res['slots']} slots: first iteration after"
+            f" {s(res['first_iteration_s_median_students'])} (median), {s(res['first_iteration_s_p90_students'])}"
+            f" (p90); waited {s(res['waited_s_median_students'])} (median); longest queue {res['queue_longest']}"
+        )
+    return text

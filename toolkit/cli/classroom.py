@@ -48,15 +48,15 @@ def add_commands(sub):
 def main(a):
     import tornado.ioloop
 
+    from ..classroom.room import Room
     from ..classroom.server import serve, url
-    from ..classroom.session import Session
     from ..trust import new_token
 
     address = host_address(a.host)
-    print("loading the models and the first scene ...", file=sys.stderr)
-    session = Session(a.checkpoints, a.seed)
+    print("loading the models ...", file=sys.stderr)
+    room = Room(a.checkpoints, a.seed)
     token = new_token()
-    server, p = serve(session, a.port, token, address)
+    server, p = serve(room, a.port, token, address)
     print(f"classroom: {url(address, p, token)}", flush=True)
     print("(open that URL in a browser; Ctrl-C to stop)", file=sys.stderr)
     loop = tornado.ioloop.IOLoop.current()
@@ -70,6 +70,6 @@ def main(a):
         loop.start()
     finally:
         server.stop()
-        session.close()
+        room.close()
     print("classroom stopped", file=sys.stderr)
     raise KeyboardInterrupt  # stopped by a signal: the command line exits 130

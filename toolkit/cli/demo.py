@@ -83,7 +83,9 @@ def _carried_out(a, task, command, names, models, say) -> tuple:
     from ..planning import preset
     from ..robot import IK
     from ..robot.arrangement import run_sequence
-    from ..viewer import Viewer, save, show_execution, show_plan, show_sensed
+    from ..viewer import Viewer, save, save_png, show_execution, show_plan, show_sensed
+    from ..world.predicates import outcome_text
+    from ..world.sensing import Sensor
 
     n = len(command.steps)
     with Viewer(live=not a.headless, port=a.port, step=a.step, title=f"demo: {a.command or command.text}") as v:
@@ -106,7 +108,8 @@ def _carried_out(a, task, command, names, models, say) -> tuple:
         def drawn_step(k, s):  # each step, once the arm is done
             if s.execution is not None:
                 show_execution(v, task.world, s.execution)
-            v.step(f"step {k + 1}: planned {s.planned}, grasped {s.grasped}, placed {s.placed} ({s.reason})")
+            settled = "" if s.execution is None else "; " + outcome_text(s.execution.goal_holds, s.execution.moved)
+            v.step(f"step {k + 1}: planned {s.planned}, grasped {s.grasped}, placed {s.placed} ({s.reason}){settled}")
 
         full = preset("full_lf100", *models)
         out = run_sequence(
@@ -114,6 +117,8 @@ def _carried_out(a, task, command, names, models, say) -> tuple:
         )
         v.step(f"every goal holds at the end: {out.success}")
         v.world(task.world, "final", keep=False)
+        with Sensor(task.world) as camera:  # the start page's picture: the kitchen as the arm left it
+            save_png(os.path.join(a.out, "thumbnail.png"), camera.observe(rgb=True).rgb)
         return out, save(v.recording(), os.path.join(a.out, "demo.html"), doc=__doc__)
 
 

@@ -140,9 +140,9 @@ def start_page(cards, demo=True) -> str:
         )
     if demo:
         items.append(
-            '<a class="card" href="demo/demo.html"><h2>The demo: the whole job</h2><p>A kitchen task '
-            "sensed, planned, picked and placed by the Panda, measured by physics: "
-            "<code>python -m toolkit demo</code>.</p></a>"
+            '<a class="card" href="demo/demo.html"><img src="demo/thumbnail.png" alt="">'
+            "<h2>The demo: the whole job</h2><p>A kitchen task "
+            "sensed, planned, picked and placed by the Panda, and measured by physics.</p></a>"
         )
     return f"""<!DOCTYPE html><html><head><meta charset="utf-8"><title>Semantic placement: the lessons</title>
 <style>body{{font:15px/1.45 Georgia,serif;margin:24px;background:#fbfaf7;color:#222}}

@@ -82,6 +82,19 @@ def _command(a, problem, task, colours, rel):
     return seen, parse(a.command, seen), {p.segment: p.name for p in seen}
 
 
+def _understood(a, problem, task, colours, rel):
+    """_command, and with --json a refused command also printed as {"understood": false, "error": ...}
+    (the exit status is 2 either way)."""
+    from ..language import CommandError
+
+    try:
+        return _command(a, problem, task, colours, rel)
+    except CommandError as e:
+        if a.json:
+            print(json.dumps({"command": a.command, "understood": False, "error": str(e)}))
+        raise
+
+
 def _row(result) -> dict:
     return {
         "found": result.found,
@@ -118,7 +131,7 @@ def main(a):
     rel, disc = load_models(a.checkpoints, a.discriminator)
     parts = preset(a.preset, rel, disc, hide=not a.no_hide)
     problem, task, colours = _problem(a)
-    seen, command, names = _command(a, problem, task, colours, rel)
+    seen, command, names = _understood(a, problem, task, colours, rel)
     if a.save:
         scene_file.save(
             a.save, problem.points, problem.labels, problem.camera, problem.query, problem.anchor, problem.goal, colours
@@ -146,6 +159,7 @@ def _command_result(a, seen, command, rows, names) -> dict:
         print("parse:\n" + command.describe(names))
     return {
         "command": a.command,
+        "understood": True,
         "objects": {str(p.segment): p.name for p in seen},
         "parse": [s.describe(names) for s in command.steps],
         "steps": rows,

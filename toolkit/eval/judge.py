@@ -33,6 +33,11 @@ class Settled:
     past_edge: bool = False  # part of it stood past the counter's edge (in x or y, at the counter's height)
 
 
+def outcome(judged: dict) -> str:
+    """outcome_text of a judge() row."""
+    return P.outcome_text(judged["successful"], judged["moved"])
+
+
 def contact_depths(world, body) -> tuple:
     """How deep (m) `body` lies in the other objects and in the kitchen (body 0), from the contacts
     of the state as it is: the deepest contact of each, 0 where there is none."""

@@ -3,11 +3,16 @@
     command = parse("put the red mug left of the yellow box, then move the can near it", seen)
     command.steps  ->  [Step(query, [(goal, anchor), ...]), ...]
 
-    command  := step ( "then" | ", then" | "and then" | ";" | "after that" ) step ...
-    step     := [verb] object relation object ( ["and" | ","] relation object ) ...
-    verb     := put | place | move | set | stand | bring | position | arrange
-    object   := [the | a | an] word ...   or "it" (the previous step's object)
-    relation := a phrase of RELATIONS: "to the left of", "next to", "on top of", ...
+    command  := step ( "then" | ", then" | "and then" | ";" | "after that" | ". " | "and" verb ) step ...
+    step     := [request] [verb] object relation [object] ( ["and" | ","] relation [object] ) ...
+    request  := "can you" | "could the robot" | "I'd like" | "please" | ...   (grammar.REQUESTS)
+    verb     := put | place | move | stack | "pick up" | "take X and put it" | ...   (grammar.VERBS)
+    object   := [the | a | an] word ...   or "it"
+    relation := a phrase of RELATIONS: "to the left of", "next to", "closer to", "on top of", ...
+
+Fillers ("please", "so that it is", "a bit", "down") are dropped wherever they stand.  A relation
+with no object of its own shares the next one's: "in front of and near the blue box".  "It" is the
+step's latest anchor ("near the box and touching it"), else the previous step's object.
 
 Words of an object name its colour, its category (or a synonym: "cup" for mug, "tin" for can)
 and, where two objects share a name, "tall", "short", "left", "middle" or "right" (names.py).
@@ -19,34 +24,26 @@ CommandError whose message lists the objects in the scene.
 import re
 from dataclasses import dataclass, field
 
+from .grammar import (
+    ARTICLES,
+    CATEGORY,
+    COLOUR_SYNONYMS,
+    FILLERS,
+    PHRASES,
+    PLURAL_PRONOUNS,
+    PRONOUNS,
+    RELATIONS,
+    REQUESTS,
+    SURFACES,
+    VERB_WORDS,
+    VERBS,
+)
 from .names import COLOURS, TELL_APART
 
-RELATIONS = {
-    "left_of": ("left of", "to the left of", "on the left of", "on the left side of", "at the left of"),
-    "right_of": ("right of", "to the right of", "on the right of", "on the right side of", "at the right of"),
-    "in_front_of": ("in front of", "before", "ahead of"),
-    "behind": ("behind", "in back of", "at the back of", "back of"),
-    "near": ("near", "near to", "next to", "close to", "beside", "by", "nearby"),
-    "above": ("on top of", "on", "onto", "above", "over", "upon"),
-    "below": ("under", "below", "beneath", "underneath"),
-    "touching": ("touching", "against", "up against"),
-}
-CATEGORY_WORDS = {
-    "mug": ("mug", "cup", "pitcher", "jug"),
-    "bowl": ("bowl", "dish"),
-    "bottle": ("bottle", "flask"),
-    "box": ("box", "carton", "package", "packet", "pack"),
-    "can": ("can", "tin"),
-    "cylinder": ("cylinder", "jar", "tube", "canister"),
-}
-COLOUR_SYNONYMS = {"gray": "grey", "violet": "purple", "cyan": "teal", "turquoise": "teal"}
-VERBS = ("put", "place", "move", "set", "stand", "bring", "position", "arrange", "please")
-ARTICLES = ("the", "a", "an", "one", "object", "thing")
-STEP_BREAK = re.compile(r"\s*(?:,\s*)?(?:and\s+)?\bthen\b\s*|\s*;\s*|\s*(?:,\s*)?(?:and\s+)?after that\s*")
+STEP_BREAK = re.compile(r"\s*(?:,\s*)?(?:and\s+)?\bthen\b\s*|\s*;\s*|\s*(?:,\s*)?(?:and\s+)?after that\s*|\.\s+")
+AND_VERB = re.compile(rf"\s*,?\s*\band\s+(?=(?:{'|'.join(VERBS)})\b)")
 MAX_CHARS = 500  # our choice: a command longer than this is refused (a class types sentences, not essays)
 MAX_STEPS = 5  # our choice: steps planned for one command (each plans for about a second)
-_PHRASES = sorted(((tuple(p.split()), pred) for pred, ps in RELATIONS.items() for p in ps), key=lambda x: -len(x[0]))
-_CATEGORY = {w: c for c, ws in CATEGORY_WORDS.items() for w in ws}
 
 
 class CommandError(ValueError):
@@ -80,15 +77,43 @@ def listing(seen) -> str:
 
 
 def _tokens(text):
-    text = re.sub(r"[^\w,' ]", " ", text.lower().replace("-", " ").replace("_", " "))
+    text = text.lower().replace("-", " ").replace("_", " ").replace("\u2019", "'")
+    text = re.sub(r"[^\w,' ]", " ", text)
     return re.sub(r"\s*,\s*", " , ", text).split()
+
+
+def _drop(tokens, phrases):
+    """tokens without any of the phrases (lists of words), wherever they stand, longest first."""
+    phrases = sorted(phrases, key=len, reverse=True)
+    out, i = [], 0
+    while i < len(tokens):
+        hit = next((p for p in phrases if tokens[i : i + len(p)] == p), None)
+        i += len(hit) if hit else 1
+        if not hit:
+            out.append(tokens[i - 1])
+    return out
+
+
+def _lead(tokens):
+    """tokens without the request words, verbs and commas that open a step ("can you put ...")."""
+    opening = sorted(list(REQUESTS) + [v.split() for v in VERBS] + [[","]], key=len, reverse=True)
+    while True:
+        hit = next((p for p in opening if tokens[: len(p)] == p), None)
+        if not hit:
+            return tokens
+        tokens = tokens[len(hit) :]
+
+
+def clean(text: str) -> list:
+    """The words of a step that name objects and relations: requests, fillers and verbs dropped."""
+    return _lead(_drop(_lead(_tokens(text)), FILLERS))
 
 
 def _relations(tokens):
     """[(start, end, predicate)] of the relation phrases in tokens, left to right, longest first."""
     out, i = [], 0
     while i < len(tokens):
-        for words, pred in _PHRASES:
+        for words, pred in PHRASES:
             if tuple(tokens[i : i + len(words)]) == words:
                 out.append((i, i + len(words), pred))
                 i += len(words)
@@ -98,11 +123,46 @@ def _relations(tokens):
     return out
 
 
+def _trim(words):
+    """An object's words without commas, a joining "and" at the end, and "right" as in "right next to"."""
+    words = [w for w in words if w != ","]
+    for _ in range(2):
+        if words and words[-1] == "and":
+            words = words[:-1]
+        if words and words[-1] == "right" and (len(words) == 1 or words[-2] not in ARTICLES):
+            words = words[:-1]
+    return words
+
+
+def _query_words(words):
+    """The object to move: the words before the first relation, cut at "and put it" ("take X and put it ...")."""
+    for j in range(len(words) - 1):
+        if words[j] in ("and", ",") and words[j + 1] in VERB_WORDS:
+            return _trim(words[:j])
+    return _trim(words)
+
+
+def _check_words(words, phrase, seen):
+    if any(w in PLURAL_PRONOUNS for w in words):
+        raise CommandError(
+            f"{phrase!r} names more than one object; the robot moves one object at a time: name it, "
+            f"e.g. 'the {seen[0].name}'."
+        )
+    if any(w in SURFACES for w in words):
+        raise CommandError(
+            f"Everything stands on the {next(w for w in words if w in SURFACES)}; place the object relative "
+            f"to another object, e.g. 'left of the {seen[0].name}'. {listing(seen)}"
+        )
+    if "and" in words:
+        raise CommandError(f"I read {phrase!r} as one object; to move two objects, put 'then' between the steps.")
+
+
 def resolve(words: list, seen: list, previous: int | None = None) -> int:
     """The segment id that an object phrase names (see the module's docstring)."""
     phrase = " ".join(words)
     words = [w for w in words if w not in ARTICLES]
-    if words == ["it"]:
+    _check_words(words, phrase, seen)
+    if len(words) == 1 and words[0] in PRONOUNS:
         if previous is None:
             raise CommandError(f"'it' has nothing to refer to in the first step. {listing(seen)}")
         return previous
@@ -113,8 +173,8 @@ def resolve(words: list, seen: list, previous: int | None = None) -> int:
         w = COLOUR_SYNONYMS.get(w, w)
         if w in COLOURS:
             colours.add(w)
-        elif w in _CATEGORY:
-            cats.add(_CATEGORY[w])
+        elif w in CATEGORY:
+            cats.add(CATEGORY[w])
         elif w in TELL_APART:
             marks.add(w)
         else:
@@ -128,33 +188,52 @@ def resolve(words: list, seen: list, previous: int | None = None) -> int:
     return fits[0].segment
 
 
+def _terms(tokens, rels, seen, query, previous):
+    """{anchor: [predicate, ...]} in the order named; relations with no object of their own
+    ("in front of and near the box") share the next one's, and "it" is this step's latest anchor."""
+    terms, waiting, latest = {}, [], None
+    for n, (start, end, pred) in enumerate(rels):
+        stop = rels[n + 1][0] if n + 1 < len(rels) else len(tokens)
+        words = _trim(tokens[end:stop])
+        waiting.append(pred)
+        if not words and n + 1 < len(rels):
+            continue
+        if not words:
+            raise CommandError(f"{' '.join(tokens[start:end])!r} of what? Name an object after it. {listing(seen)}")
+        anchor = resolve(words, seen, previous if latest is None else latest)
+        if anchor == query:
+            raise CommandError(f"The object to move cannot be placed relative to itself ({' '.join(words)!r}).")
+        terms.setdefault(anchor, [])
+        terms[anchor] += [p for p in waiting if p not in terms[anchor]]
+        waiting, latest = [], anchor
+    return terms
+
+
 def parse_step(text: str, seen: list, previous: int | None = None) -> Step:
-    tokens = _tokens(text)
-    while tokens and tokens[0] in VERBS:
-        tokens = tokens[1:]
+    tokens = clean(text)
     rels = _relations(tokens)
     if not rels:
         said = ", ".join(f"'{ps[0]}'" for ps in RELATIONS.values())
         raise CommandError(f"No relation in {text.strip()!r}: say where, with one of {said}.")
-    query_words = [t for t in tokens[: rels[0][0]] if t != ","]
+    query_words = _query_words(tokens[: rels[0][0]])
     if not query_words:
         raise CommandError(f"Say which object to move in {text.strip()!r}. {listing(seen)}")
     query = resolve(query_words, seen, previous)
-    terms = {}
-    for n, (start, end, pred) in enumerate(rels):
-        stop = rels[n + 1][0] if n + 1 < len(rels) else len(tokens)
-        words = [t for t in tokens[end:stop] if t != ","]
-        if n + 1 < len(rels) and words and words[-1] == "and":
-            words = words[:-1]
-        if not words:
-            raise CommandError(f"{' '.join(tokens[start:end])!r} of what? Name an object after it. {listing(seen)}")
-        anchor = resolve(words, seen, previous)
-        if anchor == query:
-            raise CommandError(f"The object to move cannot be placed relative to itself ({' '.join(words)!r}).")
-        terms.setdefault(anchor, [])
-        if pred not in terms[anchor]:
-            terms[anchor].append(pred)
+    terms = _terms(tokens, rels, seen, query, previous)
     return Step(query, [(tuple(g), a) for a, g in terms.items()], text.strip())
+
+
+def _steps(text):
+    """The command's steps: split at "then", ";" and ". ", and at "and put ..." after a step that
+    has its relation (so "take the mug and put it left of the box" stays one step)."""
+    out = []
+    for part in STEP_BREAK.split(text):
+        for piece in AND_VERB.split(part):
+            if out and not _relations(clean(out[-1])):
+                out[-1] = f"{out[-1]} and {piece}"
+            elif piece.strip(" ,."):
+                out.append(piece)
+    return [p for p in out if p.strip(" ,.")]
 
 
 def parse(text: str, seen: list) -> Command:
@@ -165,7 +244,7 @@ def parse(text: str, seen: list) -> Command:
         raise CommandError("The robot sees no objects to name in this scene.")
     if len(text) > MAX_CHARS:
         raise CommandError(f"The command is {len(text)} characters long; at most {MAX_CHARS} are read.")
-    parts = [p for p in STEP_BREAK.split(text.lower()) if p.strip(" ,")]
+    parts = _steps(text.lower())
     if not parts:
         raise CommandError(f"The command {text.strip()!r} has no step; say what to put where. {listing(seen)}")
     if len(parts) > MAX_STEPS:

@@ -16,7 +16,7 @@ __all__, __getattr__ = exports(
     __name__,
     {
         "drawing": ("show_execution", "show_plan", "show_sensed"),
-        "colours": ("PALETTE", "save_png", "score_colors", "segment_colors"),
+        "colours": ("PALETTE", "crop", "save_png", "score_colors", "segment_colors", "spotlight"),
         "meshcat_viewer": ("Viewer",),
         "page": ("render", "save"),
         "recording": ("OVERVIEW", "Recording", "framing"),

@@ -23,6 +23,7 @@ button { margin: 3px 4px 3px 0; padding: 4px 10px; } select, input[type=number] 
 #parse { white-space: pre-wrap; font-family: monospace; font-size: 12px; }
 #understood { white-space: pre-wrap; }
 #busy { color: #b45309; font-weight: bold; min-height: 1.2em; }
+#notice { color: #b91c1c; white-space: pre-wrap; }
 .hint { color: #666; font-size: 12px; }
 """
 
@@ -39,19 +40,22 @@ function light(seg, on) {
 view.addEventListener("load", () => {
   const t = tp(); if (!t) return;
   for (const o of window.lastObjects || []) light(o.segment, false);
-  t.go(0);
+  t.go(view.dataset.kind === "scene" ? 0 : t.steps.length - 1);  // a plan opens at its final placement
 });
 async function call(url, body) {
   const post = body !== undefined;
   const r = await fetch(url, {method: post ? "POST" : "GET", body: post ? JSON.stringify(body) : undefined,
                               headers: {"Content-Type": "application/json", "X-Token": TOKEN}});
   const s = await r.json();
-  if (s.error) $("message").textContent = s.error;
+  if (s.error) $("notice").textContent = s.error;  // stays until this student's next action
   return s;
 }
+async function act(url, body) { $("notice").textContent = ""; show(await call(url, body)); }
 function show(s) {
   if (s.error) return;
-  $("busy").textContent = s.running ? s.running + " ..." : "";
+  $("busy").textContent = !s.running ? "" : s.queue_place ? "waiting: place " + s.queue_place +
+    " in the queue for " + s.running : s.running + " ...";
+  view.dataset.kind = s.view;
   $("seed").value = $("seed").value || s.seed; $("seedShown").textContent = s.seed + " (" + s.setting + ")";
   $("message").textContent = s.message;
   $("parse").textContent = s.parse.map((p, i) => "step " + (i + 1) + ": " + p).join("\\n");
@@ -70,10 +74,14 @@ function show(s) {
       $("objects").appendChild(li);
     }
   }
+  const ex = s.example || {};
+  $("example").textContent = ex.checking ? "checking an example command on a copy of this scene ..." :
+    ex.command ? ex.command : (ex.why || "");
+  $("exampleWhy").textContent = ex.checking || !ex.command ? "" : ex.why;
+  $("useExample").disabled = !ex.command;
   if (s.outcome) {
     $("outcome").textContent = s.outcome.steps.map((o, i) => "step " + (i + 1) + ": " +
-      (o.placed ? "placed" : "not placed") + ", goal holds after settling: " + o.goal_holds +
-      (o.moved_cm !== null ? ", " + o.moved_cm + " cm from the planned pose" : "") +
+      (o.placed ? "placed" : "not placed") + "; after settling: " + o.settled + " from the planned pose" +
       " (" + o.reason + ")").join("\\n") +
       "\\nevery goal holds at the end: " + s.outcome.every_goal_holds_at_end;
   } else $("outcome").textContent = "";
@@ -82,11 +90,10 @@ function show(s) {
   $("cancel").disabled = !s.running || s.running === "making a scene";
 }
 async function poll() { try { show(await call("/api/status")); } catch (e) {} setTimeout(poll, POLL_MS); }
-$("newScene").onclick = async () =>
-  show(await call("/api/scene", {seed: parseInt($("seed").value || "0"), setting: $("setting").value}));
+$("newScene").onclick = () => act("/api/scene", {seed: parseInt($("seed").value || "0"), setting: $("setting").value});
 $("nextSeed").onclick = () => { $("seed").value = parseInt($("seed").value || "0") + 1; $("newScene").click(); };
-$("plan").onclick = async () => show(await call("/api/plan", {command: $("command").value, preset: $("preset").value,
-                                                              discriminator: $("discriminator").value}));
+$("plan").onclick = () => act("/api/plan", {command: $("command").value, preset: $("preset").value,
+                                           discriminator: $("discriminator").value});
 $("command").addEventListener("keydown", (e) => { if (e.key === "Enter") $("plan").click(); });
 let typing = null;  // the parse as it is understood, while the command is typed
 $("command").addEventListener("input", () => {
@@ -96,8 +103,9 @@ $("command").addEventListener("input", () => {
     $("understood").textContent = r.problem || r.parse.map((p, i) => "step " + (i + 1) + ": " + p).join("\\n");
   }, 250);
 });
-$("execute").onclick = async () => show(await call("/api/execute", {}));
-$("cancel").onclick = async () => show(await call("/api/cancel", {}));
+$("useExample").onclick = () => { $("command").value = $("example").textContent; $("command").focus(); };
+$("execute").onclick = () => act("/api/execute", {});
+$("cancel").onclick = () => act("/api/cancel", {});
 $("prev").onclick = () => { const t = tp(); if (t) t.go(Math.max(0, t.current() - 1)); };
 $("next").onclick = () => { const t = tp(); if (t) t.go(Math.min(t.steps.length - 1, t.current() + 1)); };
 poll();
@@ -122,6 +130,9 @@ setting <select id="setting">{options(settings)}</select></div>
 <h2>What the robot sees</h2>
 <div class="hint">point at a name to light the object up; click to add it to the command</div>
 <ul id="objects"></ul>
+<h2>Try this</h2>
+<div><span id="example"></span> <button id="useExample" disabled>Use it</button></div>
+<div class="hint" id="exampleWhy"></div>
 <h2>Command</h2>
 <input id="command" type="text" maxlength="{max_chars}" placeholder={json.dumps(example)}>
 <div>planner <select id="preset">{options(presets)}</select>
@@ -129,6 +140,7 @@ f <select id="discriminator">{options(discriminators)}</select></div>
 <div class="hint" id="understood"></div>
 <button id="plan">Plan</button><button id="execute">Execute</button><button id="cancel" disabled>Cancel</button>
 <span id="busy"></span>
+<div id="notice" role="alert"></div>
 <h2>Parse</h2><div id="parse"></div>
 <h2>Messages</h2><div id="message"></div>
 <div class="hint" id="timing"></div>

@@ -48,3 +48,25 @@ def save_png(path: str, image) -> str:
         image[~valid] = 0
     cv2.imwrite(path, np.ascontiguousarray(image[..., ::-1]) if image.ndim == 3 else image)
     return path
+
+
+def spotlight(rgb, seg, colours: dict, dim: float = 0.45) -> np.ndarray:
+    """The image with the segments in `colours` ({segment: (r, g, b) 0-1}) tinted and the rest dimmed."""
+    out = np.asarray(rgb, dtype=np.float32) * dim
+    for k, c in colours.items():
+        on = seg == k
+        out[on] = 0.4 * np.asarray(rgb, dtype=np.float32)[on] + 0.6 * 255 * np.asarray(c, dtype=np.float32)
+    return out.clip(0, 255).astype(np.uint8)
+
+
+def crop(rgb, mask, margin: int = 12, size: int = 240) -> np.ndarray:
+    """The image cut to the mask's box (plus a margin), enlarged by whole pixels to about `size` high."""
+    ys, xs = np.nonzero(mask)
+    if not len(ys):
+        return np.asarray(rgb)
+    h, w = mask.shape
+    y0, y1 = max(0, ys.min() - margin), min(h, ys.max() + margin + 1)
+    x0, x1 = max(0, xs.min() - margin), min(w, xs.max() + margin + 1)
+    part = np.asarray(rgb)[y0:y1, x0:x1]
+    k = max(1, size // max(1, part.shape[0]))
+    return part.repeat(k, 0).repeat(k, 1)

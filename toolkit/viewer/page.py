@@ -3,7 +3,7 @@
 The text column holds the lesson's docstring, then each `# %%` cell of the lesson script (its
 comment as prose, its code, and the steps it drew with their narration and pictures), then the
 key figures.  Over the 3D view: the legend (names, colours, styles, colour bars) and the step
-controls: Previous / Next (or the arrow keys) jump the view to a step and frame it, Play runs the
+controls: Previous / Next (or the left and right arrow keys) jump the view to a step and frame it, Play runs the
 timeline from there in simulated time at the chosen speed.  meshcat's own viewer script is
 inlined, so the page opens from disk with no server.
 """
@@ -48,33 +48,36 @@ function camera(k){   // eye and target are world (z up); three.js's frame has y
   viewer.controls.target.set(t[0], t[2], -t[1]);
   viewer.controls.update();
 }
-function show(k){
+function show(k, scroll){   // the page opens at its title: the first step is shown without scrolling to it
   current = k;
   document.querySelectorAll(".step").forEach(function(e){ e.classList.toggle("active", +e.dataset.k === k); });
-  var el = document.getElementById("step" + k); if (el) el.scrollIntoView({block: "nearest"});
+  var el = document.getElementById("step" + k); if (el && scroll) el.scrollIntoView({block: "nearest"});
   document.getElementById("label").textContent = "step " + (k + 1) + " of " + STEPS.length + ": " + STEPS[k].title;
 }
-function go(k){
+function go(k, quiet){
   k = Math.max(0, Math.min(STEPS.length - 1, k));
   anim.pause();
   if (anim.actions.length) anim.seek(STEPS[k].t + 0.5 / FPS);
-  camera(k); show(k); viewer.set_dirty();
+  camera(k); show(k, !quiet); viewer.set_dirty();
 }
 function play(){ if (anim.actions.length) { anim.play(); } }
 function pause(){ anim.pause(); }
 function stepAt(t){ var k = 0; for (var i = 0; i < STEPS.length; i++) if (STEPS[i].t <= t + 1e-6) k = i; return k; }
 function follow(){
-  if (anim.playing && anim.actions.length) { var k = stepAt(anim.actions[0].time); if (k !== current) show(k); }
+  if (anim.playing && anim.actions.length) {   // Play frames each step it reaches as Next would
+    var k = stepAt(anim.actions[0].time); if (k !== current) { camera(k); show(k, true); }
+  }
   requestAnimationFrame(follow);
 }
-document.addEventListener("keydown", function(e){
-  if (e.key === "ArrowRight" || e.key === "ArrowDown") { go(current + 1); e.preventDefault(); }
-  if (e.key === "ArrowLeft" || e.key === "ArrowUp") { go(current - 1); e.preventDefault(); }
+document.addEventListener("keydown", function(e){   // Up and Down stay the text's own scrolling
+  if (/^(INPUT|SELECT|TEXTAREA)$/.test(e.target.tagName)) return;
+  if (e.key === "ArrowRight") { go(current + 1); e.preventDefault(); }
+  if (e.key === "ArrowLeft") { go(current - 1); e.preventDefault(); }
 });
 document.getElementById("speed").onchange = function(){ anim.mixer.timeScale = +this.value; };
 window.toolkitPage = {go: go, play: play, pause: pause, steps: STEPS, viewer: viewer,
                       current: function(){ return current; }};
-go(0); follow();
+go(0, true); follow();
 """
 
 
@@ -161,7 +164,7 @@ def _text(rec: Recording, doc, source, figures, try_this=None):
 
 
 def _fmt(v):
-    return f"{v:.4g}" if isinstance(v, float) else str(v)
+    return f"{v:.3g}" if isinstance(v, float) else str(v)
 
 
 def _legend(rec: Recording):

@@ -114,3 +114,14 @@ def visible_pairs(labels: np.ndarray, n_objects: int) -> list:
     counts = np.bincount(labels[labels > 0], minlength=n_objects + 1)
     vis = [k for k in range(1, n_objects + 1) if counts[k] >= C.MIN_VISIBLE_POINTS]
     return [(i, j) for i in vis for j in vis if i != j]
+
+
+def outcome_text(goal_holds: bool, moved: float) -> str:
+    """How a placement did after settling, in words: "goal holds, moved 1.2 cm" or, past the
+    stability threshold, "goal holds, but not stable: moved 11.7 cm"."""
+    if moved is None or moved != moved:  # NaN: nothing was placed
+        return "not placed"
+    holds = "goal holds" if goal_holds else "goal does not hold"
+    if moved >= C.STABLE_DIST:
+        return f"{holds}, {'but ' if goal_holds else ''}not stable: moved {100 * moved:.2g} cm"
+    return f"{holds}, moved {100 * moved:.2g} cm"

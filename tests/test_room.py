@@ -1,0 +1,88 @@
+"""The classroom's queue: at most `slots` actions at once, the rest in the order asked, each waiting
+one told its place, a cancelled wait leaving the line; and the candidate example commands."""
+
+import threading
+import time
+
+import pytest
+
+from toolkit.classroom.example import RELATIONS, candidates
+from toolkit.classroom.room import STUDENT_ID, Queue
+from toolkit.language import Perceived
+
+
+def test_the_queue_runs_at_most_its_slots_in_the_order_asked():
+    q, running, most, order = Queue(2), [0], [0], []
+    lock = threading.Lock()
+    release = threading.Event()
+
+    def action(k):
+        with q.turn(k):
+            with lock:
+                running[0] += 1
+                most[0] = max(most[0], running[0])
+                order.append(k)
+            release.wait(5)
+            with lock:
+                running[0] -= 1
+
+    threads = []
+    for k in range(5):
+        threads.append(threading.Thread(target=action, args=(k,)))
+        threads[-1].start()
+        time.sleep(0.05)  # asked one after another
+    time.sleep(0.2)
+    assert order == [0, 1] and [q.place(k) for k in range(5)] == [None, None, 1, 2, 3]
+    release.set()
+    for t in threads:
+        t.join(5)
+    assert order == [0, 1, 2, 3, 4] and most[0] == 2 and q.most_waiting == 3 and q.running == 0
+
+
+def test_a_cancelled_wait_leaves_the_line():
+    q, stop, held = Queue(1), threading.Event(), threading.Event()
+    done = threading.Event()
+
+    def holder():
+        with q.turn("first"):
+            held.set()
+            done.wait(5)
+
+    threading.Thread(target=holder).start()
+    held.wait(5)
+    caught = []
+
+    def waiter():
+        try:
+            with q.turn("second", stop):
+                caught.append("ran")
+        except InterruptedError:
+            caught.append("cancelled")
+
+    t = threading.Thread(target=waiter)
+    t.start()
+    time.sleep(0.2)
+    assert q.place("second") == 1
+    stop.set()
+    t.join(5)
+    done.set()
+    assert caught == ["cancelled"] and q.place("second") is None
+
+
+@pytest.mark.parametrize("good", ["AbCdEf12", "x" * 64, "student-001"])
+def test_student_ids_look_like_tokens(good):
+    assert STUDENT_ID.fullmatch(good)
+
+
+@pytest.mark.parametrize("bad", ["", "short", "x" * 65, "a b c d e f g", "../../etc/pw", "<script>x"])
+def test_other_student_ids_are_refused(bad):
+    assert not STUDENT_ID.fullmatch(bad)
+
+
+def test_the_example_candidates_try_every_pair_before_any_pair_twice():
+    seen = [Perceived(k, "box", c, f"{c} box", 0.9, (0.5, 0.5, 0.5), 0.1, 0.0) for k, c in enumerate("abc", 1)]
+    got = list(candidates(seen))
+    assert len(got) == 6 * len(RELATIONS) and len(set(got)) == len(got)
+    firsts = [" ".join(c.split()[2:4]) + "|" + c.split()[-2] for c in got[:6]]
+    assert len(set(firsts)) == 6  # six ordered pairs first
+    assert {c.split(" the ")[1].split(" box ")[1] for c in got[:6]} >= {"left of", "right of", "in front of"}

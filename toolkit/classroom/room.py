@@ -1,0 +1,104 @@
+"""A class in one server: the models loaded once, a session per student, and a queue for the cores.
+
+    room = Room(checkpoints, seed)        # the models, loaded once
+    s = room.session(student)             # this browser's own scene, plan and execution
+    with room.queue.turn(s): ...          # at most `slots` actions run at once; the rest wait in order
+
+A student is the random id the page's cookie carries (server.py).  Each session makes its own
+scene and keeps its own pages, so a student's page never changes because of another's click.
+The models are shared (read only); the IK solver, which keeps a state, is each session's own.
+"""
+
+import contextlib
+import os
+import re
+import threading
+
+import torch
+
+from ..models import load_models
+from ..models.classifier import load_classifier
+
+MAX_STUDENTS = 60  # our choice: sessions one server keeps (each holds a MuJoCo scene, ~30 MB)
+STUDENT_ID = re.compile(r"[A-Za-z0-9_-]{8,64}")  # what a student id may look like (new_token's alphabet)
+
+
+class Models:
+    """The relation predictor, the discriminators (loaded when first asked for) and the classifier."""
+
+    def __init__(self, checkpoints: str | None = None):
+        torch.set_num_threads(2)
+        self.checkpoints = checkpoints
+        self.rel, disc = load_models(checkpoints)
+        self.discs = {"discriminator.pt": disc}
+        _, self.clf = load_classifier(checkpoints)
+        self.lock = threading.Lock()
+
+    def disc(self, name: str):
+        with self.lock:
+            if name not in self.discs:
+                self.discs[name] = load_models(self.checkpoints, name)[1]
+            return self.discs[name]
+
+
+class Queue:
+    """Actions in the order asked for, at most `slots` at once."""
+
+    def __init__(self, slots: int):
+        self.slots, self.running, self.waiting = slots, 0, []
+        self.most_waiting = 0  # the longest the queue has been
+        self.changed = threading.Condition()
+
+    def place(self, who) -> int | None:
+        """1 for the next to run, 2 after it, ...; None when `who` is not waiting."""
+        with self.changed:
+            return self.waiting.index(who) + 1 if who in self.waiting else None
+
+    @contextlib.contextmanager
+    def turn(self, who, stop: threading.Event | None = None):
+        """Wait for a free slot (first come, first served), hold it while the block runs."""
+        with self.changed:
+            self.waiting.append(who)
+            self.most_waiting = max(self.most_waiting, len(self.waiting))
+            while self.waiting[0] is not who or self.running >= self.slots:
+                if stop is not None and stop.is_set():
+                    self.waiting.remove(who)
+                    self.changed.notify_all()
+                    raise InterruptedError("cancelled while waiting")
+                self.changed.wait(0.1)
+            self.waiting.pop(0)
+            self.running += 1
+            self.changed.notify_all()
+        try:
+            yield
+        finally:
+            with self.changed:
+                self.running -= 1
+                self.changed.notify_all()
+
+
+class Room:
+    def __init__(self, checkpoints: str | None = None, seed: int = 0, slots: int | None = None):
+        self.models = Models(checkpoints)
+        self.queue = Queue(slots or os.cpu_count() or 1)
+        self.seed, self.sessions, self.lock = seed, {}, threading.Lock()
+
+    def session(self, student: str):
+        """The student's session, made (with its first scene, in its own worker) on their first call."""
+        from .session import Session
+
+        if not STUDENT_ID.fullmatch(student or ""):
+            raise ValueError("open the classroom's page first: it gives each browser its own session")
+        with self.lock:
+            if student not in self.sessions:
+                if len(self.sessions) >= MAX_STUDENTS:
+                    raise RuntimeError(f"the classroom is full: {MAX_STUDENTS} sessions; ask the instructor")
+                self.sessions[student] = Session(self.models, self.queue, self.seed)
+            return self.sessions[student]
+
+    def close(self, timeout: float = 60.0):
+        """Cancel every session's work and wait for it."""
+        for s in list(self.sessions.values()):
+            s.stop.set()
+        for s in list(self.sessions.values()):
+            s.close(timeout)
