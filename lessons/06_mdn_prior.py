@@ -19,8 +19,9 @@ import torch
 from toolkit.lesson import Lesson
 from toolkit.models import load_models
 from toolkit.planning import Problem, make_context, parts
-from toolkit.viewer import PALETTE, framing
+from toolkit.viewer import PALETTE, framing, spotlight
 from toolkit.viewer.drawing import above_floor
+from toolkit.world.sensing import Sensor
 from toolkit.world.tasks import make_task
 
 
@@ -37,6 +38,9 @@ TRY_THIS = (
 with Lesson("06_mdn_prior", __doc__, extra=extra, try_this=TRY_THIS) as L:
     rel, disc = load_models()
     task = make_task(L.args.seed)
+    with Sensor(task.world) as camera:  # the start page's picture: the task's objects lit up
+        view = camera.observe(rgb=True)
+    L.thumbnail(spotlight(view.rgb, view.seg, {task.anchor: (0.1, 0.9, 1.0)}))
     names = dict(enumerate(task.names, start=1))
     L.viewer.world(task.world)
     L.viewer.task(names, task.query, task.anchor, task.goal)

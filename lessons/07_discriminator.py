@@ -109,6 +109,7 @@ with Lesson("07_discriminator", __doc__, extra=extra, try_this=TRY_THIS) as L:
     axes[0].set_ylabel("dy (m, robot's left)"), fig.colorbar(im, ax=axes, label="f")
     fig.savefig(L.path("realism_map.png"), dpi=90), plt.close(fig)
     L.image("f over the grid, with the hidden points left out (left) and as seen (right)", L.path("realism_map.png"))
+    L.thumbnail(L.path("realism_map.png"))
 
     # %% the real placement against shifted negatives (2-15 cm in random directions)
     real = torch.tensor([[*(ctx.query.mean(0) - ctx.o_j).tolist(), 0.0]])

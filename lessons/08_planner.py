@@ -21,9 +21,10 @@ from toolkit.eval.judge import settle_plan
 from toolkit.lesson import Lesson
 from toolkit.models import load_models
 from toolkit.planning import Problem, find_placement, parts
-from toolkit.viewer import show_plan
+from toolkit.viewer import show_plan, spotlight
 from toolkit.viewer.drawing import above_floor
 from toolkit.world.predicates import outcome_text
+from toolkit.world.sensing import Sensor
 from toolkit.world.tasks import make_task
 
 
@@ -42,6 +43,9 @@ TRY_THIS = (
 with Lesson("08_planner", __doc__, extra=extra, try_this=TRY_THIS) as L:
     rel, disc = load_models()
     task = make_task(L.args.seed)
+    with Sensor(task.world) as camera:  # the start page's picture: the task's objects lit up
+        view = camera.observe(rgb=True)
+    L.thumbnail(spotlight(view.rgb, view.seg, {task.query: (1.0, 0.9, 0.1), task.anchor: (0.1, 0.9, 1.0)}))
     task.goal = tuple(L.args.goal.split(","))
     names = dict(enumerate(task.names, start=1))
     L.viewer.world(task.world)

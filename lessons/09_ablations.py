@@ -66,35 +66,33 @@ with Lesson("09_ablations", __doc__, extra=extra, try_this=TRY_THIS) as L:
         if shown is None and wins and any(not j["successful"] for j in judged.values()):
             shown = (s, task, plans, judged)
         if not any(j["successful"] for j in judged.values()):
-            all_fail.append((s, judged))
+            all_fail.append((s, task, plans, judged) if not all_fail else (s, None, None, judged))
+
+    def draw(title, name, s, task, plans, judged):
+        """One task in a step of its own: its world, and each row's placement in the row's colour."""
+        anchor = task.obs.points[task.obs.labels == task.anchor]
+        placed = [r.placed for r in plans.values() if r.found]
+        L.viewer.step(f"task {s}: {title}", framing(np.concatenate(placed + [anchor])))
+        L.viewer.world(task.world, name, keep=False)
+        if not L.viewer.goal:  # the legend names the first drawn task's query and anchor
+            L.viewer.task(dict(enumerate(task.names, start=1)), task.query, task.anchor, task.goal)
+        for k, (p, r) in enumerate(plans.items()):
+            if r.found:
+                L.viewer.points(f"{name}/{p}", r.placed, np.tile(PALETTE[1 + k % 9], (len(r.placed), 1)), 0.011)
+                L.viewer.mark(f"{p}'s placement", PALETTE[1 + k % 9])
+            L.say(f"{p}: {'no pose found' if not r.found else outcome(judged[p])}")
 
     # %% where the rows part
-    # The task drawn is chosen by a rule, not by hand: the first task where the full model's
-    # placement succeeds and some other row's does not.  Each row's placement has its colour.
+    # The tasks drawn are chosen by a rule, not by hand: the first task where the full model's
+    # placement succeeds and some other row's does not, and the first where every row fails.
     if shown is None:
         L.viewer.step(f"no task of these {n} where {FULL} succeeds and another row fails")
         L.say("Every row did as well as the full model on every task here: try more tasks (--scenes).")
     else:
-        s, task, plans, judged = shown
-        anchor = task.obs.points[task.obs.labels == task.anchor]
-        L.viewer.world(task.world)
-        L.viewer.task(dict(enumerate(task.names, start=1)), task.query, task.anchor, task.goal)
-        placed = [r.placed for r in plans.values() if r.found]
-        L.viewer.step(
-            f"task {s}: {FULL} succeeds, {', '.join(p for p, j in judged.items() if not j['successful'])} not",
-            framing(np.concatenate(placed + [anchor])),
-        )
-        for k, (p, r) in enumerate(plans.items()):
-            if r.found:
-                L.viewer.points(f"ablation/{p}", r.placed, np.tile(PALETTE[1 + k % 9], (len(r.placed), 1)), 0.011)
-                L.viewer.mark(f"{p}'s placement", PALETTE[1 + k % 9])
-            L.say(f"{p}: {'no pose found' if not r.found else outcome(judged[p])}")
+        failed = ", ".join(p for p, j in shown[3].items() if not j["successful"])
+        draw(f"{FULL} succeeds, {failed} not", "parted", *shown)
     if all_fail:
-        s, judged = all_fail[0]
-        L.say(
-            f"Every row fails on {len(all_fail)} of the {n} tasks; on task {s}: "
-            + "; ".join(f"{p} {outcome(j)}" for p, j in judged.items())
-        )
+        draw(f"every row fails (as on {len(all_fail)} of the {n} tasks)", "all_fail", *all_fail[0])
 
     # %% the table
     # Table 1's four columns, as fractions of these tasks (`eval table1` runs 100), each with its

@@ -10,6 +10,7 @@ TOOLKIT_QUICK=1 shrinks sizes (config.QUICK) so the whole set runs fast in tests
 
 import argparse
 import os
+import shutil
 import signal
 import sys
 import time
@@ -108,12 +109,16 @@ class Lesson:
             raise SystemExit(130) from None
         return False
 
-    def thumbnail(self, rgb) -> None:
-        """The start page's picture of this lesson (an RGB uint8 image), instead of the camera's view."""
-        self.thumb = np.asarray(rgb, dtype=np.uint8)
+    def thumbnail(self, picture) -> None:
+        """The start page's picture of this lesson (an RGB uint8 image, or a PNG file's path), instead
+        of the robot camera's view of its first world."""
+        self.thumb = picture if isinstance(picture, str) else np.asarray(picture, dtype=np.uint8)
 
     def _thumbnail(self):
         """<out>/thumbnail.png: the picture the lesson chose, else the robot camera's view of its first world."""
+        if isinstance(getattr(self, "thumb", None), str):
+            shutil.copyfile(self.thumb, self.path("thumbnail.png"))
+            return
         if getattr(self, "thumb", None) is not None:
             save_png(self.path("thumbnail.png"), self.thumb)
             return

@@ -1,7 +1,8 @@
 """`bench classroom`: a warm server (models loaded) driven through its HTTP API as the page drives it.
 
-One student alone, scene by scene: a new scene, a typed command, its time to the first drawn
-iteration and to the final placement, then Execute and its wall time (`execute_s`, the median).
+One student alone, scene by scene: a new scene, its checked example command (the time until it
+is ready), typed: its time to the first drawn iteration and to the final placement, then Execute
+and its wall time (`execute_s`, the median).
 With `students` > 1, that many students at once, each in their own session, type a command on
 their own scene: the time from their click to their first drawn iteration (the queue's wait
 included), and what the queue did.
@@ -63,18 +64,30 @@ def _wait(call, page0=None):
         time.sleep(0.02)
 
 
+def _example(call) -> tuple:
+    """(the checked example command or None, seconds until it was ready)."""
+    t0 = time.perf_counter()
+    while (call("status")["example"] or {}).get("checking"):
+        time.sleep(0.05)
+    ex = call("status")["example"] or {}
+    return (ex.get("command") if ex.get("checked") else None), time.perf_counter() - t0
+
+
 def _one_scene(call, s: int, execute: bool) -> dict:
-    """A new scene, a command about its first two objects planned and (if found) executed."""
+    """A new scene and a command planned and (if found) executed: alone (execute=True), the scene's
+    checked example once it is ready; in a crowd, at once, a command about its first two objects."""
     st = _wait(call)[0]  # a student's first call makes their session and its first scene
     if st["seed"] != s:
         call("scene", {"seed": s})
         st = _wait(call)[0]
     names = [o["name"] for o in st["objects"]]
-    command = f"put the {names[0]} {DIRECTIONS[s % 4]} the {names[1]}"
+    command, example_s = _example(call) if execute else (None, None)
+    command = command or f"put the {names[0]} {DIRECTIONS[s % 4]} the {names[1]}"
     page0 = call("status")["page"]
     call("plan", {"command": command})
     st, seen_first, seen_final = _wait(call, page0)
-    row = {"command": command, "seen_first_s": seen_first, "seen_final_s": seen_final, **st["timing"]}
+    row = {"command": command, "example_s": example_s, "seen_first_s": seen_first, "seen_final_s": seen_final}
+    row.update(st["timing"])
     row["found"] = "every step found" in st["message"]
     if execute and row["found"]:
         call("execute", {})
@@ -130,6 +143,7 @@ def bench(scenes: int, checkpoints: str | None = None, students: int = 1) -> dic
         "seen_final_s_median": med("seen_final_s"),
         "first_iteration_s_max": max(r.get("first_iteration_s", 0) for r in rows),
         "execute_s": med("execute_s"),
+        "example_s_median": med("example_s"),
         "executed": sum("execute_s" in r for r in rows),
         "every_goal_holds": sum(bool(r.get("every_goal_holds")) for r in rows),
         "rows": rows,
