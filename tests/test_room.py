@@ -86,3 +86,34 @@ def test_the_example_candidates_try_every_pair_before_any_pair_twice():
     firsts = [" ".join(c.split()[2:4]) + "|" + c.split()[-2] for c in got[:6]]
     assert len(set(firsts)) == 6  # six ordered pairs first
     assert {c.split(" the ")[1].split(" box ")[1] for c in got[:6]} >= {"left of", "right of", "in front of"}
+
+
+def test_bench_refuses_more_students_than_a_classroom_keeps(capsys):
+    from toolkit.classroom.room import MAX_STUDENTS
+    from toolkit.cli import main
+
+    assert main(["bench", "classroom", "--students", str(MAX_STUDENTS + 1)]) == 2
+    assert f"at most {MAX_STUDENTS} sessions" in capsys.readouterr().err
+
+
+def test_background_work_waits_for_the_students_and_leaves_them_a_slot():
+    q, order, gate = Queue(2), [], threading.Event()
+
+    def work(who, background):
+        with q.turn(who, background=background):
+            order.append(who)
+            gate.wait(5)
+
+    bg = [threading.Thread(target=work, args=(f"check{k}", True)) for k in range(2)]
+    for t in bg:
+        t.start()
+    time.sleep(0.2)
+    assert order == ["check0"]  # one slot at most for background work
+    student = threading.Thread(target=work, args=("student", False))
+    student.start()
+    time.sleep(0.2)
+    assert order == ["check0", "student"]  # the student took the free slot, before check1
+    gate.set()
+    for t in [*bg, student]:
+        t.join(5)
+    assert order == ["check0", "student", "check1"] and q.running == 0 and q.running_later == 0

@@ -19,7 +19,7 @@ from ..robot.arrangement import run_sequence
 from ..world.tasks import make_task
 
 RELATIONS = ("left of", "right of", "in front of", "behind", "near")  # our choice: the order tried
-MAX_RUNS = 4  # our choice: candidates carried out before giving up (each plans, most also execute)
+MAX_RUNS = 3  # our choice: candidates carried out before giving up (each plans, most also execute)
 PRESET = "full_lf100"  # the planner's default parts, as the page's menu starts with them
 
 

@@ -42,11 +42,14 @@ class Models:
 
 
 class Queue:
-    """Actions in the order asked for, at most `slots` at once."""
+    """Actions in the order asked for, at most `slots` at once.  Background work (checking a scene's
+    example) waits while any student's action waits, and holds at most slots - 1 (at least 1) slots,
+    so a student's click never waits behind more than the actions before it."""
 
     def __init__(self, slots: int):
         self.slots, self.running, self.waiting = slots, 0, []
-        self.most_waiting = 0  # the longest the queue has been
+        self.later, self.running_later = [], 0  # background work: waiting, and running
+        self.most_waiting = 0  # the longest the students' line has been
         self.changed = threading.Condition()
 
     def place(self, who) -> int | None:
@@ -54,26 +57,36 @@ class Queue:
         with self.changed:
             return self.waiting.index(who) + 1 if who in self.waiting else None
 
+    def _may_run(self, who, background: bool) -> bool:
+        if self.running >= self.slots:
+            return False
+        if not background:
+            return self.waiting[0] is who
+        return not self.waiting and self.later[0] is who and self.running_later < max(1, self.slots - 1)
+
     @contextlib.contextmanager
-    def turn(self, who, stop: threading.Event | None = None):
+    def turn(self, who, stop: threading.Event | None = None, background: bool = False):
         """Wait for a free slot (first come, first served), hold it while the block runs."""
+        line = self.later if background else self.waiting
         with self.changed:
-            self.waiting.append(who)
+            line.append(who)
             self.most_waiting = max(self.most_waiting, len(self.waiting))
-            while self.waiting[0] is not who or self.running >= self.slots:
+            while not self._may_run(who, background):
                 if stop is not None and stop.is_set():
-                    self.waiting.remove(who)
+                    line.remove(who)
                     self.changed.notify_all()
                     raise InterruptedError("cancelled while waiting")
                 self.changed.wait(0.1)
-            self.waiting.pop(0)
+            line.pop(0)
             self.running += 1
+            self.running_later += background
             self.changed.notify_all()
         try:
             yield
         finally:
             with self.changed:
                 self.running -= 1
+                self.running_later -= background
                 self.changed.notify_all()
 
 

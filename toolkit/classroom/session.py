@@ -162,7 +162,7 @@ class Session:
 
         def run():
             try:
-                with self.queue.turn(object(), self.closing):
+                with self.queue.turn(object(), self.closing, background=True):
                     found = check_example(seed, SETTINGS[setting], seen, self.models, self.closing)
                 answer = {"command": found.command, "checked": found.checked, "why": found.why}
             except InterruptedError:
