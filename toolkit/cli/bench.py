@@ -41,7 +41,7 @@ def main(a):
     elif a.what == "classroom":
         from ..classroom.bench import bench
 
-        res = bench(a.scenes or (2 if C.QUICK else 5), a.checkpoints, a.students)
+        res = bench(a.scenes or (1 if C.QUICK else 5), a.checkpoints, min(a.students, 3) if C.QUICK else a.students)
         if not a.json:
             print(_classroom_text(res))
             return
