@@ -18,7 +18,7 @@ import numpy as np
 import tornado.ioloop
 
 from ..trust import new_token
-from .room import MAX_STUDENTS, Room
+from .room import Room
 from .server import serve
 
 DIRECTIONS = ("left of", "in front of", "right of", "behind")  # the commands' relations, scene by scene
@@ -125,8 +125,6 @@ def _students(port, token, room, students: int) -> dict:
 def bench(scenes: int, checkpoints: str | None = None, students: int = 1) -> dict:
     """The medians over `scenes` scenes for one student alone (and the rows); with students > 1 the
     figures of that many students at once beside them."""
-    if students > MAX_STUDENTS:
-        raise ValueError(f"--students {students}: a classroom keeps at most {MAX_STUDENTS} sessions")
     token, room = new_token(), Room(checkpoints, 0)
     box = _start(room, token)
     alone = _caller(box["port"], token, "student-alone")

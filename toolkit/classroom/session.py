@@ -235,22 +235,7 @@ class Session:
 
         self._page("execute", draw)
         self.state["outcome"] = {
-            "steps": [
-                {
-                    "placed": s.placed,
-                    "planned": s.planned,
-                    "grasped": s.grasped,
-                    "reason": s.reason,
-                    "goal_holds": bool(s.execution.goal_holds) if s.execution else False,
-                    "moved_cm": None
-                    if s.execution is None or np.isnan(s.execution.moved)
-                    else round(100 * float(s.execution.moved), 1),
-                    "settled": "not placed"
-                    if s.execution is None
-                    else outcome_text(bool(s.execution.goal_holds), float(s.execution.moved)),
-                }
-                for s in out.steps
-            ],
+            "steps": [step_outcome(s) for s in out.steps],
             "every_goal_holds_at_end": out.success,
         }
         self._sense()
@@ -303,3 +288,17 @@ class Session:
 
         self.worker = threading.Thread(target=in_worker, daemon=True)
         self.worker.start()
+
+
+def step_outcome(s) -> dict:
+    """One executed step as the page shows it: what happened, and how it settled in words."""
+    ex = s.execution
+    return {
+        "placed": s.placed,
+        "planned": s.planned,
+        "grasped": s.grasped,
+        "reason": s.reason,
+        "goal_holds": bool(ex.goal_holds) if ex else False,
+        "moved_cm": None if ex is None or np.isnan(ex.moved) else round(100 * float(ex.moved), 1),
+        "settled": "not placed" if ex is None else outcome_text(bool(ex.goal_holds), float(ex.moved)),
+    }

@@ -40,8 +40,12 @@ def main(a):
         res = bench_pointnet(2 if C.QUICK else 7)
     elif a.what == "classroom":
         from ..classroom.bench import bench
+        from ..classroom.room import MAX_STUDENTS
 
-        res = bench(a.scenes or (1 if C.QUICK else 5), a.checkpoints, min(a.students, 3) if C.QUICK else a.students)
+        if a.students > MAX_STUDENTS:
+            raise ValueError(f"--students {a.students}: a classroom keeps at most {MAX_STUDENTS} sessions")
+        students = min(a.students, 3) if C.QUICK else a.students  # quick mode: a small crowd
+        res = bench(a.scenes or (1 if C.QUICK else 5), a.checkpoints, students)
         if not a.json:
             print(_classroom_text(res))
             return
