@@ -31,20 +31,35 @@ FULL = "full_lf100"  # the row the others are compared with
 
 def extra(ap):
     ap.add_argument("--presets", default=",".join(PRESETS) + ",full_lf100_edge_f", help="comma-separated rows")
-    ap.add_argument("--scenes", type=int, default=None, help="tasks to plan (default 24; 3 in quick mode)")
+    ap.add_argument("--scenes", type=int, default=None, help="tasks to plan (default 100, as Table 1; 3 in quick mode)")
 
 
 TRY_THIS = (
-    "--presets full_lf100,no_discriminator --scenes 40",
+    "--presets full_lf100,no_discriminator",
     "Only the full model and the planner without the "
-    "discriminator, on more tasks: their success stays close, but without f far fewer placements are "
+    "discriminator: their success stays close, but without f far fewer placements are "
     "judged realistic, and the ones that fall or sink are among them.",
 )
+
+
+def beyond_noise(table, se, keys) -> str:
+    """Which rows differ from the full model by more than twice their combined standard error."""
+    full = next(r for r in table if r[0] == FULL)
+    found = []
+    for row in table:
+        for c, k in enumerate(keys, start=1):
+            gap, noise = row[c] - full[c], np.hypot(se[row[0]][c - 1], se[FULL][c - 1])
+            if row[0] != FULL and abs(gap) > 2 * noise:
+                found.append(f"{row[0]} {k} {gap:+.2f} (noise {noise:.2f})")
+    if not found:
+        return f"No row differs from {FULL} by more than twice the noise on these tasks: run more (--scenes)."
+    return f"Beyond twice the noise, against {FULL}: " + "; ".join(found)
+
 
 with Lesson("09_ablations", __doc__, extra=extra, try_this=TRY_THIS) as L:
     rel, disc = load_models()
     _, disc_edge = load_models(discriminator="discriminator_edge.pt")
-    n = min(L.args.scenes or 24, 3 if L.quick else 100)
+    n = min(L.args.scenes or 100, 3 if L.quick else 1000)
     presets = {}
     for p in L.args.presets.split(","):
         presets[p] = (
@@ -100,9 +115,11 @@ with Lesson("09_ablations", __doc__, extra=extra, try_this=TRY_THIS) as L:
     # twice the errors combined.
     keys = ("found_predicates", "found_realistic", "successful", "stable")
     table = [[p] + [float(np.mean([r[k] for r in rows[p]])) for k in keys] for p in presets]
-    se = [[p] + [f"{np.std([r[k] for r in rows[p]]) / np.sqrt(n):.2g}" for k in keys] for p in presets]
+    se = {p: [float(np.std([r[k] for r in rows[p]]) / np.sqrt(n)) for k in keys] for p in presets}
     L.viewer.step(f"Table 1 on {n} tasks")
     L.table(f"Table 1's columns on {n} tasks", ["preset", *keys], table)
-    L.table("their standard errors", ["preset", *keys], se)
+    L.table("their standard errors", ["preset", *keys], [[p] + [f"{v:.2g}" for v in se[p]] for p in presets])
+    if FULL in presets:
+        L.say(beyond_noise(table, se, keys))
     for p, *vals in table:
         L.figure(f"{p} successful", vals[2])

@@ -106,7 +106,8 @@ def _frame_ready(page, min_page=1):
 
 def test_the_page_loads_draws_and_its_checked_example_plans_and_executes(server, browser):
     """The page proposes a command it has carried out on a copy of the scene; typed in, it plans, its
-    parse is shown, and Execute ends with every goal holding."""
+    parse is shown; while Execute runs the view's arm moves and a line names the part of the motion,
+    and it ends with every goal holding."""
     url = server[3]
     page = browser.new_page()
     page.goto(url)
@@ -133,12 +134,23 @@ def test_the_page_loads_draws_and_its_checked_example_plans_and_executes(server,
     assert "every step found" in page.inner_text("#message")
     assert page.inner_text("#parse").startswith("step 1: (")
     _frame_ready(page, 2)
+    robot = (
+        "() => { const n = document.getElementById('view').contentWindow.toolkitPage.viewer.scene_tree"
+        ".find(['meshcat', 'world', 'robot']); return Object.keys(n.children).map(k =>"
+        " n.children[k].object.position.toArray().concat(n.children[k].object.quaternion.toArray())); }"
+    )
+    still = page.evaluate(robot)
     page.click("#execute")
+    page.wait_for_function("() => window.liveFrames >= 5", timeout=120_000)  # the arm followed as it runs
+    assert page.inner_text("#progress").startswith("step 1: ")
+    moving = page.evaluate(robot)
+    assert len(moving) == len(still) and moving != still  # the drawn links moved, no new nodes appeared
     page.wait_for_function(
         "() => document.getElementById('outcome').textContent.includes('every goal holds')", timeout=300_000
     )
     outcome = page.inner_text("#outcome")
     assert "after settling: goal holds" in outcome and "every goal holds at the end: true" in outcome, outcome
+    assert {"grasp", "carry"} <= set(page.evaluate("window.livePhases"))
 
 
 def test_two_students_keep_their_own_scene_and_plan_and_a_refusal_stays_visible(server, browser):

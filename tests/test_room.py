@@ -117,3 +117,28 @@ def test_background_work_waits_for_the_students_and_leaves_them_a_slot():
     for t in [*bg, student]:
         t.join(5)
     assert order == ["check0", "student", "check1"] and q.running == 0 and q.running_later == 0
+
+
+def test_the_live_pose_names_the_geoms_the_view_drew_and_leaves_the_simulation_alone():
+    import numpy as np
+
+    from toolkit.classroom.live import live_pose, moving_geoms
+    from toolkit.viewer import Viewer
+    from toolkit.world.tasks import make_task
+
+    world = make_task(0).world
+    v = Viewer(live=False)
+    v.world(world)
+    paths = [p for _, p in moving_geoms(world)]
+    assert paths and {p.removeprefix("/meshcat/") for p in paths} <= set(v.layers)
+    assert any("/robot/" in p for p in paths) and any("/objects/" in p for p in paths)
+    before = world.data.qpos.copy()
+    q = before.copy()
+    q[world.arm_qpos[0]] += 0.5  # the first joint turned: the links past it move
+    pose = live_pose(world, q)
+    assert np.array_equal(world.data.qpos, before)
+    at = {p: np.array(pose[p]).reshape(4, 4).T[:3, 3] for _, p in moving_geoms(world)}  # column-major in
+    still = [np.allclose(at[p], world.data.geom_xpos[g], atol=1e-4) for g, p in moving_geoms(world)]
+    robot = ["/robot/" in p for _, p in moving_geoms(world)]
+    assert all(s for s, r in zip(still, robot) if not r)  # the objects stay where they are
+    assert not all(s for s, r in zip(still, robot) if r)  # the links past the first joint move

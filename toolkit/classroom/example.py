@@ -38,6 +38,16 @@ def candidates(seen: list):
             yield f"put the {q.name} {RELATIONS[(n + r) % len(RELATIONS)]} the {a.name}"
 
 
+def _halts(stop) -> dict:
+    """run_sequence's callbacks that stop a check (InterruptedError) soon after `stop` is set."""
+
+    def halt(*_):
+        if stop is not None and stop.is_set():
+            raise InterruptedError("the example's check was stopped")
+
+    return {"on_plan": halt, "on_step": halt, "on_frame": halt}
+
+
 def check_example(seed: int, setting: dict, seen: list, models, stop=None) -> Example:
     """The first candidate whose every goal holds when run on a fresh copy of scene `seed`."""
     parts, ik, last = make_preset(PRESET, models.rel, models.disc("discriminator.pt")), IK(), None
@@ -50,7 +60,7 @@ def check_example(seed: int, setting: dict, seen: list, models, stop=None) -> Ex
         except CommandError:
             continue
         task = make_task(seed, reachable=True, **setting)
-        out = run_sequence(task.world, steps_of(command), parts, ik, seed, task.obs)
+        out = run_sequence(task.world, steps_of(command), parts, ik, seed, task.obs, **_halts(stop))
         runs += 1
         step = out.steps[-1]
         if out.success:

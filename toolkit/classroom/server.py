@@ -6,6 +6,7 @@ The page (viewer/classroom_page.py) calls:
     POST /api/scene       {seed, setting}   POST /api/plan        {command, preset, discriminator}
     POST /api/execute     {}                POST /api/cancel      {}: stop the plan or execution
     POST /api/parse       {command}         GET  /page/N          the N-th view (a lesson-style page)
+    GET  /api/live        the running execution's newest frame: the arm's and objects' poses, its phase
 
 Who may call (toolkit/trust.py): every request must name this server in its `Host` (a
 DNS-rebinding page cannot), a browser's POST must come from this server's own page (`Origin`),
@@ -122,6 +123,11 @@ class Cancel(Guarded):
         self.reply(lambda: self.session.cancel(**self.fields("cancel")))
 
 
+class Live(Guarded):
+    def get(self):
+        self.reply(lambda: self.session.live_view())
+
+
 class Page(Guarded):
     def get(self, n):
         try:
@@ -141,6 +147,7 @@ ROUTES = [
     (r"/api/execute", Execute),
     (r"/api/cancel", Cancel),
     (r"/api/parse", Parse),
+    (r"/api/live", Live),
     (r"/page/(\d{1,9})", Page),
 ]
 

@@ -17,6 +17,7 @@ meanwhile is refused, and a refused action leaves the session as it was.
 import threading
 import time
 
+import mujoco
 import numpy as np
 
 from ..language import CommandError, name_segments, parse, plan_steps, problem_for, steps_of, world_colours
@@ -30,6 +31,7 @@ from ..world.predicates import outcome_text
 from ..world.sensing import Sensor
 from ..world.tasks import make_task
 from .example import check_example
+from .live import live_pose
 
 SETTINGS = {"counter": {"drawer_open": False}, "drawer": {"drawer_open": True}, "large box": {"big_box": True}}
 DISCRIMINATORS = ("discriminator.pt", "discriminator_edge.pt")
@@ -47,6 +49,7 @@ class Cancelled(Exception):
 class Session:
     def __init__(self, models, queue, seed: int = 0):
         self.models, self.queue, self.ik = models, queue, None  # the IK solver is made on the first Execute
+        self.live, self.scratch = {"n": 0, "qpos": None}, None  # the running execution's newest frame
         self.lock = threading.Lock()
         self.running = None  # what runs now ("planning", "executing"), or None
         self.stop, self.worker = threading.Event(), None  # Cancel's flag; the thread that works
@@ -55,7 +58,8 @@ class Session:
         self.task = self.obs = self.command = None
         self.seen = []
         self.seed, self.setting = seed, "counter"
-        self.example, self.scene_no, self.closing = None, 0, threading.Event()  # the proposed command
+        self.example, self.scene_no = None, 0  # the proposed command
+        self.checker, self.closing = None, threading.Event()  # the thread that checks it, and its stop
         self.new_scene(seed, "counter")
 
     # ------------------------------------------------------------ the buttons
@@ -112,8 +116,9 @@ class Session:
         """Cancel what runs and wait (up to `timeout` s) for the worker thread to end."""
         self.stop.set()
         self.closing.set()
-        if self.worker is not None:
-            self.worker.join(timeout)
+        for thread in (self.worker, self.checker):
+            if thread is not None:
+                thread.join(timeout)
 
     def status(self) -> dict:
         return {
@@ -158,12 +163,14 @@ class Session:
         new scene (example.py); shown when ready, unless another scene was made meanwhile."""
         self.scene_no += 1
         mine, seed, setting, seen = self.scene_no, self.seed, self.setting, list(self.seen)
+        self.closing.set()  # the check of the scene before, if it still runs, stops
+        stop = self.closing = threading.Event()
         self.example = {"checking": True}
 
         def run():
             try:
-                with self.queue.turn(object(), self.closing, background=True):
-                    found = check_example(seed, SETTINGS[setting], seen, self.models, self.closing)
+                with self.queue.turn(object(), stop, background=True):
+                    found = check_example(seed, SETTINGS[setting], seen, self.models, stop)
                 answer = {"command": found.command, "checked": found.checked, "why": found.why}
             except InterruptedError:
                 return
@@ -172,7 +179,8 @@ class Session:
             if self.scene_no == mine:
                 self.example = answer
 
-        threading.Thread(target=run, daemon=True).start()
+        self.checker = threading.Thread(target=run, daemon=True)
+        self.checker.start()
 
     def _name(self):
         colours = world_colours(self.task.world)
@@ -204,8 +212,22 @@ class Session:
         why = "" if found else f"; no pose found for step {len(plans)}: {plans[-1][1].reason}"
         self.state["message"] = f"planned with {preset_name}: {'every step found' if found else 'not found'}{why}"
 
+    def _frame(self, k, q, phase):  # the newest frame of the running execution (live.py)
+        self.live = {"n": self.live["n"] + 1, "step": k + 1, "phase": phase, "qpos": q}
+
+    def live_view(self) -> dict:
+        """The running execution's newest frame: its number, step, phase and the moving geoms' poses."""
+        live = self.live
+        if self.running != "executing" or live["qpos"] is None:
+            return {"n": live["n"], "running": self.running}
+        if self.scratch is None or self.scratch[0] is not self.task:
+            self.scratch = (self.task, mujoco.MjData(self.task.world.model))
+        pose = live_pose(self.task.world, live["qpos"], self.scratch[1])
+        return {"n": live["n"], "running": self.running, "step": live["step"], "phase": live["phase"], "pose": pose}
+
     def _execute(self):
         names, command, t0 = self.names, self.command, time.perf_counter()
+        self.live = {"n": 0, "step": 0, "phase": "", "qpos": None}
         self.ik = self.ik or IK()
 
         def between(*_):  # a Cancel takes effect before the arm tries a plan and after each step
@@ -222,6 +244,7 @@ class Session:
                 self.obs,
                 on_plan=between,
                 on_step=between,
+                on_frame=self._frame,
             )
         except Cancelled:
             self._sense()

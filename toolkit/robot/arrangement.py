@@ -58,12 +58,22 @@ def _outcome(query, terms, plan, ex, problem, plans) -> StepOutcome:
 
 
 def run_sequence(
-    world, steps: list, preset: Preset, ik, seed: int = 0, obs=None, replans: int = REPLANS, on_plan=None, on_step=None
+    world,
+    steps: list,
+    preset: Preset,
+    ik,
+    seed: int = 0,
+    obs=None,
+    replans: int = REPLANS,
+    on_plan=None,
+    on_step=None,
+    on_frame=None,
 ) -> SequenceOutcome:
     """Sense, plan, pick and place each step in turn; obs: the first view, if already sensed;
     replans: how often a step may plan again (pipeline.plan_and_pick); step k plans with seed
     step_seed(seed, k).  on_plan(k, problem, plan, try), if given, sees each plan of step k before
-    the arm tries it; on_step(k, outcome) each step once it is done (a viewer draws them)."""
+    the arm tries it; on_step(k, outcome) each step once it is done (a viewer draws them);
+    on_frame(k, qpos, phase) each frame of step k's motion as the simulation makes it (a live view)."""
     out = SequenceOutcome()
     q_obs = world.data.qpos[world.arm_qpos].copy()
     with Sensor(world) as sensor:
@@ -73,8 +83,9 @@ def run_sequence(
             (goal, anchor), *more = terms
             problem = Problem(obs.points, obs.labels, query, anchor, goal, obs.camera, C.REACH, True, more=tuple(more))
             shown = None if on_plan is None else (lambda p, plan, t, k=k: on_plan(k, p, plan, t))
+            live = None if on_frame is None else (lambda q, phase, k=k: on_frame(k, q, phase))
             plan, ex, plans = plan_and_pick(
-                world, problem, preset, ik, step_seed(seed, k), replans=replans, on_plan=shown
+                world, problem, preset, ik, step_seed(seed, k), replans=replans, on_plan=shown, on_frame=live
             )
             out.steps.append(_outcome(query, terms, plan, ex, problem, plans))
             if on_step is not None:

@@ -3,7 +3,9 @@
 The arm's position actuators track ruckig trajectories (trajectory.py) through the motion's
 waypoints; the fingers, opened just wider than the object, close on it and hold it by friction
 alone; the object is released 2 cm above its planned pose and left to settle.  Every FRAME_EVERY
-physics steps a frame (qpos) is recorded for the viewer.
+physics steps a frame (qpos) is recorded for the viewer, into a FrameLog: it names the part of the
+motion each frame belongs to (grasp, lift, carry, place, settle) and hands each to on_frame as it
+is made, so a live view can follow the arm while the simulation runs.
 """
 
 import mujoco
@@ -19,6 +21,26 @@ from .trajectory import Trajectory, chain, limits
 CLOSED = -C.GRIP_SQUEEZE  # the finger target when closing: past contact, so the grip force is ~ constant
 TRACK_LEAD = np.array(panda.PANDA_KV) / np.array(panda.PANDA_KP)  # velocity feed-forward (s), see track
 FRAME_EVERY = 25  # record a viewer frame every 25 physics steps (20 frames per simulated second)
+
+
+class FrameLog(list):
+    """The qpos frames of a motion; `phase` is the part of the motion running now, and
+    on_frame(qpos, phase), if given, sees each frame as it is made."""
+
+    def __init__(self, on_frame=None):
+        super().__init__()
+        self.on_frame, self.phase = on_frame, ""
+
+    def append(self, q):
+        super().append(q)
+        if self.on_frame is not None:
+            self.on_frame(q, self.phase)
+
+
+def mark(frames, phase: str) -> None:
+    """Name the part of the motion that starts now (a plain list of frames keeps no names)."""
+    if isinstance(frames, FrameLog):
+        frames.phase = phase
 
 
 def track(world, traj: Trajectory, finger, frames: list, s: MotionSettings = MOTION, record=True) -> None:
@@ -55,9 +77,11 @@ def run_motion(world, ik, query: int, m: Motion, q_obs, q_home, frames: list, s:
     com0 = world.data.xipos[b].copy()
     # --- pick
     wide = opening(m.grasp.width, s)  # the fingers opened just wider than the object, as every check assumes
+    mark(frames, "grasp")
     track(world, chain([q_obs, q_home] + m.entry + lines["approach"]), wide, frames, s)
     hold(world, CLOSED, s.close_time, frames, s)  # close the fingers
     tcp0 = tcp_position(world)
+    mark(frames, "lift")
     track(world, chain([wp["grasp"]] + lines["lift"]), CLOSED, frames, s)
     tcp1, com1 = tcp_position(world), world.data.xipos[b].copy()
     lift = ik.fk(wp["lift"])[2, 3] - ik.fk(wp["grasp"])[2, 3]  # the planned lift, s.lift_min or more
@@ -67,15 +91,19 @@ def run_motion(world, ik, query: int, m: Motion, q_obs, q_home, frames: list, s:
         track(world, chain([wp["lift"], q_home]), wide, frames, s)
         return False, com0
     # --- place
+    mark(frames, "carry")
     track(world, chain([wp["lift"]] + lines["carry"] + lines["standoff"] + lines["release"]), CLOSED, frames, s)
+    mark(frames, "place")
     world.data.ctrl[7:9] = world.data.qpos[world.finger_qpos]  # release the squeeze at once (a gripper's
     hold(world, wide, s.release_hold, frames, s)  # stop), then open: 2 cm above the pose
     back = [wp["release"]] + lines["retreat"] + lines["depart"] + m.home_line + [q_home]
     track(world, chain(back), wide, frames, s)
+    mark(frames, "settle")
     hold(world, OPEN, C.EVAL_SETTLE_STEPS * C.TIMESTEP, frames, s)  # let it settle
     return True, com0
 
 
 def back_to_observe(world, q_obs, frames: list, s: MotionSettings = MOTION) -> None:
     """From home back to the observing pose, the way the motion came, so the camera sees the scene again."""
+    mark(frames, "back to observe")
     track(world, chain([np.array(panda.PANDA_HOME), np.asarray(q_obs, float)]), OPEN, frames, s)

@@ -21,7 +21,7 @@ from ..world import panda
 from ..world.predicates import goal_holds
 from . import grasp as G
 from .clearance import WITH_WRIST, ArmChecker
-from .controller import run_motion
+from .controller import FrameLog, run_motion
 from .motion import ArmView, first_motion, reachable_grasps
 from .placements import clearance, goal_slack, placement_order
 from .settings import MOTION, MotionSettings
@@ -71,12 +71,19 @@ def choose_grasps(ik, view: ArmView, q_home, arm, arm_hand, s: MotionSettings = 
 
 
 def pick_and_place(
-    world, problem: Problem, result: PlanResult, ik, goal: tuple | None = None, s: MotionSettings = MOTION
+    world,
+    problem: Problem,
+    result: PlanResult,
+    ik,
+    goal: tuple | None = None,
+    s: MotionSettings = MOTION,
+    on_frame=None,
 ) -> Execution:
     """Execute the planner's result for problem.query: choose a grasp and a placement (the module's
     docstring), then observe -> home -> pregrasp -> grasp | close | lift -> carry -> standoff ->
-    release | open | retreat -> depart -> home, and measure grasp and placement."""
-    ex = Execution()
+    release | open | retreat -> depart -> home, and measure grasp and placement.  on_frame(qpos,
+    phase), if given, sees each recorded frame as the simulation makes it (controller.FrameLog)."""
+    ex = Execution(frames=FrameLog(on_frame))
     goal = goal or problem.goal
     view = ArmView.of(problem, result, s)
     q_obs, q_home = world.data.qpos[world.arm_qpos].copy(), np.array(panda.PANDA_HOME)

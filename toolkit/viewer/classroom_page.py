@@ -3,13 +3,15 @@
 The frame shows the newest page the session made (scene, plan, execution); the panel holds the
 scene's seed and setting, the objects by the names the robot gave them (pointing at one lights
 it up in the view), the parts to plan with, the command box, the parse, every message and the
-outcome.  The panel asks the server for its status a few times a second.
+outcome.  The panel asks the server for its status a few times a second; while Execute runs, the
+view follows the arm frame by frame (/api/live) and a line says which part of the motion runs.
 """
 
 import html
 import json
 
 POLL_MS = 300  # our choice: how often the panel asks the server what changed
+LIVE_MS = 120  # our choice: how often the view asks for the arm's newest frame while Execute runs
 
 STYLE = """
 body { margin: 0; display: flex; height: 100vh; font: 14px/1.4 system-ui, sans-serif; color: #222; }
@@ -88,6 +90,28 @@ function show(s) {
   if (s.page !== page) { page = s.page; view.src = "/page/" + page + "?token=" + encodeURIComponent(TOKEN); }
   $("plan").disabled = $("execute").disabled = $("newScene").disabled = !!s.running;
   $("cancel").disabled = !s.running || s.running === "making a scene";
+  if (s.running === "executing" && !s.queue_place && !following) follow();
+}
+let following = false;  // the arm followed live while Execute runs (/api/live)
+window.liveFrames = 0; window.livePhases = [];
+async function follow() {
+  following = true;
+  while (true) {
+    let r;
+    try { r = await call("/api/live"); } catch (e) { break; }
+    if (r.running !== "executing") break;
+    const t = tp();
+    if (t && r.pose && r.n !== window.lastLive) {
+      window.lastLive = r.n; window.liveFrames += 1;
+      if (!window.livePhases.includes(r.phase)) window.livePhases.push(r.phase);
+      for (const [path, m] of Object.entries(r.pose))
+        t.viewer.handle_command({type: "set_transform", path: path, matrix: new Float32Array(m)});
+      t.viewer.set_dirty();
+      $("progress").textContent = "step " + r.step + ": " + r.phase + " (frame " + r.n + " of the simulation)";
+    }
+    await new Promise((ok) => setTimeout(ok, LIVE_MS));
+  }
+  $("progress").textContent = ""; following = false;
 }
 async function poll() { try { show(await call("/api/status")); } catch (e) {} setTimeout(poll, POLL_MS); }
 $("newScene").onclick = () => act("/api/scene", {seed: parseInt($("seed").value || "0"), setting: $("setting").value});
@@ -141,6 +165,7 @@ f <select id="discriminator">{options(discriminators)}</select></div>
 <button id="plan">Plan</button><button id="execute">Execute</button><button id="cancel" disabled>Cancel</button>
 <span id="busy"></span>
 <div id="notice" role="alert"></div>
+<div class="hint" id="progress"></div>
 <h2>Parse</h2><div id="parse"></div>
 <h2>Messages</h2><div id="message"></div>
 <div class="hint" id="timing"></div>
@@ -148,5 +173,5 @@ f <select id="discriminator">{options(discriminators)}</select></div>
 <span class="hint">(or the page's own controls, and Play for the arm)</span>
 <h2>Outcome</h2><div id="outcome" style="white-space: pre-wrap"></div>
 </div>
-<script>{SCRIPT.replace("POLL_MS", str(POLL_MS))}</script>
+<script>{SCRIPT.replace("POLL_MS", str(POLL_MS)).replace("LIVE_MS", str(LIVE_MS))}</script>
 </body></html>"""
