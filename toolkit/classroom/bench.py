@@ -1,8 +1,9 @@
 """`bench classroom`: a warm server (models loaded) driven through its HTTP API as the page drives it.
 
 One student alone, scene by scene: a new scene, its checked example command (the time until it
-is ready), typed: its time to the first drawn iteration and to the final placement, then Execute
-and its wall time (`execute_s`, the median).
+is ready), typed: its time to the first drawn iteration and to the final placement, then Execute:
+its wall time until the outcome is known (`execute_s`, the median; the view follows the arm as it
+moves) and until its replay page is drawn (`replay_s_median`).
 With `students` > 1, that many students at once, each in their own session, type a command on
 their own scene: the time from their click to their first drawn iteration (the queue's wait
 included), and what the queue did.
@@ -92,7 +93,8 @@ def _one_scene(call, s: int, execute: bool) -> dict:
     if execute and row["found"]:
         call("execute", {})
         st, _, _ = _wait(call)
-        row["execute_s"] = st["timing"].get("execute_s")
+        row["execute_s"] = st["timing"].get("execute_s")  # the arm moved, the object settled and judged
+        row["replay_s"] = st["timing"].get("replay_s")  # ... and the replay page drawn
         row["every_goal_holds"] = bool(st["outcome"] and st["outcome"]["every_goal_holds_at_end"])
     return row
 
@@ -143,6 +145,7 @@ def bench(scenes: int, checkpoints: str | None = None, students: int = 1) -> dic
         "seen_final_s_median": med("seen_final_s"),
         "first_iteration_s_max": max(r.get("first_iteration_s", 0) for r in rows),
         "execute_s": med("execute_s"),
+        "replay_s_median": med("replay_s"),
         "example_s_median": med("example_s"),
         "executed": sum("execute_s" in r for r in rows),
         "every_goal_holds": sum(bool(r.get("every_goal_holds")) for r in rows),

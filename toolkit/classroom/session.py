@@ -48,7 +48,7 @@ class Cancelled(Exception):
 
 class Session:
     def __init__(self, models, queue, seed: int = 0):
-        self.models, self.queue, self.ik = models, queue, None  # the IK solver is made on the first Execute
+        self.models, self.queue, self.ik = models, queue, None  # the IK solver is made with the first scene
         self.live, self.scratch = {"n": 0, "qpos": None}, None  # the running execution's newest frame
         self.lock = threading.Lock()
         self.running = None  # what runs now ("planning", "executing"), or None
@@ -154,6 +154,7 @@ class Session:
         seen = name_segments(task.obs.points, task.obs.labels, colours, self.models.rel, self.models.clf)
         self.seed, self.setting, self.task, self.obs, self.seen = seed, setting, task, task.obs, seen
         self.command, self.plans = None, None
+        self.ik = self.ik or IK()  # made once, with the first scene, so that Execute does not wait for it
         self.state.update(message=f"scene {self.seed} ({setting}): " + self._listing(), parse=[], outcome=None)
         self._page("scene", lambda v: None)
         self._check_example()
@@ -228,7 +229,6 @@ class Session:
     def _execute(self):
         names, command, t0 = self.names, self.command, time.perf_counter()
         self.live = {"n": 0, "step": 0, "phase": "", "qpos": None}
-        self.ik = self.ik or IK()
 
         def between(*_):  # a Cancel takes effect before the arm tries a plan and after each step
             if self.stop.is_set():
@@ -256,16 +256,17 @@ class Session:
                 if s.execution is not None:
                     show_execution(v, self.task.world, s.execution)
 
-        self._page("execute", draw)
         self.state["outcome"] = {
             "steps": [step_outcome(s) for s in out.steps],
             "every_goal_holds_at_end": out.success,
         }
+        self.state["timing"]["execute_s"] = round(time.perf_counter() - t0, 3)  # moved, settled and judged
+        done = "done: every goal holds" if out.success else "done: not every goal holds"
+        self.state["message"] = done + "; drawing the replay ..."
+        self._page("execute", draw)
         self._sense()
-        self.state["timing"]["execute_s"] = round(time.perf_counter() - t0, 3)
-        self.state["message"] = ("done: every goal holds" if out.success else "done: not every goal holds") + (
-            "; " + self._listing()
-        )
+        self.state["timing"]["replay_s"] = round(time.perf_counter() - t0, 3)  # ... and the replay page made
+        self.state["message"] = done + "; " + self._listing()
 
     # ------------------------------------------------------------ pages and threads
     def _page(self, what, draw):

@@ -61,7 +61,8 @@ def _classroom_text(res) -> str:
     text = (
         f"classroom, {res['scenes']} commands from a warm server, one student: first iteration drawn after"
         f" {s(res['first_iteration_s_median'])} (median; max {s(res['first_iteration_s_max'])}), final placement"
-        f" after {s(res['final_s_median'])}; Execute {s(res['execute_s'])} (median of {res['executed']}),"
+        f" after {s(res['final_s_median'])}; Execute {s(res['execute_s'])} to its outcome, its replay page after"
+        f" {s(res['replay_s_median'])} (medians of {res['executed']}),"
         f" every goal held in {res['every_goal_holds']}"
     )
     if "students" in res:

@@ -247,17 +247,20 @@ class Viewer:
         moving = [
             gi for gi in range(world.model.ngeom) if world.geom_label[gi] != 0 and world.model.geom_type[gi] in (6, 7)
         ]
-        start = self.steps[-1].first
+        start, quat = self.steps[-1].first, np.empty(4)
+        clips = {
+            gi: self.anim.clips.setdefault(
+                self._path(f"{name}/{'robot' if world.geom_label[gi] < 0 else 'objects'}/g{gi}"), _clip()
+            )
+            for gi in moving
+        }
         for f, q in enumerate(qpos_frames):
             world.data.qpos[:] = q
             mujoco.mj_kinematics(world.model, world.data)
             for gi in moving:
-                group = "robot" if world.geom_label[gi] < 0 else "objects"
-                T = self._geom_pose(world, gi)
-                clip = self.anim.clips.setdefault(self._path(f"{name}/{group}/g{gi}"), _clip())
-                quat = tf.quaternion_from_matrix(T)
-                clip.set_property(start + f, "position", "vector3", T[:3, 3].tolist())
-                clip.set_property(start + f, "quaternion", "quaternion", np.r_[quat[1:], quat[0]].tolist())
+                mujoco.mju_mat2Quat(quat, world.data.geom_xmat[gi])  # (w, x, y, z); three.js takes (x, y, z, w)
+                clips[gi].set_property(start + f, "position", "vector3", world.data.geom_xpos[gi].tolist())
+                clips[gi].set_property(start + f, "quaternion", "quaternion", np.r_[quat[1:], quat[0]].tolist())
         world.data.qpos[:] = saved
         mujoco.mj_forward(world.model, world.data)
         self.steps[-1].frames = max(self.steps[-1].frames, len(qpos_frames))
