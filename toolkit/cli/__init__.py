@@ -17,6 +17,7 @@ import sys
 COMMANDS = {
     "generate": ("data", "generate a dataset of random kitchen scenes"),
     "inspect": ("data", "summarise a dataset folder: scenes, pairs, how often each predicate holds"),
+    "decompose": ("data", "cut the YCB scans into convex parts (CoACD), once, for MuJoCo's contacts"),
     "train": ("train", "train a model: relation, head, discriminator, thresholds, classifier, all"),
     "eval": ("evaluate", "evaluations: table1, table2, table3, fig4; ours: goals, sequence"),
     "plan": ("plan", "plan a placement on a task or a saved scene"),

@@ -1,10 +1,11 @@
-"""`generate` and `inspect`: datasets of random kitchen scenes."""
+"""`generate` and `inspect`: datasets of random kitchen scenes; `decompose`: the YCB objects' parts."""
 
 import json
+import os
 import sys
 
 from .. import config as C
-from ..options import scenes, seed, workers, writable_dir
+from ..options import scenes, seed, workers, writable_dir, writable_file
 from . import COMMANDS
 
 PAPER_PREVALENCE = dict(zip(C.PREDICATES[:9], (0.139, 0.140, 0.046, 0.050, 0.043, 0.043, 0.290, 0.127, 0.056)))
@@ -30,6 +31,10 @@ def add_commands(sub):
     i.add_argument("dir", help="a dataset folder")
     i.add_argument("--json", action="store_true", help="print the summary as JSON")
     i.set_defaults(fn=inspect)
+    d = sub.add_parser("decompose", help=COMMANDS["decompose"][1])
+    d.add_argument("--objects", default=None, help="comma-separated YCB names (default: the whole set)")
+    d.add_argument("--out", default=None, help="the parts file (default: the one the toolkit ships)")
+    d.set_defaults(fn=decompose)
 
 
 def generate(a):
@@ -67,3 +72,20 @@ def inspect(a):
     for p, v in info["prevalence"].items():
         ref = f" [{100 * PAPER_PREVALENCE[p]:4.1f}%]" if p in PAPER_PREVALENCE else ""
         print(f"  {p:12s} {100 * v:5.1f}% true{ref}")
+
+
+def decompose(a):
+    """Every YCB object's convex parts into the parts file; unchanged scans keep theirs."""
+    from tqdm import tqdm
+
+    from ..world import ycb
+
+    names = a.objects.split(",") if a.objects else list(ycb.YCB)
+    for n in names:
+        ycb.stl_path(n)  # an unknown name is refused before any work
+    path = a.out or ycb.PARTS_FILE
+    if a.out:
+        writable_file(a.out)
+    with tqdm(total=len(names), desc="objects", file=sys.stderr) as bar:
+        ycb.make_parts(names, path, progress=lambda name: bar.update())
+    print(f"parts: {path} ({len(names)} objects, {os.path.getsize(path) / 1e3:.0f} KB)")

@@ -1,0 +1,81 @@
+"""The YCB objects: every object of the set loads from the shipped parts file, its parts are convex,
+few and cover the scan, the mug stays open, each settles on the counter without moving more than
+5 mm; an unknown name and stale parts are refused with what to do."""
+
+import numpy as np
+import pytest
+
+from toolkit import config as C
+from toolkit.world import ycb
+from toolkit.world.scene import SceneSpec, build_world, settle
+
+NAMES = list(ycb.YCB)
+
+
+def _outside(hull, points) -> np.ndarray:
+    """How far each point lies outside a convex hull (0 inside): the largest signed plane distance."""
+    d = points @ hull.face_normals.T - np.sum(hull.face_normals * hull.triangles[:, 0], axis=1)
+    return np.maximum(d.max(axis=1), 0.0)
+
+
+def test_the_set_is_a_kitchens_worth():
+    assert len(NAMES) >= 20
+    assert {"can", "box", "bottle", "mug", "bowl", "fruit"} <= {c for c, _, _ in ycb.YCB.values()}
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_each_object_loads_with_few_convex_parts_that_cover_its_scan(name):
+    spec = ycb.ycb_object(name)
+    assert spec.family == ycb.YCB[name][0] and spec.mass == ycb.YCB[name][2]
+    assert 1 <= len(spec.parts) <= ycb.COACD["max_convex_hull"]
+    assert all(p.is_convex and len(p.vertices) <= ycb.MAX_PART_VERTICES for p in spec.parts)
+    scan = ycb.scan(name)
+    lo, hi = scan.bounds
+    assert np.allclose([(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, lo[2]], 0, atol=1e-6)  # base-centred
+    points = scan.sample(1500, seed=0)
+    gap = np.min([_outside(p, points) for p in spec.parts], axis=0)
+    assert np.mean(gap < 0.005) > 0.95, (name, np.percentile(gap, [50, 95, 99]))
+
+
+def test_the_mug_stays_open_for_a_finger():
+    spec, scan = ycb.ycb_object("025_mug"), ycb.scan("025_mug")
+    top = scan.vertices[scan.vertices[:, 2] > 0.97 * scan.bounds[1, 2]]
+    inside = np.r_[top[:, :2].mean(0), 0.6 * scan.bounds[1, 2]]  # on the cup's axis, below its rim
+    assert min(float(_outside(p, inside[None])[0]) for p in spec.parts) > 0.005
+
+
+@pytest.mark.parametrize("group", range(3))
+def test_each_object_settles_on_the_counter_within_5_mm(group):
+    names = NAMES[group::3]
+    xs, ys = np.linspace(0.35, 0.75, 3), np.linspace(-0.45, 0.45, 3)
+    spots = [(x, y) for x in xs for y in ys][: len(names)]
+    poses = np.array([[x, y, C.COUNTER_TOP_Z + 0.002, 0.0] for x, y in spots])
+    world = build_world(SceneSpec([ycb.ycb_object(n) for n in names], poses))
+    settle(world)
+    for k, name in enumerate(names, start=1):
+        at = world.object_pose(k)[0]
+        assert np.linalg.norm(at - poses[k - 1, :3]) < 0.005, (name, at, poses[k - 1])
+
+
+def test_an_unknown_name_and_stale_parts_say_what_to_do(tmp_path):
+    with pytest.raises(ValueError, match="unknown YCB object 'teapot'; the set: 002_master_chef_can"):
+        ycb.ycb_object("teapot")
+    stale = tmp_path / "parts.npz"
+    np.savez(stale, **{"025_mug/hash": np.array("0" * 16), "025_mug/part0": np.zeros((4, 3), np.float32)})
+    with pytest.raises(ValueError, match="toolkit decompose"):
+        ycb.ycb_object("025_mug", str(stale))
+    with pytest.raises(FileNotFoundError, match="toolkit decompose"):
+        ycb.ycb_object("025_mug", str(tmp_path / "none.npz"))
+
+
+def test_decompose_makes_an_objects_parts_once(tmp_path):
+    import os
+
+    path = str(tmp_path / "parts.npz")
+    ycb.make_parts(["009_gelatin_box"], path)
+    parts = ycb.load_parts("009_gelatin_box", path)
+    assert parts and all(p.is_convex for p in parts)
+    written = os.stat(path).st_mtime_ns
+    ycb.make_parts(["009_gelatin_box"], path)  # the scan has not changed: nothing is made or written again
+    assert os.stat(path).st_mtime_ns == written
+    assert [len(p.vertices) for p in ycb.load_parts("009_gelatin_box", path)] == [len(p.vertices) for p in parts]
