@@ -29,6 +29,16 @@ LAYOUT = "dense"  # paper: dense clutter, including stacks (world.layouts); "spa
 LAYOUTS = ("dense", "sparse")  # how objects are dropped: the paper's clutter, or apart (world.layouts)
 
 
+OBJECT_SETS = ("procedural", "ycb")  # the novel objects of tasks: our trimesh shapes, or YCB scans (world.ycb)
+OBJECT_SET = "procedural"  # our choice: the default where a command does not say (the reproduction's)
+
+
+def check_object_set(name: str) -> None:
+    """A clear error for an object set not in OBJECT_SETS."""
+    if name not in OBJECT_SETS:
+        raise ValueError(f"unknown object set {name!r}; choose from {', '.join(OBJECT_SETS)}")
+
+
 def check_layout(layout: str) -> None:
     """A clear error for a layout name not in LAYOUTS."""
     if layout not in LAYOUTS:

@@ -15,7 +15,7 @@ import time
 
 from ..options import seed, writable_dir
 from . import COMMANDS
-from .shared import add_goal_or_command, add_live_viewer, add_models, goal_of
+from .shared import add_goal_or_command, add_live_viewer, add_models, add_object_set, goal_of
 
 
 def add_commands(sub):
@@ -36,6 +36,7 @@ def add_commands(sub):
         ' can near it": its steps are carried out in turn, the scene sensed again before each',
     )
     add_models(d)
+    add_object_set(d)
     d.set_defaults(fn=main)
 
 
@@ -67,7 +68,7 @@ def main(a):
     if a.command is not None and a.goal is not None:
         raise ValueError("give either --command or --goal, not both")
     rel, disc = load_models(a.checkpoints)
-    task = make_task(a.seed, reachable=a.goal is None)
+    task = make_task(a.seed, reachable=a.goal is None, object_set=a.objects)
     seen, command, names = _command(a, task, rel)
     if seen is not None:
         say("the robot sees: " + ", ".join(p.name for p in seen))

@@ -12,7 +12,7 @@ import sys
 from ..options import seed, segment_id, writable_dir, writable_file
 from ..planning.settings import PRESET_HELP
 from . import COMMANDS
-from .shared import add_goal_or_command, add_live_viewer, add_models, add_no_hide, goal_of
+from .shared import add_goal_or_command, add_live_viewer, add_models, add_no_hide, add_object_set, goal_of
 
 
 def add_commands(sub):
@@ -29,6 +29,7 @@ def add_commands(sub):
     )
     p.add_argument("--preset", default="full_lf100", help=f"the planner's parts: {PRESET_HELP}")
     add_models(p, discriminator=True)
+    add_object_set(p)
     p.add_argument("--out", default="out/plan", help="where plan.html goes")
     p.add_argument("--save", default=None, help="save the sensed scene to this .npz")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
@@ -53,7 +54,7 @@ def _problem(a):
         s = scene_file.load(a.scene)
         problem, colours = Problem(s.points, s.labels, s.query, s.anchor, s.goal, s.camera), s.colours
     else:
-        task = make_task(a.seed)
+        task = make_task(a.seed, object_set=a.objects)
         problem, colours = Problem.of(task), world_colours(task.world)
     problem.query = problem.query if a.query is None else a.query
     problem.anchor = problem.anchor if a.anchor is None else a.anchor

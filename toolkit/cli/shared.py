@@ -1,5 +1,6 @@
 """The options several commands share, each declared once."""
 
+from .. import config as C
 from ..options import port
 
 CHECKPOINTS_HELP = "the models' folder (default: the shipped checkpoints/)"
@@ -15,6 +16,16 @@ def add_models(p, discriminator: bool = False, which: str = "") -> None:
     p.add_argument("--checkpoints", default=None, help=which + CHECKPOINTS_HELP)
     if discriminator:
         p.add_argument("--discriminator", default=None, help=which + DISCRIMINATOR_HELP)
+
+
+def add_object_set(p, default: str = C.OBJECT_SET) -> None:
+    """--objects: the novel objects of the task's kitchen."""
+    p.add_argument(
+        "--objects",
+        choices=C.OBJECT_SETS,
+        default=default,
+        help=f"the task's objects: procedural (our shapes) or ycb (real scans); default {default}",
+    )
 
 
 def add_no_hide(p, which: str = "") -> None:

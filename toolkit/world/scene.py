@@ -13,7 +13,7 @@ import numpy as np
 from dm_control import mjcf
 
 from .. import config as C
-from . import kitchen, layouts, objects, panda
+from . import kitchen, layouts, object_sets, objects, panda
 
 PANDA_OBSERVE = (2.8, 0.3, 0.0, -1.6, 0.0, 1.8, 0.785)  # our choice: arm folded behind the base, out of the camera view
 CAMERA_TARGET = (0.47, -0.1, -0.05)
@@ -191,7 +191,7 @@ def sample_spec(
 
     def make(k):
         if pool:
-            return objects.make_held_out(pool[k % len(pool)])
+            return object_sets.novel_object(pool[k % len(pool)])
         return objects.make_object(families[rng.integers(len(families))], rng)
 
     if layout == "sparse":

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import config as C
-from . import objects, seeds
+from . import object_sets, seeds
 from . import predicates as P
 from . import scene as W
 from .scene import World
@@ -54,6 +54,8 @@ def _candidates(world, pairs, supports, carried, query_name, seed) -> list:
     """The (query, anchor) pairs a task may draw: seen, the query carrying nothing and the anchor
     resting on nothing (any seen pair where none is); with query_name, the pairs of that object."""
     cands = [(i, j) for i, j in pairs if i not in supports and j not in carried] or pairs
+    takeable = [(i, j) for i, j in cands if object_sets.can_be_query(world.spec.objects[i - 1])]
+    cands = takeable or cands
     if not cands:
         raise RuntimeError(f"eval scene {seed}: fewer than two visible objects")
     if query_name:
@@ -71,15 +73,18 @@ def make_task(
     drawer_open: bool | None = None,
     reachable: bool = False,
     layout: str = C.LAYOUT,
+    object_set: str = C.OBJECT_SET,
 ) -> Task:
     """A held-out-object kitchen scene with a query, an anchor and a goal (same seed, same task).
     With query_name, that object is the query (Table 3) and the drawer is closed unless asked.
-    With reachable, the goal is drawn only among the directions the arm can reach (Table 3)."""
+    With reachable, the goal is drawn only among the directions the arm can reach (Table 3).
+    object_set: the novel objects the kitchen is made of ("procedural" or "ycb", object_sets.py)."""
     rng = np.random.default_rng([seed, 77])
     n = int(rng.integers(C.MIN_OBJECTS, C.MAX_OBJECTS + 1))
-    names = tuple(rng.choice(objects.HELD_OUT, n, replace=False))
+    pool = object_sets.task_objects(object_set)
+    names = tuple(rng.choice(pool, n, replace=False))
     if query_name:
-        others = [x for x in objects.HELD_OUT if x != query_name]
+        others = [x for x in pool if x != query_name]
         names = (query_name,) + tuple(rng.choice(others, min(n, 4) - 1, replace=False))
         drawer_open = False if drawer_open is None else drawer_open
     for attempt in range(QUERY_DRAWS if query_name else 1):

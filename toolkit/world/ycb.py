@@ -16,6 +16,7 @@ the kitchen objects whose scan does not stand on the counter as scanned (the Win
 over: with its mass spread evenly its spray head overhangs its base).
 """
 
+import functools
 import hashlib
 import os
 
@@ -25,6 +26,8 @@ import trimesh
 from .objects import ObjectSpec
 
 PARTS_FILE = os.path.join(os.path.dirname(__file__), "ycb_parts.npz")
+HAND_FIT = 0.07  # our choice: a scan the 8 cm fingers can close across (1 cm left for their clearance) ...
+RIM_CATEGORIES = ("mug", "bowl")  # ... or one they grasp by its rim or handle
 MAX_PART_VERTICES = 48  # our choice: a part's hull kept to this many vertices (the file stays small)
 COACD = dict(threshold=0.05, max_convex_hull=12, preprocess_resolution=30, resolution=1000, mcts_iterations=60)
 # our choice: CoACD's concavity threshold and budget; at 0.05 a mug keeps its opening
@@ -73,6 +76,7 @@ def scan(name: str) -> trimesh.Trimesh:
     return mesh
 
 
+@functools.lru_cache(maxsize=256)
 def file_hash(name: str) -> str:
     with open(stl_path(name), "rb") as fh:
         return hashlib.sha256(fh.read()).hexdigest()[:16]
@@ -128,6 +132,11 @@ def _write(arrays: dict, path: str) -> None:
 
 def load_parts(name: str, path: str = PARTS_FILE) -> list:
     """The object's convex parts (trimesh hulls) from `path`, checked against its scan's hash."""
+    return [p.copy() for p in _parts(name, path, os.path.getmtime(path) if os.path.exists(path) else None)]
+
+
+@functools.lru_cache(maxsize=256)
+def _parts(name: str, path: str, mtime) -> list:  # read once per file version
     if not os.path.exists(path):
         raise FileNotFoundError(f"{path} is missing: make the YCB objects' parts with `python -m toolkit decompose`")
     with np.load(path) as f:
@@ -135,6 +144,20 @@ def load_parts(name: str, path: str = PARTS_FILE) -> list:
             raise ValueError(f"{path} has no parts for {name}'s scan: run `python -m toolkit decompose` again")
         keys = sorted((k for k in f.files if k.startswith(f"{name}/part")), key=lambda k: int(k.rsplit("part", 1)[1]))
         return [trimesh.convex.convex_hull(f[k].astype(float)) for k in keys]
+
+
+@functools.lru_cache(maxsize=256)
+def narrowest(name: str) -> float:
+    """The scan's narrowest horizontal width (m): its footprint's extent, least over directions 5 degrees apart."""
+    xy = trimesh.convex.convex_hull(scan(name).vertices).vertices[:, :2]
+    angles = np.deg2rad(np.arange(0, 180, 5))
+    spans = xy @ np.stack([np.cos(angles), np.sin(angles)])
+    return float((spans.max(0) - spans.min(0)).min())
+
+
+def fits_hand(name: str) -> bool:
+    """Whether the Panda's hand can take the object: narrower than HAND_FIT, or by a rim or handle."""
+    return YCB[name][0] in RIM_CATEGORIES or narrowest(name) < HAND_FIT
 
 
 def ycb_object(name: str, path: str = PARTS_FILE) -> ObjectSpec:
