@@ -15,7 +15,15 @@ import time
 
 from ..options import seed, writable_dir
 from . import COMMANDS
-from .shared import add_goal_or_command, add_live_viewer, add_models, add_object_set, goal_of
+from .shared import (
+    add_goal_or_command,
+    add_live_viewer,
+    add_models,
+    add_object_set,
+    add_user_object,
+    goal_of,
+    user_object,
+)
 
 
 def add_commands(sub):
@@ -37,6 +45,7 @@ def add_commands(sub):
     )
     add_models(d)
     add_object_set(d)
+    add_user_object(d)
     d.set_defaults(fn=main)
 
 
@@ -59,9 +68,11 @@ def main(a):
 
     from ..models import load_models
     from ..world.tasks import make_task
+    from ..world.user_object import with_query
 
     torch.set_num_threads(2)
     t0 = time.time()
+    user = user_object(a)
     writable_dir(a.out)
     say = (lambda s: print(s, file=sys.stderr)) if a.json else print
     goal_of(a.goal)
@@ -69,6 +80,7 @@ def main(a):
         raise ValueError("give either --command or --goal, not both")
     rel, disc = load_models(a.checkpoints)
     task = make_task(a.seed, reachable=a.goal is None, object_set=a.objects)
+    task = task if user is None else with_query(task, user)
     seen, command, names = _command(a, task, rel)
     if seen is not None:
         say("the robot sees: " + ", ".join(p.name for p in seen))

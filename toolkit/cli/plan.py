@@ -12,7 +12,16 @@ import sys
 from ..options import seed, segment_id, writable_dir, writable_file
 from ..planning.settings import PRESET_HELP
 from . import COMMANDS
-from .shared import add_goal_or_command, add_live_viewer, add_models, add_no_hide, add_object_set, goal_of
+from .shared import (
+    add_goal_or_command,
+    add_live_viewer,
+    add_models,
+    add_no_hide,
+    add_object_set,
+    add_user_object,
+    goal_of,
+    user_object,
+)
 
 
 def add_commands(sub):
@@ -30,6 +39,7 @@ def add_commands(sub):
     p.add_argument("--preset", default="full_lf100", help=f"the planner's parts: {PRESET_HELP}")
     add_models(p, discriminator=True)
     add_object_set(p)
+    add_user_object(p)
     p.add_argument("--out", default="out/plan", help="where plan.html goes")
     p.add_argument("--save", default=None, help="save the sensed scene to this .npz")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
@@ -41,13 +51,14 @@ def add_commands(sub):
     p.set_defaults(fn=main)
 
 
-def _problem(a):
+def _problem(a, user=None):
     """The problem (and the task, for --seed; and the segments' colours) with --query, --anchor and
     --goal applied."""
     from ..language import world_colours
     from ..planning import Problem
     from ..world import scene_file
     from ..world.tasks import make_task
+    from ..world.user_object import with_query
 
     task = None
     if a.scene:
@@ -55,6 +66,7 @@ def _problem(a):
         problem, colours = Problem(s.points, s.labels, s.query, s.anchor, s.goal, s.camera), s.colours
     else:
         task = make_task(a.seed, object_set=a.objects)
+        task = task if user is None else with_query(task, user)
         problem, colours = Problem.of(task), world_colours(task.world)
     problem.query = problem.query if a.query is None else a.query
     problem.anchor = problem.anchor if a.anchor is None else a.anchor
@@ -126,12 +138,13 @@ def main(a):
     from ..world import scene_file
 
     torch.set_num_threads(2)
+    user = user_object(a)
     writable_dir(a.out)
     if a.save:
         writable_file(a.save)
     rel, disc = load_models(a.checkpoints, a.discriminator)
     parts = preset(a.preset, rel, disc, hide=not a.no_hide)
-    problem, task, colours = _problem(a)
+    problem, task, colours = _problem(a, user)
     seen, command, names = _understood(a, problem, task, colours, rel)
     if a.save:
         scene_file.save(

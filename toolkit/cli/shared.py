@@ -28,6 +28,28 @@ def add_object_set(p, default: str = C.OBJECT_SET) -> None:
     )
 
 
+def add_user_object(p) -> None:
+    """--object and --scale: the user's own mesh as the task's query."""
+    p.add_argument(
+        "--object",
+        default=None,
+        metavar="PATH",
+        help="your own mesh (.obj, .stl, .ply) in the place of the task's query, with its anchor and goal",
+    )
+    p.add_argument("--scale", type=float, default=1.0, help="--object's scale to metres (0.001 for millimetres)")
+
+
+def user_object(a):
+    """--object read and checked, before any other work (one line and exit 2 for a bad mesh), or None."""
+    from ..world.user_object import load_user_object
+
+    if a.object is None:
+        return None
+    if getattr(a, "scene", None):
+        raise ValueError("--object takes the place of a task's query: give --seed, not --scene")
+    return load_user_object(a.object, a.scale)
+
+
 def add_no_hide(p, which: str = "") -> None:
     p.add_argument("--no-hide", action="store_true", help=which + NO_HIDE_HELP)
 

@@ -82,7 +82,7 @@ def file_hash(name: str) -> str:
         return hashlib.sha256(fh.read()).hexdigest()[:16]
 
 
-def _small_hull(vertices) -> np.ndarray:
+def small_hull(vertices) -> np.ndarray:
     """A convex part's hull vertices, at most MAX_PART_VERTICES (the farthest-spread ones)."""
     hull = trimesh.convex.convex_hull(np.asarray(vertices, float)).vertices
     if len(hull) <= MAX_PART_VERTICES:
@@ -102,7 +102,7 @@ def decompose(name: str) -> list:
     coacd.set_log_level("error")
     mesh = scan(name)
     parts = coacd.run_coacd(coacd.Mesh(mesh.vertices, mesh.faces), **COACD)
-    return [_small_hull(v) for v, _ in parts]
+    return [small_hull(v) for v, _ in parts]
 
 
 def make_parts(names=None, path: str = PARTS_FILE, progress=None) -> str:
