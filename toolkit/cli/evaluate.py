@@ -6,7 +6,7 @@ from .. import config as C
 from ..options import count, positive_int, seed, tasks, writable_dir
 from ..planning.settings import EXTRA_PRESETS, PRESET_HELP, PRESETS
 from . import COMMANDS
-from .shared import add_models, add_no_hide
+from .shared import add_models, add_no_hide, add_object_set
 
 
 def add_commands(sub):
@@ -34,6 +34,7 @@ def add_commands(sub):
         default=C.LAYOUT,
         help="the tasks' scenes: dense (the paper's clutter, default) or sparse (objects apart)",
     )
+    add_object_set(p)
     p.add_argument(
         "--preset",
         default=None,
@@ -89,8 +90,10 @@ def main(a):
         print(json.dumps(out) if a.json else format_table2(out))
         return
     setup = EvalSetup(
-        a.out, a.seed, a.checkpoints, a.discriminator, not a.no_hide, a.support, not a.no_resume, a.layout
+        a.out, a.seed, a.checkpoints, a.discriminator, not a.no_hide, a.support, not a.no_resume, a.layout, a.objects
     )
+    if a.objects != C.OBJECT_SET and a.what not in ("table1", "fig4", "table3"):
+        raise ValueError(f"--objects {a.objects}: table1, fig4 and table3 take it; {a.what} runs on procedural objects")
     scenes = a.scenes or (5 if C.QUICK else 100)
     replans = REPLANS if a.replans is None else a.replans
     if a.what == "table1":

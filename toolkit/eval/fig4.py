@@ -22,7 +22,6 @@ from scipy.stats import pearsonr, spearmanr
 
 from ..planning import Problem, find_placement, make_context, parts, score
 from ..world import seeds
-from ..world.tasks import make_task
 from .judge import judged, settle_plan, teleport_and_settle, why_moved
 from .setup import EvalSetup
 from .stats import pearson_interval
@@ -70,7 +69,7 @@ def fig4(setup: EvalSetup, scenes: int = 100) -> dict:
     for s in tqdm(range(n), desc="fig4 scenes", file=sys.stderr):
         seed = seeds.eval_task(setup.seed, s, seeds.FIG4_TASKS)
         if seed not in log:
-            log.add(seed, _row(make_task(seed, layout=setup.layout), s, full, rel, disc, setup))
+            log.add(seed, _row(setup.task(seed), s, full, rel, disc, setup))
         row = log[seed]
         samples.append(tuple(row["sample"]))
         if row["planned"] is not None:

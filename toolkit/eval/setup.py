@@ -6,6 +6,7 @@ from dataclasses import dataclass
 
 from .. import config as C
 from ..models.checkpoint import load_models, model_paths
+from ..world.tasks import make_task
 from .runlog import open_log
 
 
@@ -19,6 +20,7 @@ class EvalSetup:
     support: bool = False  # plan with pick and place's support check too (ours; not the paper's planner)
     resume: bool = True  # skip the rows already in <out>/<what>.log.jsonl
     layout: str = C.LAYOUT  # the tasks' scenes: "dense" (the paper's clutter) or "sparse" (world.layouts)
+    object_set: str = C.OBJECT_SET  # the tasks' novel objects: "procedural" or "ycb" (world.object_sets)
 
     def models(self) -> tuple:
         return load_models(self.checkpoints, self.discriminator)
@@ -26,7 +28,13 @@ class EvalSetup:
     def log(self, what, **more):
         """<out>/<what>.log.jsonl, kept only for the same settings (these and `more`), code and models."""
         settings = {"seed": self.seed, "support": self.support, "hide": self.hide, "layout": self.layout, **more}
+        if self.object_set != C.OBJECT_SET:  # (a procedural run's log keeps the settings it had)
+            settings["objects"] = self.object_set
         return open_log(self.out, what, settings, model_paths(self.checkpoints, self.discriminator), self.resume)
+
+    def task(self, seed: int, **kw):
+        """The task of `seed` in this evaluation's layout and object set."""
+        return make_task(seed, layout=self.layout, object_set=self.object_set, **kw)
 
     def path(self, name: str) -> str:
         os.makedirs(self.out, exist_ok=True)

@@ -22,7 +22,6 @@ import numpy as np
 from ..planning import PRESETS, Problem, find_placement, parts
 from ..world import kitchen, seeds
 from ..world.goal_tasks import EXIST_GRID, EXIST_YAWS, pose_exists
-from ..world.tasks import make_task
 from .judge import judge
 from .setup import EvalSetup
 
@@ -49,7 +48,7 @@ def table1(setup: EvalSetup, scenes: int = 100, presets: tuple = PRESETS) -> dic
         seed = seeds.eval_task(setup.seed, s)
         task = problem = None
         if f"{seed}/exists" not in log:
-            task = make_task(seed, layout=setup.layout)
+            task = setup.task(seed)
             log.add(
                 f"{seed}/exists",
                 {
@@ -63,7 +62,7 @@ def table1(setup: EvalSetup, scenes: int = 100, presets: tuple = PRESETS) -> dic
             key = f"{seed}/{p}"
             if key not in log:
                 if problem is None:
-                    task = task or make_task(seed, layout=setup.layout)
+                    task = task or setup.task(seed)
                     problem = Problem.of(task, check_support=setup.support)
                 res = find_placement(problem, parts.preset(p, rel, disc, setup.hide), seed=s)
                 log.add(key, {**judge(task, res, rel, disc, setup.hide), "seconds": res.seconds})

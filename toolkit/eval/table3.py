@@ -14,6 +14,8 @@ import numpy as np
 from ..planning import parts
 from ..robot import IK, run_task
 from ..robot.pipeline import REPLANS
+from ..world import ycb
+from ..world.object_sets import task_objects
 from ..world.objects import HELD_OUT
 from ..world.seeds import table3_trial
 from ..world.tasks import make_task
@@ -45,10 +47,12 @@ def _rates(rows):
     }
 
 
-def _trial(seed, box, name, set_seed, preset, ik, layout, replans):
+def _trial(seed, box, name, set_seed, preset, ik, setup, replans):
     """One Table 3 trial: (object, planned, grasped, placed, reason, set, seed, placement detail)."""
     try:
-        task = make_task(seed, big_box=box, query_name=name, reachable=True, layout=layout)
+        task = make_task(
+            seed, big_box=box, query_name=name, reachable=True, layout=setup.layout, object_set=setup.object_set
+        )
     except RuntimeError as e:
         return (name, False, False, False, str(e), set_seed, seed, {"plans": 0})  # no task, no plan
     o = run_task(task, preset, ik, seed=seed, replans=replans)
@@ -69,13 +73,24 @@ def _trial(seed, box, name, set_seed, preset, ik, layout, replans):
     return (name, bool(o.planned), bool(o.grasped), bool(o.placed), o.reason, set_seed, seed, detail)
 
 
-def table3(setup: EvalSetup, sets: int = 1, trials: int = 3, objects: tuple = HELD_OUT, replans: int = REPLANS) -> dict:
+def queries(object_set: str) -> tuple:
+    """Table 3's query objects: the eight held-out shapes, or the YCB scans the Panda's hand can take."""
+    if object_set == "procedural":
+        return HELD_OUT
+    return tuple(n for n in task_objects(object_set) if ycb.fits_hand(n))
+
+
+def table3(
+    setup: EvalSetup, sets: int = 1, trials: int = 3, objects: tuple | None = None, replans: int = REPLANS
+) -> dict:
     """Table 3 in simulation: each held-out object as the query, `trials` trials, two settings (the
     counter, the counter with the large box); `sets` trial sets (seeds seed .. seed + sets - 1),
     each reported and all pooled; replans: how often a trial may plan again (0: one plan, as the
-    paper's planner).  Writes table3.json."""
+    paper's planner); objects: the queries (default: the object set's held-out shapes, or its YCB
+    scans the hand can take).  Writes table3.json."""
     from tqdm import tqdm
 
+    objects = tuple(objects or queries(setup.object_set))
     rel, disc = setup.models()
     preset = parts.preset("full_lf100", rel, disc, setup.hide)
     ik = IK()
@@ -88,9 +103,9 @@ def table3(setup: EvalSetup, sets: int = 1, trials: int = 3, objects: tuple = HE
         for set_seed in seeds:
             for name in tqdm(objects, desc=f"table3 {setting} seed {set_seed}", file=sys.stderr):
                 for t in range(trials):
-                    seed = table3_trial(set_seed, HELD_OUT.index(name), t, box)
+                    seed = table3_trial(set_seed, objects.index(name), t, box)
                     if seed not in log:
-                        log.add(seed, _trial(seed, box, name, set_seed, preset, ik, setup.layout, replans))
+                        log.add(seed, _trial(seed, box, name, set_seed, preset, ik, setup, replans))
                     rows.append(tuple(log[seed]))
         _summarise(out, setting, rows, seeds, objects)
     out["paper"] = PAPER_T3
