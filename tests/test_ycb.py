@@ -105,3 +105,18 @@ def test_the_procedural_set_stays_the_default_and_a_bad_set_is_refused():
     assert task_objects() == HELD_OUT
     with pytest.raises(ValueError, match="unknown object set 'lego'; choose from procedural, ycb"):
         task_objects("lego")
+
+
+def test_table3_runs_on_the_ycb_scans_the_hand_can_take_and_other_evals_refuse_them(tmp_path, capsys):
+    import json
+
+    from toolkit.cli import main
+    from toolkit.eval.table3 import queries
+
+    assert set(queries("ycb")) == {n for n in ycb.YCB if ycb.fits_hand(n)}
+    assert main(["eval", "table3", "--objects", "ycb", "--out", str(tmp_path), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    tried = {r["object"] for runs in out["runs"].values() for r in runs}
+    assert tried and tried <= set(queries("ycb"))
+    assert main(["eval", "goals", "--objects", "ycb", "--out", str(tmp_path)]) == 2
+    assert "table1, fig4 and table3 take it" in capsys.readouterr().err

@@ -78,9 +78,8 @@ def main(a):
     from ..eval.setup import EvalSetup
     from ..eval.table1 import format_table1, table1
     from ..eval.table2 import ensure_test_data, format_table2, table2
-    from ..eval.table3 import format_table3, table3
+    from ..eval.table3 import format_table3, queries, table3
     from ..robot.pipeline import REPLANS
-    from ..world.objects import HELD_OUT
 
     writable_dir(a.out)
     if a.what == "table2":
@@ -110,6 +109,7 @@ def main(a):
         tasks = a.tasks or (2 if C.QUICK else 50)
         out, text = sequence(setup, tasks, (2,) if C.QUICK else LENGTHS, replans), format_sequence
     else:
-        out = table3(setup, a.sets, 1 if C.QUICK else 3, HELD_OUT[:1] if C.QUICK else HELD_OUT, replans)
+        objects = queries(a.objects)
+        out = table3(setup, a.sets, 1 if C.QUICK else 3, objects[:1] if C.QUICK else objects, replans)
         text = format_table3
     print(json.dumps(out) if a.json else text(out))
