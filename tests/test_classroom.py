@@ -259,6 +259,7 @@ def test_a_foreign_or_rebinding_host_is_refused(server, host):
         ({}, {"seed": [1]}, 400, "whole number"),
         ({}, {"seed": 2, "setting": ["drawer"]}, 400, "unknown setting"),
         ({}, {"seed": 2, "colour": "red"}, 400, "unknown field 'colour'"),
+        ({}, {"seed": 2, "objects": "lego"}, 400, "unknown objects"),
     ],
 )
 def test_a_refused_scene_request_says_why_and_leaves_the_session_as_it_was(server, headers, body, code, message):
@@ -269,6 +270,16 @@ def test_a_refused_scene_request_says_why_and_leaves_the_session_as_it_was(serve
     assert got == code and message in reply["error"], reply
     after = _status(base, token)
     assert (after["seed"], after["setting"], after["page"]) == (before["seed"], before["setting"], before["page"])
+
+
+def test_a_student_can_ask_for_a_kitchen_of_ycb_scans(server):
+    _, base, token, _ = server
+    student = "student-of-the-ycb-scene"
+    _wait_idle(base, token, student=student)
+    code, _ = _post(base, token, "api/scene", {"seed": 2, "objects": "ycb"}, student)
+    s = _wait_idle(base, token, student=student)
+    assert code == 200 and (s["seed"], s["object_set"]) == (2, "ycb") and len(s["objects"]) >= 2
+    assert s["message"].startswith("scene 2 (counter): the robot sees")
 
 
 def test_commands_are_bounded_in_length_and_steps(server):

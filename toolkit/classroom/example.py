@@ -49,7 +49,8 @@ def _halts(stop) -> dict:
 
 
 def check_example(seed: int, setting: dict, seen: list, models, stop=None) -> Example:
-    """The first candidate whose every goal holds when run on a fresh copy of scene `seed`."""
+    """The first candidate whose every goal holds when run on a fresh copy of scene `seed`
+    (`setting`: make_task's keywords of the scene: the drawer, the box, the object set)."""
     parts, ik, last = make_preset(PRESET, models.rel, models.disc("discriminator.pt")), IK(), None
     runs = 0
     for text in candidates(seen):

@@ -10,6 +10,7 @@ out takes its default.  A refusal is a ValueError whose message the page shows (
 import json
 from dataclasses import dataclass
 
+from .. import config as C
 from ..language.command import MAX_CHARS
 from ..planning.settings import EXTRA_PRESETS, PRESETS
 from .session import DISCRIMINATORS, SETTINGS
@@ -55,7 +56,11 @@ class OneOf:
 
 
 FIELDS = {
-    "scene": {"seed": Whole(0, MAX_SEED, 0), "setting": OneOf(tuple(SETTINGS), "counter")},
+    "scene": {
+        "seed": Whole(0, MAX_SEED, 0),
+        "setting": OneOf(tuple(SETTINGS), "counter"),
+        "objects": OneOf(C.OBJECT_SETS, C.OBJECT_SET),
+    },
     "plan": {
         "command": Text(MAX_CHARS),
         "preset": OneOf(PRESETS + EXTRA_PRESETS, "full_lf100"),

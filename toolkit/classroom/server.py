@@ -24,6 +24,7 @@ import json
 
 import tornado.web
 
+from .. import config as C
 from ..language.command import MAX_CHARS
 from ..options import free_port
 from ..planning.settings import EXTRA_PRESETS, PRESETS
@@ -90,7 +91,10 @@ class Index(Guarded):
         self.set_cookie(COOKIE, token, httponly=True, samesite="Strict")
         if not self.get_cookie(STUDENT):
             self.set_cookie(STUDENT, new_token(), httponly=True, samesite="Strict")
-        self.write(classroom_page.render(PRESETS + EXTRA_PRESETS, DISCRIMINATORS, tuple(SETTINGS), EXAMPLE, MAX_CHARS))
+        page = classroom_page.render(
+            PRESETS + EXTRA_PRESETS, DISCRIMINATORS, tuple(SETTINGS), EXAMPLE, MAX_CHARS, C.OBJECT_SETS
+        )
+        self.write(page)
 
 
 class Status(Guarded):

@@ -20,6 +20,7 @@ import time
 import mujoco
 import numpy as np
 
+from .. import config as C
 from ..language import CommandError, name_segments, parse, plan_steps, problem_for, steps_of, world_colours
 from ..planning import preset as make_preset
 from ..planning.parts import EXTRA_PRESETS, PRESETS
@@ -57,17 +58,18 @@ class Session:
         self.state = {"message": "", "parse": [], "outcome": None, "timing": {}}
         self.task = self.obs = self.command = None
         self.seen = []
-        self.seed, self.setting = seed, "counter"
+        self.seed, self.setting, self.objects = seed, "counter", C.OBJECT_SET
         self.example, self.scene_no = None, 0  # the proposed command
         self.checker, self.closing = None, threading.Event()  # the thread that checks it, and its stop
         self.new_scene(seed, "counter")
 
     # ------------------------------------------------------------ the buttons
-    def new_scene(self, seed: int, setting: str = "counter") -> dict:
+    def new_scene(self, seed: int, setting: str = "counter", objects: str = C.OBJECT_SET) -> dict:
         """Make, sense and name a kitchen in the worker; the old scene stays until the new one is made."""
         if setting not in SETTINGS:
             raise ValueError(f"unknown kitchen setting {setting!r}; choose from {', '.join(SETTINGS)}")
-        self._work("making a scene", lambda: self._make_scene(int(seed), setting))
+        C.check_object_set(objects)
+        self._work("making a scene", lambda: self._make_scene(int(seed), setting, objects))
         return self.status()
 
     def start_plan(self, command: str, preset: str = "full_lf100", discriminator: str = DISCRIMINATORS[0]) -> dict:
@@ -129,6 +131,7 @@ class Session:
             "page": self.page_id,
             "seed": self.seed,
             "setting": self.setting,
+            "object_set": self.objects,
             "objects": [{"segment": p.segment, "name": p.name} for p in self.seen or []],
             **self.state,
         }
@@ -148,11 +151,12 @@ class Session:
         self._name()
         self.command = None
 
-    def _make_scene(self, seed, setting):
-        task = make_task(seed, reachable=True, **SETTINGS[setting])
+    def _make_scene(self, seed, setting, objects):
+        task = make_task(seed, reachable=True, object_set=objects, **SETTINGS[setting])
         colours = world_colours(task.world)
         seen = name_segments(task.obs.points, task.obs.labels, colours, self.models.rel, self.models.clf)
         self.seed, self.setting, self.task, self.obs, self.seen = seed, setting, task, task.obs, seen
+        self.objects = objects
         self.command, self.plans = None, None
         self.ik = self.ik or IK()  # made once, with the first scene, so that Execute does not wait for it
         self.state.update(message=f"scene {self.seed} ({setting}): " + self._listing(), parse=[], outcome=None)
@@ -163,7 +167,8 @@ class Session:
         """In a thread of its own (a turn of the queue): an example command checked on a copy of the
         new scene (example.py); shown when ready, unless another scene was made meanwhile."""
         self.scene_no += 1
-        mine, seed, setting, seen = self.scene_no, self.seed, self.setting, list(self.seen)
+        mine, seed, seen = self.scene_no, self.seed, list(self.seen)
+        setting = {**SETTINGS[self.setting], "object_set": self.objects}
         self.closing.set()  # the check of the scene before, if it still runs, stops
         stop = self.closing = threading.Event()
         self.example = {"checking": True}
@@ -171,7 +176,7 @@ class Session:
         def run():
             try:
                 with self.queue.turn(object(), stop, background=True):
-                    found = check_example(seed, SETTINGS[setting], seen, self.models, stop)
+                    found = check_example(seed, setting, seen, self.models, stop)
                 answer = {"command": found.command, "checked": found.checked, "why": found.why}
             except InterruptedError:
                 return

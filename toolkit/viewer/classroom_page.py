@@ -58,7 +58,8 @@ function show(s) {
   $("busy").textContent = !s.running ? "" : s.queue_place ? "waiting: place " + s.queue_place +
     " in the queue for " + s.running : s.running + " ...";
   view.dataset.kind = s.view;
-  $("seed").value = $("seed").value || s.seed; $("seedShown").textContent = s.seed + " (" + s.setting + ")";
+  $("seed").value = $("seed").value || s.seed;
+  $("seedShown").textContent = s.seed + " (" + s.setting + ", " + s.object_set + " objects)";
   $("message").textContent = s.message;
   $("parse").textContent = s.parse.map((p, i) => "step " + (i + 1) + ": " + p).join("\\n");
   const t = s.timing || {};
@@ -114,7 +115,8 @@ async function follow() {
   $("progress").textContent = ""; following = false;
 }
 async function poll() { try { show(await call("/api/status")); } catch (e) {} setTimeout(poll, POLL_MS); }
-$("newScene").onclick = () => act("/api/scene", {seed: parseInt($("seed").value || "0"), setting: $("setting").value});
+$("newScene").onclick = () => act("/api/scene", {seed: parseInt($("seed").value || "0"), setting: $("setting").value,
+                                                  objects: $("objectSet").value});
 $("nextSeed").onclick = () => { $("seed").value = parseInt($("seed").value || "0") + 1; $("newScene").click(); };
 $("plan").onclick = () => act("/api/plan", {command: $("command").value, preset: $("preset").value,
                                            discriminator: $("discriminator").value});
@@ -136,7 +138,9 @@ poll();
 """
 
 
-def render(presets: tuple, discriminators: tuple, settings: tuple, example: str, max_chars: int) -> str:
+def render(
+    presets: tuple, discriminators: tuple, settings: tuple, example: str, max_chars: int, object_sets: tuple = ()
+) -> str:
     def options(items):
         return "".join(f'<option value="{html.escape(i)}">{html.escape(i)}</option>' for i in items)
 
@@ -148,7 +152,8 @@ def render(presets: tuple, discriminators: tuple, settings: tuple, example: str,
 <h1>Semantic placement: classroom</h1>
 <h2>Scene</h2>
 <div>seed <input id="seed" type="number" style="width:6em">
-setting <select id="setting">{options(settings)}</select></div>
+setting <select id="setting">{options(settings)}</select>
+objects <select id="objectSet">{options(object_sets)}</select></div>
 <button id="newScene">New scene</button><button id="nextSeed">Next seed</button>
 <div class="hint">shown: scene <span id="seedShown"></span></div>
 <h2>What the robot sees</h2>
