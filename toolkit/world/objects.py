@@ -57,6 +57,15 @@ class ObjectSpec:
         return float(self.mesh.bounds[1, 2])
 
 
+def narrowest_width(vertices) -> float:
+    """A mesh's narrowest horizontal width (m): its footprint's extent, least over directions 5
+    degrees apart (what a parallel gripper closing horizontally must span at the least)."""
+    xy = trimesh.convex.convex_hull(np.asarray(vertices, float)).vertices[:, :2]
+    angles = np.deg2rad(np.arange(0, 180, 5))
+    spans = xy @ np.stack([np.cos(angles), np.sin(angles)])
+    return float((spans.max(0) - spans.min(0)).min())
+
+
 def _revolve(profile):
     """Solid of revolution of a (r, z) profile, closed at the axis."""
     return trimesh.creation.revolve(np.asarray(profile, float), sections=MESH_SECTIONS)

@@ -18,7 +18,7 @@ import trimesh
 
 from . import scene as W
 from . import ycb
-from .objects import ObjectSpec
+from .objects import ObjectSpec, narrowest_width
 from .sensing import Sensor
 from .tasks import Task
 
@@ -62,10 +62,7 @@ def _check_size(path, mesh, scale):
         )
     if size < SMALLEST:
         raise MeshError(f"--object {path}: it is {size:.3g} m across at --scale {scale:g}; in metres? raise --scale")
-    xy = trimesh.convex.convex_hull(mesh.vertices).vertices[:, :2]
-    angles = np.deg2rad(np.arange(0, 180, 5))
-    spans = xy @ np.stack([np.cos(angles), np.sin(angles)])
-    narrowest = float((spans.max(0) - spans.min(0)).min())
+    narrowest = narrowest_width(mesh.vertices)
     if narrowest >= ycb.HAND_FIT:
         raise MeshError(
             f"--object {path}: it is {100 * narrowest:.3g} cm wide at its narrowest; "

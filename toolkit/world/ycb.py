@@ -23,7 +23,7 @@ import os
 import numpy as np
 import trimesh
 
-from .objects import ObjectSpec
+from .objects import ObjectSpec, narrowest_width
 
 PARTS_FILE = os.path.join(os.path.dirname(__file__), "ycb_parts.npz")
 HAND_FIT = 0.07  # our choice: a scan the 8 cm fingers can close across (1 cm left for their clearance) ...
@@ -149,10 +149,7 @@ def _parts(name: str, path: str, mtime) -> list:  # read once per file version
 @functools.lru_cache(maxsize=256)
 def narrowest(name: str) -> float:
     """The scan's narrowest horizontal width (m): its footprint's extent, least over directions 5 degrees apart."""
-    xy = trimesh.convex.convex_hull(scan(name).vertices).vertices[:, :2]
-    angles = np.deg2rad(np.arange(0, 180, 5))
-    spans = xy @ np.stack([np.cos(angles), np.sin(angles)])
-    return float((spans.max(0) - spans.min(0)).min())
+    return narrowest_width(scan(name).vertices)
 
 
 def fits_hand(name: str) -> bool:
