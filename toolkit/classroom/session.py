@@ -1,11 +1,13 @@
 """One student's scene, planner and robot: what the buttons of the classroom's page do.
 
     s = Session(models, queue, seed)  # room.Models (shared), room.Queue; the first scene is made
-    s.new_scene(seed, setting)        # a kitchen, sensed; its objects named by what the camera saw
+    s.new_scene(seed, setting, objects)   # a kitchen, sensed; its objects named by what the camera saw,
+                                      # and an example command checked on a copy of it (example.py)
     s.start_plan(command, preset, discriminator)   # parse now; plan in a worker thread
     s.start_execute()                 # the Panda carries the planned steps out, in a worker thread
+    s.live_view()                     # while it runs: the newest frame's poses (live.py)
     s.cancel()                        # the running plan or execution stops at its next iteration or step
-    s.close()                         # cancel and wait for the worker (the server's last act)
+    s.close()                         # cancel and wait for the worker and the check (the server's last act)
 
 Each result is a page like the lessons' (viewer.page: legend, steps, Previous/Next, Play),
 kept in memory by number; `status()` says which page is newest, what runs (or its place in the
