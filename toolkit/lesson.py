@@ -49,6 +49,7 @@ class Lesson:
         except ValueError as e:
             ap.error(str(e))
         self.viewer = None
+        self.thumb = None  # the start page's picture, if the lesson chooses one (thumbnail)
         self.t0 = time.time()
 
     def say(self, text: str) -> None:
@@ -116,10 +117,10 @@ class Lesson:
 
     def _thumbnail(self):
         """<out>/thumbnail.png: the picture the lesson chose, else the robot camera's view of its first world."""
-        if isinstance(getattr(self, "thumb", None), str):
+        if isinstance(self.thumb, str):
             shutil.copyfile(self.thumb, self.path("thumbnail.png"))
             return
-        if getattr(self, "thumb", None) is not None:
+        if self.thumb is not None:
             save_png(self.path("thumbnail.png"), self.thumb)
             return
         world = getattr(self.viewer, "first_world", None)
