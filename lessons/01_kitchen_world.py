@@ -2,8 +2,10 @@
 
 Everything the robot will see and do happens in a MuJoCo simulation.  A kitchen scene is
 composed with dm_control.mjcf: the Franka Panda (from the same URDF placo will use for IK), a
-counter, a cabinet with its top drawer, sometimes a large box, and 3-7 objects made with
-trimesh (mugs, bowls, bottles, boxes, cylinders, cans).  The objects are dropped in the paper's
+counter, a cabinet with its top drawer, sometimes a large box, and 3-7 objects: real YCB scans
+(cans, boxes, bottles, a mug, a bowl, fruit), each cut into convex parts for MuJoCo's contacts, or
+with `--objects procedural` the shapes the models train on, made with trimesh (mugs, bowls,
+bottles, boxes, cylinders, cans).  The objects are dropped in the paper's
 clutter, beside each other, touching and in stacks, on the counter and in the open drawer, and
 physics settles them.  A scene that
 tips over or slides away is drawn again, so every scene is at rest: the configurations the
@@ -19,11 +21,11 @@ from toolkit.world import scene as W
 
 
 def extra(ap):
-    ap.add_argument("--objects", type=int, default=None, help="how many objects (default: 3-7 at random)")
+    ap.add_argument("--count", type=int, default=None, help="how many objects (default: 3-7 at random)")
 
 
 TRY_THIS = (
-    "--objects 7",
+    "--count 7",
     "A full counter: more objects land on others' flat tops (stacks) or against each other, the settling "
     "takes longer, and more draws are thrown away before one settles.",
 )
@@ -36,10 +38,11 @@ with Lesson("01_kitchen_world", __doc__, extra=extra, try_this=TRY_THIS) as L:
     # are the paper's clutter (world/layouts.py): objects slid beside others until they touch or
     # nearly do, and stacked on flat tops; `world_with_stack` takes the first scene from --seed
     # on that holds a stack.
-    world = W.world_with_stack(L.args.seed, drawer_open=True, n_objects=L.args.objects)
+    scans = None if L.args.objects == "procedural" else L.args.objects  # procedural: the training families
+    world = W.world_with_stack(L.args.seed, drawer_open=True, n_objects=L.args.count, object_set=scans)
     spec = world.spec
     L.viewer.step("objects at their drop poses, 2 mm above their supports")
-    L.say(f"{world.n_objects} objects: {', '.join(o.family for o in spec.objects)}; drawer open: {spec.drawer_open}")
+    L.say(f"{world.n_objects} objects: {', '.join(o.name for o in spec.objects)}; drawer open: {spec.drawer_open}")
     L.viewer.world(W.build_world(spec), "dropped", keep=False)
 
     # %% after settling

@@ -37,7 +37,7 @@ TRY_THIS = (
 
 with Lesson("06_mdn_prior", __doc__, extra=extra, try_this=TRY_THIS) as L:
     rel, disc = load_models()
-    task = make_task(L.args.seed)
+    task = make_task(L.args.seed, object_set=L.args.objects)
     with Sensor(task.world) as camera:  # the start page's picture: the task's objects lit up
         view = camera.observe(rgb=True)
     L.thumbnail(spotlight(view.rgb, view.seg, {task.anchor: (0.1, 0.9, 1.0)}))

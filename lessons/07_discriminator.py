@@ -41,7 +41,7 @@ TRY_THIS = (
 with Lesson("07_discriminator", __doc__, extra=extra, try_this=TRY_THIS) as L:
     rel, disc = load_models(discriminator=L.args.discriminator)
     L.viewer.mark("f", "#e61a1a|#1ae61a|0 (unrealistic),1 (realistic)", "bar")
-    scene = make_task(L.args.seed)
+    scene = make_task(L.args.seed, object_set=L.args.objects)
     L.viewer.world(scene.world)
     ctx = make_context(Problem.of(scene), seed=0)
     f = parts.DiscriminatorScore(disc)

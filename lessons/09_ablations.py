@@ -72,7 +72,7 @@ with Lesson("09_ablations", __doc__, extra=extra, try_this=TRY_THIS) as L:
     shown = None  # the first task where the full model succeeds and an ablation does not
     all_fail = []  # the tasks where every row fails
     for s in tqdm(range(n), desc="tasks", file=sys.stderr):
-        task = make_task(seeds.LESSON09_TASKS + L.args.seed * 100 + s)
+        task = make_task(seeds.LESSON09_TASKS + L.args.seed * 100 + s, object_set=L.args.objects)
         plans = {p: find_placement(Problem.of(task), preset, seed=s) for p, preset in presets.items()}
         judged = {p: judge(task, plans[p], rel, disc) for p in presets}
         for p in presets:

@@ -36,21 +36,26 @@ from toolkit.robot import hand as H
 from toolkit.viewer import framing, show_execution
 from toolkit.world.tasks import make_task
 
+QUERY = {"ycb": "005_tomato_soup_can", "procedural": "sauce_bottle"}  # the object picked, by object set
+
 
 def extra(ap):
-    ap.add_argument("--query", default="sauce_bottle", help="the held-out object to pick and place")
+    ap.add_argument(
+        "--query",
+        default=None,
+        help="the object to pick and place (default: " + ", ".join(f"{v} with {k}" for k, v in QUERY.items()) + ")",
+    )
 
 
 TRY_THIS = (
-    "--query large_pitcher",
-    "A hollow pitcher: its top is a rim, so the grasps are rim grasps across the "
-    "wall (upright and leaning), one across its handle and side grasps; the carry clears the other "
-    "objects by more, since the pitcher is tall.",
+    "--query 025_mug",
+    "A hollow mug: its top is a rim, so the grasps are rim grasps across the "
+    "wall (upright and leaning), one across its handle and side grasps, where the can had top grasps.",
 )
 
 with Lesson("10_pick_and_place", __doc__, extra=extra, try_this=TRY_THIS) as L:
     rel, disc = load_models()
-    scene = make_task(L.args.seed, query_name=L.args.query)
+    scene = make_task(L.args.seed, query_name=L.args.query or QUERY[L.args.objects], object_set=L.args.objects)
     L.viewer.world(scene.world)
     L.viewer.task(dict(enumerate(scene.names, start=1)), scene.query, scene.anchor, scene.goal)
     L.viewer.mark("a grasp candidate (its gripper boxes' corners)", (0.1, 0.6, 1.0))

@@ -32,7 +32,7 @@ TRY_THIS = (
 
 with Lesson("11_whole_pipeline", __doc__, extra=extra, try_this=TRY_THIS) as L:
     rel, disc = load_models()
-    task = make_task(seeds.LESSON11_TASKS + L.args.seed)
+    task = make_task(seeds.LESSON11_TASKS + L.args.seed, object_set=L.args.objects)
     task.goal = tuple(L.args.goal.split(","))
     names = dict(enumerate(task.names, start=1))
     L.viewer.world(task.world)

@@ -51,7 +51,7 @@ with Lesson("12_commands_in_words", __doc__, extra=extra, try_this=TRY_THIS) as 
     rel, disc = load_models()
     _, clf = load_classifier()
     for s in range(50):
-        task = make_task(seeds.LESSON12_TASKS + L.args.seed * 50 + s)
+        task = make_task(seeds.LESSON12_TASKS + L.args.seed * 50 + s, object_set=L.args.objects)
         if task.world.n_objects >= 4:
             break
 

@@ -107,7 +107,7 @@ def test_the_procedural_set_stays_the_default_and_a_bad_set_is_refused():
         task_objects("lego")
 
 
-def test_table3_runs_on_the_ycb_scans_the_hand_can_take_and_other_evals_refuse_them(tmp_path, capsys):
+def test_table3_runs_on_the_ycb_scans_the_hand_can_take(tmp_path, capsys):
     import json
 
     from toolkit.cli import main
@@ -118,5 +118,29 @@ def test_table3_runs_on_the_ycb_scans_the_hand_can_take_and_other_evals_refuse_t
     out = json.loads(capsys.readouterr().out)
     tried = {r["object"] for runs in out["runs"].values() for r in runs}
     assert tried and tried <= set(queries("ycb"))
-    assert main(["eval", "goals", "--objects", "ycb", "--out", str(tmp_path)]) == 2
-    assert "table1, fig4 and table3 take it" in capsys.readouterr().err
+
+
+def test_goal_and_sequence_tasks_on_ycb_move_only_what_the_hand_can_take():
+    from toolkit.world.goal_tasks import make_goal_task, make_sequence_task
+
+    goal = make_goal_task(0, object_set="ycb")
+    names = [o.name for o in goal.world.spec.objects]
+    assert set(names) <= set(ycb.YCB) and ycb.fits_hand(names[goal.query - 1])
+    seq = make_sequence_task(0, 2, object_set="ycb")
+    assert all(ycb.fits_hand(seq.world.spec.objects[q - 1].name) for q, _ in seq.steps)
+
+
+def test_ycb_scenes_generate_for_testing_and_never_for_training(tmp_path, capsys):
+    from toolkit.cli import main
+    from toolkit.world import dataset
+
+    data = str(tmp_path / "ycb")
+    assert main(["generate", "--scenes", "2", "--out", data, "--objects", "ycb"]) == 0
+    assert dataset.read_meta(data)["objects"] == "ycb"
+    cats = {c for c, _, _ in ycb.YCB.values()}
+    assert all(set(map(str, s["families"])) <= cats for s in dataset.load(data))
+    capsys.readouterr()
+    assert main(["train", "relation", "--data", data, "--out", str(tmp_path / "m")]) == 2
+    assert "holds YCB scenes: the models train on the procedural families only" in capsys.readouterr().err
+    assert main(["eval", "table2", "--data", data, "--out", str(tmp_path)]) == 2
+    assert f"{data!r} holds ycb scenes, not procedural" in capsys.readouterr().err

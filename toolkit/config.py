@@ -30,7 +30,8 @@ LAYOUTS = ("dense", "sparse")  # how objects are dropped: the paper's clutter, o
 
 
 OBJECT_SETS = ("procedural", "ycb")  # the novel objects of tasks: our trimesh shapes, or YCB scans (world.ycb)
-OBJECT_SET = "procedural"  # our choice: the default where a command does not say (the reproduction's)
+OBJECT_SET = "procedural"  # our choice: the default of generate, train and every eval (the reproduction's) ...
+SHOWN_OBJECT_SET = "ycb"  # ... and of what people look at: demo, plan, the lessons and the classroom
 
 
 def check_object_set(name: str) -> None:

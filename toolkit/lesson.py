@@ -39,6 +39,13 @@ class Lesson:
         ap.add_argument("--step", action="store_true", help="live: wait for Enter between steps")
         ap.add_argument("--port", type=port, default=7000, help="the live viewer's port (the next free one from here)")
         ap.add_argument("--seed", type=int, default=0, help="the lesson's seed")
+        ap.add_argument(
+            "--objects",
+            choices=config.OBJECT_SETS,
+            default=config.SHOWN_OBJECT_SET,
+            help="the kitchen's objects: ycb (real scans) or procedural (our shapes); default "
+            + config.SHOWN_OBJECT_SET,
+        )
         if extra:
             extra(ap)
         self.args = ap.parse_args(argv)

@@ -18,6 +18,7 @@ import urllib.request
 import numpy as np
 import tornado.ioloop
 
+from .. import config as C
 from ..trust import new_token
 from .room import Room
 from .server import serve
@@ -138,7 +139,7 @@ def bench(scenes: int, checkpoints: str | None = None, students: int = 1) -> dic
 
     out = {
         "scenes": scenes,
-        "objects": "procedural",
+        "objects": C.SHOWN_OBJECT_SET,
         "first_iteration_s_median": med("first_iteration_s"),
         "final_s_median": med("final_s"),
         "seen_first_s_median": med("seen_first_s"),

@@ -59,7 +59,7 @@ FIELDS = {
     "scene": {
         "seed": Whole(0, MAX_SEED, 0),
         "setting": OneOf(tuple(SETTINGS), "counter"),
-        "objects": OneOf(C.OBJECT_SETS, C.OBJECT_SET),
+        "objects": OneOf(C.OBJECT_SETS, C.SHOWN_OBJECT_SET),
     },
     "plan": {
         "command": Text(MAX_CHARS),

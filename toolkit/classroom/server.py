@@ -33,6 +33,8 @@ from ..viewer import classroom_page
 from . import fields
 from .session import DISCRIMINATORS, SETTINGS, Busy
 
+SHOWN_FIRST = (C.SHOWN_OBJECT_SET,) + tuple(s for s in C.OBJECT_SETS if s != C.SHOWN_OBJECT_SET)  # the menu's order
+
 EXAMPLE = "put the red mug left of the yellow box"
 COOKIE = "toolkit_token"
 STUDENT = "toolkit_student"
@@ -92,7 +94,7 @@ class Index(Guarded):
         if not self.get_cookie(STUDENT):
             self.set_cookie(STUDENT, new_token(), httponly=True, samesite="Strict")
         page = classroom_page.render(
-            PRESETS + EXTRA_PRESETS, DISCRIMINATORS, tuple(SETTINGS), EXAMPLE, MAX_CHARS, C.OBJECT_SETS
+            PRESETS + EXTRA_PRESETS, DISCRIMINATORS, tuple(SETTINGS), EXAMPLE, MAX_CHARS, SHOWN_FIRST
         )
         self.write(page)
 

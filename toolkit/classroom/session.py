@@ -60,13 +60,13 @@ class Session:
         self.state = {"message": "", "parse": [], "outcome": None, "timing": {}}
         self.task = self.obs = self.command = None
         self.seen = []
-        self.seed, self.setting, self.objects = seed, "counter", C.OBJECT_SET
+        self.seed, self.setting, self.objects = seed, "counter", C.SHOWN_OBJECT_SET
         self.example, self.scene_no = None, 0  # the proposed command
         self.checker, self.closing = None, threading.Event()  # the thread that checks it, and its stop
-        self.new_scene(seed, "counter")
+        self.new_scene(seed, "counter", C.SHOWN_OBJECT_SET)
 
     # ------------------------------------------------------------ the buttons
-    def new_scene(self, seed: int, setting: str = "counter", objects: str = C.OBJECT_SET) -> dict:
+    def new_scene(self, seed: int, setting: str = "counter", objects: str = C.SHOWN_OBJECT_SET) -> dict:
         """Make, sense and name a kitchen in the worker; the old scene stays until the new one is made."""
         if setting not in SETTINGS:
             raise ValueError(f"unknown kitchen setting {setting!r}; choose from {', '.join(SETTINGS)}")

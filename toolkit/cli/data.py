@@ -7,6 +7,7 @@ import sys
 from .. import config as C
 from ..options import scenes, seed, workers, writable_dir, writable_file
 from . import COMMANDS
+from .shared import add_object_set
 
 PAPER_PREVALENCE = dict(zip(C.PREDICATES[:9], (0.139, 0.140, 0.046, 0.050, 0.043, 0.043, 0.290, 0.127, 0.056)))
 
@@ -18,6 +19,11 @@ def add_commands(sub):
     g.add_argument("--seed", type=seed, default=0, help="dataset seed (scene s is built from seed (seed, s))")
     g.add_argument("--workers", type=workers, default=1, help="worker processes")
     g.add_argument("--families", default=None, help="comma-separated training families (default: all)")
+    add_object_set(
+        g,
+        help="the scenes' objects: procedural (the training families, default) or ycb (real scans,"
+        " for test scenes: the models never train on them)",
+    )
     g.add_argument("--no-noise", action="store_true", help="turn the sensor noise model off")
     g.add_argument(
         "--layout",
@@ -50,6 +56,7 @@ def generate(a):
         families=a.families.split(",") if a.families else None,
         shard_scenes=4 if C.QUICK else dataset.SHARD_SCENES,
         layout=a.layout,
+        object_set=a.objects,
     )
     print(f"wrote {a.scenes} scenes to {a.out}")
 

@@ -13,6 +13,7 @@ import os
 import sys
 import time
 
+from .. import config as C
 from ..options import seed, writable_dir
 from . import COMMANDS
 from .shared import (
@@ -44,7 +45,7 @@ def add_commands(sub):
         ' can near it": its steps are carried out in turn, the scene sensed again before each',
     )
     add_models(d)
-    add_object_set(d)
+    add_object_set(d, C.SHOWN_OBJECT_SET)
     add_user_object(d)
     d.set_defaults(fn=main)
 

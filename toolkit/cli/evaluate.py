@@ -17,7 +17,12 @@ def add_commands(sub):
         help="the paper's result to measure, or ours: goals (two anchors), sequence (steps in turn)",
     )
     p.add_argument("--json", action="store_true", help="print the result as JSON (progress goes to stderr)")
-    p.add_argument("--data", default="data/test", help="table2: held-out scenes; generated with seed 2 if missing")
+    p.add_argument(
+        "--data",
+        default=None,
+        help="table2: held-out scenes, generated with seed 2 if missing (default data/test, with --objects ycb"
+        " data/test_ycb)",
+    )
     add_models(p, discriminator=True)
     p.add_argument("--examples", type=positive_int, default=3000, help="table2: ordered pairs scored")
     p.add_argument(
@@ -83,16 +88,15 @@ def main(a):
 
     writable_dir(a.out)
     if a.what == "table2":
-        data = ensure_test_data(a.data, 6 if C.QUICK else 200)
+        folder = a.data or ("data/test" if a.objects == "procedural" else f"data/test_{a.objects}")
+        data = ensure_test_data(folder, 6 if C.QUICK else 200, object_set=a.objects)
         auc = 200 if C.QUICK else C.AUC_EXAMPLES
-        out = table2(data, a.checkpoints, a.discriminator, a.examples, a.seed, auc, a.draws)
+        out = table2(data, a.checkpoints, a.discriminator, a.examples, a.seed, auc, a.draws) | {"objects": a.objects}
         print(json.dumps(out) if a.json else format_table2(out))
         return
     setup = EvalSetup(
         a.out, a.seed, a.checkpoints, a.discriminator, not a.no_hide, a.support, not a.no_resume, a.layout, a.objects
     )
-    if a.objects != C.OBJECT_SET and a.what not in ("table1", "fig4", "table3"):
-        raise ValueError(f"--objects {a.objects}: table1, fig4 and table3 take it; {a.what} runs on procedural objects")
     scenes = a.scenes or (5 if C.QUICK else 100)
     replans = REPLANS if a.replans is None else a.replans
     if a.what == "table1":

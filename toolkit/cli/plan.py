@@ -9,6 +9,7 @@ import json
 import os
 import sys
 
+from .. import config as C
 from ..options import seed, segment_id, writable_dir, writable_file
 from ..planning.settings import PRESET_HELP
 from . import COMMANDS
@@ -38,7 +39,7 @@ def add_commands(sub):
     )
     p.add_argument("--preset", default="full_lf100", help=f"the planner's parts: {PRESET_HELP}")
     add_models(p, discriminator=True)
-    add_object_set(p)
+    add_object_set(p, C.SHOWN_OBJECT_SET)
     add_user_object(p)
     p.add_argument("--out", default="out/plan", help="where plan.html goes")
     p.add_argument("--save", default=None, help="save the sensed scene to this .npz")

@@ -18,13 +18,13 @@ def add_models(p, discriminator: bool = False, which: str = "") -> None:
         p.add_argument("--discriminator", default=None, help=which + DISCRIMINATOR_HELP)
 
 
-def add_object_set(p, default: str = C.OBJECT_SET) -> None:
+def add_object_set(p, default: str = C.OBJECT_SET, help: str | None = None) -> None:
     """--objects: the novel objects of the task's kitchen."""
     p.add_argument(
         "--objects",
         choices=C.OBJECT_SETS,
         default=default,
-        help=f"the task's objects: procedural (our shapes) or ycb (real scans); default {default}",
+        help=help or f"the task's objects: procedural (our shapes) or ycb (real scans); default {default}",
     )
 
 

@@ -69,6 +69,10 @@ def main(a):
 
     writable_dir(a.out)
     workers = os.cpu_count() or 1
+    for folder in (a.data, a.head_data):
+        if folder and os.path.exists(os.path.join(folder, "meta.json")):
+            if dataset.read_meta(folder).get("objects", "procedural") != "procedural":
+                raise ValueError(f"{folder!r} holds YCB scenes: the models train on the procedural families only")
     if a.generate:
         held = min(200, max(50, a.generate // 12))
         for folder, n, data_seed in ((a.data, a.generate, 1), (a.test, held, 2), (a.val, held, 3)):

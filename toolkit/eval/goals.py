@@ -71,7 +71,7 @@ def goals(setup: EvalSetup, scenes: int = 100) -> dict:
         for p in PLANNERS:
             key = f"{seed}/{p}"
             if key not in log:
-                task = task or make_goal_task(seed, setup.layout)
+                task = task or make_goal_task(seed, setup.layout, setup.object_set)
                 terms = task.terms if p == "two_terms" else task.terms[:1]
                 res = find_placement(goal_problem(task, terms), parts.preset("full_lf100", rel, disc, setup.hide), s)
                 row = judge_goal(task, res, rel, disc, setup.hide)

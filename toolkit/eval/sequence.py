@@ -70,7 +70,7 @@ def sequence(setup: EvalSetup, tasks: int = 50, lengths: tuple = LENGTHS, replan
             seed = seeds.eval_task(setup.seed, t)
             key = f"{seed}/{n}"
             if key not in log:
-                task = make_sequence_task(seed, n, setup.layout)
+                task = make_sequence_task(seed, n, setup.layout, setup.object_set)
                 full = parts.preset("full_lf100", rel, disc, setup.hide)
                 out = run_sequence(task.world, task.steps, full, ik, seed, task.obs, replans)
                 log.add(

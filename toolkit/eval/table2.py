@@ -22,11 +22,16 @@ PAPER_T2 = {
 }
 
 
-def ensure_test_data(path: str, scenes: int = 200, workers: int | None = None) -> str:
-    """The held-out test scenes (seeds.DATA_TEST), generated first where the folder holds none."""
+def ensure_test_data(path: str, scenes: int = 200, workers: int | None = None, object_set: str = C.OBJECT_SET) -> str:
+    """The held-out test scenes (seeds.DATA_TEST) of the object set, generated first where the
+    folder holds none; a folder of the other set is refused."""
     if not os.path.isdir(path) or not any(n.startswith("shard_") for n in os.listdir(path)):
         print(f"generating held-out test scenes in {path} (seed {seeds.DATA_TEST})", file=sys.stderr)
-        dataset.generate(path, scenes, seed=seeds.DATA_TEST, workers=workers or os.cpu_count() or 1)
+        workers = workers or os.cpu_count() or 1
+        dataset.generate(path, scenes, seed=seeds.DATA_TEST, workers=workers, object_set=object_set)
+    held = dataset.read_meta(path).get("objects", "procedural")
+    if held != object_set:
+        raise ValueError(f"{path!r} holds {held} scenes, not {object_set}: give --data another folder")
     return path
 
 

@@ -14,8 +14,9 @@ faces).  Each is kept if the width across the fingers fits the opening, the fing
 a box's faces, the object does not widen at the fingertips, the gripper's boxes hold no scene points
 (nor, for a leaning or side approach, the object's own), and placo reaches both the pregrasp and
 the grasp.  Ranked: top before tilted before side, then rim, leaning rim and handle; narrow grips,
-pads near the centroid (in height and, for a shifted grasp, across).  A grasp's pose is X_WG, the
-TCP frame G in the world (hand.py says G's axes).
+pads near the middle of the object's height (a round object is squeezed at its widest) and, for a
+shifted grasp, near the top face's centre.  A grasp's pose is X_WG, the TCP frame G in the world
+(hand.py says G's axes).
 """
 
 from dataclasses import dataclass
@@ -163,6 +164,9 @@ def candidates(cloud, support_z=None, s: MotionSettings = MOTION) -> list:
     lid = cloud[cloud[:, 2] > top - s.top_band]
     c = np.array([*(np.percentile(lid[:, :2], 97, 0) + np.percentile(lid[:, :2], 3, 0)) / 2, cloud[:, 2].mean()])
     bottom = support_z if support_z is not None else cloud[:, 2].min()
+    # the pads' height is scored against the middle of the object's height, not the cloud's mean (which
+    # the view lifts toward the top): a round object is squeezed at its widest, not above it
+    middle = (top + bottom) / 2
     # a box fits the opening only when the fingers close square to its faces (a 7 cm carton turned by
     # 7.5 degrees spans 7.9 cm), so the faces' directions, from the top face's tightest rectangle, join
     # the fixed angles
@@ -187,11 +191,11 @@ def candidates(cloud, support_z=None, s: MotionSettings = MOTION) -> list:
             continue
         if kind in ("tilted", "side") and H.hand_on_object(X, cloud) > s.noise_points:  # the hand would push it
             continue
-        # prefer top grasps, then tilted ones, narrow grips, and a pad close to the centroid (less torque)
+        # prefer top grasps, then tilted ones, narrow grips, and pads at mid-height and near the centre (less torque)
         score = (
             s.kind_score[kind]
             - s.width_cost * w
-            - s.height_cost * abs(X[2, 3] - c[2])
+            - s.height_cost * abs(X[2, 3] - middle)
             - s.shift_cost * np.linalg.norm(X[:2, 3] - c[:2])
         )
         grasps.append(Grasp(X, w, kind, score))

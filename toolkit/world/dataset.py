@@ -60,13 +60,16 @@ def scene_record(world, obs, rng):
     }
 
 
-def make_scene(seed, index, noise=True, families=None, layout=C.LAYOUT):
-    """Build, settle, sense and label scene `index` of dataset `seed`."""
+def make_scene(seed, index, noise=True, families=None, layout=C.LAYOUT, object_set=C.OBJECT_SET):
+    """Build, settle, sense and label scene `index` of dataset `seed`: of the training families
+    (object_set "procedural"), or of objects drawn from the YCB set ("ycb": test scenes only)."""
     from . import scene as W
     from . import seeds, sensing
 
     scene_seed = seeds.dataset_world(seed, index)
     kw = {"families": tuple(families)} if families else {}
+    if object_set != "procedural":
+        kw = {"object_set": object_set}
     world = W.random_world(scene_seed, layout=layout, **kw)
     with sensing.Sensor(world) as sensor:
         obs = sensor.observe(noise=noise, rng=np.random.default_rng([scene_seed, 1]))
@@ -90,12 +93,12 @@ def _watch_parent(pid):
 def write_shard(args):
     """Worker: generate one shard and rename it into place. Returns its scene count.  A worker
     whose `generate` is gone (killed) stops before its next scene."""
-    out, seed, n, first, count, noise, families, layout = args
+    out, seed, n, first, count, noise, families, layout, object_set = args
     recs = {}
     for s in range(first, first + count):
         if _PARENT is not None and os.getppid() != _PARENT:
             os._exit(1)
-        for key, val in make_scene(seed, s, noise, families, layout).items():
+        for key, val in make_scene(seed, s, noise, families, layout, object_set).items():
             recs[f"{s:07d}/{key}"] = val
     tmp = os.path.join(out, f".tmp_shard_{n:05d}_{os.getpid()}.npz")
     np.savez(tmp, **recs)
@@ -143,10 +146,13 @@ def _check_folder(out):
         raise ValueError(f"cannot write to {out!r}: {e.strerror}") from None
 
 
-def _check_args(scenes, workers, families, layout):
+def _check_args(scenes, workers, families, layout, object_set):
     from . import objects
 
     C.check_layout(layout)
+    C.check_object_set(object_set)
+    if families and object_set != "procedural":
+        raise ValueError("--families picks training families: it goes with the procedural object set only")
     if scenes <= 0:
         raise ValueError("--scenes must be a positive number of scenes")
     if workers <= 0:
@@ -159,7 +165,7 @@ def _check_args(scenes, workers, families, layout):
             )
 
 
-def _jobs(out, scenes, seed, noise, families, shard_scenes, layout):
+def _jobs(out, scenes, seed, noise, families, shard_scenes, layout, object_set):
     """The shards still to write: missing ones, and any that do not open or hold the wrong scenes."""
     jobs = []
     for n, first in enumerate(range(0, scenes, shard_scenes)):
@@ -169,7 +175,7 @@ def _jobs(out, scenes, seed, noise, families, shard_scenes, layout):
             print(f"{path}: damaged, written again", file=sys.stderr)
             os.remove(path)
         if not os.path.exists(path):
-            jobs.append((out, seed, n, first, count, noise, tuple(families) if families else None, layout))
+            jobs.append((out, seed, n, first, count, noise, tuple(families) if families else None, layout, object_set))
     return jobs
 
 
@@ -183,12 +189,13 @@ def generate(
     progress: bool = True,
     shard_scenes: int = SHARD_SCENES,
     layout: str = C.LAYOUT,
+    object_set: str = C.OBJECT_SET,
 ) -> str:
     """Write `scenes` scenes into `out` as shards of `shard_scenes`; resumes an interrupted run,
     checking the shards already there."""
     from tqdm import tqdm
 
-    _check_args(scenes, workers, families, layout)
+    _check_args(scenes, workers, families, layout, object_set)
     _check_folder(out)
     meta = {
         "seed": seed,
@@ -197,18 +204,20 @@ def generate(
         "noise": noise,
         "families": list(families) if families else None,
         "layout": layout,
+        "objects": object_set,
         "version": __version__,
     }
     if os.path.exists(os.path.join(out, "meta.json")):
         old = read_meta(out)
-        keys = ("seed", "shard_scenes", "noise", "families", "layout")
-        if {k: old.get(k, "sparse" if k == "layout" else None) for k in keys} != {k: meta[k] for k in keys}:
+        keys = ("seed", "shard_scenes", "noise", "families", "layout", "objects")
+        was = {"layout": "sparse", "objects": "procedural"}  # what a folder written without the key holds
+        if {k: old.get(k, was.get(k)) for k in keys} != {k: meta[k] for k in keys}:
             raise ValueError(f"{out!r} holds a dataset made with other settings ({old}); use a new folder")
     with open(os.path.join(out, "meta.json"), "w") as fh:
         json.dump(meta, fh, indent=1)
     for stale in glob.glob(os.path.join(out, ".tmp_shard_*.npz")):  # left by a run that was stopped
         os.remove(stale)
-    jobs = _jobs(out, scenes, seed, noise, families, shard_scenes, layout)
+    jobs = _jobs(out, scenes, seed, noise, families, shard_scenes, layout, object_set)
     done = scenes - sum(j[4] for j in jobs)
     bar = tqdm(total=scenes, initial=done, desc="scenes", unit="scene", disable=not progress, file=sys.stderr)
     if workers == 1:

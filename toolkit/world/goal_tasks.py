@@ -6,9 +6,9 @@ arrangement of steps carried out one after another.
     pose_exists    whether some pose of the query on the counter or the open drawer's floor, at
                    any of EXIST_YAWS turns, meets every term by ground truth
 
-Scenes are built as the paper's tasks are (held-out objects, world.tasks); queries and anchors
-are visible objects standing on a surface, neither carrying nor carried.  The same seed gives
-the same task.
+Scenes are built as the paper's tasks are (the object set's novel objects, world.tasks); queries
+and anchors are visible objects standing on a surface, neither carrying nor carried, and a query
+is one the hand can take (object_sets.can_be_query).  The same seed gives the same task.
 """
 
 from dataclasses import dataclass
@@ -17,7 +17,7 @@ import mujoco
 import numpy as np
 
 from .. import config as C
-from . import kitchen, objects, seeds
+from . import kitchen, object_sets, seeds
 from . import predicates as P
 from . import scene as W
 from .sensing import Observation, Sensor
@@ -48,9 +48,9 @@ class SequenceTask:
     seed: int
 
 
-def _scene(seed, n_objects, drawer_open, layout):
+def _scene(seed, n_objects, drawer_open, layout, object_set):
     rng = np.random.default_rng([seed, 91])
-    names = tuple(rng.choice(objects.HELD_OUT, n_objects, replace=False))
+    names = tuple(rng.choice(object_sets.task_objects(object_set), n_objects, replace=False))
     world = W.random_world(
         seeds.goal_world(seed), held_out=names, n_objects=n_objects, drawer_open=drawer_open, layout=layout
     )
@@ -63,23 +63,30 @@ def _scene(seed, n_objects, drawer_open, layout):
     return rng, world, obs, free
 
 
+def _takeable(world, ids) -> list:
+    return [k for k in ids if object_sets.can_be_query(world.spec.objects[k - 1])]
+
+
 def _centroid(obs, k):
     return obs.points[obs.labels == k].mean(0)
 
 
-def make_goal_task(seed: int, layout: str = C.LAYOUT) -> GoalTask:
+def make_goal_task(seed: int, layout: str = C.LAYOUT, object_set: str = C.OBJECT_SET) -> GoalTask:
     """A query, and two terms over two anchors: a direction from the first anchor, and "near" or a
     direction from the second.  Up to GOAL_DRAWS draws of the three objects and the terms, as an
     operator would pick a goal that can be met; the first that pose_exists accepts is kept (else
     the last, with exists False)."""
     for t in range(20):
-        rng, world, obs, free = _scene(seed * 20 + t, 5, None, layout)
-        if len(free) >= 3:
+        rng, world, obs, free = _scene(seed * 20 + t, 5, None, layout, object_set)
+        if len(free) >= 3 and _takeable(world, free):
             break
     else:
         raise RuntimeError(f"goal task {seed}: no scene with three free visible objects")
+    terms = None
     for _ in range(GOAL_DRAWS):
         q, a1, a2 = (int(k) for k in rng.choice(free, 3, replace=False))
+        if not _takeable(world, [q]):
+            continue  # (a draw spent: the hand cannot take this query)
         d1 = reachable_goals(_centroid(obs, a1))
         terms = [((d1[rng.integers(len(d1))],), a1)]
         if rng.random() < P_NEAR_TERM:
@@ -90,19 +97,23 @@ def make_goal_task(seed: int, layout: str = C.LAYOUT) -> GoalTask:
         exists = pose_exists(world, q, terms)
         if exists:
             break
+    if terms is None:
+        raise RuntimeError(f"goal task {seed}: no draw of a query the hand can take")
     return GoalTask(world, obs, q, terms, seed, exists)
 
 
-def make_sequence_task(seed: int, steps: int = 2, layout: str = C.LAYOUT) -> SequenceTask:
+def make_sequence_task(
+    seed: int, steps: int = 2, layout: str = C.LAYOUT, object_set: str = C.OBJECT_SET
+) -> SequenceTask:
     """`steps` steps on the counter (drawer closed), each a direction from one anchor.  A later step
     moves neither an earlier step's query nor its anchor, so no step needs to undo another."""
     for t in range(20):
-        rng, world, obs, free = _scene(seed * 20 + t + 7, max(steps + 2, 4), False, layout)
-        if len(free) >= steps + 1:
+        rng, world, obs, free = _scene(seed * 20 + t + 7, max(steps + 2, 4), False, layout, object_set)
+        if len(free) >= steps + 1 and len(_takeable(world, free)) >= steps:
             break
     else:
         raise RuntimeError(f"sequence task {seed}: too few free visible objects")
-    queries = [int(k) for k in rng.choice(free, steps, replace=False)]
+    queries = [int(k) for k in rng.choice(_takeable(world, free), steps, replace=False)]
     plan = []
     for n, q in enumerate(queries):
         anchors = [k for k in free if k not in queries[n:]]  # not moved from here on

@@ -35,6 +35,7 @@ class ObjectSpec:
     rgba: tuple
     mass: float  # kg
     friction: float = 1.0  # our choice: rubbery sliding friction for stable grasps
+    rolling: float = 0.0  # rolling friction (m): 0 for rigid shapes; soft ones (fruit) flatten and stop rolling
 
     @property
     def mesh(self):

@@ -108,8 +108,8 @@ def build_mjcf(spec: SceneSpec) -> mjcf.RootElement:
                 mesh=mesh,
                 rgba=obj.rgba,
                 mass=share * part.volume,
-                friction=(obj.friction, 0.005, 0.0001),
-                condim=4,
+                friction=(obj.friction, 0.005, obj.rolling or 0.0001),
+                condim=6 if obj.rolling else 4,  # rolling friction counts only with condim 6
                 solref=(0.01, 1),
                 priority=1,
             )
@@ -177,9 +177,12 @@ def sample_spec(
     big_box=None,
     seed=0,
     layout=C.LAYOUT,
+    object_set=None,
 ):
     """Draw object models and their drop poses, by `layout` (layouts.py): "dense" (the paper's
-    clutter) or "sparse" (objects dropped apart, fewer stacks)."""
+    clutter) or "sparse" (objects dropped apart, fewer stacks).  The objects are drawn from
+    `families` (the training families), or are `held_out` (names, in turn), or, with object_set,
+    are drawn from that set's novel objects (object_sets.task_objects: e.g. the YCB scans)."""
     for f in families:
         if f not in objects.FAMILIES:
             raise ValueError(f"unknown object family {f!r}; choose from {', '.join(objects.FAMILIES)}")
@@ -188,6 +191,8 @@ def sample_spec(
     drawer_open = bool(rng.random() < P_DRAWER_OPEN) if drawer_open is None else drawer_open
     big_box = bool(rng.random() < 0.25) if big_box is None else big_box  # our choice: 1 in 4 scenes
     pool = list(held_out)
+    if object_set is not None:
+        pool = list(rng.choice(object_sets.task_objects(object_set), n, replace=False))
 
     def make(k):
         if pool:

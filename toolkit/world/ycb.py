@@ -28,6 +28,8 @@ from .objects import ObjectSpec, narrowest_width
 PARTS_FILE = os.path.join(os.path.dirname(__file__), "ycb_parts.npz")
 HAND_FIT = 0.07  # our choice: a scan the 8 cm fingers can close across (1 cm left for their clearance) ...
 RIM_CATEGORIES = ("mug", "bowl")  # ... or one they grasp by its rim or handle
+FRUIT_ROLLING = 0.005  # our choice: a fruit's rolling friction (m), its soft skin's flattened contact ...
+ROLLING_CATEGORIES = ("fruit",)  # ... for the soft objects; scans of rigid packaging roll freely
 MAX_PART_VERTICES = 48  # our choice: a part's hull kept to this many vertices (the file stays small)
 COACD = dict(threshold=0.05, max_convex_hull=12, preprocess_resolution=30, resolution=1000, mcts_iterations=60)
 # our choice: CoACD's concavity threshold and budget; at 0.05 a mug keeps its opening
@@ -161,4 +163,5 @@ def ycb_object(name: str, path: str = PARTS_FILE) -> ObjectSpec:
     """A YCB object as the scenes take it: its convex parts, colour, mass and category."""
     stl_path(name)  # an unknown name is refused with the set's names
     category, rgba, mass = YCB[name]
-    return ObjectSpec(name, category, load_parts(name, path), rgba, mass)
+    rolling = FRUIT_ROLLING if category in ROLLING_CATEGORIES else 0.0
+    return ObjectSpec(name, category, load_parts(name, path), rgba, mass, rolling=rolling)
