@@ -71,3 +71,16 @@ def test_object_wants_a_task_not_a_saved_scene(tmp_path, capsys):
     assert "give --seed, not --scene" in capsys.readouterr().err
     assert main(["plan", "--seed", "0", "--object", str(tmp_path / "none.ply")]) == 2
     assert "no such file" in capsys.readouterr().err
+
+
+def test_the_classroom_puts_the_instructors_object_in_each_scenes_query_place(tmp_path, capsys):
+    from toolkit.classroom.example import scene_task
+
+    path = _write(tmp_path, "cup.stl", trimesh.creation.cylinder(radius=0.03, height=0.1))
+    spec = load_user_object(path)
+    task = scene_task(0, {"object_set": "ycb"}, spec)
+    assert task.world.spec.objects[task.query - 1].name == "cup" and (task.obs.labels == task.query).any()
+    wide = _write(tmp_path, "wide.stl", trimesh.creation.box((0.3, 0.3, 0.1)))
+    assert main(["classroom", "--object", wide, "--port", "8791"]) == 2  # refused before the server starts
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "30 cm wide at its narrowest" in err[0]

@@ -17,6 +17,7 @@ from ..planning import preset as make_preset
 from ..robot import IK
 from ..robot.arrangement import run_sequence
 from ..world.tasks import make_task
+from ..world.user_object import with_query
 
 RELATIONS = ("left of", "right of", "in front of", "behind", "near")  # our choice: the order tried
 MAX_RUNS = 3  # our choice: candidates carried out before giving up (each plans, most also execute)
@@ -48,9 +49,16 @@ def _halts(stop) -> dict:
     return {"on_plan": halt, "on_step": halt, "on_frame": halt}
 
 
-def check_example(seed: int, setting: dict, seen: list, models, stop=None) -> Example:
+def scene_task(seed: int, setting: dict, user=None):
+    """Scene `seed` as the classroom makes it (`setting`: make_task's keywords: the drawer, the box,
+    the object set), with the instructor's own object (an ObjectSpec) in the query's place if given."""
+    task = make_task(seed, reachable=True, **setting)
+    return task if user is None else with_query(task, user)
+
+
+def check_example(seed: int, setting: dict, seen: list, models, stop=None, user=None) -> Example:
     """The first candidate whose every goal holds when run on a fresh copy of scene `seed`
-    (`setting`: make_task's keywords of the scene: the drawer, the box, the object set)."""
+    (scene_task's setting and user)."""
     parts, ik, last = make_preset(PRESET, models.rel, models.disc("discriminator.pt")), IK(), None
     runs = 0
     for text in candidates(seen):
@@ -60,7 +68,7 @@ def check_example(seed: int, setting: dict, seen: list, models, stop=None) -> Ex
             command = parse(text, seen)
         except CommandError:
             continue
-        task = make_task(seed, reachable=True, **setting)
+        task = scene_task(seed, setting, user)
         out = run_sequence(task.world, steps_of(command), parts, ik, seed, task.obs, **_halts(stop))
         runs += 1
         step = out.steps[-1]

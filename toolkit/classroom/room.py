@@ -91,8 +91,8 @@ class Queue:
 
 
 class Room:
-    def __init__(self, checkpoints: str | None = None, seed: int = 0, slots: int | None = None):
-        self.models = Models(checkpoints)
+    def __init__(self, checkpoints: str | None = None, seed: int = 0, slots: int | None = None, user=None):
+        self.models, self.user = Models(checkpoints), user  # user: every scene's query (classroom --object)
         self.queue = Queue(slots or os.cpu_count() or 1)
         self.seed, self.sessions, self.lock = seed, {}, threading.Lock()
 
@@ -106,7 +106,7 @@ class Room:
             if student not in self.sessions:
                 if len(self.sessions) >= MAX_STUDENTS:
                     raise RuntimeError(f"the classroom is full: {MAX_STUDENTS} sessions; ask the instructor")
-                self.sessions[student] = Session(self.models, self.queue, self.seed)
+                self.sessions[student] = Session(self.models, self.queue, self.seed, self.user)
             return self.sessions[student]
 
     def close(self, timeout: float = 60.0):

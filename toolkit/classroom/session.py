@@ -32,8 +32,7 @@ from ..viewer import Viewer, render, show_execution, show_plan
 from ..viewer.drawing import above_floor, show_iterations
 from ..world.predicates import outcome_text
 from ..world.sensing import Sensor
-from ..world.tasks import make_task
-from .example import check_example
+from .example import check_example, scene_task
 from .live import live_pose
 
 SETTINGS = {"counter": {"drawer_open": False}, "drawer": {"drawer_open": True}, "large box": {"big_box": True}}
@@ -50,8 +49,9 @@ class Cancelled(Exception):
 
 
 class Session:
-    def __init__(self, models, queue, seed: int = 0):
+    def __init__(self, models, queue, seed: int = 0, user=None):
         self.models, self.queue, self.ik = models, queue, None  # the IK solver is made with the first scene
+        self.user = user  # the instructor's own object (an ObjectSpec, `classroom --object`) as every query, or None
         self.live, self.scratch = {"n": 0, "qpos": None}, None  # the running execution's newest frame
         self.lock = threading.Lock()
         self.running = None  # what runs now ("planning", "executing"), or None
@@ -154,7 +154,7 @@ class Session:
         self.command = None
 
     def _make_scene(self, seed, setting, objects):
-        task = make_task(seed, reachable=True, object_set=objects, **SETTINGS[setting])
+        task = scene_task(seed, {**SETTINGS[setting], "object_set": objects}, self.user)
         colours = world_colours(task.world)
         seen = name_segments(task.obs.points, task.obs.labels, colours, self.models.rel, self.models.clf)
         self.seed, self.setting, self.task, self.obs, self.seen = seed, setting, task, task.obs, seen
@@ -178,7 +178,7 @@ class Session:
         def run():
             try:
                 with self.queue.turn(object(), stop, background=True):
-                    found = check_example(seed, setting, seen, self.models, stop)
+                    found = check_example(seed, setting, seen, self.models, stop, self.user)
                 answer = {"command": found.command, "checked": found.checked, "why": found.why}
             except InterruptedError:
                 return

@@ -15,7 +15,7 @@ import sys
 
 from ..options import port, seed
 from . import COMMANDS
-from .shared import add_models
+from .shared import add_models, add_user_object, user_object
 
 
 def host_address(text):
@@ -42,6 +42,7 @@ def add_commands(sub):
     )
     c.add_argument("--seed", type=seed, default=0, help="the first scene's seed")
     add_models(c)
+    add_user_object(c)
     c.set_defaults(fn=main)
 
 
@@ -53,8 +54,9 @@ def main(a):
     from ..trust import new_token
 
     address = host_address(a.host)
+    user = user_object(a)  # a bad mesh: one line and exit 2, before the models load
     print("loading the models ...", file=sys.stderr)
-    room = Room(a.checkpoints, a.seed)
+    room = Room(a.checkpoints, a.seed, user=user)
     token = new_token()
     server, p = serve(room, a.port, token, address)
     print(f"classroom: {url(address, p, token)}", flush=True)
