@@ -13,8 +13,9 @@ def add_commands(sub):
     p = sub.add_parser("eval", help=COMMANDS["eval"][1])
     p.add_argument(
         "what",
-        choices=["table1", "table2", "table3", "fig4", "goals", "sequence"],
-        help="the paper's result to measure, or ours: goals (two anchors), sequence (steps in turn)",
+        choices=["table1", "table2", "table3", "fig4", "goals", "sequence", "classifier"],
+        help="the paper's result to measure, or ours: goals (two anchors), sequence (steps in turn),"
+        " classifier (its accuracy per category on the novel objects)",
     )
     p.add_argument("--json", action="store_true", help="print the result as JSON (progress goes to stderr)")
     p.add_argument(
@@ -31,7 +32,9 @@ def add_commands(sub):
         default=C.RELATION_DRAWS,
         help=f"table2: subsamples of each pair's clouds p_rho is averaged over (default {C.RELATION_DRAWS})",
     )
-    p.add_argument("--scenes", type=tasks, default=None, help="table1 / fig4 / goals: tasks (default 100)")
+    p.add_argument(
+        "--scenes", type=tasks, default=None, help="table1 / fig4 / goals: tasks (default 100); classifier: scenes (60)"
+    )
     p.add_argument("--tasks", type=tasks, default=None, help="sequence: tasks of each length (default 50)")
     p.add_argument(
         "--layout",
@@ -77,6 +80,7 @@ def _sizes_and_seeds(p):
 
 
 def main(a):
+    from ..eval.classifier import classifier_accuracy, format_classifier
     from ..eval.fig4 import fig4, format_fig4
     from ..eval.goals import format_goals, goals
     from ..eval.sequence import LENGTHS, format_sequence, sequence
@@ -109,6 +113,8 @@ def main(a):
         out, text = fig4(setup, scenes), format_fig4
     elif a.what == "goals":
         out, text = goals(setup, scenes), format_goals
+    elif a.what == "classifier":
+        out, text = classifier_accuracy(setup, a.scenes or (3 if C.QUICK else 60)), format_classifier
     elif a.what == "sequence":
         tasks = a.tasks or (2 if C.QUICK else 50)
         out, text = sequence(setup, tasks, (2,) if C.QUICK else LENGTHS, replans), format_sequence

@@ -101,21 +101,31 @@ def dataset_clouds(folder: str) -> tuple:
     return clouds, cats
 
 
-def held_out_clouds(tasks: int = HELD_OUT_TASKS) -> tuple:
-    """Clouds of the eight held-out objects as sensed in task scenes (seeds apart from the
-    evaluations'), and each one's category by shape."""
+def true_category(name: str) -> str:
+    """A novel object's category: a held-out shape's by its shape, a YCB scan's from the YCB table
+    (which may lie outside CATEGORIES: "fruit")."""
+    from ..world import ycb
+
+    return ycb.YCB[name][0] if name in ycb.YCB else HELD_OUT_CATEGORY[name]
+
+
+def held_out_clouds(tasks: int = HELD_OUT_TASKS, object_set: str = C.OBJECT_SET, progress=None) -> tuple:
+    """Clouds of the object set's novel objects as sensed in task scenes (seeds apart from the
+    evaluations'), each one's category (true_category) and name; progress(), if given, after each scene."""
     from ..world import seeds
     from ..world.tasks import make_task
 
     clouds, cats, names = [], [], []
     for s in range(tasks):
-        task = make_task(seeds.CLASSIFIER_TASKS + s)
+        task = make_task(seeds.CLASSIFIER_TASKS + s, object_set=object_set)
         for k, name in enumerate(task.names, start=1):
             x = task.obs.object_cloud(k)
             if len(x) >= C.MIN_VISIBLE_POINTS:
                 clouds.append(x.astype(np.float32))
-                cats.append(HELD_OUT_CATEGORY[str(name)])
+                cats.append(true_category(str(name)))
                 names.append(str(name))
+        if progress is not None:
+            progress()
     return clouds, cats, names
 
 
