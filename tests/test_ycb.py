@@ -144,3 +144,19 @@ def test_ycb_scenes_generate_for_testing_and_never_for_training(tmp_path, capsys
     assert "holds YCB scenes: the models train on the procedural families only" in capsys.readouterr().err
     assert main(["eval", "table2", "--data", data, "--out", str(tmp_path)]) == 2
     assert f"{data!r} holds ycb scenes, not procedural" in capsys.readouterr().err
+
+
+def test_the_classifier_is_graded_on_ycb_categories_it_was_trained_on_and_names_the_rest(tmp_path, capsys):
+    import json
+
+    from toolkit.cli import main
+    from toolkit.models.classifier import CATEGORIES, true_category
+
+    assert true_category("019_pitcher_base") == "mug" and true_category("large_pitcher") == "mug"
+    assert main(["eval", "classifier", "--objects", "ycb", "--scenes", "3", "--out", str(tmp_path), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["graded"] == sum(out["by_category"]["count"].values()) <= out["clouds"]
+    assert set(out["by_category"]["count"]) <= set(CATEGORIES)
+    assert all(true_category(n) == "fruit" for n in out["ungraded_named_as"])
+    named = [c for counts in out["ungraded_named_as"].values() for c in counts]
+    assert set(named) <= set(CATEGORIES)
