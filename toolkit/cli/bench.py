@@ -24,6 +24,13 @@ def add_commands(sub):
     b.add_argument(
         "--students", type=positive_int, default=1, help="classroom: also this many students at once (e.g. 8)"
     )
+    b.add_argument(
+        "--objects",
+        choices=C.OBJECT_SETS,
+        default=None,
+        help=f"datagen / plan: the scenes' objects (default: generate's {C.OBJECT_SET} for datagen, plan's"
+        f" {C.SHOWN_OBJECT_SET} for plan)",
+    )
     add_models(b, which="plan: ")
     add_no_hide(b, "plan: ")
     b.set_defaults(fn=main)
@@ -35,7 +42,7 @@ def main(a):
     from ..eval.bench_pointnet import bench_pointnet
 
     if a.what == "datagen":
-        res = bench_datagen(a.scenes or (4 if C.QUICK else 40))
+        res = bench_datagen(a.scenes or (4 if C.QUICK else 40), a.objects or C.OBJECT_SET)
     elif a.what == "pointnet":
         res = bench_pointnet(2 if C.QUICK else 7)
     elif a.what == "classroom":
@@ -50,7 +57,9 @@ def main(a):
             print(_classroom_text(res))
             return
     else:
-        res = bench_plan(a.scenes or (3 if C.QUICK else 20), not a.no_hide, a.checkpoints)
+        res = bench_plan(
+            a.scenes or (3 if C.QUICK else 20), not a.no_hide, a.checkpoints, a.objects or C.SHOWN_OBJECT_SET
+        )
     print(json.dumps(res) if a.json else format_bench(a.what, res))
 
 

@@ -3,18 +3,23 @@
 import numpy as np
 import torch
 
+from .. import config as C
+
 from ..models import load_models
 from ..planning import Problem, find_placement, preset
 from ..world import seeds
 from ..world.tasks import make_task
 
 
-def bench_plan(scenes: int = 20, hide: bool = True, checkpoints: str | None = None) -> dict:
-    """Median and 90th percentile of the plan time over `scenes` tasks (after one warm-up plan)."""
+def bench_plan(
+    scenes: int = 20, hide: bool = True, checkpoints: str | None = None, object_set: str = C.SHOWN_OBJECT_SET
+) -> dict:
+    """Median and 90th percentile of the plan time over `scenes` tasks of the object set (plan's
+    default), after one warm-up plan."""
     torch.set_num_threads(2)
     rel, disc = load_models(checkpoints)
     full = preset("full_lf100", rel, disc, hide)
-    problems = [Problem.of(make_task(seeds.BENCH_TASKS + s)) for s in range(scenes)]
+    problems = [Problem.of(make_task(seeds.BENCH_TASKS + s, object_set=object_set)) for s in range(scenes)]
     find_placement(problems[0], full, seed=0)  # warm-up
     times, found = [], 0
     for s, problem in enumerate(problems):
@@ -23,6 +28,7 @@ def bench_plan(scenes: int = 20, hide: bool = True, checkpoints: str | None = No
         found += r.found
     s = full.settings
     return {
+        "objects": object_set,
         "median_s": float(np.median(times)),
         "p90_s": float(np.percentile(times, 90)),
         "scenes": scenes,
