@@ -4,7 +4,6 @@ import numpy as np
 import torch
 
 from .. import config as C
-
 from ..models import load_models
 from ..planning import Problem, find_placement, preset
 from ..world import seeds
