@@ -14,9 +14,9 @@ faces).  Each is kept if the width across the fingers fits the opening, the fing
 a box's faces, the object does not widen at the fingertips, the gripper's boxes hold no scene points
 (nor, for a leaning or side approach, the object's own), and placo reaches both the pregrasp and
 the grasp.  Ranked: top before tilted before side, then rim, leaning rim and handle; narrow grips,
-pads near the middle of the object's height (a round object is squeezed at its widest) and, for a
-shifted grasp, near the top face's centre.  A grasp's pose is X_WG, the TCP frame G in the world
-(hand.py says G's axes).
+pads near the centroid (in height: the middle of an object short enough for top grasps to reach
+it, so a round object is squeezed at its widest; and, for a shifted grasp, across).  A grasp's
+pose is X_WG, the TCP frame G in the world (hand.py says G's axes).
 """
 
 from dataclasses import dataclass
@@ -164,9 +164,10 @@ def candidates(cloud, support_z=None, s: MotionSettings = MOTION) -> list:
     lid = cloud[cloud[:, 2] > top - s.top_band]
     c = np.array([*(np.percentile(lid[:, :2], 97, 0) + np.percentile(lid[:, :2], 3, 0)) / 2, cloud[:, 2].mean()])
     bottom = support_z if support_z is not None else cloud[:, 2].min()
-    # the pads' height is scored against the middle of the object's height, not the cloud's mean (which
-    # the view lifts toward the top): a round object is squeezed at its widest, not above it
-    middle = (top + bottom) / 2
+    # the pads' height is scored against the middle of the object's height where top grasps reach it,
+    # not the cloud's mean (which the view lifts toward the top): a round object is squeezed at its
+    # widest, not above it; a taller object keeps the cloud's mean (its top grasps stay first)
+    middle = (top + bottom) / 2 if top - (top + bottom) / 2 <= s.top_depths[-1] else c[2]
     # a box fits the opening only when the fingers close square to its faces (a 7 cm carton turned by
     # 7.5 degrees spans 7.9 cm), so the faces' directions, from the top face's tightest rectangle, join
     # the fixed angles
