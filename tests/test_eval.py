@@ -29,14 +29,25 @@ def test_run_log_keeps_whole_rows_and_sets_aside_another_setup(tmp_path):
     assert fresh.resumed == 0
 
 
+def _stopped_after_one_scene(whole, folder, what):
+    """The run log of a run of `what` stopped after its first scene, written into `folder`: the
+    whole run's settings line and its first scene's rows (their keys start with that scene's seed)."""
+    lines = (whole / f"{what}.log.jsonl").read_text().splitlines()
+    first = json.loads(lines[1])["key"].split("/")[0]
+    kept = [lines[0]] + [x for x in lines[1:] if json.loads(x)["key"].split("/")[0] == first]
+    folder.mkdir()
+    (folder / f"{what}.log.jsonl").write_text("\n".join(kept) + "\n")
+    return len(kept) - 1
+
+
 def test_a_stopped_table1_resumes_to_the_table_a_whole_run_gives(tmp_path):
     """eval table1 stopped after one scene, run again for two, gives what one run for two gives."""
     from toolkit.cli import main
 
     base = ["eval", "table1", "--preset", "full_lf100,no_discriminator", "--json"]
-    assert main(base + ["--scenes", "1", "--out", str(tmp_path / "a")]) == 0
-    assert main(base + ["--scenes", "2", "--out", str(tmp_path / "a")]) == 0
     assert main(base + ["--scenes", "2", "--out", str(tmp_path / "b"), "--no-resume"]) == 0
+    assert _stopped_after_one_scene(tmp_path / "b", tmp_path / "a", "table1") == 1 + 2  # exists, two presets
+    assert main(base + ["--scenes", "2", "--out", str(tmp_path / "a")]) == 0
     a, b = (json.load(open(tmp_path / d / "table1.json")) for d in "ab")
     assert a["scenes"] == b["scenes"] == 2
     assert a["rows"] == b["rows"] and a["variants"] == b["variants"]
@@ -131,9 +142,9 @@ def test_a_stopped_goals_eval_resumes_and_counts_where_a_pose_exists(tmp_path):
     from toolkit.cli import main
 
     base = ["eval", "goals", "--json"]
-    assert main(base + ["--scenes", "1", "--out", str(tmp_path / "a")]) == 0
-    assert main(base + ["--scenes", "2", "--out", str(tmp_path / "a")]) == 0
     assert main(base + ["--scenes", "2", "--out", str(tmp_path / "b"), "--no-resume"]) == 0
+    assert _stopped_after_one_scene(tmp_path / "b", tmp_path / "a", "goals") == 2  # both planners
+    assert main(base + ["--scenes", "2", "--out", str(tmp_path / "a")]) == 0
     a, b = (json.load(open(tmp_path / d / "goals.json")) for d in "ab")
     assert a["rows"] == b["rows"] and a["where_a_pose_exists"] == b["where_a_pose_exists"]
     assert a["scenes_with_a_pose"] == sum(r["exists"] for r in a["rows"]["two_terms"])

@@ -45,7 +45,8 @@ def test_readme_command_runs(cmd, scratch, monkeypatch, capsys):
     from toolkit import config as C
     from toolkit.cli import main
 
-    args = shlex.split(re.sub(r"--tasks \d+", "--tasks 1", re.sub(r"--scenes \d+", "--scenes 2", cmd)))
+    small = "1" if " eval " in cmd else "2"  # an evaluation's tasks; a dataset's scenes (2: one to train, one to test)
+    args = shlex.split(re.sub(r"--tasks \d+", "--tasks 1", re.sub(r"--scenes \d+", f"--scenes {small}", cmd)))
     assert args[:3] == ["python", "-m", "toolkit"]
     monkeypatch.setenv("TOOLKIT_QUICK", "1")  # for the processes a command starts
     monkeypatch.setattr(C, "QUICK", True)
