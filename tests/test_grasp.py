@@ -186,3 +186,41 @@ def test_the_grasps_follow_the_motion_settings_they_are_given():
         if g.kind == "side":
             off = np.degrees(np.arctan2(g.X_WG[1, 2], g.X_WG[0, 2]) - radial)
             assert abs((off + 180) % 360 - 180) <= 20.5  # about the top face's centre, within a degree of (0.5, 0.1)
+
+
+def test_a_round_fruit_is_squeezed_at_its_widest_and_a_tall_box_from_its_top():
+    """The best grasp of a lemon scan seen from above closes its pads at its middle height (its
+    widest: above it the squeeze would push it down out of the fingers); a sugar box, too tall for
+    top grasps to reach its middle, keeps its top grasp first."""
+    from toolkit.robot import grasp as G
+    from toolkit.world import ycb
+
+    for name, kind in (("014_lemon", "top"), ("004_sugar_box", "top")):
+        scan = ycb.scan(name)
+        pts, faces = scan.sample(6000, return_index=True, seed=0)
+        seen = pts[scan.face_normals[faces][:, 2] > -0.2] + np.array([0.5, 0.0, 0.0])
+        best = max(G.candidates(seen, 0.0), key=lambda g: g.score)
+        assert best.kind == kind, name
+        if name == "014_lemon":
+            assert abs(best.X_WG[2, 3] - scan.bounds[1, 2] / 2) < 0.005  # at its middle height
+        else:
+            assert best.X_WG[2, 3] > scan.bounds[1, 2] - 0.05  # near its top
+
+
+def test_a_fruits_contacts_resist_rolling_and_a_cans_do_not():
+    """A fruit's geoms compile with rolling friction (condim 6, ycb.FRUIT_ROLLING: its soft skin's
+    flattened contact); a can of rigid packaging keeps condim 4, without it."""
+    import mujoco
+
+    from toolkit import config as C
+    from toolkit.world import scene as W
+    from toolkit.world import ycb
+
+    poses = np.array([[0.5, -0.1, C.COUNTER_TOP_Z + 0.002, 0.0], [0.5, 0.1, C.COUNTER_TOP_Z + 0.002, 0.0]])
+    world = W.build_world(W.SceneSpec([ycb.ycb_object("014_lemon"), ycb.ycb_object("005_tomato_soup_can")], poses))
+    m = world.model
+    for k, (condim, rolling) in enumerate(((6, ycb.FRUIT_ROLLING), (4, 0.0001)), start=1):
+        geoms = [g for g in range(m.ngeom) if m.geom_bodyid[g] == world.body_ids[k - 1]]
+        assert geoms and all(m.geom_condim[g] == condim for g in geoms)
+        assert all(m.geom_friction[g][2] == pytest.approx(rolling) for g in geoms)
+        assert mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, f"obj{k}") == world.body_ids[k - 1]
