@@ -80,7 +80,7 @@ class GapModel:
             body = root.worldbody.add("body", name=f"o{k}", pos=(0, 0, PARKED_Z - 5 * k))
             body.add("freejoint")
             for n, part in enumerate(obj.parts):
-                mesh = root.asset.add("mesh", name=f"o{k}_{n}", vertex=part.vertices.ravel(), face=part.faces.ravel())
+                mesh = objects.add_mesh(root.asset, f"o{k}_{n}", part)
                 body.add("geom", type="mesh", mesh=mesh)
         self.model = mujoco.MjModel.from_xml_string(root.to_xml_string(), assets=root.get_assets())
         self.data = mujoco.MjData(self.model)

@@ -5,10 +5,12 @@ with each part's convex hull), in the object frame whose origin is the centre
 of the object's base, z up.
 """
 
+import struct
 from dataclasses import dataclass
 
 import numpy as np
 import trimesh
+from dm_control import mjcf
 
 MESH_SECTIONS = 24  # our choice: facets around a solid of revolution
 
@@ -56,6 +58,18 @@ class ObjectSpec:
     @property
     def height(self):
         return float(self.mesh.bounds[1, 2])
+
+
+def add_mesh(asset, name: str, part: trimesh.Trimesh):
+    """A convex part as an MJCF mesh asset.  A part whose vertices are float32 numbers (the YCB
+    scans' parts) goes as a binary .msh file, which MuJoCo reads into the very same model faster
+    than the XML text of thousands of numbers; other parts (float64) go as text, every digit kept."""
+    v = np.asarray(part.vertices)
+    if np.array_equal(v.astype(np.float32), v):
+        f = np.asarray(part.faces, np.int32)
+        blob = struct.pack("4i", len(v), 0, 0, len(f)) + v.astype(np.float32).tobytes() + f.tobytes()
+        return asset.add("mesh", name=name, file=mjcf.Asset(blob, ".msh"))
+    return asset.add("mesh", name=name, vertex=v.ravel(), face=part.faces.ravel())
 
 
 def narrowest_width(vertices) -> float:

@@ -100,7 +100,7 @@ def build_mjcf(spec: SceneSpec) -> mjcf.RootElement:
         body.add("freejoint", name=f"obj{k}_free")
         share = obj.mass / sum(p.volume for p in obj.parts)
         for n, part in enumerate(obj.parts):
-            mesh = root.asset.add("mesh", name=f"obj{k}_mesh{n}", vertex=part.vertices.ravel(), face=part.faces.ravel())
+            mesh = objects.add_mesh(root.asset, f"obj{k}_mesh{n}", part)
             body.add(
                 "geom",
                 name=f"obj{k}_geom{n}",
