@@ -12,7 +12,7 @@ for "right_of" and for "behind" on a held-out task and draw its samples, a colou
 with each component's mean as a large dot of the same colour.
 """
 
-# %% setup: a held-out task and the shipped models
+# %% setup: a task of novel objects (YCB scans by default) and the shipped models
 import numpy as np
 import torch
 

@@ -9,8 +9,8 @@ coloured dots are the samples' centroids (green: low cost, red: high, grey: reje
 clouds are the elites, the magenta wireframe is the final placement.
 """
 
-# %% setup: a held-out task, the shipped models, the planner's parts
-# A task (world/tasks.py) is a sensed kitchen of held-out objects with a query, an anchor and a
+# %% setup: a task of novel objects, the shipped models, the planner's parts
+# A task (world/tasks.py) is a sensed kitchen of novel objects (YCB scans by default) with a query, an anchor and a
 # goal. The preset `full_lf100` is the paper's full model: the MDN prior samples, f judges
 # realism with lambda_f = 100, p_rho judges the goal. Its sizes and thresholds are one
 # PlannerSettings: B = 100 candidates a round, N_elite = 10, 3 iterations, eps_f = 0.5,

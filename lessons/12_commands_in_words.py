@@ -11,7 +11,7 @@ a step with two anchors is one planning problem whose cost and constraints take 
 the steps are carried out one after another by the Panda, the scene sensed again before each.
 """
 
-# %% setup: a kitchen with held-out objects
+# %% setup: a kitchen of novel objects (YCB scans; --objects procedural: our shapes)
 import numpy as np
 
 from toolkit.eval.judge import teleport_and_settle

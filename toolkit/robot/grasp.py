@@ -163,6 +163,10 @@ def candidates(cloud, support_z=None, s: MotionSettings = MOTION) -> list:
     # view biases toward the faces it sees
     lid = cloud[cloud[:, 2] > top - s.top_band]
     c = np.array([*(np.percentile(lid[:, :2], 97, 0) + np.percentile(lid[:, :2], 3, 0)) / 2, cloud[:, 2].mean()])
+    rims, ring_r = rim_grasps(cloud, top, s)
+    gap = np.linalg.norm(lid[:, :2] - c[:2], axis=1)
+    if ring_r == 0 and gap.min() > s.off_object:  # a curved object (a banana; not an open container) is
+        c[:2] = lid[np.argmin(gap), :2]  # not there at its top face's middle: its nearest top point instead
     bottom = support_z if support_z is not None else cloud[:, 2].min()
     # the pads' height is scored against the middle of the object's height where top grasps reach it,
     # not the cloud's mean (which the view lifts toward the top): a round object is squeezed at its
@@ -180,7 +184,6 @@ def candidates(cloud, support_z=None, s: MotionSettings = MOTION) -> list:
         + _tilted_poses(c, shallow, face, s)
         + _side_poses(cloud, c, top, bottom, face, s)
     )
-    rims, ring_r = rim_grasps(cloud, top, s)
     grasps = [Grasp(X, w, kind, s.kind_score[kind]) for kind, X, w in rims]
     for kind, X in poses:
         if not _square_to_faces(X, face, boxy, s):  # across a box's faces at a slant, a pad meets an edge

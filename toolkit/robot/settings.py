@@ -35,7 +35,8 @@ class MotionSettings:
     # ---------------------------------------------------------------- grasp candidates (grasp.py)
     pregrasp: float = 0.10  # the pregrasp 10 cm back along the approach (and the retreat after release) ...
     pregrasp_short: float = 0.05  # ... or 5 cm where 10 cm is out of reach (a top grasp near the edge of reach)
-    top_band: float = 0.015  # the top face: the cloud's points within 1.5 cm of its top
+    top_band: float = 0.015  # the top face: the cloud's points within 1.5 cm of its top ...
+    off_object: float = 0.01  # ... whose middle is on the object unless no point of it lies within 1 cm
     top_depths: tuple = (0.015, 0.03, 0.045)  # pad centre this far below the top for top grasps
     top_angles: int = 12  # top grasps close at 12 angles in the horizontal plane (and square to the faces)
     top_shifts: tuple = (0.02, 0.04)  # shifted top grasps this far off the top face's centre, either way, along

@@ -27,7 +27,8 @@ from .objects import ObjectSpec, narrowest_width
 
 PARTS_FILE = os.path.join(os.path.dirname(__file__), "ycb_parts.npz")
 HAND_FIT = 0.07  # our choice: a scan the 8 cm fingers can close across (1 cm left for their clearance) ...
-RIM_CATEGORIES = ("mug", "bowl")  # ... or one they grasp by its rim or handle
+RIM_CATEGORIES = ("mug", "bowl")  # ... or one they grasp by its rim or handle, where open at the top ...
+OPEN_DEPTH = 0.02  # ... its scan holding nothing near the axis within 2 cm of its top
 FRUIT_ROLLING = 0.005  # our choice: a fruit's rolling friction (m), its soft skin's flattened contact ...
 ROLLING_CATEGORIES = ("fruit",)  # ... for the soft objects; scans of rigid packaging roll freely
 MAX_PART_VERTICES = 48  # our choice: a part's hull kept to this many vertices (the file stays small)
@@ -154,9 +155,23 @@ def narrowest(name: str) -> float:
     return narrowest_width(scan(name).vertices)
 
 
+@functools.lru_cache(maxsize=256)
+def open_top(name: str) -> bool:
+    """Whether the scan is open at its top: nothing of it near the axis of its top ring (within
+    1.5 cm) rises within OPEN_DEPTH of its top.  The pitcher's scan is closed there (the scan's
+    surface spans its mouth), so it has no rim to take."""
+    v = scan(name).vertices
+    top = v[:, 2].max()
+    ring = v[v[:, 2] > top - 0.01, :2]
+    axis = (ring.max(0) + ring.min(0)) / 2
+    near = v[np.linalg.norm(v[:, :2] - axis, axis=1) < 0.015, 2]
+    return len(near) == 0 or near.max() < top - OPEN_DEPTH
+
+
 def fits_hand(name: str) -> bool:
-    """Whether the Panda's hand can take the object: narrower than HAND_FIT, or by a rim or handle."""
-    return YCB[name][0] in RIM_CATEGORIES or narrowest(name) < HAND_FIT
+    """Whether the Panda's hand can take the object: narrower than HAND_FIT, or an open container
+    (RIM_CATEGORIES, open_top) taken by its rim or handle."""
+    return (YCB[name][0] in RIM_CATEGORIES and open_top(name)) or narrowest(name) < HAND_FIT
 
 
 def ycb_object(name: str, path: str = PARTS_FILE) -> ObjectSpec:
