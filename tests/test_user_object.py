@@ -29,7 +29,7 @@ def test_a_small_mesh_plans_in_the_query_place(tmp_path, capsys):
     out = tmp_path / "out"
     assert main(["plan", "--seed", "0", "--object", path, "--json", "--out", str(out)]) == 0
     row = json.loads(capsys.readouterr().out)
-    task = with_query(make_task(0), spec)  # what plan planned on: the cup where task 0's query stood
+    task = with_query(make_task(0, object_set="ycb"), spec)  # what plan planned on (plan shows YCB scans)
     assert (row["query"], row["anchor"], tuple(row["goal"])) == (task.query, task.anchor, task.goal)
     assert task.world.spec.objects[task.query - 1].name == "cup"
     seen = task.obs.points[task.obs.labels == task.query]
