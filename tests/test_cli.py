@@ -190,12 +190,14 @@ def test_shards_damaged_stale_or_without_meta_are_named(tmp_path):
     refused(in_process("generate", "--scenes", "2", "--out", str(d)), "meta.json", "not valid JSON")
 
 
-def test_json_output_is_json_alone(tmp_path):
+def test_json_output_is_json_alone_and_the_first_demo_works(tmp_path):
+    """The demo as a new user first runs it (a kitchen of YCB scans, seed 0): planned, picked and
+    placed, its JSON alone on stdout."""
     r = toolkit("demo", "--headless", "--json", "--out", str(tmp_path))
     assert r.returncode == 0, r.stderr[-1500:]
     out = json.loads(r.stdout)  # stdout holds the JSON alone; the narration went to stderr
     assert set(out) == {"planned", "grasped", "placed", "plans"} and "task:" in r.stderr
-    assert out["plans"] >= 1
+    assert out["plans"] >= 1 and out["planned"] and out["grasped"] and out["placed"], out
     r = toolkit("plan", "--scene", SCENE, "--json", "--out", str(tmp_path))
     assert r.returncode == 0 and json.loads(r.stdout)["found"] in (True, False)
 

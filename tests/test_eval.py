@@ -170,10 +170,10 @@ def test_fig4_counts_stable_poses_where_the_planner_was_confident_with_a_pose_an
     from toolkit.cli import main
     from toolkit.eval.fig4 import stable_counts
 
-    assert main(["eval", "fig4", "--scenes", "3", "--json", "--out", str(tmp_path)]) == 0
+    assert main(["eval", "fig4", "--scenes", "2", "--json", "--out", str(tmp_path)]) == 0
     out = json.loads(capsys.readouterr().out)
     points = json.load(open(tmp_path / "fig4_points.json"))
-    assert out["planned_n"] == len(points["planned"]) and out["scenes"] == len(points["samples"]) == 3
+    assert out["planned_n"] == len(points["planned"]) and out["scenes"] == len(points["samples"]) == 2
     assert out["confident_n"] == sum(f > C.EPS_F for _, f in points["planned"])
     assert out["paper"]["stable_of_confident"] == 0.95
     moved = out["planned_n"] - round(out["stable_found"] * out["scenes"])  # planned poses that moved

@@ -81,21 +81,15 @@ def test_decompose_makes_an_objects_parts_once(tmp_path):
     assert [len(p.vertices) for p in ycb.load_parts("009_gelatin_box", path)] == [len(p.vertices) for p in parts]
 
 
-def test_a_ycb_task_is_sensed_planned_picked_and_placed(tmp_path, capsys):
-    """A kitchen of YCB scans, sensed (every object seen in the cloud), its query one the hand can take;
-    the demo on it plans, grasps and places."""
-    import json
-
-    from toolkit.cli import main
+def test_a_ycb_task_is_sensed_with_a_query_the_hand_can_take():
+    """A kitchen of YCB scans, sensed (every object seen in the cloud), its query one the hand can
+    take.  (The demo plans, grasps and places on it: test_cli's first demo, YCB by default.)"""
     from toolkit.world.tasks import make_task
 
     task = make_task(0, reachable=True, object_set="ycb")
     names = [str(n) for n in task.names]
     assert set(names) <= set(ycb.YCB) and ycb.fits_hand(names[task.query - 1])
     assert set(np.unique(task.obs.labels)) - {0} == set(range(1, len(names) + 1))
-    assert main(["demo", "--seed", "0", "--objects", "ycb", "--headless", "--json", "--out", str(tmp_path)]) == 0
-    out = json.loads(capsys.readouterr().out)
-    assert out["planned"] and out["grasped"] and out["placed"], out
 
 
 def test_the_procedural_set_stays_the_default_and_a_bad_set_is_refused():
