@@ -77,6 +77,8 @@ with Lesson("09_ablations", __doc__, extra=extra, try_this=TRY_THIS) as L:
         judged = {p: judge(task, plans[p], rel, disc) for p in presets}
         for p in presets:
             rows[p].append(judged[p])
+        if s == 0:
+            first = (s, task, plans, judged)  # drawn where no task parts the rows
         wins = judged[FULL]["successful"] if FULL in judged else False
         if shown is None and wins and any(not j["successful"] for j in judged.values()):
             shown = (s, task, plans, judged)
@@ -101,7 +103,7 @@ with Lesson("09_ablations", __doc__, extra=extra, try_this=TRY_THIS) as L:
     # The tasks drawn are chosen by a rule, not by hand: the first task where the full model's
     # placement succeeds and some other row's does not, and the first where every row fails.
     if shown is None:
-        L.viewer.step(f"no task of these {n} where {FULL} succeeds and another row fails")
+        draw(f"no task of these {n} where {FULL} succeeds and another row fails: the first", "first", *first)
         L.say("Every row did as well as the full model on every task here: try more tasks (--scenes).")
     else:
         failed = ", ".join(p for p, j in shown[3].items() if not j["successful"])

@@ -3,7 +3,7 @@ import shutil
 import sys
 
 import pytest
-from background import BACKGROUND, LESSONS_SITE, ONE_THREAD, shared_folder
+from background import BACKGROUND, LESSONS_SITE, ONE_THREAD
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 os.environ.setdefault("TOOLKIT_QUICK", "1")
@@ -22,19 +22,17 @@ def pytest_collection_modifyitems(session, config, items):
 
 
 def pytest_collection_finish(session):
-    """Start the background runs the collected tests need, once for all workers: every lesson
-    (quick, headless, and each with its Try this) and the demo, through `python -m toolkit lessons`,
-    one process at a time."""
-    if any(_waits(i) for i in session.items) and BACKGROUND.claim():
+    """Start the background runs the collected tests need: every lesson (quick, headless, and each
+    with its Try this) and the demo, through `python -m toolkit lessons`, one process at a time."""
+    if any(_waits(i) for i in session.items):
         cmd = [sys.executable, "-m", "toolkit", "lessons", "--out", LESSONS_SITE, "--jobs", "1", "--try-this"]
         BACKGROUND.add("lessons", cmd, ONE_THREAD)
         BACKGROUND.start()
 
 
 def pytest_sessionfinish(session, exitstatus):
-    BACKGROUND.finish(interrupted=exitstatus == pytest.ExitCode.INTERRUPTED)
-    if not os.environ.get("PYTEST_XDIST_WORKER"):  # the last process of the session: the controller, or the only one
-        shutil.rmtree(shared_folder(), ignore_errors=True)
+    BACKGROUND.stop()
+    shutil.rmtree(LESSONS_SITE, ignore_errors=True)
 
 
 @pytest.fixture(scope="module")
