@@ -5,9 +5,9 @@ import os
 import sys
 
 from .. import config as C
-from ..options import scenes, seed, workers, writable_dir, writable_file
+from ..options import scenes, seed, writable_dir, writable_file
 from . import COMMANDS
-from .shared import add_object_set
+from .shared import add_fanout, add_object_set, fanout_of
 
 PAPER_PREVALENCE = dict(zip(C.PREDICATES[:9], (0.139, 0.140, 0.046, 0.050, 0.043, 0.043, 0.290, 0.127, 0.056)))
 
@@ -17,7 +17,7 @@ def add_commands(sub):
     g.add_argument("--scenes", type=scenes, required=True, help="how many scenes")
     g.add_argument("--out", required=True, help="the dataset folder (a stopped run resumes there)")
     g.add_argument("--seed", type=seed, default=0, help="dataset seed (scene s is built from seed (seed, s))")
-    g.add_argument("--workers", type=workers, default=1, help="worker processes")
+    add_fanout(g)
     g.add_argument("--families", default=None, help="comma-separated training families (default: all)")
     add_object_set(
         g,
@@ -47,16 +47,18 @@ def generate(a):
     from ..world import dataset
 
     writable_dir(a.out)
+    fan = fanout_of(a)
     dataset.generate(
         a.out,
         a.scenes,
         a.seed,
-        a.workers,
+        fan.workers,
         noise=not a.no_noise,
         families=a.families.split(",") if a.families else None,
         shard_scenes=4 if C.QUICK else dataset.SHARD_SCENES,
         layout=a.layout,
         object_set=a.objects,
+        cluster=fan.cluster,
     )
     print(f"wrote {a.scenes} scenes to {a.out}")
 

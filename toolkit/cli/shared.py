@@ -1,7 +1,7 @@
 """The options several commands share, each declared once."""
 
 from .. import config as C
-from ..options import port
+from ..options import port, workers
 
 CHECKPOINTS_HELP = "the models' folder (default: the shipped checkpoints/)"
 DISCRIMINATOR_HELP = "another discriminator file (path or name in --checkpoints), e.g. discriminator_edge.pt"
@@ -79,3 +79,22 @@ def goal_of(text: str | None) -> tuple | None:
     if not goal:
         raise ValueError(f"the goal is empty; give one or more of {', '.join(P.PREDICATES)}")
     return goal
+
+
+def add_fanout(p) -> None:
+    """--workers and --cluster: where the jobs (shards, tasks, trials) run (toolkit.fanout)."""
+    p.add_argument("--workers", type=workers, default=1, help="local worker processes (default 1: this one)")
+    p.add_argument(
+        "--cluster",
+        default=None,
+        metavar="ADDRESS",
+        help="run the jobs on a Dask cluster: its scheduler's address, e.g. tcp://10.0.0.5:8786"
+        " (default: $DASK_SCHEDULER_ADDRESS where it is set)",
+    )
+
+
+def fanout_of(a):
+    """--workers and --cluster, the cluster checked now (one clear line where it cannot be reached)."""
+    from ..fanout import from_options
+
+    return from_options(a.workers, a.cluster)

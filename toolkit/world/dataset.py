@@ -1,14 +1,14 @@
 """The dataset generator: random settled scenes -> segmented clouds + predicate labels, in shards.
 
 Shard n holds scenes n*S .. n*S+S-1; scene s is built from seed (seed, s), so
-the same seed gives the same data, whatever the number of workers.  Each shard
-is written to a temporary file and renamed, so a crash loses at most the
-shards in progress and a rerun resumes.
+the same seed gives the same data, whatever the number of workers or where they
+run (local processes or a Dask cluster: toolkit.fanout).  Each shard comes back
+to this process, is written to a temporary file and renamed, so a crash loses
+at most the shards in progress and a rerun resumes.
 """
 
 import glob
 import json
-import multiprocessing as mp
 import os
 import sys
 import zipfile
@@ -82,28 +82,26 @@ def _shard_path(out, n):
     return os.path.join(out, f"shard_{n:05d}.npz")
 
 
-_PARENT = None  # in a pool's worker: the process id of the `generate` that started it
+def make_shard(job: dict) -> dict:
+    """A job (toolkit.fanout): the scenes of one shard, as the arrays the shard file holds.  `job`
+    carries every setting; a local worker whose command is gone stops before its next scene."""
+    from ..fanout import parent_gone
 
-
-def _watch_parent(pid):
-    global _PARENT
-    _PARENT = pid
-
-
-def write_shard(args):
-    """Worker: generate one shard and rename it into place. Returns its scene count.  A worker
-    whose `generate` is gone (killed) stops before its next scene."""
-    out, seed, n, first, count, noise, families, layout, object_set = args
     recs = {}
-    for s in range(first, first + count):
-        if _PARENT is not None and os.getppid() != _PARENT:
+    for s in range(job["first"], job["first"] + job["count"]):
+        if parent_gone():
             os._exit(1)
-        for key, val in make_scene(seed, s, noise, families, layout, object_set).items():
+        scene = make_scene(job["seed"], s, job["noise"], job["families"], job["layout"], job["object_set"])
+        for key, val in scene.items():
             recs[f"{s:07d}/{key}"] = val
+    return recs
+
+
+def write_shard(out: str, n: int, recs: dict) -> None:
+    """Shard n's arrays into <out>/shard_<n>.npz: written to a temporary file, then renamed."""
     tmp = os.path.join(out, f".tmp_shard_{n:05d}_{os.getpid()}.npz")
     np.savez(tmp, **recs)
     os.replace(tmp, _shard_path(out, n))
-    return count
 
 
 def shard_ok(path, first, count):
@@ -165,9 +163,10 @@ def _check_args(scenes, workers, families, layout, object_set):
             )
 
 
-def _jobs(out, scenes, seed, noise, families, shard_scenes, layout, object_set):
-    """The shards still to write: missing ones, and any that do not open or hold the wrong scenes."""
-    jobs = []
+def _jobs(out, scenes, shard_scenes, settings):
+    """The shards still to write, {name: job}: missing ones, and any that do not open or hold the
+    wrong scenes.  Shard boundaries depend on shard_scenes alone, never on the workers."""
+    jobs = {}
     for n, first in enumerate(range(0, scenes, shard_scenes)):
         count = min(shard_scenes, scenes - first)
         path = _shard_path(out, n)
@@ -175,7 +174,12 @@ def _jobs(out, scenes, seed, noise, families, shard_scenes, layout, object_set):
             print(f"{path}: damaged, written again", file=sys.stderr)
             os.remove(path)
         if not os.path.exists(path):
-            jobs.append((out, seed, n, first, count, noise, tuple(families) if families else None, layout, object_set))
+            jobs[f"shard {n} (scenes {first}-{first + count - 1})"] = {
+                **settings,
+                "n": n,
+                "first": first,
+                "count": count,
+            }
     return jobs
 
 
@@ -190,10 +194,14 @@ def generate(
     shard_scenes: int = SHARD_SCENES,
     layout: str = C.LAYOUT,
     object_set: str = C.OBJECT_SET,
+    cluster: str | None = None,
 ) -> str:
-    """Write `scenes` scenes into `out` as shards of `shard_scenes`; resumes an interrupted run,
-    checking the shards already there."""
+    """Write `scenes` scenes into `out` as shards of `shard_scenes`, made by `workers` local
+    processes or on the Dask cluster at `cluster` (toolkit.fanout), each written here as it comes;
+    resumes an interrupted run, checking the shards already there."""
     from tqdm import tqdm
+
+    from ..fanout import Fanout, run_jobs
 
     _check_args(scenes, workers, families, layout, object_set)
     _check_folder(out)
@@ -217,17 +225,19 @@ def generate(
         json.dump(meta, fh, indent=1)
     for stale in glob.glob(os.path.join(out, ".tmp_shard_*.npz")):  # left by a run that was stopped
         os.remove(stale)
-    jobs = _jobs(out, scenes, seed, noise, families, shard_scenes, layout, object_set)
-    done = scenes - sum(j[4] for j in jobs)
+    settings = {"seed": seed, "noise": noise, "families": meta["families"], "layout": layout, "object_set": object_set}
+    jobs = _jobs(out, scenes, shard_scenes, settings)
+    done = scenes - sum(j["count"] for j in jobs.values())
     bar = tqdm(total=scenes, initial=done, desc="scenes", unit="scene", disable=not progress, file=sys.stderr)
-    if workers == 1:
-        for j in jobs:
-            bar.update(write_shard(j))
-    else:
-        with mp.get_context("spawn").Pool(workers, _watch_parent, (os.getpid(),)) as pool:
-            for c in pool.imap_unordered(write_shard, jobs):
-                bar.update(c)
+
+    def arrived(name, recs):
+        write_shard(out, jobs[name]["n"], recs)
+        bar.update(jobs[name]["count"])
+
+    failed = run_jobs(make_shard, jobs, Fanout(workers, cluster), arrived)
     bar.close()
+    if failed:
+        raise RuntimeError(f"{len(failed)} shards failed ({', '.join(failed)}); run the same command again to retry")
     return out
 
 
