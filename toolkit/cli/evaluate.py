@@ -6,7 +6,7 @@ from .. import config as C
 from ..options import count, positive_int, seed, tasks, writable_dir
 from ..planning.settings import EXTRA_PRESETS, PRESET_HELP, PRESETS
 from . import COMMANDS
-from .shared import add_models, add_no_hide, add_object_set
+from .shared import add_fanout, add_models, add_no_hide, add_object_set, fanout_of
 
 
 def add_commands(sub):
@@ -49,6 +49,7 @@ def add_commands(sub):
         help=f"table1: these presets (comma-separated) instead of the paper's five; {PRESET_HELP}",
     )
     _sizes_and_seeds(p)
+    add_fanout(p)
     p.set_defaults(fn=main)
 
 
@@ -91,15 +92,27 @@ def main(a):
     from ..robot.pipeline import REPLANS
 
     writable_dir(a.out)
+    fan = fanout_of(a)
     if a.what == "table2":
         folder = a.data or ("data/test" if a.objects == "procedural" else f"data/test_{a.objects}")
-        data = ensure_test_data(folder, 6 if C.QUICK else 200, object_set=a.objects)
+        data = ensure_test_data(
+            folder, 6 if C.QUICK else 200, fan.workers if fan.workers > 1 else None, a.objects, fan.cluster
+        )
         auc = 200 if C.QUICK else C.AUC_EXAMPLES
         out = table2(data, a.checkpoints, a.discriminator, a.examples, a.seed, auc, a.draws) | {"objects": a.objects}
         print(json.dumps(out) if a.json else format_table2(out))
         return
     setup = EvalSetup(
-        a.out, a.seed, a.checkpoints, a.discriminator, not a.no_hide, a.support, not a.no_resume, a.layout, a.objects
+        a.out,
+        a.seed,
+        a.checkpoints,
+        a.discriminator,
+        not a.no_hide,
+        a.support,
+        not a.no_resume,
+        a.layout,
+        a.objects,
+        fan,
     )
     scenes = a.scenes or (5 if C.QUICK else 100)
     replans = REPLANS if a.replans is None else a.replans

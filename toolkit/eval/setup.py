@@ -1,13 +1,17 @@
 """What every planner evaluation (Table 1, Figure 4, Table 3) is run with: where it writes, its
-seed, the models, whether f hides what a placed query would occlude, and its run log."""
+seed, the models, whether f hides what a placed query would occlude, its run log, and where its
+jobs run (toolkit.fanout: here, local processes or a Dask cluster)."""
 
+import functools
 import os
-from dataclasses import dataclass
+import sys
+from dataclasses import dataclass, replace
 
 from .. import config as C
-from ..models.checkpoint import load_models, model_paths
+from ..fanout import Fanout, run_jobs
+from ..models.checkpoint import folder, load_models, model_paths
 from ..world.tasks import make_task
-from .runlog import open_log
+from .runlog import fingerprint, open_log
 
 
 @dataclass
@@ -21,6 +25,8 @@ class EvalSetup:
     resume: bool = True  # skip the rows already in <out>/<what>.log.jsonl
     layout: str = C.LAYOUT  # the tasks' scenes: "dense" (the paper's clutter) or "sparse" (world.layouts)
     object_set: str = C.OBJECT_SET  # the tasks' novel objects: "procedural" or "ycb" (world.object_sets)
+    fan: Fanout = Fanout()  # where the jobs run: here (default), local worker processes or a Dask cluster
+    expect: str | None = None  # in a job: the fingerprint of the driver's code and models (runlog.fingerprint)
 
     def models(self) -> tuple:
         return load_models(self.checkpoints, self.discriminator)
@@ -31,6 +37,31 @@ class EvalSetup:
         if self.object_set != C.OBJECT_SET:  # (a procedural run's log keeps the settings it had)
             settings["objects"] = self.object_set
         return open_log(self.out, what, settings, model_paths(self.checkpoints, self.discriminator), self.resume)
+
+    def run(self, fn, jobs: dict, log, desc: str, total: int) -> dict:
+        """Each job where `fan` says: fn(setup, arg) -> {log key: row} for every name -> arg of
+        `jobs`, each row written to `log` as it comes (`total` items in all, the rest already in
+        the log).  Returns {name: why} for the jobs that failed (a rerun tries them again)."""
+        from tqdm import tqdm
+
+        sent = self.for_jobs()
+        bar = tqdm(total=total, initial=total - len(jobs), desc=desc, file=sys.stderr)
+
+        def arrived(name, rows):
+            for key, row in rows.items():
+                log.add(key, row)
+            bar.update(1)
+
+        failed = run_jobs(_job, {n: (fn, sent, a) for n, a in jobs.items()}, self.fan, arrived)
+        bar.close()
+        return failed
+
+    def for_jobs(self) -> "EvalSetup":
+        """This setup as a job receives it: the model files by absolute path, as this process finds
+        them, and the fingerprint a worker's code and models must match."""
+        rel, disc = (os.path.abspath(p) for p in model_paths(self.checkpoints, self.discriminator))
+        sent = replace(self, checkpoints=os.path.abspath(folder(self.checkpoints)), discriminator=disc)
+        return replace(sent, expect=fingerprint((rel, disc)))
 
     def task(self, seed: int, **kw):
         """The task of `seed` in this evaluation's layout and object set."""
@@ -45,3 +76,36 @@ def failure_kind(reason: str) -> str:
     """A failure's reason without its particulars (the planner's percentages, the motion's counts),
     so that the same failure counts once in a summary."""
     return reason.split(": of ")[0].split(" (the ")[0]
+
+
+@functools.cache
+def _worker_fingerprint(files: tuple) -> str:
+    return fingerprint(files)
+
+
+def job_models(setup: EvalSetup) -> tuple:
+    """In a job: the models, loaded once in each worker."""
+    return _models(setup.checkpoints, setup.discriminator)
+
+
+@functools.cache
+def _models(checkpoints, discriminator):
+    return load_models(checkpoints, discriminator)
+
+
+def _job(arg):
+    """A job (toolkit.fanout): fn(setup, item), once the worker's code and models are checked to be the driver's."""
+    fn, setup, item = arg
+    files = model_paths(setup.checkpoints, setup.discriminator)
+    for path in files:
+        if not os.path.exists(path):
+            raise RuntimeError(
+                f"this worker has no model file {path}: a worker needs the checkpoints at the driver's path"
+            )
+    have = _worker_fingerprint(files)
+    if setup.expect and have != setup.expect:
+        raise RuntimeError(
+            f"this worker's toolkit code or models differ from the driver's (fingerprint {have}, not"
+            f" {setup.expect}): install the same checkout and checkpoints on every worker"
+        )
+    return fn(setup, item)

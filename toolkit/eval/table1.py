@@ -15,7 +15,6 @@ the counter).  With support (ours), the planner also asks for pick and place's s
 """
 
 import json
-import sys
 
 import numpy as np
 
@@ -23,7 +22,7 @@ from ..planning import PRESETS, Problem, find_placement, parts
 from ..world import kitchen, seeds
 from ..world.goal_tasks import EXIST_GRID, EXIST_YAWS, pose_exists
 from .judge import judge
-from .setup import EvalSetup
+from .setup import EvalSetup, job_models
 
 PAPER_T1 = {
     "full_lf100": (93, 87, 84, 71),
@@ -37,41 +36,57 @@ EXTRA = ("successful_and_stable", "successful_and_realistic")  # ours
 
 
 def table1(setup: EvalSetup, scenes: int = 100, presets: tuple = PRESETS) -> dict:
-    """Plan every preset on `scenes` tasks and judge each plan; writes table1.json and table1.png."""
-    from tqdm import tqdm
-
-    rel, disc = setup.models()
+    """Plan every preset on `scenes` tasks and judge each plan; writes table1.json and table1.png.
+    A task is one job (setup.run); the table is made from the run log, in the tasks' order."""
+    log = setup.log("table1")  # a stopped run resumes
+    order = [seeds.eval_task(setup.seed, s) for s in range(scenes)]
+    jobs = {}
+    for s, seed in enumerate(order):
+        missing = [k for k in [f"{seed}/exists"] + [f"{seed}/{p}" for p in presets] if k not in log]
+        if missing:
+            jobs[f"table1 task {s} (seed {seed})"] = (s, seed, missing)
+    failed = setup.run(table1_task, jobs, log, "table1 scenes", scenes)
     rows, times = {p: [] for p in presets}, {p: [] for p in presets}
     exists, in_drawer = [], []
-    log = setup.log("table1")  # a stopped run resumes
-    for s in tqdm(range(scenes), desc="table1 scenes", file=sys.stderr):
-        seed = seeds.eval_task(setup.seed, s)
-        task = problem = None
-        if f"{seed}/exists" not in log:
-            task = setup.task(seed)
-            log.add(
-                f"{seed}/exists",
-                {
-                    "exists": pose_exists(task.world, task.query, [(task.goal, task.anchor)]),
-                    "anchor_in_drawer": anchor_in_drawer(task),
-                },
-            )
+    for seed in order:
+        if not all(f"{seed}/{k}" in log for k in ("exists",) + tuple(presets)):
+            continue  # a task whose job failed (failed_jobs): left out of the table
         exists.append(log[f"{seed}/exists"]["exists"])
         in_drawer.append(log[f"{seed}/exists"].get("anchor_in_drawer"))  # None where the log's row lacks it
         for p in presets:
-            key = f"{seed}/{p}"
-            if key not in log:
-                if problem is None:
-                    task = task or setup.task(seed)
-                    problem = Problem.of(task, check_support=setup.support)
-                res = find_placement(problem, parts.preset(p, rel, disc, setup.hide), seed=s)
-                log.add(key, {**judge(task, res, rel, disc, setup.hide), "seconds": res.seconds})
-            row = dict(log[key])
+            row = dict(log[f"{seed}/{p}"])
             times[p].append(row.pop("seconds"))
             rows[p].append(row)
-    out = {
+    out = _table(len(exists), setup.support, presets, rows, times, exists, in_drawer)
+    out["failed_jobs"] = failed
+    out["plot"] = plot_table1(out, setup.path("table1.png"))
+    with open(setup.path("table1.json"), "w") as fh:
+        json.dump({**out, "rows": rows}, fh, indent=1)
+    return out
+
+
+def table1_task(setup: EvalSetup, item) -> dict:
+    """A job: one task's rows still missing from the log (whether a pose exists, each preset's
+    judged plan), {log key: row}."""
+    s, seed, missing = item
+    rel, disc = job_models(setup)
+    task = setup.task(seed)
+    out, problem = {}, None
+    for key in missing:
+        if key.endswith("/exists"):
+            goal = [(task.goal, task.anchor)]
+            out[key] = {"exists": pose_exists(task.world, task.query, goal), "anchor_in_drawer": anchor_in_drawer(task)}
+            continue
+        problem = problem or Problem.of(task, check_support=setup.support)
+        res = find_placement(problem, parts.preset(key.split("/")[1], rel, disc, setup.hide), seed=s)
+        out[key] = {**judge(task, res, rel, disc, setup.hide), "seconds": res.seconds}
+    return out
+
+
+def _table(scenes, support, presets, rows, times, exists, in_drawer) -> dict:
+    return {
         "scenes": scenes,
-        "support": setup.support,
+        "support": support,
         "variants": {p: _means(rows[p]) for p in presets},
         "plan_seconds_median": {p: float(np.median(times[p])) for p in presets},
         "with_pose": {
@@ -82,10 +97,6 @@ def table1(setup: EvalSetup, scenes: int = 100, presets: tuple = PRESETS) -> dic
         "by_anchor": _by_anchor(rows, exists, in_drawer),
         "paper": {p: dict(zip(KEYS, [v / 100 for v in PAPER_T1[p]])) for p in presets if p in PAPER_T1},
     }
-    out["plot"] = plot_table1(out, setup.path("table1.png"))
-    with open(setup.path("table1.json"), "w") as fh:
-        json.dump({**out, "rows": rows}, fh, indent=1)
-    return out
 
 
 def anchor_in_drawer(task) -> bool:
@@ -143,6 +154,8 @@ def format_table1(out: dict) -> str:
             lines.append(f"anchor {where}: {b['tasks']} tasks, {b['with_pose']} with a pose; successful: {done}")
     if any(p not in PAPER_T1 for p in names):
         lines.append("(rows without paper figures are ours, e.g. uniform: a uniform sampler in place of the prior)")
+    if out.get("failed_jobs"):
+        lines.append(f"left out, their jobs failed (a rerun tries them again): {', '.join(out['failed_jobs'])}")
     lines.append(f"bar chart: {out['plot']}")
     return "\n".join(lines)
 

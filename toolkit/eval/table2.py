@@ -22,13 +22,16 @@ PAPER_T2 = {
 }
 
 
-def ensure_test_data(path: str, scenes: int = 200, workers: int | None = None, object_set: str = C.OBJECT_SET) -> str:
+def ensure_test_data(
+    path: str, scenes: int = 200, workers: int | None = None, object_set: str = C.OBJECT_SET, cluster: str | None = None
+) -> str:
     """The held-out test scenes (seeds.DATA_TEST) of the object set, generated first where the
-    folder holds none; a folder of the other set is refused."""
+    folder holds none (by `workers` local processes, default all cores, or on the Dask cluster at
+    `cluster`); a folder of the other set is refused."""
     if not os.path.isdir(path) or not any(n.startswith("shard_") for n in os.listdir(path)):
         print(f"generating held-out test scenes in {path} (seed {seeds.DATA_TEST})", file=sys.stderr)
-        workers = workers or os.cpu_count() or 1
-        dataset.generate(path, scenes, seed=seeds.DATA_TEST, workers=workers, object_set=object_set)
+        workers = 1 if cluster else workers or os.cpu_count() or 1
+        dataset.generate(path, scenes, seeds.DATA_TEST, workers, object_set=object_set, cluster=cluster)
     held = dataset.read_meta(path).get("objects", "procedural")
     if held != object_set:
         raise ValueError(f"{path!r} holds {held} scenes, not {object_set}: give --data another folder")
