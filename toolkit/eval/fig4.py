@@ -15,15 +15,15 @@ was set into another object, into the kitchen, or past the counter's edge.
 """
 
 import json
-import sys
 
 import numpy as np
 from scipy.stats import pearsonr, spearmanr
 
 from ..planning import Problem, find_placement, make_context, parts, score
+from ..planning.settings import PlannerSettings
 from ..world import seeds
 from .judge import judged, settle_plan, teleport_and_settle, why_moved
-from .setup import EvalSetup
+from .setup import EvalSetup, failed_lines, job_models
 from .stats import pearson_interval
 
 
@@ -33,8 +33,13 @@ def seen_short(task) -> float:
     return float(cloud[:, 2].min() - task.world.object_vertices(task.query)[:, 2].min())
 
 
-def _row(task, s, full, rel, disc, setup):
-    """One scene's points: a random prior sample and the planned pose, each moved and settled."""
+def fig4_task(setup: EvalSetup, item) -> dict:
+    """A job: one scene's points, {log key: row}: a random prior sample and the planned pose, each
+    moved and settled."""
+    s, seed = item
+    rel, disc = job_models(setup)
+    full = parts.preset("full_lf100", rel, disc, setup.hide)
+    task = setup.task(seed)
     problem = Problem.of(task)
     ctx = make_context(problem, seed=s)
     delta = full.sampler.sample(ctx, 1)  # one random prior sample
@@ -53,29 +58,25 @@ def _row(task, s, full, rel, disc, setup):
             judged=float(judged(task, res.delta, rel, disc, setup.hide)[0][0]),  # ours: f from fresh draws
             why=None if o.stable else why_moved(o, seen_short(task)),  # ours: what physics did not keep
         )
-    return row
+    return {seed: row}
 
 
 def fig4(setup: EvalSetup, scenes: int = 100) -> dict:
     """Realism f against the distance moved after placement, for random prior samples and for the
     planned poses, on `scenes` tasks; writes fig4.png and fig4_points.json."""
-    from tqdm import tqdm
-
-    n = scenes
-    rel, disc = setup.models()
-    full = parts.preset("full_lf100", rel, disc, setup.hide)
-    samples, planned, judged_f, outcomes = [], [], [], []
     log = setup.log("fig4")  # a stopped run resumes
-    for s in tqdm(range(n), desc="fig4 scenes", file=sys.stderr):
-        seed = seeds.eval_task(setup.seed, s, seeds.FIG4_TASKS)
-        if seed not in log:
-            log.add(seed, _row(setup.task(seed), s, full, rel, disc, setup))
+    order = [seeds.eval_task(setup.seed, s, seeds.FIG4_TASKS) for s in range(scenes)]
+    jobs = {f"fig4 task {s} (seed {seed})": (s, seed) for s, seed in enumerate(order) if seed not in log}
+    failed = setup.run(fig4_task, jobs, log, "fig4 scenes", scenes)
+    eps_f = PlannerSettings().eps_f  # full_lf100's
+    samples, planned, judged_f, outcomes = [], [], [], []
+    for seed in filter(lambda seed: seed in log, order):  # a task whose job failed is left out
         row = log[seed]
         samples.append(tuple(row["sample"]))
         if row["planned"] is not None:
             planned.append(tuple(row["planned"]))
             judged_f.append(row["judged"])
-            confident = row["planned"][1] > full.settings.eps_f
+            confident = row["planned"][1] > eps_f
             outcomes.append((confident, row["stable"], row["stable"] and row["goal_holds"], row["why"]))
     S, Pl = np.array(samples), np.array(planned).reshape(-1, 2)
     with open(setup.path("fig4_points.json"), "w") as fh:  # every point, outliers included
@@ -88,8 +89,10 @@ def fig4(setup: EvalSetup, scenes: int = 100) -> dict:
             },
             fh,
         )
+    n = len(samples)
     out = {
         "scenes": n,
+        "failed_jobs": failed,
         "support": setup.support,
         **correlations(S, Pl, np.array(judged_f)),
         "planned_n": len(planned),
@@ -204,6 +207,7 @@ def format_fig4(out: dict) -> str:
             f"{n} scenes {100 * o['stable_found']:.0f}% ({100 * o['stable_and_predicates']:.0f}%)",
             "why the planned poses that moved did (ground truth at the pose; where the planner was confident): "
             + ", ".join(f"{k} {v} ({o['why_moved_confident'].get(k, 0)})" for k, v in sorted(o["why_moved"].items())),
+            *failed_lines(o),
             f"scatter plot: {o['plot']}",
         ]
     )

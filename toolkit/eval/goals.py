@@ -14,7 +14,6 @@ where a pose exists (world.goal_tasks.pose_exists), and over all scenes beside.
 """
 
 import json
-import sys
 
 import numpy as np
 import torch
@@ -25,7 +24,7 @@ from ..planning.planner import rescore
 from ..world import seeds
 from ..world.goal_tasks import GoalTask, make_goal_task
 from .judge import JUDGE_DRAWS, teleport_and_settle
-from .setup import EvalSetup
+from .setup import EvalSetup, failed_lines, job_models
 
 KEYS = ("found_predicates", "found_realistic", "successful", "stable")
 PLANNERS = ("two_terms", "first_term_only")
@@ -57,27 +56,38 @@ def judge_goal(task: GoalTask, result, rel, disc, hide: bool = True) -> dict:
     }
 
 
-def goals(setup: EvalSetup, scenes: int = 100) -> dict:
-    """Both planners on `scenes` two-term tasks; writes goals.json."""
-    from tqdm import tqdm
+def goals_task(setup: EvalSetup, item) -> dict:
+    """A job: one scene's rows still missing from the log, {log key: row}: each planner's judged plan."""
+    s, seed, missing = item
+    rel, disc = job_models(setup)
+    task = make_goal_task(seed, setup.layout, setup.object_set)
+    out = {}
+    for key in missing:
+        terms = task.terms if key.endswith("/two_terms") else task.terms[:1]
+        res = find_placement(goal_problem(task, terms), parts.preset("full_lf100", rel, disc, setup.hide), s)
+        row = judge_goal(task, res, rel, disc, setup.hide)
+        terms_text = [[list(g), a] for g, a in task.terms]
+        out[key] = {**row, "exists": task.exists, "terms": terms_text, "seconds": res.seconds}
+    return out
 
-    rel, disc = setup.models()
+
+def goals(setup: EvalSetup, scenes: int = 100) -> dict:
+    """Both planners on `scenes` two-term tasks, a job a scene (setup.run); writes goals.json."""
     log = setup.log("goals")  # a stopped run resumes
+    order = [seeds.eval_task(setup.seed, s) for s in range(scenes)]
+    jobs = {}
+    for s, seed in enumerate(order):
+        missing = [f"{seed}/{p}" for p in PLANNERS if f"{seed}/{p}" not in log]
+        if missing:
+            jobs[f"goals task {s} (seed {seed})"] = (s, seed, missing)
+    failed = setup.run(goals_task, jobs, log, "goals scenes", scenes)
     rows = {p: [] for p in PLANNERS}
     exists, times = [], {p: [] for p in PLANNERS}
-    for s in tqdm(range(scenes), desc="goals scenes", file=sys.stderr):
-        seed = seeds.eval_task(setup.seed, s)
-        task = None
+    for seed in order:
+        if not all(f"{seed}/{p}" in log for p in PLANNERS):
+            continue  # a scene whose job failed (failed_jobs): left out
         for p in PLANNERS:
-            key = f"{seed}/{p}"
-            if key not in log:
-                task = task or make_goal_task(seed, setup.layout, setup.object_set)
-                terms = task.terms if p == "two_terms" else task.terms[:1]
-                res = find_placement(goal_problem(task, terms), parts.preset("full_lf100", rel, disc, setup.hide), s)
-                row = judge_goal(task, res, rel, disc, setup.hide)
-                terms_text = [[list(g), a] for g, a in task.terms]
-                log.add(key, {**row, "exists": task.exists, "terms": terms_text, "seconds": res.seconds})
-            row = dict(log[key])
+            row = dict(log[f"{seed}/{p}"])
             times[p].append(row.pop("seconds"))
             rows[p].append(row)
         exists.append(rows[PLANNERS[0]][-1]["exists"])
@@ -87,7 +97,8 @@ def goals(setup: EvalSetup, scenes: int = 100) -> dict:
         return {k: float(np.mean([r[k] for r, m in zip(rows[p], mask) if m])) if mask.any() else 0.0 for k in KEYS}
 
     out = {
-        "scenes": scenes,
+        "scenes": len(exists),
+        "failed_jobs": failed,
         "scenes_with_a_pose": int(where.sum()),
         "where_a_pose_exists": {p: rates(p, where) for p in PLANNERS},
         "all_scenes": {p: rates(p, np.ones(len(where), bool)) for p in PLANNERS},
@@ -112,4 +123,5 @@ def format_goals(out: dict) -> str:
         lines.append(f"{p:18s}{cells}{out['plan_seconds_median'][p]:>11.2f}s")
     if out["successful_ratio"] is not None:
         lines.append(f"successful, two terms / first term only: {out['successful_ratio']:.2f}x")
+    lines += failed_lines(out)
     return "\n".join(lines)

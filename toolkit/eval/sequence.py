@@ -11,15 +11,13 @@ its first step that fails.
 """
 
 import json
-import sys
 
 from ..planning import parts
 from ..robot.arrangement import run_sequence
-from ..robot.ik import IK
 from ..robot.pipeline import REPLANS
 from ..world import seeds
 from ..world.goal_tasks import make_sequence_task
-from .setup import EvalSetup, failure_kind
+from .setup import EvalSetup, failed_lines, failure_kind, job_ik, job_models
 
 LENGTHS = (2, 3)
 
@@ -56,28 +54,30 @@ def _rates(rows) -> dict:
     }
 
 
+def sequence_task(setup: EvalSetup, item) -> dict:
+    """A job: one task of n steps carried out, {log key: row}."""
+    seed, n, replans = item
+    rel, disc = job_models(setup)
+    task = make_sequence_task(seed, n, setup.layout, setup.object_set)
+    full = parts.preset("full_lf100", rel, disc, setup.hide)
+    out = run_sequence(task.world, task.steps, full, job_ik(), seed, task.obs, replans)
+    return {f"{seed}/{n}": {**_row(out, n), "task": [[q, [[list(g), a] for g, a in terms]] for q, terms in task.steps]}}
+
+
 def sequence(setup: EvalSetup, tasks: int = 50, lengths: tuple = LENGTHS, replans: int = REPLANS) -> dict:
     """`tasks` tasks of each length, executed (a step planning again at most `replans` times where a
-    plan gives the arm nothing to execute); writes sequence.json."""
-    from tqdm import tqdm
-
-    rel, disc = setup.models()
-    ik = IK()
+    plan gives the arm nothing to execute), a job a task (setup.run); writes sequence.json."""
     log = setup.log("sequence", replans=replans)  # a stopped run resumes
-    rows = {n: [] for n in lengths}
-    for n in lengths:
-        for t in tqdm(range(tasks), desc=f"{n}-step tasks", file=sys.stderr):
-            seed = seeds.eval_task(setup.seed, t)
-            key = f"{seed}/{n}"
-            if key not in log:
-                task = make_sequence_task(seed, n, setup.layout, setup.object_set)
-                full = parts.preset("full_lf100", rel, disc, setup.hide)
-                out = run_sequence(task.world, task.steps, full, ik, seed, task.obs, replans)
-                log.add(
-                    key, {**_row(out, n), "task": [[q, [[list(g), a] for g, a in terms]] for q, terms in task.steps]}
-                )
-            rows[n].append(log[key])
-    out = {"tasks_per_length": tasks, "replans": replans, "by_length": {str(n): _rates(rows[n]) for n in lengths}}
+    order = [(seeds.eval_task(setup.seed, t), n) for n in lengths for t in range(tasks)]
+    jobs = {f"{n}-step task seed {seed}": (seed, n, replans) for seed, n in order if f"{seed}/{n}" not in log}
+    failed = setup.run(sequence_task, jobs, log, "sequence tasks", len(order))
+    rows = {n: [log[f"{seed}/{m}"] for seed, m in order if m == n and f"{seed}/{m}" in log] for n in lengths}
+    out = {
+        "tasks_per_length": tasks,
+        "failed_jobs": failed,
+        "replans": replans,
+        "by_length": {str(n): _rates(rows[n]) for n in lengths},
+    }
     reasons = [failure_kind(s["reason"]) for n in lengths for r in rows[n] for s in r["steps"] if not s["placed"]]
     out["failures"] = {k: reasons.count(k) for k in sorted(set(reasons))}
     with open(setup.path("sequence.json"), "w") as fh:
@@ -99,4 +99,4 @@ def format_sequence(out: dict) -> str:
         lines.append(f"{n:>6s}{text} {100 * r['task_placed_of_planned']:>18.1f}")
     if out["failures"]:
         lines.append("failed steps: " + "; ".join(f"{k} ({v})" for k, v in out["failures"].items()))
-    return "\n".join(lines)
+    return "\n".join(lines + failed_lines(out))

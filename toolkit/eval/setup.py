@@ -72,6 +72,12 @@ class EvalSetup:
         return os.path.join(self.out, name)
 
 
+def failed_lines(out: dict) -> list:
+    """A line naming the jobs that failed and were left out of the result, where any did."""
+    failed = out.get("failed_jobs") or {}
+    return [f"left out, their jobs failed (a rerun tries them again): {', '.join(failed)}"] if failed else []
+
+
 def failure_kind(reason: str) -> str:
     """A failure's reason without its particulars (the planner's percentages, the motion's counts),
     so that the same failure counts once in a summary."""
@@ -91,6 +97,14 @@ def job_models(setup: EvalSetup) -> tuple:
 @functools.cache
 def _models(checkpoints, discriminator):
     return load_models(checkpoints, discriminator)
+
+
+@functools.cache
+def job_ik():
+    """In a job: the whole-arm IK (robot.ik), made once in each worker."""
+    from ..robot.ik import IK
+
+    return IK()
 
 
 def _job(arg):

@@ -22,7 +22,7 @@ from ..planning import PRESETS, Problem, find_placement, parts
 from ..world import kitchen, seeds
 from ..world.goal_tasks import EXIST_GRID, EXIST_YAWS, pose_exists
 from .judge import judge
-from .setup import EvalSetup, job_models
+from .setup import EvalSetup, failed_lines, job_models
 
 PAPER_T1 = {
     "full_lf100": (93, 87, 84, 71),
@@ -154,8 +154,7 @@ def format_table1(out: dict) -> str:
             lines.append(f"anchor {where}: {b['tasks']} tasks, {b['with_pose']} with a pose; successful: {done}")
     if any(p not in PAPER_T1 for p in names):
         lines.append("(rows without paper figures are ours, e.g. uniform: a uniform sampler in place of the prior)")
-    if out.get("failed_jobs"):
-        lines.append(f"left out, their jobs failed (a rerun tries them again): {', '.join(out['failed_jobs'])}")
+    lines += failed_lines(out)
     lines.append(f"bar chart: {out['plot']}")
     return "\n".join(lines)
 

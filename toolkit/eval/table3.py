@@ -7,19 +7,18 @@ planned pose); placement is counted on the grasped trials.
 """
 
 import json
-import sys
 
 import numpy as np
 
 from ..planning import parts
-from ..robot import IK, run_task
+from ..robot import run_task
 from ..robot.pipeline import REPLANS
 from ..world import ycb
 from ..world.object_sets import task_objects
 from ..world.objects import HELD_OUT
 from ..world.seeds import table3_trial
 from ..world.tasks import make_task
-from .setup import EvalSetup, failure_kind
+from .setup import EvalSetup, failed_lines, failure_kind, job_ik, job_models
 
 PAPER_T3 = {
     "table": {"plan": 0.95, "grasp": 0.75, "placement": 1.00},
@@ -88,30 +87,36 @@ def table3(
     each reported and all pooled; replans: how often a trial may plan again (0: one plan, as the
     paper's planner); objects: the queries (default: the object set's held-out shapes, or its YCB
     scans the hand can take).  Writes table3.json."""
-    from tqdm import tqdm
-
     objects = tuple(objects or queries(setup.object_set))
-    rel, disc = setup.models()
-    preset = parts.preset("full_lf100", rel, disc, setup.hide)
-    ik = IK()
     seeds = list(range(setup.seed, setup.seed + sets))
     out = {"settings": {}, "per_object": {}, "failures": {}, "seeds": seeds, "per_seed": {}, "runs": {}}
     out["replans"] = replans
     log = setup.log("table3", replans=replans)  # a stopped run resumes
-    for setting, box in (("table", False), ("table_with_box", True)):
-        rows = []
-        for set_seed in seeds:
-            for name in tqdm(objects, desc=f"table3 {setting} seed {set_seed}", file=sys.stderr):
-                for t in range(trials):
-                    seed = table3_trial(set_seed, objects.index(name), t, box)
-                    if seed not in log:
-                        log.add(seed, _trial(seed, box, name, set_seed, preset, ik, setup, replans))
-                    rows.append(tuple(log[seed]))
+    order = {  # every trial: (setting, box, object, set seed) by its task seed
+        table3_trial(set_seed, objects.index(name), t, box): (setting, box, name, set_seed)
+        for setting, box in (("table", False), ("table_with_box", True))
+        for set_seed in seeds
+        for name in objects
+        for t in range(trials)
+    }
+    jobs = {f"table3 trial seed {seed} ({v[0]}, {v[2]})": (seed, *v[1:], replans) for seed, v in order.items()}
+    jobs = {k: v for k, v in jobs.items() if v[0] not in log}
+    out["failed_jobs"] = setup.run(table3_trial_job, jobs, log, "table3 trials", len(order))
+    for setting in ("table", "table_with_box"):
+        rows = [tuple(log[seed]) for seed, v in order.items() if v[0] == setting and seed in log]
         _summarise(out, setting, rows, seeds, objects)
     out["paper"] = PAPER_T3
     with open(setup.path("table3.json"), "w") as fh:
         json.dump(out, fh, indent=1)
     return out
+
+
+def table3_trial_job(setup: EvalSetup, item) -> dict:
+    """A job: one trial, {its task seed: its row}."""
+    seed, box, name, set_seed, replans = item
+    rel, disc = job_models(setup)
+    preset = parts.preset("full_lf100", rel, disc, setup.hide)
+    return {seed: _trial(seed, box, name, set_seed, preset, job_ik(), setup, replans)}
 
 
 def _summarise(out, setting, rows, seeds, objects):
@@ -153,4 +158,4 @@ def format_table3(out: dict) -> str:
             f"    trials planned again: {v['replanned']}, of them then planned: {v['planned_on_replan']};"
             f"  failures: {out['failures'][setting]}"
         )
-    return "\n".join(lines)
+    return "\n".join(lines + failed_lines(out))
