@@ -68,9 +68,13 @@ class Cluster:
         raise AssertionError("the cluster did not get there in time")
 
     def stop(self):
-        for p in self.procs:
+        for p in reversed(self.procs):  # the workers, then the scheduler
             if p.poll() is None:
                 os.killpg(p.pid, signal.SIGTERM)
+                try:
+                    p.wait(30)
+                except subprocess.TimeoutExpired:
+                    pass
         for p in self.procs:
             try:
                 p.wait(30)

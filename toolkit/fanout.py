@@ -8,7 +8,8 @@ three ways differ only in the executor that runs `fn(arg)`:
     workers 1, no cluster   here, one job after another
     --workers N             N local processes (concurrent.futures)
     --cluster ADDRESS       the workers of a Dask scheduler (distributed's executor; a job whose
-                            worker is lost is run again on another, as Dask does)
+                            worker is lost is run again on another, as Dask does), one torch
+                            thread a job: start a worker a core (dask worker --nthreads 1)
 
 Results come back as each job finishes, and the caller writes each at once (a stopped run
 resumes from what was written).  A job that raises is reported by its name and the run goes on.
@@ -23,7 +24,7 @@ import traceback
 from contextlib import contextmanager
 from dataclasses import dataclass
 
-CONNECT_TIMEOUT = "10s"  # our choice: how long to wait for a Dask scheduler before saying it cannot be reached
+CONNECT_TIMEOUT = "5s"  # our choice: how long to wait for a Dask scheduler before saying it cannot be reached
 
 
 @dataclass(frozen=True)
@@ -65,8 +66,14 @@ def _client(address: str):
         client.close()
 
 
-def run_guarded(fn, arg):
-    """In the worker: (True, fn(arg)), or (False, why) where the job raised: its error and where."""
+def run_guarded(fn, arg, threads: int | None = None):
+    """In the worker: (True, fn(arg)), or (False, why) where the job raised: its error and where.
+    threads: torch's threads for the job, where given (a cluster's worker runs a job on a thread
+    of its own, and one torch thread each keeps the worker's cores to its jobs)."""
+    if threads is not None:
+        import torch
+
+        torch.set_num_threads(threads)
     try:
         return True, fn(arg)
     except Exception as e:  # a job's own failure is reported, and the run goes on
@@ -110,9 +117,15 @@ def _results(fn, jobs: dict, fan: Fanout):
             yield (name, *run_guarded(fn, arg))
         return
     with _executor(fan) as ex:
-        futures = {ex.submit(run_guarded, fn, arg): name for name, arg in jobs.items()}
+        threads = 1 if fan.cluster else None
+        futures = {ex.submit(run_guarded, fn, arg, threads): name for name, arg in jobs.items()}
         for fut in cf.as_completed(futures):
-            yield (futures[fut], *fut.result())
+            try:
+                yield (futures[fut], *fut.result())
+            except cf.process.BrokenProcessPool:
+                raise
+            except Exception as e:  # the executor's: e.g. a job lost with every worker it was given
+                yield futures[fut], False, f"{type(e).__name__}: {str(e)[:300]} (on the cluster)"
 
 
 def run_jobs(fn, jobs: dict, fan: Fanout, on_result) -> dict:
