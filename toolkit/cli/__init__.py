@@ -24,7 +24,7 @@ COMMANDS = {
     "demo": ("demo", "the main job: a kitchen task, sensed, planned, picked and placed, and shown"),
     "lessons": ("lessons", "run every lesson and the demo, and write a start page (index.html)"),
     "classroom": ("classroom", "a live page on 127.0.0.1: choose a scene, type a command, plan, execute"),
-    "bench": ("bench", "benchmarks: datagen, pointnet, plan, classroom"),
+    "bench": ("bench", "benchmarks: datagen, pointnet, plan, classroom, cluster"),
 }
 
 

@@ -1,4 +1,4 @@
-"""`bench datagen|pointnet|plan|classroom`: speed figures, printed (never asserted by the tests)."""
+"""`bench datagen|pointnet|plan|classroom|cluster`: speed figures, printed (never asserted by the tests)."""
 
 import json
 
@@ -12,14 +12,17 @@ def add_commands(sub):
     b = sub.add_parser("bench", help=COMMANDS["bench"][1])
     b.add_argument(
         "what",
-        choices=["datagen", "pointnet", "plan", "classroom"],
+        choices=["datagen", "pointnet", "plan", "classroom", "cluster"],
         help="datagen: scenes/s; pointnet: discriminator poses/s against a naive reference; plan: plan time;"
         " classroom: a typed command's time to its first drawn iteration and to its final placement, and"
-        " Execute's",
+        " Execute's; cluster: scenes/s and Table 1 tasks/s on local workers and on a local Dask cluster",
     )
     b.add_argument("--json", action="store_true", help="print the figures as JSON")
     b.add_argument(
-        "--scenes", type=tasks, default=None, help="datagen / plan / classroom: scenes (default 40 / 20 / 10)"
+        "--scenes",
+        type=tasks,
+        default=None,
+        help="datagen / plan / classroom / cluster: scenes (default 40 / 20 / 10 / 16)",
     )
     b.add_argument(
         "--students", type=positive_int, default=1, help="classroom: also this many students at once (e.g. 8)"
@@ -43,6 +46,13 @@ def main(a):
 
     if a.what == "datagen":
         res = bench_datagen(a.scenes or (4 if C.QUICK else 40), a.objects or C.OBJECT_SET)
+    elif a.what == "cluster":
+        from ..eval.bench_cluster import bench_cluster, format_bench_cluster
+
+        res = bench_cluster(a.scenes or (4 if C.QUICK else 16), 2 if C.QUICK else 6)
+        if not a.json:
+            print(format_bench_cluster(res))
+            return
     elif a.what == "pointnet":
         res = bench_pointnet(2 if C.QUICK else 7)
     elif a.what == "classroom":
