@@ -8,8 +8,7 @@ three ways differ only in the executor that runs `fn(arg)`:
     workers 1, no cluster   here, one job after another
     --workers N             N local processes (concurrent.futures)
     --cluster ADDRESS       the workers of a Dask scheduler (distributed's executor; a job whose
-                            worker is lost is run again on another, as Dask does), one torch
-                            thread a job: start a worker a core (dask worker --nthreads 1)
+                            worker is lost is run again on another, as Dask does)
 
 Results come back as each job finishes, and the caller writes each at once (a stopped run
 resumes from what was written).  A job that raises is reported by its name and the run goes on.
@@ -25,6 +24,8 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 
 CONNECT_TIMEOUT = "5s"  # our choice: how long to wait for a Dask scheduler before saying it cannot be reached
+JOB_THREADS = 1  # our choice: torch's threads in every job, here or on any worker (a float sum's result can
+# depend on how many threads share it, so the rows would not be the same everywhere); a worker a core
 
 
 @dataclass(frozen=True)
@@ -66,31 +67,29 @@ def _client(address: str):
         client.close()
 
 
-def run_guarded(fn, arg, threads: int | None = None):
-    """In the worker: (True, fn(arg)), or (False, why) where the job raised: its error and where.
-    threads: torch's threads for the job, where given (a cluster's worker runs a job on a thread
-    of its own, and one torch thread each keeps the worker's cores to its jobs)."""
-    if threads is not None:
-        import torch
+def run_guarded(fn, arg):
+    """In the worker: (True, fn(arg)) on JOB_THREADS torch threads, or (False, why) where the job
+    raised: its error and where."""
+    import torch
 
-        torch.set_num_threads(threads)
+    before = torch.get_num_threads()
+    torch.set_num_threads(JOB_THREADS)
     try:
         return True, fn(arg)
     except Exception as e:  # a job's own failure is reported, and the run goes on
         where = traceback.extract_tb(e.__traceback__)[-1]
         return False, f"{type(e).__name__}: {e} ({os.path.basename(where.filename)}:{where.lineno})"
+    finally:
+        torch.set_num_threads(before)
 
 
 _PARENT = None  # in a local worker process: the process id of the command that started it
 
 
-def _local_worker(parent: int, threads: int):
-    """A local worker's start: it stops when its command is gone, and shares the cores."""
+def _local_worker(parent: int):
+    """A local worker's start: it stops when its command is gone."""
     global _PARENT
-    import torch
-
     _PARENT = parent
-    torch.set_num_threads(threads)
 
 
 def parent_gone() -> bool:
@@ -104,9 +103,8 @@ def _executor(fan: Fanout):
         with _client(fan.cluster) as client:
             yield client.get_executor(pure=False)
     else:
-        threads = max(1, (os.cpu_count() or 1) // fan.workers)
         ctx = mp.get_context("spawn")
-        with cf.ProcessPoolExecutor(fan.workers, ctx, _local_worker, (os.getpid(), threads)) as pool:
+        with cf.ProcessPoolExecutor(fan.workers, ctx, _local_worker, (os.getpid(),)) as pool:
             yield pool
 
 
@@ -117,8 +115,7 @@ def _results(fn, jobs: dict, fan: Fanout):
             yield (name, *run_guarded(fn, arg))
         return
     with _executor(fan) as ex:
-        threads = 1 if fan.cluster else None
-        futures = {ex.submit(run_guarded, fn, arg, threads): name for name, arg in jobs.items()}
+        futures = {ex.submit(run_guarded, fn, arg): name for name, arg in jobs.items()}
         for fut in cf.as_completed(futures):
             try:
                 yield (futures[fut], *fut.result())
