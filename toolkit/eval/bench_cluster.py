@@ -3,7 +3,8 @@ second (full_lf100, each task judged and its ground-truth pose search run), with
 local processes (--workers) and a local Dask cluster's workers (--cluster), the same jobs.
 
 The cluster is started first and its workers warmed (the toolkit imported, the models loaded),
-as a lab's running cluster is; the local processes start with each run, as --workers does."""
+as a lab's running cluster is; the local processes start with each run, as --workers does.  Every
+job runs on one torch thread (fanout.JOB_THREADS), here as on the workers."""
 
 import tempfile
 import time
@@ -13,6 +14,8 @@ from ..fanout import Fanout
 from .setup import EvalSetup
 
 BENCH_SHARD = 4  # our choice: scenes a shard in this benchmark, so that 2 workers share 16 scenes evenly
+# as README's workers run: without Dask's sampling profiler (it takes the GIL every 10 ms; about 9% of a Table 1 task)
+WORKER_CONFIG = {"distributed.worker.profile.enabled": False}
 
 
 def _warm(_):
@@ -47,6 +50,7 @@ def bench_cluster(scenes: int = 16, tasks: int = 6) -> dict:
     """Each figure for workers 1 and 2, local and on a local Dask cluster, and cluster / local."""
     import logging
 
+    import dask
     from distributed import Client, LocalCluster
 
     logging.getLogger("distributed").setLevel(logging.ERROR)  # the local cluster's start and stop
@@ -54,6 +58,7 @@ def bench_cluster(scenes: int = 16, tasks: int = 6) -> dict:
     for w in (1, 2):
         out[f"local_{w}"] = _runs(scenes, tasks, Fanout(w))
         with (
+            dask.config.set(WORKER_CONFIG),
             LocalCluster(
                 n_workers=w, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
             ) as cluster,
