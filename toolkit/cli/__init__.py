@@ -25,6 +25,8 @@ COMMANDS = {
     "lessons": ("lessons", "run every lesson and the demo, and write a start page (index.html)"),
     "classroom": ("classroom", "a live page on 127.0.0.1: choose a scene, type a command, plan, execute"),
     "bench": ("bench", "benchmarks: datagen, pointnet, plan, classroom, cluster"),
+    "exercise": ("exercises", "write an exercise's starter file (a piece of the method for a student to write)"),
+    "check": ("exercises", "grade an exercise: cases against the toolkit's own, then in the pipeline"),
 }
 
 
@@ -60,7 +62,7 @@ def main(argv=None) -> int:
     a = parser(command or "").parse_args(argv)
     before = signal.signal(signal.SIGTERM, _terminate)
     try:
-        a.fn(a)
+        rc = a.fn(a)  # a command may say its own exit status (check: 1 where an exercise fails)
     except (ValueError, FileNotFoundError, RuntimeError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
@@ -73,4 +75,4 @@ def main(argv=None) -> int:
         return 130
     finally:
         signal.signal(signal.SIGTERM, before)
-    return 0
+    return rc if isinstance(rc, int) else 0

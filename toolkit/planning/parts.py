@@ -144,6 +144,7 @@ class Preset:
     realism: object
     predicates: object
     settings: PlannerSettings = field(default_factory=PlannerSettings)
+    refit: object = None  # line 17, the Gaussian of the elites: None for planner.fit_gaussian (an exercise's own)
 
 
 def preset(

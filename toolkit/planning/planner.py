@@ -165,7 +165,7 @@ def _iteration(ctx, parts, s, k, mu, std, draws, t0, camera):
         if s.time_limit is not None and time.perf_counter() - t0 > s.time_limit:
             if not rows:
                 return None, mu, std, draws, True
-            it, mu, std = _keep(rows, s, mu, std)
+            it, mu, std = _keep(rows, s, mu, std, parts.refit or fit_gaussian)
             return it, mu, std, draws, True
         draws += 1
         if k == 0 or mu is None:
@@ -178,18 +178,19 @@ def _iteration(ctx, parts, s, k, mu, std, draws, t0, camera):
         n_ok += int(ok.sum())
     if not rows:
         return None, mu, std, draws, False
-    it, mu, std = _keep(rows, s, mu, std)
+    it, mu, std = _keep(rows, s, mu, std, parts.refit or fit_gaussian)
     return it, mu, std, draws, False
 
 
-def _keep(rows, s, mu, std):
-    """The iteration of these rounds, its elites (lines 15-16) and the Gaussian fitted to them (line 17)."""
+def _keep(rows, s, mu, std, refit):
+    """The iteration of these rounds, its elites (lines 15-16) and the Gaussian refit(elites) fitted
+    to them (line 17)."""
     delta, f, gp, ok, cost = (torch.cat([r[k] for r in rows]) for k in range(5))
     cost = torch.where(ok, cost, torch.full_like(cost, float("inf")))
     order = torch.zeros(0, dtype=torch.long)
     if ok.any():
         order = torch.argsort(cost)[: min(s.n_elite, int(ok.sum()))]
-        mu, std = fit_gaussian(delta[order])
+        mu, std = refit(delta[order])
     it = Iteration(
         delta.numpy(),
         ok.numpy(),
