@@ -89,6 +89,10 @@ def grade(exercise, path: str, out: str) -> Report:
             report.passed_cases += bool(ok)
             if not ok and len(report.messages) < MAX_MESSAGES:
                 report.messages.append(message)
+        if report.cases > report.passed_cases and hasattr(exercise, "diagnose"):
+            named = exercise.diagnose(student)  # the mistake named, where the answers show which it is
+            if named:
+                report.messages.insert(0, named)
         if report.passed and hasattr(exercise, "pipeline"):
             os.makedirs(out, exist_ok=True)
             report.effect, report.page = exercise.pipeline(student, out)

@@ -2,6 +2,7 @@
 same tasks and seeds, each plan judged as Table 1 judges it, both placements drawn."""
 
 import dataclasses
+import functools
 
 from ..eval.judge import judge
 from ..eval.setup import job_models
@@ -14,6 +15,7 @@ from .page import panel, placements_page
 STAGE_ITERS = 3  # our choice: CEM iterations in a check's plans (the planner's default is more), to stay under 30 s
 
 
+@functools.cache
 def tasks_with_goal(goals: tuple, n: int, first: int = 0) -> list:
     """The first n evaluation tasks (eval seed 0, from task `first` on) whose goal is one of `goals`."""
     out, s = [], first
@@ -32,9 +34,9 @@ def models():
     return job_models(EvalSetup(checkpoints=folder()))
 
 
-def plan_beside(tasks: list, swap, out: str, number: str, title: str) -> tuple:
-    """Plan each (index, task) with full_lf100 and with swap(preset) (the student's part in it);
-    returns (the line comparing found predicates and successful plans, the page)."""
+def plan_beside(tasks: list, swap, out: str, number: str, title: str, reference=None) -> tuple:
+    """Plan each (index, task) with full_lf100 (or reference(preset)) and with swap(preset) (the
+    student's part in it); returns (the line comparing found predicates and successful plans, the page)."""
     rel, disc = models()
     count = {"toolkit": [0, 0], "yours": [0, 0]}
     panels = []
@@ -45,6 +47,8 @@ def plan_beside(tasks: list, swap, out: str, number: str, title: str) -> tuple:
             preset.settings = dataclasses.replace(preset.settings, iters=STAGE_ITERS)
             if who == "yours":
                 preset = swap(preset)
+            elif reference is not None:
+                preset = reference(preset)
             res = find_placement(Problem.of(task), preset, seed=s)
             row = judge(task, res, rel, disc)
             count[who][0] += row["found_predicates"]
