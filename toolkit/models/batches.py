@@ -201,21 +201,26 @@ def edge_shift(sc, k, gen):
     return None
 
 
-def discriminator_batch(scenes, index, gen, negative, edge=None, hide=False):
+def negative_shift(gen) -> torch.Tensor:
+    """A negative's shift (3,): a uniformly random direction, a length uniform in NEG_SHIFT (2-15 cm)."""
+    u = torch.randn(3, generator=gen)
+    lo, hi = C.NEG_SHIFT
+    return u / u.norm() * (lo + (hi - lo) * torch.rand(1, generator=gen))
+
+
+def discriminator_batch(scenes, index, gen, negative, edge=None, hide=False, shift_of=negative_shift):
     """index: list of (scene, object id); negative: (B,) bool, shift those by 2-15 cm in a random
     direction; edge: (B,) bool (ours), shift those negatives past their support's edge instead
     (`edge_shift`; a random shift where it finds none). hide (ours): each region leaves out the
     scene points the (shifted or real) object would hide from the camera, as the planner's
-    DiscriminatorScore does (occlusion.hidden_by)."""
+    DiscriminatorScore does (occlusion.hidden_by). shift_of(gen): a negative's shift (an exercise's own)."""
     q, reg = [], []
     for b, ((s, k), neg) in enumerate(zip(index, negative)):
         sc = scenes[s]
         x = resample(sc.objects[k], C.OBJ_POINTS, gen)
         shift = torch.zeros(3)
         if neg:
-            u = torch.randn(3, generator=gen)
-            lo, hi = C.NEG_SHIFT
-            shift = u / u.norm() * (lo + (hi - lo) * torch.rand(1, generator=gen))
+            shift = shift_of(gen)
             if edge is not None and edge[b]:
                 e = edge_shift(sc, k, gen)
                 shift = shift if e is None else e

@@ -118,8 +118,12 @@ def score(ctx: Context, parts: Preset, delta: torch.Tensor, camera: Camera):
         feasible &= moved.mean(1)[:, :2].norm(dim=1) < ctx.reach
     if ctx.seen is not None:  # ... and held up by what the camera saw
         feasible &= seen_scene.held_up(ctx.seen, *placed_footprint(ctx, delta))
-    cost = s.lambda_f * (1 - f).abs() + s.lambda_rho * (goal_rho - 1).norm(dim=1)
-    return moved, f, goal_p, feasible, cost
+    return moved, f, goal_p, feasible, eq1_cost(f, goal_rho, s.lambda_f, s.lambda_rho)
+
+
+def eq1_cost(f: torch.Tensor, goal_rho: torch.Tensor, lambda_f: float, lambda_rho: float) -> torch.Tensor:
+    """Eq. 1 for a batch: lambda_f |1 - f| + lambda_rho ||rho_goal - 1||, f (B,), goal_rho (B, G)."""
+    return lambda_f * (1 - f).abs() + lambda_rho * (goal_rho - 1).norm(dim=1)
 
 
 def fit_gaussian(elites: torch.Tensor) -> tuple:

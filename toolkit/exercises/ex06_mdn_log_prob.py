@@ -1,0 +1,89 @@
+"""Exercise 06: the MDN prior's log-density, log pi(delta), which its training minimises the negative of."""
+
+import math
+
+import torch
+
+from ..models.networks import mdn_log_prob
+
+NUMBER, LESSON, NAME = "06", "06_mdn_prior", "mdn_log_prob"
+TASK = "the MDN prior's log-density of a delta: a mixture of diagonal Gaussians, yaw wrapped"
+
+STARTER = '''"""Exercise 06 (lesson 06, the MDN prior): log pi(delta) of a mixture density network.
+
+For a query and an anchor the MDN outputs a mixture of K diagonal Gaussians over delta = (dx, dy,
+dz, dyaw): log weights log_alpha (K,), means mu (K, 4), log standard deviations log_sigma (K, 4).
+Training minimises the negative of log pi(delta) on the true deltas; the planner samples from it.
+
+Grade it: python -m toolkit check 06 --file THIS_FILE
+"""
+
+import math
+
+import torch
+
+
+def mdn_log_prob(log_alpha, mu, log_sigma, delta):
+    """log_alpha (B, K), mu (B, K, 4), log_sigma (B, K, 4), delta (B, 4) -> (B,) log pi(delta):
+
+        log sum_k alpha_k N(delta; mu_k, diag(sigma_k^2)),  sigma_k = exp(log_sigma_k),
+
+    each Gaussian's log-density  -1/2 sum_d (r_d / sigma_d)^2 - sum_d log sigma_d - (4/2) log(2 pi),
+    r = delta - mu_k, its yaw component wrapped into (-pi, pi] (yaw 3.1 and -3.1 are 0.08 rad apart).
+
+    Hints: delta.unsqueeze(1) - mu broadcasts over k; torch.atan2(torch.sin(r), torch.cos(r)) wraps;
+    torch.logsumexp(log_alpha + per_component, -1) sums in log space without overflow.
+    """
+    raise NotImplementedError
+'''
+
+
+def _mixture(g, b, k, spread=1.0):
+    log_alpha = torch.log_softmax(torch.randn(b, k, generator=g), -1)
+    mu = torch.randn(b, k, 4, generator=g) * torch.tensor([0.1, 0.1, 0.03, 2.0])
+    log_sigma = torch.randn(b, k, 4, generator=g) * 0.5 + math.log(0.05 * spread)
+    return log_alpha, mu, log_sigma
+
+
+def _inputs():
+    g = torch.Generator().manual_seed(6)
+    out = []
+    for k in (1, 3, 5):
+        la, mu, ls = _mixture(g, 6, k)
+        delta = mu[:, 0] + torch.randn(6, 4, generator=g) * 0.05
+        out.append((f"{k} components, deltas near the first mean", la, mu, ls, delta))
+    la, mu, ls = _mixture(g, 4, 2)
+    mu[..., 3] = math.pi - 0.02
+    delta = mu[:, 0].clone()
+    delta[:, 3] = -math.pi + 0.02  # 0.04 rad from the means, across the +-pi seam
+    out.append(("yaws across the +-pi seam", la, mu, ls, delta))
+    la, mu, ls = torch.zeros(1, 1), torch.zeros(1, 1, 4), torch.zeros(1, 1, 4)
+    out.append(("one unit Gaussian, delta at its mean", la, mu, ls, torch.zeros(1, 4)))
+    la, mu, ls = torch.zeros(1, 1), torch.zeros(1, 1, 4), torch.full((1, 1, 4), math.log(0.1))
+    out.append(("one Gaussian of sigma 0.1, delta at its mean", la, mu, ls, torch.zeros(1, 4)))
+    return out
+
+
+def _why(what) -> str:
+    if "seam" in what:
+        return "wrap the yaw residual into (-pi, pi]: atan2(sin r, cos r)"
+    if "unit Gaussian" in what:
+        return f"at a unit Gaussian's mean log pi is -(4/2) log(2 pi) = {-2 * math.log(2 * math.pi):.4f}: the constant"
+    if "sigma 0.1" in what:
+        return "at the mean, log pi is -sum log sigma - 2 log(2 pi): use sigma = exp(log_sigma) and its log's sum"
+    return "the mixture: log sum_k alpha_k N_k, i.e. logsumexp(log_alpha + log N_k) over k"
+
+
+def cases(student):
+    for what, la, mu, ls, delta in _inputs():
+        want = mdn_log_prob(la, mu, ls, delta)
+        got = torch.as_tensor(student(la.clone(), mu.clone(), ls.clone(), delta.clone()), dtype=torch.float32)
+        if got.shape != want.shape:
+            yield False, f"{what}: return one log-density per delta, shape {tuple(want.shape)}, not {tuple(got.shape)}"
+            continue
+        k = int((got - want).abs().argmax())
+        ok = torch.allclose(got, want, atol=1e-4, rtol=1e-5)
+        yield (
+            ok,
+            f"{what}: for delta {k} you gave {float(got[k]):.4f}, log pi is {float(want[k]):.4f}: {_why(what)}",
+        )
