@@ -1,6 +1,6 @@
 """The package's layout: chapters import only the chapters before them, and lessons only what they teach.
 
-    world <- models <- planning <- robot <- language <- eval <- cli;   the viewer observes world .. robot;
+    world <- models <- planning <- robot <- language <- eval <- exercises <- cli;   the viewer observes world .. robot;
     the lesson runner (toolkit/lesson.py) uses the viewer; the classroom (toolkit/classroom/) uses
     every chapter but eval and cli
 
@@ -14,10 +14,10 @@ import pytest
 
 ROOT = pathlib.Path(__file__).parent.parent
 PKG = ROOT / "toolkit"
-ORDER = ["world", "models", "planning", "robot", "language", "eval", "cli"]
+ORDER = ["world", "models", "planning", "robot", "language", "eval", "exercises", "cli"]
 ALLOWED = {c: set(ORDER[: i + 1]) for i, c in enumerate(ORDER)}  # a chapter imports itself and those before
 ALLOWED["viewer"] = {"world", "models", "planning", "robot", "viewer"}  # the viewer observes; only cli imports it
-ALLOWED["lesson"] = {"world", "viewer", "lesson"}  # the lesson runner: options, the viewer, the page
+ALLOWED["lesson"] = {"world", "viewer", "lesson", "exercises"}  # the lesson runner: the viewer, the page, its exercises
 ALLOWED["classroom"] = {"world", "models", "planning", "robot", "language", "viewer", "classroom"}  # the class's page
 ALLOWED["cli"] |= {"viewer", "lesson", "classroom"}
 SHARED = {
@@ -26,6 +26,7 @@ SHARED = {
     "options",
     "trust",
     "exports",
+    "fanout",
     "__version__",
     "__init__",
     "__main__",

@@ -18,6 +18,7 @@ import time
 import numpy as np
 
 from . import config
+from .exercises import for_lesson
 from .options import port, writable_dir
 from .viewer import page
 from .viewer.colours import save_png
@@ -103,7 +104,15 @@ class Lesson:
             script = getattr(sys.modules.get("__main__"), "__file__", None)
             source = open(script).read() if script and script.endswith(".py") else None
             rec, path = self.viewer.recording(), self.path(f"{self.name}.html")
-            saved = page.save(rec, path, doc=self.doc, source=source, figures=self.figures, try_this=self._try(script))
+            saved = page.save(
+                rec,
+                path,
+                doc=self.doc,
+                source=source,
+                figures=self.figures,
+                try_this=self._try(script),
+                exercises=for_lesson(self.name),
+            )
             self._thumbnail()
             self._summary()
             print(f"page: {saved} ({os.path.getsize(saved) / 1e6:.1f} MB, {self.viewer.n_frames} frames)")

@@ -87,21 +87,13 @@ def main(a):
     from ..eval.sequence import LENGTHS, format_sequence, sequence
     from ..eval.setup import EvalSetup
     from ..eval.table1 import format_table1, table1
-    from ..eval.table2 import ensure_test_data, format_table2, table2
     from ..eval.table3 import format_table3, queries, table3
     from ..robot.pipeline import REPLANS
 
     writable_dir(a.out)
     fan = fanout_of(a)
     if a.what == "table2":
-        folder = a.data or ("data/test" if a.objects == "procedural" else f"data/test_{a.objects}")
-        data = ensure_test_data(
-            folder, 6 if C.QUICK else 200, fan.workers if fan.workers > 1 else None, a.objects, fan.cluster
-        )
-        auc = 200 if C.QUICK else C.AUC_EXAMPLES
-        out = table2(data, a.checkpoints, a.discriminator, a.examples, a.seed, auc, a.draws) | {"objects": a.objects}
-        print(json.dumps(out) if a.json else format_table2(out))
-        return
+        return _table2(a, fan)
     setup = EvalSetup(
         a.out,
         a.seed,
@@ -136,3 +128,15 @@ def main(a):
         out = table3(setup, a.sets, 1 if C.QUICK else 3, objects[:1] if C.QUICK else objects, replans)
         text = format_table3
     print(json.dumps(out) if a.json else text(out))
+
+
+def _table2(a, fan):
+    """Table 2 on the held-out scenes (generated first where missing, on the fan-out's workers)."""
+    from ..eval.table2 import ensure_test_data, format_table2, table2
+
+    folder = a.data or ("data/test" if a.objects == "procedural" else f"data/test_{a.objects}")
+    workers = fan.workers if fan.workers > 1 else None
+    data = ensure_test_data(folder, 6 if C.QUICK else 200, workers, a.objects, fan.cluster)
+    auc = 200 if C.QUICK else C.AUC_EXAMPLES
+    out = table2(data, a.checkpoints, a.discriminator, a.examples, a.seed, auc, a.draws) | {"objects": a.objects}
+    print(json.dumps(out) if a.json else format_table2(out))

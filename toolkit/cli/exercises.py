@@ -28,11 +28,16 @@ def exercise(a):
     if a.list or a.number is None:
         print("\n".join(listing()))
         return
+    from ..exercises import CATALOGUE
+
     path = write_starter(a.number, a.out, a.force)
     ex = find(a.number)
     print(path)
-    print(f"write {ex.NAME} in it (its docstring says what), then: python -m toolkit check {ex.NUMBER} --file {path}")
-    print(f"the lesson it belongs to: python lessons/{ex.LESSON}.py", file=sys.stderr)
+    print(
+        f"write {ex.NAME} in it (its docstring says what), then: python -m toolkit check {ex.NUMBER} --file {path}",
+        file=sys.stderr,
+    )
+    print(f"its lesson: python lessons/{CATALOGUE[ex.NUMBER][2]}.py", file=sys.stderr)
 
 
 def check(a):
@@ -42,10 +47,10 @@ def check(a):
     if a.all:
         if not os.path.isdir(a.all):
             raise ValueError(f"no folder {a.all!r} to grade")
-        found = [n for n in MODULES if os.path.exists(os.path.join(a.all, file_name(exercise(n))))]
+        found = [n for n in MODULES if os.path.exists(os.path.join(a.all, file_name(n)))]
         if not found:
             raise ValueError(f"{a.all!r} holds no exercise files (exNN_<name>.py); write one with `exercise N`")
-        reports = [grade(exercise(n), os.path.join(a.all, file_name(exercise(n))), a.out) for n in found]
+        reports = [grade(exercise(n), os.path.join(a.all, file_name(n)), a.out) for n in found]
         print(_table(reports))
         return 0 if all(r.passed for r in reports) else 1
     if a.number is None:

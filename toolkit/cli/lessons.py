@@ -154,7 +154,24 @@ text-decoration:none}} .card:hover{{border-color:#d6336c}} .card img{{width:100%
 </style></head><body><h1>Predicting stable configurations for semantic placement: the lessons</h1>
 <p>Paxton et al., CoRL 2021, in MuJoCo. Each lesson is a plain script (<code>lessons/</code>); its page shows
 its text, its code cell by cell and every step in 3D. Use Previous / Next or the arrow keys.</p>
-<div class="grid">{"".join(items)}</div></body></html>"""
+<div class="grid">{"".join(items)}</div>{_exercises()}</body></html>"""
+
+
+def _exercises() -> str:
+    """The start page's list of exercises, each with the command that writes its starter."""
+    from ..exercises import CATALOGUE
+
+    rows = "".join(
+        f"<li><b>{n}</b> (lesson {html.escape(lesson)}): {html.escape(task)}; you write <code>{name}</code>."
+        f" <code>python -m toolkit exercise {n} --out my_work</code>, then <code>python -m toolkit check {n}</code>"
+        "</li>"
+        for n, (_, name, lesson, task) in CATALOGUE.items()
+    )
+    return (
+        "<h2>Exercises</h2><p>Each writes one piece of the method; <code>check</code> grades it against the toolkit's"
+        " own and runs it in the pipeline beside it (<code>check --all my_work</code>: every exercise, one table).</p>"
+        f"<ul>{rows}</ul>"
+    )
 
 
 def _fmt(v):

@@ -2,25 +2,32 @@
 first against the toolkit's own function on cases it says in the student's terms, then (where the
 piece fits) inside the real pipeline beside the toolkit's, on the same seeds.
 
-Each exercise is a module here, numbered after its lesson, holding NUMBER, LESSON, NAME, TASK (a
-line), STARTER (the student's file), cases(student) -> [(ok, message)] and, where the piece fits
-the pipeline, pipeline(student, out) -> (what it changed, the page drawn or None)."""
+Each exercise is a module here, numbered after its lesson (CATALOGUE), holding NUMBER, NAME (the
+function the student writes), STARTER (the student's file), cases(student) -> [(ok, message)],
+perhaps diagnose(student) (the mistake named) and, where the piece fits the pipeline,
+pipeline(student, out) -> (what it changed, the page drawn or None)."""
 
 import importlib
 import os
 
-MODULES = {  # number -> module, in the lessons' order
-    "02": "ex02_backproject",
-    "03": "ex03_left_of",
-    "04": "ex04_farthest_points",
-    "05": "ex05_f1",
-    "06": "ex06_mdn_log_prob",
-    "07": "ex07_negative_shift",
-    "08": "ex08_refit",
-    "08b": "ex08b_motion",
-    "09": "ex09_cost",
-    "10": "ex10_grasp_frame",
+CATALOGUE = {  # number -> (module, the function the student writes, its lesson, its task), in the lessons' order
+    "02": ("ex02_backproject", "backproject", "02_rgbd_to_point_cloud", "pixels + depth -> a world-frame point cloud"),
+    "03": ("ex03_left_of", "left_of", "03_predicates", "the rule baseline's left_of from two seen boxes"),
+    "04": (
+        "ex04_farthest_points",
+        "farthest_point_sample",
+        "04_pointnet",
+        "farthest-point sampling, PointNet++'s centres",
+    ),
+    "05": ("ex05_f1", "f1", "05_relation_predictor", "Table 2's F1 of a predicate's predictions"),
+    "06": ("ex06_mdn_log_prob", "mdn_log_prob", "06_mdn_prior", "the MDN prior's log-density, yaw wrapped"),
+    "07": ("ex07_negative_shift", "negative_shift", "07_discriminator", "the discriminator's 2-15 cm negatives"),
+    "08": ("ex08_refit", "fit_gaussian", "08_planner", "the CEM refit of Algorithm 1 from its elites"),
+    "08b": ("ex08b_motion", "motion", "08_planner", "the rigid motion M(delta) as a 4x4"),
+    "09": ("ex09_cost", "eq1_cost", "09_ablations", "Eq. 1's cost, weighed by lambda_f and lambda_rho"),
+    "10": ("ex10_grasp_frame", "grasp_frame", "10_pick_and_place", "a grasp's frame from its approach and closing"),
 }
+MODULES = {n: c[0] for n, c in CATALOGUE.items()}
 
 
 def exercise(number: str):
@@ -33,8 +40,14 @@ def exercise(number: str):
 
 
 def file_name(ex) -> str:
-    """The student's file of exercise `ex`: exNN_<name>.py."""
-    return f"ex{ex.NUMBER}_{ex.NAME}.py"
+    """The student's file of exercise `ex` (a module, or its number): exNN_<name>.py."""
+    number = ex if isinstance(ex, str) else ex.NUMBER
+    return f"ex{number}_{CATALOGUE[number][1]}.py"
+
+
+def for_lesson(lesson: str) -> list:
+    """(the command that writes its starter, its task) of each exercise of a lesson (e.g. "08_planner")."""
+    return [(f"python -m toolkit exercise {n} --out my_work", c[3]) for n, c in CATALOGUE.items() if c[2] == lesson]
 
 
 def write_starter(number: str, out: str, force: bool = False) -> str:
@@ -51,4 +64,4 @@ def write_starter(number: str, out: str, force: bool = False) -> str:
 
 def listing() -> list:
     """One line an exercise: its number, its lesson, its task."""
-    return [f"{n:4s} lesson {exercise(n).LESSON}: {exercise(n).TASK}" for n in MODULES]
+    return [f"{n:4s} lesson {c[2]}: {c[3]} (you write {c[1]})" for n, c in CATALOGUE.items()]

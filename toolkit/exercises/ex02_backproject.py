@@ -5,8 +5,7 @@ import numpy as np
 from ..world import predicates as P
 from ..world.sensing import backproject
 
-NUMBER, LESSON, NAME = "02", "02_rgbd_to_point_cloud", "backproject"
-TASK = "pixels + depth -> a world-frame point cloud, through the camera's intrinsics and pose"
+NUMBER, NAME = "02", "backproject"
 
 STARTER = '''"""Exercise 02 (lesson 02, RGB-D to a point cloud): back-project a depth image.
 

@@ -5,8 +5,7 @@ import torch
 
 from ..world import predicates as P
 
-NUMBER, LESSON, NAME = "03", "03_predicates", "left_of"
-TASK = "the rule baseline's left_of from two seen objects' boxes and centres"
+NUMBER, NAME = "03", "left_of"
 
 STARTER = f'''"""Exercise 03 (lesson 03, predicates): the rule baseline's left_of.
 

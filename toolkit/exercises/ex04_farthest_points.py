@@ -7,8 +7,7 @@ from ..models.pointnet import farthest_point_sample
 
 TIE = 1e-6  # our choice (m^2): a pick within this of the farthest squared distance follows the rule (float32 sums)
 
-NUMBER, LESSON, NAME = "04", "04_pointnet", "farthest_point_sample"
-TASK = "farthest-point sampling: PointNet++'s centres, each the point farthest from those chosen"
+NUMBER, NAME = "04", "farthest_point_sample"
 
 STARTER = '''"""Exercise 04 (lesson 04, PointNet++): farthest-point sampling.
 

@@ -6,8 +6,7 @@ import numpy as np
 
 from ..models.metrics import f1
 
-NUMBER, LESSON, NAME = "05", "05_relation_predictor", "f1"
-TASK = "Table 2's F1: a predicate's predictions against the truth, over the held-out pairs"
+NUMBER, NAME = "05", "f1"
 
 STARTER = '''"""Exercise 05 (lesson 05, the relation predictor): Table 2's F1.
 

@@ -6,8 +6,7 @@ import torch
 
 from ..models.networks import mdn_log_prob
 
-NUMBER, LESSON, NAME = "06", "06_mdn_prior", "mdn_log_prob"
-TASK = "the MDN prior's log-density of a delta: a mixture of diagonal Gaussians, yaw wrapped"
+NUMBER, NAME = "06", "mdn_log_prob"
 
 STARTER = '''"""Exercise 06 (lesson 06, the MDN prior): log pi(delta) of a mixture density network.
 

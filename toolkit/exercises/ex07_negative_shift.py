@@ -7,8 +7,7 @@ import torch
 from .. import config as C
 from ..models.batches import negative_shift
 
-NUMBER, LESSON, NAME = "07", "07_discriminator", "negative_shift"
-TASK = "the discriminator's negatives: a shift of 2-15 cm in a uniformly random direction"
+NUMBER, NAME = "07", "negative_shift"
 DRAWS = 4000  # our choice: shifts drawn to grade their lengths and directions
 
 STARTER = f'''"""Exercise 07 (lesson 07, the discriminator): the negatives it learns to reject.

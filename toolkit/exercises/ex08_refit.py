@@ -6,8 +6,7 @@ import torch
 
 from ..planning.planner import SPREAD_FLOOR, fit_gaussian
 
-NUMBER, LESSON, NAME = "08", "08_planner", "fit_gaussian"
-TASK = "the CEM refit: mean and spread of the elite deltas (x, y, z, yaw), yaw as an angle"
+NUMBER, NAME = "08", "fit_gaussian"
 
 STARTER = f'''"""Exercise 08 (lesson 08, the planner): Algorithm 1's line 17, the CEM refit.
 

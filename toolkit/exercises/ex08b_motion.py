@@ -4,8 +4,7 @@ import numpy as np
 
 from ..world.transform import motion, place
 
-NUMBER, LESSON, NAME = "08b", "08_planner", "motion"
-TASK = "the rigid motion M(delta) as a 4x4: turn the query about its centroid, set it beside the anchor"
+NUMBER, NAME = "08b", "motion"
 
 STARTER = '''"""Exercise 08b (lesson 08, the planner): the rigid motion M(delta).
 

@@ -4,8 +4,7 @@ import torch
 
 from ..planning.planner import eq1_cost
 
-NUMBER, LESSON, NAME = "09", "09_ablations", "eq1_cost"
-TASK = "Eq. 1's cost: realism and the goal's predicates weighed by lambda_f and lambda_rho"
+NUMBER, NAME = "09", "eq1_cost"
 
 STARTER = '''"""Exercise 09 (lesson 09, ablations): Eq. 1, the planner's cost.
 

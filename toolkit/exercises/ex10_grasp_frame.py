@@ -4,8 +4,7 @@ import numpy as np
 
 from ..robot.hand import frame
 
-NUMBER, LESSON, NAME = "10", "10_pick_and_place", "grasp_frame"
-TASK = "a grasp's frame X_WG from its approach and closing directions (the pregrasp backs off along z)"
+NUMBER, NAME = "10", "grasp_frame"
 
 STARTER = '''"""Exercise 10 (lesson 10, pick and place): a grasp's frame.
 

@@ -9,6 +9,8 @@ import os
 import numpy as np
 
 COLOURS = {"toolkit": "tab:green", "yours": "tab:orange"}  # our choice: the reference green, the student's orange
+SIZES = {"toolkit": 14, "yours": 2}  # the reference's points drawn larger, so that yours show on them where they agree
+AROUND = 0.35  # our choice (m): each panel shows the scene this far around the anchor
 
 
 def placements_page(path: str, title: str, lines: list, panels: list) -> str:
@@ -20,14 +22,17 @@ def placements_page(path: str, title: str, lines: list, panels: list) -> str:
 
     fig, axes = plt.subplots(1, len(panels), figsize=(4 * len(panels), 4), squeeze=False)
     for ax, (caption, scene, anchor, placed) in zip(axes[0], panels):
-        ax.scatter(scene[:, 1], scene[:, 0], s=1, c="0.8")
+        c = anchor.mean(0)
+        near = (np.abs(scene[:, :2] - c[:2]) < AROUND).all(1)
+        ax.scatter(scene[near, 1], scene[near, 0], s=1, c="0.8")
         ax.scatter(anchor[:, 1], anchor[:, 0], s=2, c="tab:blue", label="anchor")
         for who, cloud in placed.items():
             if cloud is not None:
-                ax.scatter(cloud[:, 1], cloud[:, 0], s=2, c=COLOURS[who], label=f"placed: {who}", alpha=0.6)
+                ax.scatter(cloud[:, 1], cloud[:, 0], s=SIZES[who], c=COLOURS[who], label=f"placed: {who}", alpha=0.5)
+        ax.set_xlim(c[1] + AROUND, c[1] - AROUND), ax.set_ylim(c[0] - AROUND, c[0] + AROUND)
         ax.set_title(caption, fontsize=8)
         ax.set_xlabel("y (m, left is +)"), ax.set_ylabel("x (m, away from the robot)")
-        ax.invert_xaxis(), ax.set_aspect("equal"), ax.legend(fontsize=6, loc="lower left")
+        ax.set_aspect("equal"), ax.legend(fontsize=6, loc="lower left")
     fig.tight_layout()
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=90)

@@ -135,7 +135,7 @@ def _step_card(k, step):
     )
 
 
-def _text(rec: Recording, doc, source, figures, try_this=None):
+def _text(rec: Recording, doc, source, figures, try_this=None, exercises=()):
     title, _, rest = (doc or rec.title).strip().partition("\n")
     parts = [f"<h1>{html.escape(title)}</h1>"]
     if rec.goal:
@@ -160,6 +160,13 @@ def _text(rec: Recording, doc, source, figures, try_this=None):
     if try_this:
         command, look_for = try_this
         parts.append(f"<h2>Try this</h2><pre>{html.escape(command)}</pre>{_prose(look_for)}")
+    for command, task in exercises:
+        number = command.split()[4]
+        parts.append(
+            f'<h2 class="exercise">Exercise {html.escape(number)}: {html.escape(task)}</h2>'
+            f"<p>Write it yourself; the toolkit grades it, then runs it in the pipeline beside its own:</p>"
+            f"<pre>{html.escape(command)}\npython -m toolkit check {html.escape(number)}</pre>"
+        )
     return "".join(parts)
 
 
@@ -198,10 +205,10 @@ def _steps_js(rec: Recording):
     return out or [{"title": rec.title, "t": 0.0, "camera": [list(OVERVIEW[0]), list(OVERVIEW[1])]}]
 
 
-def render(rec: Recording, doc="", source=None, figures=None, try_this=None) -> str:
+def render(rec: Recording, doc="", source=None, figures=None, try_this=None, exercises=()) -> str:
     """The page for a recording: the 3D view, and beside it the text (doc, the lesson's cells from
-    `source`, each step's narration), the figures, a "try this" (command, what to look for) and the
-    legend (see the module's docstring)."""
+    `source`, each step's narration), the figures, a "try this" (command, what to look for), the
+    lesson's exercises ((command, task) each) and the legend (see the module's docstring)."""
     from meshcat.servers.zmqserver import VIEWER_ROOT
 
     commands = rec.commands
@@ -217,7 +224,7 @@ def render(rec: Recording, doc="", source=None, figures=None, try_this=None) -> 
     )
     return f"""<!DOCTYPE html>
 <html><head><meta charset="utf-8"><title>{html.escape(rec.title)}</title><style>{STYLE}</style></head>
-<body><div id="text">{_text(rec, doc, source, figures or {}, try_this)}</div>
+<body><div id="text">{_text(rec, doc, source, figures or {}, try_this, exercises)}</div>
 <div id="view"><div id="meshcat-pane"></div>{_legend(rec)}{controls}</div>
 <script>{js}</script>
 <script>var FPS = {FPS}; var COMMANDS = {json.dumps(commands)}; var STEPS = {json.dumps(steps)};

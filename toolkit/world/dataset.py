@@ -183,6 +183,18 @@ def _jobs(out, scenes, shard_scenes, settings):
     return jobs
 
 
+def _write_meta(out: str, meta: dict) -> None:
+    """meta.json, after checking that a dataset already there was made with the same settings."""
+    if os.path.exists(os.path.join(out, "meta.json")):
+        old = read_meta(out)
+        keys = ("seed", "shard_scenes", "noise", "families", "layout", "objects")
+        was = {"layout": "sparse", "objects": "procedural"}  # what a folder written without the key holds
+        if {k: old.get(k, was.get(k)) for k in keys} != {k: meta[k] for k in keys}:
+            raise ValueError(f"{out!r} holds a dataset made with other settings ({old}); use a new folder")
+    with open(os.path.join(out, "meta.json"), "w") as fh:
+        json.dump(meta, fh, indent=1)
+
+
 def generate(
     out: str,
     scenes: int,
@@ -215,14 +227,7 @@ def generate(
         "objects": object_set,
         "version": __version__,
     }
-    if os.path.exists(os.path.join(out, "meta.json")):
-        old = read_meta(out)
-        keys = ("seed", "shard_scenes", "noise", "families", "layout", "objects")
-        was = {"layout": "sparse", "objects": "procedural"}  # what a folder written without the key holds
-        if {k: old.get(k, was.get(k)) for k in keys} != {k: meta[k] for k in keys}:
-            raise ValueError(f"{out!r} holds a dataset made with other settings ({old}); use a new folder")
-    with open(os.path.join(out, "meta.json"), "w") as fh:
-        json.dump(meta, fh, indent=1)
+    _write_meta(out, meta)
     for stale in glob.glob(os.path.join(out, ".tmp_shard_*.npz")):  # left by a run that was stopped
         os.remove(stale)
     settings = {"seed": seed, "noise": noise, "families": meta["families"], "layout": layout, "object_set": object_set}
