@@ -101,8 +101,9 @@ def grade(exercise, path: str, out: str) -> Report:
     return report
 
 
-def say(report: Report, file=sys.stdout) -> None:
-    """The report as the student reads it."""
+def say(report: Report, file=None) -> None:
+    """The report as the student reads it (on stdout unless `file`)."""
+    file = file or sys.stdout
     head = f"exercise {report.number} ({report.name}):"
     if report.error:
         print(f"{head} FAILED\n  {report.error}", file=file)
