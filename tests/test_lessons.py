@@ -11,6 +11,8 @@ import numpy as np
 import pytest
 from background import BACKGROUND, LESSONS_SITE
 
+from toolkit.exercises import CATALOGUE
+
 ROOT = pathlib.Path(__file__).parent.parent
 LESSONS = sorted(p.stem for p in (ROOT / "lessons").glob("[0-9][0-9]_*.py"))
 
@@ -32,6 +34,14 @@ def test_every_lesson_writes_its_page_its_figures_and_a_try_this(site, lesson):
     assert s["title"].startswith("Lesson") and s["summary"] and s["figures"] and s["try_this"]
     text = page.read_text()
     assert "Try this" in text and shlex.split(s["try_this"])[0] in text
+    for number, (_, _, of, _) in CATALOGUE.items():  # the lesson's exercises, linked by their commands
+        assert (f"python -m toolkit exercise {number} --out my_work" in text) == (of == lesson)
+
+
+def test_the_start_page_lists_every_exercise(site):
+    text = (site / "index.html").read_text()
+    assert "<h2>Exercises</h2>" in text
+    assert all(f"python -m toolkit check {n}</code>" in text for n in CATALOGUE)
 
 
 def test_lesson_05_plots_touching_against_the_seen_gap(site):
