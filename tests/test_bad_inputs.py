@@ -122,9 +122,31 @@ def _spawned(marker):
     return out
 
 
+def _children(pid):
+    """The process ids whose parent is `pid`."""
+    out = []
+    for child in filter(str.isdigit, os.listdir("/proc")):
+        try:
+            if int(open(f"/proc/{child}/stat").read().rsplit(")", 1)[1].split()[1]) == pid:
+                out.append(int(child))
+        except (OSError, IndexError, ValueError):
+            continue
+    return out
+
+
+def _alive(pid):
+    """Whether `pid` runs (a zombie, ended and not yet reaped, does not)."""
+    try:
+        return open(f"/proc/{pid}/stat").read().rsplit(")", 1)[1].split()[0] != "Z"
+    except OSError:
+        return False
+
+
 def _start(args, tmp_path):
+    """The command as a process; its stderr goes to a file (a pipe nobody reads fills and stalls it)."""
     env = dict(os.environ, TOOLKIT_QUICK="1")
-    return subprocess.Popen([sys.executable, "-m", "toolkit", *args], env=env, stderr=subprocess.PIPE, text=True)
+    err = open(tmp_path / "stderr.txt", "w+")
+    return subprocess.Popen([sys.executable, "-m", "toolkit", *args], env=env, stderr=err, text=True)
 
 
 def test_a_stopped_lessons_run_stops_its_lessons(tmp_path):
@@ -134,7 +156,7 @@ def test_a_stopped_lessons_run_stops_its_lessons(tmp_path):
         time.sleep(0.2)
     assert _spawned(str(tmp_path / "08")), "the lesson did not start"
     proc.send_signal(signal.SIGTERM)
-    assert proc.wait(30) == 130 and "Traceback" not in proc.stderr.read()
+    assert proc.wait(30) == 130 and "Traceback" not in (tmp_path / "stderr.txt").read_text()
     assert not _spawned(str(tmp_path / "08"))
 
 
@@ -144,9 +166,11 @@ def test_a_killed_generate_leaves_no_worker_writing(tmp_path):
     t0 = time.time()
     while not list(out.glob("shard_*.npz")) and time.time() - t0 < 120:
         time.sleep(0.2)
+    workers = _children(proc.pid)
     proc.kill()
     proc.wait()
     time.sleep(1)  # a worker ends before its next scene (a scene takes well under a second) ...
     shards = sorted(out.glob("shard_*.npz"))
     time.sleep(10)  # ... and so writes no shard after (a shard of 25 scenes takes several seconds)
     assert sorted(out.glob("shard_*.npz")) == shards
+    assert workers and not [w for w in workers if os.path.exists(f"/proc/{w}") and _alive(w)]

@@ -108,9 +108,10 @@ def group_and_pool(sa, xyz, feat, centers):
     """h_c = max over c's ball of MLP([(p - c) / r, f_p]), on the (centre, point) pairs: (B, M, C)."""
     b, m = centers.shape[:2]
     row, col = ball_pairs(xyz, centers, sa.radius, sa.s)
-    local = (xyz.reshape(-1, 3)[col] - centers.reshape(-1, 3)[row]) / sa.radius  # (P, 3), in radii
+    pick = torch.index_select  # rows by a 1-D index: faster than x[idx], the same values
+    local = (pick(xyz.reshape(-1, 3), 0, col) - pick(centers.reshape(-1, 3), 0, row)) / sa.radius  # (P, 3), radii
     if feat is not None:
-        local = torch.cat([local, feat.reshape(-1, feat.shape[-1])[col]], -1)
+        local = torch.cat([local, pick(feat.reshape(-1, feat.shape[-1]), 0, col)], -1)
     h = sa.mlp(local)  # (P, C), >= 0 after the last ReLU
     out = h.new_zeros(b * m, h.shape[1]).scatter_reduce(0, row[:, None].expand_as(h), h, "amax")
     return out.view(b, m, -1)

@@ -123,8 +123,9 @@ class LearnedPredicates:
     def __call__(self, ctx, moved):
         with torch.no_grad():
             xj = (ctx.anchor - ctx.o_j)[None]
-            hj = self.model.e(xj)
-            return torch.sigmoid(self.model.relations(moved - ctx.o_j, xj, hj))
+            if getattr(ctx, "_hj", (None,))[0] is not self.model:  # e(x_j): once a context, not once a batch
+                ctx._hj = (self.model, self.model.e(xj))
+            return torch.sigmoid(self.model.relations(moved - ctx.o_j, xj, ctx._hj[1]))
 
 
 class RulePredicates:
