@@ -78,3 +78,54 @@ def test_sparse_neighbourhoods_match_the_padded_ones():
         pointnet.group_and_pool = orig
     assert torch.allclose(fast, ref, atol=1e-6)
     assert torch.allclose(net.sa1.mlp[0].weight.grad, grad, atol=1e-5)
+
+
+def _turned(x0, yaw, shift):
+    """Rigid copies of x0 (N, 3): turned by each yaw about z, then shifted: (B, N, 3)."""
+    c, s = torch.cos(yaw), torch.sin(yaw)
+    R = torch.stack(
+        [
+            torch.stack([c, -s, 0 * c], -1),
+            torch.stack([s, c, 0 * c], -1),
+            torch.tensor([0.0, 0, 1]).expand(len(yaw), 3),
+        ],
+        1,
+    )
+    return x0 @ R.transpose(1, 2) + shift[:, None]
+
+
+def test_rigid_copies_share_one_cloud_s_structure_and_give_the_encoder_s_output():
+    """The fast path for the placed query (pointnet.rigid_copies): FPS and the balls found once on the
+    cloud give what the encoder gives on each copy, row for row; a cloud that is not a rigid copy
+    (stretched) gives something else, so the test can tell."""
+    g = torch.Generator().manual_seed(3)
+    x0 = torch.randn(128, 3, generator=g) * torch.tensor([0.03, 0.04, 0.05])
+    copies = _turned(x0, torch.rand(40, generator=g) * 6.28 - 3.14, torch.randn(40, 3, generator=g) * 0.2)
+    net = RelationPrior().eval().e
+    with torch.no_grad():
+        plain = net(copies)
+        shared = pointnet.structure(net, x0)
+        fast = net.pool(*pointnet.rigid_copies(net, copies, shared))
+        stretched = net.pool(*pointnet.rigid_copies(net, copies * torch.tensor([2.0, 1, 1]), shared))
+    assert fast.shape == plain.shape == (40, 128)
+    assert torch.allclose(fast, plain, atol=1e-5)
+    assert (fast == plain).all(1).float().mean() > 0.9  # a point on a ball's rim may fall either side
+    assert not torch.allclose(stretched, net(copies * torch.tensor([2.0, 1, 1])), atol=1e-3)
+
+
+def test_the_planner_s_predicates_are_p_rho_s_plain_call():
+    """parts.LearnedPredicates (the rigid-copies path) against RelationPrior.relations on the same
+    placed clouds of a real task."""
+    from toolkit.models import load_models
+    from toolkit.planning import Problem, parts
+    from toolkit.planning.planner import make_context, prior_sample
+    from toolkit.world.tasks import make_task
+    from toolkit.world.transform import place
+
+    rel, disc = load_models()
+    full = parts.preset("full_lf100", rel, disc)
+    ctx = make_context(Problem.of(make_task(4)), seed=0)
+    moved = place(ctx.query, ctx.o_j, prior_sample(ctx, full.sampler, 60))
+    with torch.no_grad():
+        plain = torch.sigmoid(rel.relations(moved - ctx.o_j, (ctx.anchor - ctx.o_j)[None]))
+    assert torch.allclose(full.predicates(ctx, moved), plain, atol=1e-5)

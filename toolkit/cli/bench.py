@@ -67,9 +67,9 @@ def main(a):
             print(_classroom_text(res))
             return
     else:
-        res = bench_plan(
-            a.scenes or (3 if C.QUICK else 20), not a.no_hide, a.checkpoints, a.objects or C.SHOWN_OBJECT_SET
-        )
+        scenes = a.scenes or (3 if C.QUICK else 20)
+        goals = 1 if C.QUICK else 10
+        res = bench_plan(scenes, not a.no_hide, a.checkpoints, a.objects or C.SHOWN_OBJECT_SET, goals)
     print(json.dumps(res) if a.json else format_bench(a.what, res))
 
 

@@ -40,11 +40,16 @@ def resample(x: torch.Tensor, n: int, gen: torch.Generator | None = None) -> tor
     return x[idx]
 
 
-def local_region(scene, centers, n, gen=None, hidden=None):
+def sq_dists(centers, scene):
+    """(B, 3), (S, 3) -> (B, S) squared distances."""
+    return torch.cdist(centers.unsqueeze(0), scene.unsqueeze(0))[0].pow_(2)
+
+
+def local_region(scene, centers, n, gen=None, hidden=None, d2=None):
     """(S, 3) scene points, (B, 3) centres -> (B, n, 3) random points within SCENE_RADIUS of each centre,
     expressed relative to the centre (points outside the ball are replaced by the centre itself).
-    hidden: (B, S) bool, points left out for that centre (occlusion.hidden_by)."""
-    d2 = torch.cdist(centers.unsqueeze(0), scene.unsqueeze(0))[0].pow_(2)  # (B, S)
+    hidden: (B, S) bool, points left out for that centre (occlusion.hidden_by); d2: sq_dists, if known."""
+    d2 = sq_dists(centers, scene) if d2 is None else d2
     inside = d2 <= C.SCENE_RADIUS**2
     if hidden is not None:
         inside &= ~hidden
@@ -63,14 +68,13 @@ def contact_region(scene, centers, n=C.SCENE_POINTS_MODEL, gen=None, hidden=None
     candidate centroid (where contact happens), half random within SCENE_RADIUS; relative to the centre.
     hidden: (B, S) bool, points left out for that centre (occlusion.hidden_by)."""
     near = n // 2
-    d2 = torch.cdist(centers.unsqueeze(0), scene.unsqueeze(0))[0].pow_(2)  # (B, S)
-    if hidden is not None:
-        d2 = d2.masked_fill(hidden, float("inf"))
-    idx_near = d2.topk(min(near, scene.shape[0]), dim=1, largest=False).indices
+    d2 = sq_dists(centers, scene)
+    seen = d2 if hidden is None else d2.masked_fill(hidden, float("inf"))
+    idx_near = seen.topk(min(near, scene.shape[0]), dim=1, largest=False).indices
     pts = scene[idx_near] - centers.unsqueeze(1)
     if pts.shape[1] < near:
         pts = torch.cat([pts, pts[:, : near - pts.shape[1]]], 1)
-    return torch.cat([pts, local_region(scene, centers, n - near, gen, hidden)], 1)
+    return torch.cat([pts, local_region(scene, centers, n - near, gen, hidden, d2)], 1)
 
 
 # ------------------------------------------------------------------ relation predictor and prior (trained jointly)

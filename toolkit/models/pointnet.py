@@ -104,10 +104,11 @@ class SetAbstraction(nn.Module):
         return centers, group_and_pool(self, xyz, feat, centers)
 
 
-def group_and_pool(sa, xyz, feat, centers):
-    """h_c = max over c's ball of MLP([(p - c) / r, f_p]), on the (centre, point) pairs: (B, M, C)."""
+def group_and_pool(sa, xyz, feat, centers, pairs=None):
+    """h_c = max over c's ball of MLP([(p - c) / r, f_p]), on the (centre, point) pairs: (B, M, C).
+    pairs: the balls as ball_pairs gives them, if known (rigid_copies)."""
     b, m = centers.shape[:2]
-    row, col = ball_pairs(xyz, centers, sa.radius, sa.s)
+    row, col = ball_pairs(xyz, centers, sa.radius, sa.s) if pairs is None else pairs
     pick = torch.index_select  # rows by a 1-D index: faster than x[idx], the same values
     local = (pick(xyz.reshape(-1, 3), 0, col) - pick(centers.reshape(-1, 3), 0, row)) / sa.radius  # (P, 3), radii
     if feat is not None:
@@ -129,7 +130,40 @@ class PointNet2(nn.Module):
     def forward(self, xyz, feat=None):
         c1, f1 = self.sa1(xyz, feat)
         c2, f2 = self.sa2(c1, f1)
+        return self.pool(c2, f2)
+
+    def pool(self, c2, f2):
+        """The global layer: max over the second layer's centres of MLP([c / r_2, h_c])."""
         return self.sa3(torch.cat([c2 / self.sa2.radius, f2], -1)).amax(1)
+
+
+# ------------------------------------------------------------------ many rigid copies of one cloud
+def structure(net: PointNet2, x0: torch.Tensor) -> tuple:
+    """What a rigid motion of the cloud x0 (N, 3) keeps: each SA layer's FPS indices and ball pairs
+    (both depend only on distances between points). For rigid_copies; computed once a cloud."""
+    out, xyz = [], x0[None]
+    for sa in (net.sa1, net.sa2):
+        idx = farthest_point_sample(xyz, sa.m)[0]  # (M,)
+        centers = xyz[:, idx]
+        out.append((idx, ball_pairs(xyz, centers, sa.radius, sa.s)))
+        xyz = centers
+    return tuple(out)
+
+
+def rigid_copies(net: PointNet2, xyz: torch.Tensor, shared: tuple) -> tuple:
+    """The second layer's centres and features (B, M2, 3), (B, M2, C) of B rigid copies (B, N, 3) of
+    one cloud, from its structure(): the result of net.sa1 and net.sa2 on xyz, without running FPS
+    and the ball query on every copy (a point on a ball's rim may fall either side in rounding).
+    net.pool(*rigid_copies(...)) is net(xyz) (tests/test_pointnet.py)."""
+    b, feat = xyz.shape[0], None
+    for sa, (idx, (row, col)) in zip((net.sa1, net.sa2), shared):
+        n, m = xyz.shape[1], len(idx)
+        k = torch.arange(b).repeat_interleave(len(row))  # copy of each pair
+        pairs = (row.repeat(b) + k * m, col.repeat(b) + k * n)
+        centers = xyz[:, idx]
+        feat = group_and_pool(sa, xyz, feat, centers, pairs)
+        xyz = centers
+    return xyz, feat
 
 
 # ------------------------------------------------------------------ the naive reference (benchmark only)

@@ -13,6 +13,7 @@ import numpy as np
 import torch
 
 from .. import config as C
+from ..models import pointnet
 from ..models.networks import contact_region, local_region, mdn_log_prob, mdn_sample
 from ..world import predicates as P
 from ..world.occlusion import hidden_by
@@ -117,15 +118,21 @@ class MDNDensityScore(MDNSampler):
 
 # ------------------------------------------------------------------ predicates
 class LearnedPredicates:
+    """p_rho of the placed query: moved (B, N, 3) holds rigid copies x_i (+) delta of ctx.query
+    (planner.score), so e(x_i)'s FPS and ball query run once a context (pointnet.rigid_copies),
+    as does e(x_j)."""
+
     def __init__(self, model):
         self.model = model
 
     def __call__(self, ctx, moved):
+        e = self.model.e
         with torch.no_grad():
-            xj = (ctx.anchor - ctx.o_j)[None]
-            if getattr(ctx, "_hj", (None,))[0] is not self.model:  # e(x_j): once a context, not once a batch
-                ctx._hj = (self.model, self.model.e(xj))
-            return torch.sigmoid(self.model.relations(moved - ctx.o_j, xj, ctx._hj[1]))
+            xi, xj = moved - ctx.o_j, (ctx.anchor - ctx.o_j)[None]
+            if getattr(ctx, "_hj", (None,))[0] is not self.model:
+                ctx._hj = (self.model, e(xj), pointnet.structure(e, ctx.query - ctx.o_j))
+            hi = e.pool(*pointnet.rigid_copies(e, xi, ctx._hj[2]))
+            return torch.sigmoid(self.model.relations_from_embeddings(hi, ctx._hj[1].expand(len(xi), -1), xi, xj))
 
 
 class RulePredicates:
