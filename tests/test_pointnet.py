@@ -129,9 +129,9 @@ def test_the_planner_s_predicates_are_p_rho_s_plain_call():
     with torch.no_grad():
         plain = torch.sigmoid(rel.relations(moved - ctx.o_j, (ctx.anchor - ctx.o_j)[None]))
     assert torch.allclose(full.predicates(ctx, moved), plain, atol=1e-5)
-    assert parts.rigid_copies_of(ctx.query, moved)
+    assert pointnet.rigid_copies_of(ctx.query, moved)
     stretched = moved * torch.tensor([1.5, 1.0, 1.0])  # not rigid copies: the plain encoder's answer
-    assert not parts.rigid_copies_of(ctx.query, stretched)
+    assert not pointnet.rigid_copies_of(ctx.query, stretched)
     with torch.no_grad():
         plain = torch.sigmoid(rel.relations(stretched - ctx.o_j, (ctx.anchor - ctx.o_j)[None]))
     assert torch.allclose(full.predicates(ctx, stretched), plain, atol=1e-6)

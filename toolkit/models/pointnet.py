@@ -150,6 +150,15 @@ def structure(net: PointNet2, x0: torch.Tensor) -> tuple:
     return tuple(out)
 
 
+def rigid_copies_of(query: torch.Tensor, moved: torch.Tensor) -> bool:
+    """Whether every row of moved (B, N, 3) is a rigid copy of query (N, 3): each point as far from
+    the first point as in query (to 0.1 mm): what rigid_copies needs, checked cheaply (a test, not a proof)."""
+    if moved.shape[1:] != query.shape:
+        return False
+    d0, d = (query - query[:1]).norm(dim=-1), (moved - moved[:, :1]).norm(dim=-1)
+    return bool(((d - d0).abs() < 1e-4).all())
+
+
 def rigid_copies(net: PointNet2, xyz: torch.Tensor, shared: tuple) -> tuple:
     """The second layer's centres and features (B, M2, 3), (B, M2, C) of B rigid copies (B, N, 3) of
     one cloud, from its structure(): the result of net.sa1 and net.sa2 on xyz, without running FPS

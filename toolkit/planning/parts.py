@@ -117,15 +117,6 @@ class MDNDensityScore(MDNSampler):
 
 
 # ------------------------------------------------------------------ predicates
-def rigid_copies_of(query: torch.Tensor, moved: torch.Tensor) -> bool:
-    """Whether every row of moved (B, N, 3) is a rigid copy of query (N, 3): each point as far from
-    the first point as in query (to 0.1 mm)."""
-    if moved.shape[1:] != query.shape:
-        return False
-    d0, d = (query - query[:1]).norm(dim=-1), (moved - moved[:, :1]).norm(dim=-1)
-    return bool(((d - d0).abs() < 1e-4).all())
-
-
 class LearnedPredicates:
     """p_rho of the placed query. moved (B, N, 3) is x_i (+) delta for each delta (planner.score):
     rigid copies of ctx.query, so e(x_i)'s FPS and ball query run once a context
@@ -140,7 +131,7 @@ class LearnedPredicates:
             xi, xj = moved - ctx.o_j, (ctx.anchor - ctx.o_j)[None]
             if getattr(ctx, "_hj", (None,))[0] is not self.model:
                 ctx._hj = (self.model, e(xj), pointnet.structure(e, ctx.query - ctx.o_j))
-            if not rigid_copies_of(ctx.query, moved):
+            if not pointnet.rigid_copies_of(ctx.query, moved):
                 return torch.sigmoid(self.model.relations(xi, xj, ctx._hj[1]))
             hi = e.pool(*pointnet.rigid_copies(e, xi, ctx._hj[2]))
             return torch.sigmoid(self.model.relations_from_embeddings(hi, ctx._hj[1].expand(len(xi), -1), xi, xj))
