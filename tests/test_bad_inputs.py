@@ -169,8 +169,10 @@ def test_a_killed_generate_leaves_no_worker_writing(tmp_path):
     workers = _children(proc.pid)
     proc.kill()
     proc.wait()
-    time.sleep(1)  # a worker ends before its next scene (a scene takes well under a second) ...
     shards = sorted(out.glob("shard_*.npz"))
-    time.sleep(10)  # ... and so writes no shard after (a shard of 25 scenes takes several seconds)
-    assert sorted(out.glob("shard_*.npz")) == shards
-    assert workers and not [w for w in workers if os.path.exists(f"/proc/{w}") and _alive(w)]
+    t0 = time.time()  # a worker ends before its next scene, or (still starting, on a busy machine) its first
+    while [w for w in workers if _alive(w)] and time.time() - t0 < 60:
+        time.sleep(0.2)
+    assert workers and not [w for w in workers if _alive(w)]
+    time.sleep(1)
+    assert sorted(out.glob("shard_*.npz")) == shards  # and no shard came after the command was killed
