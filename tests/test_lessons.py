@@ -6,6 +6,7 @@ page, every link of the start page opens a page that draws, and the planner's st
 import json
 import pathlib
 import shlex
+import time
 
 import numpy as np
 import pytest
@@ -131,8 +132,11 @@ def test_every_link_of_the_start_page_opens_a_page_that_draws(site, browser):
     assert all(s and not s.lstrip().startswith("python ") for s in summaries), summaries
     pages = [(href, _load(browser, site / href)) for href in links]  # all loading at once
     for href, (page, errors) in pages:
-        _ready(page, errors)
-        assert _draws(_view(page)), href
+        page.wait_for_function("window.toolkitPage !== undefined", timeout=60_000)
+        t0 = time.time()  # drawn once its view has many colours (within 10 s; it has been loading all along)
+        while not _draws(_view(page)) and time.time() - t0 < 10:
+            page.wait_for_timeout(100)
+        assert _draws(_view(page)) and not errors, (href, errors)
         top, title_at = page.evaluate(
             "() => { const t = document.getElementById('text'); return [t.scrollTop,"
             " t.querySelector('h1').getBoundingClientRect().top]; }"
