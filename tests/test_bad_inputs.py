@@ -176,3 +176,23 @@ def test_a_killed_generate_leaves_no_worker_writing(tmp_path):
     assert workers and not [w for w in workers if _alive(w)]
     time.sleep(1)
     assert sorted(out.glob("shard_*.npz")) == shards  # and no shard came after the command was killed
+
+
+def test_idle_local_workers_end_with_their_killed_command(tmp_path):
+    """A local worker, its one job done, waits for work that never comes; the command is killed while
+    it handles the result. The worker (and multiprocessing's resource tracker) end too."""
+    driver = (
+        "import math, time\n"
+        "from toolkit.fanout import Fanout, run_jobs\n"
+        "keep = lambda name, value: (print(value, flush=True), time.sleep(600))\n"
+        "run_jobs(math.factorial, {'one': 5}, Fanout(2), keep)\n"
+    )
+    proc = subprocess.Popen([sys.executable, "-c", driver], stdout=subprocess.PIPE, text=True)
+    assert proc.stdout.readline().strip() == "120"  # the job is done: its worker now waits idle
+    workers = _children(proc.pid)
+    proc.kill()
+    proc.wait()
+    t0 = time.time()
+    while [w for w in workers if _alive(w)] and time.time() - t0 < 30:
+        time.sleep(0.2)
+    assert workers and not [w for w in workers if _alive(w)]

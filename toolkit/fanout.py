@@ -19,6 +19,8 @@ import logging
 import multiprocessing as mp
 import os
 import sys
+import threading
+import time
 import traceback
 from contextlib import contextmanager
 from dataclasses import dataclass
@@ -83,18 +85,19 @@ def run_guarded(fn, arg):
         torch.set_num_threads(before)
 
 
-_PARENT = None  # in a local worker process: the process id of the command that started it
+PARENT_POLL_S = 0.5  # our choice: how often a local worker looks whether its command is still there
 
 
 def _local_worker(parent: int):
-    """A local worker's start: it stops when its command is gone."""
-    global _PARENT
-    _PARENT = parent
+    """A local worker's start: a watchdog thread ends the process once its command is gone (killed),
+    whether the worker is running a job or waiting for one (an idle worker would wait forever)."""
 
+    def watch():
+        while os.getppid() == parent:
+            time.sleep(PARENT_POLL_S)
+        os._exit(1)
 
-def parent_gone() -> bool:
-    """Whether this is a local worker whose command has stopped (killed): a job checks between its steps."""
-    return _PARENT is not None and os.getppid() != _PARENT
+    threading.Thread(target=watch, daemon=True).start()
 
 
 @contextmanager

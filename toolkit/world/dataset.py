@@ -84,13 +84,9 @@ def _shard_path(out, n):
 
 def make_shard(job: dict) -> dict:
     """A job (toolkit.fanout): the scenes of one shard, as the arrays the shard file holds.  `job`
-    carries every setting; a local worker whose command is gone stops before its next scene."""
-    from ..fanout import parent_gone
-
+    carries every setting."""
     recs = {}
     for s in range(job["first"], job["first"] + job["count"]):
-        if parent_gone():
-            os._exit(1)
         scene = make_scene(job["seed"], s, job["noise"], job["families"], job["layout"], job["object_set"])
         for key, val in scene.items():
             recs[f"{s:07d}/{key}"] = val
