@@ -40,37 +40,56 @@ def add_commands(sub):
 
 
 def main(a):
-    from ..eval.bench import bench_datagen, format_bench
+    from ..eval.bench import format_bench, machine
+
+    res = _run(a)
+    res["machine"] = machine()  # after the figures, on the same machine: which machine they come from
+    if a.json:
+        print(json.dumps(res))
+        return
+    if a.what == "cluster":
+        from ..eval.bench_cluster import format_bench_cluster
+
+        print(format_bench_cluster(res))
+    elif a.what == "classroom":
+        print(_classroom_text(res))
+    else:
+        print(format_bench(a.what, {k: v for k, v in res.items() if k != "machine"}))
+    print(_machine_text(res["machine"]))
+
+
+def _run(a) -> dict:
+    from ..eval.bench import bench_datagen
     from ..eval.bench_plan import bench_plan
     from ..eval.bench_pointnet import bench_pointnet
 
     if a.what == "datagen":
-        res = bench_datagen(a.scenes or (4 if C.QUICK else 40), a.objects or C.OBJECT_SET)
-    elif a.what == "cluster":
-        from ..eval.bench_cluster import bench_cluster, format_bench_cluster
+        return bench_datagen(a.scenes or (4 if C.QUICK else 40), a.objects or C.OBJECT_SET)
+    if a.what == "cluster":
+        from ..eval.bench_cluster import bench_cluster
 
-        res = bench_cluster(a.scenes or (4 if C.QUICK else 16), 2 if C.QUICK else 6)
-        if not a.json:
-            print(format_bench_cluster(res))
-            return
-    elif a.what == "pointnet":
-        res = bench_pointnet(2 if C.QUICK else 7)
-    elif a.what == "classroom":
+        return bench_cluster(a.scenes or (4 if C.QUICK else 16), 2 if C.QUICK else 6)
+    if a.what == "pointnet":
+        return bench_pointnet(2 if C.QUICK else 7)
+    if a.what == "classroom":
         from ..classroom.bench import bench
         from ..classroom.room import MAX_STUDENTS
 
         if a.students > MAX_STUDENTS:
             raise ValueError(f"--students {a.students}: a classroom keeps at most {MAX_STUDENTS} sessions")
         students = min(a.students, 3) if C.QUICK else a.students  # quick mode: a small crowd
-        res = bench(a.scenes or (1 if C.QUICK else 5), a.checkpoints, students)
-        if not a.json:
-            print(_classroom_text(res))
-            return
-    else:
-        scenes = a.scenes or (3 if C.QUICK else 20)
-        goals = 1 if C.QUICK else 10
-        res = bench_plan(scenes, not a.no_hide, a.checkpoints, a.objects or C.SHOWN_OBJECT_SET, goals)
-    print(json.dumps(res) if a.json else format_bench(a.what, res))
+        return bench(a.scenes or (1 if C.QUICK else 5), a.checkpoints, students)
+    scenes = a.scenes or (3 if C.QUICK else 20)
+    goals = 1 if C.QUICK else 10
+    return bench_plan(scenes, not a.no_hide, a.checkpoints, a.objects or C.SHOWN_OBJECT_SET, goals)
+
+
+def _machine_text(m) -> str:
+    return (
+        f"machine: {m['cpu']}, {m['cores']} cores; reference work {m['matmul_ms']:.1f} ms (float32 products,"
+        f" {m['threads']} torch threads), {m['python_loop_ms']:.1f} ms (a Python loop): figures from two machines"
+        " compare in the ratio of these"
+    )
 
 
 def _classroom_text(res) -> str:
