@@ -27,7 +27,7 @@ def test_the_set_is_a_kitchens_worth():
 def test_each_object_loads_with_few_convex_parts_that_cover_its_scan(name):
     spec = ycb.ycb_object(name)
     assert spec.family == ycb.YCB[name][0] and spec.mass == ycb.YCB[name][2]
-    assert 1 <= len(spec.parts) <= ycb.COACD["max_convex_hull"]
+    assert 1 <= len(spec.parts) <= ycb.coacd_settings(name)["max_convex_hull"]
     assert all(p.is_convex and len(p.vertices) <= ycb.MAX_PART_VERTICES for p in spec.parts)
     scan = ycb.scan(name)
     lo, hi = scan.bounds
@@ -42,6 +42,19 @@ def test_the_mug_stays_open_for_a_finger():
     top = scan.vertices[scan.vertices[:, 2] > 0.97 * scan.bounds[1, 2]]
     inside = np.r_[top[:, :2].mean(0), 0.6 * scan.bounds[1, 2]]  # on the cup's axis, below its rim
     assert min(float(_outside(p, inside[None])[0]) for p in spec.parts) > 0.005
+
+
+def test_the_bowl_s_parts_keep_within_its_thin_wall():
+    """Where a rim grasp's inner finger closes (2 cm below the top), a ring 5 mm inside the bowl's wall
+    is free of its parts all round but for a few spots (the parts follow the curve, not its chords)."""
+    spec, scan = ycb.ycb_object("024_bowl"), ycb.scan("024_bowl")
+    v = scan.vertices
+    z = v[:, 2].max() - 0.02
+    r_in = np.linalg.norm(v[np.abs(v[:, 2] - z) < 0.003, :2], axis=1).min()  # the wall's inner face there
+    a = np.linspace(0, 2 * np.pi, 64, endpoint=False)
+    ring = np.c_[(r_in - 0.005) * np.cos(a), (r_in - 0.005) * np.sin(a), np.full(64, z)]
+    gap = np.min([_outside(p, ring) for p in spec.parts], axis=0)
+    assert np.mean(gap > 0.001) > 0.85, np.mean(gap > 0.001)
 
 
 @pytest.mark.parametrize("group", range(3))

@@ -18,6 +18,7 @@ over: with its mass spread evenly its spray head overhangs its base).
 
 import functools
 import hashlib
+import json
 import os
 
 import numpy as np
@@ -34,6 +35,11 @@ ROLLING_CATEGORIES = ("fruit",)  # ... for the soft objects; scans of rigid pack
 MAX_PART_VERTICES = 48  # our choice: a part's hull kept to this many vertices (the file stays small)
 COACD = dict(threshold=0.05, max_convex_hull=12, preprocess_resolution=30, resolution=1000, mcts_iterations=60)
 # our choice: CoACD's concavity threshold and budget; at 0.05 a mug keeps its opening
+COACD_THIN = dict(COACD, threshold=0.01, max_convex_hull=64)  # our choice: a wide container (THIN_CATEGORIES)
+# keeps its thin wall: at COACD's settings a bowl's wall parts cut its 8 cm-radius curve by chords that
+# reach 1.3 cm inside the wall, where a rim grasp's inner finger closes (it lifted the bowl in 1 of 6
+# Table 3 trials); at these, 2-5 mm (5 of 6)
+THIN_CATEGORIES = ("bowl",)  # a mug's 4 cm radius keeps its chords within its wall at COACD's settings
 
 YCB = {  # name: (category, RGBA of the real packaging (our reading), mass (kg) from the YCB table)
     "002_master_chef_can": ("can", (0.16, 0.33, 0.71, 1), 0.414),
@@ -85,6 +91,19 @@ def file_hash(name: str) -> str:
         return hashlib.sha256(fh.read()).hexdigest()[:16]
 
 
+def coacd_settings(name: str) -> dict:
+    return COACD_THIN if YCB[name][0] in THIN_CATEGORIES else COACD
+
+
+def parts_key(name: str) -> str:
+    """What an object's parts are made from: its scan's hash, and the decomposition's settings where
+    they are not COACD's (so changed settings make the parts again)."""
+    settings = coacd_settings(name)
+    if settings == COACD:
+        return file_hash(name)
+    return f"{file_hash(name)}-{hashlib.sha256(json.dumps(settings, sort_keys=True).encode()).hexdigest()[:8]}"
+
+
 def small_hull(vertices) -> np.ndarray:
     """A convex part's hull vertices, at most MAX_PART_VERTICES (the farthest-spread ones)."""
     hull = trimesh.convex.convex_hull(np.asarray(vertices, float)).vertices
@@ -99,12 +118,12 @@ def small_hull(vertices) -> np.ndarray:
 
 
 def decompose(name: str) -> list:
-    """The recentred scan cut into convex parts by CoACD: a list of (V, 3) hull vertex arrays."""
+    """The recentred scan cut into convex parts by CoACD (coacd_settings): a list of (V, 3) hull vertex arrays."""
     import coacd
 
     coacd.set_log_level("error")
     mesh = scan(name)
-    parts = coacd.run_coacd(coacd.Mesh(mesh.vertices, mesh.faces), **COACD)
+    parts = coacd.run_coacd(coacd.Mesh(mesh.vertices, mesh.faces), **coacd_settings(name))
     return [small_hull(v) for v, _ in parts]
 
 
@@ -115,12 +134,12 @@ def make_parts(names=None, path: str = PARTS_FILE, progress=None) -> str:
     kept = dict(np.load(path)) if os.path.exists(path) else {}
     kept = {k: v for k, v in kept.items() if k.split("/")[0] in YCB}  # objects no longer in the set go
     for name in names:
-        if str(kept.get(f"{name}/hash", "")) != file_hash(name):
+        if str(kept.get(f"{name}/hash", "")) != parts_key(name):
             for k in [k for k in kept if k.startswith(f"{name}/")]:
                 del kept[k]
             for n, v in enumerate(decompose(name)):
                 kept[f"{name}/part{n}"] = v
-            kept[f"{name}/hash"] = np.array(file_hash(name))
+            kept[f"{name}/hash"] = np.array(parts_key(name))
             _write(kept, path)  # after each object: a stopped run keeps what it made
         if progress is not None:
             progress(name)
@@ -134,7 +153,7 @@ def _write(arrays: dict, path: str) -> None:
 
 
 def load_parts(name: str, path: str = PARTS_FILE) -> list:
-    """The object's convex parts (trimesh hulls) from `path`, checked against its scan's hash."""
+    """The object's convex parts (trimesh hulls) from `path`, checked against what they are made from (parts_key)."""
     return [p.copy() for p in _parts(name, path, os.path.getmtime(path) if os.path.exists(path) else None)]
 
 
@@ -143,7 +162,7 @@ def _parts(name: str, path: str, mtime) -> list:  # read once per file version
     if not os.path.exists(path):
         raise FileNotFoundError(f"{path} is missing: make the YCB objects' parts with `python -m toolkit decompose`")
     with np.load(path) as f:
-        if f"{name}/hash" not in f or str(f[f"{name}/hash"]) != file_hash(name):
+        if f"{name}/hash" not in f or str(f[f"{name}/hash"]) != parts_key(name):
             raise ValueError(f"{path} has no parts for {name}'s scan: run `python -m toolkit decompose` again")
         keys = sorted((k for k in f.files if k.startswith(f"{name}/part")), key=lambda k: int(k.rsplit("part", 1)[1]))
         return [trimesh.convex.convex_hull(f[k].astype(float)) for k in keys]
