@@ -96,12 +96,10 @@ def coacd_settings(name: str) -> dict:
 
 
 def parts_key(name: str) -> str:
-    """What an object's parts are made from: its scan's hash, and the decomposition's settings where
-    they are not COACD's (so changed settings make the parts again)."""
-    settings = coacd_settings(name)
-    if settings == COACD:
-        return file_hash(name)
-    return f"{file_hash(name)}-{hashlib.sha256(json.dumps(settings, sort_keys=True).encode()).hexdigest()[:8]}"
+    """What an object's parts are made from: its scan's hash and the decomposition's settings (so a
+    changed scan or changed settings make the parts again)."""
+    settings = hashlib.sha256(json.dumps(coacd_settings(name), sort_keys=True).encode()).hexdigest()[:8]
+    return f"{file_hash(name)}-{settings}"
 
 
 def small_hull(vertices) -> np.ndarray:
