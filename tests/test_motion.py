@@ -102,3 +102,30 @@ def test_a_mug_among_neighbours_is_reached_by_way_of_above_its_pregrasp(ik):
         assert np.linalg.norm(ik.fk(route[-1])[:3, 3] - g.pregrasp()[:3, 3]) < 0.005
     o = execute_plan(sc, problem, plan, ik)
     assert o.planned and o.grasped and o.placed, o.reason
+
+
+def test_the_grip_grows_with_the_object_from_a_light_touch_to_the_fingers_cap():
+    from toolkit.robot.controller import grip_force
+    from toolkit.world import panda
+
+    rng = np.random.default_rng(0)
+    cup = rng.uniform(-0.025, 0.025, (300, 3))  # 5 cm across: 0.125 litres
+    bottle = rng.uniform([-0.05, -0.04, 0.0], [0.05, 0.04, 0.3], (300, 3))  # 2.4 litres
+    flat = np.c_[rng.uniform(-0.03, 0.03, (50, 2)), np.zeros(50)]  # no volume: a degenerate hull
+    assert grip_force(cup) == MOTION.grip_min
+    assert grip_force(bottle) == panda.GRIP_FORCE
+    assert grip_force(flat) == MOTION.grip_min
+    corners = np.array([[x, y, z] for x in (-0.04, 0.04) for y in (-0.04, 0.04) for z in (0.0, 0.12)])
+    mid = np.r_[corners, rng.uniform(corners.min(0), corners.max(0), (200, 3))]  # 0.768 litres
+    assert MOTION.grip_min < grip_force(mid) < panda.GRIP_FORCE
+    assert grip_force(mid) == pytest.approx(MOTION.grip_per_litre * 0.768, rel=0.03)
+
+
+def test_the_release_opens_wider_than_an_object_that_held_the_fingers_apart():
+    from toolkit.robot.controller import release_opening
+    from toolkit.robot.hand import OPEN
+
+    assert release_opening(0.027, np.array([0.02, 0.02])) == 0.027  # closed on it: the grasp's opening
+    held = np.array([0.0278, 0.0279])  # a plum wider than its cloud showed kept the fingers at 5.6 cm
+    assert release_opening(0.027, held) == pytest.approx(0.0279 + MOTION.width_margin)
+    assert release_opening(0.035, np.array([0.038, 0.038])) == OPEN

@@ -67,6 +67,7 @@ def _trial(seed, box, name, set_seed, preset, ik, setup, replans):
             "clearance_m": _metres(ex.clearance),
             "slack_m": _metres(ex.slack),
             "moved_m": _metres(ex.moved),
+            "grip_n": round(float(ex.grip), 1),
         }
     )
     return (name, bool(o.planned), bool(o.grasped), bool(o.placed), o.reason, set_seed, seed, detail)

@@ -10,6 +10,7 @@ is made, so a live view can follow the arm while the simulation runs.
 
 import mujoco
 import numpy as np
+from scipy.spatial import ConvexHull, QhullError
 
 from .. import config as C
 from ..world import panda
@@ -18,7 +19,7 @@ from .motion import Motion
 from .settings import MOTION, MotionSettings
 from .trajectory import Trajectory, chain, limits
 
-CLOSED = -C.GRIP_SQUEEZE  # the finger target when closing: past contact, so the grip force is ~ constant
+CLOSED = -C.GRIP_SQUEEZE  # the finger target when closing: past contact, so the grip force is its cap
 TRACK_LEAD = np.array(panda.PANDA_KV) / np.array(panda.PANDA_KP)  # velocity feed-forward (s), see track
 FRAME_EVERY = 25  # record a viewer frame every 25 physics steps (20 frames per simulated second)
 
@@ -64,19 +65,43 @@ def hold(world, finger, seconds, frames: list, s: MotionSettings = MOTION) -> No
     track(world, traj, finger, frames, s)
 
 
+def grip_force(carried: np.ndarray, s: MotionSettings = MOTION) -> float:
+    """The force (N) each finger squeezes with: s.grip_per_litre for each litre of the object's hull
+    as seen (its cloud with its unseen back), within [s.grip_min, the actuator's cap].  A light cup
+    squeezed as hard as a full bottle is thrown from the fingers."""
+    try:
+        litres = ConvexHull(carried).volume * 1000.0
+    except (QhullError, ValueError):
+        litres = 0.0
+    return float(np.clip(s.grip_per_litre * litres, s.grip_min, panda.GRIP_FORCE))
+
+
+def set_grip(world, force: float) -> None:
+    """Cap each finger's force at `force` (N), as the Franka Hand's grasp command takes one: the
+    fingers, aimed 2 cm past contact, then squeeze with the cap."""
+    world.model.actuator_forcerange[7:9] = (-force, force)
+
+
+def release_opening(wide: float, held, s: MotionSettings = MOTION) -> float:
+    """Each finger's travel at the release: the grasp's opening, or s.width_margin wider than the
+    fingers hold the object where it is wider than the cloud showed (a plum seen from one side)."""
+    return min(max(wide, float(np.max(held)) + s.width_margin), OPEN)
+
+
 def tcp_position(world) -> np.ndarray:
     return world.data.site_xpos[world.model.site("panda/tcp").id].copy()
 
 
-def run_motion(world, ik, query: int, m: Motion, q_obs, q_home, frames: list, s: MotionSettings = MOTION) -> tuple:
-    """Track the chosen motion in MuJoCo, recording frames: pick, and where the object rose with the
-    hand (at least s.lifted_fraction of the planned lift, moving as the hand did within
+def run_motion(world, ik, query: int, m: Motion, q_obs, q_home, frames: list, s: MotionSettings = MOTION, force=None):
+    """Track the chosen motion in MuJoCo, recording frames: pick with `force` a finger (the actuator's
+    cap when None), and where the object rose with the hand (at least s.lifted_fraction of the planned lift, moving as the hand did within
     s.lift_follow), place.  Returns (grasped, the object's centre of mass before the pick)."""
     wp, lines = m.waypoints, m.lines
     b = world.body_ids[query - 1]
     com0 = world.data.xipos[b].copy()
     # --- pick
     wide = opening(m.grasp.width, s)  # the fingers opened just wider than the object, as every check assumes
+    set_grip(world, panda.GRIP_FORCE if force is None else force)
     mark(frames, "grasp")
     track(world, chain([q_obs, q_home] + m.entry + lines["approach"]), wide, frames, s)
     hold(world, CLOSED, s.close_time, frames, s)  # close the fingers
@@ -94,10 +119,12 @@ def run_motion(world, ik, query: int, m: Motion, q_obs, q_home, frames: list, s:
     mark(frames, "carry")
     track(world, chain([wp["lift"]] + lines["carry"] + lines["standoff"] + lines["release"]), CLOSED, frames, s)
     mark(frames, "place")
-    world.data.ctrl[7:9] = world.data.qpos[world.finger_qpos]  # release the squeeze at once (a gripper's
-    hold(world, wide, s.release_hold, frames, s)  # stop), then open: 2 cm above the pose
+    held = world.data.qpos[world.finger_qpos]
+    world.data.ctrl[7:9] = held  # release the squeeze at once (a gripper's stop), then open, 2 cm above
+    opened = release_opening(wide, held, s)
+    hold(world, opened, s.release_hold, frames, s)  # the pose
     back = [wp["release"]] + lines["retreat"] + lines["depart"] + m.home_line + [q_home]
-    track(world, chain(back), wide, frames, s)
+    track(world, chain(back), opened, frames, s)
     mark(frames, "settle")
     hold(world, OPEN, C.EVAL_SETTLE_STEPS * C.TIMESTEP, frames, s)  # let it settle
     return True, com0

@@ -21,7 +21,7 @@ from ..world import panda
 from ..world.predicates import goal_holds
 from . import grasp as G
 from .clearance import WITH_WRIST, ArmChecker
-from .controller import FrameLog, run_motion
+from .controller import FrameLog, grip_force, run_motion
 from .motion import ArmView, first_motion, reachable_grasps
 from .placements import clearance, goal_slack, placement_order
 from .settings import MOTION, MotionSettings
@@ -43,6 +43,7 @@ class Execution:
     clearance: float = float("nan")  # its clearance from the other objects' points (m) ...
     slack: float = float("nan")  # ... and the goal's slack on the clouds (m), at its executed height
     turn: float = 0.0  # how far (rad) it was turned from the planned yaw (turned_placements)
+    grip: float = float("nan")  # the force each finger squeezed with (N)
     no_placement: bool = False  # grasps were found, but no placement of the plan the arm can reach with one
 
 
@@ -104,7 +105,8 @@ def pick_and_place(
     ex.clearance, ex.slack = clearance(placed, view.others, view.walls), goal_slack(placed, view.anchor, goal)
     ex.delta, ex.grasp = chosen.delta, chosen.grasp
     ex.waypoints = {"observe": q_obs, "home": q_home, "pregrasp": chosen.q_pre, **chosen.waypoints}
-    ex.grasped, com0 = run_motion(world, ik, problem.query, chosen, q_obs, q_home, ex.frames, s)
+    ex.grip = grip_force(view.carried, s)
+    ex.grasped, com0 = run_motion(world, ik, problem.query, chosen, q_obs, q_home, ex.frames, s, ex.grip)
     if ex.grasped:
         measure(world, problem, goal, chosen.M, com0, ex)
     else:

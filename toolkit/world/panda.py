@@ -21,6 +21,13 @@ PANDA_KP = (4500, 4500, 3500, 3500, 2000, 2000, 2000)  # our choice: position ga
 PANDA_KV = (450, 450, 350, 350, 200, 200, 200)  # our choice: damping gains
 FINGER_KP = 1500.0  # our choice: finger position gain (N / m)
 GRIP_FORCE = 35.0  # our choice: the grip force is capped at 35 N a finger (Franka Hand: 70 N continuous grasp force)
+PAD_CONTACT = {  # our choice: the finger pads' contacts, which win over the objects' (priority 2)
+    "priority": "2",
+    "condim": "4",  # torsional friction: a held object does not spin about the closing line
+    "friction": "1 0.005 0.0001",  # the objects' sliding and torsional friction
+    "solref": "0.004 1",  # stiff (twice the time step): MuJoCo's contact stiffness scales with the mass, so a
+    "solimp": "0.95 0.99 0.001",  # 13 g cup squeezed by the objects' softer contacts lets the pads sink in
+}
 ARMATURE = 0.1  # our choice: joint armature for stable tracking
 
 ARM_JOINTS = tuple(f"panda_joint{i}" for i in range(1, 8))
@@ -139,6 +146,10 @@ def panda_mjcf_xml():
         )
     for g in world.iter("geom"):
         g.set("rgba", "0.92 0.92 0.95 1")
+    for b in world.iter("body"):
+        if "finger" in b.get("name"):
+            for g in b.findall("geom"):
+                g.attrib.update(PAD_CONTACT)
     # meshes: keep absolute file paths
     return ET.tostring(root, encoding="unicode")
 
