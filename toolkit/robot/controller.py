@@ -93,9 +93,10 @@ def tcp_position(world) -> np.ndarray:
 
 
 def run_motion(world, ik, query: int, m: Motion, q_obs, q_home, frames: list, s: MotionSettings = MOTION, force=None):
-    """Track the chosen motion in MuJoCo, recording frames: pick with `force` a finger (the actuator's
-    cap when None), and where the object rose with the hand (at least s.lifted_fraction of the planned lift, moving as the hand did within
-    s.lift_follow), place.  Returns (grasped, the object's centre of mass before the pick)."""
+    """Track the chosen motion in MuJoCo, recording frames: pick with `force` a finger (the
+    actuator's cap when None), and where the object rose with the hand (at least s.lifted_fraction
+    of the planned lift, moving as the hand did within s.lift_follow), place.  Returns (grasped,
+    the object's centre of mass before the pick)."""
     wp, lines = m.waypoints, m.lines
     b = world.body_ids[query - 1]
     com0 = world.data.xipos[b].copy()
