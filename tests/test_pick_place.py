@@ -173,3 +173,21 @@ def test_a_two_step_arrangement_is_carried_out_and_every_goal_holds(ik):
     assert np.linalg.norm(task.world.object_pose(q1)[0] - before) > 0.05  # the first object really moved
     assert all(goal_holds(task.world, q, t) for q, t in task.steps)
     assert not np.array_equal(out.steps[0].problem.points, out.steps[1].problem.points)  # sensed again
+
+
+def test_a_plum_wider_than_its_one_sided_cloud_showed_is_let_go_at_its_placement(ik):
+    from toolkit.eval.table3 import queries
+    from toolkit.models import load_models
+    from toolkit.planning import preset
+    from toolkit.robot.pipeline import run_task
+    from toolkit.world.seeds import table3_trial
+    from toolkit.world.tasks import make_task
+
+    seed = table3_trial(1, queries("ycb").index("018_plum"), 1, False)  # a Table 3 trial the plum failed
+    task = make_task(seed, query_name="018_plum", reachable=True, object_set="ycb")
+    rel, disc = load_models(None)
+    o = run_task(task, preset("full_lf100", rel, disc), ik, seed=seed, replans=2)
+    ex = o.execution
+    assert ex.grasped and ex.grasp.width < 0.045, ex.reason  # its cloud showed 4 cm of its 5.2
+    assert ex.placed, ex.reason
+    assert ex.grip == MOTION.grip_min  # a light grip for a light fruit

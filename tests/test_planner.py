@@ -201,3 +201,24 @@ def test_two_terms_are_scored_on_both_anchors():
     first = make_context(goal_problem(task, task.terms[:1]), 0)
     _, _, gp1, _, _ = score(first, p, delta, task.obs.camera)
     assert (gp <= gp1 + 1e-6).all()  # the min over more terms can only be lower
+
+
+def test_f_scored_only_where_the_rest_holds_is_the_whole_batch_s_f_there(models):
+    from toolkit.planning.planner import make_context, prior_sample, score
+
+    rel, disc = models
+    full = parts.preset("full_lf100", rel, disc)
+    problem = Problem.of(make_task(4, object_set="ycb"))
+    plain, fast = make_context(problem, 3), make_context(problem, 3)  # the same draws in both
+    delta = prior_sample(plain, full.sampler, 100)
+    assert torch.equal(delta, prior_sample(fast, full.sampler, 100))
+    _, f, gp, ok, cost = score(plain, full, delta, problem.camera)
+    _, f2, gp2, ok2, cost2 = score(fast, full, delta, problem.camera, every=False)
+    scored = ~torch.isnan(f2)
+    assert 0 < int(scored.sum()) < 100 and ok.any()  # some rows skipped, some feasible
+    assert torch.equal(f[scored], f2[scored]) and torch.equal(gp, gp2) and torch.equal(ok, ok2)
+    assert torch.equal(cost[ok], cost2[ok])  # bit for bit where the planner reads them
+    assert torch.isnan(f2[~scored]).all() and not (ok & ~scored).any()
+    assert torch.equal(torch.rand(3, generator=plain.gen), torch.rand(3, generator=fast.gen))  # draws in step
+    res = find_placement(problem, full, seed=3)
+    assert res.found and "f > eps_f" not in res.reason

@@ -45,15 +45,17 @@ def sq_dists(centers, scene):
     return torch.cdist(centers.unsqueeze(0), scene.unsqueeze(0))[0].pow_(2)
 
 
-def local_region(scene, centers, n, gen=None, hidden=None, d2=None):
+def local_region(scene, centers, n, gen=None, hidden=None, d2=None, draws=None):
     """(S, 3) scene points, (B, 3) centres -> (B, n, 3) random points within SCENE_RADIUS of each centre,
     expressed relative to the centre (points outside the ball are replaced by the centre itself).
-    hidden: (B, S) bool, points left out for that centre (occlusion.hidden_by); d2: sq_dists, if known."""
+    hidden: (B, S) bool, points left out for that centre (occlusion.hidden_by); d2: sq_dists, if known;
+    draws: the (B, S) uniform draws that choose the points, if drawn already (else from gen)."""
     d2 = sq_dists(centers, scene) if d2 is None else d2
     inside = d2 <= C.SCENE_RADIUS**2
     if hidden is not None:
         inside &= ~hidden
-    key = torch.rand(d2.shape, generator=gen) + (~inside) * 2.0
+    draws = torch.rand(d2.shape, generator=gen) if draws is None else draws
+    key = draws + (~inside) * 2.0
     idx = key.topk(min(n, scene.shape[0]), dim=1, largest=False).indices
     pts = scene[idx] - centers.unsqueeze(1)
     ok = torch.gather(inside, 1, idx).unsqueeze(-1)
@@ -63,10 +65,10 @@ def local_region(scene, centers, n, gen=None, hidden=None, d2=None):
     return pts
 
 
-def contact_region(scene, centers, n=C.SCENE_POINTS_MODEL, gen=None, hidden=None):
+def contact_region(scene, centers, n=C.SCENE_POINTS_MODEL, gen=None, hidden=None, draws=None):
     """The discriminator's view of Z': half of the n points are the scene points nearest the
     candidate centroid (where contact happens), half random within SCENE_RADIUS; relative to the centre.
-    hidden: (B, S) bool, points left out for that centre (occlusion.hidden_by)."""
+    hidden: (B, S) bool, points left out for that centre (occlusion.hidden_by); draws: local_region's."""
     near = n // 2
     d2 = sq_dists(centers, scene)
     seen = d2 if hidden is None else d2.masked_fill(hidden, float("inf"))
@@ -74,7 +76,7 @@ def contact_region(scene, centers, n=C.SCENE_POINTS_MODEL, gen=None, hidden=None
     pts = scene[idx_near] - centers.unsqueeze(1)
     if pts.shape[1] < near:
         pts = torch.cat([pts, pts[:, : near - pts.shape[1]]], 1)
-    return torch.cat([pts, local_region(scene, centers, n - near, gen, hidden, d2)], 1)
+    return torch.cat([pts, local_region(scene, centers, n - near, gen, hidden, d2, draws)], 1)
 
 
 # ------------------------------------------------------------------ relation predictor and prior (trained jointly)
@@ -190,6 +192,18 @@ class Discriminator(nn.Module):
 
     def forward(self, query, region):
         """query: (B, Nq, 3), region: (B, Ns, 3), both relative to the candidate centroid."""
+        return self.out(self.embed(query, region)).squeeze(-1)
+
+    def embed(self, query, region):
         xyz = torch.cat([query, region], 1)
         flag = torch.cat([torch.ones_like(query[..., :1]), torch.zeros_like(region[..., :1])], 1)
-        return self.out(self.net(xyz, flag)).squeeze(-1)
+        return self.net(xyz, flag)
+
+    def rows(self, query, region, keep):
+        """forward's logits (B,) for the rows `keep` (B,) bool of a batch, given only those rows'
+        inputs: the PointNet++ runs on them alone, the head on all B rows (zeros elsewhere; its
+        values there mean nothing), as the head's products round alike only at the same batch size."""
+        h = self.embed(query, region)
+        whole = h.new_zeros(len(keep), h.shape[1])
+        whole[keep] = h
+        return self.out(whole).squeeze(-1)

@@ -88,11 +88,22 @@ class DiscriminatorScore:
         self.model, self.hide = model, hide
 
     def __call__(self, ctx, moved, delta):
+        return self.rows(ctx, moved, delta, torch.ones(len(moved), dtype=torch.bool))
+
+    def rows(self, ctx, moved, delta, keep):
+        """f of the rows `keep` (B,) bool, NaN elsewhere, each bit for bit as the whole batch's call
+        gives it: the region's random draws are made for the whole batch, the network scores the
+        kept rows (Discriminator.rows)."""
         with torch.no_grad():
+            draws = torch.rand(len(moved), len(ctx.scene_rest), generator=ctx.gen)[keep]
+            moved = moved[keep]
             c = moved.mean(1)
             hidden = hidden_by(ctx.camera, moved, ctx.scene_rest) if self.hide and ctx.camera is not None else None
-            region = contact_region(ctx.scene_rest, c, C.SCENE_POINTS_MODEL, ctx.gen, hidden)
-            return torch.sigmoid(self.model(moved - c.unsqueeze(1), region))
+            region = contact_region(ctx.scene_rest, c, C.SCENE_POINTS_MODEL, hidden=hidden, draws=draws)
+            if not len(moved):
+                return torch.full((len(keep),), float("nan"))
+            f = torch.sigmoid(self.model.rows(moved - c.unsqueeze(1), region, keep))  # over all B: a
+            return f.masked_fill_(~keep, float("nan"))  # vector's tail may round its last bit apart
 
 
 class NoRealism:

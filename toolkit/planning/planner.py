@@ -102,23 +102,34 @@ def placed_footprint(ctx, delta):
     return tuple(place(f, ctx.o_j, delta, o_i=ctx.query.mean(0)) for f in ctx.footprint)
 
 
-def score(ctx: Context, parts: Preset, delta: torch.Tensor, camera: Camera):
+def score(ctx: Context, parts: Preset, delta: torch.Tensor, camera: Camera, every: bool = True):
     """Eqs. 1, 3-5 for a batch of deltas, in one batched call of each model: the placed clouds,
-    f, the goal probability, feasibility and the cost."""
+    f, the goal probability, feasibility and the cost.  every=False (the planner's loop): f only
+    where the goal and the other constraints hold, NaN elsewhere (`realism_where`)."""
     moved = place(ctx.query, ctx.o_j, delta)  # (B, N, 3)
-    f = parts.realism(ctx, moved, delta)
     rho = parts.predicates(ctx, moved)  # (B, 10)
     goal_rho = torch.cat([rho[:, ctx.goal_idx]] + [parts.predicates(t, moved)[:, t.goal_idx] for t in ctx.more], 1)
     goal_p = goal_rho.min(1).values  # Eq. 4 on every goal predicate of every term
     in_view = torch.as_tensor(camera.in_view(moved.reshape(-1, 3).numpy()).reshape(moved.shape[:2]).all(1))
     s = parts.settings
-    eps_f = -1.0 if getattr(parts.realism, "disabled", False) else s.eps_f
-    feasible = (f > eps_f) & (goal_p > s.eps_rho) & in_view
+    feasible = (goal_p > s.eps_rho) & in_view
     if ctx.reach is not None:  # for execution: within the arm's reach
         feasible &= moved.mean(1)[:, :2].norm(dim=1) < ctx.reach
     if ctx.seen is not None:  # ... and held up by what the camera saw
         feasible &= seen_scene.held_up(ctx.seen, *placed_footprint(ctx, delta))
-    return moved, f, goal_p, feasible, eq1_cost(f, goal_rho, s.lambda_f, s.lambda_rho)
+    f = parts.realism(ctx, moved, delta) if every else realism_where(ctx, parts, moved, delta, feasible)
+    eps_f = -1.0 if getattr(parts.realism, "disabled", False) else s.eps_f
+    return moved, f, goal_p, feasible & (f > eps_f), eq1_cost(f, goal_rho, s.lambda_f, s.lambda_rho)
+
+
+def realism_where(ctx: Context, parts: Preset, moved, delta, keep: torch.Tensor) -> torch.Tensor:
+    """f of the rows `keep`, NaN elsewhere: a sample that fails the goal or another constraint is
+    rejected whatever f says, and f is the costliest part of a score.  A realism part with a
+    `rows` method scores only those rows, each as its whole-batch call does (tests/test_planner.py);
+    any other is called on the whole batch."""
+    if not hasattr(parts.realism, "rows"):
+        return torch.where(keep, parts.realism(ctx, moved, delta), torch.tensor(float("nan")))
+    return parts.realism.rows(ctx, moved, delta, keep)
 
 
 def eq1_cost(f: torch.Tensor, goal_rho: torch.Tensor, lambda_f: float, lambda_rho: float) -> torch.Tensor:
@@ -177,7 +188,7 @@ def _iteration(ctx, parts, s, k, mu, std, draws, t0, camera):
         else:
             delta = mu + std * torch.randn(s.batch, 4, generator=ctx.gen)  # line 8: delta ~ N(mu', Sigma')
             delta[:, 3] = torch.atan2(torch.sin(delta[:, 3]), torch.cos(delta[:, 3]))
-        _, f, gp, ok, cost = score(ctx, parts, delta, camera)
+        _, f, gp, ok, cost = score(ctx, parts, delta, camera, every=False)
         rows.append((delta, f, gp, ok, cost))
         n_ok += int(ok.sum())
     if not rows:
@@ -209,22 +220,24 @@ def _keep(rows, s, mu, std, refit):
 
 
 def why_none(history: list, parts: Preset, s: PlannerSettings) -> str:
-    """Why no sample was feasible: how often each constraint failed, over every sample drawn."""
+    """Why no sample was feasible: how often each constraint failed, over every sample drawn, in the
+    order they are checked (f is scored only where the others hold: realism_where)."""
     if not history:
         return "no feasible sample: none drawn"
     f = np.concatenate([it.realism for it in history])
     gp = np.concatenate([it.goal_prob for it in history])
     goal_bad = gp <= s.eps_rho
-    real_bad = np.zeros_like(goal_bad) if getattr(parts.realism, "disabled", False) else f <= s.eps_f
-    other = ~goal_bad & ~real_bad
+    scored = ~np.isnan(f)
+    real_bad = np.zeros_like(goal_bad) if getattr(parts.realism, "disabled", False) else scored & (f <= s.eps_f)
+    placed_bad = ~goal_bad & ~scored
 
     def pct(x):
         return f"{100 * x.mean():.0f}%"
 
     return (
         f"no feasible sample: of {len(f)} drawn, the goal (p_rho > eps_rho on every term) failed in {pct(goal_bad)},"
-        f" realism (f > eps_f) in {pct(real_bad)}, and {pct(other)} passed both but lay out of the camera's view,"
-        " out of reach or not held up"
+        f" {pct(placed_bad)} passed it but lay out of the camera's view, out of reach or not held up,"
+        f" and realism (f > eps_f) failed in {pct(real_bad)}"
     )
 
 
