@@ -224,3 +224,23 @@ def test_a_fruits_contacts_resist_rolling_and_a_cans_do_not():
         assert geoms and all(m.geom_condim[g] == condim for g in geoms)
         assert all(m.geom_friction[g][2] == pytest.approx(rolling) for g in geoms)
         assert mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, f"obj{k}") == world.body_ids[k - 1]
+
+
+def test_a_bananas_arc_is_no_rim_and_its_top_grasps_sit_on_it():
+    """Seen from above, a banana's top band is an arc with nothing near the circle it bends along: it
+    is hollow there, but its points do not go around, so it is not an open container."""
+    from toolkit.robot.rims import rim_grasps
+    from toolkit.robot.settings import MOTION
+
+    rng = np.random.default_rng(0)
+    a = rng.uniform(-1.2, 1.2, 1500)  # 140 degrees of a 9 cm circle, 3.5 cm thick, 3.5 cm high
+    r = 0.09 + rng.uniform(-0.0175, 0.0175, 1500)
+    banana = np.c_[0.5 + r * np.cos(a), r * np.sin(a), rng.uniform(0.0, 0.035, 1500)]
+    top = np.percentile(banana[:, 2], 98)
+    assert rim_grasps(banana, top, MOTION) == ([], 0.0)
+    from toolkit.robot.grasp import candidates
+
+    grasps = candidates(banana)
+    assert grasps and not any(g.kind in ("rim", "tilted_rim", "handle") for g in grasps)
+    near = np.linalg.norm(banana[:, None, :2] - np.array([g.X_WG[:2, 3] for g in grasps])[None], axis=2).min(0)
+    assert near.max() < 0.01  # every grasp closes on the banana, none at the empty middle of its bend

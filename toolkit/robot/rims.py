@@ -32,11 +32,15 @@ def ring_circle(xy, s: MotionSettings):
     return centre, radius
 
 
-def _hollow(ring, centre):
+def _hollow(ring, centre, radius, s: MotionSettings):
     """The ring's radii about the vertical axis through `centre`, where that axis is hollow (at most
-    5% of the ring's points within 0.4 of its radius, which is at least 3 cm); else None."""
+    5% of the ring's points within 0.4 of its radius, which is at least 3 cm) and the ring is a thin
+    wall (half its points, a handle's aside, within s.rim_wall of the circle: a banana's thick arc
+    is not); else None."""
     r = np.linalg.norm(ring[:, :2] - centre, axis=1)
-    return r if r.max() >= 0.03 and (r < 0.4 * r.max()).mean() <= 0.05 else None
+    wall = r <= radius + s.rim_fit_tol  # not a handle's
+    thin = np.median(np.abs(r[wall] - radius)) <= s.rim_wall
+    return r if thin and r.max() >= 0.03 and (r < 0.4 * r.max()).mean() <= 0.05 else None
 
 
 def _on_rim(cloud, ring, centre, radius, outside, top, s: MotionSettings) -> list:
@@ -81,7 +85,7 @@ def rim_grasps(cloud, top, s: MotionSettings) -> tuple:
     if len(ring) < 20:
         return [], 0.0
     centre, radius = ring_circle(ring[:, :2], s)
-    r = _hollow(ring, centre)
+    r = _hollow(ring, centre, radius, s)
     if r is None:
         return [], 0.0
     rel = ring[:, :2] - centre

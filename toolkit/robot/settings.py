@@ -67,6 +67,8 @@ class MotionSettings:
     rim_width: float = 0.012  # the width a rim grasp straddles (the wall's, with room)
     rim_fit_tol: float = 0.01  # rim points more than 1 cm off the fitted circle (a handle) are left out of the fit
     rim_angles: int = 16  # rim grasps at 16 angles around the rim
+    rim_wall: float = 0.005  # a rim is a thin wall: half its points (a handle's aside) within 5 mm of the fitted
+    # circle (seen: the YCB mug and bowl 2.3-3.3 mm, a red mug seen far off by 27 points 4.2, a banana's arc 5.8-7.1)
     rim_spot: float = 0.01  # a rim grasp needs the wall seen within 1 cm of its spot on the circle ...
     rim_seen: int = 3  # ... by at least 3 points
     handle_clear: float = 0.015  # the outer finger (22 mm wide) of a rim grasp passes 4 mm clear of a handle
