@@ -43,7 +43,7 @@ class Problem:
 class Iteration:
     samples: np.ndarray  # (M, 4) every delta drawn this iteration
     feasible: np.ndarray  # (M,) bool: passed Eqs. 3-5
-    realism: np.ndarray  # (M,) f
+    realism: np.ndarray  # (M,) f, NaN where a sample failed another constraint first (planner.realism_where)
     goal_prob: np.ndarray  # (M,) min over goal predicates of p_rho
     cost: np.ndarray  # (M,) Eq. 1 (inf where infeasible)
     elites: np.ndarray  # indices into samples
