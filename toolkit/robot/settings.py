@@ -28,7 +28,7 @@ class MotionSettings:
     finger_speed: float = 0.05  # finger speed limit (m/s), as the Franka Hand's
     close_time: float = 1.5  # seconds to close (fingers move at finger_speed, then the force builds)
     grip_per_litre: float = 20.0  # each finger squeezes 20 N a litre of the object's hull (a full litre bottle,
-    # ~1 kg, held by friction 1 with a 3x margin for the carry's accelerations and an off-centre grip) ...
+    # ~1 kg, held by two fingers at friction 1 with a 4x margin for the carry and an off-centre grip) ...
     grip_min: float = 5.0  # ... and at least 5 N (a 13 g paper cup; 10 N of friction against 0.1 N of weight)
     release_hold: float = 0.8  # seconds the fingers take to open at the release pose
     finger_clearance: float = 0.004  # at the grasp and its pregrasp the fingers keep 4 mm from the scene's
