@@ -100,6 +100,14 @@ def _flatten_frames(parent):
             parent.insert(i + k, grand)
 
 
+def _pads(world) -> None:
+    """The finger bodies' geoms take PAD_CONTACT."""
+    for b in world.iter("body"):
+        if "finger" in b.get("name"):
+            for g in b.findall("geom"):
+                g.attrib.update(PAD_CONTACT)
+
+
 @functools.lru_cache(maxsize=1)
 def panda_mjcf_xml():
     """MJCF text of the Panda: URDF compiled by MuJoCo, frames flattened, actuators added."""
@@ -146,10 +154,7 @@ def panda_mjcf_xml():
         )
     for g in world.iter("geom"):
         g.set("rgba", "0.92 0.92 0.95 1")
-    for b in world.iter("body"):
-        if "finger" in b.get("name"):
-            for g in b.findall("geom"):
-                g.attrib.update(PAD_CONTACT)
+    _pads(world)
     # meshes: keep absolute file paths
     return ET.tostring(root, encoding="unicode")
 
