@@ -228,19 +228,31 @@ def _square_to_faces(X_WG, face, boxy, s: MotionSettings):
 
 def _reached(g: Grasp, scene_points, ik, q_seed, s: MotionSettings):
     """(grasp, q_pregrasp, q_grasp) for g with the first pregrasp distance that clears the scene
-    (the fingers s.finger_clearance wider) and that placo reaches, pregrasp and grasp; else None."""
-    boxes = H.gripper_boxes(g.width, s.finger_clearance, s)
+    (the fingers s.finger_clearance wider) and that placo reaches, pregrasp and grasp; else None.
+    The grasp straddles the widest of g.width + s.extra_opening that clears."""
     for back in s.pregrasps:  # near the edge of reach, a shorter pregrasp
-        gg = Grasp(g.X_WG, g.width, g.kind, g.score, back=back)
-        gg.collisions = H.count_collisions(gg.X_WG, gg.width, scene_points, boxes) + H.count_collisions(
-            gg.pregrasp(), gg.width, scene_points, boxes
-        )
-        if gg.collisions > s.noise_points:
+        gg = _widest_clear(g, back, scene_points, s)
+        if gg is None:
             continue
         pre = ik.solve_any(gg.pregrasp(), q_seed)
         at = ik.solve(gg.X_WG, pre.q) if pre.ok else None
         if at is not None and at.ok:
             return gg, pre.q, at.q
+    return None
+
+
+def _widest_clear(g: Grasp, back: float, scene_points, s: MotionSettings):
+    """g with its pregrasp `back` and the widest width of g.width + s.extra_opening whose fingers
+    clear the scene at the grasp and the pregrasp (a one-sided view shows a round object narrower
+    than it is: the fingers then open wider where there is room); None where none does."""
+    for extra in sorted(s.extra_opening, reverse=True):
+        gg = Grasp(g.X_WG, g.width + extra, g.kind, g.score, back=back)
+        boxes = H.gripper_boxes(gg.width, s.finger_clearance, s)
+        gg.collisions = H.count_collisions(gg.X_WG, gg.width, scene_points, boxes) + H.count_collisions(
+            gg.pregrasp(), gg.width, scene_points, boxes
+        )
+        if gg.collisions <= s.noise_points:
+            return gg
     return None
 
 
