@@ -244,3 +244,19 @@ def test_a_bananas_arc_is_no_rim_and_its_top_grasps_sit_on_it():
     assert grasps and not any(g.kind in ("rim", "tilted_rim", "handle") for g in grasps)
     near = np.linalg.norm(banana[:, None, :2] - np.array([g.X_WG[:2, 3] for g in grasps])[None], axis=2).min(0)
     assert near.max() < 0.01  # every grasp closes on the banana, none at the empty middle of its bend
+
+
+def test_the_fingers_open_wider_than_the_seen_width_where_the_scene_leaves_room():
+    """A top grasp of a 4 cm wide view: with nothing near, the fingers straddle 1.2 cm more (a cup's
+    rim seen from one side is wider than its cloud); a neighbour's points 5.55 cm out along the
+    closing line (past a finger's outer side) leave room for 6 mm more; 5.25 cm out for none."""
+    from toolkit.robot import grasp as G
+    from toolkit.robot.hand import frame
+
+    g = G.Grasp(frame(np.array([0, 0, -1.0]), np.array([0, 1.0, 0]), np.array([0.5, 0.0, 0.05])), 0.04, "top", 1.0)
+    wall = lambda y: np.c_[np.full(20, 0.5), np.full(20, y), np.linspace(0.03, 0.07, 20)]  # noqa: E731
+    far = np.array([[0.9, 0.5, 0.05]])
+    assert G._widest_clear(g, MOTION.pregrasp, far, MOTION).width == pytest.approx(0.052)
+    assert G._widest_clear(g, MOTION.pregrasp, wall(0.0555), MOTION).width == pytest.approx(0.046)
+    assert G._widest_clear(g, MOTION.pregrasp, wall(0.0525), MOTION).width == pytest.approx(0.04)
+    assert G._widest_clear(g, MOTION.pregrasp, wall(0.03), MOTION) is None  # the fingers would land on it
