@@ -186,7 +186,8 @@ def test_a_plum_wider_than_its_one_sided_cloud_showed_is_let_go_at_its_placement
     seed = table3_trial(1, queries("ycb").index("018_plum"), 1, False)  # a Table 3 trial the plum failed
     task = make_task(seed, query_name="018_plum", reachable=True, object_set="ycb")
     rel, disc = load_models(None)
-    o = run_task(task, preset("full_lf100", rel, disc), ik, seed=seed, replans=2)
+    seen_width = dataclasses.replace(MOTION, extra_opening=(0.0,))  # the fingers opened for the seen width
+    o = run_task(task, preset("full_lf100", rel, disc), ik, seed=seed, replans=2, motion=seen_width)
     ex = o.execution
     assert ex.grasped and ex.grasp.width < 0.045, ex.reason  # its cloud showed 4 cm of its 5.2
     assert ex.placed, ex.reason
