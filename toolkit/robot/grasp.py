@@ -34,7 +34,7 @@ DOWN = np.array([0, 0, -1.0])
 @dataclass
 class Grasp:
     X_WG: np.ndarray  # (4, 4) the TCP's pose in the world frame
-    width: float  # object width across the fingers (m)
+    width: float  # the width the open fingers straddle (m): the object's seen width, or more where there is room
     kind: str  # a key of MotionSettings.kind_score: "top", "shifted", "tilted", "side", "rim", "tilted_rim", "handle"
     score: float
     collisions: int = 0
