@@ -189,6 +189,6 @@ def test_a_plum_wider_than_its_one_sided_cloud_showed_is_let_go_at_its_placement
     seen_width = dataclasses.replace(MOTION, extra_opening=(0.0,))  # the fingers opened for the seen width
     o = run_task(task, preset("full_lf100", rel, disc), ik, seed=seed, replans=2, motion=seen_width)
     ex = o.execution
-    assert ex.grasped and ex.grasp.width < 0.045, ex.reason  # its cloud showed 4 cm of its 5.2
+    assert ex.grasped and ex.grasp.width < 0.045, ex.reason  # its cloud showed 4 cm of its 5.5
     assert ex.placed, ex.reason
     assert ex.grip == MOTION.grip_min  # a light grip for a light fruit

@@ -60,7 +60,7 @@ class MotionSettings:
     square_tol: float = float(np.deg2rad(10))  # ... and the fingers then close within 10 degrees of square to its faces
     extra_opening: tuple = (0.012, 0.006, 0.0)  # the fingers straddle the seen width and this much more, the widest
     # that clears the scene: seen from one side, a round object is narrower than it is (a paper cup's 5.7 cm rim
-    # seen as 4.1 cm, a pear's 6 cm as 4.6), and fingers opened for the seen width land on it
+    # seen as 4.1 cm, a pear's 6.7 cm as 4.6), and fingers opened for the seen width land on it
     min_width: float = 0.005  # a grasp spans at least 5 mm
     width_cost: float = 2.0  # the score drops by 2 a metre of width (narrow grips first) ...
     height_cost: float = 3.0  # ... and by 3 a metre of the pads' height off the centroid's (less torque)
