@@ -96,12 +96,12 @@ class DiscriminatorScore:
         kept rows (Discriminator.rows)."""
         with torch.no_grad():
             draws = torch.rand(len(moved), len(ctx.scene_rest), generator=ctx.gen)[keep]
+            if not keep.any():
+                return torch.full((len(keep),), float("nan"))
             moved = moved[keep]
             c = moved.mean(1)
             hidden = hidden_by(ctx.camera, moved, ctx.scene_rest) if self.hide and ctx.camera is not None else None
             region = contact_region(ctx.scene_rest, c, C.SCENE_POINTS_MODEL, hidden=hidden, draws=draws)
-            if not len(moved):
-                return torch.full((len(keep),), float("nan"))
             f = torch.sigmoid(self.model.rows(moved - c.unsqueeze(1), region, keep))  # over all B: a
             return f.masked_fill_(~keep, float("nan"))  # vector's tail may round its last bit apart
 
