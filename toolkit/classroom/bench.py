@@ -1,12 +1,13 @@
-"""`bench classroom`: a warm server (models loaded) driven through its HTTP API as the page drives it.
+"""`bench classroom`: a warm server driven through its HTTP API as the page drives it.
 
-One student alone, scene by scene: a new scene, its checked example command (the time until it
-is ready), typed: its time to the first drawn iteration and to the final placement, then Execute:
-its wall time until the outcome is known (`execute_s`, the median; the view follows the arm as it
-moves) and until its replay page is drawn (`replay_s_median`).
-With `students` > 1, that many students at once, each in their own session, type a command on
-their own scene: the time from their click to their first drawn iteration (the queue's wait
-included), and what the queue did.
+One student alone, scene by scene: a new scene, its checked example (the time until it is ready),
+typed: its time to the first drawn iteration and to the final placement, then Execute: its wall
+time until the outcome is known (`execute_s`), until the end-state page is drawn (`end_state_s`),
+and the arm's frames the page received a second while it ran (`execute_fps`, the page's own
+polling of /api/live).  With `students` > 1, that many students join at once, each on their own
+scene, type a command about their first two objects, plan it and Execute it where it was found:
+their times from click to first drawn iteration and to the outcome, and what the queue did.
+`cluster`: the room's work runs on that Dask scheduler's workers (`classroom --cluster`).
 """
 
 import asyncio
@@ -18,12 +19,20 @@ import urllib.request
 import numpy as np
 import tornado.ioloop
 
-from .. import config as C
 from ..trust import new_token
+from ..viewer.classroom_page import LIVE_MS
 from .room import Room
 from .server import serve
 
-DIRECTIONS = ("left of", "in front of", "right of", "behind")  # the commands' relations, scene by scene
+DIRECTIONS = ("left of", "in front of", "right of", "behind")  # the commands' relations, student by student
+JOIN_SPACING_S = 0.1  # our choice: students join this far apart (a class opening the URL)
+FIGURES = {  # the figure -> the row's key (the plan's timing, then the execution's)
+    "first_iteration_s": "first_iteration_s",
+    "final_s": "final_s",
+    "execute_s": "execute_execute_s",
+    "end_state_s": "execute_end_state_s",
+    "execute_fps": "execute_fps",
+}
 
 
 def _start(room, token: str) -> dict:
@@ -48,22 +57,22 @@ def _caller(port: int, token: str, student: str):
     def call(path, body=None):
         data = None if body is None else json.dumps(body).encode()
         headers = {"X-Token": token, "X-Student": student, "Content-Type": "application/json"}
-        with urllib.request.urlopen(urllib.request.Request(url + path, data, headers)) as r:
+        with urllib.request.urlopen(urllib.request.Request(url + path, data, headers), timeout=600) as r:
             return json.loads(r.read())
 
     return call
 
 
-def _wait(call, page0=None):
-    """(status when idle, seconds until the page number passed page0, seconds until idle)."""
-    t0, first = time.perf_counter(), None
+def _wait(call, live=False) -> tuple:
+    """(status when idle, seconds until idle, frames of /api/live seen while it ran)."""
+    t0, frames, last = time.perf_counter(), 0, None
     while True:
-        st = call("status")
-        if first is None and page0 is not None and st["page"] > page0:
-            first = time.perf_counter() - t0
+        st = call("live" if live else "status")
+        if live and st.get("pose") is not None and st["n"] != last:
+            frames, last = frames + 1, st["n"]
         if not st["running"]:
-            return st, first, time.perf_counter() - t0
-        time.sleep(0.02)
+            return call("status"), time.perf_counter() - t0, frames
+        time.sleep(LIVE_MS / 1000 if live else 0.05)
 
 
 def _example(call) -> tuple:
@@ -75,85 +84,74 @@ def _example(call) -> tuple:
     return (ex.get("command") if ex.get("checked") else None), time.perf_counter() - t0
 
 
-def _one_scene(call, s: int, execute: bool) -> dict:
-    """A new scene and a command planned and (if found) executed: alone (execute=True), the scene's
-    checked example once it is ready; in a crowd, at once, a command about its first two objects."""
+def _one_student(call, k: int, alone: bool) -> dict:
+    """Join, (alone: take the scene's checked example), type a command, plan it and Execute it."""
     st = _wait(call)[0]  # a student's first call makes their session and its first scene
-    if st["seed"] != s:
-        call("scene", {"seed": s})
-        st = _wait(call)[0]
     names = [o["name"] for o in st["objects"]]
-    command, example_s = _example(call) if execute else (None, None)
-    command = command or f"put the {names[0]} {DIRECTIONS[s % 4]} the {names[1]}"
-    page0 = call("status")["page"]
+    command, example_s = _example(call) if alone else (None, None)
+    command = command or f"put the {names[0]} {DIRECTIONS[k % 4]} the {names[1]}"
+    call("parse", {"command": command})  # the parse as typed
     call("plan", {"command": command})
-    st, seen_first, seen_final = _wait(call, page0)
-    row = {"command": command, "example_s": example_s, "seen_first_s": seen_first, "seen_final_s": seen_final}
+    st, seen_final, _ = _wait(call)
+    row = {"seed": st["seed"], "command": command, "example_s": example_s, "seen_final_s": seen_final}
     row.update(st["timing"])
-    row["found"] = "every step found" in st["message"]
-    if execute and row["found"]:
+    row["found"] = bool(st["planned"])
+    if row["found"]:
         call("execute", {})
-        st, _, _ = _wait(call)
-        row["execute_s"] = st["timing"].get("execute_s")  # the arm moved, the object settled and judged
-        row["replay_s"] = st["timing"].get("replay_s")  # ... and the replay page drawn
+        st, wall, frames = _wait(call, live=True)
+        row.update({f"execute_{key}": v for key, v in st["timing"].items()})
+        row["execute_fps"] = frames / max(st["timing"].get("execute_s", wall), 1e-9)
         row["every_goal_holds"] = bool(st["outcome"] and st["outcome"]["every_goal_holds_at_end"])
     return row
 
 
-def _students(port, token, room, students: int) -> dict:
-    """`students` at once, each on their own scene: click-to-first-iteration times and the queue."""
+def _figures(rows: list, prefix: str = "") -> dict:
+    def stat(key, q):
+        got = [r[key] for r in rows if r.get(key) is not None]
+        return round(float(np.percentile(got, q)), 3) if got else None
+
+    out = {}
+    for name, key in FIGURES.items():
+        out[f"{prefix}{name}_median"], out[f"{prefix}{name}_p90"] = stat(key, 50), stat(key, 90)
+    out[f"{prefix}waited_s_median"] = stat("waited_s", 50)
+    out[f"{prefix}planned"] = sum(r["found"] for r in rows)
+    out[f"{prefix}every_goal_holds"] = sum(bool(r.get("every_goal_holds")) for r in rows)
+    return out
+
+
+def _crowd(port, token, students: int) -> list:
     calls = [_caller(port, token, f"student-{k:03d}") for k in range(students)]
     rows = [None] * students
 
     def one(k):
-        rows[k] = _one_scene(calls[k], 100 + k, execute=False)
+        rows[k] = _one_student(calls[k], k, alone=False)
 
     threads = [threading.Thread(target=one, args=(k,)) for k in range(students)]
     for t in threads:
         t.start()
+        time.sleep(JOIN_SPACING_S)
     for t in threads:
         t.join()
-    first = [r["first_iteration_s"] for r in rows if r.get("first_iteration_s") is not None]
-    return {
-        "students": students,
-        "slots": room.queue.slots,
-        "first_iteration_s_median_students": float(np.median(first)),
-        "first_iteration_s_p90_students": float(np.percentile(first, 90)),
-        "waited_s_median_students": float(np.median([r.get("waited_s", 0.0) for r in rows])),
-        "queue_longest": room.queue.most_waiting,
-        "student_rows": rows,
-    }
+    return rows
 
 
-def bench(scenes: int, checkpoints: str | None = None, students: int = 1) -> dict:
-    """The medians over `scenes` scenes for one student alone (and the rows); with students > 1 the
-    figures of that many students at once beside them."""
-    token, room = new_token(), Room(checkpoints, 0)
+def bench(scenes: int, checkpoints: str | None = None, students: int = 1, cluster: str | None = None) -> dict:
+    """One student alone on `scenes` scenes (their medians, and `execute_fps` at the top level); with
+    students > 1 the figures of that many students at once beside them."""
+    token, room = new_token(), Room(checkpoints, 0, cluster=cluster)
     box = _start(room, token)
-    alone = _caller(box["port"], token, "student-alone")
-    rows = [_one_scene(alone, s, execute=True) for s in range(scenes)]
-
-    def med(k):
-        got = [r[k] for r in rows if r.get(k) is not None]
-        return float(np.median(got)) if got else None
-
-    out = {
-        "scenes": scenes,
-        "objects": C.SHOWN_OBJECT_SET,
-        "first_iteration_s_median": med("first_iteration_s"),
-        "final_s_median": med("final_s"),
-        "seen_first_s_median": med("seen_first_s"),
-        "seen_final_s_median": med("seen_final_s"),
-        "first_iteration_s_max": max(r.get("first_iteration_s", 0) for r in rows),
-        "execute_s": med("execute_s"),
-        "replay_s_median": med("replay_s"),
-        "example_s_median": med("example_s"),
-        "executed": sum("execute_s" in r for r in rows),
-        "every_goal_holds": sum(bool(r.get("every_goal_holds")) for r in rows),
-        "rows": rows,
-    }
-    if students > 1:
-        out.update(_students(box["port"], token, room, students))
-    box["loop"].add_callback(box["loop"].stop)
-    room.close()
+    try:
+        alone = [_one_student(_caller(box["port"], token, f"student-alone-{s:02d}"), s, True) for s in range(scenes)]
+        out = {"scenes": scenes, "cluster": cluster, "slots": room.queue.slots, **_figures(alone)}
+        out["execute_fps"] = out.pop("execute_fps_median")
+        examples = [r["example_s"] for r in alone if r["example_s"] is not None]
+        out["example_s_median"] = round(float(np.median(examples)), 3) if examples else None
+        out["rows"] = alone
+        if students > 1:
+            crowd = _crowd(box["port"], token, students)
+            out.update({"students": students, **_figures(crowd, "students_"), "queue_longest": room.queue.most_waiting})
+            out["student_rows"] = crowd
+    finally:
+        box["loop"].add_callback(box["loop"].stop)
+        room.close()
     return out

@@ -1,32 +1,30 @@
-"""An example command for a new scene, checked before it is proposed: a first try that works.
+"""An example command for a scene, checked before it is proposed: a first try that works.
 
-    found = check_example(seed, setting_kwargs, seen, models)
+    found = check_example(scene, physics, obs, seen, models, seed, stop)
     found.command, found.checked, found.why
 
 The candidates are commands a student would type about the objects the robot named ("put the
 red mug left of the blue box"), in a fixed order.  Each is carried out exactly as Execute will
-carry it out (robot.arrangement.run_sequence, the same seed and parts), on a copy of the scene
-made again from its seed; the first whose every goal holds is proposed as checked.  When none
-does within the budget, the last one tried is proposed and marked with why it fails.
+carry it out (robot.arrangement.run_sequence: the same state, the same view, the same seed and
+parts), on a kitchen of its own (worlds.lent); the first whose every goal holds is proposed as
+checked.  Where none does within MAX_RUNS, none is proposed, and the answer says so.
 """
 
 from dataclasses import dataclass
 
 from ..language import CommandError, parse, steps_of
 from ..planning import preset as make_preset
-from ..robot import IK
 from ..robot.arrangement import run_sequence
-from ..world.tasks import make_task
-from ..world.user_object import with_query
+from . import worlds
 
 RELATIONS = ("left of", "right of", "in front of", "behind", "near")  # our choice: the order tried
-MAX_RUNS = 3  # our choice: candidates carried out before giving up (each plans, most also execute)
+MAX_RUNS = 4  # our choice: candidates carried out before giving up (each plans, most also execute)
 PRESET = "full_lf100"  # the planner's default parts, as the page's menu starts with them
 
 
 @dataclass
 class Example:
-    command: str
+    command: str  # "" where none was found
     checked: bool  # every goal held when it was carried out on a copy of the scene
     why: str  # what happened, in words
 
@@ -43,36 +41,30 @@ def _halts(stop) -> dict:
     """run_sequence's callbacks that stop a check (InterruptedError) soon after `stop` is set."""
 
     def halt(*_):
-        if stop is not None and stop.is_set():
+        if stop is not None and stop():
             raise InterruptedError("the example's check was stopped")
 
     return {"on_plan": halt, "on_step": halt, "on_frame": halt}
 
 
-def scene_task(seed: int, setting: dict, user=None):
-    """Scene `seed` as the classroom makes it (`setting`: make_task's keywords: the drawer, the box,
-    the object set), with the instructor's own object (an ObjectSpec) in the query's place if given."""
-    task = make_task(seed, reachable=True, **setting)
-    return task if user is None else with_query(task, user)
-
-
-def check_example(seed: int, setting: dict, seen: list, models, stop=None, user=None) -> Example:
-    """The first candidate whose every goal holds when run on a fresh copy of scene `seed`
-    (scene_task's setting and user)."""
-    parts, ik, last = make_preset(PRESET, models.rel, models.disc("discriminator.pt")), IK(), None
-    runs = 0
+def check_example(scene, physics, obs, seen, models, seed: int, stop=None) -> Example:
+    """The first candidate whose every goal holds when carried out on `scene` at `physics`, seen as
+    `obs` with the names `seen` (see the module's docstring); stop() ends the check early."""
+    parts, tried = make_preset(PRESET, models.rel, models.disc("discriminator.pt")), []
+    if len(seen) < 2:
+        return Example("", False, "no example: the robot names fewer than two objects here; try New scene")
     for text in candidates(seen):
-        if runs >= MAX_RUNS or (stop is not None and stop.is_set()):
+        if len(tried) >= MAX_RUNS or (stop is not None and stop()):
             break
         try:
             command = parse(text, seen)
         except CommandError:
             continue
-        task = scene_task(seed, setting, user)
-        out = run_sequence(task.world, steps_of(command), parts, ik, seed, task.obs, **_halts(stop))
-        runs += 1
-        step = out.steps[-1]
+        with worlds.lent(scene, physics) as (task, ik):
+            out = run_sequence(task.world, steps_of(command), parts, ik, seed, obs, **_halts(stop))
         if out.success:
             return Example(text, True, "checked: planned, executed, and every goal held")
-        last = Example(text, False, f"will fail: {step.reason}")
-    return last or Example("", False, "no command to propose: the robot names fewer than two objects")
+        tried.append(f"{text!r}: {out.steps[-1].reason}")
+    return Example(
+        "", False, f"no working example found ({len(tried)} tried; {tried[-1] if tried else ''}); try New scene"
+    )

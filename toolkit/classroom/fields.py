@@ -13,7 +13,8 @@ from dataclasses import dataclass
 from .. import config as C
 from ..language.command import MAX_CHARS
 from ..planning.settings import EXTRA_PRESETS, PRESETS
-from .session import DISCRIMINATORS, SETTINGS
+from .session import DISCRIMINATORS
+from .worlds import SETTINGS
 
 MAX_BODY = 64 * 1024  # our choice: bytes of a request's body (a command is at most MAX_CHARS characters)
 MAX_SEED = 2**31 - 1  # seeds 0 .. 2^31 - 1, as on the command line
@@ -67,6 +68,12 @@ FIELDS = {
         "discriminator": OneOf(DISCRIMINATORS, DISCRIMINATORS[0]),
     },
     "parse": {"command": Text(MAX_CHARS)},
+    "demo": {
+        "seed": Whole(0, MAX_SEED, 0),
+        "setting": OneOf(tuple(SETTINGS), "counter"),
+        "objects": OneOf(C.OBJECT_SETS, C.SHOWN_OBJECT_SET),
+        "command": Text(MAX_CHARS),
+    },
     "execute": {},
     "cancel": {},
 }

@@ -1,16 +1,48 @@
 """The arm as it moves: the newest frame of a running execution as the page's 3D view takes it.
 
     view = live_pose(world, qpos)   # {meshcat path: 4x4 matrix, column-major} of the robot and objects
+    frames = LiveFrames(world, channel)   # run_sequence's on_frame: sends a frame every 1/SEND_FPS s
 
-The session keeps the newest frame the simulation made (robot.controller.FrameLog); the page asks
-for it a few times a second while Execute runs and sets each robot and object geom's transform
-in its view (the paths viewer.Viewer.world gave them), so the arm moves before the run ends.
+The execution job sends the newest frame the simulation made (robot.controller.FrameLog) at most
+SEND_FPS times a wall-clock second; the page asks the session for it as often and sets each robot
+and object geom's transform in its view (the paths viewer.Viewer.world gave them), so the arm
+moves before the run ends.  A stop asked for ends the motion at the next frame (Cancelled).
 """
+
+import time
 
 import mujoco
 import numpy as np
 
 DIGITS = 4  # our choice: transforms rounded to 0.1 mm (the view needs no more)
+SEND_FPS = 25  # our choice: frames sent a second while the arm moves (the page draws 10 or more)
+
+
+class Cancelled(Exception):
+    """The running job was asked to stop; the message says where it stopped."""
+
+
+class LiveFrames:
+    """run_sequence's on_frame(k, qpos, phase): every frame kept (the replay of a stopped motion), the
+    newest sent on `channel` as ("live", {...}) every 1/SEND_FPS s, and Cancelled raised once the
+    channel says stop."""
+
+    def __init__(self, world, channel):
+        self.world, self.channel, self.scratch = world, channel, mujoco.MjData(world.model)
+        self.frames, self.step, self.phase, self.sent = [], 0, "", 0.0
+
+    def __call__(self, k: int, qpos, phase: str) -> None:
+        self.frames.append(np.array(qpos))
+        self.step, self.phase = k + 1, phase
+        if self.channel.stopped():
+            raise Cancelled(f"stopped at step {self.step}, during {phase or 'the motion'}")
+        now = time.monotonic()
+        if now - self.sent >= 1.0 / SEND_FPS:
+            self.sent = now
+            pose = live_pose(self.world, qpos, self.scratch)
+            self.channel.send(("live", {"step": self.step, "phase": phase, "pose": pose}))
+
+
 DRAWN = (int(mujoco.mjtGeom.mjGEOM_BOX), int(mujoco.mjtGeom.mjGEOM_MESH))  # the kinds viewer.Viewer.world draws
 
 

@@ -1,12 +1,13 @@
 """A class in one server: the models loaded once, a session per student, and a queue for the cores.
 
-    room = Room(checkpoints, seed)        # the models, loaded once
+    room = Room(checkpoints, seed, cluster=None)   # the work here, or on a Dask cluster
     s = room.session(student)             # this browser's own scene, plan and execution
     with room.queue.turn(s): ...          # at most `slots` actions run at once; the rest wait in order
 
 A student is the random id the page's cookie carries (server.py).  Each session makes its own
 scene and keeps its own pages, so a student's page never changes because of another's click.
-The models are shared (read only); the IK solver, which keeps a state, is each session's own.
+The work (scenes, plans, executions, example checks) runs as jobs (jobs.py) through the room's
+JobService: in this process, or on a Dask cluster's workers, where `slots` is their threads.
 """
 
 import contextlib
@@ -14,10 +15,13 @@ import os
 import re
 import threading
 
-import torch
-
+from .. import config as C
+from ..fanout import JobService
 from ..models import load_models
 from ..models.classifier import load_classifier
+from ..trust import new_token
+from . import worlds
+from .checks import Checks
 
 MAX_STUDENTS = 60  # our choice: sessions one server keeps (each holds a MuJoCo scene, ~30 MB)
 STUDENT_ID = re.compile(r"[A-Za-z0-9_-]{8,64}")  # what a student id may look like (new_token's alphabet)
@@ -27,7 +31,6 @@ class Models:
     """The relation predictor, the discriminators (loaded when first asked for) and the classifier."""
 
     def __init__(self, checkpoints: str | None = None):
-        torch.set_num_threads(2)
         self.checkpoints = checkpoints
         self.rel, disc = load_models(checkpoints)
         self.discs = {"discriminator.pt": disc}
@@ -52,10 +55,12 @@ class Queue:
         self.most_waiting = 0  # the longest the students' line has been
         self.changed = threading.Condition()
 
-    def place(self, who) -> int | None:
-        """1 for the next to run, 2 after it, ...; None when `who` is not waiting."""
+    def place(self, who, background: bool = False) -> int | None:
+        """1 for the next to run, 2 after it, ...; None when `who` is not waiting (background: its
+        place among the background work)."""
+        line = self.later if background else self.waiting
         with self.changed:
-            return self.waiting.index(who) + 1 if who in self.waiting else None
+            return line.index(who) + 1 if who in line else None
 
     def _may_run(self, who, background: bool) -> bool:
         if self.running >= self.slots:
@@ -91,13 +96,28 @@ class Queue:
 
 
 class Room:
-    def __init__(self, checkpoints: str | None = None, seed: int = 0, slots: int | None = None, user=None):
-        self.models, self.user = Models(checkpoints), user  # user: every scene's query (classroom --object)
-        self.queue = Queue(slots or os.cpu_count() or 1)
-        self.seed, self.sessions, self.lock = seed, {}, threading.Lock()
+    """The class: its sessions, the queue, the example board and where the work runs (`cluster`:
+    a Dask scheduler's address; None: this process).  Student k (from 0, in the order they join)
+    starts on scene seed + k, and the scene of the student after is checked ahead."""
+
+    def __init__(
+        self, checkpoints=None, seed: int = 0, slots=None, user=None, objects=C.SHOWN_OBJECT_SET, cluster=None
+    ):
+        self.checkpoints, self.seed, self.user, self.objects = checkpoints, seed, user, objects
+        self.jobs = JobService(cluster)
+        if cluster is None:
+            worlds.models(checkpoints)  # loaded now: a missing checkpoint is said at the start
+        self.queue = Queue(slots or self.jobs.slots)
+        self.checks = Checks(self)
+        self.sessions, self.lock, self.joined = {}, threading.Lock(), 0
+        self.instructor = new_token()  # the instructor's page's own token (instructor.py)
+        self.checks.ahead(self.scene(seed))
+
+    def scene(self, seed: int) -> worlds.Scene:
+        return worlds.Scene(seed, "counter", self.objects, self.user)
 
     def session(self, student: str):
-        """The student's session, made (with its first scene, in its own worker) on their first call."""
+        """The student's session, made (with its first scene, in its own thread) on their first call."""
         from .session import Session
 
         if not STUDENT_ID.fullmatch(student or ""):
@@ -106,12 +126,16 @@ class Room:
             if student not in self.sessions:
                 if len(self.sessions) >= MAX_STUDENTS:
                     raise RuntimeError(f"the classroom is full: {MAX_STUDENTS} sessions; ask the instructor")
-                self.sessions[student] = Session(self.models, self.queue, self.seed, self.user)
+                k, self.joined = self.joined, self.joined + 1
+                self.sessions[student] = Session(self, f"student {k + 1}", self.seed + k)
+                self.checks.ahead(self.scene(self.seed + k + 1))
             return self.sessions[student]
 
     def close(self, timeout: float = 60.0):
         """Cancel every session's work and wait for it."""
+        self.checks.close()
         for s in list(self.sessions.values()):
             s.stop.set()
         for s in list(self.sessions.values()):
             s.close(timeout)
+        self.jobs.close()

@@ -7,12 +7,15 @@ The page (viewer/classroom_page.py) calls:
     POST /api/execute     {}                POST /api/cancel      {}: stop the plan or execution
     POST /api/parse       {command}         GET  /page/N          the N-th view (a lesson-style page)
     GET  /api/live        the running execution's newest frame: the arm's and objects' poses, its phase
+    GET  /instructor?token=I   the instructor's page   GET /api/instructor/status: a row per student
+    POST /api/instructor/demo  {seed, setting, objects, command}: every student gets them
 
 Who may call (toolkit/trust.py): every request must name this server in its `Host` (a
 DNS-rebinding page cannot), a browser's POST must come from this server's own page (`Origin`),
 and every call must carry the server's token: the `?token=` of the printed URL, which the page
 keeps as a cookie (SameSite=Strict, so another site's requests never carry it) and sends as the
-`X-Token` header.  POST bodies are `application/json` only, checked field by field (fields.py).
+`X-Token` header.  The instructor's calls carry the instructor's own token (the second printed
+URL); the students' token does not open them, nor theirs the students'.  POST bodies are `application/json` only, checked field by field (fields.py).
 
 Each browser is a student with a session of its own (room.Room): the page's `toolkit_student`
 cookie (or an `X-Student` header) names it.  A session runs one action at a time (a second is
@@ -21,6 +24,7 @@ wait their turn, each told its place.  The server starts no child processes.
 """
 
 import json
+import time
 
 import tornado.web
 
@@ -29,14 +33,15 @@ from ..language.command import MAX_CHARS
 from ..options import free_port
 from ..planning.settings import EXTRA_PRESETS, PRESETS
 from ..trust import host_allowed, local_hosts, new_token, origin_allowed, token_matches
-from ..viewer import classroom_page
-from . import fields
-from .session import DISCRIMINATORS, SETTINGS, Busy
+from ..viewer import classroom_page, instructor_page
+from . import fields, instructor
+from .session import DISCRIMINATORS, Busy
+from .worlds import SETTINGS
 
 SHOWN_FIRST = (C.SHOWN_OBJECT_SET,) + tuple(s for s in C.OBJECT_SETS if s != C.SHOWN_OBJECT_SET)  # the menu's order
 
-EXAMPLE = "put the red mug left of the yellow box"
 COOKIE = "toolkit_token"
+INSTRUCTOR_COOKIE = "toolkit_instructor"
 STUDENT = "toolkit_student"
 CLOSE_ABOVE = 1024 * 1024  # our choice: a body this large is not read at all (the connection is closed)
 
@@ -44,12 +49,14 @@ CLOSE_ABOVE = 1024 * 1024  # our choice: a body this large is not read at all (t
 class Guarded(tornado.web.RequestHandler):
     """Host, token, Origin and Content-Type checked before any handler runs."""
 
+    cookie, token_of = COOKIE, "token"  # the cookie and the setting that hold this handler's token
+
     def prepare(self):
         s = self.application.settings
         if not host_allowed(self.request.host, s["hosts"]):
             self._refuse(403, "this server answers only at " + ", ".join(sorted(s["hosts"])))
-        given = self.get_query_argument("token", None) or self.request.headers.get("X-Token") or self.get_cookie(COOKIE)
-        if not token_matches(given, s["token"]):
+        given = self.get_query_argument("token", None) or self.request.headers.get("X-Token")
+        if not token_matches(given or self.get_cookie(self.cookie), s[self.token_of]):
             self._refuse(403, "open the URL the classroom printed: it carries the token")
         if self.request.method == "POST":
             if not origin_allowed(self.request.headers.get("Origin"), s["hosts"]):
@@ -69,7 +76,9 @@ class Guarded(tornado.web.RequestHandler):
     @property
     def session(self):
         student = self.request.headers.get("X-Student") or self.get_cookie(STUDENT)
-        return self.application.settings["room"].session(student)
+        session = self.application.settings["room"].session(student)
+        session.state.set(active=time.monotonic())
+        return session
 
     def reply(self, fn):
         try:
@@ -93,10 +102,29 @@ class Index(Guarded):
         self.set_cookie(COOKIE, token, httponly=True, samesite="Strict")
         if not self.get_cookie(STUDENT):
             self.set_cookie(STUDENT, new_token(), httponly=True, samesite="Strict")
-        page = classroom_page.render(
-            PRESETS + EXTRA_PRESETS, DISCRIMINATORS, tuple(SETTINGS), EXAMPLE, MAX_CHARS, SHOWN_FIRST
-        )
+        page = classroom_page.render(PRESETS + EXTRA_PRESETS, DISCRIMINATORS, tuple(SETTINGS), MAX_CHARS, SHOWN_FIRST)
         self.write(page)
+
+
+class InstructorGuarded(Guarded):
+    cookie, token_of = INSTRUCTOR_COOKIE, "instructor"
+
+
+class InstructorPage(InstructorGuarded):
+    def get(self):
+        self.set_cookie(INSTRUCTOR_COOKIE, self.application.settings["instructor"], httponly=True, samesite="Strict")
+        self.write(instructor_page.render(tuple(SETTINGS), SHOWN_FIRST, MAX_CHARS))
+
+
+class InstructorStatus(InstructorGuarded):
+    def get(self):
+        self.reply(lambda: {"students": instructor.rows(self.application.settings["room"])})
+
+
+class InstructorDemo(InstructorGuarded):
+    def post(self):
+        room = self.application.settings["room"]
+        self.reply(lambda: {"students": instructor.demo(room, **self.fields("demo"))})
 
 
 class Status(Guarded):
@@ -137,12 +165,12 @@ class Live(Guarded):
 class Page(Guarded):
     def get(self, n):
         try:
-            pages = self.session.pages
+            page = self.session.page(int(n))
         except (ValueError, RuntimeError):
             raise tornado.web.HTTPError(404) from None
-        if int(n) not in pages:
+        if page is None:
             raise tornado.web.HTTPError(404)
-        self.write(pages[int(n)])
+        self.write(page)
 
 
 ROUTES = [
@@ -155,11 +183,14 @@ ROUTES = [
     (r"/api/parse", Parse),
     (r"/api/live", Live),
     (r"/page/(\d{1,9})", Page),
+    (r"/instructor", InstructorPage),
+    (r"/api/instructor/status", InstructorStatus),
+    (r"/api/instructor/demo", InstructorDemo),
 ]
 
 
 def make_app(room, token: str, hosts: frozenset) -> tornado.web.Application:
-    return tornado.web.Application(ROUTES, room=room, token=token, hosts=hosts)
+    return tornado.web.Application(ROUTES, room=room, token=token, instructor=room.instructor, hosts=hosts)
 
 
 def serve(room, start_port: int, token: str, address: str = "127.0.0.1"):
@@ -170,6 +201,6 @@ def serve(room, start_port: int, token: str, address: str = "127.0.0.1"):
     return server, p
 
 
-def url(address: str, port: int, token: str) -> str:
+def url(address: str, port: int, token: str, path: str = "/") -> str:
     host = f"[{address}]" if ":" in address else address
-    return f"http://{host}:{port}/?token={token}"
+    return f"http://{host}:{port}{path}?token={token}"

@@ -34,6 +34,12 @@ def add_commands(sub):
         help=f"datagen / plan: the scenes' objects (default: generate's {C.OBJECT_SET} for datagen, plan's"
         f" {C.SHOWN_OBJECT_SET} for plan)",
     )
+    b.add_argument(
+        "--cluster",
+        default=None,
+        metavar="ADDRESS",
+        help="classroom: the room's work on this Dask scheduler's workers (or $DASK_SCHEDULER_ADDRESS)",
+    )
     add_models(b, which="plan: ")
     add_no_hide(b, "plan: ")
     b.set_defaults(fn=main)
@@ -77,8 +83,14 @@ def _run(a) -> dict:
 
         if a.students > MAX_STUDENTS:
             raise ValueError(f"--students {a.students}: a classroom keeps at most {MAX_STUDENTS} sessions")
+        import torch
+
+        from ..fanout import JOB_THREADS, cluster_address
+
+        cluster = cluster_address(a.cluster)
+        torch.set_num_threads(JOB_THREADS)  # as `classroom` runs its jobs
         students = min(a.students, 3) if C.QUICK else a.students  # quick mode: a small crowd
-        return bench(a.scenes or (1 if C.QUICK else 5), a.checkpoints, students)
+        return bench(a.scenes or (1 if C.QUICK else 5), a.checkpoints, students, cluster)
     scenes = a.scenes or (3 if C.QUICK else 20)
     goals = 1 if C.QUICK else 10
     return bench_plan(scenes, not a.no_hide, a.checkpoints, a.objects or C.SHOWN_OBJECT_SET, goals)
@@ -96,17 +108,20 @@ def _classroom_text(res) -> str:
     def s(v):
         return "-" if v is None else f"{v:.2f} s"
 
+    where = f"on the Dask cluster at {res['cluster']}" if res["cluster"] else "in the server"
     text = (
-        f"classroom, {res['scenes']} commands from a warm server, one student: first iteration drawn after"
-        f" {s(res['first_iteration_s_median'])} (median; max {s(res['first_iteration_s_max'])}), final placement"
-        f" after {s(res['final_s_median'])}; Execute {s(res['execute_s'])} to its outcome, its replay page after"
-        f" {s(res['replay_s_median'])} (medians of {res['executed']}),"
-        f" every goal held in {res['every_goal_holds']}"
+        f"classroom ({where}, {res['slots']} slots), {res['scenes']} commands, one student alone: first iteration"
+        f" drawn after {s(res['first_iteration_s_median'])} (median; p90 {s(res['first_iteration_s_p90'])}), final"
+        f" placement after {s(res['final_s_median'])}; Execute {s(res['execute_s_median'])} to its outcome, its end"
+        f" state drawn after {s(res['end_state_s_median'])}, the arm drawn at {res['execute_fps'] or 0:.1f} frames/s;"
+        f" every goal held in {res['every_goal_holds']} of {res['planned']} planned"
     )
     if "students" in res:
         text += (
-            f"\n{res['students']} students at once on {res['slots']} slots: first iteration after"
-            f" {s(res['first_iteration_s_median_students'])} (median), {s(res['first_iteration_s_p90_students'])}"
-            f" (p90); waited {s(res['waited_s_median_students'])} (median); longest queue {res['queue_longest']}"
+            f"\n{res['students']} students at once: first iteration after"
+            f" {s(res['students_first_iteration_s_median'])} (median), {s(res['students_first_iteration_s_p90'])}"
+            f" (p90); Execute {s(res['students_execute_s_median'])} (median), {s(res['students_execute_s_p90'])}"
+            f" (p90); waited {s(res['students_waited_s_median'])} (median); longest line {res['queue_longest']};"
+            f" planned {res['students_planned']}, every goal held in {res['students_every_goal_holds']}"
         )
     return text

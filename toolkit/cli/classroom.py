@@ -1,7 +1,8 @@
 """`classroom`: a live page for a class: choose a scene, type a command, watch the plan, run the arm.
 
-    python -m toolkit classroom                    # prints http://127.0.0.1:PORT/?token=...
+    python -m toolkit classroom                    # prints http://127.0.0.1:PORT/?token=... and the instructor's URL
     python -m toolkit classroom --host 10.0.0.5    # a lab network: students open the printed URL
+    python -m toolkit classroom --cluster tcp://10.0.0.5:8786   # the students' work on a Dask cluster
 
 The server (toolkit/classroom/server.py) listens on 127.0.0.1, or on the --host address asked for,
 on --port or the next free port after it.  It answers only requests that carry its token (in the
@@ -40,7 +41,13 @@ def add_commands(sub):
         metavar="ADDR",
         help="the address to serve on (default 127.0.0.1: this machine only; a lab address lets students in)",
     )
-    c.add_argument("--seed", type=seed, default=0, help="the first scene's seed")
+    c.add_argument("--seed", type=seed, default=0, help="the first student's scene; student k gets seed + k")
+    c.add_argument(
+        "--cluster",
+        default=None,
+        metavar="ADDRESS",
+        help="run the students' plans, executions and checks on this Dask scheduler's workers (or $DASK_SCHEDULER_ADDRESS)",
+    )
     add_models(c)
     add_user_object(c)
     c.set_defaults(fn=main)
@@ -53,14 +60,21 @@ def main(a):
     from ..classroom.server import serve, url
     from ..trust import new_token
 
+    import torch
+
+    from ..fanout import JOB_THREADS, cluster_address
+
     address = host_address(a.host)
     user = user_object(a)  # a bad mesh: one line and exit 2, before the models load
-    print("loading the models ...", file=sys.stderr)
-    room = Room(a.checkpoints, a.seed, user=user)
+    cluster = cluster_address(a.cluster)  # checked now: one line and exit 2 where it cannot be reached
+    torch.set_num_threads(JOB_THREADS)  # every job on the threads a cluster's worker gives it: the same plans
+    print("loading the models ..." if cluster is None else f"the students' work goes to {cluster}", file=sys.stderr)
+    room = Room(a.checkpoints, a.seed, user=user, cluster=cluster)
     token = new_token()
     server, p = serve(room, a.port, token, address)
     print(f"classroom: {url(address, p, token)}", flush=True)
-    print("(open that URL in a browser; Ctrl-C to stop)", file=sys.stderr)
+    print(f"instructor: {url(address, p, room.instructor, '/instructor')}", flush=True)
+    print("(students open the first URL, the instructor the second; Ctrl-C to stop)", file=sys.stderr)
     loop = tornado.ioloop.IOLoop.current()
 
     def stop(*_):

@@ -46,6 +46,13 @@ MAX_CHARS = 500  # our choice: a command longer than this is refused (a class ty
 MAX_STEPS = 5  # our choice: steps planned for one command (each plans for about a second)
 
 
+SAID = {p: words[0] for p, words in RELATIONS.items()} | {  # a predicate in words (Step.sentence)
+    "above": "on top of",
+    "centered": "centred on",
+    "aligned": "aligned with",
+}
+
+
 class CommandError(ValueError):
     """A command that cannot be carried out as worded; the message says why and what is there."""
 
@@ -62,6 +69,12 @@ class Step:
         terms = ", ".join(f"({'+'.join(g)}, {names[a]})" for g, a in self.terms)
         return f"({names[self.query]}, [{terms}])"
 
+    def sentence(self, names: dict) -> str:
+        """The step as the robot understood it, in words: "move the red box on top of the tall blue
+        cylinder", "move the mug in front of and near the box and left of the can"."""
+        terms = [" and ".join(SAID[p] for p in g) + f" the {names[a]}" for g, a in self.terms]
+        return f"move the {names[self.query]} " + " and ".join(terms)
+
 
 @dataclass
 class Command:
@@ -70,6 +83,10 @@ class Command:
 
     def describe(self, names: dict) -> str:
         return "\n".join(f"step {n}: {s.describe(names)}" for n, s in enumerate(self.steps, start=1))
+
+    def sentences(self, names: dict) -> list:
+        """Each step in words (Step.sentence)."""
+        return [s.sentence(names) for s in self.steps]
 
 
 def listing(seen) -> str:
@@ -182,6 +199,8 @@ def resolve(words: list, seen: list, previous: int | None = None) -> int:
     fits = [p for p in seen if colours <= {p.colour} and cats <= {p.category} and marks <= set(p.name.split())]
     if not fits:
         raise CommandError(f"No object here is {phrase!r}. {listing(seen)}")
+    exact = [p for p in fits if set(p.name.split()) & set(TELL_APART) == marks]
+    fits = exact if len(exact) == 1 else fits  # "the red box" beside "the left red box" (identity.py)
     if len(fits) > 1:
         names = ", ".join(p.name for p in fits)
         raise CommandError(f"{phrase!r} fits {len(fits)} objects ({names}); say which, e.g. {fits[0].name!r}.")

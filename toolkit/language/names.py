@@ -47,6 +47,7 @@ class Perceived:
     rgb: tuple  # the segment's mean colour in the image (0-1)
     height: float  # of its cloud (m)
     y: float  # its centroid's y (m): left is +y as the robot sees it
+    centre: tuple = (0.0, 0.0, 0.0)  # its cloud's centroid (m, world frame): where it is (identity.py)
 
 
 def colour_name(rgb) -> str:
@@ -93,9 +94,8 @@ def name_segments(points, labels, colours: dict, rel, clf) -> list:
     for k, x, cat, p in zip(ids, clouds, cats, probs):
         colour = colour_name(colours[k])
         height = float(x[:, 2].max() - x[:, 2].min())
-        seen.append(
-            Perceived(k, cat, colour, f"{colour} {cat}", float(p.max()), colours[k], height, float(x[:, 1].mean()))
-        )
+        centre = tuple(float(c) for c in x.mean(0))
+        seen.append(Perceived(k, cat, colour, f"{colour} {cat}", float(p.max()), colours[k], height, centre[1], centre))
     for name in {p.name for p in seen}:
         group = [p for p in seen if p.name == name]
         if len(group) > 1:

@@ -11,10 +11,14 @@ the scene again between them.
 
 import numpy as np
 
+from .. import config as C
 from ..planning import Preset, Problem, find_placement
 from ..robot.arrangement import step_seed
 from ..world.transform import motion, transform_scene
 from .command import Command, Step
+
+
+ARM = {"reach": C.REACH, "check_support": True}  # a problem as the arm poses it (robot.arrangement)
 
 
 def problem_for(points, labels, camera, step: Step, **kw) -> Problem:
@@ -34,13 +38,17 @@ def steps_of(command: Command) -> list:
     return [(s.query, s.terms) for s in command.steps]
 
 
-def plan_steps(points, labels, camera, command: Command, preset: Preset, seed: int = 0, on_iteration=None) -> list:
+def plan_steps(
+    points, labels, camera, command: Command, preset: Preset, seed: int = 0, on_iteration=None, arm: bool = False
+) -> list:
     """[(problem, result)] per step, each planned on the scene the steps before it leave (imagined);
     stops after a step that finds no placement.  on_iteration(step, k, iteration), if given, sees
-    each CEM iteration of each step as it ends (find_placement's on_iteration, with the step's index)."""
+    each CEM iteration of each step as it ends (find_placement's on_iteration, with the step's index).
+    arm: each step posed as the arm poses it (within REACH, held up by what the camera saw), so the
+    first step's plan is the one robot.arrangement.run_sequence would make on the same view."""
     out = []
     for k, step in enumerate(command.steps):
-        problem = problem_for(points, labels, camera, step)
+        problem = problem_for(points, labels, camera, step, **(ARM if arm else {}))
         seen = None if on_iteration is None else (lambda i, it, k=k: on_iteration(k, i, it))
         result = find_placement(problem, preset, seed=step_seed(seed, k), on_iteration=seen)
         out.append((problem, result))

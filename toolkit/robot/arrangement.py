@@ -68,24 +68,39 @@ def run_sequence(
     on_plan=None,
     on_step=None,
     on_frame=None,
+    on_start=None,
+    first_plan=None,
 ) -> SequenceOutcome:
     """Sense, plan, pick and place each step in turn; obs: the first view, if already sensed;
     replans: how often a step may plan again (pipeline.plan_and_pick); step k plans with seed
     step_seed(seed, k).  on_plan(k, problem, plan, try), if given, sees each plan of step k before
     the arm tries it; on_step(k, outcome) each step once it is done (a viewer draws them);
-    on_frame(k, qpos, phase) each frame of step k's motion as the simulation makes it (a live view)."""
+    on_frame(k, qpos, phase) each frame of step k's motion as the simulation makes it (a live view);
+    on_start(k) as step k starts, before it senses and plans; first_plan: step 0's plan, already made
+    on `obs` with step_seed(seed, 0) (the classroom's Plan), used instead of planning it again."""
     out = SequenceOutcome()
     q_obs = world.data.qpos[world.arm_qpos].copy()
     with Sensor(world) as sensor:
         for k, (query, terms) in enumerate(steps):
+            if on_start is not None:
+                on_start(k)
             if obs is None or k > 0:
                 obs = sensor.observe(noise=True, rng=np.random.default_rng([seed, SENSE_SEED, k]))
             (goal, anchor), *more = terms
             problem = Problem(obs.points, obs.labels, query, anchor, goal, obs.camera, C.REACH, True, more=tuple(more))
             shown = None if on_plan is None else (lambda p, plan, t, k=k: on_plan(k, p, plan, t))
             live = None if on_frame is None else (lambda q, phase, k=k: on_frame(k, q, phase))
+            made = first_plan if k == 0 else None
             plan, ex, plans = plan_and_pick(
-                world, problem, preset, ik, step_seed(seed, k), replans=replans, on_plan=shown, on_frame=live
+                world,
+                problem,
+                preset,
+                ik,
+                step_seed(seed, k),
+                replans=replans,
+                on_plan=shown,
+                on_frame=live,
+                first=made,
             )
             out.steps.append(_outcome(query, terms, plan, ex, problem, plans))
             if on_step is not None:

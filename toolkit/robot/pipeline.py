@@ -78,13 +78,16 @@ def plan_and_pick(
     on_plan=None,
     motion: MotionSettings = MOTION,
     on_frame=None,
+    first: PlanResult | None = None,
 ):
     """Plan, then pick and place; where the plan gives the arm nothing to execute, plan again with
     seed + REPLAN_SEEDS k (k = 1 .. replans). on_plan(problem, plan, k), if given, sees each plan
-    before the arm tries it (a viewer draws it); on_frame goes to pick_and_place.  Returns (the last
-    plan, its execution or None where the planner found nothing, how many plans were made)."""
+    before the arm tries it (a viewer draws it); on_frame goes to pick_and_place; first: the plan
+    with `seed` already made, used as the first.  Returns (the last plan, its execution or None
+    where the planner found nothing, how many plans were made)."""
     for k in range(replans + 1):
-        plan = find_placement(problem, preset, seed=seed + REPLAN_SEEDS * k, settings=settings)
+        made = first if k == 0 and first is not None else None
+        plan = made or find_placement(problem, preset, seed=seed + REPLAN_SEEDS * k, settings=settings)
         if on_plan is not None:
             on_plan(problem, plan, k)
         ex = pick_and_place(world, problem, plan, ik, s=motion, on_frame=on_frame) if plan.found else None

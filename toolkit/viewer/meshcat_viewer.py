@@ -19,6 +19,7 @@ import signal
 import subprocess
 import sys
 
+import msgpack
 import numpy as np
 import umsgpack
 from meshcat import geometry as g
@@ -111,7 +112,7 @@ class Viewer:
     # ------------------------------------------------------------ commands
     def _send(self, cmd):
         data = cmd.lower()
-        packed = umsgpack.packb(data)
+        packed = pack(data)
         path = [p for p in data["path"].split("/") if p]
         node = find_node(self.tree, path)
         if data["type"] == "set_object":
@@ -242,25 +243,27 @@ class Viewer:
         """Play a recorded sequence of qpos (robot and objects, one every 1/FPS simulated seconds) as the
         current step's animation, in simulated time."""
         import mujoco
+        from meshcat.animation import AnimationTrack
+        from scipy.spatial.transform import Rotation
 
         saved = world.data.qpos.copy()
         moving = [
             gi for gi in range(world.model.ngeom) if world.geom_label[gi] != 0 and world.model.geom_type[gi] in (6, 7)
         ]
-        start, quat = self.steps[-1].first, np.empty(4)
-        clips = {
-            gi: self.anim.clips.setdefault(
-                self._path(f"{name}/{'robot' if world.geom_label[gi] < 0 else 'objects'}/g{gi}"), _clip()
-            )
-            for gi in moving
-        }
+        pos, mat = np.empty((len(qpos_frames), len(moving), 3)), np.empty((len(qpos_frames), len(moving), 9))
         for f, q in enumerate(qpos_frames):
             world.data.qpos[:] = q
             mujoco.mj_kinematics(world.model, world.data)
-            for gi in moving:
-                mujoco.mju_mat2Quat(quat, world.data.geom_xmat[gi])  # (w, x, y, z); three.js takes (x, y, z, w)
-                clips[gi].set_property(start + f, "position", "vector3", world.data.geom_xpos[gi].tolist())
-                clips[gi].set_property(start + f, "quaternion", "quaternion", np.r_[quat[1:], quat[0]].tolist())
+            pos[f], mat[f] = world.data.geom_xpos[moving], world.data.geom_xmat[moving]
+        quat = Rotation.from_matrix(mat.reshape(-1, 3, 3)).as_quat().reshape(len(qpos_frames), len(moving), 4)
+        frames = list(range(self.steps[-1].first, self.steps[-1].first + len(qpos_frames)))  # (x, y, z, w): three.js's
+        for n, gi in enumerate(moving):
+            path = self._path(f"{name}/{'robot' if world.geom_label[gi] < 0 else 'objects'}/g{gi}")
+            clip = self.anim.clips.setdefault(path, _clip())
+            for prop, kind, values in (("position", "vector3", pos[:, n]), ("quaternion", "quaternion", quat[:, n])):
+                track = clip.tracks.setdefault(prop, AnimationTrack(prop, kind))
+                track.frames += frames  # later than any frame of the steps before: a step's frames follow theirs
+                track.values += values.tolist()
         world.data.qpos[:] = saved
         mujoco.mj_forward(world.model, world.data)
         self.steps[-1].frames = max(self.steps[-1].frames, len(qpos_frames))
@@ -341,6 +344,18 @@ class Viewer:
         """What the page shows: the title, the goal, the narration, the steps, the legend and every
         command of the recorded scene."""
         return Recording(self.title, self.goal, list(self.intro), list(self.steps), dict(self.legend), self.commands())
+
+
+def _ext(o):
+    """meshcat's typed arrays (umsgpack.Ext) as msgpack's own ExtType."""
+    if isinstance(o, umsgpack.Ext):
+        return msgpack.ExtType(o.type, o.data)
+    raise TypeError(f"cannot pack {type(o).__name__}")
+
+
+def pack(data) -> bytes:
+    """A lowered meshcat command as msgpack bytes: the bytes umsgpack.packb gives, by msgpack's C packer."""
+    return msgpack.packb(data, default=_ext)
 
 
 def _clip():

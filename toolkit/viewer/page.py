@@ -75,7 +75,8 @@ document.addEventListener("keydown", function(e){   // Up and Down stay the text
   if (e.key === "ArrowLeft") { go(current - 1); e.preventDefault(); }
 });
 document.getElementById("speed").onchange = function(){ anim.mixer.timeScale = +this.value; };
-window.toolkitPage = {go: go, play: play, pause: pause, steps: STEPS, viewer: viewer,
+function speed(x){ var s = document.getElementById("speed"); s.value = String(x); s.onchange(); }
+window.toolkitPage = {go: go, play: play, pause: pause, speed: speed, steps: STEPS, viewer: viewer,
                       current: function(){ return current; }};
 go(0, true); follow();
 """
@@ -220,7 +221,8 @@ def render(rec: Recording, doc="", source=None, figures=None, try_this=None, exe
         '<button onclick="go(current+1)">Next &#9654;</button><span id="label"></span>'
         '<button onclick="play()">Play</button><button onclick="pause()">Pause</button>'
         'speed <select id="speed"><option value="0.25">0.25x</option><option value="0.5">0.5x</option>'
-        '<option value="1" selected>1x</option><option value="2">2x</option></select></div>'
+        '<option value="1" selected>1x</option><option value="2">2x</option><option value="4">4x</option>'
+        '<option value="8">8x</option></select></div>'
     )
     return f"""<!DOCTYPE html>
 <html><head><meta charset="utf-8"><title>{html.escape(rec.title)}</title><style>{STYLE}</style></head>
