@@ -18,7 +18,7 @@ from ..robot.arrangement import run_sequence
 from . import worlds
 
 RELATIONS = ("left of", "right of", "in front of", "behind", "near")  # our choice: the order tried
-MAX_RUNS = 4  # our choice: candidates carried out before giving up (each plans, most also execute)
+MAX_RUNS = 6  # our choice: candidates carried out before giving up (each plans, most also execute)
 PRESET = "full_lf100"  # the planner's default parts, as the page's menu starts with them
 
 
@@ -30,11 +30,13 @@ class Example:
 
 
 def candidates(seen: list):
-    """Commands about the named objects: each ordered pair, each relation."""
-    pairs = [(q, a) for q in seen for a in seen if a is not q]
-    for r in range(len(RELATIONS)):  # every pair once before any pair twice, with varied relations
-        for n, (q, a) in enumerate(pairs):
-            yield f"put the {q.name} {RELATIONS[(n + r) % len(RELATIONS)]} the {a.name}"
+    """(query, command) about the named objects: each ordered pair, each relation; every object moved
+    once before any is moved twice, every pair once before any pair twice."""
+    n = len(seen)
+    pairs = [(seen[q], seen[(q + d) % n]) for d in range(1, n) for q in range(n)]
+    for r in range(len(RELATIONS)):
+        for k, (q, a) in enumerate(pairs):
+            yield q, f"put the {q.name} {RELATIONS[(k + r) % len(RELATIONS)]} the {a.name}"
 
 
 def _halts(stop) -> dict:
@@ -53,9 +55,12 @@ def check_example(scene, physics, obs, seen, models, seed: int, stop=None) -> Ex
     parts, tried = make_preset(PRESET, models.rel, models.disc("discriminator.pt")), []
     if len(seen) < 2:
         return Example("", False, "no example: the robot names fewer than two objects here; try New scene")
-    for text in candidates(seen):
+    ungraspable = set()  # objects the hand found no grasp of: no goal can help them
+    for query, text in candidates(seen):
         if len(tried) >= MAX_RUNS or (stop is not None and stop()):
             break
+        if query.segment in ungraspable:
+            continue
         try:
             command = parse(text, seen)
         except CommandError:
@@ -64,7 +69,10 @@ def check_example(scene, physics, obs, seen, models, seed: int, stop=None) -> Ex
             out = run_sequence(task.world, steps_of(command), parts, ik, seed, obs, **_halts(stop))
         if out.success:
             return Example(text, True, "checked: planned, executed, and every goal held")
-        tried.append(f"{text!r}: {out.steps[-1].reason}")
+        step = out.steps[-1]
+        if step.execution is not None and not step.execution.planned and not step.execution.no_placement:
+            ungraspable.add(query.segment)
+        tried.append(f"{text!r}: {step.reason}")
     return Example(
         "", False, f"no working example found ({len(tried)} tried; {tried[-1] if tried else ''}); try New scene"
     )

@@ -17,10 +17,10 @@ or simulated frame and answers {"stopped": where}.
 import numpy as np
 
 from ..language import name_segments, parse, plan_steps, problem_for, steps_of
-from ..language.plans import ARM
 from ..language.identity import keep_names, unseen
 from ..language.names import segment_colours
 from ..language.outcome import outcome_words
+from ..language.plans import ARM
 from ..planning import preset
 from ..robot.arrangement import run_sequence
 from ..viewer.recording import framing

@@ -11,7 +11,6 @@ JobService: in this process, or on a Dask cluster's workers, where `slots` is th
 """
 
 import contextlib
-import os
 import re
 import threading
 
@@ -130,6 +129,12 @@ class Room:
                 self.sessions[student] = Session(self, f"student {k + 1}", self.seed + k)
                 self.checks.ahead(self.scene(self.seed + k + 1))
             return self.sessions[student]
+
+    def wanted(self) -> set:
+        """The example keys some student looks at now (checks.py)."""
+        with self.lock:
+            sessions = list(self.sessions.values())
+        return {s.state.get("example") for s in sessions}
 
     def close(self, timeout: float = 60.0):
         """Cancel every session's work and wait for it."""

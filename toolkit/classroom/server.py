@@ -15,7 +15,8 @@ DNS-rebinding page cannot), a browser's POST must come from this server's own pa
 and every call must carry the server's token: the `?token=` of the printed URL, which the page
 keeps as a cookie (SameSite=Strict, so another site's requests never carry it) and sends as the
 `X-Token` header.  The instructor's calls carry the instructor's own token (the second printed
-URL); the students' token does not open them, nor theirs the students'.  POST bodies are `application/json` only, checked field by field (fields.py).
+URL); the students' token does not open them, nor theirs the students'.  POST bodies are
+`application/json` only, checked field by field (fields.py).
 
 Each browser is a student with a session of its own (room.Room): the page's `toolkit_student`
 cookie (or an `X-Student` header) names it.  A session runs one action at a time (a second is

@@ -94,8 +94,11 @@ class Session:
         return self.status()
 
     def demo(self, scene: Scene, command: str) -> None:
-        """The instructor's demo: what runs is cancelled, then this scene is made and the command typed
-        into the student's box and planned."""
+        """The instructor's demo, in a thread of its own: what runs is cancelled, then this scene is
+        made and the command typed into the student's box and planned."""
+        threading.Thread(target=self._demo, args=(scene, command), daemon=True).start()
+
+    def _demo(self, scene: Scene, command: str) -> None:
         self.stop.set()
         if self.worker is not None:
             self.worker.join(60)

@@ -46,7 +46,8 @@ def add_commands(sub):
         "--cluster",
         default=None,
         metavar="ADDRESS",
-        help="run the students' plans, executions and checks on this Dask scheduler's workers (or $DASK_SCHEDULER_ADDRESS)",
+        help="run the students' plans, executions and checks on this Dask scheduler's workers"
+        " (or $DASK_SCHEDULER_ADDRESS)",
     )
     add_models(c)
     add_user_object(c)
@@ -54,15 +55,13 @@ def add_commands(sub):
 
 
 def main(a):
+    import torch
     import tornado.ioloop
 
     from ..classroom.room import Room
     from ..classroom.server import serve, url
-    from ..trust import new_token
-
-    import torch
-
     from ..fanout import JOB_THREADS, cluster_address
+    from ..trust import new_token
 
     address = host_address(a.host)
     user = user_object(a)  # a bad mesh: one line and exit 2, before the models load

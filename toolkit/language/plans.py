@@ -17,7 +17,6 @@ from ..robot.arrangement import step_seed
 from ..world.transform import motion, transform_scene
 from .command import Command, Step
 
-
 ARM = {"reach": C.REACH, "check_support": True}  # a problem as the arm poses it (robot.arrangement)
 
 

@@ -83,7 +83,9 @@ function showObjects(s) {
   for (const o of s.objects) {
     const li = document.createElement("li"); li.textContent = o.name; li.dataset.segment = o.segment;
     li.onmouseenter = () => light(o.segment, true); li.onmouseleave = () => light(o.segment, false);
-    li.onclick = () => { const c = $("command"); c.value = (c.value ? c.value + " " : "") + "the " + o.name; c.focus(); };
+    li.onclick = () => {
+      const c = $("command"); c.value = (c.value ? c.value + " " : "") + "the " + o.name; c.focus();
+    };
     $("objects").appendChild(li);
   }
   const n = s.objects.map((o) => o.name);
@@ -184,7 +186,8 @@ def render(presets: tuple, discriminators: tuple, settings: tuple, max_chars: in
 <h2>Command</h2>
 <input id="command" type="text" maxlength="{max_chars}">
 <div class="hint" id="understood"></div>
-<button id="plan">Plan</button><button id="execute" disabled>Execute</button><button id="cancel" disabled>Cancel</button>
+<button id="plan">Plan</button><button id="execute" disabled>Execute</button>
+<button id="cancel" disabled>Cancel</button>
 <div>planner <select id="preset">{_options(presets)}</select>
 f <select id="discriminator">{_options(discriminators)}</select></div>
 <div id="notice" role="alert"></div>

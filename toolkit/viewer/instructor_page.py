@@ -38,7 +38,9 @@ async function call(url, body) {
                               headers: {"Content-Type": "application/json", "X-Token": TOKEN}});
   return r.json();
 }
-function cell(v) { const td = document.createElement("td"); td.textContent = v === null || v === undefined ? "" : v; return td; }
+function cell(v) {
+  const td = document.createElement("td"); td.textContent = v === null || v === undefined ? "" : v; return td;
+}
 async function poll() {
   try {
     const r = await call("/api/instructor/status");
