@@ -6,15 +6,18 @@ Everything the lessons before built, end to end: sense the kitchen (lesson 02), 
 placement the arm can reach and the seen scene holds up (lessons 05-08; planned again where the
 arm can reach none of it, `robot.run`), grasp, carry and place the object with the Panda (lesson
 10), and measure the outcome by physics and the ground-truth rules.  Each stage is a step; the
-last replays the arm in simulated time (use the speed control to slow it down).
+one before last replays the arm in simulated time (use the speed control to slow it down), and
+the last shows where the object settled beside a ghost of its planned pose, the outcome in words.
 """
 
 # %% setup: a task the training data never saw
+from toolkit.language.outcome import step_words
 from toolkit.lesson import Lesson
 from toolkit.models import load_models
 from toolkit.planning import parts
 from toolkit.robot import IK, run_task
 from toolkit.viewer import show_execution, show_plan, show_sensed
+from toolkit.viewer.drawing import show_end_state
 from toolkit.world import seeds
 from toolkit.world.tasks import make_task
 
@@ -34,10 +37,10 @@ with Lesson("11_whole_pipeline", __doc__, extra=extra, try_this=TRY_THIS) as L:
     rel, disc = load_models()
     task = make_task(seeds.LESSON11_TASKS + L.args.seed, object_set=L.args.objects)
     task.goal = tuple(L.args.goal.split(","))
-    names = dict(enumerate(task.names, start=1))
+    names = {k: n.replace("_", " ") for k, n in enumerate(task.names, start=1)}
     L.viewer.world(task.world)
     L.viewer.task(names, task.query, task.anchor, task.goal)
-    L.say(f"task: {L.viewer.goal}")
+    print(f"task: {L.viewer.goal}")  # the page shows it at its top
 
     # %% sense, plan for the arm, pick and place, then measure
     # The planner's problem asks for placements within the arm's reach (config.REACH) and held up
@@ -57,7 +60,13 @@ with Lesson("11_whole_pipeline", __doc__, extra=extra, try_this=TRY_THIS) as L:
     out = run_task(task, parts.preset("full_lf100", rel, disc), IK(), seed=L.args.seed, on_plan=draw)
     if out.execution is not None:
         show_execution(L.viewer, task.world, out.execution)
-    L.say(f"outcome: {out.reason}")
+
+    # %% where it ended
+    # The last step is the end state: the object where it settled (the replay's last frame), a
+    # magenta wireframe where the plan put it, and the outcome in words.
+    verdict = "placed: the goal holds and it stands where planned" if out.placed else f"not placed: {out.reason}"
+    words = [step_words(task.query, [(task.goal, task.anchor)], out, names), verdict]
+    show_end_state(L.viewer, task.world, [(task.query, task.anchor, out.execution, out.plan)], words)
     L.figure("placed", out.placed)
     L.figure("planned", out.planned)
     L.figure("grasped", out.grasped)

@@ -432,7 +432,7 @@ def test_a_student_can_ask_for_a_kitchen_of_ycb_scans(server):
     code, _ = _post(base, token, "api/scene", {"seed": 2, "objects": "ycb"}, student)
     s = _wait_idle(base, token, student=student)
     assert code == 200 and (s["seed"], s["object_set"]) == (2, "ycb") and len(s["objects"]) >= 2
-    assert s["message"].startswith("scene 2 (counter): the robot sees")
+    assert s["message"].startswith("scene 2 (counter, ycb objects): the robot sees")
 
 
 def test_commands_are_bounded_in_length_and_steps(server):
@@ -457,7 +457,7 @@ def test_cancel_stops_a_running_plan(server):
     assert _post(base, token, "api/plan", {"command": five})[1]["running"] == "planning"
     code, reply = _post(base, token, "api/cancel", {})
     assert code == 200 and reply["message"].startswith("cancelling")
-    assert _wait_idle(base, token, timeout=30)["message"] == "planning cancelled"
+    assert _wait_idle(base, token, timeout=30)["message"] == "planning cancelled: stopped while planning step 1"
     code, reply = _post(base, token, "api/cancel", {})
     assert code == 400 and "nothing to cancel" in reply["error"]
 

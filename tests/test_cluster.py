@@ -176,3 +176,53 @@ def test_a_failing_job_is_named_and_the_others_done(workers):
     failed = run_jobs(_half, {f"job {n}": n for n in range(5)}, Fanout(workers), done.__setitem__)
     assert done == {f"job {n}": n / 2 for n in (0, 1, 2, 4)}
     assert list(failed) == ["job 3"] and failed["job 3"].startswith("ValueError: three is not a job (test_cluster.py:")
+
+
+def _classroom_plan(service):
+    """A classroom scene made and a command planned as jobs of `service`: the names and the first plan."""
+    from toolkit.classroom import jobs, worlds
+
+    scene = worlds.Scene(1, "counter", "ycb")
+    made = service.run(jobs.scene_job, {"scene": scene, "checkpoints": None})
+    seen = made["seen"]
+    arg = {"scene": scene, "physics": made["physics"], "obs": made["obs"], "seen": seen, "seed": 1}
+    arg.update(checkpoints=None, preset="full_lf100", discriminator="discriminator.pt")
+    arg["command"] = f"put the {seen[0].name} left of the {seen[1].name}"
+    pages = []
+    planned = service.run(jobs.plan_job, arg, lambda m: pages.append(m[0]))
+    return [p.name for p in seen], planned, pages
+
+
+def test_the_classroom_plans_the_same_on_a_worker_as_in_the_server(cluster):
+    import torch
+
+    from toolkit.fanout import JOB_THREADS, JobService
+
+    before = torch.get_num_threads()
+    torch.set_num_threads(JOB_THREADS)  # as `classroom` runs its jobs here
+    try:
+        here = _classroom_plan(JobService())
+    finally:
+        torch.set_num_threads(before)
+    remote = JobService(cluster.address)
+    try:
+        there = _classroom_plan(remote)
+    finally:
+        remote.close()
+    assert here[0] == there[0] and here[2] == there[2] == ["page"]  # the names; the first iteration's page came back
+    a, b = here[1]["first"], there[1]["first"]
+    assert here[1]["found"] and np.array_equal(a.delta, b.delta) and a.cost == b.cost
+
+
+def test_bench_classroom_with_thirty_students_runs_on_the_cluster(cluster):
+    r = _cli("bench", "classroom", "--students", "30", "--cluster", cluster.address, "--json")
+    assert r.returncode == 0, r.stderr[-2000:]
+    out = json.loads(r.stdout)
+    assert out["cluster"] == cluster.address and out["students"] == 3  # quick mode: a small crowd
+    assert out["slots"] == 2 and out["first_iteration_s_median"] > 0 and out["students_first_iteration_s_p90"] > 0
+    assert out["execute_fps"] > 0 and out["students_planned"] >= 1 and "machine" in out
+
+
+def test_a_classroom_whose_cluster_cannot_be_reached_says_so_at_start(tmp_path):
+    r = _cli("classroom", "--cluster", f"tcp://127.0.0.1:{_free_port()}")
+    assert r.returncode == 2 and r.stderr.count("\n") == 1 and "cannot reach the Dask scheduler" in r.stderr

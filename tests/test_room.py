@@ -79,13 +79,16 @@ def test_other_student_ids_are_refused(bad):
     assert not STUDENT_ID.fullmatch(bad)
 
 
-def test_the_example_candidates_try_every_pair_before_any_pair_twice():
+def test_the_example_candidates_move_every_object_once_and_try_every_pair_before_any_twice():
     seen = [Perceived(k, "box", c, f"{c} box", 0.9, (0.5, 0.5, 0.5), 0.1, 0.0) for k, c in enumerate("abc", 1)]
     got = list(candidates(seen))
-    assert len(got) == 6 * len(RELATIONS) and len(set(got)) == len(got)
-    firsts = [" ".join(c.split()[2:4]) + "|" + c.split()[-2] for c in got[:6]]
+    texts = [t for _, t in got]
+    assert len(got) == 6 * len(RELATIONS) and len(set(texts)) == len(texts)
+    assert {q.name for q, _ in got[:3]} == {"a box", "b box", "c box"}  # every object moved once first
+    firsts = [" ".join(t.split()[2:4]) + "|" + t.split()[-2] for t in texts[:6]]
     assert len(set(firsts)) == 6  # six ordered pairs first
-    assert {c.split(" the ")[1].split(" box ")[1] for c in got[:6]} >= {"left of", "right of", "in front of"}
+    assert all(t.startswith(f"put the {q.name} ") for q, t in got)
+    assert {t.split(" the ")[1].split(" box ")[1] for t in texts[:6]} >= {"left of", "right of", "in front of"}
 
 
 def test_bench_refuses_more_students_than_a_classroom_keeps(capsys):

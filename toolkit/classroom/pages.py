@@ -7,12 +7,11 @@ the page's own steps.  An execution's last step is its end state: every object w
 beside a ghost (a magenta wireframe) of each planned pose; its replay is the steps before it.
 """
 
-import mujoco
 import numpy as np
 
 from ..viewer import Viewer, render, show_execution, show_plan
-from ..viewer.drawing import FINAL_RGB, above_floor, placed_mesh, show_iterations
-from ..viewer.recording import OVERVIEW, framing
+from ..viewer.drawing import above_floor, moves_of, show_end_state, show_iterations
+from ..viewer.recording import OVERVIEW
 
 HIGHLIGHT_SIZE = 0.012  # our choice: the pointed-at object's points, drawn this large
 HIGHLIGHT_RGB = (1.0, 1.0, 0.2)
@@ -68,7 +67,7 @@ def execution_page(world, obs, seen, command, out, words: list, message: str) ->
         v.step(f"step {k}: {command.steps[k - 1].sentence(names)}")
         if s.execution is not None:
             show_execution(v, world, s.execution)
-    end_state(v, world, out, words)
+    show_end_state(v, world, moves_of(out), words)
     return _done(v, "execute", message)
 
 
@@ -81,32 +80,3 @@ def stopped_page(world, obs, seen, frames: list, where: str) -> str:
     v.step(f"{where}: the scene as the simulation left it", OVERVIEW)
     v.note(f"Execute was cancelled: {where}. The next command plans on the scene as it is now.")
     return _done(v, "execute", where)
-
-
-def _ghost(v: Viewer, name: str, world, query: int, ex, plan) -> None:
-    """The planned pose's wireframe: the query's mesh where it stood before the pick (the execution's
-    first frame), moved by M(delta)."""
-    saved = world.data.qpos.copy()
-    world.data.qpos[:] = ex.frames[0]
-    mujoco.mj_kinematics(world.model, world.data)
-    placed_mesh(v, name, world, query, ex.delta, plan.query_centroid, plan.o_j)
-    world.data.qpos[:] = saved
-    mujoco.mj_forward(world.model, world.data)
-
-
-def end_state(v: Viewer, world, out, words: list) -> None:
-    """The last step: the objects where they settled and a ghost of each executed step's planned pose,
-    framed on the moved objects and their anchors, the outcome in words as its narration."""
-    around = []
-    for k, s in enumerate(out.steps, start=1):
-        ex, plan = s.execution, s.plan
-        if ex is None or ex.delta is None or plan is None:
-            continue
-        _ghost(v, f"ghost/step{k}", world, s.query, ex, plan)
-        around += [world.object_vertices(s.query), world.object_vertices(s.terms[0][1])]
-    v.step("where it ended: " + words[-1], framing(np.concatenate(around)) if around else None)
-    for layer in [n for n in v.layers if n.startswith("ghost/")]:
-        v.layers[layer] = len(v.steps) - 1
-    v.mark("planned pose (ghost)", FINAL_RGB, "wire")
-    for line in words:
-        v.note(line)

@@ -94,10 +94,12 @@ def _carried_out(a, task, command, names, models, say) -> tuple:
     """The command's steps carried out by the Panda (robot.arrangement), each plan, execution and
     outcome drawn as it comes; returns (the SequenceOutcome, the page's path)."""
     from ..language import steps_of
+    from ..language.outcome import outcome_words
     from ..planning import preset
     from ..robot import IK
     from ..robot.arrangement import run_sequence
     from ..viewer import Viewer, save, save_png, show_execution, show_plan, show_sensed
+    from ..viewer.drawing import moves_of, show_end_state
     from ..world.predicates import outcome_text
     from ..world.sensing import Sensor
 
@@ -129,8 +131,7 @@ def _carried_out(a, task, command, names, models, say) -> tuple:
         out = run_sequence(
             task.world, steps_of(command), full, IK(), a.seed, task.obs, on_plan=drawn_plan, on_step=drawn_step
         )
-        v.step(f"every goal holds at the end: {out.success}")
-        v.world(task.world, "final", keep=False)
+        show_end_state(v, task.world, moves_of(out), outcome_words(out, names))  # where it settled, beside the plan
         with Sensor(task.world) as camera:  # the start page's picture: the kitchen as the arm left it
             save_png(os.path.join(a.out, "thumbnail.png"), camera.observe(rgb=True).rgb)
         return out, save(v.recording(), os.path.join(a.out, "demo.html"), doc=__doc__)

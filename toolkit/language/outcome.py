@@ -17,9 +17,10 @@ def terms_words(terms, names: dict) -> str:
     return " and ".join(" and ".join(SAID[p] for p in g) + f" the {names[a]}" for g, a in terms)
 
 
-def step_words(step, names: dict) -> str:
-    """One step of robot.arrangement's SequenceOutcome, in words (see the module's docstring)."""
-    q, where = names[step.query], terms_words(step.terms, names)
+def step_words(query: int, terms, step, names: dict) -> str:
+    """One step, in words (see the module's docstring): moving `query` to its terms, and how it did
+    (a StepOutcome of robot.arrangement or a TaskOutcome of robot.pipeline)."""
+    q, where = names[query], terms_words(terms, names)
     ex = step.execution
     if ex is None:
         return f"the {q} was not moved: no pose was found {where} ({step.reason.removeprefix('planner: ')})"
@@ -45,5 +46,5 @@ def verdict(out) -> str:
 
 def outcome_words(out, names: dict) -> list:
     """A line a step done (see the module's docstring), then the verdict."""
-    lines = [f"step {k}: {step_words(s, names)}" for k, s in enumerate(out.steps, start=1)]
+    lines = [f"step {k}: {step_words(s.query, s.terms, s, names)}" for k, s in enumerate(out.steps, start=1)]
     return lines + [verdict(out)]

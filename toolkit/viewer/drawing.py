@@ -1,8 +1,10 @@
-"""Drawing the toolkit's data in a Viewer: the sensed cloud, the planner's iterations, the arm's motion.
+"""Drawing the toolkit's data in a Viewer: the sensed cloud, the planner's iterations, the arm's motion,
+and where a motion left the objects beside the poses they were planned for.
 
 Every function takes a Viewer and what a chapter returned; nothing here changes that data.
 """
 
+import mujoco
 import numpy as np
 import torch
 
@@ -111,3 +113,37 @@ def show_execution(viewer, world, ex, name: str = "world") -> None:
     )
     viewer.step(f"pick and place ({ex.grasp.kind} grasp): {ex.reason}{fallback}", OVERVIEW)
     viewer.animate_world(world, ex.frames, name)
+
+
+def _ghost(v, name: str, world, query: int, ex, plan) -> None:
+    """The planned pose's wireframe: the query's mesh where it stood before the pick (the execution's
+    first frame), moved by M(delta)."""
+    saved = world.data.qpos.copy()
+    world.data.qpos[:] = ex.frames[0]
+    mujoco.mj_kinematics(world.model, world.data)
+    placed_mesh(v, name, world, query, ex.delta, plan.query_centroid, plan.o_j)
+    world.data.qpos[:] = saved
+    mujoco.mj_forward(world.model, world.data)
+
+
+def moves_of(out) -> list:
+    """(query, anchor, execution, plan) of each step of a robot.arrangement SequenceOutcome."""
+    return [(s.query, s.terms[0][1], s.execution, s.plan) for s in out.steps]
+
+
+def show_end_state(v, world, moves: list, words: list) -> None:
+    """The last step: the objects where they settled and a ghost of each move's planned pose (moves:
+    (query, anchor, execution, plan) each, moves_of), framed on the moved objects and their anchors,
+    the outcome in words as its narration."""
+    around = []
+    for k, (query, anchor, ex, plan) in enumerate(moves, start=1):
+        if ex is None or ex.delta is None or plan is None or not ex.frames:
+            continue
+        _ghost(v, f"ghost/step{k}", world, query, ex, plan)
+        around += [world.object_vertices(query), world.object_vertices(anchor)]
+    v.step("where it ended: " + words[-1], framing(np.concatenate(around)) if around else None)
+    for layer in [n for n in v.layers if n.startswith("ghost/")]:
+        v.layers[layer] = len(v.steps) - 1
+    v.mark("planned pose (ghost)", FINAL_RGB, "wire")
+    for line in words:
+        v.note(line)
