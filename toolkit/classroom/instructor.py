@@ -16,8 +16,8 @@ def row(session) -> dict:
     """One student as the instructor's page shows them."""
     st = session.state
     with st.lock:
-        scene, timing, planned = st.scene, dict(st.timing), st.planned
-        plan = "-" if not st.last_command else ("found" if planned else ("planning" if st.running else "not found"))
+        scene, timing = st.scene, dict(st.last_timing)
+        plan = {None: "-", True: "found", False: "not found"}[st.plan_found]
         out = {
             "student": st.label,
             "scene": scene.words(),

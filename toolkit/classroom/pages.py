@@ -50,11 +50,17 @@ def iteration_page(world, obs, seen, problem, iteration, message: str) -> str:
     return _done(v, "plan", message)
 
 
+def _titled(k: int, command, names) -> str:
+    """Step k of the command in words, its number said where the command has more than one."""
+    said = command.steps[k - 1].sentence(names)
+    return said if len(command.steps) == 1 else f"the command's step {k} of {len(command.steps)}: {said}"
+
+
 def plan_page(world, obs, seen, command, plans, message: str) -> str:
     names = {p.segment: p.name for p in seen}
     v = _base("plan", world, obs, seen)
     for k, (problem, result) in enumerate(plans, start=1):
-        v.step(f"step {k} of {len(command.steps)}: {command.steps[k - 1].sentence(names)}")
+        v.step(_titled(k, command, names))
         show_plan(v, problem, result, name=f"plan/step{k}", world=world)
     return _done(v, "plan", message)
 
@@ -64,7 +70,7 @@ def execution_page(world, obs, seen, command, out, words: list, message: str) ->
     names = {p.segment: p.name for p in seen}
     v = _base("execute", world, obs, seen)
     for k, s in enumerate(out.steps, start=1):
-        v.step(f"step {k}: {command.steps[k - 1].sentence(names)}")
+        v.step(_titled(k, command, names))
         if s.execution is not None:
             show_execution(v, world, s.execution)
     show_end_state(v, world, moves_of(out), words)

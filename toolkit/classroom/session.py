@@ -140,7 +140,9 @@ class Session:
     def _make_scene(self, scene: Scene):
         r = self.room.jobs.run(jobs.scene_job, {"scene": scene, "checkpoints": self.room.checkpoints})
         self.state.set(scene=scene, physics=r["physics"], obs=r["obs"], seen=r["seen"], remembered=[])
-        self.state.set(planned=None, outcome=None, parse=[], typed="", message=r["message"])
+        self.state.set(
+            planned=None, outcome=None, parse=[], typed="", message=r["message"], plan_found=None, executed=""
+        )
         self.state.add_page(r["page"], "scene")
         self._ask_example((scene.key, "fresh"))
 
@@ -170,7 +172,7 @@ class Session:
         self.state.time("final_s")
         planned = {"command": command, "preset": preset, "discriminator": discriminator}
         planned.update(camera=r["camera"], first=r["first"])
-        self.state.set(planned=planned if r["found"] else None, message=r["message"])
+        self.state.set(planned=planned if r["found"] else None, plan_found=r["found"], message=r["message"])
 
     def _execute(self):
         planned, page_no = self.state.get("planned", "page_id")

@@ -33,12 +33,14 @@ class SessionState:
     message: str = ""
     parse: list = field(default_factory=list)  # the last command's steps, each a sentence
     outcome: dict | None = None  # the last execution's: its words, and whether every goal holds
-    timing: dict = field(default_factory=dict)
+    timing: dict = field(default_factory=dict)  # the running or last action's times (s)
+    last_timing: dict = field(default_factory=dict)  # each time's latest value, whichever action set it
     progress: str = ""  # the running execution's phase, in words
     planned: dict | None = None  # the last plan that found every step: what Execute carries out
     example: tuple | None = None  # the key of this scene's example on the room's board (checks.py)
     typed: str = ""  # a command put in the student's command box (the instructor's demo)
     last_command: str = ""
+    plan_found: bool | None = None  # whether the last plan found every step (None: nothing planned yet)
     executed: str = ""  # the last Execute's outcome in a few words (the instructor's page)
     live: dict = field(default_factory=lambda: {"n": 0})  # the running execution's newest frame
     pages: dict = field(default_factory=dict)  # number -> page HTML
@@ -63,6 +65,7 @@ class SessionState:
         with self.lock:
             if not (first and key in self.timing):
                 self.timing[key] = round(time.perf_counter() - (since or self.asked), 3)
+                self.last_timing[key] = self.timing[key]
 
     def add_page(self, page: str, what: str) -> int:
         with self.lock:
