@@ -5,8 +5,9 @@ typed: its time to the first drawn iteration and to the final placement, then Ex
 time until the outcome is known (`execute_s`), until the end-state page is drawn (`end_state_s`),
 and the arm's frames the page received a second while it ran (`execute_fps`, the page's own
 polling of /api/live).  With `students` > 1, that many students join at once, each on their own
-scene, type a command about their first two objects, plan it and Execute it where it was found:
-their times from click to first drawn iteration and to the outcome, and what the queue did.
+scene, read it and type a command about their first two objects (THINK_S), plan it, look at the
+plan and Execute it where it was found: their times from click to first drawn iteration and to
+the outcome, and what the queue did.
 `cluster`: the room's work runs on that Dask scheduler's workers (`classroom --cluster`).
 """
 
@@ -25,7 +26,8 @@ from .room import Room
 from .server import serve
 
 DIRECTIONS = ("left of", "in front of", "right of", "behind")  # the commands' relations, student by student
-JOIN_SPACING_S = 0.1  # our choice: students join this far apart (a class opening the URL)
+JOIN_SPACING_S = 0.1  # our choice: students join this far apart (a class opening the URL) ...
+THINK_S = (5.0, 15.0)  # ... and each reads their scene and types for 5-15 s before each click (seeded)
 FIGURES = {  # the figure -> the row's key (the plan's timing, then the execution's)
     "first_iteration_s": "first_iteration_s",
     "final_s": "final_s",
@@ -85,11 +87,14 @@ def _example(call) -> tuple:
 
 
 def _one_student(call, k: int, alone: bool) -> dict:
-    """Join, (alone: take the scene's checked example), type a command, plan it and Execute it."""
+    """Join, (alone: take the scene's checked example at once; in a crowd: think, type), plan the
+    command and Execute it."""
+    think = np.random.default_rng(k).uniform(*THINK_S, 2) if not alone else (0.0, 0.0)
     st = _wait(call)[0]  # a student's first call makes their session and its first scene
     names = [o["name"] for o in st["objects"]]
     command, example_s = _example(call) if alone else (None, None)
     command = command or f"put the {names[0]} {DIRECTIONS[k % 4]} the {names[1]}"
+    time.sleep(think[0])
     call("parse", {"command": command})  # the parse as typed
     call("plan", {"command": command})
     st, seen_final, _ = _wait(call)
@@ -97,6 +102,7 @@ def _one_student(call, k: int, alone: bool) -> dict:
     row.update(st["timing"])
     row["found"] = bool(st["planned"])
     if row["found"]:
+        time.sleep(think[1])
         call("execute", {})
         st, wall, frames = _wait(call, live=True)
         row.update({f"execute_{key}": v for key, v in st["timing"].items()})

@@ -1,21 +1,29 @@
-"""Grading a student's exercise: load their file, run their function on the cases, say each failure
-in their terms, then (where the piece fits the pipeline) run it there beside the toolkit's own.
+"""Grading a student's exercise: their function runs apart (child.py, a process of its own with a
+time and a memory limit) on the exercise's cases, and the grader judges what comes back against
+the toolkit's own answers; where every case passes and the exercise has a pipeline stage, that
+runs too (apart as well), beside the toolkit's own.
 
-A student's mistake never shows as a traceback: an exception in their code is reported as theirs,
-with its line; a file that does not load says why."""
+    report = grade(exercise_module, "my_work/ex03_left_of.py", "out/check", timeout=60)
 
-import importlib.util
-import linecache
+Each exercise module holds cases() (their inputs and what the judge needs), judge(case, answer)
+-> (ok, message in the student's terms), MISTAKES ([(mistaken function, what the mistake is)]),
+perhaps OWN (the toolkit's functions that compute the answer), ask(student, args) (how a case is
+put to the student's function) and pipeline(student, out).  A mistake is named only where it is
+proved: the student's answers are the mistaken function's on every failing case.
+"""
+
 import os
+import resource
+import subprocess
 import sys
-import traceback
+import tempfile
 from dataclasses import dataclass, field
 
+from . import wire
+
 MAX_MESSAGES = 3  # our choice: failing cases said in full (the rest counted)
-
-
-class StudentError(Exception):
-    """The student's file or function failed: the message says where, in their file."""
+TIMEOUT_S = 60  # our choice: how long a student's code may run for one check (check --timeout)
+MEMORY_GB = 4  # our choice: the address space it may take (the toolkit and torch take about 1.5 GB of it)
 
 
 @dataclass
@@ -27,77 +35,89 @@ class Report:
     messages: list = field(default_factory=list)  # the first failures, each in the student's terms
     effect: str | None = None  # what the piece does in the pipeline, beside the toolkit's own
     page: str | None = None  # the page with both drawn
-    error: str | None = None  # the file or the function could not run
+    error: str | None = None  # the file or the function could not run, or the check was not the student's work
 
     @property
     def passed(self) -> bool:
         return self.error is None and self.cases > 0 and self.passed_cases == self.cases
 
 
-def load(path: str, name: str):
-    """The function `name` from the student's file, or StudentError saying why not."""
-    if not os.path.exists(path):
-        raise StudentError(f"no file {path}: write the starter with `python -m toolkit exercise ... --out DIR`")
-    spec = importlib.util.spec_from_file_location(f"student_{abs(hash(path))}", path)
-    module = importlib.util.module_from_spec(spec)
-    try:
-        spec.loader.exec_module(module)
-    except SyntaxError as e:
-        raise StudentError(f"{path} does not load: {e.msg} at line {e.lineno}") from None
-    except Exception as e:
-        raise StudentError(f"{path} does not load: {_where(e, path)}") from None
-    fn = getattr(module, name, None)
-    if not callable(fn):
-        raise StudentError(f"{path} defines no function {name}(...): keep the starter's name and signature")
-    return fn
+def _limits(memory_gb: float):
+    def apply():
+        size = int(memory_gb * 2**30)
+        resource.setrlimit(resource.RLIMIT_AS, (size, size))
+
+    return apply
 
 
-def _where(e: BaseException, path: str) -> str:
-    """The exception and the line of the student's file it came from."""
-    frames = [f for f in traceback.extract_tb(e.__traceback__) if os.path.abspath(f.filename) == os.path.abspath(path)]
-    text = f"{type(e).__name__}: {e}".rstrip(": ")
-    if frames:
-        f = frames[-1]
-        line = (linecache.getline(f.filename, f.lineno) or "").strip()
-        text += f" (line {f.lineno} of {os.path.basename(path)}: `{line}`)"
-    return text
-
-
-def guarded(fn, path: str):
-    """fn, with any exception it raises turned into a StudentError naming the student's line."""
-
-    def call(*args, **kw):
+def apart(request: dict, timeout: float = TIMEOUT_S, memory_gb: float = MEMORY_GB) -> dict:
+    """Run child.py on `request` in a process of its own; its reply, or {"error": why} where it
+    ended without one (its time ran out, it exited early, it crashed)."""
+    with tempfile.TemporaryDirectory(prefix="toolkit-check-") as d:
+        wire.save(f"{d}/request", request)
+        cmd = [sys.executable, "-m", "toolkit.exercises.child", d]
+        env = {**os.environ, "OMP_NUM_THREADS": "1"}
         try:
-            return fn(*args, **kw)
-        except NotImplementedError:
-            raise StudentError(f"{fn.__name__} is not written yet: it still raises NotImplementedError") from None
-        except Exception as e:
-            raise StudentError(f"your {fn.__name__} raised {_where(e, path)}") from None
+            done = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, preexec_fn=_limits(memory_gb), env=env)
+        except subprocess.TimeoutExpired:
+            return {"error": f"your code ran longer than {timeout:g} s (an endless loop?); check --timeout gives it more"}
+        if not os.path.exists(f"{d}/answers.json"):
+            tail = (done.stderr.strip().splitlines() or [""])[-1][:200]
+            why = "MemoryError: more than the memory a check may use" if "MemoryError" in done.stderr else tail
+            return {"error": f"your code ended the check before it answered (exit status {done.returncode}{': ' + why if why else ''})"}
+        return wire.load(f"{d}/answers")
 
-    call.__name__ = fn.__name__
-    return call
+
+def _judged(exercise, cases, answers) -> list:
+    """(ok, message) of each case: the student's error, an input changed in place, or the judge's word."""
+    out = []
+    for case, a in zip(cases, answers):
+        if "error" in a:
+            out.append((False, f"{case['what']}: {a['error']}"))
+        elif a["changed"]:
+            out.append((False, f"{case['what']}: your {exercise.NAME} changed its input in place; work on a copy"))
+        else:
+            out.append(exercise.judge(case, a["answer"]))
+    return out
 
 
-def grade(exercise, path: str, out: str) -> Report:
-    """Run the exercise's cases on the student's function; where every case passes and the exercise
-    has a pipeline stage, run that too (its line and page go in the report)."""
+def named_mistake(exercise, cases, answers, judged) -> str | None:
+    """The first of the exercise's MISTAKES whose answers are the student's on every failing case."""
+    failing = [(c, a) for c, a, (ok, _) in zip(cases, answers, judged) if not ok and "answer" in a]
+    if not failing or len(failing) < sum(not ok for ok, _ in judged):
+        return None
+    for mistaken, message in getattr(exercise, "MISTAKES", ()):
+        if all(exercise.matches(c, a["answer"], mistaken(*c["args"])) for c, a in failing):
+            return message
+    return None
+
+
+def grade(exercise, path: str, out: str, timeout: float = TIMEOUT_S, memory_gb: float = MEMORY_GB) -> Report:
+    """The report of the student's file (see the module's docstring)."""
     report = Report(exercise.NUMBER, exercise.NAME)
-    try:
-        student = guarded(load(path, exercise.NAME), path)
-        for ok, message in exercise.cases(student):
-            report.cases += 1
-            report.passed_cases += bool(ok)
-            if not ok and len(report.messages) < MAX_MESSAGES:
-                report.messages.append(message)
-        if report.cases > report.passed_cases and hasattr(exercise, "diagnose"):
-            named = exercise.diagnose(student)  # the mistake named, where the answers show which it is
-            if named:
-                report.messages.insert(0, named)
-        if report.passed and hasattr(exercise, "pipeline"):
-            os.makedirs(out, exist_ok=True)
-            report.effect, report.page = exercise.pipeline(student, out)
-    except StudentError as e:
-        report.error = str(e)
+    cases = exercise.cases()
+    base = {"module": exercise.__name__.rsplit(".", 1)[1], "path": os.path.abspath(path), "out": out}
+    reply = apart({**base, "what": "cases", "cases": [{"args": c["args"]} for c in cases]}, timeout, memory_gb)
+    if "error" in reply:
+        report.error = reply["error"]
+        return report
+    if reply["own"]:
+        names = ", ".join(reply["own"])
+        report.error = f"your {exercise.NAME} calls the toolkit's own {names} for its answer: write it yourself"
+        return report
+    judged = _judged(exercise, cases, reply["answers"])
+    report.cases, report.passed_cases = len(judged), sum(bool(ok) for ok, _ in judged)
+    report.messages = [m for ok, m in judged if not ok][:MAX_MESSAGES]
+    named = named_mistake(exercise, cases, reply["answers"], judged)
+    if named:
+        report.messages.insert(0, named)
+    if report.passed and hasattr(exercise, "pipeline"):
+        os.makedirs(out, exist_ok=True)
+        staged = apart({**base, "what": "pipeline"}, timeout, memory_gb)
+        if "error" in staged:
+            report.error = f"in the pipeline: {staged['error']}"
+        else:
+            report.effect, report.page = staged["effect"], staged["page"]
     return report
 
 
@@ -112,8 +132,10 @@ def say(report: Report, file=None) -> None:
     print(f"{head} {verdict}: {report.passed_cases} of {report.cases} cases", file=file)
     for m in report.messages:
         print(f"  - {m}", file=file)
-    if report.cases - report.passed_cases > len(report.messages):
-        print(f"  ... and {report.cases - report.passed_cases - len(report.messages)} more failing cases", file=file)
+    if report.cases - report.passed_cases > len(report.messages) - 1:
+        more = report.cases - report.passed_cases - len([m for m in report.messages if ":" in m])
+        if more > 0:
+            print(f"  ... and {more} more failing cases", file=file)
     if report.effect:
         print(f"  in the pipeline: {report.effect}", file=file)
     if report.page:
