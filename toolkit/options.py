@@ -2,6 +2,7 @@
 one clear line, before any work."""
 
 import argparse
+import math
 import os
 import socket
 
@@ -41,6 +42,17 @@ tasks = _in_range(1, MAX_TASKS, "a number of tasks")
 def positive_int(text):
     """A whole number from 1 to MAX_COUNT (examples, draws, steps, threads)."""
     return _in_range(1, MAX_COUNT, "a whole number")(text)
+
+
+def positive_float(text):
+    """A finite number above 0 (seconds, gigabytes)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not math.isfinite(value) or value <= 0:
+        raise argparse.ArgumentTypeError(f"{text!r}: give a number above 0")
+    return value
 
 
 def workers(text):

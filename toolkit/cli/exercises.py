@@ -3,6 +3,8 @@
 import os
 import sys
 
+from ..exercises.grading import MEMORY_GB, TIMEOUT_S
+from ..options import positive_float
 from . import COMMANDS
 
 
@@ -18,6 +20,18 @@ def add_commands(sub):
     c.add_argument("--file", default=None, help="the student's file (default my_work/exNN_<name>.py)")
     c.add_argument("--all", default=None, metavar="DIR", help="grade every exercise file in DIR: one table")
     c.add_argument("--out", default="out/check", help="where the checks' pages go")
+    c.add_argument(
+        "--timeout",
+        type=positive_float,
+        default=TIMEOUT_S,
+        help=f"seconds the student's code may run (default {TIMEOUT_S})",
+    )
+    c.add_argument(
+        "--memory-gb",
+        type=positive_float,
+        default=MEMORY_GB,
+        help=f"memory the student's code may take, GB of address space (default {MEMORY_GB})",
+    )
     c.set_defaults(fn=check)
 
 
@@ -50,13 +64,13 @@ def check(a):
         found = [n for n in MODULES if os.path.exists(os.path.join(a.all, file_name(n)))]
         if not found:
             raise ValueError(f"{a.all!r} holds no exercise files (exNN_<name>.py); write one with `exercise N`")
-        reports = [grade(exercise(n), os.path.join(a.all, file_name(n)), a.out) for n in found]
+        reports = [grade(exercise(n), os.path.join(a.all, file_name(n)), a.out, a.timeout, a.memory_gb) for n in found]
         print(_table(reports))
         return 0 if all(r.passed for r in reports) else 1
     if a.number is None:
         raise ValueError("name the exercise to check (e.g. `check 03`), or give --all DIR")
     ex = exercise(a.number)
-    report = grade(ex, a.file or os.path.join("my_work", file_name(ex)), a.out)
+    report = grade(ex, a.file or os.path.join("my_work", file_name(ex)), a.out, a.timeout, a.memory_gb)
     say(report)
     return 0 if report.passed else 1
 
@@ -66,7 +80,7 @@ def _table(reports) -> str:
     for r in reports:
         cases = "error" if r.error else f"{r.passed_cases} / {r.cases}"
         effect = r.effect or (
-            r.error or (r.messages[0] if r.messages else "-") if not r.passed else "(no pipeline stage)"
+            r.error or r.mistake or (r.messages[0] if r.messages else "-") if not r.passed else "(no pipeline stage)"
         )
         lines.append(f"{r.number:10s}{r.name:22s}{cases:>14s}  {effect}")
     passed = sum(r.passed for r in reports)

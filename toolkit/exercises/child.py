@@ -1,15 +1,15 @@
 """The process a student's code runs in, apart from the grader: `python -m toolkit.exercises.child DIR`.
 
-The grader writes DIR/request (wire.py): the exercise, the student's file, what to do ("cases" or
-"pipeline") and, for "cases", the cases.  This process loads the student's file, runs their
-function on each case (the exercise's `ask`, on copies of the case's inputs), and writes
-DIR/answers: for each case the answer or the student's error (with their line), and whether their
-function changed its inputs; and which of the toolkit's own functions for the answer (the
-exercise's OWN) their code called.  For "pipeline" it runs the exercise's pipeline stage with
-their function and writes its line and page.  Only that file goes back: the grader judges it by
-its own reference, so nothing the student's code does here reaches the grade.  An exit before the
-answers are written (sys.exit, os._exit, a crash, the time limit) is reported by the grader as a
-failure.
+It reads DIR/request (wire.py: the exercise, the student's file, the pages' folder), makes the
+exercise's cases as the grader does, then loads the student's file and runs their function on
+each case (the exercise's `ask`, on copies of the case's inputs), and writes DIR/answers: for each
+case the answer or the student's error (with their line), whether their function changed its
+inputs, and which of the toolkit's own functions for the answer (the exercise's OWN) their code
+called.  It then waits for one line on its standard input: "pipeline" runs the exercise's
+pipeline stage with their function and writes DIR/staged (its line and page); anything else ends
+it.  Only those files go back: the grader judges the answers by its own cases and reference, so
+nothing the student's code does here reaches the grade.  An exit before the answers are written
+(sys.exit, os._exit, a crash, the time limit) is reported by the grader as a failure.
 """
 
 import copy
@@ -24,14 +24,23 @@ from .loading import StudentError, load, where
 
 class OwnCalls:
     """The exercise's OWN functions ("module.name"), wrapped where they are defined before the
-    student's file loads, so a call of one from inside the student's function is noted."""
+    student's file loads, so a call of one from inside the student's function is noted; as a
+    context, put back as they were at its end."""
 
     def __init__(self, names):
-        self.inside, self.called = False, []
+        self.inside, self.called, self.kept = False, [], []
         for dotted in names:
             module, name = dotted.rsplit(".", 1)
             mod = importlib.import_module(module)
+            self.kept.append((mod, name, getattr(mod, name)))
             setattr(mod, name, self._watch(getattr(mod, name), dotted))
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        for mod, name, fn in self.kept:
+            setattr(mod, name, fn)
 
     def _watch(self, fn, dotted):
         def watched(*a, **kw):
@@ -51,42 +60,47 @@ def _same(a, b) -> bool:
 
 
 def _one(ex, student, case, own, path) -> dict:
-    args = copy.deepcopy(case["args"])
+    kept, given = copy.deepcopy(case["args"]), copy.deepcopy(case["args"])
     own.inside = True
     try:
-        answer = ex.ask(student, case["args"]) if hasattr(ex, "ask") else student(*case["args"])
+        answer = ex.ask(student, given) if hasattr(ex, "ask") else student(*given)
     except NotImplementedError:
         return {"error": f"{ex.NAME} is not written yet: it still raises NotImplementedError"}
     except BaseException as e:  # SystemExit, KeyboardInterrupt and a student's own BaseException are theirs too
         return {"error": f"your {ex.NAME} raised {where(e, path)}"}
     finally:
         own.inside = False
-    changed = [k for k, (a, b) in enumerate(zip(args, case["args"])) if not _same(a, b)]
+    changed = [k for k, (a, b) in enumerate(zip(kept, given)) if not _same(a, b)]
     return {"answer": answer, "changed": changed}
 
 
-def run(request: dict) -> dict:
-    ex = importlib.import_module(f".{request['module']}", __package__)
-    own = OwnCalls(getattr(ex, "OWN", ()))
-    path = request["path"]
+def answers(ex, path: str, own: OwnCalls):
+    """(the student's function or None, the reply: the answers, or the error that stopped them)."""
+    cases = ex.cases()  # made before the student's file loads: their code cannot change them
     try:
         student = load(path, ex.NAME)
     except StudentError as e:
-        return {"error": str(e)}
-    if request["what"] == "pipeline":
-        effect, page = ex.pipeline(student, request["out"])
-        return {"effect": effect, "page": page}
-    answers = [_one(ex, student, case, own, path) for case in request["cases"]]
-    return {"answers": answers, "own": own.called}
+        return None, {"error": str(e)}
+    got = [_one(ex, student, case, own, path) for case in cases]
+    return student, {"answers": got, "own": own.called}
 
 
 def main(folder: str) -> None:
     request = wire.load(f"{folder}/request")
+    ex = importlib.import_module(f".{request['module']}", __package__)
     try:
-        reply = run(request)
+        student, reply = answers(ex, request["path"], OwnCalls(getattr(ex, "OWN", ())))
     except BaseException as e:  # the exercise's own code failed on what the student's code left behind
-        reply = {"error": f"the check could not go on: {where(e, request['path'])}"}
+        student, reply = None, {"error": f"the check could not go on: {where(e, request['path'])}"}
     wire.save(f"{folder}/answers", reply)
+    if student is None or sys.stdin.readline().strip() != "pipeline":
+        return
+    try:
+        effect, page = ex.pipeline(student, request["out"])
+        staged = {"effect": effect, "page": page}
+    except BaseException as e:
+        staged = {"error": f"your {ex.NAME} raised {where(e, request['path'])}"}
+    wire.save(f"{folder}/staged", staged)
 
 
 if __name__ == "__main__":

@@ -38,64 +38,94 @@ def backproject(depth: np.ndarray, cam) -> tuple:
 '''
 
 
-def _camera_frame(points, cam):
-    return (np.asarray(points, float) - cam.pos) @ cam.R
+OWN = ("toolkit.world.sensing.backproject",)
 
 
-def _why(got, want, cam, depth) -> str:
-    """Which convention the student's points break, from how they sit in the camera's frame."""
-    g, w = _camera_frame(got, cam), _camera_frame(want, cam)
-    if np.allclose(np.asarray(got, float), w, atol=1e-3):
-        return "your points are in the camera's frame: rotate by cam.R and add cam.pos (p_world = R p_camera + pos)"
-    if np.allclose((np.asarray(got, float) - cam.pos) @ cam.R.T, w @ cam.R.T @ cam.R.T, atol=1e-3):
-        return "your rotation is transposed: cam.R maps camera to world, p_world = R @ p_camera + pos"
-    if np.allclose(g[:, 2], -w[:, 2], atol=1e-3):
-        return "your points lie behind the camera: it looks along its -z, so a point at depth z has z_camera = -z"
-    if np.allclose(g[:, 1], -w[:, 1], atol=1e-3):
-        return (
-            "your cloud is upside down: image rows grow downward, the camera's y upward: y = -(v + 0.5 - c_y) / f_y * z"
-        )
-    if np.allclose(g[:, :2], w[:, :2] - 0.5 * w[:, 2:3] / np.diag(cam.K)[:2] * [-1, 1], atol=1e-4) or np.allclose(
-        g[:, :2], w[:, :2] + 0.5 * w[:, 2:3] / np.diag(cam.K)[:2] * [-1, 1], atol=1e-4
-    ):
-        return "your points are half a pixel off: a pixel's centre is at (u + 0.5, v + 0.5)"
-    k = int(np.argmax(np.linalg.norm(np.asarray(got, float) - want, axis=1)))
-    return f"point {k} is {1000 * np.linalg.norm(np.asarray(got[k], float) - want[k]):.1f} mm from where it belongs"
+def _bp(depth, cam, half=0.5, ysign=-1.0, zsign=-1.0, world=True, transposed=False, centre="cx") -> tuple:
+    """The back-projection as the docstring states it, and as a mistake would state it instead: no
+    half pixel, rows not flipped, depth along +z, left in the camera's frame, R transposed, the
+    image centre's coordinates swapped."""
+    h, w = depth.shape
+    v, u = np.mgrid[0:h, 0:w]
+    z = depth.reshape(-1)
+    idx = np.nonzero(z > 0)[0]
+    z = z[idx]
+    cx, cy = (cam.K[0, 2], cam.K[1, 2]) if centre == "cx" else (cam.K[1, 2], cam.K[0, 2])
+    x = (u.reshape(-1)[idx] + half - cx) / cam.K[0, 0] * z
+    y = ysign * (v.reshape(-1)[idx] + half - cy) / cam.K[1, 1] * z
+    pc = np.stack([x, y, zsign * z], 1)
+    if not world:
+        return pc.astype(np.float32), idx
+    R = cam.R.T if transposed else cam.R
+    return (pc @ R.T + cam.pos).astype(np.float32), idx
 
 
-def cases(student):
+MISTAKES = [
+    (lambda d, c: _bp(d, c, world=False), "your points are in the camera's frame: p_world = R @ p_camera + pos"),
+    (lambda d, c: _bp(d, c, transposed=True), "your rotation is transposed: cam.R maps camera to world"),
+    (
+        lambda d, c: _bp(d, c, zsign=1.0),
+        "your points lie behind the camera: it looks along its -z, so depth z puts a point at z_camera = -z",
+    ),
+    (
+        lambda d, c: _bp(d, c, ysign=1.0),
+        "your cloud is upside down: image rows grow downward, the camera's y upward: y = -(v + 0.5 - c_y) / f_y * z",
+    ),
+    (lambda d, c: _bp(d, c, half=0.0), "your points are half a pixel off: a pixel's centre is at (u + 0.5, v + 0.5)"),
+    (lambda d, c: _bp(d, c, centre="swapped"), "you swapped c_x and c_y: c_x = K[0, 2] goes with the column u"),
+]
+
+
+def cases() -> list:
     from .stage import tasks_with_goal
 
-    for s, task in tasks_with_goal(("left_of", "right_of"), 3):
-        depth, cam = task.obs.depth, task.obs.camera
-        want, want_idx = backproject(depth.copy(), cam)
-        got = student(depth.copy(), cam)
-        if not (isinstance(got, tuple) and len(got) == 2):
-            yield False, f"task {s}: return (points, indices), not {type(got).__name__}"
-            continue
-        pts, idx = np.asarray(got[0]), np.asarray(got[1])
-        if pts.shape != want.shape or idx.shape != want_idx.shape:
-            yield (
-                False,
-                (
-                    f"task {s}: you returned {len(pts)} points and {len(idx)} indices; the camera saw"
-                    f" {len(want)} pixels with depth > 0 (depth 0 is no return: leave those out)"
-                ),
-            )
-            continue
-        if not np.array_equal(idx, want_idx):
-            yield False, f"task {s}: your pixel indices are not the valid pixels in row-major order (v * W + u)"
-            continue
-        ok = np.allclose(pts, want, atol=1e-4)
-        yield ok, f"task {s} ({depth.shape[1]}x{depth.shape[0]} pixels): {_why(pts, want, cam, depth)}"
+    return [
+        {
+            "what": f"task {s} ({t.obs.depth.shape[1]}x{t.obs.depth.shape[0]} pixels)",
+            "args": (t.obs.depth, t.obs.camera),
+        }
+        for s, t in tasks_with_goal(("left_of", "right_of"), 3)
+    ]
+
+
+def _parts(answer):
+    if not (isinstance(answer, tuple) and len(answer) == 2):
+        return None
+    return np.asarray(answer[0], float), np.asarray(answer[1])
+
+
+def matches(case, answer, want) -> bool:
+    got = _parts(answer)
+    if got is None or got[0].shape != want[0].shape or not np.array_equal(got[1], want[1]):
+        return False
+    return bool(np.allclose(got[0], want[0], atol=1e-4))
+
+
+def judge(case, answer) -> tuple:
+    what, (depth, cam) = case["what"], case["args"]
+    want, want_idx = backproject(depth.copy(), cam)
+    got = _parts(answer)
+    if got is None:
+        return False, f"{what}: return (points, indices), not {type(answer).__name__}"
+    pts, idx = got
+    if pts.shape != want.shape or idx.shape != want_idx.shape:
+        return False, (
+            f"{what}: you returned {len(pts)} points and {len(idx)} indices; the camera saw {len(want)} pixels with"
+            " depth > 0 (depth 0 is no return: leave those out)"
+        )
+    if not np.array_equal(idx, want_idx):
+        return False, f"{what}: your pixel indices are not the valid pixels in row-major order (v * W + u)"
+    k = int(np.argmax(np.linalg.norm(pts - want, axis=1)))
+    off = 1000 * float(np.linalg.norm(pts[k] - want[k]))
+    return bool(np.allclose(pts, want, atol=1e-4)), f"{what}: point {k} is {off:.1f} mm from where it belongs"
 
 
 def pipeline(student, out):
     """The rule predicates of every seen pair, on the student's clouds and on the sensor's."""
-    from .stage import tasks_with_goal
+    from .stage import STAGE_TASKS, tasks_with_goal
 
     same = total = 0
-    for _, task in tasks_with_goal(("left_of", "right_of"), 3):
+    for _, task in tasks_with_goal(("left_of", "right_of"), STAGE_TASKS):
         obs = task.obs
         seg = obs.seg.reshape(-1)
         theirs = {}

@@ -35,9 +35,57 @@ def left_of(lo_i, hi_i, c_i, lo_j, hi_j, c_j) -> bool:
 '''
 
 
+OWN = ("toolkit.world.predicates.relations", "toolkit.world.predicates.baseline", f"{__name__}.reference")
+
+
 def reference(lo_i, hi_i, c_i, lo_j, hi_j, c_j) -> bool:
     """The toolkit's rule: predicates.relations' left_of with the baseline's thresholds."""
     return bool(P.relations(lo_i, hi_i, c_i, lo_j, hi_j, c_j, 1.0, P.BASELINE)[P.INDEX["left_of"]])
+
+
+def _rule(lo_i, hi_i, c_i, lo_j, hi_j, c_j, side="boxes", axis=1, ties=False, level=True) -> bool:
+    """left_of as the docstring states it, and as a mistake would state it instead: the centres
+    compared in place of the boxes, the x axis in place of y, ties let through, no one-level test."""
+    lt = (lambda a, b: a <= b) if ties else (lambda a, b: a < b)
+    d, other = c_i - c_j, 1 - axis
+    one_level = lt(abs(lo_i[2] - lo_j[2]), P.SAME_LEVEL_TOL) or not level
+    near = lt(np.hypot(d[0], d[1]), P.DIRECTION_RANGE)
+    beside = (
+        abs(d[axis]) >= abs(d[other]) if not ties else abs(d[axis]) > abs(d[other]) or abs(d[axis]) == abs(d[other])
+    )
+    wholly = (
+        c_i[axis] > c_j[axis] if side == "centres" else (lo_i[axis] >= hi_j[axis] if ties else lo_i[axis] > hi_j[axis])
+    )
+    return bool(one_level and near and beside and wholly)
+
+
+MISTAKES = [
+    (
+        lambda *a: reference(*a[3:], *a[:3]),
+        "a sign error: your left_of answers right_of. Left is +y (the robot's left): i is left of j when i's"
+        " smallest y is larger than j's largest y",
+    ),
+    (
+        lambda *a: _rule(*a, side="centres"),
+        "you compared the centres only: i is left of j only when all of i lies on j's left, i's smallest y"
+        " beyond j's largest y (boxes that overlap from the side are beside each other, not left)",
+    ),
+    (
+        lambda *a: _rule(*a, axis=0),
+        "a wrong axis: you judged left and right along x, which is forward (away from the robot); the robot's"
+        " left is +y",
+    ),
+    (
+        lambda *a: _rule(*a, ties=True),
+        "at the edges you let a tie through: the rules are strict (bottoms under 3 cm apart, centres under"
+        " 50 cm apart, i's smallest y larger than j's largest): use < and >, not <= and >=",
+    ),
+    (
+        lambda *a: _rule(*a, level=False),
+        "you left out the one-level test: objects whose bottoms are 3 cm or more apart in height are on"
+        " different surfaces, and no direction holds between them",
+    ),
+]
 
 
 def why(lo_i, hi_i, c_i, lo_j, hi_j, c_j) -> str:
@@ -47,12 +95,12 @@ def why(lo_i, hi_i, c_i, lo_j, hi_j, c_j) -> str:
     if level >= P.SAME_LEVEL_TOL:
         return f"their bottoms are {100 * level:.1f} cm apart in height (one level needs under 3 cm)"
     if np.hypot(d[0], d[1]) >= P.DIRECTION_RANGE:
-        return f"their centres are {100 * np.hypot(d[0], d[1]):.0f} cm apart (beyond 50 cm no direction holds)"
+        return f"their centres are {100 * np.hypot(d[0], d[1]):.1f} cm apart (a direction holds only under 50 cm)"
     if abs(d[1]) < abs(d[0]):
         return f"they are {100 * abs(d[0]):.1f} cm apart in x but {100 * abs(d[1]):.1f} cm in y: in front or behind"
     gap = lo_i[1] - hi_j[1]
     if gap <= 0:
-        return f"i's smallest y is {100 * -gap:.1f} cm below j's largest y: they overlap from the side"
+        return f"i's smallest y is {100 * -gap:.1f} cm short of j's largest y: i is not wholly on j's left"
     return f"same level, {100 * np.hypot(d[0], d[1]):.0f} cm apart, beside each other, i {100 * gap:.1f} cm to j's left"
 
 
@@ -66,55 +114,59 @@ def _boxes(task):
     return out
 
 
+def _box(c, half=(0.05, 0.05, 0.05)):
+    c = np.array(c, float)
+    return c - half, c + half, c
+
+
 def _made_up():
-    """Boxes at the rule's edges: one level by 2.9 and 3.1 cm, 49 and 51 cm apart, diagonal, touching."""
-    box = lambda c, h=0.05: (np.array(c) - h, np.array(c) + h, np.array(c, float))  # noqa: E731
+    """Boxes at the rule's edges (exact ties in binary fractions), overlapping, stacked and swapped."""
+    wide = (0.05, 0.125, 0.05)
     return [
-        ("two boxes 2.9 cm apart in height", box([0.5, 0.2, 0.05]), box([0.5, 0.0, 0.021])),
-        ("two boxes 3.1 cm apart in height", box([0.5, 0.2, 0.05]), box([0.5, 0.0, 0.019])),
-        ("two boxes 49 cm apart", box([0.5, 0.29, 0.05]), box([0.5, -0.2, 0.05])),
-        ("two boxes 51 cm apart", box([0.5, 0.31, 0.05]), box([0.5, -0.2, 0.05])),
-        ("two boxes on a diagonal, more in front than beside", box([0.3, 0.15, 0.05]), box([0.5, 0.0, 0.05])),
-        ("two boxes 1 mm apart side by side", box([0.5, 0.101, 0.05]), box([0.5, 0.0, 0.05])),
-        ("the same two boxes the other way round", box([0.5, 0.0, 0.05]), box([0.5, 0.101, 0.05])),
+        ("two boxes a level apart by 2.9 cm", _box([0.5, 0.25, 0.05]), _box([0.5, 0.0, 0.021])),
+        ("two boxes whose bottoms are exactly 3 cm apart", _box([0.5, 0.25, 0.08]), _box([0.5, 0.0, 0.05])),
+        ("two boxes whose centres are exactly 50 cm apart", _box([0.5, 0.25, 0.05]), _box([0.5, -0.25, 0.05])),
+        ("two boxes 51 cm apart", _box([0.5, 0.26, 0.05]), _box([0.5, -0.25, 0.05])),
+        ("two boxes on an exact diagonal, as far beside as in front", _box([0.75, 0.25, 0.05]), _box([0.5, 0.0, 0.05])),
+        ("two boxes on a diagonal, more in front than beside", _box([0.25, 0.125, 0.05]), _box([0.5, 0.0, 0.05])),
+        ("two boxes that touch side by side (no gap)", _box([0.5, 0.125, 0.05]), _box([0.5, 0.025, 0.05])),
+        ("two boxes 1 mm apart side by side", _box([0.5, 0.101, 0.05]), _box([0.5, 0.0, 0.05])),
+        ("the same two boxes the other way round", _box([0.5, 0.0, 0.05]), _box([0.5, 0.101, 0.05])),
+        (
+            "a wide box whose centre is left of a box it overlaps",
+            _box([0.5, 0.125, 0.05], wide),
+            _box([0.5, 0.0, 0.05]),
+        ),
+        ("a box far ahead of another, both on the left-right line", _box([0.25, 0.0, 0.05]), _box([0.5, 0.0, 0.05])),
+        ("a box on a shelf 20 cm up, left of a box below", _box([0.5, 0.25, 0.25]), _box([0.5, 0.0, 0.05])),
     ]
 
 
-def _pairs():
+def cases() -> list:
     from .stage import tasks_with_goal
 
-    pairs = [(what, bi, bj) for what, bi, bj in _made_up()]
+    out = [{"what": what, "args": (*bi, *bj)} for what, bi, bj in _made_up()]
     for s, task in tasks_with_goal(("left_of", "right_of"), 3):
         boxes = _boxes(task)
         for i in boxes:
             for j in boxes:
                 if i != j:
                     what = f"the {task.names[i - 1]} (i) and the {task.names[j - 1]} (j) of task {s}"
-                    pairs.append((what, boxes[i], boxes[j]))
-    return pairs
+                    out.append({"what": what, "args": (*boxes[i], *boxes[j])})
+    return out
 
 
-def diagnose(student):
-    """A sign error named: the student's answers are right_of's on every pair."""
-    pairs = _pairs()
-    if all(bool(student(*bi, *bj)) == reference(*bj, *bi) for _, bi, bj in pairs):
-        return (
-            "a sign error: your left_of answers right_of on every pair. Left is +y (the robot's left): i is left"
-            " of j when i's smallest y is larger than j's largest y"
-        )
-    return None
+def matches(case, answer, want) -> bool:
+    return isinstance(answer, (bool, np.bool_)) and bool(answer) == bool(want)
 
 
-def cases(student):
-    for what, bi, bj in _pairs():
-        truth, got = reference(*bi, *bj), student(*bi, *bj)
-        if not isinstance(got, (bool, np.bool_)):
-            yield False, f"for {what} you returned {got!r}; return True or False"
-            continue
-        yield (
-            bool(got) == truth,
-            f"for {what} you said left_of is {bool(got)}; by the rules it is {truth}: {why(*bi, *bj)}",
-        )
+def judge(case, answer) -> tuple:
+    truth, what = reference(*case["args"]), case["what"]
+    if not isinstance(answer, (bool, np.bool_)):
+        return False, f"for {what} you returned {answer!r}; return True or False"
+    return bool(
+        answer
+    ) == truth, f"for {what} you said {bool(answer)}; by the rules it is {truth}: {why(*case['args'])}"
 
 
 class StudentRules:
@@ -141,13 +193,13 @@ class StudentRules:
 def pipeline(student, out):
     """The planner scoring left_of and right_of by the student's rule, beside the toolkit's rules."""
     from ..planning import parts
-    from .stage import plan_beside, tasks_with_goal
+    from .stage import STAGE_TASKS, plan_beside, tasks_with_goal
 
     def rules(preset, predicates):
         preset.predicates = predicates
         return preset
 
-    tasks = tasks_with_goal(("left_of", "right_of"), 3)
+    tasks = tasks_with_goal(("left_of", "right_of"), STAGE_TASKS)
     return plan_beside(
         tasks,
         lambda p: rules(p, StudentRules(student)),

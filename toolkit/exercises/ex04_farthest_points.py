@@ -3,8 +3,6 @@
 import numpy as np
 import torch
 
-from ..models.pointnet import farthest_point_sample
-
 TIE = 1e-6  # our choice (m^2): a pick within this of the farthest squared distance follows the rule (float32 sums)
 
 NUMBER, NAME = "04", "farthest_point_sample"
@@ -65,30 +63,71 @@ def _replay(xyz, idx, b):
     return None
 
 
-def cases(student):
-    for what, xyz, m in _clouds():
-        got = student(xyz.clone(), m)
-        got = torch.as_tensor(got)
-        if got.shape != (xyz.shape[0], m):
-            yield False, f"{what}: return (B, m) = ({xyz.shape[0]}, {m}) indices, not shape {tuple(got.shape)}"
-            continue
-        for b in range(xyz.shape[0]):
-            bad = _replay(xyz, got, b)
-            where = "the cloud's mean" if bad and bad[0] == 0 else "the centres chosen so far"
-            yield (
-                bad is None,
-                (
-                    f"{what}, cloud {b}: pick {bad[0]} is point {bad[1]}, {100 * bad[2]:.2f} cm from {where}; point"
-                    f" {bad[3]} is {100 * bad[4]:.2f} cm away: "
-                    + (
-                        "the first centre is the point farthest from the mean"
-                        if bad[0] == 0
-                        else "each next centre maximises the distance to the nearest centre chosen so far (the minimum)"
-                    )
-                    if bad
-                    else ""
-                ),
+OWN = ("toolkit.models.pointnet.farthest_point_sample",)
+
+
+def _fps(xyz, m, first="mean", running=True, pick="argmax") -> torch.Tensor:
+    """Farthest-point sampling as the docstring states it, and as a mistake would do it instead: the
+    first centre point 0 or the point farthest from the origin, the distance to the last centre only
+    in place of the running minimum, the nearest point in place of the farthest."""
+    x = torch.as_tensor(xyz, dtype=torch.float32)
+    b, n, _ = x.shape
+    rows = torch.arange(b)
+    start = {"mean": x.mean(1, keepdim=True), "origin": torch.zeros(b, 1, 3)}.get(first)
+    far = torch.zeros(b, dtype=torch.long) if start is None else ((x - start) ** 2).sum(-1).argmax(1)
+    idx, dist = torch.zeros(b, m, dtype=torch.long), torch.full((b, n), float("inf"))
+    for i in range(m):
+        idx[:, i] = far
+        d = ((x - x[rows, far][:, None]) ** 2).sum(-1)
+        dist = torch.minimum(dist, d) if running else d
+        far = dist.argmax(1) if pick == "argmax" else dist.masked_fill(dist == 0, float("inf")).argmin(1)
+    return idx
+
+
+MISTAKES = [
+    (
+        lambda x, m: _fps(x, m, first="zero"),
+        "you start at point 0: the first centre is the point farthest from the mean",
+    ),
+    (
+        lambda x, m: _fps(x, m, first="origin"),
+        "you start at the point farthest from the origin: the first centre is the one farthest from the cloud's mean",
+    ),
+    (
+        lambda x, m: _fps(x, m, running=False),
+        "you measure the distance to the last centre only: keep each point's distance to the nearest of all the"
+        " centres chosen so far (the running minimum), and pick where that is largest",
+    ),
+    (
+        lambda x, m: _fps(x, m, pick="argmin"),
+        "you pick the nearest point, not the farthest: the next centre maximises the distance (argmax)",
+    ),
+]
+
+
+def cases() -> list:
+    return [{"what": what, "args": (xyz, m)} for what, xyz, m in _clouds()]
+
+
+def matches(case, answer, want) -> bool:
+    got = torch.as_tensor(answer) if not isinstance(answer, torch.Tensor) else answer
+    return tuple(got.shape) == tuple(want.shape) and torch.equal(got.long(), want.long())
+
+
+def judge(case, answer) -> tuple:
+    what, (xyz, m) = case["what"], case["args"]
+    try:
+        got = torch.as_tensor(answer)
+    except (TypeError, ValueError, RuntimeError):
+        return False, f"{what}: return a tensor of indices, not {type(answer).__name__}"
+    if tuple(got.shape) != (xyz.shape[0], m):
+        return False, f"{what}: return (B, m) = ({xyz.shape[0]}, {m}) indices, not shape {tuple(got.shape)}"
+    for b in range(xyz.shape[0]):
+        bad = _replay(xyz, got, b)
+        if bad:
+            where = "the cloud's mean" if bad[0] == 0 else "the nearest centre chosen so far"
+            return False, (
+                f"{what}, cloud {b}: pick {bad[0]} is point {bad[1]}, {100 * bad[2]:.2f} cm from {where}; point"
+                f" {bad[3]} is {100 * bad[4]:.2f} cm from it"
             )
-    xyz = _clouds()[0][1]
-    reference = farthest_point_sample(xyz, 16)
-    yield all(_replay(xyz, reference, b) is None for b in range(len(xyz))), "the toolkit's own picks break the rule"
+    return True, ""

@@ -47,27 +47,72 @@ def _arrays():
     return out
 
 
-def _why(pred, true, got) -> str:
-    tp, fp, fn = int(np.sum(pred & true)), int(np.sum(pred & ~true)), int(np.sum(~pred & true))
-    want = f1(pred, true)
-    if not math.isnan(want):
-        if np.isclose(got, np.mean(pred == true)):
-            return f"that is the accuracy; F1 = 2 TP / (2 TP + FP + FN) with TP {tp}, FP {fp}, FN {fn}"
-        if tp + fp and np.isclose(got, tp / (tp + fp)):
-            return f"that is the precision TP / (TP + FP); F1 is 2 TP / (2 TP + FP + FN) (TP {tp}, FP {fp}, FN {fn})"
-        if tp + fn and np.isclose(got, tp / (tp + fn)):
-            return f"that is the recall TP / (TP + FN); F1 is 2 TP / (2 TP + FP + FN) (TP {tp}, FP {fp}, FN {fn})"
-    return f"TP {tp}, FP {fp}, FN {fn}" + ("; with no positive at all F1 is undefined: nan" if math.isnan(want) else "")
+OWN = ("toolkit.models.metrics.f1",)
 
 
-def cases(student):
-    for what, pred, true in _arrays():
-        want = f1(pred, true)
-        got = student(pred.copy(), true.copy())
-        try:
-            got = float(got)
-        except (TypeError, ValueError):
-            yield False, f"{what}: return a number, not {type(got).__name__}"
-            continue
-        ok = (math.isnan(want) and math.isnan(got)) or (not math.isnan(want) and math.isclose(got, want, abs_tol=1e-9))
-        yield ok, f"{what}: you said {got:.4f}, F1 is {want:.4f}: {_why(pred, true, got)}"
+def _counts(pred, true):
+    return int(np.sum(pred & true)), int(np.sum(pred & ~true)), int(np.sum(~pred & true))
+
+
+def _ratio(top, bottom) -> float:
+    return top / bottom if bottom else float("nan")
+
+
+def _accuracy(p, t):
+    return float(np.mean(p == t))
+
+
+def _precision(p, t):
+    tp, fp, _ = _counts(p, t)
+    return _ratio(tp, tp + fp)
+
+
+def _recall(p, t):
+    tp, _, fn = _counts(p, t)
+    return _ratio(tp, tp + fn)
+
+
+def _jaccard(p, t):
+    tp, fp, fn = _counts(p, t)
+    return _ratio(tp, tp + fp + fn)
+
+
+def _zero_when_undefined(p, t):
+    return 0.0 if not sum(_counts(p, t)) else f1(p, t)
+
+
+MISTAKES = [
+    (_accuracy, "that is the accuracy: F1 = 2 TP / (2 TP + FP + FN) leaves out the true negatives"),
+    (_precision, "that is the precision TP / (TP + FP); F1 is its harmonic mean with the recall"),
+    (_recall, "that is the recall TP / (TP + FN); F1 is its harmonic mean with the precision"),
+    (_jaccard, "that is TP / (TP + FP + FN) (the Jaccard index): F1 counts TP twice, 2 TP / (2 TP + FP + FN)"),
+    (_zero_when_undefined, "with no positive at all (2 TP + FP + FN = 0) F1 is undefined: return nan, not 0"),
+]
+
+
+def cases() -> list:
+    return [{"what": what, "args": (pred, true)} for what, pred, true in _arrays()]
+
+
+def _number(answer):
+    try:
+        return float(answer)
+    except (TypeError, ValueError):
+        return None
+
+
+def matches(case, answer, want) -> bool:
+    got = _number(answer)
+    if got is None:
+        return False
+    return (math.isnan(want) and math.isnan(got)) or (not math.isnan(want) and math.isclose(got, want, abs_tol=1e-9))
+
+
+def judge(case, answer) -> tuple:
+    what, (pred, true) = case["what"], case["args"]
+    got, want = _number(answer), f1(pred, true)
+    if got is None:
+        return False, f"{what}: return a number, not {type(answer).__name__}"
+    tp, fp, fn = _counts(pred, true)
+    said = f"{what}: you said {got:.4f}, F1 is {want:.4f} (TP {tp}, FP {fp}, FN {fn})"
+    return matches(case, answer, want), said

@@ -63,26 +63,65 @@ def _inputs():
     return out
 
 
-def _why(what) -> str:
-    if "seam" in what:
-        return "wrap the yaw residual into (-pi, pi]: atan2(sin r, cos r)"
-    if "unit Gaussian" in what:
-        return f"at a unit Gaussian's mean log pi is -(4/2) log(2 pi) = {-2 * math.log(2 * math.pi):.4f}: the constant"
-    if "sigma 0.1" in what:
-        return "at the mean, log pi is -sum log sigma - 2 log(2 pi): use sigma = exp(log_sigma) and its log's sum"
-    return "the mixture: log sum_k alpha_k N_k, i.e. logsumexp(log_alpha + log N_k) over k"
+OWN = ("toolkit.models.networks.mdn_log_prob",)
 
 
-def cases(student):
-    for what, la, mu, ls, delta in _inputs():
-        want = mdn_log_prob(la, mu, ls, delta)
-        got = torch.as_tensor(student(la.clone(), mu.clone(), ls.clone(), delta.clone()), dtype=torch.float32)
-        if got.shape != want.shape:
-            yield False, f"{what}: return one log-density per delta, shape {tuple(want.shape)}, not {tuple(got.shape)}"
-            continue
-        k = int((got - want).abs().argmax())
-        ok = torch.allclose(got, want, atol=1e-4, rtol=1e-5)
-        yield (
-            ok,
-            f"{what}: for delta {k} you gave {float(got[k]):.4f}, log pi is {float(want[k]):.4f}: {_why(what)}",
-        )
+def _log_prob(log_alpha, mu, log_sigma, delta, wrap=True, constant=True, weights=True, mix="logsumexp", sigma="exp"):
+    """log pi(delta) as the docstring states it, and as a mistake would compute it instead: the yaw
+    left unwrapped, the 2 pi constant left out, the weights left out, the components summed or the
+    largest taken in place of log-sum-exp, log_sigma used as sigma."""
+    r = delta.unsqueeze(1) - mu
+    if wrap:
+        r = torch.cat([r[..., :3], torch.atan2(torch.sin(r[..., 3:]), torch.cos(r[..., 3:]))], -1)
+    s = log_sigma.exp() if sigma == "exp" else log_sigma
+    per = -0.5 * ((r / s) ** 2).sum(-1) - torch.log(s).sum(-1) - (2 * math.log(2 * math.pi) if constant else 0.0)
+    per = per + (log_alpha if weights else 0.0)
+    if mix == "sum":
+        return per.sum(-1)
+    return per.max(-1).values if mix == "max" else torch.logsumexp(per, -1)
+
+
+MISTAKES = [
+    (lambda *a: _log_prob(*a, wrap=False), "wrap the yaw residual into (-pi, pi]: atan2(sin r, cos r)"),
+    (
+        lambda *a: _log_prob(*a, constant=False),
+        "the Gaussian's constant is missing: each log-density has -(4/2) log(2 pi)",
+    ),
+    (
+        lambda *a: _log_prob(*a, weights=False),
+        "the mixture weights are missing: add log_alpha to each component's log-density",
+    ),
+    (
+        lambda *a: _log_prob(*a, mix="sum"),
+        "you summed the components' log-densities: the mixture is log sum_k alpha_k N_k (logsumexp over k)",
+    ),
+    (lambda *a: _log_prob(*a, mix="max"), "you kept the likeliest component only: the mixture sums all k (logsumexp)"),
+]
+
+
+def cases() -> list:
+    return [{"what": what, "args": (la, mu, ls, delta)} for what, la, mu, ls, delta in _inputs()]
+
+
+def _tensor(answer):
+    try:
+        return torch.as_tensor(answer, dtype=torch.float32)
+    except (TypeError, ValueError, RuntimeError):
+        return None
+
+
+def matches(case, answer, want) -> bool:
+    got = _tensor(answer)
+    return got is not None and got.shape == want.shape and torch.allclose(got, want.float(), atol=1e-4, rtol=1e-5)
+
+
+def judge(case, answer) -> tuple:
+    what, args = case["what"], case["args"]
+    want, got = mdn_log_prob(*args), _tensor(answer)
+    if got is None or got.shape != want.shape:
+        shape = "a number" if got is None else tuple(got.shape)
+        return False, f"{what}: return one log-density per delta, shape {tuple(want.shape)}, not {shape}"
+    k = int((got - want).abs().argmax())
+    return matches(
+        case, answer, want
+    ), f"{what}: for delta {k} you gave {float(got[k]):.4f}, log pi is {float(want[k]):.4f}"

@@ -2,6 +2,7 @@
 
 import tempfile
 
+import numpy as np
 import torch
 
 from .. import config as C
@@ -36,47 +37,106 @@ def negative_shift(gen: torch.Generator) -> torch.Tensor:
 '''
 
 
-def _draws(student, seed):
-    gen = torch.Generator().manual_seed(seed)
-    return torch.stack([torch.as_tensor(student(gen), dtype=torch.float32).reshape(-1) for _ in range(DRAWS)])
+OWN = ("toolkit.models.batches.negative_shift",)
 
 
-def cases(student):
-    first = torch.as_tensor(student(torch.Generator().manual_seed(7)), dtype=torch.float32)
-    if first.numel() != 3:
-        yield False, f"a shift is 3 numbers (x, y, z), not {first.numel()}"
-        return
-    again = torch.as_tensor(student(torch.Generator().manual_seed(7)), dtype=torch.float32)
-    yield torch.equal(first.reshape(-1), again.reshape(-1)), "the same generator state gave two shifts: draw from gen"
-    x = _draws(student, 7)
-    n = x.norm(dim=1)
-    lo, hi = C.NEG_SHIFT
-    short, long_ = float((n < lo - 1e-6).float().mean()), float((n > hi + 1e-6).float().mean())
-    yield (
-        short == 0,
-        f"{100 * short:.0f}% of your shifts are shorter than 2 cm (the shortest {100 * float(n.min()):.2f} cm)",
-    )
-    yield (
-        long_ == 0,
-        (f"{100 * long_:.0f}% of your shifts are longer than 15 cm (the longest {float(n.max()):.3f} m): use metres"),
-    )
-    mean_len = float(n.mean())
-    yield (
-        abs(mean_len - (lo + hi) / 2) < 0.003,
-        (f"your shifts' mean length is {100 * mean_len:.1f} cm; lengths uniform in 2-15 cm average 8.5 cm"),
-    )
-    u = x / n[:, None].clamp(min=1e-9)
-    share = (u**2).mean(0)
-    flat = " (z is never moved: shift up and down too)" if share[2] < 0.01 else ""
-    yield (
-        bool((share - 1 / 3).abs().max() < 0.03),
-        (
-            f"your directions give x, y, z {', '.join(f'{float(v):.2f}' for v in share)} of the squared length;"
-            f" uniform directions give a third each{flat}"
-        ),
-    )
-    lean = [round(float(v), 2) for v in u.mean(0)]
-    yield bool(u.mean(0).abs().max() < 0.05), f"your directions lean one way (mean {lean}): every direction as likely"
+def ask(student, args):
+    """(DRAWS shifts from one generator seeded args[0], the first again from a fresh one), or
+    ("shape", n) where a shift is not 3 numbers."""
+    seed, n = args
+    gen, got = torch.Generator().manual_seed(seed), []
+    for _ in range(n):
+        x = np.asarray(torch.as_tensor(student(gen), dtype=torch.float32)).reshape(-1)
+        if x.size != 3:
+            return ("shape", int(x.size))
+        got.append(x)
+    again = np.asarray(torch.as_tensor(student(torch.Generator().manual_seed(seed)), dtype=torch.float32)).reshape(-1)
+    return np.stack(got), again
+
+
+def _shifts(seed, n, direction="sphere", length=C.NEG_SHIFT, unit=1.0):
+    """Shifts as the docstring asks, and as a mistake would draw them: no z, a box, a direction not
+    made unit, lengths from 0, centimetres taken for metres."""
+    gen, out = torch.Generator().manual_seed(seed), []
+    for _ in range(n):
+        u = torch.randn(3, generator=gen)
+        if direction == "flat":
+            u[2] = 0.0
+        if direction == "box":
+            out.append((torch.rand(3, generator=gen) * 2 - 1) * length[1] * unit)
+            continue
+        u = u / u.norm() if direction != "raw" else u
+        out.append(u * (length[0] + (length[1] - length[0]) * torch.rand(1, generator=gen)) * unit)
+    first = out[0].numpy()
+    return torch.stack(out).numpy(), first
+
+
+MISTAKES = [
+    (lambda s, n: _shifts(s, n, "flat"), "z is never moved: a direction uniform over the sphere goes up and down too"),
+    (
+        lambda s, n: _shifts(s, n, unit=100.0),
+        "your shifts are in centimetres: the toolkit works in metres (2-15 cm is 0.02-0.15)",
+    ),
+    (
+        lambda s, n: _shifts(s, n, "box"),
+        "you drew each axis uniformly: that fills a box, whose corners are farther than 15 cm and whose"
+        " lengths are not uniform; draw a unit direction, then a length",
+    ),
+    (
+        lambda s, n: _shifts(s, n, "raw"),
+        "your direction is not made unit: divide the normal draws by their norm before scaling by the length",
+    ),
+    (lambda s, n: _shifts(s, n, length=(0.0, C.NEG_SHIFT[1])), "your lengths start at 0: the shortest shift is 2 cm"),
+]
+
+
+def cases() -> list:
+    return [{"what": f"{DRAWS} shifts from one generator", "args": (7, DRAWS)}]
+
+
+def _stats(draws) -> dict:
+    n = np.linalg.norm(draws, axis=1)
+    u = draws / np.maximum(n[:, None], 1e-9)
+    q1, q99 = np.quantile(n, [0.01, 0.99])
+    return {
+        "short": float(n.min()),
+        "long": float(n.max()),
+        "mean": float(n.mean()),
+        "share": (u**2).mean(0),
+        "q1": q1,
+        "q99": q99,
+    }
+
+
+def matches(case, answer, want) -> bool:
+    if not (isinstance(answer, tuple) and len(answer) == 2 and isinstance(answer[0], np.ndarray)):
+        return False
+    a, b = _stats(answer[0]), _stats(want[0])  # alike in distribution: the same draws need not come in the same order
+    close = all(abs(a[k] - b[k]) <= 0.005 + 0.05 * abs(b[k]) for k in ("q1", "q99", "mean"))
+    return close and bool(np.abs(a["share"] - b["share"]).max() < 0.03)
+
+
+def judge(case, answer) -> tuple:
+    if isinstance(answer, tuple) and isinstance(answer[0], str):
+        return False, f"a shift is 3 numbers (x, y, z), not {answer[1]}"
+    draws, again = answer
+    st, lo, hi = _stats(draws), *C.NEG_SHIFT
+    faults = []
+    if not np.array_equal(draws[0], again):
+        faults.append("the same generator state gave two different shifts: draw every number from gen")
+    if st["short"] < lo - 1e-6:
+        faults.append(f"your shortest shift is {100 * st['short']:.2f} cm (at least 2 cm)")
+    if st["long"] > hi + 1e-6:
+        faults.append(f"your longest shift is {st['long']:.3f} m (at most 0.15 m)")
+    if abs(st["mean"] - (lo + hi) / 2) > 0.003:
+        faults.append(f"your shifts' mean length is {100 * st['mean']:.1f} cm; lengths uniform in 2-15 cm average 8.5")
+    if np.abs(st["share"] - 1 / 3).max() > 0.03:
+        shares = ", ".join(f"{v:.2f}" for v in st["share"])
+        faults.append(f"your directions give x, y, z {shares} of the squared length; uniform ones a third each")
+    lean = draws.mean(0) / max(float(np.linalg.norm(draws, axis=1).mean()), 1e-9)
+    if np.abs(lean).max() > 0.05:
+        faults.append(f"your directions lean one way (mean {np.round(lean, 2).tolist()}): every direction as likely")
+    return not faults, "; ".join(faults)
 
 
 def pipeline(student, out):

@@ -49,46 +49,83 @@ def _elite_sets():
     return out
 
 
-def _why(elites, mu, std, ref_mu, ref_std) -> str:
-    yaw_mean = float(elites[:, 3].mean())
-    if abs(float(mu[3]) - yaw_mean) < 1e-4 and abs(yaw_mean - float(ref_mu[3])) > 1e-4:
-        return "your mean yaw is the plain mean of the angles; take the circular mean, atan2(mean sin, mean cos)"
-    if torch.allclose(mu, ref_mu, atol=1e-5):
-        raw = (elites - ref_mu).pow(2).mean(0).sqrt()
-        if torch.allclose(std, raw, atol=1e-5):
-            return "your std goes below SPREAD_FLOOR: clamp it from below"
-        if torch.allclose(std, (elites - ref_mu).pow(2).mean(0).clamp(min=torch.tensor(SPREAD_FLOOR)), atol=1e-5):
-            return "your std is the variance: take its square root"
-        if abs(float(std[3]) - float(ref_std[3])) > 1e-4:
-            return "your yaw std is off: wrap the yaw residual elites - mu into (-pi, pi] before squaring it"
-    return "compare column by column with the docstring"
+OWN = ("toolkit.planning.planner.fit_gaussian",)
 
 
-def cases(student):
+def _fit(elites, circular=True, wrap=True, ddof=0, floor=True, root=True) -> tuple:
+    """The refit as the docstring states it, and as a mistake would make it instead: the plain mean
+    of the yaws, the yaw residual unwrapped, the n - 1 deviation, no floor, the variance."""
+    e = elites.double()
+    mu = e.mean(0)
+    if circular:
+        mu[3] = torch.atan2(torch.sin(e[:, 3]).mean(), torch.cos(e[:, 3]).mean())
+    r = e - mu
+    if wrap:
+        r[:, 3] = torch.atan2(torch.sin(r[:, 3]), torch.cos(r[:, 3]))
+    var = r.pow(2).sum(0) / (len(e) - ddof) if len(e) > ddof else torch.full((4,), float("nan"), dtype=e.dtype)
+    std = var.sqrt() if root else var
+    if floor:
+        std = torch.maximum(std, torch.tensor(SPREAD_FLOOR, dtype=e.dtype))
+    return mu.float(), std.float()
+
+
+MISTAKES = [
+    (
+        lambda e: _fit(e, circular=False),
+        "your mean yaw is the plain mean of the angles: take the circular mean, atan2(mean sin, mean cos)",
+    ),
+    (
+        lambda e: _fit(e, wrap=False),
+        "your yaw std is off: wrap the yaw residual elites - mu into (-pi, pi] before squaring it",
+    ),
+    (
+        lambda e: _fit(e, ddof=1),
+        "you divided by n - 1 (the sample estimate); the refit is the root mean square over the n elites",
+    ),
+    (lambda e: _fit(e, floor=False), "your std goes below SPREAD_FLOOR: clamp it from below"),
+    (lambda e: _fit(e, root=False), "your std is the variance: take its square root"),
+]
+
+
+def cases() -> list:
+    out = []
     for n, e in enumerate(_elite_sets()):
-        ref_mu, ref_std = fit_gaussian(e.clone())
-        given = e.clone()
-        got = student(given)
-        if not (isinstance(got, tuple) and len(got) == 2):
-            yield False, f"elite set {n}: fit_gaussian should return (mu, std), not {type(got).__name__}"
-            continue
-        mu, std = (torch.as_tensor(x, dtype=torch.float32).reshape(-1) for x in got)
-        if mu.shape != (4,) or std.shape != (4,):
-            yield False, f"elite set {n}: mu and std should each hold 4 numbers, not {mu.numel()} and {std.numel()}"
-            continue
-        if not torch.equal(given, e):
-            yield False, f"elite set {n}: your fit_gaussian changed the elites in place; work on a copy"
-            continue
-        yaw_ok = abs(math.remainder(float(mu[3] - ref_mu[3]), 2 * math.pi)) < 1e-4
-        ok = torch.allclose(mu[:3], ref_mu[:3], atol=1e-5) and yaw_ok and torch.allclose(std, ref_std, atol=1e-5)
-        yield (
-            ok,
-            (
-                f"elite set {n} ({len(e)} elites, yaws {float(e[:, 3].min()):.2f} to {float(e[:, 3].max()):.2f} rad):"
-                f" you gave mu {_fmt(mu)}, std {_fmt(std)}; the refit is mu {_fmt(ref_mu)}, std {_fmt(ref_std)}: "
-                + _why(e, mu, std, ref_mu, ref_std)
-            ),
-        )
+        yaws = f"yaws {float(e[:, 3].min()):.2f} to {float(e[:, 3].max()):.2f} rad"
+        out.append({"what": f"elite set {n} ({len(e)} elites, {yaws})", "args": (e,)})
+    return out
+
+
+def _pair(answer):
+    if not (isinstance(answer, tuple) and len(answer) == 2):
+        return None
+    try:
+        return tuple(torch.as_tensor(x, dtype=torch.float32).reshape(-1) for x in answer)
+    except (TypeError, ValueError, RuntimeError):
+        return None
+
+
+def matches(case, answer, want) -> bool:
+    got = _pair(answer)
+    if got is None or got[0].shape != (4,) or got[1].shape != (4,):
+        return False
+    (mu, std), (ref_mu, ref_std) = got, want
+    yaw_ok = abs(math.remainder(float(mu[3] - ref_mu[3]), 2 * math.pi)) < 1e-4
+    same_std = torch.allclose(std, ref_std.float(), atol=1e-5, equal_nan=True)
+    return bool(torch.allclose(mu[:3], ref_mu[:3].float(), atol=1e-5) and yaw_ok and same_std)
+
+
+def judge(case, answer) -> tuple:
+    what, (e,) = case["what"], case["args"]
+    got = _pair(answer)
+    if got is None:
+        return False, f"{what}: fit_gaussian should return (mu, std), not {type(answer).__name__}"
+    if got[0].shape != (4,) or got[1].shape != (4,):
+        return False, f"{what}: mu and std should each hold 4 numbers, not {got[0].numel()} and {got[1].numel()}"
+    want = fit_gaussian(e.clone())
+    said = (
+        f"{what}: you gave mu {_fmt(got[0])}, std {_fmt(got[1])}; the refit is mu {_fmt(want[0])}, std {_fmt(want[1])}"
+    )
+    return matches(case, answer, want), said
 
 
 def _fmt(x) -> str:
@@ -97,11 +134,11 @@ def _fmt(x) -> str:
 
 def pipeline(student, out):
     """Algorithm 1 with the student's refit on line 17, beside the toolkit's, on three tasks."""
-    from .stage import plan_beside, tasks_with_goal
+    from .stage import STAGE_TASKS, plan_beside, tasks_with_goal
 
     def swap(preset):
         preset.refit = student
         return preset
 
-    tasks = tasks_with_goal(("left_of", "right_of", "in_front_of", "behind"), 3)
+    tasks = tasks_with_goal(("left_of", "right_of", "in_front_of", "behind"), STAGE_TASKS)
     return plan_beside(tasks, swap, out, NUMBER, "exercise 08: your refit inside Algorithm 1")

@@ -47,38 +47,84 @@ def _inputs():
     return out
 
 
-def _why(M, want, delta, o_i, o_j) -> str:
-    R = want[:3, :3]
-    if np.allclose(M[:3, :3], R.T, atol=1e-6) and not np.allclose(R, R.T, atol=1e-6):
-        return "your rotation is transposed (it turns by -dyaw): R_z's first row is (cos, -sin, 0)"
-    if np.allclose(M[:3, :3], R, atol=1e-6):
-        if np.allclose(M[:3, 3], o_j + delta[:3], atol=1e-6):
-            return "your motion turns about the world's origin: subtract R @ o_i, so the query turns about its centroid"
-        if np.allclose(M[:3, 3], delta[:3] - R @ o_i, atol=1e-6):
-            return "your translation leaves out o_j: delta is relative to the anchor's centroid"
-        return f"the rotation is right, the translation is {np.round(M[:3, 3], 4)}, not {np.round(want[:3, 3], 4)}"
-    return "compare your rotation with R_z(dyaw) and your translation with o_j + delta_xyz - R o_i"
+OWN = ("toolkit.world.transform.motion",)
 
 
-def cases(student):
-    for what, delta, o_i, o_j in _inputs():
-        want = motion(delta, o_i, o_j)
-        M = np.asarray(student(delta.copy(), o_i.copy(), o_j.copy()), float)
-        if M.shape != (4, 4):
-            yield False, f"{what}: return a 4x4 matrix, not shape {M.shape}"
-            continue
-        yield np.allclose(M, want, atol=1e-6), f"{what} (dyaw {delta[3]:.2f} rad): {_why(M, want, delta, o_i, o_j)}"
+def _motion(delta, o_i, o_j, sign=1.0, about="centroid", anchor=True, degrees=False) -> np.ndarray:
+    """M(delta) as the docstring states it, and as a mistake would build it instead: turned the other
+    way (the rotation transposed), o_i subtracted unturned (a turn about the world's origin) or
+    not at all, without the anchor's centroid, the yaw read as degrees."""
+    a = np.radians(delta[3]) if degrees else delta[3]
+    c, s = np.cos(a), sign * np.sin(a)
+    R = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    M = np.eye(4)
+    M[:3, :3] = R
+    M[:3, 3] = (o_j if anchor else 0.0) + delta[:3] - {"centroid": R @ o_i, "origin": o_i, "none": 0.0}[about]
+    return M
+
+
+MISTAKES = [
+    (
+        lambda d, i, j: _motion(d, i, j, sign=-1.0),
+        "your rotation is transposed (it turns by -dyaw): R_z's first row is (cos, -sin, 0)",
+    ),
+    (
+        lambda d, i, j: _motion(d, i, j, about="origin"),
+        "you subtract o_i unturned: the query then turns about the world's origin; subtract R @ o_i, so that it"
+        " turns about its own centroid",
+    ),
+    (
+        lambda d, i, j: _motion(d, i, j, about="none"),
+        "your translation leaves out the query's centroid: subtract R @ o_i, so that it turns about its centroid",
+    ),
+    (
+        lambda d, i, j: _motion(d, i, j, anchor=False),
+        "your translation leaves out o_j: delta is relative to the anchor's centroid",
+    ),
+    (lambda d, i, j: _motion(d, i, j, degrees=True), "you read dyaw as degrees: it is in radians, as every angle here"),
+]
+
+
+def cases() -> list:
+    return [
+        {"what": f"{what} (dyaw {delta[3]:.2f} rad)", "args": (delta, o_i, o_j)} for what, delta, o_i, o_j in _inputs()
+    ]
+
+
+def _matrix(answer):
+    try:
+        M = np.asarray(answer, float)
+    except (TypeError, ValueError):
+        return None
+    return M if M.shape == (4, 4) else None
+
+
+def matches(case, answer, want) -> bool:
+    M = _matrix(answer)
+    return M is not None and bool(np.allclose(M, want, atol=1e-6))
+
+
+def judge(case, answer) -> tuple:
+    what = case["what"]
+    M, want = _matrix(answer), motion(*case["args"])
+    if M is None:
+        return False, f"{what}: return a 4x4 matrix, not {np.shape(answer) if answer is not None else None}"
+    said = (
+        f"{what}: you gave rotation {np.round(M[:3, :3], 3).tolist()} and translation {np.round(M[:3, 3], 4).tolist()};"
+    )
+    said += f" M(delta) is {np.round(want[:3, :3], 3).tolist()} and {np.round(want[:3, 3], 4).tolist()}"
+    return matches(case, answer, want), said
 
 
 def pipeline(student, out):
     """The planner's placement on a task, the query cloud moved by the student's M and by the planner's own."""
     from ..planning import Problem, find_placement, parts
     from .page import panel, placements_page
-    from .stage import models, tasks_with_goal
+    from .stage import STAGE_TASKS, models, tasks_with_goal
 
     rel, disc = models()
     lines, panels = [], []
-    for s, task in tasks_with_goal(("left_of", "right_of"), 3)[:2]:
+    for s, task in tasks_with_goal(("left_of", "right_of"), STAGE_TASKS):
         res = find_placement(Problem.of(task), parts.preset("full_lf100", rel, disc), seed=s)
         if not res.found:
             continue

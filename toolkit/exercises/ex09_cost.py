@@ -39,31 +39,65 @@ def _inputs():
     return out
 
 
-def _why(got, f, rho, lf, lr) -> str:
-    if torch.allclose(got, lf * (1 - f).abs() + lr * (rho - 1).pow(2).sum(1), atol=1e-5):
-        return "you squared the norm: Eq. 1 takes ||goal_rho - 1||, the square root of the sum of squares"
-    if torch.allclose(got, lr * (1 - f).abs() + lf * (rho - 1).norm(dim=1), atol=1e-5):
-        return "you swapped the weights: lambda_f weighs realism, lambda_rho the predicates"
-    if torch.allclose(got, lf * (1 - f).abs() + lr * (rho - 1).abs().sum(1), atol=1e-5) and rho.shape[1] > 1:
-        return "you summed |rho - 1|: Eq. 1 takes the Euclidean norm over the goal's predicates"
-    return "compare each term with the docstring"
+OWN = ("toolkit.planning.planner.eq1_cost",)
 
 
-def cases(student):
-    for what, f, rho, lf, lr in _inputs():
-        want = eq1_cost(f, rho, lf, lr)
-        got = torch.as_tensor(student(f.clone(), rho.clone(), lf, lr), dtype=torch.float32).reshape(-1)
-        if got.shape != want.shape:
-            yield False, f"{what}: return one cost per placement, shape {tuple(want.shape)}, not {tuple(got.shape)}"
-            continue
-        k = int((got - want).abs().argmax())
-        yield (
-            torch.allclose(got, want, atol=1e-4),
-            (
-                f"{what}: for placement {k} (f {float(f[k]):.3f}, goal_rho {[round(float(v), 3) for v in rho[k]]})"
-                f" you gave {float(got[k]):.3f}, Eq. 1 gives {float(want[k]):.3f}: {_why(got, f, rho, lf, lr)}"
-            ),
-        )
+def _cost(f, rho, lf, lr, term="norm", swapped=False, rho_weight=True) -> torch.Tensor:
+    """Eq. 1 as the docstring states it, and as a mistake would write it instead: the squared norm,
+    the sum of |rho - 1|, the mean of |rho - 1|, the weights swapped, lambda_rho left out."""
+    if swapped:
+        lf, lr = lr, lf
+    r = rho - 1
+    goal = {"norm": r.norm(dim=1), "squared": r.pow(2).sum(1), "sum": r.abs().sum(1), "mean": r.abs().mean(1)}[term]
+    return lf * (1 - f).abs() + (lr if rho_weight else 1.0) * goal
+
+
+MISTAKES = [
+    (
+        lambda *a: _cost(*a, term="squared"),
+        "you squared the norm: Eq. 1 takes ||goal_rho - 1||, the root of the sum of squares",
+    ),
+    (lambda *a: _cost(*a, swapped=True), "you swapped the weights: lambda_f weighs realism, lambda_rho the predicates"),
+    (
+        lambda *a: _cost(*a, term="sum"),
+        "you summed |rho - 1|: Eq. 1 takes the Euclidean norm over the goal's predicates",
+    ),
+    (
+        lambda *a: _cost(*a, term="mean"),
+        "you averaged |rho - 1|: Eq. 1 takes the Euclidean norm over the goal's predicates",
+    ),
+    (lambda *a: _cost(*a, rho_weight=False), "lambda_rho is missing: it weighs the predicates' term"),
+]
+
+
+def cases() -> list:
+    return [{"what": what, "args": (f, rho, lf, lr)} for what, f, rho, lf, lr in _inputs()]
+
+
+def _costs(answer):
+    try:
+        return torch.as_tensor(answer, dtype=torch.float32).reshape(-1)
+    except (TypeError, ValueError, RuntimeError):
+        return None
+
+
+def matches(case, answer, want) -> bool:
+    got = _costs(answer)
+    return got is not None and got.shape == want.shape and bool(torch.allclose(got, want.float(), atol=1e-4))
+
+
+def judge(case, answer) -> tuple:
+    what, (f, rho, lf, lr) = case["what"], case["args"]
+    want, got = eq1_cost(f, rho, lf, lr), _costs(answer)
+    if got is None or got.shape != want.shape:
+        shape = "a number" if got is None else tuple(got.shape)
+        return False, f"{what}: return one cost per placement, shape {tuple(want.shape)}, not {shape}"
+    k = int((got - want).abs().argmax())
+    said = (
+        f"{what}: for placement {k} (f {float(f[k]):.3f}, goal_rho {[round(float(v), 3) for v in rho[k]]})"
+        f" you gave {float(got[k]):.3f}, Eq. 1 gives {float(want[k]):.3f}"
+    )
+    return matches(case, answer, want), said
 
 
 def pipeline(student, out):
@@ -72,12 +106,12 @@ def pipeline(student, out):
     from ..planning import Problem, make_context, parts
     from ..planning.planner import prior_sample
     from ..world.transform import place
-    from .stage import models, tasks_with_goal
+    from .stage import STAGE_TASKS, models, tasks_with_goal
 
     rel, disc = models()
     preset = parts.preset("full_lf100", rel, disc)
     lines = []
-    for s, task in tasks_with_goal(("left_of", "right_of"), 3)[:2]:
+    for s, task in tasks_with_goal(("left_of", "right_of"), STAGE_TASKS):
         ctx = make_context(Problem.of(task), seed=s)
         with torch.no_grad():
             delta = prior_sample(ctx, preset.sampler, preset.settings.batch)

@@ -48,31 +48,67 @@ def _inputs():
     return out
 
 
-def _why(X, want) -> str:
-    R, W = X[:3, :3], want[:3, :3]
-    if np.allclose(R, W.T, atol=1e-6):
-        return "your axes are rows: x, y and z are the rotation's columns (np.stack([x, y, z], 1))"
-    if (
-        np.allclose(R[:, 2], W[:, 2], atol=1e-6)
-        and np.allclose(R[:, 1], W[:, 1], atol=1e-6)
-        and np.allclose(R[:, 0], -W[:, 0], atol=1e-6)
-    ):
-        return "your frame is left-handed (x = z x y): take x = y x z"
+OWN = ("toolkit.robot.hand.frame",)
+
+
+def _frame(approach, closing, center, rows=False, hand="right", square=True, unit=True) -> np.ndarray:
+    """X_WG as the docstring states it, and as a mistake would build it instead: the axes as rows,
+    a left-handed x, the closing not made square to the approach, the approach not made unit."""
+    z = approach / np.linalg.norm(approach) if unit else np.asarray(approach, float)
+    y = closing - z * (closing @ z) if square else np.asarray(closing, float)
+    y = y / np.linalg.norm(y)
+    x = np.cross(y, z) if hand == "right" else np.cross(z, y)
+    X = np.eye(4)
+    X[:3, :3] = np.stack([x, y, z], 0 if rows else 1)
+    X[:3, 3] = center
+    return X
+
+
+MISTAKES = [
+    (
+        lambda a, c, p: _frame(a, c, p, rows=True),
+        "your axes are rows: x, y and z are the rotation's columns (np.stack([x, y, z], 1))",
+    ),
+    (lambda a, c, p: _frame(a, c, p, hand="left"), "your frame is left-handed (x = z x y): take x = y x z"),
+    (
+        lambda a, c, p: _frame(a, c, p, square=False),
+        "your y is not square to z: remove the closing's part along the approach before making it unit",
+    ),
+    (lambda a, c, p: _frame(a, c, p, unit=False), "your z is not unit: divide the approach by its norm"),
+]
+
+
+def cases() -> list:
+    return [{"what": what, "args": (a, c, p)} for what, a, c, p in _inputs()]
+
+
+def _matrix(answer):
+    try:
+        X = np.asarray(answer, float)
+    except (TypeError, ValueError):
+        return None
+    return X if X.shape == (4, 4) else None
+
+
+def matches(case, answer, want) -> bool:
+    X = _matrix(answer)
+    return X is not None and bool(np.allclose(X, want, atol=1e-6))
+
+
+def judge(case, answer) -> tuple:
+    what = case["what"]
+    X, want = _matrix(answer), frame(*(np.copy(a) for a in case["args"]))
+    if X is None:
+        return False, f"{what}: return a 4x4 matrix, not {type(answer).__name__}"
+    R = X[:3, :3]
+    faults = []
     if not np.allclose(R.T @ R, np.eye(3), atol=1e-6):
-        return "your axes are not unit and square to each other: remove closing's part along z, then normalise"
-    if not np.allclose(X[:3, 3], want[:3, 3]):
-        return "the frame's origin is the grasp's center"
-    return "compare each column with the docstring"
-
-
-def cases(student):
-    for what, a, c, p in _inputs():
-        want = frame(a.copy(), c.copy(), p.copy())
-        X = np.asarray(student(a.copy(), c.copy(), p.copy()), float)
-        if X.shape != (4, 4):
-            yield False, f"{what}: return a 4x4 matrix, not shape {X.shape}"
-            continue
-        yield np.allclose(X, want, atol=1e-6), f"{what}: {_why(X, want)}"
+        faults.append("its axes are not unit and square to each other")
+    elif np.linalg.det(R) < 0:
+        faults.append("it is left-handed (det -1)")
+    off = [name for k, name in enumerate("xyz") if not np.allclose(R[:, k], want[:3, k], atol=1e-6)]
+    said = f"{what}: your frame's " + (", ".join(off) + " columns differ from X_WG's" if off else "rotation is X_WG's")
+    return matches(case, answer, want), said + (f"; {'; '.join(faults)}" if faults else "")
 
 
 def pipeline(student, out):

@@ -25,10 +25,21 @@ def where(e: BaseException, path: str) -> str:
     return text
 
 
-def load(path: str, name: str):
-    """The function `name` from the student's file, or StudentError saying why not."""
+def check_path(path: str) -> None:
+    """StudentError where `path` is no Python file to load (a folder, missing, another kind of file)."""
+    if os.path.isdir(path):
+        raise StudentError(
+            f"{path} is a folder: give the exercise's file, e.g. {os.path.join(path, 'ex03_left_of.py')}"
+        )
     if not os.path.isfile(path):
         raise StudentError(f"no file {path}: write the starter with `python -m toolkit exercise ... --out DIR`")
+    if not path.endswith(".py"):
+        raise StudentError(f"{path} is not a Python file: give the .py file the starter was written to")
+
+
+def load(path: str, name: str):
+    """The function `name` from the student's file, or StudentError saying why not."""
+    check_path(path)
     spec = importlib.util.spec_from_file_location(f"student_{abs(hash(path))}", path)
     module = importlib.util.module_from_spec(spec)
     try:

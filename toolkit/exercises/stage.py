@@ -12,7 +12,8 @@ from ..world import seeds
 from ..world.tasks import make_task
 from .page import panel, placements_page
 
-STAGE_ITERS = 3  # our choice: CEM iterations in a check's plans (the planner's default is more), to stay under 30 s
+STAGE_ITERS = 2  # our choice: CEM iterations in a check's plans (the planner's default is more) ...
+STAGE_TASKS = 2  # ... on this many tasks, so that a check stays under 20 s
 
 
 @functools.cache

@@ -9,7 +9,7 @@ student's function returns arrives as Unsupported(its type's name), which no cas
 """
 
 import json
-import math
+import os
 from dataclasses import dataclass
 
 import numpy as np
@@ -60,7 +60,7 @@ def _in(t, arrays):
     if kind == "int":
         return int(v)
     if kind == "float":
-        return float(v) if v not in ("nan", "inf", "-inf") else float(v.replace("inf", "inf"))
+        return float(v)
     if kind == "array":
         a = arrays[v]
         return torch.from_numpy(a.copy()) if t.get("torch") else a
@@ -75,12 +75,13 @@ def _in(t, arrays):
 
 
 def save(path: str, value) -> None:
-    """`value` as path + ".json" and path + ".npz"."""
+    """`value` as path + ".npz", then path + ".json" (renamed into place: once it is there, both are)."""
     arrays = {}
     tree = _out(value, arrays)
     np.savez(path + ".npz", **arrays)
-    with open(path + ".json", "w") as fh:
+    with open(path + ".json.part", "w") as fh:
         json.dump(tree, fh, allow_nan=False)
+    os.replace(path + ".json.part", path + ".json")
 
 
 def load(path: str):
@@ -90,7 +91,3 @@ def load(path: str):
     with np.load(path + ".npz", allow_pickle=False) as z:
         arrays = {k: z[k] for k in z.files}
     return _in(tree, arrays)
-
-
-def is_nan(x) -> bool:
-    return isinstance(x, float) and math.isnan(x)
