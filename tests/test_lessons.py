@@ -5,6 +5,7 @@ page, every link of the start page opens a page that draws, and the planner's st
 
 import json
 import pathlib
+import re
 import shlex
 import time
 
@@ -37,6 +38,36 @@ def test_every_lesson_writes_its_page_its_figures_and_a_try_this(site, lesson):
     assert "Try this" in text and shlex.split(s["try_this"])[0] in text
     for number, (_, _, of, _) in CATALOGUE.items():  # the lesson's exercises, linked by their commands
         assert (f"python -m toolkit exercise {number} --out my_work" in text) == (of == lesson)
+
+
+def _words(step) -> str:
+    return " ".join([step["title"], *step["notes"]])
+
+
+@pytest.mark.parametrize("lesson", LESSONS)
+def test_each_steps_words_are_about_what_it_draws(site, lesson):
+    """A step that draws iteration k's layers says "iteration k"; narration that names iteration k
+    sits under the step that draws it; a step that draws task t's scene names task t."""
+    steps = json.loads((site / lesson / "steps.json").read_text())["steps"]
+    for step in steps:
+        drawn = {int(m.group(1)) for m in map(re.compile(r"(?:^|/)iter(\d+)(?:/|$)").search, step["layers"]) if m}
+        for k in drawn:
+            assert f"iteration {k}" in _words(step), (lesson, step["title"], k)
+        for note in step["notes"]:
+            named = {int(k) for k in re.findall(r"^iteration (\d+)", note)}
+            assert named <= drawn or not any("iter" in layer for s in steps for layer in s["layers"]), (lesson, note)
+        tasks = {int(m.group(1)) for m in map(re.compile(r"^task(\d+)/").search, step["layers"]) if m}
+        assert all(f"task {t}" in step["title"] for t in tasks), (lesson, step["title"], tasks)
+
+
+def test_lesson_09_plans_live_the_tasks_where_the_rows_part_and_they_are_the_recorded_rows(site):
+    s = json.loads((site / "09_ablations" / "summary.json").read_text())
+    matched, of = s["figures"]["live rows that match the record"].split(" of ")
+    assert int(of) >= 5 and matched == of  # every live plan judged as the shipped run judged it
+    steps = json.loads((site / "09_ablations" / "steps.json").read_text())["steps"]
+    assert steps[0]["title"].startswith("Table 1 on 100 tasks (recorded in ")
+    parted = [st for st in steps if "succeeds and stands," in st["title"] and "not:" in st["title"]]
+    assert parted and all("put the " in st["title"] for st in parted)  # the task in words is the task shown
 
 
 def test_the_start_page_lists_every_exercise(site):

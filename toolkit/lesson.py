@@ -115,6 +115,7 @@ class Lesson:
             )
             self._thumbnail()
             self._summary()
+            self._steps()
             print(f"page: {saved} ({os.path.getsize(saved) / 1e6:.1f} MB, {self.viewer.n_frames} frames)")
             print(f"took {time.time() - self.t0:.1f} s" + (" (quick mode)" if self.quick else ""))
             for k, v in self.figures.items():
@@ -152,6 +153,29 @@ class Lesson:
             return None
         options, look_for = self.try_this
         return f"python lessons/{os.path.basename(script or self.name + '.py')} {options}", look_for
+
+    def _steps(self):
+        """<out>/steps.json: each step's title, its narration and the layers it draws (the tests check
+        that a step's words are about what it draws)."""
+        import json
+
+        drawn = {}
+        for name, k in self.viewer.layers.items():
+            if k is not None:
+                drawn.setdefault(k, []).append(name)
+        steps = [
+            {"title": st.title, "notes": [n[1] for n in st.notes if n[0] == "text"], "layers": sorted(drawn.get(k, []))}
+            for k, st in enumerate(self.viewer.steps)
+        ]
+        with open(self.path("steps.json"), "w") as fh:
+            json.dump(
+                {
+                    "goal": self.viewer.goal,
+                    "intro": [n[1] for n in self.viewer.intro if n[0] == "text"],
+                    "steps": steps,
+                },
+                fh,
+            )
 
     def _summary(self):
         """<out>/summary.json: the lesson's title, first paragraph, figures and time, for the start page."""

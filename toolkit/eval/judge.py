@@ -31,6 +31,7 @@ class Settled:
     into_objects: float = 0.0  # how deep (m) it lay in the other objects (the deepest contact)
     into_kitchen: float = 0.0  # ... and in the kitchen (counter, drawer, walls)
     past_edge: bool = False  # part of it stood past the counter's edge (in x or y, at the counter's height)
+    qpos: np.ndarray | None = None  # the world's positions once settled (the world itself is restored)
 
 
 def outcome(judged: dict) -> str:
@@ -96,9 +97,10 @@ def teleport_and_settle(
     moved = float(np.linalg.norm(d.xipos[b] - start))
     terms = [(goal, anchor)] + list(more)
     holds = P.goal_holds(world, query, terms)
+    settled = d.qpos.copy()
     d.qpos[:], d.qvel[:], d.time = saved
     mujoco.mj_forward(m, d)
-    return Settled(holds, moved, moved < C.STABLE_DIST, *into, edge)
+    return Settled(holds, moved, moved < C.STABLE_DIST, *into, edge, settled)
 
 
 def settle_plan(task: Task, result: PlanResult) -> Settled:

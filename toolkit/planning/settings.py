@@ -3,8 +3,8 @@
     find_placement(problem, preset, seed)                                   # the preset's settings
     find_placement(problem, preset, seed, dataclasses.replace(preset.settings, iters=1))
 
-A plan is a function of the problem, the parts, these settings and the seed: each iteration
-stops after `max_draws` rounds of rejection sampling, never on the clock.  `time_limit` is a
+A plan is a function of the problem, the parts, these settings and the seed: it stops after
+`max_draws` rounds of rejection sampling, counted over all its iterations, never on the clock.  `time_limit` is a
 separate safety stop, off by default; when it fires, the result says so.  The presets' names
 (Table 1's rows and ours) are here too, so the command line lists them without loading a model.
 """

@@ -47,8 +47,14 @@ def show_plan(viewer, problem, result, name: str = "plan", world=None) -> None:
     """Every iteration as a step: each sample's centroid coloured by its cost (grey: rejected), the
     elites as the query's cloud placed there, then the final placement (a wireframe of the query's
     mesh when `world` is given). The view frames the anchor and the samples."""
-    lab = problem.labels
     show_iterations(viewer, problem, result.iterations, name)
+    show_final(viewer, problem, result, name, world)
+
+
+def show_final(viewer, problem, result, name: str = "plan", world=None) -> None:
+    """A step with the plan's final placement (its query's cloud, and its mesh's wireframe when
+    `world` is given), or with why there is none."""
+    lab = problem.labels
     if not result.found:
         viewer.step(f"no placement: {result.reason}")
         return
@@ -61,17 +67,17 @@ def show_plan(viewer, problem, result, name: str = "plan", world=None) -> None:
         placed_mesh(viewer, f"{name}/final_mesh", world, problem.query, result.delta, result.query_centroid, result.o_j)
 
 
-def show_iterations(viewer, problem, iterations: list, name: str = "plan") -> None:
-    """A step per CEM iteration: the samples' centroids coloured by cost (grey: rejected) and the
-    elites as the query's cloud placed there."""
+def show_iterations(viewer, problem, iterations: list, name: str = "plan", first: int = 0) -> None:
+    """A step per CEM iteration (numbered from `first`): the samples' centroids coloured by cost
+    (grey: rejected) and the elites as the query's cloud placed there."""
     lab = problem.labels
     q = torch.as_tensor(problem.points[lab == problem.query], dtype=torch.float32)
     q = q[torch.randperm(len(q), generator=torch.Generator().manual_seed(0))[:48]]
     o_j = problem.points[lab == problem.anchor].mean(0)
     plan_legend(viewer)
-    for s, it in enumerate(iterations):
+    for s, it in enumerate(iterations, start=first):
         centres = o_j + it.samples[:, :3]
-        camera = framing(np.r_[problem.points[lab == problem.anchor], centres]) if s == 0 else None
+        camera = framing(np.r_[problem.points[lab == problem.anchor], centres]) if s == first else None
         viewer.step(
             f"iteration {s}: {len(it.samples)} samples, {int(it.feasible.sum())} feasible, {len(it.elites)} elites",
             camera,
