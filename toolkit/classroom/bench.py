@@ -21,7 +21,7 @@ import numpy as np
 import tornado.ioloop
 
 from ..trust import new_token
-from ..viewer.classroom_page import LIVE_MS
+from ..viewer.classroom_page import LIVE_MS, POLL_MS
 from .room import Room
 from .server import serve
 
@@ -74,14 +74,14 @@ def _wait(call, live=False) -> tuple:
             frames, last = frames + 1, st["n"]
         if not st["running"]:
             return call("status"), time.perf_counter() - t0, frames
-        time.sleep(LIVE_MS / 1000 if live else 0.05)
+        time.sleep((LIVE_MS if live else POLL_MS) / 1000)  # as often as the page asks
 
 
 def _example(call) -> tuple:
     """(the checked example command or None, seconds until it was ready)."""
     t0 = time.perf_counter()
     while (call("status")["example"] or {}).get("checking"):
-        time.sleep(0.05)
+        time.sleep(POLL_MS / 1000)
     ex = call("status")["example"] or {}
     return (ex.get("command") if ex.get("checked") else None), time.perf_counter() - t0
 
