@@ -6,7 +6,7 @@ from .. import config as C
 from ..options import count, positive_int, seed, tasks, writable_dir
 from ..planning.settings import EXTRA_PRESETS, PRESET_HELP, PRESETS
 from . import COMMANDS
-from .shared import add_fanout, add_models, add_no_hide, add_object_set, fanout_of
+from .shared import add_fanout, add_models, add_no_hide, add_object_set, fanout_of, own_objects
 
 
 def add_commands(sub):
@@ -42,7 +42,7 @@ def add_commands(sub):
         default=C.LAYOUT,
         help="the tasks' scenes: dense (the paper's clutter, default) or sparse (objects apart)",
     )
-    add_object_set(p)
+    add_object_set(p, folder=True)
     p.add_argument(
         "--preset",
         default=None,
@@ -91,6 +91,11 @@ def main(a):
     from ..robot.pipeline import REPLANS
 
     writable_dir(a.out)
+    kitchen, own, left_out = own_objects(a)
+    if own and a.what not in ("table1", "table3"):
+        raise ValueError(
+            f"--objects {a.objects}: a folder of meshes is for table1 and table3; {a.what} takes a set name"
+        )
     fan = fanout_of(a)
     if a.what == "table2":
         return _table2(a, fan)
@@ -103,8 +108,9 @@ def main(a):
         a.support,
         not a.no_resume,
         a.layout,
-        a.objects,
+        kitchen,
         fan,
+        queries=own,
     )
     scenes = a.scenes or (5 if C.QUICK else 100)
     replans = REPLANS if a.replans is None else a.replans
@@ -124,9 +130,11 @@ def main(a):
         tasks = a.tasks or (2 if C.QUICK else 50)
         out, text = sequence(setup, tasks, (2,) if C.QUICK else LENGTHS, replans), format_sequence
     else:
-        objects = queries(a.objects)
-        out = table3(setup, a.sets, 1 if C.QUICK else 3, objects[:1] if C.QUICK else objects, replans)
+        objects = tuple(q.name for q in own) or queries(a.objects)
+        quick = objects[:2] if own else objects[:1]  # quick mode: the folder's first two meshes, or one object
+        out = table3(setup, a.sets, 1 if C.QUICK else 3, quick if C.QUICK else objects, replans)
         text = format_table3
+    out["left_out"] = left_out  # the meshes of --objects DIR that could not be used, each with why
     print(json.dumps(out) if a.json else text(out))
 
 

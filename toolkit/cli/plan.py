@@ -46,7 +46,10 @@ def add_commands(sub):
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     add_no_hide(p)
     p.add_argument(
-        "--execute", action="store_true", help="also move the object there in MuJoCo and judge (--seed only)"
+        "--execute",
+        action="store_true",
+        help="then the Panda picks and places it in MuJoCo, planning as the arm plans, and physics judges"
+        " (--seed only)",
     )
     add_live_viewer(p)
     p.set_defaults(fn=main)
@@ -75,17 +78,17 @@ def _problem(a, user=None):
     return problem, task, colours
 
 
-def _command(a, problem, task, colours, rel):
+def _command(a, problem, task, colours, rel, user=None):
     """The command to plan and the names of the objects: the words of --command parsed (objects
-    named by what the camera saw), or the goal as one step (objects named by the simulator, or by
-    their segment ids)."""
-    from ..language import name_segments, one_step, parse
+    named by what the camera saw; a user's object by its file's name), or the goal as one step
+    (objects named by the simulator, or by their segment ids)."""
+    from ..language import name_segments, one_step, parse, with_own_name
     from ..models.classifier import load_classifier
     from ..planning.problem import check_problem
 
     if a.command is None:
         check_problem(problem)
-        names = dict(enumerate(task.names, start=1)) if task is not None else {}
+        names = {k: n.replace("_", " ") for k, n in enumerate(task.names, start=1)} if task is not None else {}
         return None, one_step(problem.query, problem.anchor, problem.goal), names
     if any(x is not None for x in (a.query, a.anchor, a.goal)):
         raise ValueError("give either --command or --query/--anchor/--goal, not both")
@@ -93,16 +96,17 @@ def _command(a, problem, task, colours, rel):
         raise ValueError(f"{a.scene!r} keeps no colours, which naming needs; save the scene again with `plan --save`")
     _, clf = load_classifier(a.checkpoints)
     seen = name_segments(problem.points, problem.labels, colours, rel, clf)
+    seen = seen if user is None else with_own_name(seen, task.query, user.name)
     return seen, parse(a.command, seen), {p.segment: p.name for p in seen}
 
 
-def _understood(a, problem, task, colours, rel):
+def _understood(a, problem, task, colours, rel, user=None):
     """_command, and with --json a refused command also printed as {"understood": false, "error": ...}
     (the exit status is 2 either way)."""
     from ..language import CommandError
 
     try:
-        return _command(a, problem, task, colours, rel)
+        return _command(a, problem, task, colours, rel, user)
     except CommandError as e:
         if a.json:
             print(json.dumps({"command": a.command, "understood": False, "error": str(e)}))
@@ -119,17 +123,6 @@ def _row(result) -> dict:
     }
 
 
-def _executed(task, step, result) -> dict:
-    """The plan's pose judged by physics (the query moved there and settled, every term by ground truth)."""
-    from ..eval.judge import teleport_and_settle
-
-    (goal, anchor), *more = step.terms
-    settled = teleport_and_settle(
-        task.world, step.query, anchor, goal, result.delta, result.o_j, result.query_centroid, more=more
-    )
-    return {"successful": settled.goal_holds, "stable": settled.stable, "moved": round(settled.moved, 4)}
-
-
 def main(a):
     import torch
 
@@ -139,6 +132,8 @@ def main(a):
     from ..world import scene_file
 
     torch.set_num_threads(2)
+    if a.execute and a.scene:
+        raise ValueError("--execute moves the object in the simulated kitchen: give --seed (a saved scene has none)")
     user = user_object(a)
     writable_dir(a.out)
     if a.save:
@@ -146,21 +141,34 @@ def main(a):
     rel, disc = load_models(a.checkpoints, a.discriminator)
     parts = preset(a.preset, rel, disc, hide=not a.no_hide)
     problem, task, colours = _problem(a, user)
-    seen, command, names = _understood(a, problem, task, colours, rel)
+    seen, command, names = _understood(a, problem, task, colours, rel, user)
     if a.save:
         scene_file.save(
             a.save, problem.points, problem.labels, problem.camera, problem.query, problem.anchor, problem.goal, colours
         )
+    if a.execute:
+        return _execute(a, task, command, names, (rel, disc))
     plans = plan_steps(problem.points, problem.labels, problem.camera, command, parts, a.seed)
     rows = []
     for step, (_, result) in zip(command.steps, plans):
         rows.append({"query": step.query, "terms": [[list(g), an] for g, an in step.terms], **_row(result)})
-        if a.execute and task is not None and result.found and len(command.steps) == 1:
-            rows[-1].update(_executed(task, step, result))
     out = _goal_result(a, problem, rows[0]) if seen is None else _command_result(a, seen, command, rows, names)
     out["page"] = _page(a, task, problem, command, plans, names)
     print(json.dumps(out) if a.json else "\n".join(f"{k}: {v}" for k, v in out.items()))
     print(f"planned in {sum(r.seconds for _, r in plans):.2f} s", file=sys.stderr)
+
+
+def _execute(a, task, command, names, models) -> None:
+    """--execute: the command carried out by the Panda (cli/carried.py), each step's outcome by name."""
+    from .carried import carried_out, step_json
+
+    say = (lambda s: print(s, file=sys.stderr)) if a.json else print
+    page, title = os.path.join(a.out, "plan.html"), f"plan: {a.command or command.text}"
+    out, page = carried_out(task, command, names, models, page, title, say, a.step, a.port, a.step)
+    steps = [step_json(s, names) for s in out.steps]
+    result = {**steps[0]} if len(command.steps) == 1 else {"steps": steps}
+    result.update(every_goal_holds=out.success, page=page)
+    print(json.dumps(result) if a.json else "\n".join(f"{k}: {v}" for k, v in result.items()))
 
 
 def _goal_result(a, problem, row) -> dict:

@@ -18,14 +18,50 @@ def add_models(p, discriminator: bool = False, which: str = "") -> None:
         p.add_argument("--discriminator", default=None, help=which + DISCRIMINATOR_HELP)
 
 
-def add_object_set(p, default: str = C.OBJECT_SET, help: str | None = None) -> None:
-    """--objects: the novel objects of the task's kitchen."""
+def add_object_set(p, default: str = C.OBJECT_SET, help: str | None = None, folder: bool = False) -> None:
+    """--objects: the novel objects of the task's kitchen (folder: or a folder of the user's meshes)."""
+    if not folder:
+        p.add_argument(
+            "--objects",
+            choices=C.OBJECT_SETS,
+            default=default,
+            help=help or f"the task's objects: procedural (our shapes) or ycb (real scans); default {default}",
+        )
+        return
     p.add_argument(
         "--objects",
-        choices=C.OBJECT_SETS,
         default=default,
-        help=help or f"the task's objects: procedural (our shapes) or ycb (real scans); default {default}",
+        metavar="SET|DIR",
+        help=f"the tasks' objects: procedural (our shapes), ycb (real scans), or a folder of your meshes (.stl,"
+        f" .obj, .ply) as the queries of table1 and table3, in a kitchen of YCB scans; default {default}",
     )
+    add_mesh_units(p, "DIR's meshes'")
+
+
+def own_objects(a) -> tuple:
+    """(the kitchen's object set, the user's objects of --objects DIR, {file: why it is left out}):
+    each mesh read and asked for a grasp; a set name gives no objects of the user's."""
+    import os
+
+    from ..robot.grasp import offers_grasp
+    from ..world.user_object import load_folder
+
+    if a.objects in C.OBJECT_SETS:
+        return a.objects, (), {}
+    if not os.path.isdir(a.objects):
+        raise ValueError(f"--objects {a.objects!r}: give procedural, ycb or a folder of meshes")
+    objects, left_out = load_folder(a.objects, a.scale, a.density)
+    kept = []
+    for spec in objects:
+        why = offers_grasp(spec.mesh)
+        if why:
+            left_out[spec.name] = why
+        else:
+            kept.append(spec)
+    if not kept:
+        why = "; ".join(f"{k}: {v}" for k, v in left_out.items())
+        raise ValueError(f"--objects {a.objects}: none of its meshes can be used ({why})")
+    return C.SHOWN_OBJECT_SET, tuple(kept), left_out
 
 
 def add_user_object(p) -> None:
@@ -36,18 +72,39 @@ def add_user_object(p) -> None:
         metavar="PATH",
         help="your own mesh (.obj, .stl, .ply) in the place of the task's query, with its anchor and goal",
     )
-    p.add_argument("--scale", type=float, default=1.0, help="--object's scale to metres (0.001 for millimetres)")
+    add_mesh_units(p, "--object's")
+
+
+def add_mesh_units(p, whose: str) -> None:
+    """--scale and --density of a user's mesh (or a folder of them)."""
+    from ..world.user_object import USER_DENSITY
+
+    p.add_argument("--scale", type=float, default=1.0, help=f"{whose} scale to metres (0.001 for millimetres)")
+    p.add_argument(
+        "--density",
+        type=float,
+        default=USER_DENSITY,
+        help=f"{whose} density (kg/m^3), its mass from its volume (default {USER_DENSITY:g}: the YCB objects' median)",
+    )
 
 
 def user_object(a):
-    """--object read and checked, before any other work (one line and exit 2 for a bad mesh), or None."""
+    """--object read and checked, before any other work (one line and exit 2 for a bad mesh or one
+    the hand cannot take), or None."""
+    from ..robot.grasp import offers_grasp
     from ..world.user_object import load_user_object
 
     if a.object is None:
+        if getattr(a, "scale", 1.0) != 1.0:
+            raise ValueError("--scale scales --object's mesh: give --object FILE with it")
         return None
     if getattr(a, "scene", None):
         raise ValueError("--object takes the place of a task's query: give --seed, not --scene")
-    return load_user_object(a.object, a.scale)
+    spec = load_user_object(a.object, a.scale, a.density)
+    why = offers_grasp(spec.mesh)
+    if why:
+        raise ValueError(f"--object {a.object}: {why}")
+    return spec
 
 
 def add_no_hide(p, which: str = "") -> None:

@@ -26,6 +26,7 @@ class EvalSetup:
     layout: str = C.LAYOUT  # the tasks' scenes: "dense" (the paper's clutter) or "sparse" (world.layouts)
     object_set: str = C.OBJECT_SET  # the tasks' novel objects: "procedural" or "ycb" (world.object_sets)
     fan: Fanout = Fanout()  # where the jobs run: here (default), local worker processes or a Dask cluster
+    queries: tuple = ()  # a user's own objects (ObjectSpecs, `--objects DIR`): each task's query, in turn
     expect: str | None = None  # in a job: the fingerprint of the driver's code and models (runlog.fingerprint)
 
     def models(self) -> tuple:
@@ -36,6 +37,8 @@ class EvalSetup:
         settings = {"seed": self.seed, "support": self.support, "hide": self.hide, "layout": self.layout, **more}
         if self.object_set != C.OBJECT_SET:  # (a procedural run's log keeps the settings it had)
             settings["objects"] = self.object_set
+        if self.queries:  # the user's objects by name and what they are made of (their parts and mass)
+            settings["queries"] = [[q.name, _made_of(q)] for q in self.queries]
         return open_log(self.out, what, settings, model_paths(self.checkpoints, self.discriminator), self.resume)
 
     def run(self, fn, jobs: dict, log, desc: str, total: int) -> dict:
@@ -63,13 +66,31 @@ class EvalSetup:
         sent = replace(self, checkpoints=os.path.abspath(folder(self.checkpoints)), discriminator=disc)
         return replace(sent, expect=fingerprint((rel, disc)))
 
-    def task(self, seed: int, **kw):
-        """The task of `seed` in this evaluation's layout and object set."""
-        return make_task(seed, layout=self.layout, object_set=self.object_set, **kw)
+    def task(self, seed: int, index: int = 0, **kw):
+        """The task of `seed` in this evaluation's layout and object set; with the user's objects
+        (`queries`), its query is the index-th of them (in turn), where the task's query stood."""
+        task = make_task(seed, layout=self.layout, object_set=self.object_set, **kw)
+        if not self.queries:
+            return task
+        from ..world.user_object import with_query
+
+        return with_query(task, self.queries[index % len(self.queries)])
 
     def path(self, name: str) -> str:
         os.makedirs(self.out, exist_ok=True)
         return os.path.join(self.out, name)
+
+
+def _made_of(spec) -> str:
+    """A short fingerprint of a user's object: its parts' vertices and its mass."""
+    import hashlib
+
+    import numpy as np
+
+    h = hashlib.sha256(np.float64(spec.mass).tobytes())
+    for part in spec.parts:
+        h.update(np.round(np.asarray(part.vertices, float), 6).tobytes())
+    return h.hexdigest()[:12]
 
 
 def failed_lines(out: dict) -> list:

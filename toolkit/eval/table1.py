@@ -70,7 +70,10 @@ def table1_task(setup: EvalSetup, item) -> dict:
     judged plan), {log key: row}."""
     s, seed, missing = item
     rel, disc = job_models(setup)
-    task = setup.task(seed)
+    try:
+        task = setup.task(seed, s)
+    except RuntimeError as e:  # a user's object that does not stand or is not seen where the query stood
+        return {key: _no_task(key, str(e)) for key in missing}
     out, problem = {}, None
     for key in missing:
         if key.endswith("/exists"):
@@ -81,6 +84,13 @@ def table1_task(setup: EvalSetup, item) -> dict:
         res = find_placement(problem, parts.preset(key.split("/")[1], rel, disc, setup.hide), seed=s)
         out[key] = {**judge(task, res, rel, disc, setup.hide), "seconds": res.seconds}
     return out
+
+
+def _no_task(key: str, why: str) -> dict:
+    """The rows of a task that could not be made with a user's object: no pose, nothing found."""
+    if key.endswith("/exists"):
+        return {"exists": False, "anchor_in_drawer": False, "why": why}
+    return {**dict.fromkeys(KEYS + EXTRA, False), "moved": None, "realism": None, "seconds": 0.0, "why": why}
 
 
 def _table(scenes, support, presets, rows, times, exists, in_drawer) -> dict:

@@ -49,9 +49,7 @@ def _rates(rows):
 def _trial(seed, box, name, set_seed, preset, ik, setup, replans):
     """One Table 3 trial: (object, planned, grasped, placed, reason, set, seed, placement detail)."""
     try:
-        task = make_task(
-            seed, big_box=box, query_name=name, reachable=True, layout=setup.layout, object_set=setup.object_set
-        )
+        task = _task(seed, box, name, setup)
     except RuntimeError as e:
         return (name, False, False, False, str(e), set_seed, seed, {"plans": 0})  # no task, no plan
     o = run_task(task, preset, ik, seed=seed, replans=replans)
@@ -71,6 +69,18 @@ def _trial(seed, box, name, set_seed, preset, ik, setup, replans):
         }
     )
     return (name, bool(o.planned), bool(o.grasped), bool(o.placed), o.reason, set_seed, seed, detail)
+
+
+def _task(seed, box, name, setup):
+    """The trial's task: the named query seen and standing free; a user's object (setup.queries) where
+    a task's query stood."""
+    kw = dict(big_box=box, reachable=True, layout=setup.layout, object_set=setup.object_set)
+    own = {q.name: q for q in setup.queries}
+    if name not in own:
+        return make_task(seed, query_name=name, **kw)
+    from ..world.user_object import with_query
+
+    return with_query(make_task(seed, **kw), own[name])
 
 
 def queries(object_set: str) -> tuple:
@@ -148,6 +158,7 @@ def format_table3(out: dict) -> str:
                 )
             )
         lines.append(f"  pooled over seeds {out['seeds'][0]}-{out['seeds'][-1]}:")
+    lines += _per_object_lines(out)
     for setting, v in out["settings"].items():
         ref = PAPER_T3[setting]
         lines.append(
@@ -159,4 +170,18 @@ def format_table3(out: dict) -> str:
             f"    trials planned again: {v['replanned']}, of them then planned: {v['planned_on_replan']};"
             f"  failures: {out['failures'][setting]}"
         )
-    return "\n".join(lines + failed_lines(out))
+    return "\n".join(
+        lines + failed_lines(out) + [f"  left out: {f}: {why}" for f, why in out.get("left_out", {}).items()]
+    )
+
+
+def _per_object_lines(out: dict) -> list:
+    """Each object's planned / grasped / placed trials, on the counter and with the large box."""
+    lines = ["  per object, planned / grasped / placed of its trials (counter; large box):"]
+    for name in out["per_object"].get("table", {}):
+        cells = []
+        for setting in ("table", "table_with_box"):
+            rows = out["per_object"].get(setting, {}).get(name, [])
+            cells.append(" / ".join(str(sum(r[k] for r in rows)) for k in range(3)) + f" of {len(rows)}")
+        lines.append(f"    {name:26s} {cells[0]};  {cells[1]}")
+    return lines

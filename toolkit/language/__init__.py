@@ -12,7 +12,7 @@ __all__, __getattr__ = exports(
     __name__,
     {
         "command": ("Command", "CommandError", "Step", "parse"),
-        "names": ("Perceived", "name_segments", "perceive", "world_colours"),
+        "names": ("Perceived", "name_segments", "perceive", "with_own_name", "world_colours"),
         "plans": ("one_step", "plan_steps", "problem_for", "steps_of"),
     },
 )

@@ -185,7 +185,8 @@ def resolve(words: list, seen: list, previous: int | None = None) -> int:
         return previous
     if not words:
         raise CommandError(f"Say which object: {phrase!r} names none. {listing(seen)}")
-    colours, cats, marks = set(), set(), set()
+    colours, cats, marks, own = set(), set(), set(), set()
+    names_own = {w for p in seen if p.category not in CATEGORY.values() for w in p.name.split()}  # "the padlock"
     for w in words:
         w = COLOUR_SYNONYMS.get(w, w)
         if w in COLOURS:
@@ -194,9 +195,11 @@ def resolve(words: list, seen: list, previous: int | None = None) -> int:
             cats.add(CATEGORY[w])
         elif w in TELL_APART:
             marks.add(w)
+        elif w in names_own:
+            own.add(w)
         else:
             raise CommandError(f"I do not know the word {w!r} (in {phrase!r}). {listing(seen)}")
-    fits = [p for p in seen if colours <= {p.colour} and cats <= {p.category} and marks <= set(p.name.split())]
+    fits = [p for p in seen if colours <= {p.colour} and cats <= {p.category} and (marks | own) <= set(p.name.split())]
     if not fits:
         raise CommandError(f"No object here is {phrase!r}. {listing(seen)}")
     exact = [p for p in fits if set(p.name.split()) & set(TELL_APART) == marks]

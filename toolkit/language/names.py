@@ -105,6 +105,14 @@ def name_segments(points, labels, colours: dict, rel, clf) -> list:
     return seen
 
 
+def with_own_name(seen: list, segment: int, name: str) -> list:
+    """`seen` with the object of `segment` called `name` (a user's object, by its file's name: "the
+    padlock"), its category that name too; the others keep theirs."""
+    import dataclasses
+
+    return [dataclasses.replace(p, name=name, category=name) if p.segment == segment else p for p in seen]
+
+
 def perceive(obs, rel, clf) -> list:
     """Name every visible object of an observation (it must hold the RGB image)."""
     return name_segments(obs.points, obs.labels, segment_colours(obs), rel, clf)

@@ -282,3 +282,25 @@ def plan_grasps(cloud, scene_points, ik, q_seed, support_z=None, max_keep=8, s: 
         if len(ranked) >= max_keep:
             break
     return ranked
+
+
+SURFACE_POINTS = 2000  # our choice: points sampled over an object's whole surface to ask whether it offers a grasp
+
+
+def offers_grasp(mesh, s: MotionSettings = MOTION) -> str | None:
+    """None where the object (a trimesh, its base at z = 0) offers the hand a grasp: candidates() on
+    points over its whole surface, standing as it stands; else why not, in its sizes.  The fingers
+    close across it horizontally (top, tilted and side grasps) and open to MAX_OPENING."""
+    from ..world.objects import narrowest_width
+
+    points = np.asarray(mesh.sample(SURFACE_POINTS, seed=0), float)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        if candidates(points, support_z=0.0, s=s):
+            return None
+    narrowest, height = narrowest_width(mesh.vertices), float(mesh.extents[2])
+    widest = H.MAX_OPENING - 2 * s.min_margin
+    return (
+        f"it is {100 * narrowest:.1f} cm wide at its narrowest ({100 * height:.1f} cm tall): the Panda's fingers close"
+        f" across an object horizontally and take it up to {100 * widest:.1f} cm across (they open to"
+        f" {100 * H.MAX_OPENING:.0f} cm, {1000 * s.min_margin:.0f} mm a side left clear), so no grasp fits it"
+    )
