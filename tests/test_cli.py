@@ -196,7 +196,8 @@ def test_json_output_is_json_alone_and_the_first_demo_works(tmp_path):
     r = toolkit("demo", "--headless", "--json", "--out", str(tmp_path))
     assert r.returncode == 0, r.stderr[-1500:]
     out = json.loads(r.stdout)  # stdout holds the JSON alone; the narration went to stderr
-    assert set(out) == {"planned", "grasped", "placed", "plans"} and "task:" in r.stderr
+    assert {"planned", "grasped", "placed", "plans", "every_goal_holds", "moved_cm", "query"} <= set(out)
+    assert "task:" in r.stderr
     assert out["plans"] >= 1 and out["planned"] and out["grasped"] and out["placed"], out
     r = toolkit("plan", "--scene", SCENE, "--json", "--out", str(tmp_path))
     assert r.returncode == 0 and json.loads(r.stdout)["found"] in (True, False)
