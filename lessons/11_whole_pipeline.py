@@ -11,7 +11,6 @@ the last shows where the object settled beside a ghost of its planned pose, the 
 """
 
 # %% setup: a task the training data never saw
-from toolkit.language.outcome import step_words
 from toolkit.lesson import Lesson
 from toolkit.models import load_models
 from toolkit.planning import parts
@@ -19,6 +18,7 @@ from toolkit.robot import IK, run_task
 from toolkit.viewer import show_execution, show_plan, show_sensed
 from toolkit.viewer.drawing import show_end_state
 from toolkit.world import seeds
+from toolkit.world.predicates import outcome_text
 from toolkit.world.tasks import make_task
 
 
@@ -65,7 +65,9 @@ with Lesson("11_whole_pipeline", __doc__, extra=extra, try_this=TRY_THIS) as L:
     # The last step is the end state: the object where it settled (the replay's last frame), a
     # magenta wireframe where the plan put it, and the outcome in words.
     verdict = "placed: the goal holds and it stands where planned" if out.placed else f"not placed: {out.reason}"
-    words = [step_words(task.query, [(task.goal, task.anchor)], out, names), verdict]
+    ex = out.execution
+    settled = "it was not moved" if ex is None or not out.grasped else outcome_text(ex.goal_holds, ex.moved)
+    words = [f"{L.viewer.goal}: {settled}", verdict]
     show_end_state(L.viewer, task.world, [(task.query, task.anchor, out.execution, out.plan)], words)
     L.figure("placed", out.placed)
     L.figure("planned", out.planned)

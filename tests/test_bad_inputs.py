@@ -107,7 +107,7 @@ def test_a_truncated_training_state_is_named_with_the_way_out(tmp_path):
     (tmp_path / "ck").mkdir()
     (tmp_path / "ck" / ".relation.state.pt").write_bytes(b"PK\x03\x04 cut short")
     r = in_process("train", "relation", "--data", str(d), "--out", str(tmp_path / "ck"), "--steps", "2")
-    refused(r, ".relation.state.pt", "--no-resume")
+    refused(r, ".relation.state.pt", "--fresh")
 
 
 def _spawned(marker):

@@ -161,7 +161,7 @@ def test_an_unreachable_cluster_is_one_line_before_any_work(tmp_path):
         env={"DASK_SCHEDULER_ADDRESS": f"tcp://127.0.0.1:{_free_port()}"},
     )
     assert r.returncode == 2 and r.stderr.count("\n") == 1
-    assert "cannot reach the Dask scheduler" in r.stderr and not out.exists()
+    assert "no Dask scheduler answers at" in r.stderr and not out.exists()
 
 
 def _half(n):
@@ -225,4 +225,4 @@ def test_bench_classroom_with_thirty_students_runs_on_the_cluster(cluster):
 
 def test_a_classroom_whose_cluster_cannot_be_reached_says_so_at_start(tmp_path):
     r = _cli("classroom", "--cluster", f"tcp://127.0.0.1:{_free_port()}")
-    assert r.returncode == 2 and r.stderr.count("\n") == 1 and "cannot reach the Dask scheduler" in r.stderr
+    assert r.returncode == 2 and r.stderr.count("\n") == 1 and "no Dask scheduler answers at" in r.stderr

@@ -11,7 +11,7 @@ import pytest
 from toolkit import config as C
 
 
-def test_run_log_keeps_whole_rows_and_sets_aside_another_setup(tmp_path):
+def test_run_log_keeps_whole_rows_and_refuses_another_setup(tmp_path):
     from toolkit.eval.runlog import RunLog
 
     path = tmp_path / "t.log.jsonl"
@@ -23,10 +23,10 @@ def test_run_log_keeps_whole_rows_and_sets_aside_another_setup(tmp_path):
     again = RunLog(str(path), {"what": "x", "seed": 0})
     assert again.resumed == 2 and 3 in again and 5 not in again
     assert again[3] == {"ok": True, "moved": 0.25}
-    other = RunLog(str(path), {"what": "x", "seed": 1})  # other settings: start afresh
-    assert other.resumed == 0 and (tmp_path / "t.log.jsonl.old").exists()
-    fresh = RunLog(str(path), {"what": "x", "seed": 1}, resume=False)
-    assert fresh.resumed == 0
+    with pytest.raises(ValueError, match=r"another run: seed 0 \(now 1\); --fresh"):  # other settings: refused
+        RunLog(str(path), {"what": "x", "seed": 1})
+    fresh = RunLog(str(path), {"what": "x", "seed": 1}, resume=False)  # --fresh: the old log set aside
+    assert fresh.resumed == 0 and (tmp_path / "t.log.jsonl.old").exists()
 
 
 def _stopped_after_one_scene(whole, folder, what):

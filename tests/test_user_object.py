@@ -119,7 +119,7 @@ def test_the_same_mesh_with_its_origin_anywhere_is_placed_and_judged_alike(tmp_p
     assert rows[0]["every_goal_holds"] and rows[0]["query"] == "can centre"
 
 
-CUBE_SEEDS, CYLINDER_SEEDS = (3, 5), (3, 5)  # seeds where each plans (found by running plan --execute)
+CUBE_SEEDS, CYLINDER_SEEDS = (0, 1), (0, 1)  # seeds where each plans (found by running plan --execute)
 
 
 @pytest.mark.parametrize("shape", ["cube", "cylinder"])

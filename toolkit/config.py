@@ -83,5 +83,7 @@ SCENE_KEEP = 3000  # our choice: scene points used by the models (of the 6000 a 
 EVAL_SETTLE_STEPS = 500  # paper: 500 physics steps
 STABLE_DIST = 0.05  # paper: stable when moved < 5 cm
 RELEASE = 0.02  # paper: release 2 cm above the predicted pose
+USER_DENSITY = 372.0  # kg/m^3 of a user's own mesh (world/user_object.py): the median of the 23 YCB objects'
+# mass over their volume (the mesh's where it is closed, else its hull's), from world/ycb.py's masses and the scans
 REACH = 0.72  # our choice: pick and place plans placements within 72 cm (xy) of the Panda's base,
 # where top-down hand poses are reachable (the Panda reaches 85 cm fully stretched)

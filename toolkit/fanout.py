@@ -23,11 +23,13 @@ import concurrent.futures as cf
 import logging
 import multiprocessing as mp
 import os
+import re
 import sys
 import threading
 import time
 import traceback
 import uuid
+from concurrent.futures.process import BrokenProcessPool
 from contextlib import contextmanager
 from dataclasses import dataclass
 
@@ -42,15 +44,44 @@ class Fanout:
     cluster: str | None = None  # a Dask scheduler's address, e.g. tcp://10.0.0.5:8786
 
 
-def cluster_address(cluster: str | None = None) -> str | None:
-    """--cluster, else $DASK_SCHEDULER_ADDRESS where it is set, checked now, before any work: one clear
-    error where it cannot be reached, a word where it has no workers yet."""
-    address = cluster or os.environ.get("DASK_SCHEDULER_ADDRESS") or None
-    if address:
-        with _client(address) as client:
-            if not client.scheduler_info().get("workers"):
-                print(f"the Dask scheduler at {address} has no workers yet: jobs wait for one", file=sys.stderr)
+ADDRESS = re.compile(r"^(tcp|tls)://(\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9.-]+):(\d{1,5})$")  # scheme://host:port
+PROBE_S = 5  # our choice: how long a scheduler may take to answer the handshake before it is said unreachable
+PROBE = (  # the handshake, in a process of its own: whatever the address answers, it cannot hang or fill this one
+    "import sys, logging; logging.disable(logging.CRITICAL); from distributed import Client; "
+    "c = Client(sys.argv[1], timeout=sys.argv[2], set_as_default=False); "
+    "print(len(c.scheduler_info().get('workers', {}))); c.close()"
+)
+
+
+def check_address(address: str) -> str:
+    """The address, if it is a Dask scheduler's, tcp://HOST:PORT (or tls://), that answers Dask's
+    handshake within PROBE_S; else a ValueError saying which."""
+    where = "--cluster / DASK_SCHEDULER_ADDRESS"
+    m = ADDRESS.match(address.strip())
+    if not m or not 1 <= int(m.group(3)) <= 65535:
+        raise ValueError(
+            f"{address!r} is not a Dask scheduler's address: give tcp://HOST:PORT, e.g. tcp://10.0.0.5:8786 ({where})"
+        )
+    import subprocess
+
+    try:
+        done = subprocess.run(
+            [sys.executable, "-c", PROBE, address, f"{PROBE_S}s"], capture_output=True, text=True, timeout=PROBE_S + 10
+        )
+    except subprocess.TimeoutExpired:
+        done = None
+    if done is None or done.returncode != 0 or not done.stdout.strip().isdigit():
+        said = f"no Dask scheduler answers at {address} within {PROBE_S} s"
+        raise ValueError(f"{said}; start one with `dask scheduler`, or check {where}")
+    if int(done.stdout) == 0:
+        print(f"the Dask scheduler at {address} has no workers yet: jobs wait for one", file=sys.stderr)
     return address
+
+
+def cluster_address(cluster: str | None = None) -> str | None:
+    """--cluster, else $DASK_SCHEDULER_ADDRESS where it is set, checked now, before any work (check_address)."""
+    address = cluster or os.environ.get("DASK_SCHEDULER_ADDRESS") or None
+    return check_address(address) if address else None
 
 
 def from_options(workers: int = 1, cluster: str | None = None) -> Fanout:
@@ -64,7 +95,8 @@ def from_options(workers: int = 1, cluster: str | None = None) -> Fanout:
 def _client(address: str):
     from distributed import Client
 
-    logging.getLogger("distributed").setLevel(logging.ERROR)  # a lost worker is handled; its logs are not ours
+    for name in ("distributed", "tornado", "asyncio"):  # a lost worker or scheduler is handled here, in one line
+        logging.getLogger(name).setLevel(logging.CRITICAL)
     try:
         client = Client(address, timeout=CONNECT_TIMEOUT, set_as_default=False)
     except (OSError, TimeoutError, ValueError) as e:
@@ -133,7 +165,7 @@ def _results(fn, jobs: dict, fan: Fanout):
         for fut in cf.as_completed(futures):
             try:
                 yield (futures[fut], *fut.result())
-            except cf.process.BrokenProcessPool:
+            except BrokenProcessPool:
                 raise
             except Exception as e:  # the executor's: e.g. a job lost with every worker it was given
                 yield futures[fut], False, f"{type(e).__name__}: {str(e)[:300]} (on the cluster)"
@@ -151,7 +183,7 @@ def run_jobs(fn, jobs: dict, fan: Fanout, on_result) -> dict:
             else:
                 failed[name] = value
                 print(f"\n{name} failed: {value}", file=sys.stderr)
-    except cf.process.BrokenProcessPool:
+    except BrokenProcessPool:
         raise RuntimeError(
             "a local worker process died (killed, or out of memory); run the same command again to resume"
         ) from None
@@ -285,7 +317,7 @@ class JobService:
             except cf.TimeoutError:
                 if stop.is_set() and future.cancel():
                     raise InterruptedError("stopped before it ran") from None
-            except cf.process.BrokenProcessPool:
+            except BrokenProcessPool:
                 raise InterruptedError("the background worker ended") from None
 
     def close(self) -> None:

@@ -19,7 +19,7 @@ import numpy as np
 
 from . import config
 from .exercises import for_lesson
-from .options import port, writable_dir
+from .options import port, seed, writable_dir
 from .viewer import page
 from .viewer.colours import save_png
 from .viewer.meshcat_viewer import Viewer
@@ -39,7 +39,7 @@ class Lesson:
         ap.add_argument("--headless", action="store_true", help="no meshcat server, no waiting")
         ap.add_argument("--step", action="store_true", help="live: wait for Enter between steps")
         ap.add_argument("--port", type=port, default=7000, help="the live viewer's port (the next free one from here)")
-        ap.add_argument("--seed", type=int, default=0, help="the lesson's seed")
+        ap.add_argument("--seed", type=seed, default=0, help="the lesson's seed (0 to 2^31 - 1)")
         ap.add_argument(
             "--objects",
             choices=config.OBJECT_SETS,

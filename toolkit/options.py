@@ -2,6 +2,7 @@
 one clear line, before any work."""
 
 import argparse
+import errno
 import math
 import os
 import socket
@@ -76,18 +77,20 @@ def segment_id(text):
 
 
 def port(text):
-    """A TCP port for the viewer's server (the next free one from here is used)."""
+    """A TCP port to serve a page on (the next free one from here is used)."""
     return _whole(
         text,
         "a port number",
-        lambda n: 1024 <= n <= 64535,
-        lambda n: f"{n} is outside 1024-64535 (the viewer uses it and the port 1000 above it)",
+        lambda n: 1024 <= n <= 65535,
+        lambda n: f"{n} is outside 1024-65535 (ports below 1024 need root; the next free one from it is used)",
     )
 
 
 def writable_dir(path):
     """Check now, before any work, that the output folder `path` can be written (made where it is
     missing, by whoever writes into it), or say in one line why not.  Nothing is created here."""
+    if not str(path).strip():
+        raise ValueError("the output folder is empty text: name a folder, e.g. --out out/mine")
     probe = os.path.abspath(path)
     while not os.path.exists(probe):
         probe = os.path.dirname(probe)
@@ -108,13 +111,18 @@ def writable_file(path):
 
 
 def free_port(start: int, address: str = "127.0.0.1") -> int:
-    """The first port from `start` on (100 tried) that `address` can listen on."""
+    """The first port from `start` on (100 tried, up to 65535) that `address` can listen on."""
     family = socket.AF_INET6 if ":" in address else socket.AF_INET
-    for p in range(start, start + 100):
+    last = min(start + 100, 65536)
+    for p in range(start, last):
         with socket.socket(family) as s:
             try:
                 s.bind((address, p))
                 return p
-            except OSError:
+            except PermissionError:
+                raise ValueError(f"port {p}: listening below 1024 needs root; give --port 8080 or above") from None
+            except OSError as e:
+                if e.errno == errno.EADDRNOTAVAIL:
+                    raise ValueError(f"{address} is not an address of this machine: serve on one of its own") from None
                 continue
-    raise RuntimeError(f"no free port from {start}")
+    raise ValueError(f"no free port on {address} from {start} to {last - 1}: give --port another start")

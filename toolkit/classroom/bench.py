@@ -141,10 +141,19 @@ def _crowd(port, token, students: int) -> list:
     return rows
 
 
+def _rss_mb() -> float:
+    """This process's resident memory (MB), from /proc (0 where there is none)."""
+    try:
+        with open("/proc/self/status") as fh:
+            return next(int(line.split()[1]) for line in fh if line.startswith("VmRSS:")) / 1024
+    except (OSError, StopIteration):
+        return 0.0
+
+
 def bench(scenes: int, checkpoints: str | None = None, students: int = 1, cluster: str | None = None) -> dict:
     """One student alone on `scenes` scenes (their medians, and `execute_fps` at the top level); with
     students > 1 the figures of that many students at once beside them."""
-    token, room = new_token(), Room(checkpoints, 0, cluster=cluster)
+    token, room = new_token(), Room(checkpoints, 0, cluster=cluster, joins_per_minute=10_000)  # one address: the bench
     box = _start(room, token)
     try:
         alone = [_one_student(_caller(box["port"], token, f"student-alone-{s:02d}"), s, True) for s in range(scenes)]
@@ -154,8 +163,10 @@ def bench(scenes: int, checkpoints: str | None = None, students: int = 1, cluste
         out["example_s_median"] = round(float(np.median(examples)), 3) if examples else None
         out["rows"] = alone
         if students > 1:
+            before = _rss_mb()
             crowd = _crowd(box["port"], token, students)
             out.update({"students": students, **_figures(crowd, "students_"), "queue_longest": room.queue.most_waiting})
+            out["memory_mb_per_session"] = round((_rss_mb() - before) / students, 1)  # the server's, this process's
             out["student_rows"] = crowd
     finally:
         box["loop"].add_callback(box["loop"].stop)

@@ -13,34 +13,20 @@ JobService: in this process, or on a Dask cluster's workers, where `slots` is th
 import contextlib
 import re
 import threading
+import time
 
 from .. import config as C
 from ..fanout import JobService
-from ..models import load_models
-from ..models.classifier import load_classifier
 from ..trust import new_token
 from . import worlds
 from .checks import Checks
+from .limits import IDLE_MINUTES, JOINS_PER_MINUTE, MAX_STUDENTS
 
-MAX_STUDENTS = 60  # our choice: sessions one server keeps (each holds a MuJoCo scene, ~30 MB)
 STUDENT_ID = re.compile(r"[A-Za-z0-9_-]{8,64}")  # what a student id may look like (new_token's alphabet)
 
 
-class Models:
-    """The relation predictor, the discriminators (loaded when first asked for) and the classifier."""
-
-    def __init__(self, checkpoints: str | None = None):
-        self.checkpoints = checkpoints
-        self.rel, disc = load_models(checkpoints)
-        self.discs = {"discriminator.pt": disc}
-        _, self.clf = load_classifier(checkpoints)
-        self.lock = threading.Lock()
-
-    def disc(self, name: str):
-        with self.lock:
-            if name not in self.discs:
-                self.discs[name] = load_models(self.checkpoints, name)[1]
-            return self.discs[name]
+class Full(RuntimeError):
+    """No new session now: the room holds as many as it may, or one address opened too many."""
 
 
 class Queue:
@@ -100,9 +86,20 @@ class Room:
     starts on scene seed + k, and the scene of the student after is checked ahead."""
 
     def __init__(
-        self, checkpoints=None, seed: int = 0, slots=None, user=None, objects=C.SHOWN_OBJECT_SET, cluster=None
+        self,
+        checkpoints=None,
+        seed: int = 0,
+        slots=None,
+        user=None,
+        objects=C.SHOWN_OBJECT_SET,
+        cluster=None,
+        students: int = MAX_STUDENTS,
+        idle_minutes: float = IDLE_MINUTES,
+        joins_per_minute: int = JOINS_PER_MINUTE,
     ):
         self.checkpoints, self.seed, self.user, self.objects = checkpoints, seed, user, objects
+        self.students, self.idle_s, self.joins_per_minute = students, 60.0 * idle_minutes, joins_per_minute
+        self.joins = {}  # address -> the times it opened a session, in the last minute
         self.jobs = JobService(cluster)
         if cluster is None:
             worlds.models(checkpoints)  # loaded now: a missing checkpoint is said at the start
@@ -111,24 +108,42 @@ class Room:
         self.sessions, self.lock, self.joined = {}, threading.Lock(), 0
         self.instructor = new_token()  # the instructor's page's own token (instructor.py)
         self.checks.ahead(self.scene(seed))
+        self.closing = threading.Event()
+        threading.Thread(target=self._reap, daemon=True).start()
 
     def scene(self, seed: int) -> worlds.Scene:
         return worlds.Scene(seed, "counter", self.objects, self.user)
 
-    def session(self, student: str):
-        """The student's session, made (with its first scene, in its own thread) on their first call."""
+    def session(self, student: str, address: str = "127.0.0.1"):
+        """The student's session, made (with its first scene, in its own thread) on their first call;
+        refused where the room is full or `address` opened joins_per_minute sessions this minute."""
         from .session import Session
 
         if not STUDENT_ID.fullmatch(student or ""):
             raise ValueError("open the classroom's page first: it gives each browser its own session")
         with self.lock:
             if student not in self.sessions:
-                if len(self.sessions) >= MAX_STUDENTS:
-                    raise RuntimeError(f"the classroom is full: {MAX_STUDENTS} sessions; ask the instructor")
+                if len(self.sessions) >= self.students:
+                    raise Full(f"the classroom is full: {self.students} sessions at once; ask the instructor")
+                now = time.monotonic()
+                recent = self.joins[address] = [t for t in self.joins.get(address, []) if now - t < 60] + [now]
+                if len(recent) > self.joins_per_minute:
+                    recent.pop()
+                    raise Full(f"{address} opened {self.joins_per_minute} sessions this minute: wait a minute")
                 k, self.joined = self.joined, self.joined + 1
                 self.sessions[student] = Session(self, f"student {k + 1}", self.seed + k)
                 self.checks.ahead(self.scene(self.seed + k + 1))
             return self.sessions[student]
+
+    def _reap(self):
+        """End the sessions idle longer than idle_s (their work stopped, their pages and views freed)."""
+        while not self.closing.wait(min(30.0, max(0.5, self.idle_s / 4))):
+            now = time.monotonic()
+            with self.lock:
+                idle = [k for k, s in self.sessions.items() if now - s.state.get("active") > self.idle_s]
+                gone = [self.sessions.pop(k) for k in idle if not self.sessions[k].state.get("running")]
+            for s in gone:
+                s.close(10)
 
     def wanted(self) -> set:
         """The example keys some student looks at now (checks.py)."""
@@ -138,6 +153,7 @@ class Room:
 
     def close(self, timeout: float = 60.0):
         """Cancel every session's work and wait for it."""
+        self.closing.set()
         self.checks.close()
         for s in list(self.sessions.values()):
             s.stop.set()

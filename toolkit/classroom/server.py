@@ -36,6 +36,7 @@ from ..planning.settings import EXTRA_PRESETS, PRESETS
 from ..trust import host_allowed, local_hosts, new_token, origin_allowed, token_matches
 from ..viewer import classroom_page, instructor_page
 from . import fields, instructor
+from .room import Full
 from .session import DISCRIMINATORS, Busy
 from .worlds import SETTINGS
 
@@ -77,7 +78,7 @@ class Guarded(tornado.web.RequestHandler):
     @property
     def session(self):
         student = self.request.headers.get("X-Student") or self.get_cookie(STUDENT)
-        session = self.application.settings["room"].session(student)
+        session = self.application.settings["room"].session(student, self.request.remote_ip)
         session.state.set(active=time.monotonic())
         return session
 
@@ -86,6 +87,9 @@ class Guarded(tornado.web.RequestHandler):
             out = fn()
         except Busy as e:
             self.set_status(409)
+            out = {"error": str(e)}
+        except Full as e:
+            self.set_status(429)
             out = {"error": str(e)}
         except (ValueError, RuntimeError) as e:
             self.set_status(400)

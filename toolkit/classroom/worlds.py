@@ -19,6 +19,9 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from ..models import load_models
+from ..models.classifier import load_classifier
+
 SETTINGS = {"counter": {"drawer_open": False}, "drawer": {"drawer_open": True}, "large box": {"big_box": True}}
 KEEP_WORLDS = 12  # our choice: kitchens a process keeps for later jobs (each holds a MuJoCo scene)
 STATE = mujoco.mjtState.mjSTATE_INTEGRATION
@@ -46,10 +49,25 @@ _models, _free, _ik = {}, {}, []  # checkpoints -> Models; scene key -> [task, .
 _used = []  # scene keys, least recently used first
 
 
-def models(checkpoints: str | None = None):
-    """The classroom's models from `checkpoints` (room.Models), loaded once in this process."""
-    from .room import Models
+class Models:
+    """The relation predictor, the discriminators (loaded when first asked for) and the classifier."""
 
+    def __init__(self, checkpoints: str | None = None):
+        self.checkpoints = checkpoints
+        self.rel, disc = load_models(checkpoints)
+        self.discs = {"discriminator.pt": disc}
+        _, self.clf = load_classifier(checkpoints)
+        self.lock = threading.Lock()
+
+    def disc(self, name: str):
+        with self.lock:
+            if name not in self.discs:
+                self.discs[name] = load_models(self.checkpoints, name)[1]
+            return self.discs[name]
+
+
+def models(checkpoints: str | None = None) -> Models:
+    """The classroom's models from `checkpoints`, loaded once in this process."""
     with _lock:
         if checkpoints not in _models:
             _models[checkpoints] = Models(checkpoints)

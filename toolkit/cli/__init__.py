@@ -67,7 +67,8 @@ def main(argv=None) -> int:
         print(f"error: {e}", file=sys.stderr)
         return 2
     except OSError as e:
-        where = f" ({e.filename})" if getattr(e, "filename", None) else ""
+        out = getattr(a, "out", None)
+        where = f" ({e.filename})" if getattr(e, "filename", None) else f" (writing under {out})" if out else ""
         print(f"error: {e.strerror or e}{where}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:

@@ -79,7 +79,7 @@ def _run(a) -> dict:
         return bench_pointnet(2 if C.QUICK else 7)
     if a.what == "classroom":
         from ..classroom.bench import bench
-        from ..classroom.room import MAX_STUDENTS
+        from ..classroom.limits import MAX_STUDENTS
 
         if a.students > MAX_STUDENTS:
             raise ValueError(f"--students {a.students}: a classroom keeps at most {MAX_STUDENTS} sessions")

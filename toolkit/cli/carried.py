@@ -4,8 +4,6 @@ by physics (robot.arrangement), its page ending where the objects settled."""
 
 import os
 
-from ..world.predicates import outcome_text
-
 
 def carried_out(task, command, names, models, page: str, title: str, say, live=False, port=7000, step=False):
     """(the SequenceOutcome, the page's path): the command's steps carried out on task's world, each
@@ -17,6 +15,7 @@ def carried_out(task, command, names, models, page: str, title: str, say, live=F
     from ..robot.arrangement import run_sequence
     from ..viewer import Viewer, save, save_png, show_execution, show_plan, show_sensed
     from ..viewer.drawing import moves_of, show_end_state
+    from ..world.predicates import outcome_text
     from ..world.sensing import Sensor
 
     n = len(command.steps)

@@ -14,7 +14,7 @@ import ipaddress
 import signal
 import sys
 
-from ..options import port, seed
+from ..options import port, positive_float, positive_int, seed
 from . import COMMANDS
 from .shared import add_models, add_user_object, user_object
 
@@ -29,6 +29,10 @@ def host_address(text):
         ) from None
     if ip.is_unspecified:
         raise ValueError(f"--host {text} would serve on every network; name the one address the class uses")
+    if ip.is_multicast or str(ip) == "255.255.255.255" or ip.is_reserved:
+        raise ValueError(
+            f"--host {text} is not a machine's address (a broadcast or multicast one); give this machine's"
+        )
     return str(ip)
 
 
@@ -49,9 +53,34 @@ def add_commands(sub):
         help="run the students' plans, executions and checks on this Dask scheduler's workers"
         " (or $DASK_SCHEDULER_ADDRESS)",
     )
+    add_room_limits(c)
     add_models(c)
     add_user_object(c)
     c.set_defaults(fn=main)
+
+
+def add_room_limits(c):
+    """--students, --idle-minutes, --joins-per-minute: what one server holds, and for how long."""
+    from ..classroom.limits import IDLE_MINUTES, JOINS_PER_MINUTE, MAX_STUDENTS, MEMORY_MB
+
+    c.add_argument(
+        "--students",
+        type=positive_int,
+        default=MAX_STUDENTS,
+        help=f"sessions at once (default {MAX_STUDENTS}; about {MEMORY_MB} MB each)",
+    )
+    c.add_argument(
+        "--idle-minutes",
+        type=positive_float,
+        default=IDLE_MINUTES,
+        help=f"a session idle this long is ended and its memory freed (default {IDLE_MINUTES:g})",
+    )
+    c.add_argument(
+        "--joins-per-minute",
+        type=positive_int,
+        default=JOINS_PER_MINUTE,
+        help=f"new sessions one address may open a minute (default {JOINS_PER_MINUTE})",
+    )
 
 
 def main(a):
@@ -68,7 +97,15 @@ def main(a):
     cluster = cluster_address(a.cluster)  # checked now: one line and exit 2 where it cannot be reached
     torch.set_num_threads(JOB_THREADS)  # every job on the threads a cluster's worker gives it: the same plans
     print("loading the models ..." if cluster is None else f"the students' work goes to {cluster}", file=sys.stderr)
-    room = Room(a.checkpoints, a.seed, user=user, cluster=cluster)
+    room = Room(
+        a.checkpoints,
+        a.seed,
+        user=user,
+        cluster=cluster,
+        students=a.students,
+        idle_minutes=a.idle_minutes,
+        joins_per_minute=a.joins_per_minute,
+    )
     token = new_token()
     server, p = serve(room, a.port, token, address)
     print(f"classroom: {url(address, p, token)}", flush=True)

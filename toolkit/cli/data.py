@@ -26,6 +26,9 @@ def add_commands(sub):
     )
     g.add_argument("--no-noise", action="store_true", help="turn the sensor noise model off")
     g.add_argument(
+        "--fresh", action="store_true", help="remove the dataset already in --out and start it again (no resume)"
+    )
+    g.add_argument(
         "--layout",
         choices=C.LAYOUTS,
         default=C.LAYOUT,
@@ -48,6 +51,8 @@ def generate(a):
 
     writable_dir(a.out)
     fan = fanout_of(a)
+    if a.fresh:
+        dataset.start_afresh(a.out)
     dataset.generate(
         a.out,
         a.scenes,

@@ -1,6 +1,7 @@
 """`eval table1|table2|table3|fig4`: the paper's results, measured."""
 
 import json
+import os
 
 from .. import config as C
 from ..options import count, positive_int, seed, tasks, writable_dir
@@ -75,6 +76,8 @@ def _sizes_and_seeds(p):
     add_no_hide(p, "table1 / fig4 / table3: ")
     p.add_argument(
         "--no-resume",
+        "--fresh",
+        dest="no_resume",
         action="store_true",
         help="table1 / fig4 / table3 / goals / sequence: start afresh instead of resuming from <out>/<what>.log.jsonl",
     )
@@ -143,6 +146,8 @@ def _table2(a, fan):
     from ..eval.table2 import ensure_test_data, format_table2, table2
 
     folder = a.data or ("data/test" if a.objects == "procedural" else f"data/test_{a.objects}")
+    if os.path.exists(folder) and not os.path.isdir(folder):
+        raise ValueError(f"--data {folder!r} is a file: give a dataset folder (it is generated there where missing)")
     workers = fan.workers if fan.workers > 1 else None
     data = ensure_test_data(folder, 6 if C.QUICK else 200, workers, a.objects, fan.cluster)
     auc = 200 if C.QUICK else C.AUC_EXAMPLES

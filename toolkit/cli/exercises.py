@@ -4,7 +4,7 @@ import os
 import sys
 
 from ..exercises.grading import MEMORY_GB, TIMEOUT_S
-from ..options import positive_float
+from ..options import positive_float, writable_dir
 from . import COMMANDS
 
 
@@ -44,6 +44,7 @@ def exercise(a):
         return
     from ..exercises import CATALOGUE
 
+    writable_dir(a.out)
     path = write_starter(a.number, a.out, a.force)
     ex = find(a.number)
     print(path)
@@ -58,6 +59,9 @@ def check(a):
     from ..exercises import MODULES, exercise, file_name
     from ..exercises.grading import grade, say
 
+    writable_dir(a.out)  # the pages' folder, checked before any grading: no grade is lost to it
+    if a.all and (a.number or a.file):
+        raise ValueError("check --all DIR grades every exercise file there: give it alone, or `check N --file F`")
     if a.all:
         if not os.path.isdir(a.all):
             raise ValueError(f"no folder {a.all!r} to grade")

@@ -77,7 +77,7 @@ def add_user_object(p) -> None:
 
 def add_mesh_units(p, whose: str) -> None:
     """--scale and --density of a user's mesh (or a folder of them)."""
-    from ..world.user_object import USER_DENSITY
+    from ..config import USER_DENSITY
 
     p.add_argument("--scale", type=float, default=1.0, help=f"{whose} scale to metres (0.001 for millimetres)")
     p.add_argument(

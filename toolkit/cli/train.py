@@ -39,7 +39,13 @@ def add_commands(sub):
         metavar="N",
         help="first generate N fresh training scenes (and N/12, from 50 to 200, test and validation ones)",
     )
-    p.add_argument("--no-resume", action="store_true", help="start afresh instead of going on from a stopped run")
+    p.add_argument(
+        "--no-resume",
+        "--fresh",
+        dest="no_resume",
+        action="store_true",
+        help="start afresh instead of going on from a stopped run",
+    )
     p.add_argument(
         "--edge-negatives",
         action="store_true",

@@ -4,8 +4,8 @@ run again picks up where it stopped.
 
 The first line holds the run's settings and a fingerprint of what decides its results: the
 toolkit's source files and the model files.  A log whose first line differs (other settings,
-changed code, retrained models) is set aside as <name>.old and the run starts afresh, so a
-resumed table never mixes rows from two setups.
+changed code, retrained models) is refused with the difference named (--fresh sets it aside as
+<name>.old and starts afresh), so a resumed table never mixes rows from two setups.
 """
 
 import glob
@@ -27,29 +27,39 @@ def fingerprint(files):
 
 
 class RunLog:
-    """rows[key] -> row for the items already done; add(key, row) appends one and flushes it."""
+    """rows[key] -> row for the items already done; add(key, row) appends one and flushes it.
+
+    A log of another run (its first line differs: other settings, changed code, retrained models)
+    is refused with the difference named, unless resume is False: it is then set aside as
+    <name>.old and the run starts afresh.  A damaged line (cut short by a stop, not JSON, not a
+    row) is left out, and its item done again."""
 
     def __init__(self, path, settings, resume=True):
         self.path = path
         head = json.loads(json.dumps({"settings": settings}))  # as it reads back (tuples as lists)
-        self.rows = {}
+        self.rows, self.damaged = {}, 0
         if resume and os.path.exists(path):
-            with open(path) as fh:
-                lines = fh.read().splitlines()
-            if lines and _parse(lines[0]) == head:
-                for line in lines[1:]:
-                    item = _parse(line)
-                    if item is not None:  # a line cut short by the stop is dropped
-                        self.rows[item["key"]] = item["row"]
-            else:
-                os.replace(path, path + ".old")
+            lines = _lines(path)
+            was = _parse(lines[0]) if lines else None
+            if lines and was != head:
+                raise ValueError(
+                    f"{path} holds the rows of another run: {_difference(was, head)}; --fresh starts it again"
+                )
+            for line in lines[1:]:
+                item = _parse(line)
+                if _is_row(item):
+                    self.rows[item["key"]] = item["row"]
+                else:
+                    self.damaged += 1
         elif os.path.exists(path):
             os.replace(path, path + ".old")
         os.makedirs(os.path.dirname(path) or ".", exist_ok=True)
-        with open(path, "w") as fh:  # the rows kept, without a line cut short
+        tmp = path + ".part"
+        with open(tmp, "w") as fh:  # the rows kept, without a line cut short
             fh.write(json.dumps(head) + "\n")
             for k, r in self.rows.items():
                 fh.write(json.dumps({"key": k, "row": r}) + "\n")
+        os.replace(tmp, path)
         self.resumed = len(self.rows)
 
     def __contains__(self, key):
@@ -61,11 +71,44 @@ class RunLog:
     def add(self, key, row):
         key, row = str(key), json.loads(json.dumps(row, default=_plain))  # as it reads back on a resume
         self.rows[key] = row
-        with open(self.path, "a") as fh:
-            fh.write(json.dumps({"key": key, "row": row}) + "\n")
-            fh.flush()
-            os.fsync(fh.fileno())
+        try:
+            with open(self.path, "a") as fh:
+                fh.write(json.dumps({"key": key, "row": row}) + "\n")
+                fh.flush()
+                os.fsync(fh.fileno())
+        except OSError as e:
+            raise OSError(e.errno, e.strerror, self.path) from None  # the log named (a full disk, say)
         return row
+
+
+def _lines(path) -> list:
+    """The log's lines as text; a line that is not UTF-8 stays as a damaged one."""
+    with open(path, "rb") as fh:
+        return [line.decode("utf-8", errors="replace") for line in fh.read().splitlines()]
+
+
+def _is_row(item) -> bool:
+    return (
+        isinstance(item, dict)
+        and isinstance(item.get("key"), str)
+        and isinstance(item.get("row"), dict)
+        and bool(item["row"])
+    )
+
+
+def _difference(was, now) -> str:
+    """The settings that differ between a log's first line and this run's, in words."""
+    if not isinstance(was, dict) or not isinstance(was.get("settings"), dict):
+        return "its first line is not a run's settings"
+    old, new = was["settings"], now["settings"]
+    keys = [k for k in dict.fromkeys([*old, *new]) if old.get(k) != new.get(k)]
+    said = [
+        "the toolkit's code or models changed since"
+        if k == "fingerprint"
+        else f"{k} {old.get(k)!r} (now {new.get(k)!r})"
+        for k in keys
+    ]
+    return ", ".join(said)
 
 
 def _plain(x):
@@ -83,8 +126,8 @@ def _parse(line):
 
 
 def open_log(out, what, settings, model_files, resume=True):
-    """The run's log, <out>/<what>.log.jsonl: rows already done are kept and skipped, unless
-    resume is False or the settings, the toolkit's code or the model files have changed."""
+    """The run's log, <out>/<what>.log.jsonl: rows already done are kept and skipped (RunLog: a log
+    of other settings, code or models refused, unless resume is False)."""
     import sys
 
     log = RunLog(
@@ -93,5 +136,7 @@ def open_log(out, what, settings, model_files, resume=True):
         resume=resume,
     )
     if log.resumed:
-        print(f"resuming: {log.resumed} rows already in {log.path} (--no-resume to start afresh)", file=sys.stderr)
+        print(f"resuming: {log.resumed} rows already in {log.path} (--fresh to start afresh)", file=sys.stderr)
+    if log.damaged:
+        print(f"{log.damaged} damaged lines of {log.path} left out: their items are done again", file=sys.stderr)
     return log

@@ -57,8 +57,15 @@ def write_starter(number: str, out: str, force: bool = False) -> str:
     if os.path.exists(path) and not force:
         raise ValueError(f"{path} exists (your work?): it is kept; --force writes the starter over it")
     os.makedirs(out, exist_ok=True)
-    with open(path, "w") as fh:
-        fh.write(ex.STARTER)
+    tmp = os.path.join(out, f".{file_name(ex)}.part")
+    try:
+        with open(tmp, "w") as fh:
+            fh.write(ex.STARTER)
+        os.replace(tmp, path)  # whole or not at all: a full disk leaves no empty starter to refuse later
+    except OSError as e:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+        raise OSError(e.errno, e.strerror, path) from None
     return path
 
 

@@ -202,7 +202,8 @@ def resolve(words: list, seen: list, previous: int | None = None) -> int:
     fits = [p for p in seen if colours <= {p.colour} and cats <= {p.category} and (marks | own) <= set(p.name.split())]
     if not fits:
         raise CommandError(f"No object here is {phrase!r}. {listing(seen)}")
-    exact = [p for p in fits if set(p.name.split()) & set(TELL_APART) == marks]
+    said = colours | cats | marks | own  # the phrase's words, synonyms as the names have them
+    exact = [p for p in fits if set(p.name.split()) == said]
     fits = exact if len(exact) == 1 else fits  # "the red box" beside "the left red box" (identity.py)
     if len(fits) > 1:
         names = ", ".join(p.name for p in fits)

@@ -35,16 +35,25 @@ def read(path: str) -> dict:
     """The checkpoint dict, with clear errors for missing, corrupt or incompatible files."""
     if not os.path.exists(path):
         raise FileNotFoundError(f"checkpoint {path!r} not found; train it with `python -m toolkit train`")
+    if os.path.isdir(path):
+        raise ValueError(f"checkpoint {path!r} is a folder: give the .pt file")
     try:
         ck = torch.load(path, map_location="cpu", weights_only=True)
     except (RuntimeError, pickle.UnpicklingError, zipfile.BadZipFile, EOFError, OSError) as e:
         raise ValueError(f"checkpoint {path!r} is corrupt or not a checkpoint ({type(e).__name__})") from None
+    except Exception as e:  # torch.load raises many kinds on a file it cannot read
+        raise ValueError(f"checkpoint {path!r} is not a checkpoint ({type(e).__name__})") from None
     if not isinstance(ck, dict) or "state_dict" not in ck:
         raise ValueError(f"checkpoint {path!r} is not a toolkit checkpoint")
     if ck.get("format") != FORMAT:
         raise ValueError(
             f"checkpoint {path!r} has format {ck.get('format')}, this toolkit reads format {FORMAT}; retrain it"
         )
+    if not isinstance(ck["state_dict"], dict) or not isinstance(ck.get("meta"), dict):
+        raise ValueError(f"checkpoint {path!r} is not a toolkit checkpoint (it needs its weights and its meta)")
+    bad = [k for k, v in ck["state_dict"].items() if not isinstance(v, torch.Tensor) or not torch.isfinite(v).all()]
+    if bad:
+        raise ValueError(f"checkpoint {path!r} holds weights that are not numbers ({bad[0]}: NaN, inf or not a tensor)")
     return ck
 
 
@@ -53,7 +62,7 @@ def load(path: str, model: torch.nn.Module) -> tuple:
     ck = read(path)
     try:
         model.load_state_dict(ck["state_dict"])
-    except RuntimeError as e:
+    except (RuntimeError, TypeError, AttributeError) as e:
         raise ValueError(f"checkpoint {path!r} does not fit {type(model).__name__}: {str(e).splitlines()[0]}") from None
     return model.eval(), ck["meta"]
 

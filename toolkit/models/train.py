@@ -138,20 +138,31 @@ class TrainSettings:
     auc_examples: int = C.AUC_EXAMPLES  # discriminator: placements of the held-out scenes its AUC is measured on
 
 
-def _resume(state_path, steps, model, opt, sched, gen):
-    """(first step, history, seconds spent) of a stopped run of the same length, its state restored."""
+def _resume(state_path, run: dict, model, opt, sched, gen):
+    """(first step, history, seconds spent) of a stopped run with the same settings (`run`: its
+    length, seed, data, model options, code version), its state restored; a state of another run is
+    refused with the difference named."""
     if not os.path.exists(state_path):
         return 0, [], 0.0
     try:
         st = torch.load(state_path, weights_only=True)
-        if st["steps"] != steps:
-            return 0, [], 0.0
-        model.load_state_dict(st["model"]), opt.load_state_dict(st["opt"]), sched.load_state_dict(st["sched"])
-        gen.set_state(st["gen"])
+        was = json.loads(st.get("run", "{}"))
     except Exception as e:  # a damaged file: torch and pickle raise many kinds
         raise ValueError(
-            f"the resume state {state_path!r} cannot be read ({type(e).__name__}); delete it, or run again"
-            " with --no-resume to start afresh"
+            f"the resume state {state_path!r} cannot be read ({type(e).__name__}); run again with --fresh"
+        ) from None
+    differ = [f"{k} {was.get(k)!r} (now {v!r})" for k, v in run.items() if was.get(k) != v]
+    if differ:
+        raise ValueError(
+            f"{state_path!r} is the state of another run: {', '.join(differ)}; give its settings to resume it,"
+            " or --fresh to start again"
+        )
+    try:
+        model.load_state_dict(st["model"]), opt.load_state_dict(st["opt"]), sched.load_state_dict(st["sched"])
+        gen.set_state(st["gen"])
+    except Exception as e:
+        raise ValueError(
+            f"the resume state {state_path!r} does not fit this model ({type(e).__name__}); --fresh"
         ) from None
     print(f"resuming at step {st['step']}", file=sys.stderr)
     return st["step"], json.loads(st["history"]), float(st.get("seconds", 0.0))
@@ -208,6 +219,23 @@ def _meta(name, steps, s, edge_share, hide, data, scenes, seconds):
     }
 
 
+def _run_settings(name, steps, s, edge_share, data) -> dict:
+    """What decides a training run's weights: a stopped run resumes only with all of these the same."""
+    meta = dataset.read_meta(data)
+    return {
+        "model": name,
+        "steps": steps,
+        "seed": s.seed,
+        "data": os.path.abspath(data),
+        "data_seed": meta["seed"],
+        "data_scenes": meta["scenes"],
+        "edge_share": edge_share,
+        "hide": s.hide,
+        "init": os.path.abspath(s.init) if s.init else None,
+        "code_version": __version__,
+    }
+
+
 def _scenes(data: str) -> list:
     """The training scenes of the dataset folder `data` (a clear error now, not after training,
     where it holds none or its meta.json is off)."""
@@ -238,7 +266,8 @@ def train(name: str, data: str, out: str, test: str | None = None, settings: Tra
     edge_share = EDGE_NEG_SHARE if name == "discriminator" and s.edge_negatives else 0.0
     stem = "discriminator_edge" if edge_share else name
     state_path = os.path.join(out, f".{stem}.state.pt")
-    start, history, before = _resume(state_path, steps, model, opt, sched, gen) if s.resume else (0, [], 0.0)
+    run = _run_settings(name, steps, s, edge_share, data)
+    start, history, before = _resume(state_path, run, model, opt, sched, gen) if s.resume else (0, [], 0.0)
 
     def save_state(step):
         state = {
@@ -250,6 +279,7 @@ def train(name: str, data: str, out: str, test: str | None = None, settings: Tra
             "steps": steps,
             "history": json.dumps(history),
             "seconds": before + time.time() - t0,
+            "run": json.dumps(run),
         }
         torch.save(state, state_path + ".tmp")  # then renamed: a run stopped while writing keeps the old state
         os.replace(state_path + ".tmp", state_path)

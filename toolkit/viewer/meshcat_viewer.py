@@ -1,7 +1,8 @@
 """The browser viewer: meshcat scenes drawn from the toolkit's own data, step by step.
 
 Two forms of playback:
-  live      a meshcat server we start on 127.0.0.1 (our own subprocess, stopped by its pid);
+  live      a meshcat server we start on 127.0.0.1 (our own subprocess, stopped by its pid), its
+            ZMQ channel a Unix socket in a private folder of ours (no TCP port of it to find);
             with step=True the viewer waits for Enter between steps;
   recorded  every step is a stretch of meshcat's animation timeline (STEP_SECONDS, or as long as
             the motion recorded in it, in simulated time); `recording()` hands them to page.py,
@@ -15,9 +16,11 @@ A step can frame what it is about (a camera pose) and carry narration and pictur
 import base64
 import inspect
 import os
+import shutil
 import signal
 import subprocess
 import sys
+import tempfile
 
 import msgpack
 import numpy as np
@@ -62,7 +65,9 @@ class Viewer:
     def _start_server(self, port):
         import zmq
 
-        web, zport = free_port(port), free_port(port + 1000)
+        web = free_port(port)
+        self.private = tempfile.mkdtemp(prefix="toolkit-viewer-")  # 0700: this user's processes alone reach it
+        zmq_url = f"ipc://{self.private}/zmq"  # the server's channel: no TCP port another process could find
         self.proc = subprocess.Popen(
             [
                 sys.executable,
@@ -71,8 +76,8 @@ class Viewer:
                 "toolkit.viewer.server",
                 "--web-port",
                 str(web),
-                "--zmq-port",
-                str(zport),
+                "--zmq-url",
+                zmq_url,
                 "--parent",
                 str(os.getpid()),
             ],
@@ -85,7 +90,7 @@ class Viewer:
             raise RuntimeError("the meshcat server did not start")
         self.url = lines[1].split("=", 1)[1]
         self.socket = zmq.Context.instance().socket(zmq.REQ)
-        self.socket.connect(f"tcp://127.0.0.1:{zport}")
+        self.socket.connect(zmq_url)
         print(f"meshcat viewer: {self.url}", file=sys.stderr, flush=True)
 
     def close(self) -> None:
@@ -102,6 +107,7 @@ class Viewer:
                     os.kill(self.proc.pid, signal.SIGKILL)
                     self.proc.wait()
             self.proc = None
+            shutil.rmtree(self.private, ignore_errors=True)
 
     def __enter__(self):
         return self
@@ -273,9 +279,13 @@ class Viewer:
         """Start a new step: what is drawn next belongs to it. camera: (eye, target) it frames (see
         `framing`), or None to keep the view."""
         if self.steps and self.wait_steps:
-            try:
-                input(f"[step {len(self.steps)}: {self.steps[-1].title}] press Enter for the next step ")
-            except EOFError:  # standard input ended (a pipe, a closed terminal): go on without waiting
+            print(
+                f"[step {len(self.steps)}: {self.steps[-1].title}] press Enter for the next step ",
+                end="",
+                file=sys.stderr,
+            )
+            sys.stderr.flush()  # the prompt on stderr: stdout stays the command's own (its --json)
+            if not sys.stdin.readline():  # standard input ended (a pipe, a closed terminal): go on without waiting
                 print("standard input ended: the remaining steps run without waiting", file=sys.stderr)
                 self.wait_steps = False
         first = self.steps[-1].first + self.steps[-1].frames if self.steps else 0

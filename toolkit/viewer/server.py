@@ -1,6 +1,6 @@
 """Run meshcat's ZMQ/websocket bridge on 127.0.0.1 with chosen ports, as the viewer's own child process.
 
-    python -m toolkit.viewer.server --web-port 7000 --zmq-port 8000 --parent PID
+    python -m toolkit.viewer.server --web-port 7000 --zmq-url ipc:///tmp/toolkit-viewer-x/zmq --parent PID
 
 It answers only requests whose Host is 127.0.0.1 or localhost on its web port, and its websocket
 only pages from there (toolkit/trust.py): no other web page, and no DNS-rebinding one, can read or
@@ -34,7 +34,7 @@ def _guard(zmqserver, hosts):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--web-port", type=int, required=True)
-    ap.add_argument("--zmq-port", type=int, required=True)
+    ap.add_argument("--zmq-url", required=True, help="the channel the viewer sends on (an ipc:// socket)")
     ap.add_argument("--parent", type=int, default=None, help="stop when this process is no longer our parent")
     a = ap.parse_args()
     import tornado.ioloop
@@ -48,7 +48,7 @@ def main():
         return listen(self, port, address="127.0.0.1", **kw)
 
     tornado.web.Application.listen = loopback_listen
-    bridge = zmqserver.ZMQWebSocketBridge(zmq_url=f"tcp://127.0.0.1:{a.zmq_port}", host="127.0.0.1", port=a.web_port)
+    bridge = zmqserver.ZMQWebSocketBridge(zmq_url=a.zmq_url, host="127.0.0.1", port=a.web_port)
     if a.parent is not None:
 
         def orphaned():

@@ -113,18 +113,25 @@ def shard_ok(path, first, count):
     return have == set(range(first, first + count))
 
 
+META_KEYS = ("seed", "scenes", "shard_scenes", "noise", "families")  # what every meta.json holds
+
+
 def read_meta(folder: str) -> dict:
     """The dataset's meta.json as a dict, with a clear error when it is missing or unreadable."""
     path = os.path.join(folder, "meta.json")
     try:
         with open(path) as fh:
-            return json.load(fh)
+            meta = json.load(fh)
     except FileNotFoundError:
         raise ValueError(
             f"{path!r} is missing: {folder!r} is not a dataset made by `python -m toolkit generate`"
         ) from None
     except (json.JSONDecodeError, UnicodeDecodeError) as e:
-        raise ValueError(f"{path!r} is not valid JSON ({e}); remove the folder and generate it again") from None
+        raise ValueError(f"{path!r} is not valid JSON ({e}); generate the dataset again with --fresh") from None
+    missing = [k for k in META_KEYS if not isinstance(meta, dict) or k not in meta]
+    if missing:
+        raise ValueError(f"{path!r} is damaged: it lacks {', '.join(missing)}; generate the dataset again with --fresh")
+    return meta
 
 
 def _check_folder(out):
@@ -180,15 +187,33 @@ def _jobs(out, scenes, shard_scenes, settings):
 
 
 def _write_meta(out: str, meta: dict) -> None:
-    """meta.json, after checking that a dataset already there was made with the same settings."""
+    """meta.json, after checking that a dataset already there was made with the same settings (its
+    size too: a run resumes only the dataset it began); the difference named where it was not."""
     if os.path.exists(os.path.join(out, "meta.json")):
         old = read_meta(out)
-        keys = ("seed", "shard_scenes", "noise", "families", "layout", "objects")
+        keys = ("seed", "scenes", "shard_scenes", "noise", "families", "layout", "objects")
         was = {"layout": "sparse", "objects": "procedural"}  # what a folder written without the key holds
-        if {k: old.get(k, was.get(k)) for k in keys} != {k: meta[k] for k in keys}:
-            raise ValueError(f"{out!r} holds a dataset made with other settings ({old}); use a new folder")
-    with open(os.path.join(out, "meta.json"), "w") as fh:
+        differ = [f"{k} {old.get(k, was.get(k))} (asked: {meta[k]})" for k in keys if old.get(k, was.get(k)) != meta[k]]
+        if differ:
+            raise ValueError(
+                f"{out!r} holds a dataset made with other settings: {', '.join(differ)}; give them to resume it,"
+                " or --fresh to start it again"
+            )
+    tmp = os.path.join(out, ".meta.json.part")
+    with open(tmp, "w") as fh:
         json.dump(meta, fh, indent=1)
+    os.replace(tmp, os.path.join(out, "meta.json"))
+
+
+def start_afresh(out: str) -> None:
+    """Remove a dataset's files from `out` (its meta.json and shards; nothing else), for --fresh."""
+    if not os.path.isdir(out):
+        return
+    if os.listdir(out) and not os.path.exists(os.path.join(out, "meta.json")):
+        raise ValueError(f"{out!r} holds other files and no meta.json: it is not a dataset; --fresh removes only one")
+    for name in os.listdir(out):
+        if name == "meta.json" or (name.startswith(("shard_", ".tmp_shard_")) and name.endswith(".npz")):
+            os.remove(os.path.join(out, name))
 
 
 def generate(

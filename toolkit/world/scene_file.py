@@ -27,6 +27,9 @@ KEYS = {
     "height": "int",
 }
 OPTIONAL = {"colours": "(M, 4) float: segment id, mean r, g, b"}
+MAX_EXTENT = 10.0  # our choice (m): a kitchen's cloud lies within 10 m of the robot's base
+MAX_IMAGE = 4096  # our choice: a camera image at most 4096 pixels a side
+MAX_POINTS = 1_000_000  # our choice: a sensed cloud of at most a million points
 
 
 @dataclass
@@ -41,6 +44,8 @@ class SavedScene:
 
 
 def save(path, points, labels, camera, query, anchor, goal, colours: dict | None = None) -> str:
+    """Write the scene to `path` (".npz" added where it lacks it, as NumPy does); returns the path written."""
+    path = path if str(path).endswith(".npz") else f"{path}.npz"
     os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
     rows = [(k, *rgb) for k, rgb in sorted((colours or {}).items())]
     np.savez_compressed(
@@ -86,7 +91,11 @@ def _check_camera(path, K, R):
 
 
 def load(path) -> SavedScene:
-    """The scene in `path`, checked (see the module's docstring)."""
+    """The scene in `path` (or path + ".npz", as `save` names it), checked (see the module's docstring)."""
+    if not os.path.exists(path) and os.path.exists(f"{path}.npz"):
+        path = f"{path}.npz"
+    if os.path.isdir(path):
+        _fail(path, "is a folder: give the .npz file `plan --save` wrote")
     try:
         z = np.load(path, allow_pickle=False)
     except FileNotFoundError:
@@ -119,8 +128,11 @@ def load(path) -> SavedScene:
             _fail(path, f"an entry cannot be read ({e})")
     if len(labels) != len(pts):
         _fail(path, f"{len(pts)} points but {len(labels)} labels")
-    if width < 1 or height < 1:
-        _fail(path, f"the camera's image is {width} x {height}")
+    if not (1 <= width <= MAX_IMAGE and 1 <= height <= MAX_IMAGE):
+        _fail(path, f"the camera's image is {width} x {height} pixels (at most {MAX_IMAGE} a side)")
+    if len(pts) > MAX_POINTS or (len(pts) and np.abs(pts).max() > MAX_EXTENT):
+        far = float(np.abs(pts).max()) if len(pts) else 0.0
+        _fail(path, f"{len(pts)} points reaching {far:.3g} m from the robot (a kitchen's lie within {MAX_EXTENT:g} m)")
     _check_camera(path, K, R)
     goal = tuple(g for g in goal.split(",") if g)
     return SavedScene(pts, labels, Camera(K, pos, R, width, height), query, anchor, goal, colours)

@@ -24,6 +24,7 @@ import re
 import numpy as np
 import trimesh
 
+from .. import config as C
 from . import scene as W
 from . import ycb
 from .objects import ObjectSpec
@@ -32,8 +33,8 @@ from .tasks import Task
 
 SUFFIXES = (".obj", ".stl", ".ply")
 USER_RGBA = (0.95, 0.5, 0.1, 1.0)  # our choice: an orange that no procedural family is drawn with on purpose
-USER_DENSITY = 372.0  # kg/m^3: the median of the 23 YCB objects' mass over their volume (the mesh's where it
-# is closed, else its hull's), measured from ycb.YCB's masses and the scans
+USER_DENSITY = C.USER_DENSITY
+MAX_FACES = 500_000  # our choice: a mesh of more triangles is refused (its page and its parts would take minutes)
 LARGEST = 0.6  # our choice: an object larger than this (m) is not a kitchen object in metres ...
 SMALLEST = 0.01  # ... nor one smaller than this
 
@@ -63,6 +64,11 @@ def read_mesh(path: str, scale: float = 1.0) -> trimesh.Trimesh:
         raise MeshError(f"--object {path}: not a mesh ({type(e).__name__}: {str(e).splitlines()[0][:120]})") from None
     if not isinstance(mesh, trimesh.Trimesh) or len(mesh.faces) == 0:
         raise MeshError(f"--object {path}: the file holds no triangles")
+    if len(mesh.faces) > MAX_FACES:
+        raise MeshError(
+            f"--object {path}: {len(mesh.faces):,} triangles; give a mesh of at most {MAX_FACES:,} (decimate it,"
+            " e.g. with trimesh's simplify_quadric_decimation)"
+        )
     mesh.apply_scale(scale)
     _check_size(path, mesh, scale)
     if mesh.is_watertight and mesh.volume < 0:
@@ -157,6 +163,10 @@ def with_query(task, spec: ObjectSpec):
         raise RuntimeError(f"--object {spec.name}: the scene did not settle with it in the query's place")
     with Sensor(world) as s:
         obs = s.observe(noise=True, rng=np.random.default_rng([task.seed, 1]))
-    if (obs.labels == task.query).sum() == 0:
-        raise RuntimeError(f"--object {spec.name}: the camera does not see it where the query stood")
+    seen = int((obs.labels == task.query).sum())
+    if seen < C.MIN_VISIBLE_POINTS:
+        raise RuntimeError(
+            f"--object {spec.name}: the camera sees {seen} points of it where the query stood (it needs"
+            f" {C.MIN_VISIBLE_POINTS}): it is hidden there; try another --seed"
+        )
     return Task(world, obs, task.query, task.anchor, task.goal, task.seed)
