@@ -6,6 +6,7 @@ no one can fill for good."""
 import http.server
 import json
 import os
+import re
 import signal
 import socket
 import subprocess
@@ -234,19 +235,19 @@ def test_plan_saves_a_scene_that_scene_reads_back_and_step_json_keeps_stdout_jso
 
 @pytest.mark.parametrize("signum, kind", [(signal.SIGINT, "generate"), (signal.SIGTERM, "eval")])
 def test_an_interrupt_with_one_worker_is_exit_130_and_one_line(signum, kind, tmp_path):
-    args = ["generate", "--scenes", "24"] if kind == "generate" else ["eval", "table1", "--scenes", "20"]
+    args = ["generate", "--scenes", "200"] if kind == "generate" else ["eval", "table1", "--scenes", "50"]
     proc = subprocess.Popen(
         [sys.executable, "-m", "toolkit", *args, "--out", str(tmp_path)],
         stderr=subprocess.PIPE,
         text=True,
         env=dict(os.environ, TOOLKIT_QUICK="1"),
     )
-    time.sleep(8)
+    time.sleep(6)  # at work: 200 scenes take more than a minute
     proc.send_signal(signum)
     _, err = proc.communicate(timeout=120)
-    assert proc.returncode == 130 and "Traceback" not in err and err.strip().splitlines()[-1] == "interrupted", err[
-        -800:
-    ]
+    said = [re.sub(r"^.*%\|.*?\]", "", line).strip() for line in err.replace("\r", "\n").splitlines()]
+    said = [line for line in said if line]  # the lines said, the progress bar's left out
+    assert proc.returncode == 130 and "Traceback" not in err and said[-1] == "interrupted", err[-800:]
 
 
 def test_the_live_viewers_channel_is_no_tcp_port(tmp_path):
@@ -272,7 +273,7 @@ def test_a_full_classroom_takes_a_new_student_once_a_session_is_idle_past_its_li
         with pytest.raises(Full, match="full: 2 sessions"):
             room.session("student-cccccccc")
         t0 = time.time()
-        while time.time() - t0 < 60 and len(room.sessions) == 2:
+        while time.time() - t0 < 60 and room.sessions:
             time.sleep(0.3)
         assert len(room.sessions) == 0  # both ended once idle (and their first scenes done)
         room.session("student-cccccccc")

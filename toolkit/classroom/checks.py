@@ -43,9 +43,8 @@ class Checks:
             return 0 if key[-1] == "fresh" else 1
         return 2 if ahead else None
 
-    def _ordered(self) -> list:
+    def _ordered(self, wanted: set) -> list:
         """The line in the order it is taken (the caller holds the lock); unwanted checks dropped."""
-        wanted = self.room.wanted()
         ranked = [(self._rank(k, ahead, wanted), n, (k, a, ahead)) for n, (k, a, ahead) in enumerate(self.pending)]
         for rank, _, (k, _, _) in ranked:
             if rank is None:
@@ -55,8 +54,9 @@ class Checks:
 
     def _dispatch(self):
         while not self.closing.is_set():
+            wanted = self.room.wanted()  # asked before this board's lock: the room's is never taken inside it
             with self.changed:
-                line = self._ordered()
+                line = self._ordered(wanted)
                 if not line:
                     self.changed.wait(0.5)
                     continue

@@ -121,6 +121,7 @@ class Room:
 
         if not STUDENT_ID.fullmatch(student or ""):
             raise ValueError("open the classroom's page first: it gives each browser its own session")
+        joined = None
         with self.lock:
             if student not in self.sessions:
                 if len(self.sessions) >= self.students:
@@ -131,9 +132,11 @@ class Room:
                     recent.pop()
                     raise Full(f"{address} opened {self.joins_per_minute} sessions this minute: wait a minute")
                 k, self.joined = self.joined, self.joined + 1
-                self.sessions[student] = Session(self, f"student {k + 1}", self.seed + k)
-                self.checks.ahead(self.scene(self.seed + k + 1))
-            return self.sessions[student]
+                self.sessions[student] = joined = Session(self, f"student {k + 1}", self.seed + k)
+            session = self.sessions[student]
+        if joined is not None:  # outside the room's lock: the board takes its own, then asks the room (checks.py)
+            self.checks.ahead(self.scene(self.seed + k + 1))
+        return session
 
     def _reap(self):
         """End the sessions idle longer than idle_s (their work stopped, their pages and views freed)."""
