@@ -108,13 +108,15 @@ def _executed(path, seed, tmp_path, capsys):
 
 
 def test_the_same_mesh_with_its_origin_anywhere_is_placed_and_judged_alike(tmp_path, capsys):
-    """At its base, at its centre or far off: one pose, one verdict (the mesh is recentred to its base)."""
+    """At its base, at its centre or far off: one pose, one verdict (the mesh is recentred to its base).
+    The files are .obj, whose coordinates are decimals: an STL keeps float32, which 3 m off the
+    origin loses 0.1 micrometre, and the settling of a scene follows such a difference."""
     cylinder = trimesh.creation.cylinder(radius=0.03, height=0.1)  # its origin at its centre
     rows = []
     for name, offset in (("centre", (0, 0, 0)), ("base", (0, 0, 0.05)), ("far", (1.0, -2.0, 3.0))):
-        path = _write(tmp_path, f"can_{name}.stl", _moved(cylinder, offset))
+        path = _write(tmp_path, f"can_{name}.obj", _moved(cylinder, offset))
         rows.append(_executed(path, CYLINDER_SEEDS[0], tmp_path / name, capsys))
-    keys = ("planned", "grasped", "placed", "every_goal_holds", "moved_cm", "terms")
+    keys = ("planned", "grasped", "placed", "every_goal_holds", "moved_cm", "delta", "terms", "reason")
     assert all({k: r[k] for k in keys} == {k: rows[0][k] for k in keys} for r in rows), rows
     assert rows[0]["every_goal_holds"] and rows[0]["query"] == "can centre"
 

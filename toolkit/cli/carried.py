@@ -53,9 +53,11 @@ def carried_out(task, command, names, models, page: str, title: str, say, live=F
 
 
 def step_json(step, names: dict) -> dict:
-    """One step's outcome: planned, grasped, placed, moved (cm), why, the objects by name."""
+    """One step's outcome: planned, grasped, placed, moved (cm), the placement executed (delta), why,
+    the objects by name."""
     ex = step.execution
     moved = None if ex is None or ex.moved != ex.moved else round(100 * float(ex.moved), 1)
+    delta = None if ex is None or ex.delta is None else [round(float(v), 4) for v in ex.delta]
     return {
         "query": names[step.query],
         "terms": [[list(g), names[a]] for g, a in step.terms],
@@ -64,6 +66,7 @@ def step_json(step, names: dict) -> dict:
         "placed": step.placed,
         "goal_holds": bool(ex.goal_holds) if ex is not None else False,
         "moved_cm": moved,
+        "delta": delta,
         "reason": step.reason,
         "plans": step.plans,
     }

@@ -34,6 +34,8 @@ from .tasks import Task
 SUFFIXES = (".obj", ".stl", ".ply")
 USER_RGBA = (0.95, 0.5, 0.1, 1.0)  # our choice: an orange that no procedural family is drawn with on purpose
 USER_DENSITY = C.USER_DENSITY
+VERTEX_DIGITS = 9  # a recentred mesh's coordinates rounded to a nanometre (a file's origin leaves no trace)
+MASS_DIGITS = 6  # its mass to the milligram
 MAX_FACES = 500_000  # our choice: a mesh of more triangles is refused (its page and its parts would take minutes)
 LARGEST = 0.6  # our choice: an object larger than this (m) is not a kitchen object in metres ...
 SMALLEST = 0.01  # ... nor one smaller than this
@@ -75,6 +77,7 @@ def read_mesh(path: str, scale: float = 1.0) -> trimesh.Trimesh:
         raise MeshError(f"--object {path}: the mesh is inside-out (its faces point inward); flip its normals")
     lo, hi = mesh.bounds
     mesh.apply_translation([-(lo[0] + hi[0]) / 2, -(lo[1] + hi[1]) / 2, -lo[2]])
+    mesh.vertices = np.round(mesh.vertices, VERTEX_DIGITS)  # where its origin stood is forgotten to the last bit
     return mesh
 
 
@@ -134,7 +137,7 @@ def load_user_object(path: str, scale: float = 1.0, density: float = USER_DENSIT
     mesh = read_mesh(path, scale)
     parts = convex_parts(mesh, parts_key(path, scale))
     volume = float(mesh.volume if mesh.is_watertight else mesh.convex_hull.volume)
-    return ObjectSpec(display_name(path), "user", parts, USER_RGBA, density * volume)
+    return ObjectSpec(display_name(path), "user", parts, USER_RGBA, round(density * volume, MASS_DIGITS))
 
 
 def load_folder(folder: str, scale: float = 1.0, density: float = USER_DENSITY) -> tuple:
