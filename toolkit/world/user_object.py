@@ -46,9 +46,12 @@ class MeshError(ValueError):
 
 
 def display_name(path: str) -> str:
-    """The object's name from its file: "038_padlock.stl" and "padlock.obj" are the padlock."""
+    """The object's name from its file: "038_padlock.stl" and "padlock.obj" are the padlock; YCB's
+    "065-b_cups.stl" is the cups b."""
     stem = os.path.splitext(os.path.basename(path))[0]
-    stem = re.sub(r"^\d+(-[a-z])?[_ -]+", "", stem)  # YCB's "038_" and "065-a_" prefixes
+    m = re.match(r"^\d+(?:-([a-z]))?[_ -]+(.+)$", stem)  # YCB's "038_" and "065-b_" prefixes
+    if m:
+        stem = m.group(2) + (f" {m.group(1)}" if m.group(1) else "")
     return re.sub(r"[_\-\s]+", " ", stem).strip().lower() or "object"
 
 
@@ -150,9 +153,14 @@ def load_folder(folder: str, scale: float = 1.0, density: float = USER_DENSITY) 
     objects, refused = [], {}
     for f in files:
         try:
-            objects.append(load_user_object(os.path.join(folder, f), scale, density))
+            spec = load_user_object(os.path.join(folder, f), scale, density)
         except MeshError as e:
             refused[f] = str(e).split(": ", 1)[-1]
+            continue
+        if any(o.name == spec.name for o in objects):
+            refused[f] = f"another file of the folder is the {spec.name} too: rename one"
+            continue
+        objects.append(spec)
     return tuple(objects), refused
 
 
