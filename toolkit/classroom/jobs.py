@@ -24,12 +24,11 @@ from ..language.plans import ARM
 from ..planning import preset
 from ..robot.arrangement import run_sequence
 from ..viewer.recording import framing
+from ..world import seeds
 from ..world.sensing import Observation, Sensor
 from . import pages, worlds
 from .example import check_example
 from .live import Cancelled, LiveFrames
-
-SENSE_AGAIN = 9  # the sensor noise of the view after an action is seeded (scene seed, SENSE_AGAIN, page number)
 
 
 def slim(obs) -> Observation:
@@ -115,7 +114,7 @@ def _moved(out) -> dict:
 
 def sense_again(world, arg, models, page_no: int, moved: dict) -> tuple:
     """(view, names, remembered): the scene as the arm left it, each object under its old name."""
-    rng = np.random.default_rng([arg["scene"].seed, SENSE_AGAIN, page_no])
+    rng = seeds.rng("view after an action", arg["scene"].seed, page_no)
     with Sensor(world) as s:
         obs = s.observe(rgb=True, noise=True, rng=rng)
     seen = keep_names(arg["seen"], _name(obs, models), moved, arg.get("remembered", ()))

@@ -13,7 +13,7 @@ import numpy as np
 
 from .. import config as C
 from ..planning import Preset, Problem, find_placement
-from ..robot.arrangement import step_seed
+from ..world.seeds import step_seed
 from ..world.transform import motion, transform_scene
 from .command import Command, Step
 

@@ -38,6 +38,7 @@ import torch
 from .. import config as C
 from ..models.networks import resample
 from ..world import predicates as P
+from ..world.seeds import rescore_seeds
 from ..world.sensing import Camera
 from ..world.transform import place
 from . import seen_scene
@@ -278,7 +279,7 @@ def find_placement(
         : s.n_elite
     ]
     cand = torch.as_tensor(np.stack([history[k].samples[i] for _, k, i in top]))
-    seeds = [(seed + 1) * 7919 + k for k in range(s.rescore_draws)]  # our choice of distinct seeds
+    seeds = rescore_seeds(seed, s.rescore_draws)
     moved, f, gp, cost = rescore(problem, parts, cand, seeds, ctx)
     # Eq. 4 again on the means: a candidate whose mean goal probability fell to eps_rho or below
     # passed it by a lucky draw, and goes after every candidate that still passes

@@ -12,17 +12,14 @@ an earlier object out of its goal.
 
 from dataclasses import dataclass, field
 
-import numpy as np
-
 from .. import config as C
 from ..planning import Preset, Problem
+from ..world import seeds
 from ..world.predicates import goal_holds
 from ..world.sensing import Sensor
 from .controller import back_to_observe
 from .pick_place import Execution
 from .pipeline import REPLANS, plan_and_pick
-
-SENSE_SEED = 5  # our choice: the sensor noise of step k's view is seeded (seed, SENSE_SEED, k)
 
 
 @dataclass
@@ -77,7 +74,7 @@ def run_sequence(
     the arm tries it; on_step(k, outcome) each step once it is done (a viewer draws them);
     on_frame(k, qpos, phase) each frame of step k's motion as the simulation makes it (a live view);
     on_start(k) as step k starts, before it senses and plans; first_plan: step 0's plan, already made
-    on `obs` with step_seed(seed, 0) (the classroom's Plan), used instead of planning it again."""
+    on `obs` with seeds.step_seed(seed, 0) (the classroom's Plan), used instead of planning it again."""
     out = SequenceOutcome()
     q_obs = world.data.qpos[world.arm_qpos].copy()
     with Sensor(world) as sensor:
@@ -85,7 +82,7 @@ def run_sequence(
             if on_start is not None:
                 on_start(k)
             if obs is None or k > 0:
-                obs = sensor.observe(noise=True, rng=np.random.default_rng([seed, SENSE_SEED, k]))
+                obs = sensor.observe(noise=True, rng=seeds.rng("step view", seed, k))
             (goal, anchor), *more = terms
             problem = Problem(obs.points, obs.labels, query, anchor, goal, obs.camera, C.REACH, True, more=tuple(more))
             shown = None if on_plan is None else (lambda p, plan, t, k=k: on_plan(k, p, plan, t))
@@ -96,7 +93,7 @@ def run_sequence(
                 problem,
                 preset,
                 ik,
-                step_seed(seed, k),
+                seeds.step_seed(seed, k),
                 replans=replans,
                 on_plan=shown,
                 on_frame=live,
@@ -112,8 +109,3 @@ def run_sequence(
     if len(out.steps) == len(steps) and all(s.placed for s in out.steps):
         out.holds_at_end = [goal_holds(world, q, t) for q, t in steps]
     return out
-
-
-def step_seed(seed: int, k: int) -> int:
-    """The plan seed of step k: seed * 10 + k (its own draws, the same for the same seed)."""
-    return seed * 10 + k

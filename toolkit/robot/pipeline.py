@@ -21,12 +21,12 @@ from .. import config as C
 from ..planning import Preset, Problem, find_placement
 from ..planning.problem import PlanResult
 from ..planning.settings import PlannerSettings
+from ..world import seeds
 from ..world.tasks import Task
 from .pick_place import Execution, pick_and_place
 from .settings import MOTION, MotionSettings
 
 REPLANS = 2  # our choice: plan again at most twice where a plan gives the arm nothing to execute
-REPLAN_SEEDS = 1000  # try k (0, 1, 2) plans with seed + 1000 k: its own draws, the same for the same seed
 
 
 @dataclass
@@ -81,13 +81,13 @@ def plan_and_pick(
     first: PlanResult | None = None,
 ):
     """Plan, then pick and place; where the plan gives the arm nothing to execute, plan again with
-    seed + REPLAN_SEEDS k (k = 1 .. replans). on_plan(problem, plan, k), if given, sees each plan
+    seeds.replan_seed(seed, k) (k = 1 .. replans). on_plan(problem, plan, k), if given, sees each plan
     before the arm tries it (a viewer draws it); on_frame goes to pick_and_place; first: the plan
     with `seed` already made, used as the first.  Returns (the last plan, its execution or None
     where the planner found nothing, how many plans were made)."""
     for k in range(replans + 1):
         made = first if k == 0 and first is not None else None
-        plan = made or find_placement(problem, preset, seed=seed + REPLAN_SEEDS * k, settings=settings)
+        plan = made or find_placement(problem, preset, seed=seeds.replan_seed(seed, k), settings=settings)
         if on_plan is not None:
             on_plan(problem, plan, k)
         ex = pick_and_place(world, problem, plan, ik, s=motion, on_frame=on_frame) if plan.found else None

@@ -72,8 +72,8 @@ def make_scene(seed, index, noise=True, families=None, layout=C.LAYOUT, object_s
         kw = {"object_set": object_set}
     world = W.random_world(scene_seed, layout=layout, **kw)
     with sensing.Sensor(world) as sensor:
-        obs = sensor.observe(noise=noise, rng=np.random.default_rng([scene_seed, 1]))
-    rec = scene_record(world, obs, np.random.default_rng([scene_seed, 2]))
+        obs = sensor.observe(noise=noise, rng=seeds.rng("view noise", scene_seed))
+    rec = scene_record(world, obs, seeds.rng("scene record", scene_seed))
     rec["scene_seed"] = np.array(scene_seed)
     return rec
 

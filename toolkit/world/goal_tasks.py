@@ -49,13 +49,13 @@ class SequenceTask:
 
 
 def _scene(seed, n_objects, drawer_open, layout, object_set):
-    rng = np.random.default_rng([seed, 91])
+    rng = seeds.rng("goal task", seed)
     names = tuple(rng.choice(object_sets.task_objects(object_set), n_objects, replace=False))
     world = W.random_world(
         seeds.goal_world(seed), held_out=names, n_objects=n_objects, drawer_open=drawer_open, layout=layout
     )
     with Sensor(world) as s:
-        obs = s.observe(noise=True, rng=np.random.default_rng([seed, 1]))
+        obs = s.observe(noise=True, rng=seeds.rng("view noise", seed))
     pairs = P.visible_pairs(obs.labels, world.n_objects)
     gt = P.ground_truth(world, pairs)
     stacked = {k for (i, j), row in zip(pairs, gt) if row[P.INDEX["above"]] for k in (i, j)}

@@ -13,7 +13,7 @@ import numpy as np
 from dm_control import mjcf
 
 from .. import config as C
-from . import kitchen, layouts, object_sets, objects, panda
+from . import kitchen, layouts, object_sets, objects, panda, seeds
 
 PANDA_OBSERVE = (2.8, 0.3, 0.0, -1.6, 0.0, 1.8, 0.785)  # our choice: arm folded behind the base, out of the camera view
 CAMERA_TARGET = (0.47, -0.1, -0.05)
@@ -229,7 +229,7 @@ def _stays_put(world, steps=250, tol=0.002):
 def random_world(seed: int, max_tries: int = 20, **kw) -> World:
     """A settled random World; same seed, same scene.  Unsettled draws are resampled."""
     for t in range(max_tries):
-        rng = np.random.default_rng([seed, t])
+        rng = seeds.rng("layout", seed, t)
         spec = sample_spec(rng, seed=seed, **kw)
         if spec.poses.shape[0] < 2:
             continue

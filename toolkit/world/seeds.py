@@ -15,6 +15,10 @@ project's sizes).
     lessons, the demo, the classroom    the task seed they are given (--seed, default 0): seed s is
                                         eval seed 0's Table 1 task s, so a student sees what Table 1
                                         measures; lessons 05, 09, 11 and 12 draw from LESSON*_ of their own
+
+Within a scene, a task or a plan, every further random number comes from a named stream of the
+seed it belongs to (`rng(stream, seed, ...)`, STREAMS), and every further seed from a function
+here (step_seed, replan_seed, rescore_seeds): nothing else in the toolkit invents a seed.
 """
 
 import numpy as np
@@ -63,3 +67,37 @@ def table3_trial(set_seed: int, held_out_index: int, trial: int, big_box: bool) 
     """The task seed of Table 3's trial: its trial set, the held-out object, the trial, the large box."""
     box = TABLE3_BOX if big_box else 0
     return set_seed * EVAL_STRIDE + TABLE3_TRIALS + TABLE3_OBJECT * held_out_index + trial + box
+
+
+STREAMS = {  # a stream's name -> the numbers that follow the seed in its generator's key
+    "layout": (),  # scene.random_world's t-th draw of a layout: [seed, t]
+    "view noise": (1,),  # the sensor noise of a scene's first view (tasks, datasets, a user's object): [seed, 1]
+    "scene record": (2,),  # a dataset scene's record: its subsampled clouds and its pairs
+    "task": (77,),  # tasks.make_task's choice of objects, query, anchor and goal
+    "goal task": (91,),  # goal_tasks' choice of objects, query, anchors and goals
+    "step view": (5,),  # the sensor noise of step k's view in a sequence (robot.arrangement): [seed, 5, k]
+    "view after an action": (9,),  # the classroom's view after an Execute, on its n-th page: [seed, 9, n]
+}
+STEP_STRIDE = 10  # step k of a sequence plans with seed * 10 + k ...
+REPLAN_STRIDE = 1000  # ... its j-th plan again with that + 1000 j ...
+RESCORE_PRIME = 7919  # ... and a plan's candidates are scored again with (seed + 1) * 7919 + k
+
+
+def rng(stream: str, seed: int, *more) -> np.random.Generator:
+    """The generator of `stream` (a key of STREAMS) of `seed`, and of `more` (a try, a step, a page)."""
+    return np.random.default_rng([int(seed), *STREAMS[stream], *(int(m) for m in more)])
+
+
+def step_seed(seed: int, k: int) -> int:
+    """The plan seed of step k of a sequence (its own draws, the same for the same seed)."""
+    return seed * STEP_STRIDE + k
+
+
+def replan_seed(seed: int, k: int) -> int:
+    """The seed of the k-th plan made again where a plan gave the arm nothing to execute (k = 0: seed)."""
+    return seed + REPLAN_STRIDE * k
+
+
+def rescore_seeds(seed: int, n: int) -> list:
+    """The seeds of the n fresh contexts a plan's best candidates are scored again in."""
+    return [(seed + 1) * RESCORE_PRIME + k for k in range(n)]

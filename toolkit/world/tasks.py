@@ -79,7 +79,7 @@ def make_task(
     With query_name, that object is the query (Table 3) and the drawer is closed unless asked.
     With reachable, the goal is drawn only among the directions the arm can reach (Table 3).
     object_set: the novel objects the kitchen is made of ("procedural" or "ycb", object_sets.py)."""
-    rng = np.random.default_rng([seed, 77])
+    rng = seeds.rng("task", seed)
     n = int(rng.integers(C.MIN_OBJECTS, C.MAX_OBJECTS + 1))
     pool = object_sets.task_objects(object_set)
     names = tuple(rng.choice(pool, n, replace=False))
@@ -97,7 +97,7 @@ def make_task(
             layout=layout,
         )
         with Sensor(world) as s:
-            obs = s.observe(noise=True, rng=np.random.default_rng([seed, 1]))
+            obs = s.observe(noise=True, rng=seeds.rng("view noise", seed))
         pairs = P.visible_pairs(obs.labels, world.n_objects)
         gt = P.ground_truth(world, pairs)
         supports = {j for (i, j), row in zip(pairs, gt) if row[P.INDEX["above"]]}

@@ -26,7 +26,7 @@ import trimesh
 
 from .. import config as C
 from . import scene as W
-from . import ycb
+from . import seeds, ycb
 from .objects import ObjectSpec
 from .sensing import Sensor
 from .tasks import Task
@@ -173,7 +173,7 @@ def with_query(task, spec: ObjectSpec):
     if not W.settle(world):
         raise RuntimeError(f"--object {spec.name}: the scene did not settle with it in the query's place")
     with Sensor(world) as s:
-        obs = s.observe(noise=True, rng=np.random.default_rng([task.seed, 1]))
+        obs = s.observe(noise=True, rng=seeds.rng("view noise", task.seed))
     seen = int((obs.labels == task.query).sum())
     if seen < C.MIN_VISIBLE_POINTS:
         raise RuntimeError(
