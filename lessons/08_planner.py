@@ -21,7 +21,7 @@ import numpy as np
 from toolkit.eval.judge import settle_plan
 from toolkit.lesson import Lesson
 from toolkit.models import load_models
-from toolkit.planning import Problem, find_placement, parts
+from toolkit.planning import DEFAULT_PRESET, Problem, find_placement, parts
 from toolkit.viewer import framing, spotlight
 from toolkit.viewer.drawing import above_floor, show_final, show_iterations
 from toolkit.world.predicates import outcome_text
@@ -31,7 +31,7 @@ from toolkit.world.tasks import make_task
 
 def extra(ap):
     ap.add_argument("--goal", default="right_of", help="comma-separated goal predicates")
-    ap.add_argument("--preset", default="full_lf100", help="the planner's parts: a Table 1 preset (or ours: uniform)")
+    ap.add_argument("--preset", default=DEFAULT_PRESET, help="the planner's parts: a Table 1 preset (or ours: uniform)")
 
 
 TRY_THIS = (

@@ -32,11 +32,11 @@ from toolkit.eval.setup import EvalSetup
 from toolkit.fanout import JOB_THREADS
 from toolkit.lesson import Lesson
 from toolkit.models import load_models
-from toolkit.planning import PRESETS, Problem, find_placement, parts
+from toolkit.planning import DEFAULT_PRESET, PRESETS, Problem, find_placement, parts
 from toolkit.viewer import PALETTE, framing
 from toolkit.world import seeds
 
-FULL = "full_lf100"  # the row the others are compared with
+FULL = DEFAULT_PRESET  # the row the others are compared with: the paper's full model
 RECORD = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "checkpoints", "table1_run")
 
 

@@ -29,7 +29,7 @@ import torch
 from toolkit import config as C
 from toolkit.lesson import Lesson
 from toolkit.models import load_models
-from toolkit.planning import Problem, find_placement, parts, place, seen_scene
+from toolkit.planning import DEFAULT_PRESET, Problem, find_placement, parts, place, seen_scene
 from toolkit.robot import IK, pick_and_place
 from toolkit.robot import grasp as G
 from toolkit.robot import hand as H
@@ -85,7 +85,7 @@ with Lesson("10_pick_and_place", __doc__, extra=extra, try_this=TRY_THIS) as L:
     # place then takes its ranked placements as they are (robot/pick_place.py): the first one whose
     # grasp, carry, standoff, release and way home all clear the scene is executed, the actuators
     # tracking ruckig trajectories between placo waypoints, and physics measures the outcome.
-    result = find_placement(prob, parts.preset("full_lf100", rel, disc), seed=L.args.seed)
+    result = find_placement(prob, parts.preset(DEFAULT_PRESET, rel, disc), seed=L.args.seed)
     if not result.found:
         L.say(f"placement: {result.reason}")
     if result.found:

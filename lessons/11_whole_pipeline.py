@@ -13,7 +13,7 @@ the last shows where the object settled beside a ghost of its planned pose, the 
 # %% setup: a task the training data never saw
 from toolkit.lesson import Lesson
 from toolkit.models import load_models
-from toolkit.planning import parts
+from toolkit.planning import DEFAULT_PRESET, parts
 from toolkit.robot import IK, run_task
 from toolkit.viewer import show_execution, show_plan, show_sensed
 from toolkit.viewer.drawing import show_end_state
@@ -57,7 +57,7 @@ with Lesson("11_whole_pipeline", __doc__, extra=extra, try_this=TRY_THIS) as L:
             L.say(f"plan {k} gave the arm nothing to execute: planning again with fresh draws (plan {k + 1})")
         show_plan(L.viewer, problem, plan, name=f"pipeline/plan{'' if k == 0 else k + 1}", world=task.world)
 
-    out = run_task(task, parts.preset("full_lf100", rel, disc), IK(), seed=L.args.seed, on_plan=draw)
+    out = run_task(task, parts.preset(DEFAULT_PRESET, rel, disc), IK(), seed=L.args.seed, on_plan=draw)
     if out.execution is not None:
         show_execution(L.viewer, task.world, out.execution)
 

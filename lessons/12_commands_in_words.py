@@ -19,7 +19,7 @@ from toolkit.language import CommandError, parse, perceive, problem_for, steps_o
 from toolkit.lesson import Lesson
 from toolkit.models import load_models
 from toolkit.models.classifier import load_classifier
-from toolkit.planning import find_placement, parts
+from toolkit.planning import DEFAULT_PRESET, find_placement, parts
 from toolkit.robot import IK
 from toolkit.robot.arrangement import run_sequence
 from toolkit.viewer import show_execution, show_plan
@@ -111,7 +111,7 @@ with Lesson("12_commands_in_words", __doc__, extra=extra, try_this=TRY_THIS) as 
     # priors.  The plan is then judged by physics: teleported, 500 steps, ground truth on both.
     if command is not None:
         problem = problem_for(obs.points, obs.labels, obs.camera, first)
-        result = find_placement(problem, parts.preset("full_lf100", rel, disc), seed=L.args.seed)
+        result = find_placement(problem, parts.preset(DEFAULT_PRESET, rel, disc), seed=L.args.seed)
         show_plan(L.viewer, problem, result, name="goal/plan", world=task.world)
         L.figure("first step found", result.found)
         if result.found:
@@ -126,7 +126,9 @@ with Lesson("12_commands_in_words", __doc__, extra=extra, try_this=TRY_THIS) as 
     # Each step is sensed again, planned within reach and on what the camera saw, picked and
     # placed; at the end the ground truth judges every step's goal once more.
     if command is not None:
-        out = run_sequence(task.world, steps_of(command), parts.preset("full_lf100", rel, disc), IK(), L.args.seed, obs)
+        out = run_sequence(
+            task.world, steps_of(command), parts.preset(DEFAULT_PRESET, rel, disc), IK(), L.args.seed, obs
+        )
         for k, s in enumerate(out.steps, start=1):
             L.viewer.step(f"step {k}: {command.steps[k - 1].describe(names)}")
             if s.execution is not None:

@@ -14,12 +14,13 @@ from dataclasses import dataclass
 
 from ..language import CommandError, parse, steps_of
 from ..planning import preset as make_preset
+from ..planning.settings import DEFAULT_PRESET
 from ..robot.arrangement import run_sequence
 from . import worlds
 
 RELATIONS = ("left of", "right of", "in front of", "behind", "near")  # our choice: the order tried
 MAX_RUNS = 6  # our choice: candidates carried out before giving up (each plans, most also execute)
-PRESET = "full_lf100"  # the planner's default parts, as the page's menu starts with them
+PRESET = DEFAULT_PRESET  # the planner's default parts, as the page's menu starts with them
 
 
 @dataclass

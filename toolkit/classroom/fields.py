@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 from .. import config as C
 from ..language.command import MAX_CHARS
-from ..planning.settings import EXTRA_PRESETS, PRESETS
+from ..planning.settings import ALL_PRESETS, DEFAULT_PRESET
 from .session import DISCRIMINATORS
 from .worlds import SETTINGS
 
@@ -64,7 +64,7 @@ FIELDS = {
     },
     "plan": {
         "command": Text(MAX_CHARS),
-        "preset": OneOf(PRESETS + EXTRA_PRESETS, "full_lf100"),
+        "preset": OneOf(ALL_PRESETS, DEFAULT_PRESET),
         "discriminator": OneOf(DISCRIMINATORS, DISCRIMINATORS[0]),
     },
     "parse": {"command": Text(MAX_CHARS)},

@@ -32,7 +32,7 @@ import tornado.web
 from .. import config as C
 from ..language.command import MAX_CHARS
 from ..options import free_port
-from ..planning.settings import EXTRA_PRESETS, PRESETS
+from ..planning.settings import ALL_PRESETS
 from ..trust import host_allowed, local_hosts, new_token, origin_allowed, token_matches
 from ..viewer import classroom_page, instructor_page
 from . import fields, instructor
@@ -107,7 +107,7 @@ class Index(Guarded):
         self.set_cookie(COOKIE, token, httponly=True, samesite="Strict")
         if not self.get_cookie(STUDENT):
             self.set_cookie(STUDENT, new_token(), httponly=True, samesite="Strict")
-        page = classroom_page.render(PRESETS + EXTRA_PRESETS, DISCRIMINATORS, tuple(SETTINGS), MAX_CHARS, SHOWN_FIRST)
+        page = classroom_page.render(ALL_PRESETS, DISCRIMINATORS, tuple(SETTINGS), MAX_CHARS, SHOWN_FIRST)
         self.write(page)
 
 

@@ -21,7 +21,7 @@ import time
 
 from .. import config as C
 from ..language import CommandError, parse
-from ..planning.settings import EXTRA_PRESETS, PRESETS
+from ..planning.settings import DEFAULT_PRESET, check_preset
 from . import jobs
 from .live import Cancelled
 from .state import SessionState
@@ -56,9 +56,9 @@ class Session:
         self._work("making a scene", lambda: self._make_scene(scene))
         return self.status()
 
-    def start_plan(self, command: str, preset: str = "full_lf100", discriminator: str = DISCRIMINATORS[0]) -> dict:
+    def start_plan(self, command: str, preset: str = DEFAULT_PRESET, discriminator: str = DISCRIMINATORS[0]) -> dict:
         """Parse at once (a bad command is a message, nothing runs); plan as a job."""
-        _choose("preset", preset, PRESETS + EXTRA_PRESETS)
+        check_preset(preset)
         _choose("discriminator", discriminator, DISCRIMINATORS)
         self._refuse_if_busy()
         parsed = self.parse_only(command)
@@ -107,7 +107,7 @@ class Session:
             self._make_scene(scene)
             self.state.set(typed=command, parse=self.parse_only(command)["parse"], last_command=command)
             self.state.set(running="planning")
-            self._plan(command, "full_lf100", DISCRIMINATORS[0])
+            self._plan(command, DEFAULT_PRESET, DISCRIMINATORS[0])
 
         self._work("making a scene", both)
 

@@ -11,6 +11,7 @@ def carried_out(task, command, names, models, page: str, title: str, say, live=F
     from ..language import steps_of
     from ..language.outcome import outcome_words
     from ..planning import preset
+    from ..planning.settings import DEFAULT_PRESET
     from ..robot import IK
     from ..robot.arrangement import run_sequence
     from ..viewer import Viewer, save, save_png, show_execution, show_plan, show_sensed
@@ -42,7 +43,7 @@ def carried_out(task, command, names, models, page: str, title: str, say, live=F
             settled = "" if s.execution is None else "; " + outcome_text(s.execution.goal_holds, s.execution.moved)
             v.step(f"step {k + 1}: planned {s.planned}, grasped {s.grasped}, placed {s.placed} ({s.reason}){settled}")
 
-        full = preset("full_lf100", *models)
+        full = preset(DEFAULT_PRESET, *models)
         out = run_sequence(
             task.world, steps_of(command), full, IK(), task.seed, task.obs, on_plan=drawn_plan, on_step=drawn_step
         )

@@ -5,7 +5,7 @@ import os
 
 from .. import config as C
 from ..options import count, positive_int, seed, tasks, writable_dir
-from ..planning.settings import EXTRA_PRESETS, PRESET_HELP, PRESETS
+from ..planning.settings import PRESET_HELP, PRESETS, check_preset
 from . import COMMANDS
 from .shared import add_fanout, add_models, add_no_hide, add_object_set, fanout_of, own_objects
 
@@ -120,8 +120,7 @@ def main(a):
     if a.what == "table1":
         presets = tuple(a.preset.split(",")) if a.preset else PRESETS
         for p in presets:
-            if p not in PRESETS + EXTRA_PRESETS:
-                raise ValueError(f"unknown preset {p!r}; choose from {', '.join(PRESETS + EXTRA_PRESETS)}")
+            check_preset(p)
         out, text = table1(setup, scenes, presets), format_table1
     elif a.what == "fig4":
         out, text = fig4(setup, scenes), format_fig4

@@ -11,7 +11,7 @@ import sys
 
 from .. import config as C
 from ..options import seed, segment_id, writable_dir, writable_file
-from ..planning.settings import PRESET_HELP
+from ..planning.settings import DEFAULT_PRESET, PRESET_HELP
 from . import COMMANDS
 from .shared import (
     add_goal_or_command,
@@ -37,7 +37,7 @@ def add_commands(sub):
         'a command in words instead of --query/--anchor/--goal, e.g. "put the red mug left of the yellow box";'
         " objects are named by what the camera saw (their category and colour)",
     )
-    p.add_argument("--preset", default="full_lf100", help=f"the planner's parts: {PRESET_HELP}")
+    p.add_argument("--preset", default=DEFAULT_PRESET, help=f"the planner's parts: {PRESET_HELP}")
     add_models(p, discriminator=True)
     add_object_set(p, C.SHOWN_OBJECT_SET)
     add_user_object(p)

@@ -11,6 +11,7 @@ import time
 
 from .. import config as C
 from ..fanout import Fanout
+from ..planning.settings import DEFAULT_PRESET
 from .setup import EvalSetup
 
 BENCH_SHARD = 4  # our choice: scenes a shard in this benchmark, so that 2 workers share 16 scenes evenly
@@ -42,7 +43,7 @@ def _runs(scenes: int, tasks: int, fan: Fanout) -> dict:
                 f"{d}/data", scenes, 123, fan.workers, progress=False, shard_scenes=BENCH_SHARD, cluster=fan.cluster
             )
         )
-        t1 = _timed(lambda: table1(EvalSetup(f"{d}/eval", fan=fan), tasks, ("full_lf100",)))
+        t1 = _timed(lambda: table1(EvalSetup(f"{d}/eval", fan=fan), tasks, (DEFAULT_PRESET,)))
     return {"scenes_per_s": scenes / gen, "table1_tasks_per_s": tasks / t1}
 
 

@@ -7,6 +7,7 @@ import torch
 from .. import config as C
 from ..models import load_models
 from ..planning import Problem, find_placement, preset
+from ..planning.settings import DEFAULT_PRESET
 from ..world import seeds
 from ..world.goal_tasks import make_goal_task
 from ..world.tasks import make_task
@@ -30,7 +31,7 @@ def bench_plan(
     default), after one warm-up plan; the same for `goals` goals over two anchors (eval goals')."""
     torch.set_num_threads(2)
     rel, disc = load_models(checkpoints)
-    full = preset("full_lf100", rel, disc, hide)
+    full = preset(DEFAULT_PRESET, rel, disc, hide)
     problems = [Problem.of(make_task(seeds.BENCH_TASKS + s, object_set=object_set)) for s in range(scenes)]
     two = [goal_problem(make_goal_task(seeds.BENCH_TASKS + s, C.LAYOUT, object_set)) for s in range(goals)]
     find_placement(problems[0], full, seed=0)  # warm-up

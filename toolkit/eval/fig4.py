@@ -20,7 +20,7 @@ import numpy as np
 from scipy.stats import pearsonr, spearmanr
 
 from ..planning import Problem, find_placement, make_context, parts, score
-from ..planning.settings import PlannerSettings
+from ..planning.settings import DEFAULT_PRESET, PlannerSettings
 from ..world import seeds
 from .judge import judged, settle_plan, teleport_and_settle, why_moved
 from .setup import EvalSetup, failed_lines, job_models
@@ -38,7 +38,7 @@ def fig4_task(setup: EvalSetup, item) -> dict:
     moved and settled."""
     s, seed = item
     rel, disc = job_models(setup)
-    full = parts.preset("full_lf100", rel, disc, setup.hide)
+    full = parts.preset(DEFAULT_PRESET, rel, disc, setup.hide)
     task = setup.task(seed)
     problem = Problem.of(task)
     ctx = make_context(problem, seed=s)

@@ -21,6 +21,7 @@ import torch
 from .. import config as C
 from ..planning import Problem, find_placement, parts
 from ..planning.planner import rescore
+from ..planning.settings import DEFAULT_PRESET
 from ..world import seeds
 from ..world.goal_tasks import GoalTask, make_goal_task
 from .judge import JUDGE_DRAWS, teleport_and_settle
@@ -42,7 +43,7 @@ def judge_goal(task: GoalTask, result, rel, disc, hide: bool = True) -> dict:
         return {k: False for k in KEYS} | {"moved": None}
     draws = [task.seed * 31 + 100_003 + k for k in range(JUDGE_DRAWS)]  # not the planner's seeds
     delta = torch.as_tensor(result.delta, dtype=torch.float32)[None]
-    _, f, gp, _ = rescore(goal_problem(task), parts.preset("full_lf100", rel, disc, hide), delta, draws)
+    _, f, gp, _ = rescore(goal_problem(task), parts.preset(DEFAULT_PRESET, rel, disc, hide), delta, draws)
     (goal, anchor), *more = task.terms
     out = teleport_and_settle(
         task.world, task.query, anchor, goal, result.delta, result.o_j, result.query_centroid, more=more
@@ -64,7 +65,7 @@ def goals_task(setup: EvalSetup, item) -> dict:
     out = {}
     for key in missing:
         terms = task.terms if key.endswith("/two_terms") else task.terms[:1]
-        res = find_placement(goal_problem(task, terms), parts.preset("full_lf100", rel, disc, setup.hide), s)
+        res = find_placement(goal_problem(task, terms), parts.preset(DEFAULT_PRESET, rel, disc, setup.hide), s)
         row = judge_goal(task, res, rel, disc, setup.hide)
         terms_text = [[list(g), a] for g, a in task.terms]
         out[key] = {**row, "exists": task.exists, "terms": terms_text, "seconds": res.seconds}

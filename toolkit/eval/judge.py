@@ -13,6 +13,7 @@ from .. import config as C
 from ..planning import parts
 from ..planning.planner import rescore
 from ..planning.problem import PlanResult, Problem
+from ..planning.settings import DEFAULT_PRESET
 from ..world import predicates as P
 from ..world.tasks import Task
 from ..world.transform import body_pose_after
@@ -115,7 +116,7 @@ def judged(task: Task, delta, rel_model, disc, hide: bool = True):
     JUDGE_DRAWS fresh contexts (subsamples and region draws with seeds the planner never used)."""
     delta = torch.as_tensor(delta, dtype=torch.float32)[None]
     seeds = [task.seed * 31 + 100_003 + k for k in range(JUDGE_DRAWS)]  # not the planner's seeds
-    _, f, gp, _ = rescore(Problem.of(task), parts.preset("full_lf100", rel_model, disc, hide), delta, seeds)
+    _, f, gp, _ = rescore(Problem.of(task), parts.preset(DEFAULT_PRESET, rel_model, disc, hide), delta, seeds)
     return f, gp
 
 

@@ -13,6 +13,7 @@ its first step that fails.
 import json
 
 from ..planning import parts
+from ..planning.settings import DEFAULT_PRESET
 from ..robot.arrangement import run_sequence
 from ..robot.pipeline import REPLANS
 from ..world import seeds
@@ -59,7 +60,7 @@ def sequence_task(setup: EvalSetup, item) -> dict:
     seed, n, replans = item
     rel, disc = job_models(setup)
     task = make_sequence_task(seed, n, setup.layout, setup.object_set)
-    full = parts.preset("full_lf100", rel, disc, setup.hide)
+    full = parts.preset(DEFAULT_PRESET, rel, disc, setup.hide)
     out = run_sequence(task.world, task.steps, full, job_ik(), seed, task.obs, replans)
     return {f"{seed}/{n}": {**_row(out, n), "task": [[q, [[list(g), a] for g, a in terms]] for q, terms in task.steps]}}
 

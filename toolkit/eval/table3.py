@@ -11,6 +11,7 @@ import json
 import numpy as np
 
 from ..planning import parts
+from ..planning.settings import DEFAULT_PRESET
 from ..robot import run_task
 from ..robot.pipeline import REPLANS
 from ..world import ycb
@@ -126,7 +127,7 @@ def table3_trial_job(setup: EvalSetup, item) -> dict:
     """A job: one trial, {its task seed: its row}."""
     seed, box, name, set_seed, replans = item
     rel, disc = job_models(setup)
-    preset = parts.preset("full_lf100", rel, disc, setup.hide)
+    preset = parts.preset(DEFAULT_PRESET, rel, disc, setup.hide)
     return {seed: _trial(seed, box, name, set_seed, preset, job_ik(), setup, replans)}
 
 

@@ -2,6 +2,7 @@
 
 import numpy as np
 
+from ..planning.settings import DEFAULT_PRESET
 from ..world.transform import motion, place
 
 NUMBER, NAME = "08b", "motion"
@@ -125,7 +126,7 @@ def pipeline(student, out):
     rel, disc = models()
     lines, panels = [], []
     for s, task in tasks_with_goal(("left_of", "right_of"), STAGE_TASKS):
-        res = find_placement(Problem.of(task), parts.preset("full_lf100", rel, disc), seed=s)
+        res = find_placement(Problem.of(task), parts.preset(DEFAULT_PRESET, rel, disc), seed=s)
         if not res.found:
             continue
         query = task.obs.points[task.obs.labels == task.query].astype(float)

@@ -3,6 +3,7 @@
 import torch
 
 from ..planning.planner import eq1_cost
+from ..planning.settings import DEFAULT_PRESET
 
 NUMBER, NAME = "09", "eq1_cost"
 
@@ -109,7 +110,7 @@ def pipeline(student, out):
     from .stage import STAGE_TASKS, models, tasks_with_goal
 
     rel, disc = models()
-    preset = parts.preset("full_lf100", rel, disc)
+    preset = parts.preset(DEFAULT_PRESET, rel, disc)
     lines = []
     for s, task in tasks_with_goal(("left_of", "right_of"), STAGE_TASKS):
         ctx = make_context(Problem.of(task), seed=s)

@@ -8,6 +8,7 @@ from ..eval.judge import judge
 from ..eval.setup import job_models
 from ..models.checkpoint import folder
 from ..planning import Problem, find_placement, parts
+from ..planning.settings import DEFAULT_PRESET
 from ..world import seeds
 from ..world.tasks import make_task
 from .page import panel, placements_page
@@ -44,7 +45,7 @@ def plan_beside(tasks: list, swap, out: str, number: str, title: str, reference=
     for s, task in tasks:
         placed = {}
         for who in ("toolkit", "yours"):
-            preset = parts.preset("full_lf100", rel, disc)
+            preset = parts.preset(DEFAULT_PRESET, rel, disc)
             preset.settings = dataclasses.replace(preset.settings, iters=STAGE_ITERS)
             if who == "yours":
                 preset = swap(preset)

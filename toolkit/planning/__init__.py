@@ -16,9 +16,9 @@ __all__, __getattr__ = exports(
     __name__,
     {
         "..world.transform": ("motion", "place", "transform_scene"),
-        "parts": ("PRESETS", "Preset", "preset"),
+        "parts": ("Preset", "preset"),
         "planner": ("find_placement", "make_context", "score"),
         "problem": ("PlanResult", "Problem"),
-        "settings": ("PlannerSettings",),
+        "settings": ("ALL_PRESETS", "DEFAULT_PRESET", "PRESETS", "PlannerSettings", "check_preset"),
     },
 )

@@ -17,7 +17,7 @@ from ..models import pointnet
 from ..models.networks import contact_region, local_region, mdn_log_prob, mdn_sample
 from ..world import predicates as P
 from ..world.occlusion import hidden_by
-from .settings import EXTRA_PRESETS, PRESETS, PlannerSettings
+from .settings import PlannerSettings, check_preset
 
 UNIFORM_BOX = (0.35, 0.35, 0.15, np.pi)  # our choice: the uniform sampler's box around the anchor (m, m, m, rad)
 
@@ -185,7 +185,5 @@ def preset(
         "uniform_no_discriminator": (UniformSampler(), NoRealism(), rel, 0.0),  # ours: neither prior nor f
         "rules": (MDNSampler(relation_model), f, RulePredicates(), 100.0),  # ours: the rule baseline as p_rho
     }
-    if name not in rows:
-        raise ValueError(f"unknown preset {name!r}; choose from {', '.join(PRESETS + EXTRA_PRESETS)}")
-    sampler, realism, predicates, lambda_f = rows[name]
+    sampler, realism, predicates, lambda_f = rows[check_preset(name)]
     return Preset(name, sampler, realism, predicates, dataclasses.replace(base, lambda_f=lambda_f))

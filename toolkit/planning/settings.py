@@ -29,6 +29,15 @@ EXTRA_PRESET_NOTES = {  # ours
 }
 PRESETS = tuple(PRESET_NOTES)
 EXTRA_PRESETS = tuple(EXTRA_PRESET_NOTES)
+DEFAULT_PRESET = "full_lf100"  # the paper's full model: what plans when no preset is named
+ALL_PRESETS = PRESETS + EXTRA_PRESETS
+
+
+def check_preset(name: str) -> str:
+    """`name`, where it is a preset's; else a ValueError listing them (the one place names are checked)."""
+    if name not in ALL_PRESETS:
+        raise ValueError(f"unknown preset {name!r}; choose from {', '.join(ALL_PRESETS)}")
+    return name
 
 
 def _listed(names):
