@@ -3,7 +3,7 @@ import pytest
 import torch
 
 from toolkit.models import load_models
-from toolkit.planning import PlannerSettings, Problem, find_placement, parts
+from toolkit.planning import ALL_PRESETS, PlannerSettings, Problem, find_placement, parts
 from toolkit.world.tasks import make_task
 from toolkit.world.transform import place, transform_scene
 
@@ -78,7 +78,7 @@ def test_a_time_limit_is_a_safety_stop_that_says_so(models, scene):
     assert res.delta is None and "time limit" in res.reason and "safety stop" in res.reason and not res.iterations
 
 
-@pytest.mark.parametrize("name", parts.PRESETS + parts.EXTRA_PRESETS)
+@pytest.mark.parametrize("name", ALL_PRESETS)
 def test_each_preset_runs(models, scene, name):
     res = find_placement(
         Problem.of(scene), parts.preset(name, *models), seed=0, settings=PlannerSettings(iters=2, max_draws=3)

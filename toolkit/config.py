@@ -13,6 +13,9 @@ import os
 # lesson runner (toolkit/lesson.py), which pass smaller sizes down as arguments
 QUICK = os.environ.get("TOOLKIT_QUICK", "") not in ("", "0")
 
+THREADS = 2  # our choice: torch's threads in a command (set once, at the command line's entry: cli.main),
+# except where it runs jobs, which keep to fanout.JOB_THREADS so that a plan is the same wherever it runs
+
 # ---------------------------------------------------------------- the kitchen (world, models, robot, eval)
 TIMESTEP = 0.002  # our choice: MuJoCo step (s), stable for stacked light objects
 COUNTER_TOP_Z = 0.0  # our choice: the counter top is level with the Panda base

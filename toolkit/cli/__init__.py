@@ -56,12 +56,28 @@ def parser(command: str | None = None) -> argparse.ArgumentParser:
     return ap
 
 
+JOB_COMMANDS = ("classroom",)  # commands that run their work as jobs here: torch's threads as a job's
+
+
+def _threads(a) -> None:
+    """torch's threads for this command, set once here (config.THREADS, a job's where the command runs
+    jobs in this process, --threads where the command takes it)."""
+    import torch
+
+    from .. import config as C
+    from ..fanout import JOB_THREADS
+
+    jobs = a.command in JOB_COMMANDS or (a.command == "bench" and getattr(a, "what", "") == "classroom")
+    torch.set_num_threads(getattr(a, "threads", None) or (JOB_THREADS if jobs else C.THREADS))
+
+
 def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     command = next((w for w in argv if not w.startswith("-")), None)
     a = parser(command or "").parse_args(argv)
     before = signal.signal(signal.SIGTERM, _terminate)
     try:
+        _threads(a)
         rc = a.fn(a)  # a command may say its own exit status (check: 1 where an exercise fails)
     except (ValueError, FileNotFoundError, RuntimeError) as e:
         print(f"error: {e}", file=sys.stderr)

@@ -83,12 +83,10 @@ def _run(a) -> dict:
 
         if a.students > MAX_STUDENTS:
             raise ValueError(f"--students {a.students}: a classroom keeps at most {MAX_STUDENTS} sessions")
-        import torch
 
-        from ..fanout import JOB_THREADS, cluster_address
+        from ..fanout import cluster_address
 
         cluster = cluster_address(a.cluster)
-        torch.set_num_threads(JOB_THREADS)  # as `classroom` runs its jobs
         students = min(a.students, 3) if C.QUICK else a.students  # quick mode: a small crowd
         return bench(a.scenes or (1 if C.QUICK else 5), a.checkpoints, students, cluster)
     scenes = a.scenes or (3 if C.QUICK else 20)

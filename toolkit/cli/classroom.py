@@ -84,18 +84,16 @@ def add_room_limits(c):
 
 
 def main(a):
-    import torch
     import tornado.ioloop
 
     from ..classroom.room import Room
     from ..classroom.server import serve, url
-    from ..fanout import JOB_THREADS, cluster_address
+    from ..fanout import cluster_address
     from ..trust import new_token
 
     address = host_address(a.host)
     user = user_object(a)  # a bad mesh: one line and exit 2, before the models load
     cluster = cluster_address(a.cluster)  # checked now: one line and exit 2 where it cannot be reached
-    torch.set_num_threads(JOB_THREADS)  # every job on the threads a cluster's worker gives it: the same plans
     print("loading the models ..." if cluster is None else f"the students' work goes to {cluster}", file=sys.stderr)
     room = Room(
         a.checkpoints,

@@ -68,13 +68,11 @@ def _command(a, task, rel, user=None):
 
 
 def main(a):
-    import torch
 
     from ..models import load_models
     from ..world.tasks import make_task
     from ..world.user_object import with_query
 
-    torch.set_num_threads(2)
     t0 = time.time()
     user = user_object(a)
     writable_dir(a.out)

@@ -124,14 +124,12 @@ def _row(result) -> dict:
 
 
 def main(a):
-    import torch
 
     from ..language import plan_steps
     from ..models import load_models
     from ..planning import preset
     from ..world import scene_file
 
-    torch.set_num_threads(2)
     if a.execute and a.scene:
         raise ValueError("--execute moves the object in the simulated kitchen: give --seed (a saved scene has none)")
     user = user_object(a)

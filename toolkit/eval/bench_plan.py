@@ -2,7 +2,6 @@
 goals of two anchors, 2 threads."""
 
 import numpy as np
-import torch
 
 from .. import config as C
 from ..models import load_models
@@ -29,7 +28,6 @@ def bench_plan(
 ) -> dict:
     """Median and 90th percentile of the plan time over `scenes` tasks of the object set (plan's
     default), after one warm-up plan; the same for `goals` goals over two anchors (eval goals')."""
-    torch.set_num_threads(2)
     rel, disc = load_models(checkpoints)
     full = preset(DEFAULT_PRESET, rel, disc, hide)
     problems = [Problem.of(make_task(seeds.BENCH_TASKS + s, object_set=object_set)) for s in range(scenes)]

@@ -6,8 +6,6 @@ and the discriminator's ROC AUC (real placements against ones shifted 2-15 cm).
 import os
 import sys
 
-import torch
-
 from .. import config as C
 from ..models import batches as X
 from ..models.checkpoint import folder, load_models
@@ -54,7 +52,6 @@ def table2(
         raise ValueError(f"--examples must be at least 1, not {examples}")
     if draws < 1:
         raise ValueError(f"--draws must be at least 1, not {draws}")
-    torch.set_num_threads(2)
     rel, disc = load_models(checkpoints, discriminator)
     scenes = X.load_scenes(data)  # loaded once for both parts
     if not scenes:

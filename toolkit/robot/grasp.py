@@ -24,11 +24,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import hand as H
-from .hand import frame
+from .hand import DOWN, frame
 from .rims import rim_grasps
 from .settings import MOTION, MotionSettings
-
-DOWN = np.array([0, 0, -1.0])
 
 
 @dataclass
@@ -86,12 +84,13 @@ def _width(cloud, X_WG, s: MotionSettings):
     misses the far faces, so the width is twice the farther visible side (objects are near symmetric
     about their top face's centre)."""
     local = H.in_hand(X_WG, cloud)
-    band = local[(np.abs(local[:, 0]) < 0.02) & (local[:, 2] > -0.10) & (local[:, 2] < H.FINGER_PAD[1])]
-    if len(band) < 5:
+    near = np.abs(local[:, 0]) < s.width_band
+    band = local[near & (local[:, 2] > -s.width_reach) & (local[:, 2] < H.FINGER_PAD[1])]
+    if len(band) < s.width_points:
         return None, False
     w = 2 * _half(band[:, 1])
     above = band[band[:, 2] < H.FINGER_PAD[1] - s.fingertip, 1]
-    sound = len(above) < 3 or w - 2 * _half(above) < s.max_taper
+    sound = len(above) < s.taper_points or w - 2 * _half(above) < s.max_taper
     return w, sound
 
 

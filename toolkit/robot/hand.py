@@ -11,6 +11,7 @@ from .settings import MOTION, MotionSettings
 
 MAX_OPENING = 0.08  # the Panda hand: 2 x 4 cm finger travel
 OPEN = MAX_OPENING / 2  # each finger's travel, fully open
+DOWN = np.array([0, 0, -1.0])  # straight down: a top grasp's approach
 FINGER_PAD = (-0.009, 0.0095)  # the finger pad along the approach axis, in G (from the URDF's boxes)
 FINGER_BACK = -0.045  # where the fingers meet the hand, in G
 FINGER_LENGTH = 0.02  # a finger's box reaches 2 cm out from the closing line's end ...

@@ -31,7 +31,12 @@ from ..world import predicates as P
 from ..world.transform import motion, place
 
 PLACE_TRIES = 10  # our choice: the planner's best placements tried, at most (the next when the arm cannot reach one)
-PLACE_TURNS = (1.5708, -1.5708, 0.7854, -0.7854)  # our choice: where no placement is reachable as planned, try it
+PLACE_TURNS = (
+    1.5708,
+    -1.5708,
+    0.7854,
+    -0.7854,
+)  # (quarter and eighth turns, rad, to 4 decimals) our choice: where no placement is reachable as planned, try it
 # turned +-90 and +-45 degrees (the hand turns with the object, so it comes in from another side)
 PLACE_MARGIN = 0.01  # our choice: placements 1 cm or more from the other objects' points are tried first
 HIDDEN_FAR = 0.013  # our choice: a cloud's box misses up to 1.3 cm of an object's far side (+x, away from the camera)

@@ -12,10 +12,8 @@ halfway out.  Poses are X_WG, as in grasp.py.
 import numpy as np
 
 from . import hand as H
-from .hand import frame
+from .hand import DOWN, frame
 from .settings import MotionSettings
-
-DOWN = np.array([0, 0, -1.0])
 
 
 def ring_circle(xy, s: MotionSettings):

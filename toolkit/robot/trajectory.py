@@ -8,6 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .. import config as C
 from ..world import panda
 
 TRAJ_SCALE = (0.35, 0.2, 0.02)  # our choice: fraction of the velocity, acceleration and jerk limits
@@ -35,7 +36,7 @@ def limits(scale=TRAJ_SCALE):
     return VEL_LIMIT * scale[0], ACC_LIMIT * scale[1], JERK_LIMIT * scale[2]
 
 
-def segment(q0, q1, dt=0.002, scale=TRAJ_SCALE):
+def segment(q0, q1, dt=C.TIMESTEP, scale=TRAJ_SCALE):
     """One segment from rest at q0 to rest at q1, sampled every dt, along the straight line in joint
     space that the collision checks sample: ruckig's time-optimal profile of the path parameter
     s (0 to 1), its limits the tightest of the joints' (joint i moves s * (q1 - q0)_i)."""
@@ -64,7 +65,7 @@ def segment(q0, q1, dt=0.002, scale=TRAJ_SCALE):
     return ts, q0 + s[:, None] * d, sd[:, None] * d, sdd[:, None] * d
 
 
-def chain(waypoints, dt=0.002, scale=TRAJ_SCALE):
+def chain(waypoints, dt=C.TIMESTEP, scale=TRAJ_SCALE):
     """Segments between consecutive waypoints, joined end to start."""
     t, q, qd, qdd, offset = [], [], [], [], 0.0
     for q0, q1 in zip(waypoints[:-1], waypoints[1:]):
