@@ -19,7 +19,7 @@ def terms_words(terms, names: dict) -> str:
 
 def step_words(query: int, terms, step, names: dict) -> str:
     """One step, in words (see the module's docstring): moving `query` to its terms, and how it did
-    (a StepOutcome of robot.arrangement or a TaskOutcome of robot.pipeline)."""
+    (robot.pipeline's Outcome, of a task or of a step)."""
     q, where = names[query], terms_words(terms, names)
     ex = step.execution
     if ex is None:

@@ -38,6 +38,14 @@ class Context:
     footprint: tuple = None  # (inner, ring) seen_scene.footprint() of the query's whole cloud, where it stands now
     camera: object = None  # sensing.Camera: what the placed query would hide from it (world.occlusion)
     more: list = field(default_factory=list)  # one Context per further (goal, anchor) term (planner.make_context)
+    memo: dict = field(default_factory=dict)  # what a part computes once a context, keyed by (what, its model)
+
+    def once(self, what: str, model, make):
+        """make(), computed once for this context and this model (a mixture, an anchor's embedding)."""
+        key = (what, id(model))
+        if key not in self.memo:
+            self.memo[key] = (model, make())  # the model kept beside it: its id is never another's
+        return self.memo[key][1]
 
 
 # ------------------------------------------------------------------ samplers
@@ -55,18 +63,14 @@ class MDNSampler:
         return la[0], mu[0], ls[0]
 
     def sample(self, ctx, n):
-        if not hasattr(ctx, "_mix"):
-            ctx._mix = self.mixture(ctx)
-        return mdn_sample(*ctx._mix, n, ctx.gen)
+        return mdn_sample(*ctx.once("mixture", self.model, lambda: self.mixture(ctx)), n, ctx.gen)
 
 
 class MeanSampler(MDNSampler):
     """Samples only the MDN's component means (chosen by their weights): a learned policy, no noise."""
 
     def sample(self, ctx, n):
-        if not hasattr(ctx, "_mix"):
-            ctx._mix = self.mixture(ctx)
-        la, mu, _ = ctx._mix
+        la, mu, _ = ctx.once("mixture", self.model, lambda: self.mixture(ctx))
         return mu[torch.multinomial(la.exp(), n, replacement=True, generator=ctx.gen)].clone()
 
 
@@ -79,7 +83,18 @@ class UniformSampler:
 
 
 # ------------------------------------------------------------------ realism
-class DiscriminatorScore:
+class Realism:
+    """A realism scorer's interface: __call__(ctx, moved, delta) -> (B,) f in [0, 1]; rows(ctx, moved,
+    delta, keep) -> f of the rows `keep`, NaN elsewhere (by default the whole batch's call, masked);
+    uses_realism: whether Eq. 3's threshold applies (False: every pose counts as realistic)."""
+
+    uses_realism = True
+
+    def rows(self, ctx, moved, delta, keep):
+        return torch.where(keep, self(ctx, moved, delta), torch.tensor(float("nan")))
+
+
+class DiscriminatorScore(Realism):
     """f on the region around each placed query. hide (ours, the default): the region leaves out the
     scene points the placed query would hide from the camera (world.occlusion); hide=False gives
     Eq. 2's T as the paper writes it, the scene exactly as it was seen (`--no-hide`)."""
@@ -106,22 +121,20 @@ class DiscriminatorScore:
             return f.masked_fill_(~keep, float("nan"))  # vector's tail may round its last bit apart
 
 
-class NoRealism:
+class NoRealism(Realism):
     """lambda_f = 0 and no realism constraint: every pose counts as realistic."""
 
-    disabled = True
+    uses_realism = False
 
     def __call__(self, ctx, moved, delta):
         return torch.ones(len(delta))
 
 
-class MDNDensityScore(MDNSampler):
+class MDNDensityScore(MDNSampler, Realism):
     """The prior's density as the realism score: pi(delta) / max_k pi(mu_k), in (0, 1]."""
 
     def __call__(self, ctx, moved, delta):
-        if not hasattr(ctx, "_mix"):
-            ctx._mix = self.mixture(ctx)
-        la, mu, ls = ctx._mix
+        la, mu, ls = ctx.once("mixture", self.model, lambda: self.mixture(ctx))
         lp = mdn_log_prob(la[None], mu[None], ls[None], delta)
         ref = mdn_log_prob(la[None], mu[None], ls[None], mu).max()
         return (lp - ref).clamp(max=0).exp()
@@ -140,12 +153,13 @@ class LearnedPredicates:
         e = self.model.e
         with torch.no_grad():
             xi, xj = moved - ctx.o_j, (ctx.anchor - ctx.o_j)[None]
-            if getattr(ctx, "_hj", (None,))[0] is not self.model:
-                ctx._hj = (self.model, e(xj), pointnet.structure(e, ctx.query - ctx.o_j))
+            hj, query = ctx.once(
+                "anchor and query", self.model, lambda: (e(xj), pointnet.structure(e, ctx.query - ctx.o_j))
+            )
             if not pointnet.rigid_copies_of(ctx.query, moved):
-                return torch.sigmoid(self.model.relations(xi, xj, ctx._hj[1]))
-            hi = e.pool(*pointnet.rigid_copies(e, xi, ctx._hj[2]))
-            return torch.sigmoid(self.model.relations_from_embeddings(hi, ctx._hj[1].expand(len(xi), -1), xi, xj))
+                return torch.sigmoid(self.model.relations(xi, xj, hj))
+            hi = e.pool(*pointnet.rigid_copies(e, xi, query))
+            return torch.sigmoid(self.model.relations_from_embeddings(hi, hj.expand(len(xi), -1), xi, xj))
 
 
 class RulePredicates:

@@ -42,7 +42,7 @@ from ..world.seeds import rescore_seeds
 from ..world.sensing import Camera
 from ..world.transform import place
 from . import seen_scene
-from .parts import Context, Preset
+from .parts import Context, Preset, Realism
 from .problem import Iteration, PlanResult, Problem, check_problem, seen_for
 from .settings import PlannerSettings
 
@@ -119,18 +119,24 @@ def score(ctx: Context, parts: Preset, delta: torch.Tensor, camera: Camera, ever
     if ctx.seen is not None:  # ... and held up by what the camera saw
         feasible &= seen_scene.held_up(ctx.seen, *placed_footprint(ctx, delta))
     f = parts.realism(ctx, moved, delta) if every else realism_where(ctx, parts, moved, delta, feasible)
-    eps_f = -1.0 if getattr(parts.realism, "disabled", False) else s.eps_f
+    eps_f = s.eps_f if uses_realism(parts.realism) else -1.0
     return moved, f, goal_p, feasible & (f > eps_f), eq1_cost(f, goal_rho, s.lambda_f, s.lambda_rho)
 
 
 def realism_where(ctx: Context, parts: Preset, moved, delta, keep: torch.Tensor) -> torch.Tensor:
     """f of the rows `keep`, NaN elsewhere: a sample that fails the goal or another constraint is
-    rejected whatever f says, and f is the costliest part of a score.  A realism part with a
-    `rows` method scores only those rows, each as its whole-batch call does (tests/test_planner.py);
-    any other is called on the whole batch."""
-    if not hasattr(parts.realism, "rows"):
-        return torch.where(keep, parts.realism(ctx, moved, delta), torch.tensor(float("nan")))
-    return parts.realism.rows(ctx, moved, delta, keep)
+    rejected whatever f says, and f is the costliest part of a score.  The discriminator's `rows`
+    scores only those rows, each as its whole-batch call does (tests/test_planner.py); a realism part
+    of the user's own, without `rows` (parts.Realism gives one), is called on the whole batch."""
+    if isinstance(parts.realism, Realism):
+        return parts.realism.rows(ctx, moved, delta, keep)
+    return torch.where(keep, parts.realism(ctx, moved, delta), torch.tensor(float("nan")))
+
+
+def uses_realism(realism) -> bool:
+    """Whether Eq. 3's threshold applies to this realism part (parts.Realism.uses_realism; a part of
+    the user's own that does not say: yes)."""
+    return getattr(realism, "uses_realism", True)
 
 
 def eq1_cost(f: torch.Tensor, goal_rho: torch.Tensor, lambda_f: float, lambda_rho: float) -> torch.Tensor:
@@ -229,7 +235,7 @@ def why_none(history: list, parts: Preset, s: PlannerSettings) -> str:
     gp = np.concatenate([it.goal_prob for it in history])
     goal_bad = gp <= s.eps_rho
     scored = ~np.isnan(f)
-    real_bad = np.zeros_like(goal_bad) if getattr(parts.realism, "disabled", False) else scored & (f <= s.eps_f)
+    real_bad = scored & (f <= s.eps_f) if uses_realism(parts.realism) else np.zeros_like(goal_bad)
     placed_bad = ~goal_bad & ~scored
 
     def pct(x):

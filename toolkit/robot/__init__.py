@@ -27,6 +27,6 @@ __all__, __getattr__ = exports(
         "ik": ("IK",),
         "pick_place": ("Execution", "pick_and_place"),
         "settings": ("MOTION", "MotionSettings"),
-        "pipeline": ("TaskOutcome", "execute_plan", "plan_for_arm", "run_task"),
+        "pipeline": ("Outcome", "execute_plan", "outcome", "plan_for_arm", "run_task"),
     },
 )

@@ -18,40 +18,18 @@ from ..world import seeds
 from ..world.predicates import goal_holds
 from ..world.sensing import Sensor
 from .controller import back_to_observe
-from .pick_place import Execution
-from .pipeline import REPLANS, plan_and_pick
-
-
-@dataclass
-class StepOutcome:
-    query: int
-    terms: list
-    planned: bool  # a placement was found and the arm could reach it
-    grasped: bool
-    placed: bool  # right after this step: its terms hold and the object ended near its planned pose
-    reason: str
-    execution: Execution | None = None
-    plan: object = None
-    problem: object = None  # the step's planning problem, on what the camera saw before it
-    plans: int = 1  # how many plans were made (1 + the times it planned again)
+from .pipeline import REPLANS, outcome, plan_and_pick
 
 
 @dataclass
 class SequenceOutcome:
-    steps: list = field(default_factory=list)  # StepOutcome per step done (the run stops at the first failed one)
+    steps: list = field(default_factory=list)  # pipeline.Outcome per step done (the run stops at the first failed one)
     holds_at_end: list = field(default_factory=list)  # per step: its terms hold when the last step is done
 
     @property
     def success(self) -> bool:
         """Every step was placed and every step's terms still hold at the end."""
         return bool(self.holds_at_end) and all(self.holds_at_end) and all(s.placed for s in self.steps)
-
-
-def _outcome(query, terms, plan, ex, problem, plans) -> StepOutcome:
-    if ex is None:
-        return StepOutcome(query, terms, False, False, False, f"planner: {plan.reason}", None, plan, problem, plans)
-    reason = ex.reason if ex.planned else f"motion: {ex.reason}"
-    return StepOutcome(query, terms, ex.planned, ex.grasped, ex.placed, reason, ex, plan, problem, plans)
 
 
 def run_sequence(
@@ -99,7 +77,7 @@ def run_sequence(
                 on_frame=live,
                 first=made,
             )
-            out.steps.append(_outcome(query, terms, plan, ex, problem, plans))
+            out.steps.append(outcome(plan, ex, plans=plans, query=query, terms=terms, problem=problem))
             if on_step is not None:
                 on_step(k, out.steps[-1])
             if ex is not None and ex.planned:

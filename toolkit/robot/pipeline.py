@@ -15,7 +15,7 @@ draws the stages from what these return and show; nothing here draws.
 """
 
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from .. import config as C
 from ..planning import Preset, Problem, find_placement
@@ -30,15 +30,20 @@ REPLANS = 2  # our choice: plan again at most twice where a plan gives the arm n
 
 
 @dataclass
-class TaskOutcome:
-    planned: bool
+class Outcome:
+    """What came of a plan and its execution: a task's (run_task) or a step's of a sequence (robot.arrangement)."""
+
+    planned: bool  # a placement was found and the arm could reach it
     grasped: bool
-    placed: bool
+    placed: bool  # its terms hold after settling and the object ended near its planned pose
     reason: str
-    seconds: float
+    seconds: float = 0.0  # planning and execution, where timed
     plan: PlanResult | None = None
     execution: Execution | None = None
     plans: int = 1  # how many plans were made (1 + the times it planned again)
+    query: int = 0  # the object moved ...
+    terms: list = field(default_factory=list)  # ... and its [(goal, anchor), ...]
+    problem: object = None  # the planning problem, on what the camera saw before it
 
 
 def arm_problem(task: Task) -> Problem:
@@ -54,11 +59,11 @@ def plan_for_arm(task: Task, preset: Preset, seed: int = 0, settings: PlannerSet
 
 def execute_plan(
     task: Task, problem: Problem, plan: PlanResult, ik, seconds: float = 0.0, motion: MotionSettings = MOTION
-) -> TaskOutcome:
+) -> Outcome:
     """Pick and place as planned, measured; seconds: time already spent (planning)."""
     t0 = time.perf_counter()
     ex = pick_and_place(task.world, problem, plan, ik, s=motion) if plan.found else None
-    return task_outcome(plan, ex, seconds + time.perf_counter() - t0)
+    return outcome(plan, ex, seconds + time.perf_counter() - t0)
 
 
 def nothing_to_execute(plan: PlanResult, ex: Execution | None) -> bool:
@@ -96,12 +101,13 @@ def plan_and_pick(
     return plan, ex, k + 1
 
 
-def task_outcome(plan: PlanResult, ex: Execution | None, seconds: float, plans: int = 1) -> TaskOutcome:
-    """The TaskOutcome of a plan and its execution (None: the planner found nothing)."""
+def outcome(plan: PlanResult, ex: Execution | None, seconds: float = 0.0, plans: int = 1, **of) -> Outcome:
+    """The Outcome of a plan and its execution (None: the planner found nothing); of: its query,
+    terms and problem."""
     if ex is None:
-        return TaskOutcome(False, False, False, f"planner: {plan.reason}", seconds, plan, plans=plans)
+        return Outcome(False, False, False, f"planner: {plan.reason}", seconds, plan, plans=plans, **of)
     reason = ex.reason if ex.planned else f"motion: {ex.reason}"
-    return TaskOutcome(ex.planned, ex.grasped, ex.placed, reason, seconds, plan, ex, plans)
+    return Outcome(ex.planned, ex.grasped, ex.placed, reason, seconds, plan, ex, plans, **of)
 
 
 def run_task(
@@ -113,11 +119,11 @@ def run_task(
     replans: int = REPLANS,
     on_plan=None,
     motion: MotionSettings = MOTION,
-) -> TaskOutcome:
+) -> Outcome:
     """Plan and execute task.goal for task.query relative to task.anchor, planning again (at most
     `replans` times) where a plan gives the arm nothing to execute; on_plan(problem, plan, k), if
     given, sees each plan before the arm tries it."""
     t0 = time.perf_counter()
     problem = arm_problem(task)
     plan, ex, plans = plan_and_pick(task.world, problem, preset, ik, seed, settings, replans, on_plan, motion)
-    return task_outcome(plan, ex, time.perf_counter() - t0, plans)
+    return outcome(plan, ex, time.perf_counter() - t0, plans)
