@@ -68,13 +68,14 @@ class EvalSetup:
 
     def task(self, seed: int, index: int = 0, **kw):
         """The task of `seed` in this evaluation's layout and object set; with the user's objects
-        (`queries`), its query is the index-th of them (in turn), where the task's query stood."""
-        task = make_task(seed, layout=self.layout, object_set=self.object_set, **kw)
+        (`queries`), its query is the index-th of them (in turn), where the task's query stood, in the
+        first of the task's layouts it is seen in (user_object.task_with)."""
+        make = functools.partial(make_task, seed, layout=self.layout, object_set=self.object_set, **kw)
         if not self.queries:
-            return task
-        from ..world.user_object import with_query
+            return make()
+        from ..world.user_object import task_with
 
-        return with_query(task, self.queries[index % len(self.queries)])
+        return task_with(self.queries[index % len(self.queries)], lambda r: make(redraw=r))
 
     def path(self, name: str) -> str:
         os.makedirs(self.out, exist_ok=True)

@@ -73,15 +73,18 @@ def _trial(seed, box, name, set_seed, preset, ik, setup, replans):
 
 
 def _task(seed, box, name, setup):
-    """The trial's task: the named query seen and standing free; a user's object (setup.queries) where
-    a task's query stood."""
+    """The trial's task: the named query seen and standing free; a user's object (setup.queries) in
+    the place of a shipped query (the k-th user's object in the k-th's, in turn), in the first of
+    the task's layouts it is seen in, so that its trials' scenes are the shipped queries' kind."""
     kw = dict(big_box=box, reachable=True, layout=setup.layout, object_set=setup.object_set)
-    own = {q.name: q for q in setup.queries}
+    own = [q.name for q in setup.queries]
     if name not in own:
         return make_task(seed, query_name=name, **kw)
-    from ..world.user_object import with_query
+    from ..world.user_object import task_with
 
-    return with_query(make_task(seed, **kw), own[name])
+    shipped = queries(setup.object_set)
+    stand_in = shipped[own.index(name) % len(shipped)]
+    return task_with(setup.queries[own.index(name)], lambda r: make_task(seed, query_name=stand_in, redraw=r, **kw))
 
 
 def queries(object_set: str) -> tuple:

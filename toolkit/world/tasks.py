@@ -74,11 +74,14 @@ def make_task(
     reachable: bool = False,
     layout: str = C.LAYOUT,
     object_set: str = C.OBJECT_SET,
+    redraw: int = 0,
 ) -> Task:
     """A held-out-object kitchen scene with a query, an anchor and a goal (same seed, same task).
     With query_name, that object is the query (Table 3) and the drawer is closed unless asked.
     With reachable, the goal is drawn only among the directions the arm can reach (Table 3).
-    object_set: the novel objects the kitchen is made of ("procedural" or "ycb", object_sets.py)."""
+    object_set: the novel objects the kitchen is made of ("procedural" or "ycb", object_sets.py).
+    redraw: the same task in its redraw-th further layout (a user's object hidden where the query
+    stood, user_object.task_with)."""
     rng = seeds.rng("task", seed)
     n = int(rng.integers(C.MIN_OBJECTS, C.MAX_OBJECTS + 1))
     pool = object_sets.task_objects(object_set)
@@ -87,7 +90,8 @@ def make_task(
         others = [x for x in pool if x != query_name]
         names = (query_name,) + tuple(rng.choice(others, min(n, 4) - 1, replace=False))
         drawer_open = False if drawer_open is None else drawer_open
-    for attempt in range(QUERY_DRAWS if query_name else 1):
+    first = redraw * QUERY_DRAWS
+    for attempt in range(first, first + (QUERY_DRAWS if query_name else 1)):
         world = W.random_world(
             seeds.task_world(seed, attempt),
             held_out=names,

@@ -2,6 +2,7 @@
 
     spec = load_user_object("padlock.stl", scale=1.0)   # checked, recentred, cut into convex parts
     task = with_query(task, spec)                      # where the query stood, same anchor and goal
+    task = task_with(spec, lambda r: make_task(seed, redraw=r))   # ... in the first layout it is seen in
     objects = load_folder("my_meshes/")                # every mesh of a folder, and why the others are left out
 
 The file is an .obj, .stl or .ply in metres (`scale` for others: 0.001 for millimetres).  It is
@@ -29,7 +30,7 @@ from . import scene as W
 from . import seeds, ycb
 from .objects import ObjectSpec
 from .sensing import Sensor
-from .tasks import Task
+from .tasks import QUERY_DRAWS, Task
 
 SUFFIXES = (".obj", ".stl", ".ply")
 USER_RGBA = (0.95, 0.5, 0.1, 1.0)  # our choice: an orange that no procedural family is drawn with on purpose
@@ -164,6 +165,10 @@ def load_folder(folder: str, scale: float = 1.0, density: float = USER_DENSITY) 
     return tuple(objects), refused
 
 
+class NotPlaced(RuntimeError):
+    """The user's object, where the query stood, did not settle or is hidden from the camera."""
+
+
 def with_query(task, spec: ObjectSpec):
     """The task with its query replaced by `spec`, dropped where the query was dropped, the scene
     settled and sensed again; the anchor and the goal stay."""
@@ -171,13 +176,25 @@ def with_query(task, spec: ObjectSpec):
     objects = [spec if k == task.query - 1 else o for k, o in enumerate(old.objects)]
     world = W.build_world(W.SceneSpec(objects, old.poses, old.drawer_open, old.big_box, old.seed, old.robot_q))
     if not W.settle(world):
-        raise RuntimeError(f"--object {spec.name}: the scene did not settle with it in the query's place")
+        raise NotPlaced(f"--object {spec.name}: the scene did not settle with it in the query's place")
     with Sensor(world) as s:
         obs = s.observe(noise=True, rng=seeds.rng("view noise", task.seed))
     seen = int((obs.labels == task.query).sum())
     if seen < C.MIN_VISIBLE_POINTS:
-        raise RuntimeError(
+        raise NotPlaced(
             f"--object {spec.name}: the camera sees {seen} points of it where the query stood (it needs"
             f" {C.MIN_VISIBLE_POINTS}): it is hidden there; try another --seed"
         )
     return Task(world, obs, task.query, task.anchor, task.goal, task.seed)
+
+
+def task_with(spec: ObjectSpec, make, draws: int = QUERY_DRAWS):
+    """with_query on the first of `draws` layouts of one task (`make(redraw)`, make_task's redraw)
+    where the user's object settles and is seen, as a named shipped query redraws its layout
+    (tasks.QUERY_DRAWS): an evaluation's trial of a user's object is a trial of what it does."""
+    for r in range(draws):
+        try:
+            return with_query(make(r), spec)
+        except NotPlaced as e:
+            why = e
+    raise NotPlaced(f"{why} (and in each of the task's {draws} layouts)")
