@@ -18,10 +18,11 @@ def test_run_log_keeps_whole_rows_and_refuses_another_setup(tmp_path):
     log = RunLog(str(path), {"what": "x", "seed": 0})
     log.add(3, {"ok": np.bool_(True), "moved": np.float64(0.25)})
     log.add(4, {"ok": False, "moved": None})
+    log.add(6, ["padlock", True, np.bool_(False), "motion: no grasp", 0])  # a Table 3 row is a tuple
     with open(path, "a") as fh:  # a stop in the middle of writing a row
         fh.write('{"key": "5", "row": {"ok": tr')
     again = RunLog(str(path), {"what": "x", "seed": 0})
-    assert again.resumed == 2 and 3 in again and 5 not in again
+    assert again.resumed == 3 and 3 in again and 6 in again and 5 not in again
     assert again[3] == {"ok": True, "moved": 0.25}
     with pytest.raises(ValueError, match=r"another run: seed 0 \(now 1\); --fresh"):  # other settings: refused
         RunLog(str(path), {"what": "x", "seed": 1})

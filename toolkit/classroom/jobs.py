@@ -153,7 +153,7 @@ def execute_job(arg, channel) -> dict:
         outcome = {"words": words, "every_goal_holds_at_end": out.success, "steps": len(out.steps)}
         channel.send(("outcome", outcome))  # known now: the panel says it while the end state is drawn
         new_obs, new_seen, remembered = sense_again(world, arg, m, arg["page_no"], _moved(out))
-        page = pages.execution_page(world, new_obs, new_seen, command, out, words, " ".join(words))
+        page = pages.execution_page(world, new_obs, new_seen, command, out, words, "\n\n".join(words))
         return {**_after(world, new_obs, new_seen, remembered, page), "outcome": outcome}
 
 

@@ -71,7 +71,7 @@ def main(a):
 
     from ..models import load_models
     from ..world.tasks import make_task
-    from ..world.user_object import with_query
+    from ..world.user_object import for_command
 
     t0 = time.time()
     user = user_object(a)
@@ -82,7 +82,7 @@ def main(a):
         raise ValueError("give either --command or --goal, not both")
     rel, disc = load_models(a.checkpoints)
     task = make_task(a.seed, reachable=a.goal is None, object_set=a.objects)
-    task = task if user is None else with_query(task, user)
+    task = task if user is None else for_command(task, user)
     seen, command, names = _command(a, task, rel, user)
     if seen is not None:
         say("the robot sees: " + ", ".join(p.name for p in seen))

@@ -62,7 +62,7 @@ def _problem(a, user=None):
     from ..planning import Problem
     from ..world import scene_file
     from ..world.tasks import make_task
-    from ..world.user_object import with_query
+    from ..world.user_object import for_command
 
     task = None
     if a.scene:
@@ -70,7 +70,7 @@ def _problem(a, user=None):
         problem, colours = Problem(s.points, s.labels, s.query, s.anchor, s.goal, s.camera), s.colours
     else:
         task = make_task(a.seed, object_set=a.objects)
-        task = task if user is None else with_query(task, user)
+        task = task if user is None else for_command(task, user)
         problem, colours = Problem.of(task), world_colours(task.world)
     problem.query = problem.query if a.query is None else a.query
     problem.anchor = problem.anchor if a.anchor is None else a.anchor

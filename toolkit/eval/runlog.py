@@ -91,7 +91,7 @@ def _is_row(item) -> bool:
     return (
         isinstance(item, dict)
         and isinstance(item.get("key"), str)
-        and isinstance(item.get("row"), dict)
+        and isinstance(item.get("row"), (dict, list))  # a table's row: named fields or a tuple
         and bool(item["row"])
     )
 

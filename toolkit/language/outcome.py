@@ -4,7 +4,7 @@
 
 A step's line says whether the object was moved, whether its goal holds after settling, how far
 (in cm) it came to rest from its planned pose and whether it is stable (moved less than
-STABLE_DIST), e.g. "step 1: the red box was placed right of the blue cylinder: the goal holds;
+STABLE_DIST), e.g. "the red box was placed right of the blue cylinder: the goal holds;
 it came to rest 0.5 cm from its planned pose (stable)".
 """
 
@@ -45,6 +45,9 @@ def verdict(out) -> str:
 
 
 def outcome_words(out, names: dict) -> list:
-    """A line a step done (see the module's docstring), then the verdict."""
-    lines = [f"step {k}: {step_words(s.query, s.terms, s, names)}" for k, s in enumerate(out.steps, start=1)]
+    """A line a step done (see the module's docstring; "step k: " where there are several), then
+    the verdict."""
+    lines = [step_words(s.query, s.terms, s, names) for s in out.steps]
+    if len(lines) > 1:
+        lines = [f"step {k}: {line}" for k, line in enumerate(lines, start=1)]
     return lines + [verdict(out)]

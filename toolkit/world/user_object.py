@@ -176,16 +176,24 @@ def with_query(task, spec: ObjectSpec):
     objects = [spec if k == task.query - 1 else o for k, o in enumerate(old.objects)]
     world = W.build_world(W.SceneSpec(objects, old.poses, old.drawer_open, old.big_box, old.seed, old.robot_q))
     if not W.settle(world):
-        raise NotPlaced(f"--object {spec.name}: the scene did not settle with it in the query's place")
+        raise NotPlaced(f"the scene did not settle with the {spec.name} in the query's place")
     with Sensor(world) as s:
         obs = s.observe(noise=True, rng=seeds.rng("view noise", task.seed))
     seen = int((obs.labels == task.query).sum())
     if seen < C.MIN_VISIBLE_POINTS:
         raise NotPlaced(
-            f"--object {spec.name}: the camera sees {seen} points of it where the query stood (it needs"
-            f" {C.MIN_VISIBLE_POINTS}): it is hidden there; try another --seed"
+            f"the camera sees {seen} points of the {spec.name} where the query stood (it needs"
+            f" {C.MIN_VISIBLE_POINTS}): it is hidden there"
         )
     return Task(world, obs, task.query, task.anchor, task.goal, task.seed)
+
+
+def for_command(task, spec: ObjectSpec):
+    """with_query for plan and demo (`--object`): its refusal says what to try."""
+    try:
+        return with_query(task, spec)
+    except NotPlaced as e:
+        raise NotPlaced(f"--object {spec.name}: {e}; try another --seed") from None
 
 
 def task_with(spec: ObjectSpec, make, draws: int = QUERY_DRAWS):
