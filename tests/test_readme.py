@@ -47,6 +47,7 @@ def test_readme_command_runs(cmd, scratch, monkeypatch, capsys):
 
     small = "1" if " eval " in cmd else "2"  # an evaluation's tasks; a dataset's scenes (2: one to train, one to test)
     sized = re.sub(r"--tasks \d+", "--tasks 1", re.sub(r"--scenes \d+", f"--scenes {small}", cmd))
+    sized = re.sub(r"--students \d+", "--students 2", sized)  # a class at once: two students
     args = shlex.split(sized, comments=True)  # a README line may end in a comment
     assert args[:3] == ["python", "-m", "toolkit"]
     monkeypatch.setenv("TOOLKIT_QUICK", "1")  # for the processes a command starts

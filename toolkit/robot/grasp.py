@@ -99,7 +99,7 @@ def _top_poses(c, top, bottom, face, s: MotionSettings):
     height = top - bottom
     out = []
     for depth in s.top_depths:
-        z = max(top - depth, bottom + 0.5 * height)
+        z = max(top - depth, bottom + 0.5 * height, bottom + H.FINGER_TIP + s.tip_above_support)
         for th in [np.pi * k / s.top_angles for k in range(s.top_angles)] + [face, face + np.pi / 2]:
             out.append(("top", frame(DOWN, _horizontal(th), np.array([c[0], c[1], z]))))
     return out

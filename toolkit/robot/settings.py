@@ -43,7 +43,9 @@ class MotionSettings:
     pregrasp_short: float = 0.05  # ... or 5 cm where 10 cm is out of reach (a top grasp near the edge of reach)
     top_band: float = 0.015  # the top face: the cloud's points within 1.5 cm of its top ...
     off_object: float = 0.01  # ... whose middle is on the object unless no point of it lies within 1 cm
-    top_depths: tuple = (0.015, 0.03, 0.045)  # pad centre this far below the top for top grasps
+    top_depths: tuple = (0.015, 0.03, 0.045)  # pad centre this far below the top for top grasps ...
+    tip_above_support: float = 0.006  # ... but the fingertips this far above the object's lowest seen point
+    # (a marker lying flat, 1.8 cm thick, is taken by its upper part and the fingers clear the counter)
     top_angles: int = 12  # top grasps close at 12 angles in the horizontal plane (and square to the faces)
     top_shifts: tuple = (0.02, 0.04)  # shifted top grasps this far off the top face's centre, either way, along
     # the hand's narrow side (x), where the fingers stay on the face: the hand then clears a tall neighbour
