@@ -260,3 +260,23 @@ def test_the_fingers_open_wider_than_the_seen_width_where_the_scene_leaves_room(
     assert G._widest_clear(g, MOTION.pregrasp, wall(0.0555), MOTION).width == pytest.approx(0.046)
     assert G._widest_clear(g, MOTION.pregrasp, wall(0.0525), MOTION).width == pytest.approx(0.04)
     assert G._widest_clear(g, MOTION.pregrasp, wall(0.03), MOTION) is None  # the fingers would land on it
+
+
+def test_a_marker_lying_flat_is_taken_from_the_top_with_the_fingertips_above_the_counter():
+    """A 1.8 cm thick cylinder lying on the counter: no side grasp (its pads would pass over it);
+    every top grasp keeps its fingertips tip_above_support over the support and its pads on the
+    object's upper half."""
+    import trimesh
+
+    from toolkit.robot import grasp as G
+
+    marker = trimesh.creation.cylinder(radius=0.009, height=0.12)
+    marker.apply_transform(trimesh.transformations.rotation_matrix(np.pi / 2, [0, 1, 0]))
+    marker.apply_translation([0.55, 0.1, 0.009])
+    pts, faces = marker.sample(4000, return_index=True, seed=0)
+    seen = pts[marker.face_normals[faces][:, 2] > -0.2]
+    grasps = G.candidates(seen, 0.0)
+    assert grasps and not [g for g in grasps if g.kind == "side"]
+    for g in [g for g in grasps if g.kind == "top"]:
+        tip = g.X_WG[2, 3] - H.FINGER_TIP  # the fingertips, 1 cm past the TCP along the approach (down)
+        assert tip >= MOTION.tip_above_support - 1e-6 and g.X_WG[2, 3] + H.FINGER_PAD[0] < 0.018

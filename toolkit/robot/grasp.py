@@ -143,12 +143,14 @@ def _side_poses(cloud, c, top, bottom, face, s: MotionSettings):
         for a in (face + k * np.pi / 2 for k in range(4))  # square to a face, from the robot's side
         if np.cos(a - bearing) > np.cos(np.deg2rad(s.side_angles[-1]))
     ]
+    z = max(bottom + 0.5 * (top - bottom), bottom + s.side_low)
+    if top < z:  # the pads would pass over the object (a marker lying flat): top grasps only
+        return []
     out = []
     for a in list(np.deg2rad(s.side_angles)) + [a - bearing for a in facing]:
         r = np.array([np.cos(a) * radial[0] - np.sin(a) * radial[1], np.sin(a) * radial[0] + np.cos(a) * radial[1], 0])
         for tilt in (0.0, s.side_tilt):  # horizontal and slightly downward
             approach = r * np.cos(tilt) + np.array([0, 0, -np.sin(tilt)])
-            z = max(bottom + 0.5 * (top - bottom), bottom + s.side_low)
             X = _backed_off(frame(approach, np.cross([0, 0, 1.0], r), np.array([c[0], c[1], z])), cloud, s)
             if X is not None:
                 out.append(("side", X))
