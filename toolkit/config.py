@@ -23,7 +23,7 @@ COUNTER_X = (0.25, 0.85)  # our choice: counter extent in front of the robot (m)
 COUNTER_Y = (-0.6, 0.6)
 FLOOR_CUT = -0.3  # our choice: points below this height (the floor, seen past the counter) are not drawn
 CAMERA_POS = (-0.05, 0.0, 1.15)  # our choice: above the robot base, looking down at the counter
-IMAGE_W, IMAGE_H = 320, 240  # our choice: render size (design: 5-20 ms depth renders)
+IMAGE_W, IMAGE_H = 320, 240  # our choice: render size (small, for quick depth renders)
 GRIP_SQUEEZE = 0.02  # our choice: closing aims 2 cm past contact, so each finger pushes ~ KP x 2 cm
 
 # ---------------------------------------------------------------- scenes and predicates

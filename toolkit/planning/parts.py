@@ -1,4 +1,4 @@
-"""The planner's swappable parts (design.md) and Table 1's presets.
+"""The planner's swappable parts and Table 1's presets.
 
 pose samplers   MDNSampler (the prior pi), MeanSampler (its component means only), UniformSampler
 realism scorers DiscriminatorScore (f), NoRealism (lambda_f = 0, no Eq. 3), MDNDensityScore (pi as the score)

@@ -44,7 +44,7 @@ class MotionSettings:
     top_band: float = 0.015  # the top face: the cloud's points within 1.5 cm of its top ...
     off_object: float = 0.01  # ... whose middle is on the object unless no point of it lies within 1 cm
     top_depths: tuple = (0.015, 0.03, 0.045)  # pad centre this far below the top for top grasps ...
-    tip_above_support: float = 0.006  # ... but the fingertips this far above the object's lowest seen point
+    tip_above_support: float = 0.006  # ... but the fingertips this far above its support (else its lowest seen point)
     # (a marker lying flat, 1.8 cm thick, is taken by its upper part and the fingers clear the counter)
     top_angles: int = 12  # top grasps close at 12 angles in the horizontal plane (and square to the faces)
     top_shifts: tuple = (0.02, 0.04)  # shifted top grasps this far off the top face's centre, either way, along
