@@ -1,9 +1,8 @@
 """The browser viewer: meshcat scenes drawn from the toolkit's own data, step by step.
 
 Two forms of playback:
-  live      a meshcat server we start on 127.0.0.1 (our own subprocess, stopped by its pid), its
-            ZMQ channel a Unix socket in a private folder of ours (no TCP port of it to find);
-            with step=True the viewer waits for Enter between steps;
+  live      a meshcat server we start on 127.0.0.1 (live.py); with step=True the viewer waits for
+            Enter between steps;
   recorded  every step is a stretch of meshcat's animation timeline (STEP_SECONDS, or as long as
             the motion recorded in it, in simulated time); `recording()` hands them to page.py,
             which writes one self-contained page with the text, the legend and the steps beside
@@ -16,11 +15,7 @@ A step can frame what it is about (a camera pose) and carry narration and pictur
 import base64
 import inspect
 import os
-import shutil
-import signal
-import subprocess
 import sys
-import tempfile
 
 import msgpack
 import numpy as np
@@ -32,8 +27,8 @@ from meshcat.commands import Delete, SetAnimation, SetObject, SetProperty, SetTr
 from meshcat.path import Path
 from meshcat.servers.tree import SceneTree, find_node
 
-from ..options import free_port
 from .colours import PALETTE, css, segment_colors
+from .live import LiveServer
 from .recording import FPS, OVERVIEW, STEP_SECONDS, Recording, Step
 
 
@@ -50,7 +45,7 @@ class Viewer:
     def __init__(self, live=False, port=7000, step=False, title="toolkit"):
         self.tree, self.title = SceneTree(), title
         self.live, self.wait_steps = live, step and live
-        self.proc, self.socket, self.url = None, None, None
+        self.server, self.url = None, None  # live.LiveServer in live mode, and the page's address
         self.steps = []  # Step records, in order
         self.intro = []  # narration before the first step
         self.layers = {}  # path -> step index (None: always visible)
@@ -59,55 +54,23 @@ class Viewer:
         self.segment_rgb = {}  # segment id -> rgb of the object's mesh (clouds are drawn in the same colours)
         self.goal = None  # the task in words, for the page
         if live:
-            self._start_server(port)
+            self.server = LiveServer(port)
+            self.url = self.server.url
 
-    # ------------------------------------------------------------ server (live mode)
-    def _start_server(self, port):
-        import zmq
+    # ------------------------------------------------------------ the live server (live.py)
+    @property
+    def proc(self):
+        return None if self.server is None else self.server.proc
 
-        web = free_port(port)
-        self.private = tempfile.mkdtemp(prefix="toolkit-viewer-")  # 0700: this user's processes alone reach it
-        zmq_url = f"ipc://{self.private}/zmq"  # the server's channel: no TCP port another process could find
-        self.proc = subprocess.Popen(
-            [
-                sys.executable,
-                "-u",
-                "-m",
-                "toolkit.viewer.server",
-                "--web-port",
-                str(web),
-                "--zmq-url",
-                zmq_url,
-                "--parent",
-                str(os.getpid()),
-            ],
-            stdout=subprocess.PIPE,
-            stderr=subprocess.DEVNULL,
-        )
-        lines = [self.proc.stdout.readline().decode().strip() for _ in range(2)]
-        if self.proc.poll() is not None or not lines[1].startswith("web_url="):
-            self.close()
-            raise RuntimeError("the meshcat server did not start")
-        self.url = lines[1].split("=", 1)[1]
-        self.socket = zmq.Context.instance().socket(zmq.REQ)
-        self.socket.connect(zmq_url)
-        print(f"meshcat viewer: {self.url}", file=sys.stderr, flush=True)
+    @property
+    def socket(self):
+        return None if self.server is None else self.server.socket
 
     def close(self) -> None:
-        """Stop the server we started (by its own pid)."""
-        if self.socket is not None:
-            self.socket.close(linger=0)
-            self.socket = None
-        if self.proc is not None:
-            if self.proc.poll() is None:
-                os.kill(self.proc.pid, signal.SIGTERM)
-                try:
-                    self.proc.wait(5)
-                except subprocess.TimeoutExpired:
-                    os.kill(self.proc.pid, signal.SIGKILL)
-                    self.proc.wait()
-            self.proc = None
-            shutil.rmtree(self.private, ignore_errors=True)
+        """Stop the live server, if we started one."""
+        if self.server is not None:
+            self.server.close()
+            self.server = None
 
     def __enter__(self):
         return self
@@ -133,9 +96,8 @@ class Viewer:
             parent = find_node(self.tree, path[:-1])
             if path[-1] in parent:
                 del parent[path[-1]]
-        if self.socket is not None:
-            self.socket.send_multipart([data["type"].encode(), data["path"].encode(), packed])
-            self.socket.recv()
+        if self.server is not None:
+            self.server.send(data["type"], data["path"], packed)
 
     def _path(self, name):
         return Path(("meshcat",) + tuple(p for p in name.split("/") if p))
@@ -290,7 +252,7 @@ class Viewer:
                 self.wait_steps = False
         first = self.steps[-1].first + self.steps[-1].frames if self.steps else 0
         self.steps.append(Step(title, first, int(STEP_SECONDS * FPS), camera, origin=_caller_line()))
-        if camera is not None and self.socket is not None:  # the live view follows the step's framing
+        if camera is not None and self.server is not None:  # the live view follows the step's framing
             for cmd in self.camera_commands(*camera):
                 self._send(cmd)
         print(f"step {len(self.steps)}: {title}", file=sys.stderr, flush=True)
