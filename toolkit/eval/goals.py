@@ -33,8 +33,7 @@ PLANNERS = ("two_terms", "first_term_only")
 
 def goal_problem(task: GoalTask, terms=None) -> Problem:
     """The planning problem of `terms` (default all of the task's) from what the camera saw."""
-    (goal, anchor), *more = terms or task.terms
-    return Problem(task.obs.points, task.obs.labels, task.query, anchor, goal, task.obs.camera, more=tuple(more))
+    return Problem.with_terms(task.obs.points, task.obs.labels, task.query, terms or task.terms, task.obs.camera)
 
 
 def judge_goal(task: GoalTask, result, rel, disc, hide: bool = True) -> dict:

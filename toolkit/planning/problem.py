@@ -34,6 +34,12 @@ class Problem:
         return [(tuple(self.goal), self.anchor)] + [(tuple(g), int(a)) for g, a in self.more]
 
     @staticmethod
+    def with_terms(points, labels, query: int, terms, camera: Camera, **kw) -> "Problem":
+        """The problem of placing `query` where every (goal, anchor) term holds (the inverse of `terms`)."""
+        (goal, anchor), *more = terms
+        return Problem(points, labels, query, anchor, goal, camera, more=tuple(more), **kw)
+
+    @staticmethod
     def of(task: Task, **kw) -> "Problem":
         """The planning problem a task poses, from what its camera saw."""
         return Problem(task.obs.points, task.obs.labels, task.query, task.anchor, task.goal, task.obs.camera, **kw)
