@@ -4,7 +4,8 @@
     frames = LiveFrames(world, channel)   # run_sequence's on_frame: sends a frame every 1/SEND_FPS s
 
 The execution job sends the newest frame the simulation made (robot.controller.FrameLog) at most
-SEND_FPS times a wall-clock second; the page asks the session for it as often and sets each robot
+SEND_FPS times a wall-clock second, and at once when the phase changes, with every phase so far;
+the page asks the session for it as often and sets each robot
 and object geom's transform in its view (the paths viewer.Viewer.world gave them), so the arm
 moves before the run ends.  A stop asked for ends the motion at the next frame (Cancelled).
 """
@@ -24,23 +25,28 @@ class Cancelled(Exception):
 
 class LiveFrames:
     """run_sequence's on_frame(k, qpos, phase): every frame kept (the replay of a stopped motion), the
-    newest sent on `channel` as ("live", {...}) every 1/SEND_FPS s, and Cancelled raised once the
-    channel says stop."""
+    newest sent on `channel` as ("live", {...}) every 1/SEND_FPS s and on each new phase (with the
+    phases so far, so a page that polls slower than a short phase still names it), and Cancelled
+    raised once the channel says stop."""
 
     def __init__(self, world, channel):
         self.world, self.channel, self.scratch = world, channel, mujoco.MjData(world.model)
-        self.frames, self.step, self.phase, self.sent = [], 0, "", 0.0
+        self.frames, self.step, self.phase, self.sent, self.phases = [], 0, "", 0.0, []
 
     def __call__(self, k: int, qpos, phase: str) -> None:
         self.frames.append(np.array(qpos))
         self.step, self.phase = k + 1, phase
         if self.channel.stopped():
             raise Cancelled(f"stopped at step {self.step}, during {phase or 'the motion'}")
+        new_phase = not self.phases or self.phases[-1] != phase
+        if new_phase:
+            self.phases.append(phase)
         now = time.monotonic()
-        if now - self.sent >= 1.0 / SEND_FPS:
+        if new_phase or now - self.sent >= 1.0 / SEND_FPS:
             self.sent = now
             pose = live_pose(self.world, qpos, self.scratch)
-            self.channel.send(("live", {"step": self.step, "phase": phase, "pose": pose}))
+            frame = {"step": self.step, "phase": phase, "phases": list(self.phases), "pose": pose}
+            self.channel.send(("live", frame))
 
 
 DRAWN = (int(mujoco.mjtGeom.mjGEOM_BOX), int(mujoco.mjtGeom.mjGEOM_MESH))  # the kinds viewer.Viewer.world draws

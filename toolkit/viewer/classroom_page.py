@@ -128,7 +128,7 @@ async function follow(camera) {
     const t = tp();
     if (t && r.pose && r.n !== window.lastLive) {
       window.lastLive = r.n; window.liveFrames += 1;
-      if (!window.livePhases.includes(r.phase)) window.livePhases.push(r.phase);
+      window.livePhases = r.phases || [r.phase];
       for (const [path, m] of Object.entries(r.pose))
         t.viewer.handle_command({type: "set_transform", path: path, matrix: new Float32Array(m)});
       t.viewer.set_dirty();
