@@ -60,7 +60,7 @@ with Lesson("03_predicates", __doc__, extra=extra, try_this=TRY_THIS) as L:
         L.thumbnail(spotlight(seen.rgb, seen.seg, {i: (1.0, 0.9, 0.1), j: (0.1, 0.9, 1.0)}))
     keep = above_floor(obs.points)
     L.viewer.cloud("cloud/scene", obs.points[keep], obs.labels[keep])
-    for n, p in wrong[: 3 if L.quick else 12]:
+    for n, p in wrong[: L.sizes.wrong_pairs_shown]:
         i, j = pairs[n]
         both = np.r_[obs.object_cloud(i), obs.object_cloud(j)]
         L.viewer.step(f"{P.PREDICATES[p]}({i},{j}): truth {bool(gt[n, p])}, baseline {bool(base[n, p])}", framing(both))

@@ -51,7 +51,7 @@ with Lesson("04_pointnet", __doc__, extra=extra, try_this=TRY_THIS) as L:
     # %% farthest point sampling: 32 centres
     # Each new centre is the point farthest from those already chosen, so the centres cover the
     # object evenly, whatever the cloud's density (the side facing the camera is dense).
-    m = 16 if L.quick else 32
+    m = L.sizes.fps_centres
     idx = farthest_point_sample(cloud, m)[0]
     centres = cloud[0, idx]
     L.viewer.step(f"{m} FPS centres")

@@ -74,7 +74,7 @@ with Lesson("05_relation_predictor", __doc__, extra=extra, try_this=TRY_THIS) as
     keep = above_floor(obs.points)
     L.viewer.cloud("cloud/scene", obs.points[keep], obs.labels[keep], keep=True)
     err = (learned[:, :9] != truth[:, :9]).any(1) | (rules[:, :9] != truth[:, :9]).any(1)
-    order = sorted(range(len(pairs)), key=lambda n: (not err[n], n))[: 3 if L.quick else 8]
+    order = sorted(range(len(pairs)), key=lambda n: (not err[n], n))[: L.sizes.pairs_shown]
     for n in order:
         i, j = pairs[n]
         name = lambda k: world.spec.objects[k - 1].name.replace("_", " ")  # noqa: E731
@@ -129,7 +129,7 @@ with Lesson("05_relation_predictor", __doc__, extra=extra, try_this=TRY_THIS) as
 
     k = P.PREDICATES.index("touching")
     gaps, p_touch, t_touch = [], [], []
-    for n in range(2 if L.quick else 8):
+    for n in range(L.sizes.touching_scenes):
         w = world if n == 0 else W.world_with_stack(seeds.LESSON05_WORLDS + L.args.seed + 100 * n)
         with sensing.Sensor(w) as s:
             o = s.observe(noise=True, rng=np.random.default_rng(n))
@@ -150,7 +150,7 @@ with Lesson("05_relation_predictor", __doc__, extra=extra, try_this=TRY_THIS) as
     fig.savefig(L.path("touching.png"), dpi=100)
     plt.close(fig)
     L.image(
-        f"touching against the seen gap, {len(gaps)} pairs of {2 if L.quick else 8} scenes: the grey band (5-20 mm)"
+        f"touching against the seen gap, {len(gaps)} pairs of {L.sizes.touching_scenes} scenes: the grey band (5-20 mm)"
         " holds touching pairs and pairs a little apart alike; the dashed line is the decision threshold",
         L.path("touching.png"),
     )

@@ -46,7 +46,7 @@ with Lesson("06_mdn_prior", __doc__, extra=extra, try_this=TRY_THIS) as L:
     L.viewer.task(names, task.query, task.anchor, task.goal)
     keep = above_floor(task.obs.points)
     L.viewer.cloud("cloud/scene", task.obs.points[keep], task.obs.labels[keep], keep=True)
-    n = 100 if L.quick else 400
+    n = L.sizes.prior_samples
     for k in range(6):
         L.viewer.mark(f"prior component {k + 1} (samples; its mean: a large dot)", PALETTE[1 + k % 9])
 

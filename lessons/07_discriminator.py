@@ -49,7 +49,7 @@ with Lesson("07_discriminator", __doc__, extra=extra, try_this=TRY_THIS) as L:
     # %% a grid of placements around the anchor, at the query's current height
     # Each grid point is one delta (no turn); the dot at the query's placed centroid is coloured by
     # f. All of them are scored in batches of 100, as the planner scores its candidates.
-    n = 9 if L.quick else 21
+    n = L.sizes.score_grid
     g = np.linspace(-0.3, 0.3, n)
     dz = float(ctx.query.mean(0)[2] - ctx.o_j[2])
     deltas = torch.tensor([[x, y, dz, 0.0] for x in g for y in g], dtype=torch.float32)

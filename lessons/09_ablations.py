@@ -72,7 +72,7 @@ with Lesson("09_ablations", __doc__, extra=extra, try_this=TRY_THIS) as L:
         # Every preset plans the same tasks with the same seeds (`eval table1`'s), and physics judges each.
         from toolkit.eval.table1 import table1_task
 
-        n = min(L.args.scenes, 3 if L.quick else 1000)
+        n = min(L.args.scenes, L.sizes.ablation_scenes or L.args.scenes)
         rows = {p: [] for p in presets}
         for s in range(n):
             seed = seeds.eval_task(setup.seed, s)

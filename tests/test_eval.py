@@ -218,12 +218,12 @@ def test_the_judge_says_why_a_pose_moved_from_the_ground_truth_at_the_pose():
 def test_a_benchmark_says_which_machine_it_ran_on(capsys, monkeypatch):
     """Beside its figures, a benchmark gives the machine's CPU and the times of a fixed reference work
     (figures from two machines compare in their ratio), as JSON and as text."""
+    from toolkit import sizes
     from toolkit.cli import main
 
-    monkeypatch.setattr(C, "QUICK", True)
-    assert main(["bench", "pointnet", "--json"]) == 0
+    assert main(["bench", "pointnet", "--json"], sizes.quick()) == 0
     m = json.loads(capsys.readouterr().out)["machine"]
     assert m["cpu"] and m["cores"] >= 1 and m["threads"] == 2
     assert 0 < m["matmul_ms"] < 10_000 and 0 < m["python_loop_ms"] < 10_000
-    assert main(["bench", "pointnet"]) == 0
+    assert main(["bench", "pointnet"], sizes.quick()) == 0
     assert capsys.readouterr().out.splitlines()[-1].startswith(f"machine: {m['cpu']}, {m['cores']} cores")

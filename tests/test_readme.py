@@ -42,7 +42,7 @@ def test_readme_has_the_commands():
 def test_readme_command_runs(cmd, scratch, monkeypatch, capsys):
     """Each command through the command line's own entry point, in this process (`python -m toolkit`
     calls the same function; test_cli starts it as a process)."""
-    from toolkit import config as C
+    from toolkit import sizes
     from toolkit.cli import main
 
     small = "1" if " eval " in cmd else "2"  # an evaluation's tasks; a dataset's scenes (2: one to train, one to test)
@@ -51,9 +51,8 @@ def test_readme_command_runs(cmd, scratch, monkeypatch, capsys):
     args = shlex.split(sized, comments=True)  # a README line may end in a comment
     assert args[:3] == ["python", "-m", "toolkit"]
     monkeypatch.setenv("TOOLKIT_QUICK", "1")  # for the processes a command starts
-    monkeypatch.setattr(C, "QUICK", True)
     monkeypatch.chdir(scratch)
-    rc = main(args[3:])
+    rc = main(args[3:], sizes.quick())
     out, err = capsys.readouterr()
     assert rc == 0, out[-1500:] + err[-1500:]
     assert out.strip(), "a command should print its result"

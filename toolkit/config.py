@@ -7,12 +7,6 @@ and says so.  A choice that only one module makes sits at the top of that module
 planner's own settings are `planning.PlannerSettings`.
 """
 
-import os
-
-# the quick mode (TOOLKIT_QUICK=1, used by the tests): read only by the command line and the
-# lesson runner (toolkit/lesson.py), which pass smaller sizes down as arguments
-QUICK = os.environ.get("TOOLKIT_QUICK", "") not in ("", "0")
-
 THREADS = 2  # our choice: torch's threads in a command (set once, at the command line's entry: cli.main),
 # except where it runs jobs, which keep to fanout.JOB_THREADS so that a plan is the same wherever it runs
 
@@ -31,23 +25,19 @@ MIN_OBJECTS, MAX_OBJECTS = 3, 7  # paper: 3 to 7 objects
 LAYOUT = "dense"  # paper: dense clutter, including stacks (world.layouts); "sparse" drops objects apart
 LAYOUTS = ("dense", "sparse")  # how objects are dropped: the paper's clutter, or apart (world.layouts)
 
-
 OBJECT_SETS = ("procedural", "ycb")  # the novel objects of tasks: our trimesh shapes, or YCB scans (world.ycb)
 OBJECT_SET = "procedural"  # our choice: the default of generate, train and every eval (the reproduction's) ...
 SHOWN_OBJECT_SET = "ycb"  # ... and of what people look at: demo, plan, the lessons and the classroom
-
 
 def check_object_set(name: str) -> None:
     """A clear error for an object set not in OBJECT_SETS."""
     if name not in OBJECT_SETS:
         raise ValueError(f"unknown object set {name!r}; choose from {', '.join(OBJECT_SETS)}")
 
-
 def check_layout(layout: str) -> None:
     """A clear error for a layout name not in LAYOUTS."""
     if layout not in LAYOUTS:
         raise ValueError(f"unknown scene layout {layout!r}; choose from {', '.join(LAYOUTS)}")
-
 
 PREDICATES = (
     "left_of",

@@ -5,7 +5,7 @@ in a viewer and writes its page, thumbnail and summary when it ends (stopped ear
         L.viewer.step("...")        # one animation frame per step
         L.say("...")                # narration, printed and kept in the page
         L.figure("settle time", x)  # the figure that matters, printed at the end
-TOOLKIT_QUICK=1 shrinks sizes (config.QUICK) so the whole set runs fast in tests.
+L.sizes holds the sizes of the run (toolkit.sizes): TOOLKIT_QUICK=1 chooses the quick ones, for tests.
 """
 
 import argparse
@@ -20,6 +20,7 @@ import numpy as np
 from . import config
 from .exercises import for_lesson
 from .options import port, seed, writable_dir
+from .sizes import chosen
 from .viewer import page
 from .viewer.colours import save_png
 from .viewer.meshcat_viewer import Viewer
@@ -50,7 +51,7 @@ class Lesson:
         if extra:
             extra(ap)
         self.args = ap.parse_args(argv)
-        self.name, self.quick, self.doc, self.try_this = name, config.QUICK, doc, try_this
+        self.name, self.sizes, self.doc, self.try_this = name, chosen(), doc, try_this
         self.figures = {}
         try:
             writable_dir(self.args.out)
@@ -117,7 +118,8 @@ class Lesson:
             self._summary()
             self._steps()
             print(f"page: {saved} ({os.path.getsize(saved) / 1e6:.1f} MB, {self.viewer.n_frames} frames)")
-            print(f"took {time.time() - self.t0:.1f} s" + (" (quick mode)" if self.quick else ""))
+            sizes = "" if self.sizes.name == "full" else f" ({self.sizes.name} sizes)"
+            print(f"took {time.time() - self.t0:.1f} s{sizes}")
             for k, v in self.figures.items():
                 print(f"{k}: {v:.4g}" if isinstance(v, float) else f"{k}: {v}")
         finally:

@@ -71,10 +71,15 @@ def _threads(a) -> None:
     torch.set_num_threads(getattr(a, "threads", None) or (JOB_THREADS if jobs else C.THREADS))
 
 
-def main(argv=None) -> int:
+def main(argv=None, sizes=None) -> int:
+    """Run a command; sizes: the run's profile (default: sizes.chosen(), the environment's), handed to
+    the command as `a.sizes`."""
+    from ..sizes import chosen
+
     argv = sys.argv[1:] if argv is None else list(argv)
     command = next((w for w in argv if not w.startswith("-")), None)
     a = parser(command or "").parse_args(argv)
+    a.sizes = sizes or chosen()
     before = signal.signal(signal.SIGTERM, _terminate)
     try:
         _threads(a)

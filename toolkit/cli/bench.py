@@ -70,13 +70,13 @@ def _run(a) -> dict:
     from ..eval.bench_pointnet import bench_pointnet
 
     if a.what == "datagen":
-        return bench_datagen(a.scenes or (4 if C.QUICK else 40), a.objects or C.OBJECT_SET)
+        return bench_datagen(a.scenes or a.sizes.bench_datagen_scenes, a.objects or C.OBJECT_SET)
     if a.what == "cluster":
         from ..eval.bench_cluster import bench_cluster
 
-        return bench_cluster(a.scenes or (4 if C.QUICK else 16), 2 if C.QUICK else 6)
+        return bench_cluster(a.scenes or a.sizes.bench_cluster_scenes, a.sizes.bench_cluster_tasks)
     if a.what == "pointnet":
-        return bench_pointnet(2 if C.QUICK else 7)
+        return bench_pointnet(a.sizes.bench_pointnet_rounds)
     if a.what == "classroom":
         from ..classroom.bench import bench
         from ..classroom.limits import MAX_STUDENTS
@@ -87,10 +87,10 @@ def _run(a) -> dict:
         from ..fanout import cluster_address
 
         cluster = cluster_address(a.cluster)
-        students = min(a.students, 3) if C.QUICK else a.students  # quick mode: a small crowd
-        return bench(a.scenes or (1 if C.QUICK else 5), a.checkpoints, students, cluster)
-    scenes = a.scenes or (3 if C.QUICK else 20)
-    goals = 1 if C.QUICK else 10
+        students = min(a.students, a.sizes.bench_classroom_students or a.students)
+        return bench(a.scenes or a.sizes.bench_classroom_scenes, a.checkpoints, students, cluster)
+    scenes = a.scenes or a.sizes.bench_plan_scenes
+    goals = a.sizes.bench_plan_goals
     return bench_plan(scenes, not a.no_hide, a.checkpoints, a.objects or C.SHOWN_OBJECT_SET, goals)
 
 

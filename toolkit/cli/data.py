@@ -60,7 +60,7 @@ def generate(a):
         fan.workers,
         noise=not a.no_noise,
         families=a.families.split(",") if a.families else None,
-        shard_scenes=4 if C.QUICK else dataset.SHARD_SCENES,
+        shard_scenes=a.sizes.shard_scenes,
         layout=a.layout,
         object_set=a.objects,
         cluster=fan.cluster,

@@ -87,7 +87,7 @@ def main(a):
     from ..eval.classifier import classifier_accuracy, format_classifier
     from ..eval.fig4 import fig4, format_fig4
     from ..eval.goals import format_goals, goals
-    from ..eval.sequence import LENGTHS, format_sequence, sequence
+    from ..eval.sequence import format_sequence, sequence
     from ..eval.setup import EvalSetup
     from ..eval.table1 import format_table1, table1
     from ..eval.table3 import format_table3, queries, table3
@@ -115,7 +115,7 @@ def main(a):
         fan,
         queries=own,
     )
-    scenes = a.scenes or (5 if C.QUICK else 100)
+    scenes = a.scenes or a.sizes.eval_scenes
     replans = REPLANS if a.replans is None else a.replans
     if a.what == "table1":
         presets = tuple(a.preset.split(",")) if a.preset else PRESETS
@@ -127,14 +127,14 @@ def main(a):
     elif a.what == "goals":
         out, text = goals(setup, scenes), format_goals
     elif a.what == "classifier":
-        out, text = classifier_accuracy(setup, a.scenes or (3 if C.QUICK else 60)), format_classifier
+        out, text = classifier_accuracy(setup, a.scenes or a.sizes.classifier_scenes), format_classifier
     elif a.what == "sequence":
-        tasks = a.tasks or (2 if C.QUICK else 50)
-        out, text = sequence(setup, tasks, (2,) if C.QUICK else LENGTHS, replans), format_sequence
+        tasks = a.tasks or a.sizes.sequence_tasks
+        out, text = sequence(setup, tasks, a.sizes.sequence_lengths, replans), format_sequence
     else:
         objects = tuple(q.name for q in own) or queries(a.objects)
-        quick = objects[:2] if own else objects[:1]  # quick mode: the folder's first two meshes, or one object
-        out = table3(setup, a.sets, 1 if C.QUICK else 3, quick if C.QUICK else objects, replans)
+        objects = objects[: a.sizes.table3_own_objects if own else a.sizes.table3_objects]
+        out = table3(setup, a.sets, a.sizes.table3_trials, objects, replans)
         text = format_table3
     out["left_out"] = left_out  # the meshes of --objects DIR that could not be used, each with why
     print(json.dumps(out) if a.json else text(out))
@@ -148,7 +148,7 @@ def _table2(a, fan):
     if os.path.exists(folder) and not os.path.isdir(folder):
         raise ValueError(f"--data {folder!r} is a file: give a dataset folder (it is generated there where missing)")
     workers = fan.workers if fan.workers > 1 else None
-    data = ensure_test_data(folder, 6 if C.QUICK else 200, workers, a.objects, fan.cluster)
-    auc = 200 if C.QUICK else C.AUC_EXAMPLES
+    data = ensure_test_data(folder, a.sizes.held_out_scenes, workers, a.objects, fan.cluster)
+    auc = a.sizes.auc_examples
     out = table2(data, a.checkpoints, a.discriminator, a.examples, a.seed, auc, a.draws) | {"objects": a.objects}
     print(json.dumps(out) if a.json else format_table2(out))

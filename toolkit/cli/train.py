@@ -4,7 +4,6 @@ import dataclasses
 import os
 import sys
 
-from .. import config as C
 from ..options import positive_int, scenes, seed, writable_dir
 from . import COMMANDS
 
@@ -68,7 +67,7 @@ def add_commands(sub):
 
 
 def main(a):
-    from ..models.classifier import HELD_OUT_TASKS, train_classifier
+    from ..models.classifier import train_classifier
     from ..models.head import train_head
     from ..models.train import TrainSettings, train
     from ..world import dataset
@@ -84,14 +83,14 @@ def main(a):
         for folder, n, data_seed in ((a.data, a.generate, 1), (a.test, held, 2), (a.val, held, 3)):
             dataset.generate(folder, n, seed=data_seed, workers=workers)
     settings = TrainSettings(
-        steps=a.steps or (5 if C.QUICK else None),
+        steps=a.steps or a.sizes.train_steps,
         seed=a.seed,
         threads=a.threads,
         resume=not a.no_resume,
         edge_negatives=a.edge_negatives,
         hide=a.hide,
         init=a.init,
-        auc_examples=200 if C.QUICK else C.AUC_EXAMPLES,
+        auc_examples=a.sizes.auc_examples,
     )
     names = ["relation", "head", "discriminator", "edge", "thresholds", "classifier"]
     for name in names if a.model == "all" else [a.model]:
@@ -101,7 +100,7 @@ def main(a):
             continue
         if name == "classifier":  # on the encoder of <out>/relation.pt
             rel_path = os.path.join(a.out, "relation.pt")
-            train_classifier(a.data, a.out, rel_path, a.test, a.seed, a.threads, 3 if C.QUICK else HELD_OUT_TASKS)
+            train_classifier(a.data, a.out, rel_path, a.test, a.seed, a.threads, a.sizes.classifier_tasks)
             continue
         if name == "edge":  # f with edge negatives too, fine-tuned from the f just trained
             edge = dataclasses.replace(settings, edge_negatives=True, init=os.path.join(a.out, "discriminator.pt"))
@@ -123,5 +122,5 @@ def _thresholds(a, workers):
         raise FileNotFoundError(f"{rel!r} is missing: the thresholds tune it; train it first (`train relation`)")
     if not os.path.isdir(a.val) or not any(n.startswith("shard_") for n in os.listdir(a.val)):
         print(f"generating validation scenes in {a.val} (seed {seeds.DATA_VAL})", file=sys.stderr)
-        dataset.generate(a.val, 6 if C.QUICK else 200, seed=seeds.DATA_VAL, workers=workers)
+        dataset.generate(a.val, a.sizes.held_out_scenes, seed=seeds.DATA_VAL, workers=workers)
     train_thresholds(a.val, a.out, a.threads)

@@ -16,11 +16,12 @@ from ..planning import parts
 from ..planning.settings import DEFAULT_PRESET
 from ..robot.arrangement import run_sequence
 from ..robot.pipeline import REPLANS
+from ..sizes import FULL
 from ..world import seeds
 from ..world.goal_tasks import make_sequence_task
 from .setup import EvalSetup, failed_lines, failure_kind, job_ik, job_models
 
-LENGTHS = (2, 3)
+LENGTHS = FULL.sequence_lengths
 
 
 def _row(out, n_steps) -> dict:

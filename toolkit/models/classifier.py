@@ -22,6 +22,7 @@ from torch import nn
 from torch.nn import functional as F
 
 from .. import config as C
+from ..sizes import FULL
 from ..world import dataset, objects
 from . import checkpoint
 from .networks import EMBED, RelationPrior, resample
@@ -40,7 +41,7 @@ HELD_OUT_CATEGORY = {
 HIDDEN = 128  # our choice: the MLP's width
 EPOCHS = 40  # our choice: passes over the training clouds
 DRAWS = 3  # our choice: each training cloud is subsampled this many ways
-HELD_OUT_TASKS = 60  # our choice: scenes of held-out objects sensed to grade the classifier
+HELD_OUT_TASKS = FULL.classifier_tasks
 ENCODE_BATCH = 256
 
 

@@ -1,4 +1,4 @@
-"""The planner's settings: one small dataclass that presets, lessons and the quick mode pass around.
+"""The planner's settings: one small dataclass that presets and lessons pass around.
 
     find_placement(problem, preset, seed)                                   # the preset's settings
     find_placement(problem, preset, seed, dataclasses.replace(preset.settings, iters=1))

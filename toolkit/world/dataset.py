@@ -17,10 +17,11 @@ import numpy as np
 
 from .. import __version__
 from .. import config as C
+from ..sizes import FULL
 
 SCENE_POINTS = 6000  # our choice: points kept of each scene cloud
 OBJ_CLOUD_MAX = 512  # our choice: points kept of each object's own cloud
-SHARD_SCENES = 25  # our choice: scenes per shard file
+SHARD_SCENES = FULL.shard_scenes
 
 
 def scene_record(world, obs, rng):
