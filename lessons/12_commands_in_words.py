@@ -115,9 +115,8 @@ with Lesson("12_commands_in_words", __doc__, extra=extra, try_this=TRY_THIS) as 
         show_plan(L.viewer, problem, result, name="goal/plan", world=task.world)
         L.figure("first step found", result.found)
         if result.found:
-            (goal, anchor), *more = first.terms
             settled = teleport_and_settle(
-                task.world, first.query, anchor, goal, result.delta, result.o_j, result.query_centroid, more=more
+                task.world, first.query, first.terms, result.delta, result.o_j, result.query_centroid
             )
             L.say(f"after 500 physics steps: {outcome_text(settled.goal_holds, settled.moved)} (every term judged)")
             L.figure("every term holds", settled.goal_holds)

@@ -133,9 +133,9 @@ def test_nan_clouds_and_empty_goals_are_clear_errors_in_the_library():
     pts = s.points.copy()
     pts[np.flatnonzero(s.labels == s.anchor)[0]] = np.inf
     with pytest.raises(ValueError, match="NaN or infinite"):
-        find_placement(Problem(pts, s.labels, s.query, s.anchor, s.goal, s.camera), parts)
+        find_placement(Problem(pts, s.labels, s.query, [(s.goal, s.anchor)], s.camera), parts)
     with pytest.raises(ValueError, match="goal is empty"):
-        find_placement(Problem(s.points, s.labels, s.query, s.anchor, (), s.camera), parts)
+        find_placement(Problem(s.points, s.labels, s.query, [((), s.anchor)], s.camera), parts)
 
 
 @pytest.mark.parametrize(

@@ -202,7 +202,7 @@ def test_the_judge_says_why_a_pose_moved_from_the_ground_truth_at_the_pose():
     o_i, o_j = w.data.xipos[w.body_ids[0]].copy(), w.data.xipos[w.body_ids[1]].copy()
 
     def at(target):  # box 1's centre to `target`
-        return teleport_and_settle(w, 1, 2, ("near",), np.array([*(np.asarray(target) - o_j), 0.0]), o_j, o_i)
+        return teleport_and_settle(w, 1, [(("near",), 2)], np.array([*(np.asarray(target) - o_j), 0.0]), o_j, o_i)
 
     into_box = at(o_j + [0.04, 0.0, 0.0])
     assert 0.015 < into_box.into_objects < 0.025 and why_moved(into_box, 0.0) == "into another object"

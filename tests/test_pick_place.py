@@ -25,7 +25,7 @@ def _box_problem():
     w = two_box_world((0.5, 0.1, 0.0), (0.55, -0.15, 0.0), s1=(0.05, 0.05, 0.1))
     with sensing.Sensor(w) as s:
         obs = s.observe()
-    return w, Problem(obs.points, obs.labels, 1, 2, ("left_of",), obs.camera)
+    return w, Problem(obs.points, obs.labels, 1, [(("left_of",), 2)], obs.camera)
 
 
 def test_executed_grasp_lifts_a_box(ik):

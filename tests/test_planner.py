@@ -55,9 +55,8 @@ def test_out_of_view_goal_returns_none_with_reason(models, scene):
 
 
 def test_unknown_predicate_is_a_clear_error(models, scene):
-    Problem.of(scene)
     prob = Problem.of(scene)
-    prob.goal = ("next_to",)
+    prob.terms = ((("next_to",), prob.anchor),)
     with pytest.raises(ValueError, match="unknown predicate"):
         find_placement(prob, parts.preset("full_lf100", *models))
 
@@ -100,10 +99,10 @@ def test_plan_on_simple_scene_holds_after_physics(models):
         obs = s.observe(noise=True, rng=np.random.default_rng(0))
     ok = 0
     for goal in ("right_of", "in_front_of"):
-        prob = Problem(obs.points, obs.labels, 1, 2, (goal,), obs.camera)
+        prob = Problem(obs.points, obs.labels, 1, [((goal,), 2)], obs.camera)
         res = find_placement(prob, parts.preset("full_lf100", *models), seed=0)
         assert res.found, res.reason
-        out = teleport_and_settle(w, 1, 2, (goal,), res.delta, res.o_j, res.query_centroid)
+        out = teleport_and_settle(w, 1, prob.terms, res.delta, res.o_j, res.query_centroid)
         ok += out.goal_holds and out.stable
     assert ok >= 1
 
@@ -152,7 +151,7 @@ def test_hiding_lets_f_tell_a_flat_move_from_a_floating_one(models):
 
     with sensing.Sensor(two_box_world((0.5, 0.12, 0.0), (0.62, -0.3, 0.0), s1=(0.07, 0.07, 0.1))) as s:
         obs = s.observe(noise=True, rng=np.random.default_rng(0))
-    problem = Problem(obs.points, obs.labels, 1, 2, ("left_of",), obs.camera)
+    problem = Problem(obs.points, obs.labels, 1, [(("left_of",), 2)], obs.camera)
     _, disc = models
     shown, seen = parts.DiscriminatorScore(disc), parts.DiscriminatorScore(disc, hide=False)
     scores = {"flat": [], "flat as seen": [], "raised": []}
@@ -178,10 +177,7 @@ def test_a_goal_over_two_anchors_holds_on_the_ground_truth():
     assert task.exists and len({a for _, a in task.terms}) == 2
     res = find_placement(goal_problem(task), parts.preset("full_lf100", rel, disc), seed=0)
     assert res.found
-    (goal, anchor), *more = task.terms
-    settled = teleport_and_settle(
-        task.world, task.query, anchor, goal, res.delta, res.o_j, res.query_centroid, more=more
-    )
+    settled = teleport_and_settle(task.world, task.query, task.terms, res.delta, res.o_j, res.query_centroid)
     assert settled.goal_holds and settled.stable
 
 

@@ -23,4 +23,3 @@ def test_quick_sizes_are_no_larger_than_full_ones():
             assert b is not None and b > 0, f.name
         else:
             assert b is None or 0 < b < a, f.name
-

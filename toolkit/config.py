@@ -29,15 +29,18 @@ OBJECT_SETS = ("procedural", "ycb")  # the novel objects of tasks: our trimesh s
 OBJECT_SET = "procedural"  # our choice: the default of generate, train and every eval (the reproduction's) ...
 SHOWN_OBJECT_SET = "ycb"  # ... and of what people look at: demo, plan, the lessons and the classroom
 
+
 def check_object_set(name: str) -> None:
     """A clear error for an object set not in OBJECT_SETS."""
     if name not in OBJECT_SETS:
         raise ValueError(f"unknown object set {name!r}; choose from {', '.join(OBJECT_SETS)}")
 
+
 def check_layout(layout: str) -> None:
     """A clear error for a layout name not in LAYOUTS."""
     if layout not in LAYOUTS:
         raise ValueError(f"unknown scene layout {layout!r}; choose from {', '.join(LAYOUTS)}")
+
 
 PREDICATES = (
     "left_of",

@@ -67,14 +67,14 @@ def _problem(a, user=None):
     task = None
     if a.scene:
         s = scene_file.load(a.scene)
-        problem, colours = Problem(s.points, s.labels, s.query, s.anchor, s.goal, s.camera), s.colours
+        problem, colours = Problem(s.points, s.labels, s.query, [(s.goal, s.anchor)], s.camera), s.colours
     else:
         task = make_task(a.seed, object_set=a.objects)
         task = task if user is None else for_command(task, user)
         problem, colours = Problem.of(task), world_colours(task.world)
+    anchor = problem.anchor if a.anchor is None else a.anchor
     problem.query = problem.query if a.query is None else a.query
-    problem.anchor = problem.anchor if a.anchor is None else a.anchor
-    problem.goal = goal_of(a.goal) or problem.goal
+    problem.terms = ((goal_of(a.goal) or problem.goal, anchor),)
     return problem, task, colours
 
 

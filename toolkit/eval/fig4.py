@@ -45,7 +45,7 @@ def fig4_task(setup: EvalSetup, item) -> dict:
     delta = full.sampler.sample(ctx, 1)  # one random prior sample
     _, f, _, _, _ = score(ctx, full, delta, task.obs.camera)
     o = teleport_and_settle(
-        task.world, task.query, task.anchor, task.goal, delta[0].numpy(), ctx.o_j.numpy(), ctx.query.mean(0).numpy()
+        task.world, task.query, problem.terms, delta[0].numpy(), ctx.o_j.numpy(), ctx.query.mean(0).numpy()
     )
     row = {"sample": [o.moved, float(f[0])], "planned": None, "stable": False, "goal_holds": False}
     res = find_placement(Problem.of(task, check_support=setup.support), full, seed=s)

@@ -33,7 +33,7 @@ PLANNERS = ("two_terms", "first_term_only")
 
 def goal_problem(task: GoalTask, terms=None) -> Problem:
     """The planning problem of `terms` (default all of the task's) from what the camera saw."""
-    return Problem.with_terms(task.obs.points, task.obs.labels, task.query, terms or task.terms, task.obs.camera)
+    return Problem(task.obs.points, task.obs.labels, task.query, terms or task.terms, task.obs.camera)
 
 
 def judge_goal(task: GoalTask, result, rel, disc, hide: bool = True) -> dict:
@@ -43,10 +43,7 @@ def judge_goal(task: GoalTask, result, rel, disc, hide: bool = True) -> dict:
     draws = [task.seed * 31 + 100_003 + k for k in range(JUDGE_DRAWS)]  # not the planner's seeds
     delta = torch.as_tensor(result.delta, dtype=torch.float32)[None]
     _, f, gp, _ = rescore(goal_problem(task), parts.preset(DEFAULT_PRESET, rel, disc, hide), delta, draws)
-    (goal, anchor), *more = task.terms
-    out = teleport_and_settle(
-        task.world, task.query, anchor, goal, result.delta, result.o_j, result.query_centroid, more=more
-    )
+    out = teleport_and_settle(task.world, task.query, task.terms, result.delta, result.o_j, result.query_centroid)
     return {
         "found_predicates": bool(gp[0] > C.EPS_RHO),
         "found_realistic": bool(f[0] > C.EPS_F),

@@ -78,11 +78,10 @@ def why_moved(s: Settled, seen_short: float) -> str:
     return "past the counter's edge" if s.past_edge else "other"
 
 
-def teleport_and_settle(
-    world, query, anchor, goal, delta, o_j, cloud_centroid, steps=C.EVAL_SETTLE_STEPS, more=()
-) -> Settled:
-    """Move the query to the pose delta describes, run `steps` physics steps, judge with ground truth
-    (every (goal, anchor) term: this one and those of `more`).  The world is restored afterwards."""
+def teleport_and_settle(world, query, terms, delta, o_j, cloud_centroid, steps=C.EVAL_SETTLE_STEPS) -> Settled:
+    """Move the query to the pose delta describes (in the frame of the first term's anchor, o_j), run
+    `steps` physics steps, judge with ground truth on every (goal, anchor) term.  The world is
+    restored afterwards."""
     m, d = world.model, world.data
     saved = (d.qpos.copy(), d.qvel.copy(), d.time)
     b = world.body_ids[query - 1]
@@ -96,7 +95,6 @@ def teleport_and_settle(
     mujoco.mj_step(m, d, steps)
     mujoco.mj_forward(m, d)
     moved = float(np.linalg.norm(d.xipos[b] - start))
-    terms = [(goal, anchor)] + list(more)
     holds = P.goal_holds(world, query, terms)
     settled = d.qpos.copy()
     d.qpos[:], d.qvel[:], d.time = saved
@@ -106,9 +104,8 @@ def teleport_and_settle(
 
 def settle_plan(task: Task, result: PlanResult) -> Settled:
     """The task's query teleported to the plan's delta and settled."""
-    return teleport_and_settle(
-        task.world, task.query, task.anchor, task.goal, result.delta, result.o_j, result.query_centroid
-    )
+    terms = [(task.goal, task.anchor)]
+    return teleport_and_settle(task.world, task.query, terms, result.delta, result.o_j, result.query_centroid)
 
 
 def judged(task: Task, delta, rel_model, disc, hide: bool = True):

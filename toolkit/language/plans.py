@@ -21,8 +21,8 @@ ARM = {"reach": C.REACH, "check_support": True}  # a problem as the arm poses it
 
 
 def problem_for(points, labels, camera, step: Step, **kw) -> Problem:
-    """The planning problem of one step: its query, its first term as (goal, anchor), the rest as more."""
-    return Problem.with_terms(points, labels, step.query, step.terms, camera, **kw)
+    """The planning problem of one step: its query and its (goal, anchor) terms."""
+    return Problem(points, labels, step.query, step.terms, camera, **kw)
 
 
 def one_step(query: int, anchor: int, goal: tuple) -> Command:

@@ -7,7 +7,7 @@
               p_rho[rho_ij] > eps_rho          (Eq. 4)
               Pi(x_i (+) delta) = 1            (Eq. 5, the placed object is in the camera's view)
 
-A goal over several anchors (ours): Problem.more adds (goal, anchor) terms; Eq. 1's predicate
+A goal over several anchors (ours): Problem.terms past the first add (goal, anchor) terms; Eq. 1's predicate
 term and Eq. 4 then take every goal predicate of every term, and line 6 samples a mixture of the
 per-anchor priors (prior_sample).
 
@@ -62,7 +62,7 @@ def _goal_vector(goal):
 def make_context(problem: Problem, seed: int = 0, like: Context | None = None) -> Context:
     """The parts' view of a problem: subsampled clouds (seeded), the goal, and for the support check
     the seen scene and the query's footprint (taken from the context `like` if given: a plan builds
-    them once).  Each further term of problem.more gets its own view (ctx.more): the same query and
+    them once).  Each term after the first gets its own view (ctx.more): the same query and
     scene with that term's anchor and goal, so the parts score every term the same way."""
     gen = torch.Generator().manual_seed(seed)
     pts = torch.as_tensor(problem.points, dtype=torch.float32)
@@ -89,7 +89,7 @@ def make_context(problem: Problem, seed: int = 0, like: Context | None = None) -
         foot,
         problem.camera,
     )
-    for g, anchor in problem.more:
+    for g, anchor in problem.terms[1:]:
         a_t = pts[lab == anchor]
         vec, idx_t = _goal_vector(g)
         anchor_t = resample(a_t, C.OBJ_POINTS, gen)

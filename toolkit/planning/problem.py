@@ -21,28 +21,29 @@ class Problem:
     points: np.ndarray  # (N, 3) segmented scene cloud Z
     labels: np.ndarray  # (N,)
     query: int  # segment id of x_i
-    anchor: int  # segment id of x_j
-    goal: tuple  # predicate names that must hold, e.g. ("right_of",)
+    terms: tuple  # ((goal, anchor), ...): the predicate names that must hold of x_i and each anchor x_j,
+    # e.g. ((("right_of",), 2),); the paper's goal is one term, several are ours (see make_context)
     camera: Camera  # for Pi (Eq. 5) and what a placed query hides
     reach: float | None = None  # if set, the placed centroid must lie this close (xy) to the robot's base
     check_support: bool = False  # if set, the placed cloud must be held up by, and clear of, the seen scene
-    more: tuple = ()  # further (goal, anchor) terms: a goal over several anchors (ours; see make_context)
+
+    def __post_init__(self):
+        self.terms = tuple((tuple(g), int(a)) for g, a in self.terms)
 
     @property
-    def terms(self) -> list:
-        """Every (goal, anchor) term: (self.goal, self.anchor) first, then self.more."""
-        return [(tuple(self.goal), self.anchor)] + [(tuple(g), int(a)) for g, a in self.more]
+    def anchor(self) -> int:
+        """x_j of the first term: the frame delta moves the query in (Algorithm 1's o_j)."""
+        return self.terms[0][1]
 
-    @staticmethod
-    def with_terms(points, labels, query: int, terms, camera: Camera, **kw) -> "Problem":
-        """The problem of placing `query` where every (goal, anchor) term holds (the inverse of `terms`)."""
-        (goal, anchor), *more = terms
-        return Problem(points, labels, query, anchor, goal, camera, more=tuple(more), **kw)
+    @property
+    def goal(self) -> tuple:
+        """The first term's predicates."""
+        return self.terms[0][0]
 
     @staticmethod
     def of(task: Task, **kw) -> "Problem":
         """The planning problem a task poses, from what its camera saw."""
-        return Problem(task.obs.points, task.obs.labels, task.query, task.anchor, task.goal, task.obs.camera, **kw)
+        return Problem(task.obs.points, task.obs.labels, task.query, [(task.goal, task.anchor)], task.obs.camera, **kw)
 
 
 @dataclass

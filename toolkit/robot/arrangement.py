@@ -61,9 +61,7 @@ def run_sequence(
                 on_start(k)
             if obs is None or k > 0:
                 obs = sensor.observe(noise=True, rng=seeds.rng("step view", seed, k))
-            problem = Problem.with_terms(
-                obs.points, obs.labels, query, terms, obs.camera, reach=C.REACH, check_support=True
-            )
+            problem = Problem(obs.points, obs.labels, query, terms, obs.camera, reach=C.REACH, check_support=True)
             shown = None if on_plan is None else (lambda p, plan, t, k=k: on_plan(k, p, plan, t))
             live = None if on_frame is None else (lambda q, phase, k=k: on_frame(k, q, phase))
             made = first_plan if k == 0 else None

@@ -76,7 +76,6 @@ def pick_and_place(
     problem: Problem,
     result: PlanResult,
     ik,
-    goal: tuple | None = None,
     s: MotionSettings = MOTION,
     on_frame=None,
 ) -> Execution:
@@ -85,7 +84,7 @@ def pick_and_place(
     release | open | retreat -> depart -> home, and measure grasp and placement.  on_frame(qpos,
     phase), if given, sees each recorded frame as the simulation makes it (controller.FrameLog)."""
     ex = Execution(frames=FrameLog(on_frame))
-    goal = goal or problem.goal
+    goal = problem.goal  # the first term's: the placements are ordered and measured by it
     view = ArmView.of(problem, result, s)
     q_obs, q_home = world.data.qpos[world.arm_qpos].copy(), np.array(panda.PANDA_HOME)
     arm, arm_hand = ArmChecker(world, s=s), ArmChecker(world, WITH_WRIST, s)
@@ -108,18 +107,18 @@ def pick_and_place(
     ex.grip = grip_force(view.carried, s)
     ex.grasped, com0 = run_motion(world, ik, problem.query, chosen, q_obs, q_home, ex.frames, s, ex.grip)
     if ex.grasped:
-        measure(world, problem, goal, chosen.M, com0, ex)
+        measure(world, problem, chosen.M, com0, ex)
     else:
         ex.reason = "the object was not lifted with the hand"
     return ex
 
 
-def measure(world, problem: Problem, goal: tuple, M, com0, ex: Execution) -> None:
+def measure(world, problem: Problem, M, com0, ex: Execution) -> None:
     """The outcome by ground truth: the goal holds (on every term of the problem), and the centre of
     mass ended within STABLE_DIST of where M(delta) puts it."""
     mujoco.mj_forward(world.model, world.data)
     b = world.body_ids[problem.query - 1]
-    ex.goal_holds = goal_holds(world, problem.query, [(goal, problem.anchor)] + list(problem.more))
+    ex.goal_holds = goal_holds(world, problem.query, problem.terms)
     target = M[:3, :3] @ com0 + M[:3, 3]  # where the planned motion puts the centre of mass
     ex.moved = float(np.linalg.norm(world.data.xipos[b] - target))
     ex.placed = ex.goal_holds and ex.moved < C.STABLE_DIST
