@@ -40,7 +40,7 @@ def judge_goal(task: GoalTask, result, rel, disc, hide: bool = True) -> dict:
     """Table 1's columns for one plan, on every term of the task."""
     if not result.found:
         return {k: False for k in KEYS} | {"moved": None}
-    draws = [task.seed * 31 + 100_003 + k for k in range(JUDGE_DRAWS)]  # not the planner's seeds
+    draws = seeds.judge_seeds(task.seed, JUDGE_DRAWS)
     delta = torch.as_tensor(result.delta, dtype=torch.float32)[None]
     _, f, gp, _ = rescore(goal_problem(task), parts.preset(DEFAULT_PRESET, rel, disc, hide), delta, draws)
     out = teleport_and_settle(task.world, task.query, task.terms, result.delta, result.o_j, result.query_centroid)

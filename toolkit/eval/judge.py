@@ -15,6 +15,7 @@ from ..planning.planner import rescore
 from ..planning.problem import PlanResult, Problem
 from ..planning.settings import DEFAULT_PRESET
 from ..world import predicates as P
+from ..world.seeds import judge_seeds
 from ..world.tasks import Task
 from ..world.transform import body_pose_after
 
@@ -112,7 +113,7 @@ def judged(task: Task, delta, rel_model, disc, hide: bool = True):
     """f and the goal probability of a planned delta as the evaluations judge them: means over
     JUDGE_DRAWS fresh contexts (subsamples and region draws with seeds the planner never used)."""
     delta = torch.as_tensor(delta, dtype=torch.float32)[None]
-    seeds = [task.seed * 31 + 100_003 + k for k in range(JUDGE_DRAWS)]  # not the planner's seeds
+    seeds = judge_seeds(task.seed, JUDGE_DRAWS)
     _, f, gp, _ = rescore(Problem.of(task), parts.preset(DEFAULT_PRESET, rel_model, disc, hide), delta, seeds)
     return f, gp
 

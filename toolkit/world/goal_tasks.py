@@ -76,8 +76,8 @@ def make_goal_task(seed: int, layout: str = C.LAYOUT, object_set: str = C.OBJECT
     direction from the second.  Up to GOAL_DRAWS draws of the three objects and the terms, as an
     operator would pick a goal that can be met; the first that pose_exists accepts is kept (else
     the last, with exists False)."""
-    for t in range(20):
-        rng, world, obs, free = _scene(seed * 20 + t, 5, None, layout, object_set)
+    for t in range(seeds.GOAL_TRIES):
+        rng, world, obs, free = _scene(seeds.goal_scene(seed, t), 5, None, layout, object_set)
         if len(free) >= 3 and _takeable(world, free):
             break
     else:
@@ -107,8 +107,9 @@ def make_sequence_task(
 ) -> SequenceTask:
     """`steps` steps on the counter (drawer closed), each a direction from one anchor.  A later step
     moves neither an earlier step's query nor its anchor, so no step needs to undo another."""
-    for t in range(20):
-        rng, world, obs, free = _scene(seed * 20 + t + 7, max(steps + 2, 4), False, layout, object_set)
+    for t in range(seeds.GOAL_TRIES):
+        scene_seed = seeds.goal_scene(seed, t, sequence=True)
+        rng, world, obs, free = _scene(scene_seed, max(steps + 2, 4), False, layout, object_set)
         if len(free) >= steps + 1 and len(_takeable(world, free)) >= steps:
             break
     else:

@@ -81,6 +81,8 @@ STREAMS = {  # a stream's name -> the numbers that follow the seed in its genera
 STEP_STRIDE = 10  # step k of a sequence plans with seed * 10 + k ...
 REPLAN_STRIDE = 1000  # ... its j-th plan again with that + 1000 j ...
 RESCORE_PRIME = 7919  # ... and a plan's candidates are scored again with (seed + 1) * 7919 + k
+GOAL_TRIES, SEQUENCE_OFFSET = 20, 7  # goal task s's t-th scene: seed 20 s + t; a sequence task's: 20 s + t + 7
+JUDGE_STRIDE, JUDGE_OFFSET = 31, 100_003  # an evaluation judges task seed t's plan in contexts t * 31 + 100_003 + k
 
 
 def rng(stream: str, seed: int, *more) -> np.random.Generator:
@@ -101,3 +103,15 @@ def replan_seed(seed: int, k: int) -> int:
 def rescore_seeds(seed: int, n: int) -> list:
     """The seeds of the n fresh contexts a plan's best candidates are scored again in."""
     return [(seed + 1) * RESCORE_PRIME + k for k in range(n)]
+
+
+def goal_scene(task_seed: int, t: int, sequence: bool = False) -> int:
+    """The scene seed of goal task `task_seed`'s t-th try (t < GOAL_TRIES) at a scene it can use, or
+    of a sequence task's (goal_tasks)."""
+    return task_seed * GOAL_TRIES + t + (SEQUENCE_OFFSET if sequence else 0)
+
+
+def judge_seeds(task_seed: int, n: int) -> list:
+    """The seeds of the n contexts an evaluation judges a task's plan in (f and p_rho averaged over
+    them), apart from the seeds the planner drew from."""
+    return [task_seed * JUDGE_STRIDE + JUDGE_OFFSET + k for k in range(n)]
