@@ -84,14 +84,7 @@ def _sizes_and_seeds(p):
 
 
 def main(a):
-    from ..eval.classifier import classifier_accuracy, format_classifier
-    from ..eval.fig4 import fig4, format_fig4
-    from ..eval.goals import format_goals, goals
-    from ..eval.sequence import format_sequence, sequence
     from ..eval.setup import EvalSetup
-    from ..eval.table1 import format_table1, table1
-    from ..eval.table3 import format_table3, queries, table3
-    from ..robot.pipeline import REPLANS
 
     writable_dir(a.out)
     kitchen, own, left_out = own_objects(a)
@@ -102,42 +95,45 @@ def main(a):
     fan = fanout_of(a)
     if a.what == "table2":
         return _table2(a, fan)
+    hide, resume = not a.no_hide, not a.no_resume
     setup = EvalSetup(
-        a.out,
-        a.seed,
-        a.checkpoints,
-        a.discriminator,
-        not a.no_hide,
-        a.support,
-        not a.no_resume,
-        a.layout,
-        kitchen,
-        fan,
-        queries=own,
+        a.out, a.seed, a.checkpoints, a.discriminator, hide, a.support, resume, a.layout, kitchen, fan, queries=own
     )
+    out, text = _evaluate(a, setup, own)
+    out["left_out"] = left_out  # the meshes of --objects DIR that could not be used, each with why
+    print(json.dumps(out) if a.json else text(out))
+
+
+def _evaluate(a, setup, own) -> tuple:
+    """The evaluation a.what on `setup`, at the sizes a.sizes gives where the options name none:
+    its results and the function that writes them as text."""
+    from ..eval.classifier import classifier_accuracy, format_classifier
+    from ..eval.fig4 import fig4, format_fig4
+    from ..eval.goals import format_goals, goals
+    from ..eval.sequence import format_sequence, sequence
+    from ..eval.table1 import format_table1, table1
+    from ..eval.table3 import format_table3, queries, table3
+    from ..robot.pipeline import REPLANS
+
     scenes = a.scenes or a.sizes.eval_scenes
     replans = REPLANS if a.replans is None else a.replans
     if a.what == "table1":
         presets = tuple(a.preset.split(",")) if a.preset else PRESETS
         for p in presets:
             check_preset(p)
-        out, text = table1(setup, scenes, presets), format_table1
-    elif a.what == "fig4":
-        out, text = fig4(setup, scenes), format_fig4
-    elif a.what == "goals":
-        out, text = goals(setup, scenes), format_goals
-    elif a.what == "classifier":
-        out, text = classifier_accuracy(setup, a.scenes or a.sizes.classifier_scenes), format_classifier
-    elif a.what == "sequence":
+        return table1(setup, scenes, presets), format_table1
+    if a.what == "fig4":
+        return fig4(setup, scenes), format_fig4
+    if a.what == "goals":
+        return goals(setup, scenes), format_goals
+    if a.what == "classifier":
+        return classifier_accuracy(setup, a.scenes or a.sizes.classifier_scenes), format_classifier
+    if a.what == "sequence":
         tasks = a.tasks or a.sizes.sequence_tasks
-        out, text = sequence(setup, tasks, a.sizes.sequence_lengths, replans), format_sequence
-    else:
-        objects = tuple(q.name for q in own) or queries(a.objects)
-        objects = objects[: a.sizes.table3_own_objects if own else a.sizes.table3_objects]
-        out = table3(setup, a.sets, a.sizes.table3_trials, objects, replans)
-        text = format_table3
-    out["left_out"] = left_out  # the meshes of --objects DIR that could not be used, each with why
-    print(json.dumps(out) if a.json else text(out))
+        return sequence(setup, tasks, a.sizes.sequence_lengths, replans), format_sequence
+    objects = tuple(q.name for q in own) or queries(a.objects)
+    objects = objects[: a.sizes.table3_own_objects if own else a.sizes.table3_objects]
+    return table3(setup, a.sets, a.sizes.table3_trials, objects, replans), format_table3
 
 
 def _table2(a, fan):

@@ -18,6 +18,14 @@ def add_commands(sub):
         " classifier: object categories on e(x) (ours); all: these five, and f with edge negatives"
         " fine-tuned from f",
     )
+    _add_data_options(p)
+    _add_run_options(p)
+    _add_model_options(p)
+    p.set_defaults(fn=main)
+
+
+def _add_data_options(p):
+    """Where the scenes come from and the checkpoints go."""
     p.add_argument("--data", default="data/train", help="training scenes (a `generate` folder)")
     p.add_argument(
         "--head-data",
@@ -28,9 +36,6 @@ def add_commands(sub):
     p.add_argument("--test", default="data/test", help="held-out scenes for the metrics in the checkpoint")
     p.add_argument("--val", default="data/val", help="validation scenes for the thresholds (seed 3)")
     p.add_argument("--out", default="checkpoints", help="where the checkpoints go")
-    p.add_argument("--steps", type=positive_int, default=None, help="optimisation steps (default: the shipped runs')")
-    p.add_argument("--seed", type=seed, default=0, help="training seed")
-    p.add_argument("--threads", type=positive_int, default=2, help="torch threads")
     p.add_argument(
         "--generate",
         type=scenes,
@@ -38,6 +43,13 @@ def add_commands(sub):
         metavar="N",
         help="first generate N fresh training scenes (and N/12, from 50 to 200, test and validation ones)",
     )
+
+
+def _add_run_options(p):
+    """How long, from where and how the run goes."""
+    p.add_argument("--steps", type=positive_int, default=None, help="optimisation steps (default: the shipped runs')")
+    p.add_argument("--seed", type=seed, default=0, help="training seed")
+    p.add_argument("--threads", type=positive_int, default=2, help="torch threads")
     p.add_argument(
         "--no-resume",
         "--fresh",
@@ -45,6 +57,16 @@ def add_commands(sub):
         action="store_true",
         help="start afresh instead of going on from a stopped run",
     )
+    p.add_argument(
+        "--init",
+        default=None,
+        metavar="CKPT",
+        help="start from this checkpoint's weights (same model) instead of random ones: a fine-tune",
+    )
+
+
+def _add_model_options(p):
+    """The discriminator's variants (ours)."""
     p.add_argument(
         "--edge-negatives",
         action="store_true",
@@ -57,13 +79,6 @@ def add_commands(sub):
         help="discriminator: leave out of each example's region the scene points its object would hide"
         " from the camera, as the planner does (ours, world/occlusion.py)",
     )
-    p.add_argument(
-        "--init",
-        default=None,
-        metavar="CKPT",
-        help="start from this checkpoint's weights (same model) instead of random ones: a fine-tune",
-    )
-    p.set_defaults(fn=main)
 
 
 def main(a):

@@ -246,6 +246,22 @@ def _scenes(data: str) -> list:
     return scenes
 
 
+def _save_state(path, model, opt, sched, gen, where: dict, history: list, run: dict) -> None:
+    """A stopped run's state (`where`: its step, steps and seconds so far), written to a temporary file
+    and then renamed, so that a run stopped while writing keeps the old state."""
+    state = {
+        "model": model.state_dict(),
+        "opt": opt.state_dict(),
+        "sched": sched.state_dict(),
+        "gen": gen.get_state(),
+        **where,
+        "history": json.dumps(history),
+        "run": json.dumps(run),
+    }
+    torch.save(state, path + ".tmp")
+    os.replace(path + ".tmp", path)
+
+
 def train(name: str, data: str, out: str, test: str | None = None, settings: TrainSettings = TrainSettings()) -> str:
     """Train `name` ("relation" or "discriminator") on the dataset folder `data`; write <out>/<name>.pt
     (<out>/discriminator_edge.pt with edge negatives; with its scores on the held-out folder `test`,
@@ -270,19 +286,9 @@ def train(name: str, data: str, out: str, test: str | None = None, settings: Tra
     start, history, before = _resume(state_path, run, model, opt, sched, gen) if s.resume else (0, [], 0.0)
 
     def save_state(step):
-        state = {
-            "model": model.state_dict(),
-            "opt": opt.state_dict(),
-            "sched": sched.state_dict(),
-            "gen": gen.get_state(),
-            "step": step,
-            "steps": steps,
-            "history": json.dumps(history),
-            "seconds": before + time.time() - t0,
-            "run": json.dumps(run),
-        }
-        torch.save(state, state_path + ".tmp")  # then renamed: a run stopped while writing keeps the old state
-        os.replace(state_path + ".tmp", state_path)
+        seconds = before + time.time() - t0
+        where = {"step": step, "steps": steps, "seconds": seconds}
+        _save_state(state_path, model, opt, sched, gen, where, history, run)
 
     hide = name == "discriminator" and s.hide
     batches = _batches(name, scenes, gen, edge_share, hide)

@@ -53,36 +53,33 @@ def run_sequence(
     on_frame(k, qpos, phase) each frame of step k's motion as the simulation makes it (a live view);
     on_start(k) as step k starts, before it senses and plans; first_plan: step 0's plan, already made
     on `obs` with seeds.step_seed(seed, 0) (the classroom's Plan), used instead of planning it again."""
-    out = SequenceOutcome()
-    q_obs = world.data.qpos[world.arm_qpos].copy()
+    out, q_obs = SequenceOutcome(), world.data.qpos[world.arm_qpos].copy()
     with Sensor(world) as sensor:
         for k, (query, terms) in enumerate(steps):
             if on_start is not None:
                 on_start(k)
             if obs is None or k > 0:
                 obs = sensor.observe(noise=True, rng=seeds.rng("step view", seed, k))
-            problem = Problem(obs.points, obs.labels, query, terms, obs.camera, reach=C.REACH, check_support=True)
             shown = None if on_plan is None else (lambda p, plan, t, k=k: on_plan(k, p, plan, t))
             live = None if on_frame is None else (lambda q, phase, k=k: on_frame(k, q, phase))
-            made = first_plan if k == 0 else None
-            plan, ex, plans = plan_and_pick(
-                world,
-                problem,
-                preset,
-                ik,
-                seeds.step_seed(seed, k),
-                replans=replans,
-                on_plan=shown,
-                on_frame=live,
-                first=made,
-            )
-            out.steps.append(outcome(plan, ex, plans=plans, query=query, terms=terms, problem=problem))
+            first = first_plan if k == 0 else None
+            step = _step(world, obs, query, terms, preset, ik, seeds.step_seed(seed, k), replans, shown, live, first)
+            out.steps.append(step)
             if on_step is not None:
-                on_step(k, out.steps[-1])
-            if ex is not None and ex.planned:
-                back_to_observe(world, q_obs, ex.frames)
-            if not out.steps[-1].placed:
+                on_step(k, step)
+            if step.execution is not None and step.execution.planned:
+                back_to_observe(world, q_obs, step.execution.frames)
+            if not step.placed:
                 break
     if len(out.steps) == len(steps) and all(s.placed for s in out.steps):
         out.holds_at_end = [goal_holds(world, q, t) for q, t in steps]
     return out
+
+
+def _step(world, obs, query, terms, preset, ik, seed, replans, on_plan, on_frame, first):
+    """One step on the view `obs`: its problem as the arm poses it, planned and picked and placed."""
+    problem = Problem(obs.points, obs.labels, query, terms, obs.camera, reach=C.REACH, check_support=True)
+    plan, ex, plans = plan_and_pick(
+        world, problem, preset, ik, seed, replans=replans, on_plan=on_plan, on_frame=on_frame, first=first
+    )
+    return outcome(plan, ex, plans=plans, query=query, terms=terms, problem=problem)
