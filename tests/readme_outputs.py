@@ -13,6 +13,7 @@ import argparse
 import contextlib
 import io
 import json
+import math
 import os
 import pathlib
 import re
@@ -24,7 +25,10 @@ import tempfile
 ROOT = pathlib.Path(__file__).parent.parent
 sys.path.insert(0, str(ROOT))  # this checkout's toolkit, wherever it is installed from
 JSON_COMMANDS = ("eval", "plan", "bench")  # the commands that take --json
-SKIPPED = re.compile(r"(^|_)(s|ms|seconds|time|times|fps|per_s|rate|machine|wall|took|mb|memory)($|_)|_s$|_ms$")
+# timings, rates and their ratios (a benchmark's figures), the machine: they differ from run to run
+SKIPPED = re.compile(
+    r"(^|_)(s|ms|seconds|time|times|fps|per_s|rate|ratio|machine|wall|took|mb|memory)($|_)|_s$|_ms$|^workers_"
+)
 
 
 def commands() -> list:
@@ -87,7 +91,8 @@ def differences(a, b, where="") -> list:
         return out + [d for k in sorted(set(a) & set(b)) for d in differences(a[k], b[k], f"{where}.{k}")]
     if isinstance(a, list) and isinstance(b, list) and len(a) == len(b):
         return [d for k, (x, y) in enumerate(zip(a, b)) for d in differences(x, y, f"{where}[{k}]")]
-    return [] if a == b else [f"{where}: {json.dumps(a)[:80]} != {json.dumps(b)[:80]}"]
+    same = a == b or (isinstance(a, float) and isinstance(b, float) and math.isnan(a) and math.isnan(b))
+    return [] if same else [f"{where}: {json.dumps(a)[:80]} != {json.dumps(b)[:80]}"]
 
 
 def main() -> int:
