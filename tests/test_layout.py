@@ -23,7 +23,6 @@ ALLOWED["cli"] |= {"viewer", "lesson", "classroom"}
 SHARED = {
     None,
     "config",
-    "sizes",
     "options",
     "trust",
     "exports",

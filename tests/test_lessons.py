@@ -9,10 +9,9 @@ import re
 import shlex
 import time
 
-import background
 import numpy as np
 import pytest
-from background import BACKGROUND, ONE_THREAD
+from background import BACKGROUND, LESSONS_SITE
 
 from toolkit.exercises import CATALOGUE
 
@@ -24,9 +23,9 @@ LESSONS = sorted(p.stem for p in (ROOT / "lessons").glob("[0-9][0-9]_*.py"))
 def site():
     """Every lesson's page and its Try this's, and the demo's: `python -m toolkit lessons --try-this`,
     run in the background from the session's start (conftest.py)."""
-    rc, log = BACKGROUND.result("lessons", background.LESSONS_RUN, ONE_THREAD)
+    rc, log = BACKGROUND.result("lessons")
     assert rc == 0, log[-3000:]
-    return pathlib.Path(background.LESSONS_SITE)
+    return pathlib.Path(LESSONS_SITE)
 
 
 @pytest.mark.parametrize("lesson", LESSONS)
