@@ -23,6 +23,7 @@ ALLOWED["cli"] |= {"viewer", "lesson", "classroom"}
 SHARED = {
     None,
     "config",
+    "sizes",
     "options",
     "trust",
     "exports",
