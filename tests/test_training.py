@@ -69,7 +69,7 @@ def test_checkpoint_round_trip_and_bad_files(tmp_path):
 
 def test_resumed_training_counts_the_earlier_seconds(tmp_path):
     dataset.generate(str(tmp_path / "data"), 3, seed=4, progress=False)
-    s = train.TrainSettings(steps=3, seed=0, threads=1)
+    s = train.TrainSettings(steps=3, seed=0)
     first = checkpoint.read(train.train("discriminator", str(tmp_path / "data"), str(tmp_path / "ck"), None, s))
     again = checkpoint.read(train.train("discriminator", str(tmp_path / "data"), str(tmp_path / "ck"), None, s))["meta"]
     first = first["meta"]["train_seconds"]  # the second run resumes at step 3 of 3
@@ -176,7 +176,7 @@ def test_fine_tune_with_hide_starts_from_the_given_weights(tmp_path):
 
     dataset.generate(str(tmp_path / "data"), 3, seed=4, progress=False)
     init = os.path.join(ROOT, "checkpoints", "discriminator.pt")
-    s = train.TrainSettings(steps=1, seed=0, threads=1, resume=False, hide=True, init=init)
+    s = train.TrainSettings(steps=1, seed=0, resume=False, hide=True, init=init)
     ck = checkpoint.read(train.train("discriminator", str(tmp_path / "data"), str(tmp_path / "ck"), None, s))
     assert ck["meta"]["hide"] is True and ck["meta"]["init"] == init
     base, _ = checkpoint.load(init, Discriminator())
@@ -193,7 +193,7 @@ def test_train_head_reads_its_own_scenes_where_given(tmp_path):
     joint_data, head_data, out = (str(tmp_path / n) for n in ("joint", "head", "ck"))
     dataset.generate(joint_data, 2, seed=4, progress=False)
     dataset.generate(head_data, 3, seed=5, progress=False)
-    train.train("relation", joint_data, out, None, train.TrainSettings(steps=2, seed=0, threads=1))
+    train.train("relation", joint_data, out, None, train.TrainSettings(steps=2, seed=0))
     assert 0 == main(
         [
             "train",
@@ -223,9 +223,9 @@ def test_head_stage_keeps_the_encoders_and_fits_p_rho_on_them(tmp_path):
 
     data, out = str(tmp_path / "data"), str(tmp_path / "ck")
     dataset.generate(data, 3, seed=4, progress=False)
-    joint = train.train("relation", data, out, None, train.TrainSettings(steps=3, seed=0, threads=1))
+    joint = train.train("relation", data, out, None, train.TrainSettings(steps=3, seed=0))
     before = checkpoint.read(joint)["state_dict"]
-    path = head.train_head(data, out, steps=300, threads=1)
+    path = head.train_head(data, out, steps=300)
     ck = checkpoint.read(path)
     for name, w in ck["state_dict"].items():
         same = torch.equal(w, before[name])

@@ -49,7 +49,7 @@ def _add_run_options(p):
     """How long, from where and how the run goes."""
     p.add_argument("--steps", type=positive_int, default=None, help="optimisation steps (default: the shipped runs')")
     p.add_argument("--seed", type=seed, default=0, help="training seed")
-    p.add_argument("--threads", type=positive_int, default=2, help="torch threads")
+    p.add_argument("--threads", type=positive_int, default=2, help="torch threads (set once, as the command starts)")
     p.add_argument(
         "--no-resume",
         "--fresh",
@@ -100,7 +100,6 @@ def main(a):
     settings = TrainSettings(
         steps=a.steps or a.sizes.train_steps,
         seed=a.seed,
-        threads=a.threads,
         resume=not a.no_resume,
         edge_negatives=a.edge_negatives,
         hide=a.hide,
@@ -111,11 +110,11 @@ def main(a):
     for name in names if a.model == "all" else [a.model]:
         if name == "head":  # p_rho again on the frozen encoder of <out>/relation.pt
             init = a.init if a.model == "head" else None
-            train_head(a.head_data or a.data, a.out, init, a.test, a.seed, a.threads, settings.steps)
+            train_head(a.head_data or a.data, a.out, init, a.test, a.seed, settings.steps)
             continue
         if name == "classifier":  # on the encoder of <out>/relation.pt
             rel_path = os.path.join(a.out, "relation.pt")
-            train_classifier(a.data, a.out, rel_path, a.test, a.seed, a.threads, a.sizes.classifier_tasks)
+            train_classifier(a.data, a.out, rel_path, a.test, a.seed, a.sizes.classifier_tasks)
             continue
         if name == "edge":  # f with edge negatives too, fine-tuned from the f just trained
             edge = dataclasses.replace(settings, edge_negatives=True, init=os.path.join(a.out, "discriminator.pt"))
@@ -138,4 +137,4 @@ def _thresholds(a, workers):
     if not os.path.isdir(a.val) or not any(n.startswith("shard_") for n in os.listdir(a.val)):
         print(f"generating validation scenes in {a.val} (seed {seeds.DATA_VAL})", file=sys.stderr)
         dataset.generate(a.val, a.sizes.held_out_scenes, seed=seeds.DATA_VAL, workers=workers)
-    train_thresholds(a.val, a.out, a.threads)
+    train_thresholds(a.val, a.out)

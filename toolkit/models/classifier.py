@@ -164,7 +164,6 @@ def train_classifier(
     relation: str,
     test: str | None = None,
     seed: int = 0,
-    threads: int = 2,
     held_out_tasks: int = HELD_OUT_TASKS,
 ) -> str:
     """Train on the object clouds of `data` with the encoder of `relation`; write <out>/classifier.pt
@@ -172,7 +171,6 @@ def train_classifier(
     from tqdm import tqdm
 
     torch.manual_seed(seed)
-    torch.set_num_threads(threads)
     t0 = time.time()
     rel, _ = checkpoint.load(relation, RelationPrior())
     clouds, cats = dataset_clouds(data)

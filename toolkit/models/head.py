@@ -84,11 +84,10 @@ def fit_head(inputs, targets, weights, steps, gen):
     return p_rho.eval()
 
 
-def train_head(data, out, init=None, test=None, seed=0, threads=2, steps=None):
+def train_head(data, out, init=None, test=None, seed=0, steps=None):
     """p_rho of the relation checkpoint `init` (default <out>/relation.pt) trained again on the
     scenes in `data` (module docstring); writes <out>/relation.pt with its scores on `test`."""
     torch.manual_seed(seed)
-    torch.set_num_threads(threads)
     t0 = time.time()
     init = init or os.path.join(out, "relation.pt")
     model, joint = checkpoint.load(init, RelationPrior())

@@ -130,7 +130,6 @@ def plot_curve(history, path, title):
 class TrainSettings:
     steps: int | None = None  # None: TRAIN_STEPS[model], or FINETUNE_STEPS from `init`
     seed: int = 0
-    threads: int = 2
     resume: bool = True  # go on from <out>/.<model>.state.pt when its run had the same length
     edge_negatives: bool = False  # discriminator: move EDGE_NEG_SHARE of the negatives past their support's edge (ours)
     hide: bool = False  # discriminator: regions without what the object hides from the camera (ours)
@@ -268,7 +267,6 @@ def train(name: str, data: str, out: str, test: str | None = None, settings: Tra
     when there is one) and its training curve."""
     s = settings
     torch.manual_seed(s.seed)
-    torch.set_num_threads(s.threads)
     t0 = time.time()
     scenes = _scenes(data)
     steps = s.steps or (FINETUNE_STEPS if s.init else TRAIN_STEPS[name])
@@ -305,10 +303,9 @@ def train(name: str, data: str, out: str, test: str | None = None, settings: Tra
     return path
 
 
-def train_thresholds(val: str, out: str, threads: int = 2) -> str:
+def train_thresholds(val: str, out: str) -> str:
     """Tune p_rho's per-predicate thresholds (thresholds.py) on the validation folder `val` for the
     relation model in `out`, and write them beside it."""
-    torch.set_num_threads(threads)
     rel, _ = checkpoint.load(os.path.join(out, "relation.pt"), RelationPrior())  # f is not needed
     t = thresholds.tune(rel, val)
     path = thresholds.save(out, t, val, 3000)
