@@ -53,4 +53,5 @@ class Background:
 
 BACKGROUND = Background()
 LESSONS_SITE = tempfile.mkdtemp(prefix="toolkit-lessons-")  # the lessons' pages, once the run "lessons" is done
-ONE_THREAD = dict(os.environ, TOOLKIT_QUICK="1", OMP_NUM_THREADS="1")  # a background run keeps to its one core
+# a background run keeps to its one core
+ONE_THREAD = dict(os.environ, TOOLKIT_QUICK="1", OMP_NUM_THREADS="1", TOOLKIT_THREADS="1")

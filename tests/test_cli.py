@@ -349,3 +349,15 @@ def test_help_texts_say_what_each_option_does():
                 described = line.split("  ", 2)[-1].strip() if len(line.strip().split()) > 2 else ""
                 nxt = options[n + 1] if n + 1 < len(options) else ""
                 assert described or nxt.startswith("        "), f"{cmd}: {line.strip()} has no help text"
+
+
+def test_the_threads_a_command_takes_from_the_environment_are_checked(monkeypatch):
+    import torch
+
+    before = torch.get_num_threads()
+    monkeypatch.setenv("TOOLKIT_THREADS", "none")
+    refused(in_process("plan", "--scene", SCENE, "--goal", "nope"), "TOOLKIT_THREADS='none'", "whole number")
+    monkeypatch.setenv("TOOLKIT_THREADS", "3")
+    refused(in_process("plan", "--scene", SCENE, "--goal", "nope"), "unknown predicate")
+    assert torch.get_num_threads() == 3
+    torch.set_num_threads(before)

@@ -7,7 +7,8 @@ and says so.  A choice that only one module makes sits at the top of that module
 planner's own settings are `planning.PlannerSettings`.
 """
 
-THREADS = 2  # our choice: torch's threads in a command (set once, at the command line's entry: cli.main),
+THREADS = 2  # our choice: torch's threads in a command (set once, at the command line's entry: cli.main;
+# $TOOLKIT_THREADS instead where it is set),
 # except where it runs jobs, which keep to fanout.JOB_THREADS so that a plan is the same wherever it runs
 
 # ---------------------------------------------------------------- the kitchen (world, models, robot, eval)

@@ -60,15 +60,24 @@ JOB_COMMANDS = ("classroom",)  # commands that run their work as jobs here: torc
 
 
 def _threads(a) -> None:
-    """torch's threads for this command, set once here (config.THREADS, a job's where the command runs
-    jobs in this process, --threads where the command takes it)."""
+    """torch's threads for this command, set once here: --threads where the command takes it, a job's
+    where the command runs jobs in this process, else $TOOLKIT_THREADS or config.THREADS."""
+    import os
+
     import torch
 
     from .. import config as C
     from ..fanout import JOB_THREADS
+    from ..options import positive_int
 
     jobs = a.command in JOB_COMMANDS or (a.command == "bench" and getattr(a, "what", "") == "classroom")
-    torch.set_num_threads(getattr(a, "threads", None) or (JOB_THREADS if jobs else C.THREADS))
+    default = C.THREADS
+    if os.environ.get("TOOLKIT_THREADS"):
+        try:
+            default = positive_int(os.environ["TOOLKIT_THREADS"])
+        except argparse.ArgumentTypeError as e:
+            raise ValueError(f"TOOLKIT_THREADS={os.environ['TOOLKIT_THREADS']!r}: {e}") from None
+    torch.set_num_threads(getattr(a, "threads", None) or (JOB_THREADS if jobs else default))
 
 
 def main(argv=None, sizes=None) -> int:

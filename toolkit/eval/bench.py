@@ -63,7 +63,6 @@ def machine() -> dict:
     scale roughly with these: a machine with half the reference times runs a plan about twice as fast."""
     import torch
 
-    torch.set_num_threads(2)
     a = torch.rand(REFERENCE_SIZE, REFERENCE_SIZE, generator=torch.Generator().manual_seed(0))
 
     def products():
@@ -75,10 +74,16 @@ def machine() -> dict:
         for i in range(REFERENCE_LOOP):
             s += i
 
+    before = torch.get_num_threads()
+    torch.set_num_threads(2)  # the reference work's own threads, whatever the command's
+    try:
+        matmul = _median_ms(products)
+    finally:
+        torch.set_num_threads(before)
     return {
         "cpu": _cpu(),
         "cores": os.cpu_count(),
         "threads": 2,
-        "matmul_ms": _median_ms(products),
+        "matmul_ms": matmul,
         "python_loop_ms": _median_ms(loop),
     }

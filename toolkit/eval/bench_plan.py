@@ -2,6 +2,7 @@
 goals of two anchors, 2 threads."""
 
 import numpy as np
+import torch
 
 from .. import config as C
 from ..models import load_models
@@ -48,6 +49,6 @@ def bench_plan(
         "goals_found": goals_found / goals if goals else None,
         "batch": s.batch,
         "iterations": s.iters,
-        "threads": 2,
+        "threads": torch.get_num_threads(),
         "hide": hide,
     }

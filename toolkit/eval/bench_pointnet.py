@@ -89,9 +89,18 @@ def compare(model, q, r, rounds=7):
 def bench_pointnet(rounds: int = 7) -> dict:
     """Discriminator scores per second for B = 100 poses, fast against naive, on the planner's inputs
     and on synthetic ones; `rounds` alternating rounds of each."""
+
+    before = torch.get_num_threads()
+    torch.set_num_threads(2)  # the benchmark's threads, whatever the command's
+    try:
+        return _bench_pointnet(rounds)
+    finally:
+        torch.set_num_threads(before)
+
+
+def _bench_pointnet(rounds: int) -> dict:
     from ..models import Discriminator, load_models
 
-    torch.set_num_threads(2)
     try:
         rel, model = load_models()
         weights = "checkpoints/"
