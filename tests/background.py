@@ -54,4 +54,4 @@ class Background:
 BACKGROUND = Background()
 LESSONS_SITE = tempfile.mkdtemp(prefix="toolkit-lessons-")  # the lessons' pages, once the run "lessons" is done
 # a background run keeps to its one core
-ONE_THREAD = dict(os.environ, TOOLKIT_QUICK="1", OMP_NUM_THREADS="1", TOOLKIT_THREADS="1")
+ONE_THREAD = dict(os.environ, TOOLKIT_QUICK="1", OMP_NUM_THREADS="1")

@@ -3,15 +3,10 @@ import shutil
 import sys
 
 import pytest
-import torch
 from background import BACKGROUND, LESSONS_SITE, ONE_THREAD
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 os.environ.setdefault("TOOLKIT_QUICK", "1")
-# one torch thread in this process and the commands it starts: the background run takes the other core,
-# and two threads on a busy core wait on each other (a plan then takes twice as long, not less)
-os.environ.setdefault("TOOLKIT_THREADS", "1")
-torch.set_num_threads(int(os.environ["TOOLKIT_THREADS"]))
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 IN_BACKGROUND = {"site"}  # the fixtures whose work runs in the background (background.py)
