@@ -27,7 +27,7 @@ sys.path.insert(0, str(ROOT))  # this checkout's toolkit, wherever it is install
 JSON_COMMANDS = ("eval", "plan", "bench")  # the commands that take --json
 # timings, rates and their ratios (a benchmark's figures), the machine: they differ from run to run
 SKIPPED = re.compile(
-    r"(^|_)(s|ms|seconds|time|times|fps|per_s|rate|ratio|machine|wall|took|mb|memory)($|_)|_s$|_ms$|^workers_"
+    r"(^|_)(s|ms|seconds|time|times|fps|per_s|rate|machine|wall|took|mb|memory)($|_)|_s$|_ms$|^workers_|^ratio"
 )
 
 
@@ -103,7 +103,7 @@ def main() -> int:
     if not a.compare:
         record(a.files[0])
         return 0
-    first, second = (json.loads(pathlib.Path(f).read_text()) for f in a.files[:2])
+    first, second = (kept(json.loads(pathlib.Path(f).read_text())) for f in a.files[:2])
     found = differences(first, second)
     print("\n".join(found) if found else f"the same: {len(first)} commands, key by key")
     return 1 if found else 0
