@@ -62,11 +62,19 @@ def in_hand(X_WG: np.ndarray, points: np.ndarray) -> np.ndarray:
     return (points - X_WG[:3, 3]) @ X_WG[:3, :3]
 
 
+def _inside(local: np.ndarray, lo, hi) -> np.ndarray:
+    """Which points (in G) lie inside the box (lo, hi), its faces included: one axis at a time."""
+    x, y, z = local[:, 0], local[:, 1], local[:, 2]
+    return (x >= lo[0]) & (x <= hi[0]) & (y >= lo[1]) & (y <= hi[1]) & (z >= lo[2]) & (z <= hi[2])
+
+
 def count_collisions(X_WG, width, points, boxes=None, s: MotionSettings = MOTION) -> int:
-    """How many points lie inside the gripper's boxes at X_WG (all of `gripper_boxes`, or those given)."""
+    """How many points lie inside the gripper's boxes at X_WG (all of `gripper_boxes`, or those given).
+    The points outside the box around every box (most of a scene) are set aside first."""
     local = in_hand(X_WG, points)
     boxes = gripper_boxes(width, s=s) if boxes is None else boxes
-    return int(sum(np.all((local >= lo) & (local <= hi), axis=1).sum() for lo, hi in boxes))
+    near = local[_inside(local, np.min([lo for lo, _ in boxes], 0), np.max([hi for _, hi in boxes], 0))]
+    return int(sum(_inside(near, lo, hi).sum() for lo, hi in boxes))
 
 
 def hand_on_object(X_WG, cloud) -> int:

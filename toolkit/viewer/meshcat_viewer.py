@@ -13,7 +13,6 @@ A step can frame what it is about (a camera pose) and carry narration and pictur
 """
 
 import base64
-import inspect
 import os
 import sys
 
@@ -35,9 +34,11 @@ from .recording import FPS, OVERVIEW, STEP_SECONDS, Recording, Step
 def _caller_line():
     """The line of the running script (the __main__ file) that called into the viewer, if any."""
     main = os.path.abspath(getattr(sys.modules.get("__main__"), "__file__", "") or "")
-    for frame in inspect.stack()[2:]:
-        if os.path.abspath(frame.filename) == main:
-            return frame.lineno
+    frame = sys._getframe(2)  # the caller of the viewer's method that asks
+    while frame is not None:
+        if os.path.abspath(frame.f_code.co_filename) == main:
+            return frame.f_lineno
+        frame = frame.f_back
     return None
 
 
