@@ -41,6 +41,8 @@ class Sizes:
     bench_pointnet_rounds: int = 7  # bench pointnet: alternating rounds of each scorer
     bench_classroom_scenes: int = 5  # bench classroom: scenes the student alone plans on
     bench_classroom_students: int | None = None  # bench classroom: at most this many at once (None: --students)
+    bench_classroom_think: tuple = (5.0, 15.0)  # bench classroom: seconds a student in the crowd reads and types
+    # before each click (drawn, seeded, in this range)
     # ------------------------------------------------------------ what lessons show
     wrong_pairs_shown: int = 12  # lesson 03: pairs where the rules and the truth differ
     pairs_shown: int = 8  # lesson 05: pairs stepped through
@@ -79,6 +81,7 @@ def quick() -> Sizes:
         bench_pointnet_rounds=2,
         bench_classroom_scenes=1,
         bench_classroom_students=3,
+        bench_classroom_think=(0.5, 1.5),
         wrong_pairs_shown=3,
         pairs_shown=3,
         touching_scenes=2,

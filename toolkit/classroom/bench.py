@@ -5,7 +5,7 @@ typed: its time to the first drawn iteration and to the final placement, then Ex
 time until the outcome is known (`execute_s`), until the end-state page is drawn (`end_state_s`),
 and the arm's frames the page received a second while it ran (`execute_fps`, the page's own
 polling of /api/live).  With `students` > 1, that many students join at once, each on their own
-scene, read it and type a command about their first two objects (THINK_S), plan it, look at the
+scene, read it and type a command about their first two objects (`think`), plan it, look at the
 plan and Execute it where it was found: their times from click to first drawn iteration and to
 the outcome, and what the queue did.
 `cluster`: the room's work runs on that Dask scheduler's workers (`classroom --cluster`).
@@ -26,8 +26,7 @@ from .room import Room
 from .server import serve
 
 DIRECTIONS = ("left of", "in front of", "right of", "behind")  # the commands' relations, student by student
-JOIN_SPACING_S = 0.1  # our choice: students join this far apart (a class opening the URL) ...
-THINK_S = (5.0, 15.0)  # ... and each reads their scene and types for 5-15 s before each click (seeded)
+JOIN_SPACING_S = 0.1  # our choice: students join this far apart (a class opening the URL)
 FIGURES = {  # the figure -> the row's key (the plan's timing, then the execution's)
     "first_iteration_s": "first_iteration_s",
     "final_s": "final_s",
@@ -86,10 +85,11 @@ def _example(call) -> tuple:
     return (ex.get("command") if ex.get("checked") else None), time.perf_counter() - t0
 
 
-def _one_student(call, k: int, alone: bool) -> dict:
-    """Join, (alone: take the scene's checked example at once; in a crowd: think, type), plan the
-    command and Execute it."""
-    think = np.random.default_rng(k).uniform(*THINK_S, 2) if not alone else (0.0, 0.0)
+def _one_student(call, k: int, think=None) -> dict:
+    """Join, (alone, think None: take the scene's checked example at once; in a crowd: think for a
+    time drawn in the range `think`, type), plan the command and Execute it."""
+    alone = think is None
+    think = (0.0, 0.0) if alone else np.random.default_rng(k).uniform(*think, 2)
     st = _wait(call)[0]  # a student's first call makes their session and its first scene
     names = [o["name"] for o in st["objects"]]
     command, example_s = _example(call) if alone else (None, None)
@@ -125,12 +125,12 @@ def _figures(rows: list, prefix: str = "") -> dict:
     return out
 
 
-def _crowd(port, token, students: int) -> list:
+def _crowd(port, token, students: int, think: tuple) -> list:
     calls = [_caller(port, token, f"student-{k:03d}") for k in range(students)]
     rows = [None] * students
 
     def one(k):
-        rows[k] = _one_student(calls[k], k, alone=False)
+        rows[k] = _one_student(calls[k], k, think)
 
     threads = [threading.Thread(target=one, args=(k,)) for k in range(students)]
     for t in threads:
@@ -150,13 +150,14 @@ def _rss_mb() -> float:
         return 0.0
 
 
-def bench(scenes: int, checkpoints: str | None = None, students: int = 1, cluster: str | None = None) -> dict:
+def bench(scenes: int, checkpoints=None, students: int = 1, cluster=None, think=(5.0, 15.0)) -> dict:
     """One student alone on `scenes` scenes (their medians, and `execute_fps` at the top level); with
-    students > 1 the figures of that many students at once beside them."""
+    students > 1 the figures of that many students at once beside them, each thinking for `think`
+    seconds before each click."""
     token, room = new_token(), Room(checkpoints, 0, cluster=cluster, joins_per_minute=10_000)  # one address: the bench
     box = _start(room, token)
     try:
-        alone = [_one_student(_caller(box["port"], token, f"student-alone-{s:02d}"), s, True) for s in range(scenes)]
+        alone = [_one_student(_caller(box["port"], token, f"student-alone-{s:02d}"), s) for s in range(scenes)]
         out = {"scenes": scenes, "cluster": cluster, "slots": room.queue.slots, **_figures(alone)}
         out["execute_fps"] = out.pop("execute_fps_median")
         examples = [r["example_s"] for r in alone if r["example_s"] is not None]
@@ -164,8 +165,9 @@ def bench(scenes: int, checkpoints: str | None = None, students: int = 1, cluste
         out["rows"] = alone
         if students > 1:
             before = _rss_mb()
-            crowd = _crowd(box["port"], token, students)
-            out.update({"students": students, **_figures(crowd, "students_"), "queue_longest": room.queue.most_waiting})
+            crowd = _crowd(box["port"], token, students, think)
+            out.update({"students": students, "think_s": list(think), **_figures(crowd, "students_")})
+            out["queue_longest"] = room.queue.most_waiting
             out["memory_mb_per_session"] = round((_rss_mb() - before) / students, 1)  # the server's, this process's
             out["student_rows"] = crowd
     finally:

@@ -88,7 +88,8 @@ def _run(a) -> dict:
 
         cluster = cluster_address(a.cluster)
         students = min(a.students, a.sizes.bench_classroom_students or a.students)
-        return bench(a.scenes or a.sizes.bench_classroom_scenes, a.checkpoints, students, cluster)
+        scenes = a.scenes or a.sizes.bench_classroom_scenes
+        return bench(scenes, a.checkpoints, students, cluster, a.sizes.bench_classroom_think)
     scenes = a.scenes or a.sizes.bench_plan_scenes
     goals = a.sizes.bench_plan_goals
     return bench_plan(scenes, not a.no_hide, a.checkpoints, a.objects or C.SHOWN_OBJECT_SET, goals)
