@@ -142,6 +142,7 @@ def three_commands(server, browser):
     page.goto(server[3])
     page.wait_for_selector("#objects li", timeout=120_000)
     _frame_ready(page)
+    seed = page.inner_text("#seedShown").split()[0]
     _checked_example(page)
     names = _names(page)
     example, why = page.inner_text("#example"), page.inner_text("#exampleWhy")
@@ -170,7 +171,7 @@ def three_commands(server, browser):
                 legend=page.frame_locator("#view").locator("#legend").inner_text(),
             )
         after.append(row)
-    yield {"names": names, "example": example, "why": why, "after": after}
+    yield {"seed": seed, "names": names, "example": example, "why": why, "after": after}
     page.close()
 
 
@@ -277,20 +278,22 @@ def _checked_example(page):
     raise AssertionError("four scenes in a row had no working example")
 
 
-def test_two_students_get_their_own_seeds_and_each_try_this_executes(server, browser):
-    seeds = []
-    for _ in range(2):
-        context = browser.new_context()  # a browser of its own: a student of its own
-        page = context.new_page()
-        page.goto(server[3])
-        page.wait_for_selector("#objects li", timeout=120_000)
-        seeds.append(page.inner_text("#seedShown").split()[0])
-        _checked_example(page)
-        page.click("#useExample")
-        assert _plan_and_execute(page, page.input_value("#command"))
-        assert "Every goal holds." in page.inner_text("#outcome")
-        context.close()
-    assert seeds[0] != seeds[1]
+def test_two_students_get_their_own_seeds_and_each_try_this_executes(server, browser, three_commands):
+    """The first student is three_commands' (its first command the checked example, executed with
+    every goal holding: test_the_checked_example_executes...); the second joins here."""
+    first = three_commands["after"][0]
+    assert first["command"] == three_commands["example"] and "Every goal holds." in first["outcome"]
+    context = browser.new_context()  # a browser of its own: a student of its own
+    page = context.new_page()
+    page.goto(server[3])
+    page.wait_for_selector("#objects li", timeout=120_000)
+    seed = page.inner_text("#seedShown").split()[0]
+    _checked_example(page)
+    page.click("#useExample")
+    assert _plan_and_execute(page, page.input_value("#command"))
+    assert "Every goal holds." in page.inner_text("#outcome")
+    context.close()
+    assert seed != three_commands["seed"]
 
 
 def test_the_instructors_page_lists_the_students_and_its_demo_reaches_every_one(server, browser):

@@ -17,7 +17,9 @@ def test_quick_sizes_are_no_larger_than_full_ones():
         a, b = getattr(full, f.name), getattr(quick, f.name)
         if f.name == "name" or a == b:
             continue
-        if isinstance(a, tuple):
+        if isinstance(a, tuple) and len(a) == len(b):  # a range: each end no larger
+            assert all(0 < y <= x for x, y in zip(a, b)), f.name
+        elif isinstance(a, tuple):  # a choice of values: some of them
             assert set(b) <= set(a), f.name
         elif a is None:  # full: all of them
             assert b is not None and b > 0, f.name

@@ -38,6 +38,7 @@ class Sizes:
     bench_datagen_scenes: int = 40  # bench datagen: scenes a run
     bench_cluster_scenes: int = 16  # bench cluster: scenes generated
     bench_cluster_tasks: int = 6  # bench cluster: Table 1 tasks
+    bench_cluster_workers: tuple = (1, 2)  # bench cluster: each count of workers, local and on the cluster
     bench_pointnet_rounds: int = 7  # bench pointnet: alternating rounds of each scorer
     bench_classroom_scenes: int = 5  # bench classroom: scenes the student alone plans on
     bench_classroom_students: int | None = None  # bench classroom: at most this many at once (None: --students)
@@ -78,6 +79,7 @@ def quick() -> Sizes:
         bench_datagen_scenes=4,
         bench_cluster_scenes=4,
         bench_cluster_tasks=2,
+        bench_cluster_workers=(2,),
         bench_pointnet_rounds=2,
         bench_classroom_scenes=1,
         bench_classroom_students=3,

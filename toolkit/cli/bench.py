@@ -74,7 +74,8 @@ def _run(a) -> dict:
     if a.what == "cluster":
         from ..eval.bench_cluster import bench_cluster
 
-        return bench_cluster(a.scenes or a.sizes.bench_cluster_scenes, a.sizes.bench_cluster_tasks)
+        sizes = a.sizes
+        return bench_cluster(a.scenes or sizes.bench_cluster_scenes, sizes.bench_cluster_tasks, sizes.bench_cluster_workers)
     if a.what == "pointnet":
         return bench_pointnet(a.sizes.bench_pointnet_rounds)
     if a.what == "classroom":

@@ -47,8 +47,8 @@ def _runs(scenes: int, tasks: int, fan: Fanout) -> dict:
     return {"scenes_per_s": scenes / gen, "table1_tasks_per_s": tasks / t1}
 
 
-def bench_cluster(scenes: int = 16, tasks: int = 6) -> dict:
-    """Each figure for workers 1 and 2, local and on a local Dask cluster, and cluster / local."""
+def bench_cluster(scenes: int = 16, tasks: int = 6, workers: tuple = (1, 2)) -> dict:
+    """Each figure for each count of `workers`, local and on a local Dask cluster, and cluster / local."""
     import logging
 
     import dask
@@ -56,7 +56,8 @@ def bench_cluster(scenes: int = 16, tasks: int = 6) -> dict:
 
     logging.getLogger("distributed").setLevel(logging.ERROR)  # the local cluster's start and stop
     out = {"objects": C.OBJECT_SET, "scenes": scenes, "tasks": tasks, "shard_scenes": BENCH_SHARD}
-    for w in (1, 2):
+    out["workers"] = list(workers)
+    for w in workers:
         out[f"local_{w}"] = _runs(scenes, tasks, Fanout(w))
         with (
             dask.config.set(WORKER_CONFIG),
@@ -76,7 +77,7 @@ def format_bench_cluster(res: dict) -> str:
         f"cluster ({res['objects']} objects; {res['scenes']} scenes in shards of {res['shard_scenes']},"
         f" {res['tasks']} Table 1 tasks of full_lf100):"
     ]
-    for w in (1, 2):
+    for w in res["workers"]:
         lo, cl, r = res[f"local_{w}"], res[f"cluster_{w}"], res[f"ratio_{w}"]
         lines.append(
             f"  {w} worker{'s' if w > 1 else ''}: {lo['scenes_per_s']:.2f} scenes/s local, {cl['scenes_per_s']:.2f} on"
