@@ -218,7 +218,7 @@ def test_bench_classroom_with_thirty_students_runs_on_the_cluster(cluster):
     r = _cli("bench", "classroom", "--students", "30", "--cluster", cluster.address, "--json")
     assert r.returncode == 0, r.stderr[-2000:]
     out = json.loads(r.stdout)
-    assert out["cluster"] == cluster.address and out["students"] == 3  # quick mode: a small crowd
+    assert out["cluster"] == cluster.address and out["students"] == 2  # quick mode: a small crowd
     assert out["slots"] == 2 and out["first_iteration_s_median"] > 0 and out["students_first_iteration_s_p90"] > 0
     assert out["execute_fps"] > 0 and out["students_planned"] >= 1 and "machine" in out
 

@@ -3,6 +3,8 @@ place, is picked and placed by the arm whatever its origin, named by its file; e
 there, not a mesh, empty, inside-out, flat, in millimetres, one no grasp of the hand fits) gets its
 one line and exit 2 before any work; a folder of meshes is a Table 3, a broken file listed."""
 
+import contextlib
+import io
 import json
 
 import pytest
@@ -107,31 +109,62 @@ def _executed(path, seed, tmp_path, capsys):
     return json.loads(capsys.readouterr().out.strip().splitlines()[-1])
 
 
-def test_the_same_mesh_with_its_origin_anywhere_is_placed_and_judged_alike(tmp_path, capsys):
-    """At its base, at its centre or far off: one pose, one verdict (the mesh is recentred to its base).
-    The files are .obj, whose coordinates are decimals: an STL keeps float32, which 3 m off the
-    origin loses 0.1 micrometre, and the settling of a scene follows such a difference."""
+CUBE_SEEDS, CYLINDER_SEEDS = (0, 1), (0, 1)  # seeds where each plans (found by running plan --execute)
+ORIGINS = {"centre": (0, 0, 0), "base": (0, 0, 0.05), "far": (1.0, -2.0, 3.0)}  # where the cylinder's origin is
+
+
+@pytest.fixture(scope="module")
+def cylinder_origins(tmp_path_factory):
+    """plan --execute at CYLINDER_SEEDS[0] of one cylinder, its origin at each of ORIGINS, each file
+    named "cylinder" (in a folder of its own): {origin: (the JSON row, the output folder)}.  The files
+    are .obj, whose coordinates are decimals: an STL keeps float32, which 3 m off the origin loses
+    0.1 micrometre, and the settling of a scene follows such a difference."""
     cylinder = trimesh.creation.cylinder(radius=0.03, height=0.1)  # its origin at its centre
-    rows = []
-    for name, offset in (("centre", (0, 0, 0)), ("base", (0, 0, 0.05)), ("far", (1.0, -2.0, 3.0))):
-        path = _write(tmp_path, f"can_{name}.obj", _moved(cylinder, offset))
-        rows.append(_executed(path, CYLINDER_SEEDS[0], tmp_path / name, capsys))
+    rows = {}
+    for name, offset in ORIGINS.items():
+        folder = tmp_path_factory.mktemp(name)
+        path = _write(folder, "cylinder.obj", _moved(cylinder, offset))
+        printed = io.StringIO()
+        with contextlib.redirect_stdout(printed):
+            rc = main(
+                [
+                    "plan",
+                    "--seed",
+                    str(CYLINDER_SEEDS[0]),
+                    "--object",
+                    path,
+                    "--execute",
+                    "--json",
+                    "--out",
+                    str(folder / "out"),
+                ]
+            )
+        assert rc == 0
+        rows[name] = (json.loads(printed.getvalue().strip().splitlines()[-1]), folder / "out")
+    return rows
+
+
+def test_the_same_mesh_with_its_origin_anywhere_is_placed_and_judged_alike(cylinder_origins):
+    """At its base, at its centre or far off: one pose, one verdict (the mesh is recentred to its base)."""
+    rows = [row for row, _ in cylinder_origins.values()]
     keys = ("planned", "grasped", "placed", "every_goal_holds", "moved_cm", "delta", "terms", "reason")
     assert all({k: r[k] for k in keys} == {k: rows[0][k] for k in keys} for r in rows), rows
-    assert rows[0]["every_goal_holds"] and rows[0]["query"] == "can centre"
-
-
-CUBE_SEEDS, CYLINDER_SEEDS = (0, 1), (0, 1)  # seeds where each plans (found by running plan --execute)
+    assert rows[0]["every_goal_holds"] and rows[0]["query"] == "cylinder"
 
 
 @pytest.mark.parametrize("shape", ["cube", "cylinder"])
-def test_a_users_cube_and_cylinder_are_picked_and_placed_by_the_arm(tmp_path, capsys, shape):
+def test_a_users_cube_and_cylinder_are_picked_and_placed_by_the_arm(tmp_path, capsys, shape, request):
+    """The cylinder's first seed is cylinder_origins' run with its origin at its centre."""
     mesh = trimesh.creation.box((0.05, 0.05, 0.05)) if shape == "cube" else trimesh.creation.cylinder(0.03, 0.1)
     path = _write(tmp_path, f"{shape}.stl", mesh)
     for seed in CUBE_SEEDS if shape == "cube" else CYLINDER_SEEDS:
-        row = _executed(path, seed, tmp_path / str(seed), capsys)
+        if shape == "cylinder" and seed == CYLINDER_SEEDS[0]:
+            row, out = request.getfixturevalue("cylinder_origins")["centre"]
+        else:
+            out = tmp_path / str(seed)
+            row = _executed(path, seed, out, capsys)
         assert row["query"] == shape and row["planned"] and row["grasped"] and row["placed"], row
-        assert row["every_goal_holds"] and row["moved_cm"] < 5 and (tmp_path / str(seed) / "plan.html").exists()
+        assert row["every_goal_holds"] and row["moved_cm"] < 5 and (out / "plan.html").exists()
 
 
 def test_a_folder_of_meshes_is_a_table3_and_a_broken_file_is_listed(tmp_path, capsys):

@@ -82,7 +82,7 @@ def quick() -> Sizes:
         bench_cluster_workers=(2,),
         bench_pointnet_rounds=2,
         bench_classroom_scenes=1,
-        bench_classroom_students=3,
+        bench_classroom_students=2,
         bench_classroom_think=(0.5, 1.5),
         wrong_pairs_shown=3,
         pairs_shown=3,
