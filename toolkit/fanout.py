@@ -46,11 +46,40 @@ class Fanout:
 
 ADDRESS = re.compile(r"^(tcp|tls)://(\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9.-]+):(\d{1,5})$")  # scheme://host:port
 PROBE_S = 5  # our choice: how long a scheduler may take to answer the handshake before it is said unreachable
+PROBE_START_S = 60  # our choice: how long the probe's process may take to import Dask before the handshake
 PROBE = (  # the handshake, in a process of its own: whatever the address answers, it cannot hang or fill this one
     "import sys, logging; logging.disable(logging.CRITICAL); from distributed import Client; "
+    "print('ready', flush=True); "
     "c = Client(sys.argv[1], timeout=sys.argv[2], set_as_default=False); "
-    "print(len(c.scheduler_info().get('workers', {}))); c.close()"
+    "print(len(c.scheduler_info().get('workers', {})), flush=True); c.close()"
 )
+
+
+def _handshake(address: str) -> str | None:
+    """The probe's answer (the scheduler's worker count, as text), or None where none came within
+    PROBE_S of the handshake's start (Dask's own timeout does not bound a server that never answers)."""
+    import queue
+    import subprocess
+
+    cmd = [sys.executable, "-c", PROBE, address, f"{PROBE_S}s"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+    lines = queue.Queue()
+
+    def read():
+        for line in proc.stdout:
+            lines.put(line.strip())
+        lines.put(None)  # the probe ended
+
+    threading.Thread(target=read, daemon=True).start()
+    try:
+        if lines.get(timeout=PROBE_START_S) != "ready":
+            return None
+        return lines.get(timeout=PROBE_S + 1)
+    except queue.Empty:
+        return None
+    finally:
+        proc.kill()
+        proc.wait()
 
 
 def check_address(address: str) -> str:
@@ -62,18 +91,11 @@ def check_address(address: str) -> str:
         raise ValueError(
             f"{address!r} is not a Dask scheduler's address: give tcp://HOST:PORT, e.g. tcp://10.0.0.5:8786 ({where})"
         )
-    import subprocess
-
-    try:
-        done = subprocess.run(
-            [sys.executable, "-c", PROBE, address, f"{PROBE_S}s"], capture_output=True, text=True, timeout=PROBE_S + 10
-        )
-    except subprocess.TimeoutExpired:
-        done = None
-    if done is None or done.returncode != 0 or not done.stdout.strip().isdigit():
+    workers = _handshake(address)
+    if workers is None or not workers.isdigit():
         said = f"no Dask scheduler answers at {address} within {PROBE_S} s"
         raise ValueError(f"{said}; start one with `dask scheduler`, or check {where}")
-    if int(done.stdout) == 0:
+    if int(workers) == 0:
         print(f"the Dask scheduler at {address} has no workers yet: jobs wait for one", file=sys.stderr)
     return address
 
