@@ -28,6 +28,7 @@ SHARED = {
     "trust",
     "exports",
     "fanout",
+    "dask_address",
     "__version__",
     "__init__",
     "__main__",

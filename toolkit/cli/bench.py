@@ -85,7 +85,7 @@ def _run(a) -> dict:
         if a.students > MAX_STUDENTS:
             raise ValueError(f"--students {a.students}: a classroom keeps at most {MAX_STUDENTS} sessions")
 
-        from ..fanout import cluster_address
+        from ..dask_address import cluster_address
 
         cluster = cluster_address(a.cluster)
         students = min(a.students, a.sizes.bench_classroom_students or a.students)

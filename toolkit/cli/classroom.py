@@ -88,7 +88,7 @@ def main(a):
 
     from ..classroom.room import Room
     from ..classroom.server import serve, url
-    from ..fanout import cluster_address
+    from ..dask_address import cluster_address
     from ..trust import new_token
 
     address = host_address(a.host)
