@@ -124,8 +124,10 @@ def _view(page):
 
 
 def _draws(img):
-    """A drawn scene, not the empty gradient: many distinct colours in the view."""
-    return len(np.unique(img.reshape(-1, 3) // 8, axis=0)) > 200
+    """A drawn scene, not the empty gradient: many distinct colours in the view (each channel in 32
+    levels, the three packed in one number)."""
+    q = img.reshape(-1, 3) // 8
+    return len(np.unique((q[:, 0] << 10) | (q[:, 1] << 5) | q[:, 2])) > 200
 
 
 def test_next_changes_the_picture_before_any_play(site, browser):
@@ -165,9 +167,9 @@ def test_every_link_of_the_start_page_opens_a_page_that_draws(site, browser):
     for href, (page, errors) in pages:
         page.wait_for_function("window.toolkitPage !== undefined", timeout=60_000)
         t0 = time.time()  # drawn once its view has many colours (within 10 s; it has been loading all along)
-        while not _draws(_view(page)) and time.time() - t0 < 10:
+        while not (drawn := _draws(_view(page))) and time.time() - t0 < 10:
             page.wait_for_timeout(100)
-        assert _draws(_view(page)) and not errors, (href, errors)
+        assert drawn and not errors, (href, errors)
         top, title_at = page.evaluate(
             "() => { const t = document.getElementById('text'); return [t.scrollTop,"
             " t.querySelector('h1').getBoundingClientRect().top]; }"
