@@ -7,9 +7,11 @@ import socket
 import subprocess
 import sys
 import time
+from unittest import mock
 
 import numpy as np
 import pytest
+from test_cli import in_process
 
 from toolkit.fanout import Fanout, run_jobs
 
@@ -24,10 +26,17 @@ def _free_port() -> int:
 
 
 def _cli(*args, env=None):
+    """`python -m toolkit ARGS` in a process of its own, `env` added to this one's."""
     env = {**os.environ, **(env or {})}
     return subprocess.run(
         [sys.executable, "-m", "toolkit", *args], capture_output=True, text=True, timeout=600, env=env
     )
+
+
+def _here(*args, env=None):
+    """The same command in this process (no start-up cost), with `env` set while it runs."""
+    with mock.patch.dict(os.environ, env or {}):
+        return in_process(*args)
 
 
 class Cluster:
@@ -97,7 +106,7 @@ def cluster(tmp_path_factory):
 @pytest.fixture(scope="module")
 def local_table1(tmp_path_factory):
     out = tmp_path_factory.mktemp("local")
-    r = _cli(*TABLE1, "--out", str(out), "--json")
+    r = _here(*TABLE1, "--out", str(out), "--json")
     assert r.returncode == 0, r.stderr
     return out
 
@@ -117,8 +126,8 @@ def _table(folder):
 
 def test_generate_on_the_cluster_writes_the_local_shards(cluster, tmp_path):
     local, remote = tmp_path / "local", tmp_path / "remote"
-    assert _cli("generate", "--scenes", "6", "--out", str(local)).returncode == 0
-    r = _cli("generate", "--scenes", "6", "--out", str(remote), "--cluster", cluster.address)
+    assert _here("generate", "--scenes", "6", "--out", str(local)).returncode == 0
+    r = _here("generate", "--scenes", "6", "--out", str(remote), "--cluster", cluster.address)
     assert r.returncode == 0, r.stderr
     names = sorted(p.name for p in local.glob("shard_*.npz"))
     assert len(names) == 2 and names == sorted(p.name for p in remote.glob("shard_*.npz"))
@@ -128,7 +137,7 @@ def test_generate_on_the_cluster_writes_the_local_shards(cluster, tmp_path):
 
 
 def test_table1_on_the_cluster_equals_the_local_run(cluster, local_table1, tmp_path):
-    r = _cli(*TABLE1, "--out", str(tmp_path), "--json", env={"DASK_SCHEDULER_ADDRESS": cluster.address})
+    r = _here(*TABLE1, "--out", str(tmp_path), "--json", env={"DASK_SCHEDULER_ADDRESS": cluster.address})
     assert r.returncode == 0, r.stderr
     assert len(_rows(tmp_path)) == 8 and _rows(tmp_path) == _rows(local_table1)
     assert _table(tmp_path) == _table(local_table1)

@@ -1,14 +1,9 @@
 import json
-import subprocess
-import sys
 
 import numpy as np
+from test_cli import in_process as _cli
 
 from toolkit.world import dataset
-
-
-def _cli(*args):
-    return subprocess.run([sys.executable, "-m", "toolkit", *args], capture_output=True, text=True, timeout=600)
 
 
 def test_generate_resume_and_inspect(tmp_path):

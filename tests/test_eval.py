@@ -2,11 +2,10 @@
 
 import json
 import os
-import subprocess
-import sys
 
 import numpy as np
 import pytest
+from test_cli import in_process
 
 from toolkit import config as C
 
@@ -102,14 +101,7 @@ def test_table3_pools_its_trial_sets(tmp_path):
     """eval table3 --sets 2 (quick mode: 1 object x 1 trial per setting and set) reports each set
     and pools them: the pooled counts are the sets' sums, the rates are fractions of them."""
 
-    env = dict(os.environ, TOOLKIT_QUICK="1")
-    r = subprocess.run(
-        [sys.executable, "-m", "toolkit", "eval", "table3", "--sets", "2", "--json", "--out", str(tmp_path)],
-        env=env,
-        capture_output=True,
-        text=True,
-        timeout=600,
-    )
+    r = in_process("eval", "table3", "--sets", "2", "--json", "--out", str(tmp_path))
     assert r.returncode == 0, r.stderr[-1500:]
     out = json.loads(r.stdout)
     assert out["seeds"] == [0, 1] and set(out["per_seed"]) == {"0", "1"}
