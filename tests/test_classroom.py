@@ -233,11 +233,17 @@ def test_the_parse_is_a_sentence_and_the_placeholder_names_objects_here(server, 
     page.close()
 
 
-def test_cancel_during_execute_stops_the_arm_within_a_second(server, browser):
+def test_cancel_during_execute_stops_the_arm_within_a_second(server, browser, three_commands):
+    """On a fresh scene of three_commands' seed, whose example the board has checked already."""
     _, base, token, url, _ = server
     page = browser.new_page()
     page.goto(url)
     page.wait_for_selector("#objects li", timeout=120_000)
+    _idle(page)
+    seed = three_commands["seed"]
+    page.fill("#seed", seed)
+    page.click("#newScene")
+    page.wait_for_function("(s) => document.getElementById('seedShown').textContent.startsWith(s + ' ')", arg=seed)
     _idle(page)
     _checked_example(page)
     page.click("#useExample")

@@ -75,7 +75,8 @@ def _run(a) -> dict:
         from ..eval.bench_cluster import bench_cluster
 
         sizes = a.sizes
-        return bench_cluster(a.scenes or sizes.bench_cluster_scenes, sizes.bench_cluster_tasks, sizes.bench_cluster_workers)
+        scenes = a.scenes or sizes.bench_cluster_scenes
+        return bench_cluster(scenes, sizes.bench_cluster_tasks, sizes.bench_cluster_workers)
     if a.what == "pointnet":
         return bench_pointnet(a.sizes.bench_pointnet_rounds)
     if a.what == "classroom":
