@@ -20,6 +20,7 @@ import urllib.request
 import numpy as np
 import tornado.ioloop
 
+from ..sizes import FULL
 from ..trust import new_token
 from ..viewer.classroom_page import LIVE_MS, POLL_MS
 from .room import Room
@@ -150,7 +151,7 @@ def _rss_mb() -> float:
         return 0.0
 
 
-def bench(scenes: int, checkpoints=None, students: int = 1, cluster=None, think=(5.0, 15.0)) -> dict:
+def bench(scenes: int, checkpoints=None, students: int = 1, cluster=None, think=FULL.bench_classroom_think) -> dict:
     """One student alone on `scenes` scenes (their medians, and `execute_fps` at the top level); with
     students > 1 the figures of that many students at once beside them, each thinking for `think`
     seconds before each click."""

@@ -12,6 +12,7 @@ import time
 from .. import config as C
 from ..fanout import Fanout
 from ..planning.settings import DEFAULT_PRESET
+from ..sizes import FULL
 from .setup import EvalSetup
 
 BENCH_SHARD = 4  # our choice: scenes a shard in this benchmark, so that 2 workers share 16 scenes evenly
@@ -47,7 +48,7 @@ def _runs(scenes: int, tasks: int, fan: Fanout) -> dict:
     return {"scenes_per_s": scenes / gen, "table1_tasks_per_s": tasks / t1}
 
 
-def bench_cluster(scenes: int = 16, tasks: int = 6, workers: tuple = (1, 2)) -> dict:
+def bench_cluster(scenes: int = 16, tasks: int = 6, workers: tuple = FULL.bench_cluster_workers) -> dict:
     """Each figure for each count of `workers`, local and on a local Dask cluster, and cluster / local."""
     import logging
 
