@@ -3,12 +3,11 @@ place, is picked and placed by the arm whatever its origin, named by its file; e
 there, not a mesh, empty, inside-out, flat, in millimetres, one no grasp of the hand fits) gets its
 one line and exit 2 before any work; a folder of meshes is a Table 3, a broken file listed."""
 
-import contextlib
-import io
 import json
 
 import pytest
 import trimesh
+from test_cli import in_process
 
 from toolkit.cli import main
 from toolkit.world.tasks import make_task
@@ -124,23 +123,10 @@ def cylinder_origins(tmp_path_factory):
     for name, offset in ORIGINS.items():
         folder = tmp_path_factory.mktemp(name)
         path = _write(folder, "cylinder.obj", _moved(cylinder, offset))
-        printed = io.StringIO()
-        with contextlib.redirect_stdout(printed):
-            rc = main(
-                [
-                    "plan",
-                    "--seed",
-                    str(CYLINDER_SEEDS[0]),
-                    "--object",
-                    path,
-                    "--execute",
-                    "--json",
-                    "--out",
-                    str(folder / "out"),
-                ]
-            )
-        assert rc == 0
-        rows[name] = (json.loads(printed.getvalue().strip().splitlines()[-1]), folder / "out")
+        args = ("--object", path, "--execute", "--json", "--out", str(folder / "out"))
+        r = in_process("plan", "--seed", str(CYLINDER_SEEDS[0]), *args)
+        assert r.returncode == 0, r.stderr[-1500:]
+        rows[name] = (json.loads(r.stdout.strip().splitlines()[-1]), folder / "out")
     return rows
 
 
