@@ -3,9 +3,12 @@ import shutil
 import sys
 
 import pytest
-from background import BACKGROUND, LESSONS_SITE, ONE_THREAD
+from background import BACKGROUND, LESSONS_SITE, ONE_THREAD, OWNS_RUNS, RUNS
 
 os.environ.setdefault("MUJOCO_GL", "egl")
+if "PYTEST_XDIST_WORKER" in os.environ:  # one of README's two workers: each keeps to one core's threads
+    os.environ.setdefault("OMP_NUM_THREADS", "1")  # (torch's and numpy's, here and in what a test starts)
+    os.environ.setdefault("TOOLKIT_THREADS", "1")
 os.environ.setdefault("TOOLKIT_QUICK", "1")
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
@@ -22,8 +25,9 @@ def pytest_collection_modifyitems(session, config, items):
 
 
 def pytest_collection_finish(session):
-    """Start the background runs the collected tests need: every lesson (quick, headless, and each
-    with its Try this) and the demo, through `python -m toolkit lessons`, one process at a time."""
+    """Start the background runs the collected tests need, unless another worker of the session has:
+    every lesson (quick, headless, and each with its Try this) and the demo, through `python -m
+    toolkit lessons`, one process at a time."""
     if any(_waits(i) for i in session.items):
         cmd = [sys.executable, "-m", "toolkit", "lessons", "--out", LESSONS_SITE, "--jobs", "1", "--try-this"]
         BACKGROUND.add("lessons", cmd, ONE_THREAD)
@@ -31,8 +35,10 @@ def pytest_collection_finish(session):
 
 
 def pytest_sessionfinish(session, exitstatus):
-    BACKGROUND.stop()
-    shutil.rmtree(LESSONS_SITE, ignore_errors=True)
+    others = "PYTEST_XDIST_WORKER" in os.environ  # the other workers' tests may still need the runs
+    BACKGROUND.stop(wait=others and exitstatus != pytest.ExitCode.INTERRUPTED)
+    if OWNS_RUNS:
+        shutil.rmtree(RUNS, ignore_errors=True)
 
 
 @pytest.fixture(scope="module")
