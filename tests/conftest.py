@@ -19,9 +19,27 @@ def _waits(item) -> bool:
     return bool(IN_BACKGROUND & set(getattr(item, "fixturenames", ())))
 
 
+# on two workers, the files that take longest go first (the lessons' file waits for their run, which the
+# other worker's tests share the cores with), so that both workers end together
+LONG_FIRST = ("test_lessons", "test_classroom", "test_readme", "test_cluster", "test_eval", "test_cli")
+
+
+def pytest_configure(config):
+    if hasattr(config.option, "loadscopereorder"):  # xdist hands the files out in the order collected
+        config.option.loadscopereorder = False
+
+
+def _rank(item) -> int:
+    name = item.path.stem
+    return LONG_FIRST.index(name) if name in LONG_FIRST else len(LONG_FIRST)
+
+
 def pytest_collection_modifyitems(session, config, items):
-    """The tests that wait on a background run go last, so the others run while it works."""
+    """Alone, the tests that wait on a background run go last, so the others run while it works; on
+    xdist's workers, the files of LONG_FIRST first."""
     items[:] = [i for i in items if not _waits(i)] + [i for i in items if _waits(i)]
+    if "PYTEST_XDIST_WORKER" in os.environ:
+        items.sort(key=_rank)
 
 
 def pytest_collection_finish(session):
