@@ -133,3 +133,31 @@ def test_an_edge_cutting_into_the_carried_object_is_a_hit(ik):
     assert cKDTree(box).query(edge)[0].min() > MOTION.carry_margin
     assert not carried_clear(ik, [q0], T0, box, edge)
     assert carried_clear(ik, [q0], T0, box, edge + [0.0, 0.0, 0.07])
+
+
+@pytest.mark.parametrize("shape", ["a marker lying flat", "a box"])
+def test_the_hull_test_gives_the_triangulations_answer(shape):
+    """clearance.inside_hull, which sets aside the points outside a face's plane before the
+    triangulation's search, finds the points find_simplex finds, inside, outside and near the faces."""
+    import trimesh
+    from scipy.spatial import Delaunay
+
+    from toolkit.robot.clearance import hull_planes, inside_hull
+
+    rng = np.random.default_rng(0)
+    if shape == "a box":
+        mesh = trimesh.creation.box((0.06, 0.04, 0.12))
+    else:
+        mesh = trimesh.creation.cylinder(radius=0.009, height=0.12)
+        mesh.apply_transform(trimesh.transformations.rotation_matrix(np.pi / 2, [0, 1, 0]))
+    cloud = np.asarray(mesh.sample(400, seed=0)) + rng.normal(0, 0.001, (400, 3))
+    tri = Delaunay(cloud)
+    planes = hull_planes(tri, cloud.mean(0))
+    points = np.r_[
+        rng.uniform(cloud.min(0) - 0.02, cloud.max(0) + 0.02, (4000, 3)),  # around it
+        cloud[:200] * 0.999 + cloud.mean(0) * 0.001,  # just inside the surface
+        cloud[:200] * 1.001 - cloud.mean(0) * 0.001,  # just outside it
+    ]
+    found = inside_hull(tri, planes, points)
+    assert np.array_equal(found, tri.find_simplex(points) >= 0)
+    assert 100 < found.sum() < len(points) - 100

@@ -11,6 +11,8 @@ points the camera saw (the scene is the segmented cloud, as everywhere in planni
 Each allows `noise_points` points for sensor noise.
 """
 
+import functools
+
 import mujoco
 import numpy as np
 from scipy.spatial import ConvexHull, Delaunay, cKDTree
@@ -100,17 +102,51 @@ def carried_clear(ik, qs, X_WG, cloud, obstacles, margin=None, s: MotionSettings
     tree = obstacles if isinstance(obstacles, cKDTree) else cKDTree(np.asarray(obstacles).reshape(-1, 3))
     if tree.n == 0:
         return True
-    X_GW = np.linalg.inv(X_WG)
-    p_G = cloud @ X_GW[:3, :3].T + X_GW[:3, 3]  # the object in the TCP frame, where it stays while carried
-    hull, mid = Delaunay(p_G), p_G.mean(0)
-    radius = float(np.linalg.norm(p_G - mid, axis=1).max())
+    p_G, hull, planes, mid, radius = _held(np.asarray(cloud, float).tobytes(), np.asarray(X_WG, float).tobytes())
     for q in qs:
         X = ik.fk(q)
         d, _ = tree.query(p_G @ X[:3, :3].T + X[:3, 3], distance_upper_bound=margin)
         near = int(np.isfinite(d).sum())
         close = tree.query_ball_point(X[:3, :3] @ mid + X[:3, 3], radius)  # obstacle points that may lie inside
         if close:
-            near += int((hull.find_simplex(H.in_hand(X, tree.data[close])) >= 0).sum())
+            near += int(inside_hull(hull, planes, H.in_hand(X, tree.data[close])).sum())
         if near > s.noise_points:
             return False
     return True
+
+
+@functools.lru_cache(maxsize=MOTION.grasps_tried)
+def _held(cloud: bytes, X_WG: bytes) -> tuple:
+    """The held object in the TCP frame, where it stays while carried: its points, their
+    triangulation and its faces' planes, its centre and radius; made once for a cloud and a grasp
+    (the checks of the grasps tried share them over every placement)."""
+    cloud, X_WG = np.frombuffer(cloud).reshape(-1, 3), np.frombuffer(X_WG).reshape(4, 4)
+    X_GW = np.linalg.inv(X_WG)
+    p_G = cloud @ X_GW[:3, :3].T + X_GW[:3, 3]
+    hull, mid = Delaunay(p_G), p_G.mean(0)
+    return p_G, hull, hull_planes(hull, mid), mid, float(np.linalg.norm(p_G - mid, axis=1).max())
+
+
+HULL_TOL = 1e-9  # (m) a point this far or less outside a face's plane is left to the triangulation to judge
+
+
+def hull_planes(tri: Delaunay, inside: np.ndarray) -> np.ndarray:
+    """The planes of the triangulation's outer faces, (F, 4) rows (n, d) with n a unit normal and
+    n . x + d > 0 outside (`inside` is a point within the hull); a degenerate face's row is zero."""
+    a, b, c = (tri.points[tri.convex_hull[:, k]] for k in range(3))
+    n = np.cross(b - a, c - a)
+    length = np.linalg.norm(n, axis=1, keepdims=True)
+    n = np.where(length > 1e-12, n / np.maximum(length, 1e-12), 0.0)
+    d = -(n * a).sum(1)
+    out = np.where(n @ inside + d > 0, -1.0, 1.0)[:, None]  # each normal turned away from `inside`
+    return np.c_[n, d] * out
+
+
+def inside_hull(tri: Delaunay, planes: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """Which points lie in the triangulation (its find_simplex >= 0); those outside a face's plane
+    by more than HULL_TOL are outside without the search, which is slow on thin triangulations."""
+    maybe = np.all(points @ planes[:, :3].T + planes[:, 3] <= HULL_TOL, axis=1)
+    found = np.zeros(len(points), bool)
+    if maybe.any():
+        found[maybe] = tri.find_simplex(points[maybe]) >= 0
+    return found
