@@ -280,33 +280,3 @@ def test_a_marker_lying_flat_is_taken_from_the_top_with_the_fingertips_above_the
     for g in [g for g in grasps if g.kind == "top"]:
         tip = g.X_WG[2, 3] - H.FINGER_TIP  # the fingertips, 1 cm past the TCP along the approach (down)
         assert tip >= MOTION.tip_above_support - 1e-6 and g.X_WG[2, 3] + H.FINGER_PAD[0] < 0.018
-
-
-def test_the_counters_noisy_points_do_not_block_the_fingers_and_a_flat_neighbour_does():
-    """A marker lying flat on a counter whose seen points scatter 1 cm around its height: the
-    fingers' check (motion.fingers_scene) leaves out the counter's points within support_noise of
-    it, so top grasps clear the scene; a flat neighbour's points at the same heights still block the
-    grasps whose fingers come down on them, and the kitchen's points below the counter stay."""
-    import trimesh
-
-    from toolkit.robot import grasp as G
-    from toolkit.robot.motion import fingers_scene
-
-    marker = trimesh.creation.cylinder(radius=0.009, height=0.12)
-    marker.apply_transform(trimesh.transformations.rotation_matrix(np.pi / 2, [0, 1, 0]))
-    marker.apply_translation([0.55, 0.1, 0.009])
-    pts, faces = marker.sample(4000, return_index=True, seed=0)
-    cloud = pts[marker.face_normals[faces][:, 2] > -0.2]
-    rng = np.random.default_rng(0)
-    xy = rng.uniform([0.45, 0.0], [0.65, 0.2], (4000, 2))
-    xy = xy[np.abs(xy[:, 1] - 0.1) > 0.012]  # the counter, where the marker does not hide it
-    counter = np.c_[xy, rng.normal(0.0, 0.004, len(xy)).clip(-0.011, 0.011)]
-    floor = np.array([[0.55, 0.1, -0.05]])  # the kitchen below the counter's height
-    scene = fingers_scene(np.zeros((0, 3)), np.r_[counter, floor], 0.0)
-    assert len(scene) == 1 + (np.abs(counter[:, 2]) > MOTION.support_noise).sum()
-    top = [g for g in G.candidates(cloud, 0.0) if g.kind == "top"]
-    assert top and all(G._widest_clear(g, MOTION.pregrasp, counter, MOTION) is None for g in top)
-    assert all(G._widest_clear(g, MOTION.pregrasp, scene, MOTION) is not None for g in top)
-    flat = counter[np.abs(counter[:, 0] - 0.55) < 0.03]  # a flat object's points where the fingers close
-    scene = fingers_scene(flat, np.r_[counter, floor], 0.0)
-    assert all(G._widest_clear(g, MOTION.pregrasp, scene, MOTION) is None for g in top)

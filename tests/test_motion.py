@@ -90,7 +90,7 @@ def test_a_mug_among_neighbours_is_reached_by_way_of_above_its_pregrasp(ik):
     problem, plan = plan_for_arm(sc, full, seed=270201)
     view, home = ArmView.of(problem, plan), np.array(PANDA_HOME)
     arm_hand = ArmChecker(sc.world, WITH_WRIST)
-    best = G.plan_grasps(view.cloud, view.fingers, ik, home, support_z=view.stand, max_keep=MOTION.grasps_planned[0])
+    best = G.plan_grasps(view.cloud, view.scene, ik, home, support_z=view.stand, max_keep=MOTION.grasps_planned[0])
     blocked = [(g, q) for g, q, _ in best if not arm_hand.clear(np.linspace(home, q, MOTION.home_samples), view.raised)]
     assert blocked
     routes = [(g, entry_path(ik, view, g, q, home, arm_hand)) for g, q in blocked]

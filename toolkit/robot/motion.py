@@ -23,13 +23,6 @@ from .placements import with_unseen_back
 from .settings import MOTION, MotionSettings
 
 
-def fingers_scene(others, walls, stand: float, s: MotionSettings = MOTION) -> np.ndarray:
-    """The scene's points the hand's fingers must clear at a grasp, on the way in and at a
-    placement: the other objects' and the kitchen's, less the support's own points, seen within
-    s.support_noise of its height (the fingertips come down to s.tip_above_support over it)."""
-    return np.concatenate([others, walls[np.abs(walls[:, 2] - stand) > s.support_noise]])
-
-
 @dataclass
 class ArmView:
     """The clouds pick and place works with, cut once from the problem and the plan."""
@@ -50,8 +43,7 @@ class ArmView:
     unseen_foot: float  # the height of the query's foot the camera did not see (its lowest point over `stand`)
     top: float  # the highest point in view
     carry_bottom: float  # the carried object's bottom goes this high
-    fingers: np.ndarray  # what the fingers must clear (fingers_scene) ...
-    scene_tree: cKDTree  # ... as a tree, for the hand on its approach line ...
+    scene_tree: cKDTree  # the scene's points, for the hand on its approach line ...
     way_in_tree: cKDTree  # ... and the raised ones with the query's own, for the hand on its way in
 
     @staticmethod
@@ -66,7 +58,6 @@ class ArmView:
         # the carried object meets the objects' unseen backs too (taken HIDDEN_FAR further in +x)
         tree = cKDTree(np.concatenate([raised, with_unseen_back(others[others[:, 2] > stand + s.above_support])]))
         top = float(np.percentile(scene[:, 2], s.top_percentile))
-        fingers = fingers_scene(others, pts[lab == 0], stand, s)
         return ArmView(
             cloud,
             scene,
@@ -84,8 +75,7 @@ class ArmView:
             cloud[:, 2].min() - stand,
             top,
             top + s.carry_clearance,
-            fingers,
-            cKDTree(fingers),
+            cKDTree(scene),
             cKDTree(np.concatenate([raised, cloud])),
         )
 
@@ -239,7 +229,7 @@ def first_motion(ik, view: ArmView, grasps, order, q_home, arm, arm_hand, s: Mot
         M = motion(delta, view.cloud.mean(0), view.o_j)
         after = np.concatenate([view.scene, view.cloud @ M[:3, :3].T + M[:3, 3]])  # the object stands there after
         for g, entry, approach in grasps:
-            if not hand_clear(M @ g.X_WG, g.width, view.fingers, s):
+            if not hand_clear(M @ g.X_WG, g.width, view.scene, s):
                 counts["hand"] += 1
                 continue
             found = place_lines(ik, g, approach, M, view.carry_bottom + g.X_WG[2, 3] - view.stand, s)

@@ -62,7 +62,7 @@ def choose_grasps(ik, view: ArmView, q_home, arm, arm_hand, s: MotionSettings = 
     """(how many grasps were found, those with a clear way in): the best few first, more of them
     where none of those clears the arm (s.grasps_tried among s.grasps_planned)."""
     planned, grasps = 0, []
-    for found in G.ranked_grasps(view.cloud, view.fingers, ik, q_home, support_z=view.stand, s=s):
+    for found in G.ranked_grasps(view.cloud, view.scene, ik, q_home, support_z=view.stand, s=s):
         planned += len(found)
         grasps += reachable_grasps(ik, view, found, q_home, arm, arm_hand, limit=s.grasps_tried - len(grasps), s=s)
         few, many = s.grasps_planned

@@ -46,9 +46,6 @@ class MotionSettings:
     top_depths: tuple = (0.015, 0.03, 0.045)  # pad centre this far below the top for top grasps ...
     tip_above_support: float = 0.006  # ... but the fingertips this far above its support (else its lowest seen point)
     # (a marker lying flat, 1.8 cm thick, is taken by its upper part and the fingers clear the counter)
-    support_noise: float = 0.012  # the kitchen's points up to 1.2 cm over the support are the support seen with
-    # noise, not obstacles for the fingers (seen: its points 1st-99th percentiles -1.1 / +1.05 cm around a
-    # marker 0.5 m out; fingertips 6 mm over it met 4 of them)
     top_angles: int = 12  # top grasps close at 12 angles in the horizontal plane (and square to the faces)
     top_shifts: tuple = (0.02, 0.04)  # shifted top grasps this far off the top face's centre, either way, along
     # the hand's narrow side (x), where the fingers stay on the face: the hand then clears a tall neighbour
