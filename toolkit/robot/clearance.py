@@ -144,7 +144,7 @@ def hull_planes(tri: Delaunay, inside: np.ndarray) -> np.ndarray:
 
 def inside_hull(tri: Delaunay, planes: np.ndarray, points: np.ndarray) -> np.ndarray:
     """Which points lie in the triangulation (its find_simplex >= 0); those outside a face's plane
-    by more than HULL_TOL are outside without the search, which is slow on thin triangulations."""
+    by more than HULL_TOL are outside without the triangulation's search."""
     maybe = np.all(points @ planes[:, :3].T + planes[:, 3] <= HULL_TOL, axis=1)
     found = np.zeros(len(points), bool)
     if maybe.any():
