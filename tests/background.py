@@ -28,15 +28,14 @@ class Background:
     def add(self, name: str, cmd: list, env: dict) -> None:
         self.queue.append((name, cmd, env))
 
-    def start(self) -> bool:
-        """Start the runs unless another of the session's processes has: True where this one did."""
+    def start(self) -> None:
+        """Start the runs unless another of the session's processes has."""
         try:
             os.close(os.open(os.path.join(RUNS, "started"), os.O_CREAT | os.O_EXCL))
         except FileExistsError:
-            return False
+            return
         self.thread = threading.Thread(target=self._work, daemon=True)
         self.thread.start()
-        return True
 
     def _work(self):
         for name, cmd, env in self.queue:
